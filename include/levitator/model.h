@@ -1,0 +1,155 @@
+/* levitator — the immutable model: physical parameters and the loaded scene.
+ *
+ * CONVENTIONS (shared by every module)
+ *   - SI units everywhere; the unit of each field is in the comment beside it.
+ *   - World frame: ODE's, y axis up, tube axis along y through x = z = 0,
+ *     fan grille at world y = 0, top cap at world y = tube_length.
+ *   - "y" in every output is the height of the sphere's lowest point above
+ *     the grille: y = centre_y - radius (0 when resting on the grille).
+ *   - Quaternions are ODE's order (w, x, y, z).
+ *
+ * A LevModel is filled once by levs_scene_load() (or lev_model_default())
+ * and then only read: every step function takes `const LevModel *`.
+ */
+#ifndef LEVITATOR_MODEL_H
+#define LEVITATOR_MODEL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+/* Physical parameters (scene keys in brackets). */
+typedef struct LevParams {
+    /* DC motor: L di/dt = v - R i - k w ; J dw/dt = k i - b w   (paper eq. 18) */
+    double R;            /* ohm        [motor.resistance] */
+    double L;            /* H          [motor.inductance] */
+    double k;            /* V s/rad = N m/A, k_T = k_v  [motor.k] */
+    double J;            /* kg m^2     [motor.inertia] */
+    double b;            /* N m s      [motor.viscous_friction] */
+    double v_max;        /* V, applied voltage is clamped to [0, v_max]  [motor.v_max] */
+    double i_max;        /* A, current limit of the driver; 0 = none  [motor.i_max] */
+    /* fan: thrust on the sphere F = C w^2 along +y                     (paper eq. 6) */
+    double C;            /* N s^2      [fan.thrust_coeff] */
+    /* sphere: m dv/dt = C w^2 - B |v| v - m g                          (paper eq. 1, drag sign fixed) */
+    double m;            /* kg         [sphere.mass] */
+    double radius;       /* m          [sphere.radius] */
+    double B;            /* kg/m       [sphere.drag_coeff] */
+    double restitution;  /* 0..1       [sphere.restitution] */
+    double friction;     /* Coulomb mu [sphere.friction] */
+    /* tube */
+    double tube_length;  /* m          [tube.length] */
+    double tube_radius;  /* m, inner   [tube.inner_radius] */
+    double g;            /* m/s^2      [gravity] */
+} LevParams;
+
+/* A (time, value) pair: (s, V) for steps, (s duration, V) for pulse trains,
+ * (s, m) for setpoints, (s, V) for CSV samples. */
+typedef struct LevPair {
+    double t;
+    double value;
+} LevPair;
+
+typedef enum LevInputType {
+    LEV_INPUT_CONSTANT = 0, /* input.volts */
+    LEV_INPUT_STEPS,        /* input.steps: [[t, V], ...], held; 0 V before the first */
+    LEV_INPUT_PULSE,        /* input.{base, level, start, width} */
+    LEV_INPUT_PULSE_TRAIN,  /* input.train: [[duration, V], ...] from input.start, then input.base; input.repeat */
+    LEV_INPUT_RAMP,         /* input.{from, to, start, duration}: from V until start, linear to `to`, held */
+    LEV_INPUT_SINE,         /* input.{offset, amplitude, frequency (Hz), phase (rad), start} */
+    LEV_INPUT_CSV,          /* input.{file, interp: hold|linear}: t,v samples */
+    LEV_INPUT_PID,          /* closed loop, issue 5 */
+    LEV_INPUT_STATE_FEEDBACK /* closed loop, issue 5 */
+} LevInputType;
+
+typedef enum LevAntiWindup {
+    LEV_AW_CLAMP = 0,       /* conditional integration (default) */
+    LEV_AW_BACK_CALC,       /* back-calculation with tracking time input.tracking_time */
+    LEV_AW_OFF
+} LevAntiWindup;
+
+typedef struct LevInputSpec {
+    LevInputType type;
+    /* open loop */
+    double volts;                       /* V, constant */
+    LevPair *steps;    int n_steps;     /* (s, V), sorted by time */
+    double base, level, start, width;   /* V, V, s, s (pulse; base/start also train, start ramp/sine) */
+    LevPair *train;    int n_train;     /* (duration s, V) */
+    bool repeat;                        /* pulse_train repeats forever */
+    double from, to, duration;          /* ramp: V, V, s */
+    double offset, amplitude, frequency, phase; /* sine: V, V, Hz, rad */
+    char *file;                         /* csv: path as resolved against the scene's folder */
+    bool linear;                        /* csv: interpolate linearly (else hold) */
+    LevPair *samples;  int n_samples;   /* csv: loaded (s, V) samples, sorted */
+    /* closed loop (issue 5) */
+    double kp, ki, kd;                  /* V/m, V/(m s), V s/m */
+    double d_filter;                    /* s, time constant of the derivative filter */
+    double sample_period;               /* s, controller period (default 0.01) */
+    LevAntiWindup anti_windup;
+    double tracking_time;               /* s, back-calculation tracking time constant */
+    LevPair *setpoints; int n_setpoints;/* (s, m), held (or ramped: setpoint_ramp) */
+    bool setpoint_ramp;                 /* interpolate linearly between setpoints */
+    double q[5];  int n_q;              /* LQR state weights: diag over [i, w, y, vy, integral] */
+    double r;                           /* LQR input weight, 1/V^2 */
+    double observer_speed;              /* observer poles this many times faster than the controller's */
+} LevInputSpec;
+
+typedef struct LevSensorSpec {          /* height sensor (time-of-flight-like) */
+    double period;                      /* s, 0 = every controller sample */
+    double noise_std;                   /* m, Gaussian */
+    double quantization;                /* m, 0 = none */
+    double delay;                       /* s */
+    double range_min, range_max;        /* m, readings clipped into this range */
+    bool   tachometer;                  /* the controller also reads omega */
+    double tach_noise_std;              /* rad/s */
+} LevSensorSpec;
+
+typedef struct LevRenderSpec {
+    int width, height;                  /* px */
+    double fps;                         /* frames per simulated second */
+    int msaa;                           /* samples: 0, 1, 2 or 4 */
+    char camera[32];                    /* "split" (default), "track", "wide" */
+} LevRenderSpec;
+
+typedef struct LevInitial {
+    double y, vy;                       /* m (lowest point above grille), m/s */
+    double x, z;                        /* m, horizontal offset of the centre from the axis */
+    double omega, i_a;                  /* rad/s, A (resolved: "hover" already replaced) */
+    bool omega_hover, i_a_hover;        /* the scene said "hover" */
+} LevInitial;
+
+typedef struct LevModel {
+    char source[512];                   /* scene file path, or "<default>" */
+    char preset[32];                    /* "paper" */
+    LevParams p;
+    double duration;                    /* s */
+    double dt;                          /* s, 1e-5 .. 1e-2 */
+    uint64_t seed;
+    LevInitial init;
+    LevInputSpec input;
+    LevSensorSpec sensor;
+    double dist_force_std;              /* N, lateral force std per horizontal axis [disturbance.force_std] */
+    double dist_interval;               /* s, redraw period [disturbance.interval] */
+    double csv_period;                  /* s, 0 = every step [output.csv_period] */
+    LevRenderSpec render;
+} LevModel;
+
+/* The paper's parameters (eq. 25), exact to double precision. */
+void lev_params_paper(LevParams *p);
+
+/* Fill a model with the `paper` preset and the defaults of every key.
+ * Owns nothing; safe to pass to lev_model_free(). */
+void lev_model_default(LevModel *m);
+
+/* Free what a loaded model owns (lists, strings); the struct itself is the caller's. */
+void lev_model_free(LevModel *m);
+
+/* Hover equilibrium of the 1-D model: w* = sqrt(g m / C), i* = b w*/k,
+ * v* = R i* + k w*. */
+typedef struct LevEquilibrium {
+    double omega;   /* rad/s */
+    double i_a;     /* A */
+    double v;       /* V */
+} LevEquilibrium;
+LevEquilibrium lev_equilibrium(const LevParams *p);
+
+#endif

@@ -1,0 +1,26 @@
+/* levitator — scene loading (YAML) and `--set` overrides.  Prefix: levs_ */
+#ifndef LEVITATOR_SCENE_H
+#define LEVITATOR_SCENE_H
+
+#include "levitator/model.h"
+
+/* Load a scene file into *out (filled with lev_model_default() first, then the
+ * preset named by the file's `preset` key, then the file's keys, then each
+ * override "a.b=value" in order; the value is a YAML scalar or flow sequence).
+ * Validates every value and resolves `hover` and input.file.
+ *
+ * On error returns -1, leaves *out freed (nothing to release) and writes one
+ * message to err, of the form
+ *     FILE:LINE: KEY: what is wrong           (keys from the file)
+ *     --set KEY: what is wrong                (overrides)
+ * Returns 0 on success; the caller releases *out with lev_model_free(). */
+int levs_scene_load(const char *path, const char *const *overrides, int n_overrides,
+                    LevModel *out, char *err, size_t err_size);
+
+/* Same, from a YAML text in memory; `name` stands for the file in messages and
+ * relative paths (input.file) resolve against the current directory. */
+int levs_scene_load_string(const char *name, const char *yaml_text,
+                           const char *const *overrides, int n_overrides,
+                           LevModel *out, char *err, size_t err_size);
+
+#endif

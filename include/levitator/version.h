@@ -1,0 +1,4 @@
+#ifndef LEVITATOR_VERSION_H
+#define LEVITATOR_VERSION_H
+#define LEV_VERSION "0.1.0"
+#endif

@@ -1,0 +1,13 @@
+/* levitator — subcommands of the command-line program (src/main.c dispatches).
+ * Each returns the process exit status: 0 ok, 1 runtime failure, 2 bad usage
+ * or bad scene. */
+#ifndef LEV_CLI_H
+#define LEV_CLI_H
+
+#define LEV_EXIT_OK      0
+#define LEV_EXIT_RUNTIME 1
+#define LEV_EXIT_USAGE   2
+
+int lev_cli_run(int argc, char **argv);       /* levitator run SCENE ...      (src/cli_run.c) */
+
+#endif

@@ -1,0 +1,37 @@
+/* levitator — command-line entry point: dispatches to the subcommands. */
+#include "cli.h"
+#include "levitator/version.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static const char USAGE[] =
+    "usage: levitator run SCENE [--csv FILE] [--events FILE] [--video FILE.mp4] [--frames DIR]\n"
+    "                           [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
+    "       levitator analyze SCENE [--json] [--paper]\n"
+    "       levitator identify [FILE.csv] [--json]\n"
+    "       levitator --help | --version\n"
+    "\n"
+    "Simulates a pneumatic levitator (DC motor, fan, 2 g sphere in a tube) in 3D.\n"
+    "Exit status: 0 success, 1 runtime failure, 2 bad usage or bad scene.\n";
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        fputs(USAGE, stderr);
+        return LEV_EXIT_USAGE;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+        fputs(USAGE, stdout);
+        return LEV_EXIT_OK;
+    }
+    if (!strcmp(cmd, "--version")) {
+        printf("levitator %s\n", LEV_VERSION);
+        return LEV_EXIT_OK;
+    }
+    if (!strcmp(cmd, "run"))
+        return lev_cli_run(argc - 1, argv + 1);
+    fprintf(stderr, "levitator: unknown command '%s'\n%s", cmd, USAGE);
+    return LEV_EXIT_USAGE;
+}

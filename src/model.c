@@ -1,0 +1,80 @@
+/* The `paper` preset and the defaults of every scene key. */
+#include "levitator/model.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void lev_params_paper(LevParams *p)
+{
+    /* Paper eq. 25:
+     *   di/dt = 1000 v - 5800 i - 3.8 w      -> 1/L = 1000, R/L = 5800, k/L = 3.8
+     *   dw/dt = 4810.12 i - 2.3 w            -> k/J = 4810.12, b/J = 2.3
+     *   dv/dt = 4.12e-5 w^2 - 11.2295 |v| v - 9.81  -> C/m, B/m
+     * The coefficients are reproduced exactly when the step divides by the
+     * same numbers back (tests check this to double precision). */
+    p->L = 1e-3;
+    p->R = 5800.0 * p->L;          /* 5.8 ohm */
+    p->k = 3.8 * p->L;             /* 0.0038 V s/rad */
+    p->J = p->k / 4810.12;         /* about 7.9e-7 kg m^2 */
+    p->b = 2.3 * p->J;             /* N m s */
+    p->v_max = 9.0;
+    p->i_max = 0.0;
+    p->m = 0.002;
+    p->C = 4.12e-5 * p->m;         /* 8.24e-8 N s^2 */
+    p->B = 11.2295 * p->m;         /* 0.022459 kg/m */
+    p->radius = 0.025;
+    p->restitution = 0.3;
+    p->friction = 0.2;
+    p->tube_length = 1.0;
+    p->tube_radius = 0.0285;
+    p->g = 9.81;
+}
+
+void lev_model_default(LevModel *m)
+{
+    memset(m, 0, sizeof *m);
+    snprintf(m->source, sizeof m->source, "<default>");
+    snprintf(m->preset, sizeof m->preset, "paper");
+    lev_params_paper(&m->p);
+    m->duration = 10.0;
+    m->dt = 1e-3;
+    m->seed = 1;
+    m->input.type = LEV_INPUT_CONSTANT;
+    m->input.sample_period = 0.01;
+    m->input.anti_windup = LEV_AW_CLAMP;
+    m->input.tracking_time = 0.1;
+    m->input.d_filter = 0.02;
+    m->input.r = 1.0;
+    m->input.observer_speed = 3.0;
+    m->sensor.range_min = 0.0;
+    m->sensor.range_max = 2.0;
+    m->dist_interval = 0.05;
+    m->render.width = 640;
+    m->render.height = 480;
+    m->render.fps = 30.0;
+    m->render.msaa = 4;
+    snprintf(m->render.camera, sizeof m->render.camera, "split");
+}
+
+void lev_model_free(LevModel *m)
+{
+    free(m->input.steps);
+    free(m->input.train);
+    free(m->input.file);
+    free(m->input.samples);
+    free(m->input.setpoints);
+    m->input.steps = m->input.train = m->input.samples = m->input.setpoints = NULL;
+    m->input.file = NULL;
+    m->input.n_steps = m->input.n_train = m->input.n_samples = m->input.n_setpoints = 0;
+}
+
+LevEquilibrium lev_equilibrium(const LevParams *p)
+{
+    LevEquilibrium e;
+    e.omega = sqrt(p->g * p->m / p->C);   /* C w^2 = m g */
+    e.i_a = p->b * e.omega / p->k;        /* k i = b w */
+    e.v = p->R * e.i_a + p->k * e.omega;  /* v = R i + k w */
+    return e;
+}

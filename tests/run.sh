@@ -1,0 +1,36 @@
+#!/bin/sh
+# Run every test: the cmocka suites in BUILD/tests and the CLI scripts in
+# tests/cli. Prints one closing line "tests: N passed, N failed".
+# Usage: tests/run.sh BUILD_DIR [FILTER]
+set -u
+build=${1:-build}
+filter=${2:-}
+pass=0; fail=0; failed=""
+log=$(mktemp); trap 'rm -f "$log"' EXIT
+for t in "$build"/tests/test_*; do
+    [ -x "$t" ] || continue
+    case "$t" in *"$filter"*) ;; *) continue ;; esac
+    name=$(basename "$t")
+    CMOCKA_MESSAGE_OUTPUT=stdout "$t" >"$log" 2>&1; rc=$?
+    p=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
+    f=$(sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
+    p=${p:-0}; f=${f:-0}
+    if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi   # crashed before its summary
+    pass=$((pass + p)); fail=$((fail + f))
+    echo "$name: $p passed, $f failed"
+    if [ "$f" -ne 0 ]; then failed="$failed $name"; sed 's/^/    /' "$log" | grep -v '^    \[ *\(RUN\|OK\) *\]' | head -n 60; fi
+done
+for t in tests/cli/test_*.sh; do
+    [ -f "$t" ] || continue
+    case "$t" in *"$filter"*) ;; *) continue ;; esac
+    name=$(basename "$t" .sh)
+    LEV="$build/levitator" sh "$t" >"$log" 2>&1; rc=$?
+    p=$(grep -c '^PASS: ' "$log"); f=$(grep -c '^FAIL: ' "$log")
+    if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
+    pass=$((pass + p)); fail=$((fail + f))
+    echo "$name: $p passed, $f failed"
+    if [ "$f" -ne 0 ]; then failed="$failed $name"; grep -v '^PASS: ' "$log" | sed 's/^/    /' | head -n 60; fi
+done
+[ -n "$failed" ] && echo "failing:$failed"
+echo "tests: $pass passed, $fail failed"
+[ "$fail" -eq 0 ] && [ "$pass" -gt 0 ]
