@@ -1,7 +1,6 @@
 # levitator — build, test, demo.  On a fresh Debian 12 machine:
 #     make demo    # installs the packages (apt-get, as root), builds, runs scenes/default.yaml
 #     make test    # builds and runs every test
-.POSIX:
 .SUFFIXES:
 
 CC      ?= cc
