@@ -143,7 +143,7 @@ void lev_model_default(LevModel *m);
 /* Free what a loaded model owns (lists, strings); the struct itself is the caller's. */
 void lev_model_free(LevModel *m);
 
-/* Hover equilibrium of the 1-D model: w* = sqrt(g m / C), i* = b w*/k,
+/* Hover equilibrium of the 1-D model: w* = sqrt(g m / C), i* = b w* / k,
  * v* = R i* + k w*. */
 typedef struct LevEquilibrium {
     double omega;   /* rad/s */
