@@ -10,7 +10,7 @@
 #include "levitator/model.h"
 
 typedef enum LevaVariant {
-    LEVA_CORRECT = 0,   /* Jacobian of eq. 18 (drag -B|vy|vy) at hover: vy' = (2 C w*/m) dw - dg */
+    LEVA_CORRECT = 0,   /* Jacobian of eq. 18 (drag -B|vy|vy) at hover: vy' = (2 C w_h / m) dw - dg */
     LEVA_PAPER          /* paper eq. 28: vy' = 0.0346 w - 11.2295 vy - 24.34 (constant carried by the g input) */
 } LevaVariant;
 
