@@ -1,0 +1,799 @@
+/* Closed-loop position control: sensor model, setpoints, PID, LQR + observer.
+ * See include/levitator/control.h for the design model and the conventions. */
+#include "levitator/control.h"
+#include "levitator/analysis.h"
+
+#include <assert.h>
+#include <complex.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_eigen.h>
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_matrix.h>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
+/* Sensor noise stream: the scene seed mixed with this constant, so it never
+ * coincides with the disturbance stream (which uses the seed itself). */
+#define LEVC_SEED_MIX 0x5E45C0DE2A1B3C4DULL
+
+#define RICCATI_MAX_ITER 200000
+#define RICCATI_TOL      1e-13   /* relative change of P per iteration */
+
+/* Kalman design noise (tachometer observer): process noise as a voltage
+ * error on the input and an acceleration on the sphere (turbulence). */
+#define KALMAN_SIGMA_V 0.1       /* V */
+#define KALMAN_SIGMA_A 1.0       /* m/s^2 */
+#define KALMAN_MIN_SIGMA_Y 1e-4  /* m, floor of the height noise used in the design */
+#define KALMAN_MIN_SIGMA_W 0.1   /* rad/s */
+
+struct LevController {
+    LevInputType type;
+    bool sf;                     /* state feedback (else PID) */
+    LevcDesign d;
+    gsl_rng *rng;
+    double v_hover;              /* V */
+    double v_max;                /* V */
+    double R_ohm, k_v;           /* ohm, V s/rad: for the quasi-static current estimate */
+    double T;                    /* s, controller period */
+    double Ts;                   /* s, sensor period */
+    long k_ctrl, k_sens;         /* next sample indices */
+    bool started;
+    /* sensor readings, a ring buffer of cap entries (newest at head - 1) */
+    int cap, head, count;
+    double *rb_t, *rb_y, *rb_w;  /* s, m, rad/s */
+    /* mean applied voltage over the current sample interval */
+    double v_acc;
+    int n_acc;
+    double u_sat_last;           /* V, the clamped command of the last sample */
+    /* held outputs */
+    double u;                    /* V, command before saturation */
+    double setpoint;             /* m, at the last call */
+    double y_meas, w_meas;       /* m, rad/s: readings used at the last sample */
+    /* PID */
+    double integ;                /* V, ki * integral of the error */
+    double dfilt;                /* m/s, filtered -dy/dt */
+    double y_prev;               /* m */
+    /* state feedback */
+    double xhat[LEVC_NX];        /* [omega - w_h, y, vy] */
+    double z;                    /* m s, integral of (y_meas - setpoint) */
+};
+
+static void set_err(char *err, size_t n, const char *fmt, ...)
+{
+    if (!err || n == 0)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, n, fmt, ap);
+    va_end(ap);
+}
+
+static double clampd(double x, double lo, double hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+/* ---- setpoints ----------------------------------------------------------- */
+
+double levc_setpoint(const LevModel *m, double t)
+{
+    const LevInputSpec *in = &m->input;
+    if (in->n_setpoints <= 0)
+        return m->init.y;
+    const LevPair *s = in->setpoints;
+    if (t < s[0].t)
+        return s[0].value;
+    int i = 0;
+    while (i + 1 < in->n_setpoints && t >= s[i + 1].t)
+        i++;
+    if (!in->setpoint_ramp || i + 1 >= in->n_setpoints)
+        return s[i].value;
+    double f = (t - s[i].t) / (s[i + 1].t - s[i].t);
+    return s[i].value + f * (s[i + 1].value - s[i].value);
+}
+
+/* ---- small dense linear algebra on row-major arrays (n <= 4) ---------------- */
+
+/* C = A B, all n x n (C may not alias). */
+static void mat_mul(int n, const double *A, const double *B, double *C)
+{
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            double s = 0.0;
+            for (int k = 0; k < n; k++)
+                s += A[i * n + k] * B[k * n + j];
+            C[i * n + j] = s;
+        }
+}
+
+/* Eigenvalues of the n x n row-major matrix A (n <= 4). 0 or -1. */
+static int eigenvalues(int n, const double *A, double *re, double *im)
+{
+    double a[16];
+    memcpy(a, A, sizeof(double) * (size_t)(n * n));
+    gsl_matrix_view av = gsl_matrix_view_array(a, (size_t)n, (size_t)n);
+    gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)n);
+    gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc((size_t)n);
+    int rc = gsl_eigen_nonsymm(&av.matrix, ev, w);
+    for (int i = 0; i < n; i++) {
+        gsl_complex z = gsl_vector_complex_get(ev, (size_t)i);
+        re[i] = GSL_REAL(z);
+        im[i] = GSL_IMAG(z);
+    }
+    gsl_eigen_nonsymm_free(w);
+    gsl_vector_complex_free(ev);
+    return rc == 0 ? 0 : -1;
+}
+
+/* ---- design ---------------------------------------------------------------- */
+
+/* ZOH discretization of (Ac, Bc), 3 states, over T: exp([[Ac, Bc], [0, 0]] T). */
+static int zoh3(double Ac[LEVC_NX][LEVC_NX], const double Bc[LEVC_NX], double T,
+                double Ad[LEVC_NX][LEVC_NX], double Bd[LEVC_NX])
+{
+    double M[16] = {0}, E[16];
+    for (int i = 0; i < LEVC_NX; i++) {
+        for (int j = 0; j < LEVC_NX; j++)
+            M[i * 4 + j] = Ac[i][j] * T;
+        M[i * 4 + 3] = Bc[i] * T;
+    }
+    gsl_matrix_view mv = gsl_matrix_view_array(M, 4, 4);
+    gsl_matrix_view ev = gsl_matrix_view_array(E, 4, 4);
+    if (gsl_linalg_exponential_ss(&mv.matrix, &ev.matrix, GSL_PREC_DOUBLE) != 0)
+        return -1;
+    for (int i = 0; i < LEVC_NX; i++) {
+        for (int j = 0; j < LEVC_NX; j++)
+            Ad[i][j] = E[i * 4 + j];
+        Bd[i] = E[i * 4 + 3];
+    }
+    return 0;
+}
+
+/* Discrete LQR with cross term, one input, n states:
+ *   P = A'PA - (A'PB + N)(R + B'PB)^-1 (B'PA + N') + Q
+ * solved by iterating the Riccati recursion on the equivalent problem without
+ * cross term (A1 = A - B N'/R, Q1 = Q - N N'/R), from P = Q1.
+ * Returns the iteration count, or -1 if it does not converge. */
+static int dlqr(int n, const double *A, const double *B, const double *Q, double R,
+                const double *N, double *P, double *K)
+{
+    double A1[16], Q1[16], Pn[16];
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            A1[i * n + j] = A[i * n + j] - B[i] * N[j] / R;
+            Q1[i * n + j] = Q[i * n + j] - N[i] * N[j] / R;
+        }
+    memcpy(P, Q1, sizeof(double) * (size_t)(n * n));
+    for (int it = 1; it <= RICCATI_MAX_ITER; it++) {
+        double PA[16], APA[16], PB[4], BPA[4], BPB = 0.0;
+        mat_mul(n, P, A1, PA);
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) {
+                double s = 0.0;
+                for (int k = 0; k < n; k++)
+                    s += A1[k * n + i] * PA[k * n + j];
+                APA[i * n + j] = s;
+            }
+        for (int i = 0; i < n; i++) {
+            double s = 0.0;
+            for (int k = 0; k < n; k++)
+                s += P[i * n + k] * B[k];
+            PB[i] = s;
+        }
+        for (int i = 0; i < n; i++) {
+            BPB += B[i] * PB[i];
+            double s = 0.0;
+            for (int k = 0; k < n; k++)
+                s += B[k] * PA[k * n + i];
+            BPA[i] = s;               /* (B' P A1)_i */
+        }
+        double den = R + BPB;
+        double dmax = 0.0, pmax = 0.0;
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) {
+                double v = Q1[i * n + j] + APA[i * n + j] - BPA[i] * BPA[j] / den;
+                Pn[i * n + j] = v;
+                dmax = fmax(dmax, fabs(v - P[i * n + j]));
+                pmax = fmax(pmax, fabs(v));
+            }
+        memcpy(P, Pn, sizeof(double) * (size_t)(n * n));
+        if (!isfinite(pmax))
+            return -1;
+        if (dmax <= RICCATI_TOL * pmax) {
+            /* K = (R + B'PB)^-1 (B'PA1) + N'/R, with the final P */
+            double PA2[16];
+            mat_mul(n, P, A1, PA2);
+            double bpb = 0.0;
+            for (int i = 0; i < n; i++)
+                for (int k = 0; k < n; k++)
+                    bpb += B[i] * P[i * n + k] * B[k];
+            for (int j = 0; j < n; j++) {
+                double s = 0.0;
+                for (int k = 0; k < n; k++)
+                    s += B[k] * PA2[k * n + j];
+                K[j] = s / (R + bpb) + N[j] / R;
+            }
+            return it;
+        }
+    }
+    return -1;
+}
+
+/* Pick the observer's 3 poles from the n controller poles: the 3 slowest
+ * (largest modulus), keeping conjugate pairs whole (when 3 would split a
+ * pair, that pair gives one real pole at its modulus), each raised to the
+ * power s: real p -> |p|^s, complex p -> |p|^s e^(i s arg p). */
+static void observer_poles(int n, const double *re, const double *im, double s,
+                           double *ore, double *oim)
+{
+    int idx[LEVC_NA];
+    for (int i = 0; i < n; i++)
+        idx[i] = i;
+    for (int i = 0; i < n; i++)          /* sort by modulus, descending */
+        for (int j = i + 1; j < n; j++)
+            if (hypot(re[idx[j]], im[idx[j]]) > hypot(re[idx[i]], im[idx[i]])) {
+                int t = idx[i]; idx[i] = idx[j]; idx[j] = t;
+            }
+    int k = 0;
+    for (int i = 0; i < n && k < LEVC_NX; i++) {
+        double r = re[idx[i]], q = im[idx[i]];
+        double mod = hypot(r, q);
+        if (fabs(q) < 1e-12 * fmax(1.0, mod)) {
+            ore[k] = pow(mod, s); oim[k] = 0.0; k++;
+        } else if (q > 0) {
+            if (k + 2 <= LEVC_NX) {
+                double a = atan2(q, r) * s, mm = pow(mod, s);
+                ore[k] = mm * cos(a); oim[k] = mm * sin(a); k++;
+                ore[k] = mm * cos(a); oim[k] = -mm * sin(a); k++;
+            } else {
+                ore[k] = pow(mod, s); oim[k] = 0.0; k++;
+            }
+        }
+        /* q < 0: the partner of a pair already taken */
+    }
+    while (k < LEVC_NX) {                /* fewer than 3 design poles: should not happen */
+        ore[k] = 0.0; oim[k] = 0.0; k++;
+    }
+}
+
+/* Ackermann for the current estimator: eig((I - L C) Ad) = the poles.
+ * L = phi(Ad) O^-1 e_3 with O = [C Ad; C Ad^2; C Ad^3]. */
+static int place_observer(double Ad[LEVC_NX][LEVC_NX], const double C[LEVC_NX],
+                          const double *pre, const double *pim, double L[LEVC_NX])
+{
+    /* characteristic polynomial z^3 + c2 z^2 + c1 z + c0 from the roots */
+    double complex poly[4] = {1.0, 0.0, 0.0, 0.0};     /* poly[k]: coefficient of z^k, built up */
+    int deg = 0;
+    for (int r = 0; r < LEVC_NX; r++) {
+        double complex p = pre[r] + pim[r] * I;
+        for (int k = deg + 1; k >= 1; k--)
+            poly[k] = poly[k - 1] - p * poly[k];
+        poly[0] = -p * poly[0];
+        deg++;
+    }
+    double c[3] = {creal(poly[0]), creal(poly[1]), creal(poly[2])};
+
+    double A1[9], A2[9], A3[9];
+    memcpy(A1, Ad, sizeof A1);
+    mat_mul(3, A1, A1, A2);
+    mat_mul(3, A2, A1, A3);
+    double O[9];
+    const double *pw[3] = {A1, A2, A3};
+    for (int r = 0; r < 3; r++)
+        for (int j = 0; j < 3; j++) {
+            double s = 0.0;
+            for (int k = 0; k < 3; k++)
+                s += C[k] * pw[r][k * 3 + j];
+            O[r * 3 + j] = s;
+        }
+    gsl_matrix_view ov = gsl_matrix_view_array(O, 3, 3);
+    gsl_permutation *perm = gsl_permutation_alloc(3);
+    int sg;
+    double e3[3] = {0.0, 0.0, 1.0}, q[3];
+    gsl_vector_view bv = gsl_vector_view_array(e3, 3), qv = gsl_vector_view_array(q, 3);
+    int rc = gsl_linalg_LU_decomp(&ov.matrix, perm, &sg);
+    double det = gsl_linalg_LU_det(&ov.matrix, sg);
+    if (rc == 0 && det != 0.0 && isfinite(det))
+        rc = gsl_linalg_LU_solve(&ov.matrix, perm, &bv.vector, &qv.vector);
+    else
+        rc = -1;
+    gsl_permutation_free(perm);
+    if (rc != 0)
+        return -1;
+    for (int i = 0; i < 3; i++) {
+        double s = 0.0;
+        for (int j = 0; j < 3; j++) {
+            double phi = A3[i * 3 + j] + c[2] * A2[i * 3 + j] + c[1] * A1[i * 3 + j] +
+                         (i == j ? c[0] : 0.0);
+            s += phi * q[j];
+        }
+        L[i] = s;
+    }
+    return 0;
+}
+
+/* Steady-state Kalman gain (current-estimator form) for ny outputs:
+ *   P = A P A' - A P C' (C P C' + V)^-1 C P A' + W  (a priori covariance)
+ *   L = P C' (C P C' + V)^-1.  0 or -1. */
+static int kalman_gain(double Ad[LEVC_NX][LEVC_NX], int ny, double C[2][LEVC_NX],
+                       double W[LEVC_NX][LEVC_NX], const double V[2], double L[LEVC_NX][2])
+{
+    double P[3][3];
+    memcpy(P, W, sizeof P);
+    for (int it = 0; it < RICCATI_MAX_ITER; it++) {
+        /* S = C P C' + V (ny x ny), G = P C' S^-1 (3 x ny) */
+        double PC[3][2] = {{0}}, S[2][2] = {{0}}, Si[2][2], G[3][2] = {{0}};
+        for (int i = 0; i < 3; i++)
+            for (int o = 0; o < ny; o++)
+                for (int k = 0; k < 3; k++)
+                    PC[i][o] += P[i][k] * C[o][k];
+        for (int o = 0; o < ny; o++)
+            for (int p = 0; p < ny; p++) {
+                for (int k = 0; k < 3; k++)
+                    S[o][p] += C[o][k] * PC[k][p];
+                if (o == p)
+                    S[o][p] += V[o];
+            }
+        if (ny == 1) {
+            Si[0][0] = 1.0 / S[0][0];
+        } else {
+            double det = S[0][0] * S[1][1] - S[0][1] * S[1][0];
+            Si[0][0] = S[1][1] / det; Si[1][1] = S[0][0] / det;
+            Si[0][1] = -S[0][1] / det; Si[1][0] = -S[1][0] / det;
+        }
+        for (int i = 0; i < 3; i++)
+            for (int o = 0; o < ny; o++)
+                for (int p = 0; p < ny; p++)
+                    G[i][o] += PC[i][p] * Si[p][o];
+        /* a posteriori M = P - G C P ; P+ = A M A' + W */
+        double M[3][3], AM[3][3], Pn[3][3];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double s = P[i][j];
+                for (int o = 0; o < ny; o++)
+                    s -= G[i][o] * PC[j][o];
+                M[i][j] = s;
+            }
+        mat_mul(3, &Ad[0][0], &M[0][0], &AM[0][0]);
+        double dmax = 0.0, pmax = 0.0;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double s = W[i][j];
+                for (int k = 0; k < 3; k++)
+                    s += AM[i][k] * Ad[j][k];
+                Pn[i][j] = s;
+                dmax = fmax(dmax, fabs(s - P[i][j]));
+                pmax = fmax(pmax, fabs(s));
+            }
+        memcpy(P, Pn, sizeof P);
+        if (!isfinite(pmax))
+            return -1;
+        if (dmax <= RICCATI_TOL * pmax) {
+            memcpy(L, G, sizeof G);
+            return 0;
+        }
+    }
+    return -1;
+}
+
+int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
+{
+    const LevParams *p = &m->p;
+    const LevInputSpec *in = &m->input;
+    memset(d, 0, sizeof *d);
+
+    if (!(in->sample_period > 0.0)) {
+        set_err(err, err_size, "%s: input.sample_period: must be > 0", m->source);
+        return -1;
+    }
+    /* the controller samples on physics steps: a whole number of steps */
+    double nsteps = fmax(1.0, round(in->sample_period / m->dt));
+    d->T = nsteps * m->dt;
+
+    LevLinear lin;
+    leva_linearize(p, LEVA_CORRECT, &lin);
+    d->v_hover = lin.eq.v;
+    d->omega_hover = lin.eq.omega;
+    d->i_hover = lin.eq.i_a;
+    /* quasi-static current i = (v - k w)/R in J w' = k i - b w */
+    d->a_m = p->b / p->J + p->k * p->k / (p->J * p->R);
+    d->b_m = p->k / (p->J * p->R);
+    d->c_t = lin.A[3][1];
+    d->Ac[0][0] = -d->a_m;
+    d->Ac[1][2] = 1.0;
+    d->Ac[2][0] = d->c_t;
+    d->Bc[0] = d->b_m;
+
+    double Ad3[LEVC_NX][LEVC_NX], Bd3[LEVC_NX];
+    if (zoh3(d->Ac, d->Bc, d->T, Ad3, Bd3) != 0) {
+        set_err(err, err_size, "%s: input.sample_period: cannot discretize the model", m->source);
+        return -1;
+    }
+
+    /* weights */
+    int nq = in->n_q;
+    if (nq != 4 && nq != 5) {
+        set_err(err, err_size, "%s: input.q: state_feedback needs 4 weights [i_a, omega, y, vy] "
+                "or 5 with the integral of the height error, got %d", m->source, nq);
+        return -1;
+    }
+    for (int i = 0; i < nq; i++)
+        if (!(in->q[i] >= 0.0) || !isfinite(in->q[i])) {
+            set_err(err, err_size, "%s: input.q: weight %d must be finite and >= 0", m->source, i + 1);
+            return -1;
+        }
+    if (!(in->r > 0.0) || !isfinite(in->r)) {
+        set_err(err, err_size, "%s: input.r: must be > 0", m->source);
+        return -1;
+    }
+    d->integrator = nq == 5;
+    d->n = d->integrator ? 4 : 3;
+    int n = d->n;
+    for (int i = 0; i < LEVC_NX; i++) {
+        for (int j = 0; j < LEVC_NX; j++)
+            d->Ad[i][j] = Ad3[i][j];
+        d->Bd[i] = Bd3[i];
+    }
+    if (d->integrator) {
+        d->Ad[3][1] = d->T;      /* z+ = z + T (y - y_ref) */
+        d->Ad[3][3] = 1.0;
+    }
+    /* per-sample cost on [w, y, vy, z] and the current via i = (u - k w)/R */
+    double q0 = in->q[0], R2 = p->R * p->R;
+    d->Q[0][0] = in->q[1] + q0 * p->k * p->k / R2;
+    d->Q[1][1] = in->q[2];
+    d->Q[2][2] = in->q[3];
+    if (d->integrator)
+        d->Q[3][3] = in->q[4];
+    d->R = in->r + q0 / R2;
+    d->N[0] = -q0 * p->k / R2;
+
+    double A[16], B[4], Q[16], N[4], P[16], K[4];
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++) {
+            A[i * n + j] = d->Ad[i][j];
+            Q[i * n + j] = d->Q[i][j];
+        }
+        B[i] = d->Bd[i];
+        N[i] = d->N[i];
+    }
+    int it = dlqr(n, A, B, Q, d->R, N, P, K);
+    if (it < 0) {
+        set_err(err, err_size, "%s: input.q: the Riccati iteration did not converge "
+                "(weights must make height and its integral observable in the cost: "
+                "q for y > 0)", m->source);
+        return -1;
+    }
+    d->riccati_iterations = it;
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++)
+            d->P[i][j] = P[i * n + j];
+        d->K[i] = K[i];
+    }
+    double Acl[16];
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            Acl[i * n + j] = A[i * n + j] - B[i] * K[j];
+    if (eigenvalues(n, Acl, d->ctrl_re, d->ctrl_im) != 0) {
+        set_err(err, err_size, "%s: input.q: closed-loop eigenvalues failed", m->source);
+        return -1;
+    }
+    for (int i = 0; i < n; i++)
+        if (hypot(d->ctrl_re[i], d->ctrl_im[i]) >= 1.0) {
+            set_err(err, err_size, "%s: input.q: the LQR loop is not stable (a weight on y "
+                    "is needed)", m->source);
+            return -1;
+        }
+
+    /* observer */
+    d->ny = m->sensor.tachometer ? 2 : 1;
+    d->Cm[0][1] = 1.0;
+    d->Cm[1][0] = 1.0;
+    if (d->ny == 1) {
+        if (!(in->observer_speed >= 1.0)) {
+            set_err(err, err_size, "%s: input.observer_speed: must be >= 1", m->source);
+            return -1;
+        }
+        observer_poles(n, d->ctrl_re, d->ctrl_im, in->observer_speed, d->obs_re, d->obs_im);
+        double Lc[LEVC_NX];
+        if (place_observer(Ad3, d->Cm[0], d->obs_re, d->obs_im, Lc) != 0) {
+            set_err(err, err_size, "%s: sensor: height alone does not observe the state", m->source);
+            return -1;
+        }
+        for (int i = 0; i < LEVC_NX; i++)
+            d->L[i][0] = Lc[i];
+    } else {
+        d->kalman = true;
+        double W[LEVC_NX][LEVC_NX] = {{0}};
+        for (int i = 0; i < LEVC_NX; i++)
+            for (int j = 0; j < LEVC_NX; j++)
+                W[i][j] = KALMAN_SIGMA_V * KALMAN_SIGMA_V * Bd3[i] * Bd3[j];
+        W[2][2] += (KALMAN_SIGMA_A * d->T) * (KALMAN_SIGMA_A * d->T);
+        double sy = fmax(m->sensor.noise_std, m->sensor.quantization / sqrt(12.0));
+        double V[2] = {pow(fmax(sy, KALMAN_MIN_SIGMA_Y), 2),
+                       pow(fmax(m->sensor.tach_noise_std, KALMAN_MIN_SIGMA_W), 2)};
+        if (kalman_gain(Ad3, 2, d->Cm, W, V, d->L) != 0) {
+            set_err(err, err_size, "%s: sensor: the Kalman filter design did not converge", m->source);
+            return -1;
+        }
+        for (int i = 0; i < LEVC_NX; i++) {
+            d->obs_re[i] = NAN;
+            d->obs_im[i] = NAN;
+        }
+    }
+    return 0;
+}
+
+/* ---- the controller ------------------------------------------------------- */
+
+LevController *levc_create(const LevModel *m, char *err, size_t err_size)
+{
+    assert(m->input.type == LEV_INPUT_PID || m->input.type == LEV_INPUT_STATE_FEEDBACK);
+    const LevSensorSpec *sn = &m->sensor;
+    if (!(m->input.sample_period > 0.0)) {
+        set_err(err, err_size, "%s: input.sample_period: must be > 0", m->source);
+        return NULL;
+    }
+    if (sn->period < 0.0 || sn->noise_std < 0.0 || sn->quantization < 0.0 || sn->delay < 0.0 ||
+        sn->tach_noise_std < 0.0) {
+        set_err(err, err_size, "%s: sensor: period, noise_std, quantization, delay and "
+                "tach_noise_std must be >= 0", m->source);
+        return NULL;
+    }
+    if (!(sn->range_max > sn->range_min)) {
+        set_err(err, err_size, "%s: sensor.range_max: must be > sensor.range_min", m->source);
+        return NULL;
+    }
+    if (m->input.type == LEV_INPUT_PID && m->input.anti_windup == LEV_AW_BACK_CALC &&
+        !(m->input.tracking_time > 0.0)) {
+        set_err(err, err_size, "%s: input.tracking_time: must be > 0 for back-calculation", m->source);
+        return NULL;
+    }
+    if (m->input.d_filter < 0.0) {
+        set_err(err, err_size, "%s: input.d_filter: must be >= 0", m->source);
+        return NULL;
+    }
+
+    LevController *c = calloc(1, sizeof *c);
+    if (!c) {
+        set_err(err, err_size, "%s: out of memory", m->source);
+        return NULL;
+    }
+    c->type = m->input.type;
+    c->sf = c->type == LEV_INPUT_STATE_FEEDBACK;
+    if (c->sf) {
+        if (levc_design(m, &c->d, err, err_size) != 0) {
+            free(c);
+            return NULL;
+        }
+        c->T = c->d.T;
+    } else {
+        c->T = fmax(1.0, round(m->input.sample_period / m->dt)) * m->dt;
+    }
+    c->v_hover = lev_equilibrium(&m->p).v;
+    c->v_max = m->p.v_max;
+    c->R_ohm = m->p.R;
+    c->k_v = m->p.k;
+    c->Ts = sn->period > 0.0 ? sn->period : c->T;
+    /* readings that can be in flight during the delay, plus the one in use */
+    double cap = ceil(sn->delay / c->Ts) + 3.0;
+    if (cap > 1e6) {
+        set_err(err, err_size, "%s: sensor.delay: too long for sensor.period", m->source);
+        free(c);
+        return NULL;
+    }
+    c->cap = (int)cap;
+    c->rb_t = malloc(sizeof(double) * (size_t)c->cap * 3);
+    c->rng = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!c->rb_t || !c->rng) {
+        set_err(err, err_size, "%s: out of memory", m->source);
+        levc_destroy(c);
+        return NULL;
+    }
+    c->rb_y = c->rb_t + c->cap;
+    c->rb_w = c->rb_y + c->cap;
+    gsl_rng_set(c->rng, (unsigned long)((m->seed ^ LEVC_SEED_MIX) * 0x9E3779B97F4A7C15ULL));
+    c->setpoint = levc_setpoint(m, 0.0);
+    c->u = c->v_hover;
+    c->u_sat_last = clampd(c->u, 0.0, c->v_max);
+    c->y_meas = NAN;
+    c->w_meas = NAN;
+    return c;
+}
+
+void levc_destroy(LevController *c)
+{
+    if (!c)
+        return;
+    gsl_rng_free(c->rng);
+    free(c->rb_t);
+    free(c);
+}
+
+const LevcDesign *levc_get_design(const LevController *c)
+{
+    return c->sf ? &c->d : NULL;
+}
+
+/* True when time t has reached sample k of period P (tolerant to the
+ * rounding of t = n dt). */
+static bool due(double t, long k, double P)
+{
+    return t + 1e-9 * P >= (double)k * P;
+}
+
+/* One sensor reading at t: noise, quantization, clipping (in that order). */
+static void sensor_read(LevController *c, const LevModel *m, double t, const double truth[4])
+{
+    const LevSensorSpec *sn = &m->sensor;
+    double y = truth[2];
+    if (sn->noise_std > 0.0)
+        y += gsl_ran_gaussian_ziggurat(c->rng, sn->noise_std);
+    if (sn->quantization > 0.0)
+        y = sn->quantization * round(y / sn->quantization);
+    y = clampd(y, sn->range_min, sn->range_max);
+    double w = truth[1];
+    if (sn->tachometer && sn->tach_noise_std > 0.0)
+        w += gsl_ran_gaussian_ziggurat(c->rng, sn->tach_noise_std);
+    c->rb_t[c->head] = t;
+    c->rb_y[c->head] = y;
+    c->rb_w[c->head] = w;
+    c->head = (c->head + 1) % c->cap;
+    if (c->count < c->cap)
+        c->count++;
+}
+
+/* The newest reading taken at or before t - delay (the oldest one held
+ * before the first reading has come through the delay). */
+static void sensor_latest(const LevController *c, const LevModel *m, double t, double *y, double *w)
+{
+    double tlim = t - m->sensor.delay + 1e-9 * c->Ts;
+    int best = -1;
+    for (int k = 1; k <= c->count; k++) {
+        int i = (c->head - k + c->cap) % c->cap;
+        best = i;
+        if (c->rb_t[i] <= tlim)
+            break;
+    }
+    assert(best >= 0);
+    *y = c->rb_y[best];
+    *w = c->rb_w[best];
+}
+
+static double pid_sample(LevController *c, const LevModel *m, double sp, double ym)
+{
+    const LevInputSpec *in = &m->input;
+    double T = c->T;
+    double e = sp - ym;
+    /* derivative on the measurement (no kick at setpoint steps), filtered by
+     * 1 / (Tf s + 1), backward Euler: Tf (d_k - d_k-1)/T + d_k = -(y_k - y_k-1)/T */
+    if (!c->started)
+        c->y_prev = ym;
+    c->dfilt = (in->d_filter * c->dfilt - (ym - c->y_prev)) / (in->d_filter + T);
+    c->y_prev = ym;
+    double u = c->v_hover + in->kp * e + c->integ + in->kd * c->dfilt;
+    double us = clampd(u, 0.0, c->v_max);
+    double di = in->ki * T * e;
+    switch (in->anti_windup) {
+    case LEV_AW_CLAMP:   /* conditional integration: not further into saturation */
+        if (!((u > c->v_max && di > 0.0) || (u < 0.0 && di < 0.0)))
+            c->integ += di;
+        break;
+    case LEV_AW_BACK_CALC: /* I' = ki e + (u_sat - u) / Tt */
+        c->integ += di + T * (us - u) / in->tracking_time;
+        break;
+    case LEV_AW_OFF:
+        c->integ += di;
+        break;
+    }
+    return u;
+}
+
+static double sf_sample(LevController *c, const LevModel *m, double sp, double ym, double wm,
+                        double v_avg)
+{
+    const LevcDesign *d = &c->d;
+    double meas[2] = {ym, wm - d->omega_hover};
+    double *x = c->xhat;
+    if (!c->started) {
+        x[0] = m->init.omega - d->omega_hover;
+        x[1] = m->init.y;
+        x[2] = m->init.vy;
+    } else {                              /* predict over the last interval */
+        double xb[LEVC_NX], du = v_avg - d->v_hover;
+        for (int i = 0; i < LEVC_NX; i++) {
+            xb[i] = d->Bd[i] * du;
+            for (int j = 0; j < LEVC_NX; j++)
+                xb[i] += d->Ad[i][j] * x[j];
+        }
+        memcpy(x, xb, sizeof xb);
+    }
+    double innov[2];                      /* correct with this sample's readings */
+    for (int o = 0; o < d->ny; o++) {
+        innov[o] = meas[o];
+        for (int j = 0; j < LEVC_NX; j++)
+            innov[o] -= d->Cm[o][j] * x[j];
+    }
+    for (int i = 0; i < LEVC_NX; i++)
+        for (int o = 0; o < d->ny; o++)
+            x[i] += d->L[i][o] * innov[o];
+
+    double dev[LEVC_NA] = {x[0], x[1] - sp, x[2], c->z};
+    double u = d->v_hover;
+    for (int i = 0; i < d->n; i++)
+        u -= d->K[i] * dev[i];
+    if (d->integrator) {
+        double us = clampd(u, 0.0, c->v_max);
+        double e = ym - sp, dz = d->T * e, kz = d->K[3];
+        switch (m->input.anti_windup) {
+        case LEV_AW_CLAMP:
+            if (!((u > c->v_max && -kz * dz > 0.0) || (u < 0.0 && -kz * dz < 0.0)))
+                c->z += dz;
+            break;
+        case LEV_AW_BACK_CALC:
+            c->z += dz;
+            if (kz != 0.0)
+                c->z += (d->T / m->input.tracking_time) * (u - us) / kz;
+            break;
+        case LEV_AW_OFF:
+            c->z += dz;
+            break;
+        }
+    }
+    return u;
+}
+
+double levc_command(LevController *c, const LevModel *m, double t, const double truth[4],
+                    double v_applied_prev)
+{
+    if (c->started || c->n_acc > 0) {
+        c->v_acc += v_applied_prev;
+        c->n_acc++;
+    }
+    if (due(t, c->k_sens, c->Ts)) {
+        sensor_read(c, m, t, truth);
+        c->k_sens = (long)floor(t / c->Ts + 1e-9) + 1;
+    }
+    c->setpoint = levc_setpoint(m, t);
+    if (due(t, c->k_ctrl, c->T)) {
+        if (c->count == 0)                /* sensor slower than the controller: read now */
+            sensor_read(c, m, t, truth);
+        double ym, wm;
+        sensor_latest(c, m, t, &ym, &wm);
+        c->y_meas = ym;
+        c->w_meas = wm;
+        /* mean voltage actually applied since the last sample (ZOH input) */
+        double v_avg = c->n_acc > 0 ? c->v_acc / c->n_acc : c->u_sat_last;
+        c->v_acc = 0.0;
+        c->n_acc = 0;
+        c->u = c->sf ? sf_sample(c, m, c->setpoint, ym, wm, v_avg)
+                     : pid_sample(c, m, c->setpoint, ym);
+        c->u_sat_last = clampd(c->u, 0.0, c->v_max);
+        c->started = true;
+        c->k_ctrl = (long)floor(t / c->T + 1e-9) + 1;
+    }
+    return c->u;
+}
+
+void levc_report(const LevController *c, LevSample *out)
+{
+    out->setpoint = c->setpoint;
+    out->y_meas = c->y_meas;
+    out->u = c->u;
+    if (c->sf && c->started) {
+        const LevcDesign *d = &c->d;
+        double w = c->xhat[0] + d->omega_hover;
+        /* quasi-static current of the design model: i = (v - k w) / R */
+        out->xhat[0] = (c->u_sat_last - c->k_v * w) / c->R_ohm;
+        out->xhat[1] = w;
+        out->xhat[2] = c->xhat[1];
+        out->xhat[3] = c->xhat[2];
+    } else {
+        for (int i = 0; i < 4; i++)
+            out->xhat[i] = NAN;
+    }
+}
