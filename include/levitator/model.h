@@ -55,7 +55,7 @@ typedef enum LevInputType {
     LEV_INPUT_PULSE,        /* input.{base, level, start, width} */
     LEV_INPUT_PULSE_TRAIN,  /* input.train: [[duration, V], ...] from input.start, then input.base; input.repeat */
     LEV_INPUT_RAMP,         /* input.{from, to, start, duration}: from V until start, linear to `to`, held */
-    LEV_INPUT_SINE,         /* input.{offset, amplitude, frequency (Hz), phase (rad), start} */
+    LEV_INPUT_SINE,         /* input.{offset, amplitude, frequency (Hz), phase (rad)}: offset + amplitude sin(2 pi f t + phase) */
     LEV_INPUT_CSV,          /* input.{file, interp: hold|linear}: t,v samples */
     LEV_INPUT_PID,          /* closed loop, issue 5 */
     LEV_INPUT_STATE_FEEDBACK /* closed loop, issue 5 */

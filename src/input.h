@@ -1,0 +1,15 @@
+/* Open-loop input signals (model.h LevInputType). */
+#ifndef LEV_INPUT_H
+#define LEV_INPUT_H
+
+#include "levitator/model.h"
+
+/* Commanded voltage (V) at time t (s) for an open-loop input; signals are
+ * right-continuous (a step at T is in effect at t = T). Undefined for the
+ * closed-loop types. */
+double lev_input_open_loop(const LevInputSpec *in, double t);
+
+/* True for input.type pid and state_feedback. */
+bool lev_input_is_closed_loop(const LevInputSpec *in);
+
+#endif

@@ -1,0 +1,36 @@
+/* DC motor advanced exactly over a step with the voltage held (zero-order hold).
+ *
+ *   x = [i_a (A), omega (rad/s)],  x' = A x + b v,
+ *   A = [[-R/L, -k/L], [k/J, -b/J]],  b = [1/L, 0]          (paper eq. 18)
+ *   x(t + h) = Phi x(t) + Gam v,  Phi = e^{A h},  Gam = (integral_0^h e^{A s} ds) b
+ *
+ * Exact for any h, so stable with the electrical pole near -5800 1/s at any dt. */
+#ifndef LEV_MOTOR_H
+#define LEV_MOTOR_H
+
+#include "levitator/model.h"
+
+typedef struct LevMotorZoh {
+    double h;              /* s, the step */
+    double Phi[2][2];      /* e^{A h} */
+    double Gam[2];         /* V -> state over one step */
+    double Phi_half[2][2]; /* the same over h / 2 (mid-step speed for the thrust average) */
+    double Gam_half[2];
+} LevMotorZoh;
+
+/* Discretize the motor of p at step h (s). Returns 0, or -1 if GSL fails. */
+int lev_motor_zoh(const LevParams *p, double h, LevMotorZoh *out);
+
+/* x_next = Phi x + Gam v over the full step, or over half of it when `half`
+ * (x and x_next may alias). */
+void lev_motor_advance(const LevMotorZoh *z, bool half, const double x[2], double v,
+                       double x_next[2]);
+
+/* Voltage a current-limited driver applies when v is commanded: v itself if the
+ * current at the end of the step stays within i_max (or i_max == 0), else the
+ * voltage that brings the current exactly to i_max, clamped to [0, v]. *limited
+ * tells whether the limit acted. */
+double lev_motor_current_limit(const LevMotorZoh *z, double i_max, const double x[2], double v,
+                               bool *limited);
+
+#endif

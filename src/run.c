@@ -1,0 +1,56 @@
+/* The run loop (see run.h). */
+#include "run.h"
+
+#include <math.h>
+#include <time.h>
+
+double lev_wall_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int notify(const LevObserver *obs, int n_obs, const LevSample *s, char *err, size_t n)
+{
+    for (int k = 0; k < n_obs; k++)
+        if (obs[k].observe(obs[k].ctx, s, err, n) != 0)
+            return -1;
+    return 0;
+}
+
+int lev_run(const LevModel *m, const LevObserver *obs, int n_obs, volatile int *stop_flag,
+            LevRunResult *res, char *err, size_t err_size)
+{
+    double t0 = lev_wall_seconds();
+    res->t_end = 0.0;
+    res->steps = 0;
+    res->interrupted = false;
+    LevState *s = lev_state_create(m, err, err_size);
+    if (!s) {
+        res->wall_s = 0.0;
+        return -1;
+    }
+    /* steps to take: duration / dt, rounded (a duration of 10 s at 1 ms is 10000 steps) */
+    long n_steps = lround(m->duration / m->dt);
+    LevSample smp;
+    lev_sample(m, s, &smp);
+    int rc = notify(obs, n_obs, &smp, err, err_size);
+    for (long k = 0; rc == 0 && k < n_steps; k++) {
+        if (stop_flag && *stop_flag) {
+            res->interrupted = true;
+            break;
+        }
+        if (lev_step(m, s, err, err_size) != 0) {
+            rc = -1;
+            break;
+        }
+        lev_sample(m, s, &smp);
+        rc = notify(obs, n_obs, &smp, err, err_size);
+    }
+    res->t_end = lev_time(s);
+    res->steps = lev_step_count(s);
+    lev_state_destroy(s);
+    res->wall_s = lev_wall_seconds() - t0;
+    return rc;
+}

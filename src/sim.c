@@ -1,0 +1,367 @@
+/* The levitator in ODE: one dynamic sphere in a tube (grille, wall, cap), the
+ * DC motor advanced exactly, fan thrust and drag applied as forces each step.
+ *
+ * Time stepping (each step of h = dt, SPEC section 2):
+ *   1. the voltage for [t, t + h) was fixed at the end of the previous step
+ *      (input at t, saturated to [0, v_max], current limit) -- s->v;
+ *   2. the motor is advanced exactly: omega at t, t + h/2 and t + h;
+ *   3. forces on the body: thrust C omega^2 averaged over the step (Simpson),
+ *      drag -B |v| v at the mid-step velocity, the lateral disturbance; gravity
+ *      is the world's;
+ *   4. collisions (grille, wall, cap) -> contact joints; dWorldStep; joints emptied;
+ *   5. the voltage for the next step is computed at t + h.
+ *
+ * Why the reported position is X - h/2 V: dWorldStep is symplectic Euler,
+ *   V' = V + h a,  X' = X + h V'.
+ * With x := X - (h/2) V it follows x' = x + h (V + V') / 2, the trapezoidal rule,
+ * so (x, V) is second-order accurate when a is the step's average acceleration
+ * (step 3). ODE's X runs half a step ahead along the velocity; it is what the
+ * contacts see (the offset h/2 |V| vanishes at rest and as dt -> 0). */
+#include "levitator/sim.h"
+
+#include "input.h"
+#include "motor.h"
+#include "tube_geom.h"
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <ode/ode.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { WALL_GRILLE = 0, WALL_TUBE = 1, WALL_CAP = 2, N_WALLS = 3 };
+
+/* Contact softness (PLATFORM.md: resting penetration ~1e-4 mm for a 2 g sphere). */
+#define CONTACT_SOFT_ERP  0.5
+#define CONTACT_SOFT_CFM  1e-4
+#define BOUNCE_MIN_SPEED  0.02  /* m/s, below this an impact does not bounce */
+
+struct LevState {
+    /* time */
+    long   n;              /* steps taken; t = n * dt */
+    double dt;             /* s, copy of the model's */
+    /* motor [i_a, omega] at t and the voltage held over [t, t + dt) */
+    double x[2];
+    double v, v_cmd;       /* V */
+    bool   sat_voltage, sat_current;
+    double fan_angle;      /* rad */
+    LevMotorZoh zoh;
+    /* ODE */
+    dWorldID world;
+    dBodyID  body;
+    dGeomID  sphere, walls[N_WALLS];
+    dJointGroupID contacts;
+    /* contacts: the last step's, and what carries into the next */
+    unsigned contact_bits;            /* LEV_CONTACT_* that acted in the last step */
+    unsigned joined;                  /* walls with a contact joint this step */
+    double depth[N_WALLS];            /* m, penetration at the step's start */
+    double approach[N_WALLS];         /* m/s, approach speed of the contact */
+    double arrival[N_WALLS];          /* m/s, approach speed if the contact acts */
+    double pending[N_WALLS];          /* m/s, arrival speed to bounce back from next step */
+    bool   speculative[N_WALLS];
+    double normal[N_WALLS][3];
+    dJointFeedback feedback[N_WALLS];
+    /* disturbance */
+    gsl_rng *rng;
+    double f_dist[2];      /* N, (x, z) */
+    double next_redraw;    /* s */
+    /* the y of the centre is reported at X - h/2 V (see the header comment) */
+};
+
+static void ode_init_once(void)
+{
+    static bool done = false;
+    if (!done) {
+        dInitODE2(0);
+        atexit(dCloseODE);
+        done = true;
+    }
+}
+
+static double sat(double v, double lo, double hi, bool *hit)
+{
+    *hit = v < lo || v > hi;
+    return v < lo ? lo : v > hi ? hi : v;
+}
+
+/* Fix the voltage for the step that starts now (SPEC section 2, first item). */
+static void choose_voltage(const LevModel *m, LevState *s)
+{
+    double t = (double)s->n * m->dt;
+    /* Evaluate breakpoints a hair after t so that n*dt rounding never delays a
+     * step that is due at this very time (signals are right-continuous). */
+    s->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
+    double v = sat(s->v_cmd, 0.0, m->p.v_max, &s->sat_voltage);
+    s->v = lev_motor_current_limit(&s->zoh, m->p.i_max, s->x, v, &s->sat_current);
+}
+
+LevState *lev_state_create(const LevModel *m, char *err, size_t err_size)
+{
+    if (lev_input_is_closed_loop(&m->input)) {
+        snprintf(err, err_size, "%s: input.type: closed-loop control is not part of this build",
+                 m->source);
+        return NULL;
+    }
+    LevState *s = calloc(1, sizeof *s);
+    if (!s) {
+        snprintf(err, err_size, "sim: out of memory");
+        return NULL;
+    }
+    if (lev_motor_zoh(&m->p, m->dt, &s->zoh) != 0) {
+        snprintf(err, err_size, "%s: motor: cannot discretize the motor at dt = %g s", m->source,
+                 m->dt);
+        free(s);
+        return NULL;
+    }
+    ode_init_once();
+    const LevParams *p = &m->p;
+    s->world = dWorldCreate();
+    dWorldSetGravity(s->world, 0.0, -p->g, 0.0);
+    s->body = dBodyCreate(s->world);
+    dMass mass;
+    dMassSetSphereTotal(&mass, p->m, p->radius);
+    dBodySetMass(s->body, &mass);
+    s->sphere = dCreateSphere(0, p->radius);
+    dGeomSetBody(s->sphere, s->body);
+    s->walls[WALL_GRILLE] = dCreatePlane(0, 0.0, 1.0, 0.0, 0.0);             /* y >= 0 */
+    s->walls[WALL_TUBE] = lev_tube_wall_create(p->tube_radius);
+    s->walls[WALL_CAP] = dCreatePlane(0, 0.0, -1.0, 0.0, -p->tube_length);   /* y <= L */
+    s->contacts = dJointGroupCreate(0);
+
+    /* initial state: reported centre x0 -> ODE's X0 = x0 + h/2 V0 */
+    double h = m->dt;
+    double vel[3] = {0.0, m->init.vy, 0.0};
+    double c[3] = {m->init.x, m->init.y + p->radius, m->init.z};
+    dBodySetPosition(s->body, c[0] + 0.5 * h * vel[0], c[1] + 0.5 * h * vel[1],
+                     c[2] + 0.5 * h * vel[2]);
+    dBodySetLinearVel(s->body, vel[0], vel[1], vel[2]);
+    s->x[0] = m->init.i_a;
+    s->x[1] = m->init.omega;
+
+    s->dt = m->dt;
+    s->rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(s->rng, (unsigned long)m->seed);
+    s->next_redraw = 0.0;
+    choose_voltage(m, s);
+    return s;
+}
+
+void lev_state_destroy(LevState *s)
+{
+    if (!s)
+        return;
+    dJointGroupDestroy(s->contacts);
+    for (int k = 0; k < N_WALLS; k++)
+        dGeomDestroy(s->walls[k]);
+    dGeomDestroy(s->sphere);
+    dWorldDestroy(s->world); /* destroys the body */
+    gsl_rng_free(s->rng);
+    free(s);
+}
+
+
+/* Redraw the lateral disturbance every `interval` seconds (N, per axis). */
+static void update_disturbance(const LevModel *m, LevState *s, double t)
+{
+    if (m->dist_force_std <= 0.0)
+        return;
+    if (t + 1e-6 * m->dt >= s->next_redraw) {
+        s->f_dist[0] = gsl_ran_gaussian_ziggurat(s->rng, m->dist_force_std);
+        s->f_dist[1] = gsl_ran_gaussian_ziggurat(s->rng, m->dist_force_std);
+        s->next_redraw += m->dist_interval;
+    }
+}
+
+/* Contacts are speculative (Catto's "speculative contacts"): the sphere's
+ * collision geom is inflated by a margin that covers this step's travel, so a
+ * wall is seen before it is reached. For a wall at gap d > 0 the contact only
+ * forbids approaching faster than d / h (dContactMotionN = -d / h): the sphere
+ * arrives exactly at the wall instead of sinking up to |v| h into it. The true
+ * approach speed of such an arrival is kept and used as the bounce target of
+ * the next step (restitution), since ODE's own bounce sees only the limited
+ * speed. */
+static void add_contact(const LevModel *m, LevState *s, int wall, const dContactGeom *cg,
+                        double margin, const double a_free[3])
+{
+    const double h = m->dt;
+    const dReal *X = dBodyGetPosition(s->body);
+    const dReal *V = dBodyGetLinearVel(s->body);
+    const dReal *n = cg->normal;   /* the way the sphere moves to separate (o1 = sphere) */
+    double gap = margin - cg->depth; /* m, > 0: not touching yet */
+    double vn = V[0] * n[0] + V[1] * n[1] + V[2] * n[2];
+
+    dContact c;
+    memset(&c, 0, sizeof c);
+    c.geom = *cg;
+    c.geom.depth = gap < 0.0 ? -gap : 0.0;
+    for (int k = 0; k < 3; k++)
+        c.geom.pos[k] = X[k] - n[k] * m->p.radius;   /* on the sphere's surface */
+    c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
+    c.surface.mu = m->p.friction;
+    c.surface.soft_erp = CONTACT_SOFT_ERP;
+    c.surface.soft_cfm = CONTACT_SOFT_CFM;
+    if (gap > 0.0) {
+        c.surface.mode |= dContactMotionN;
+        c.surface.motionN = -gap / h;
+        /* the speed it would hit with, should it arrive during this step */
+        s->arrival[wall] = -(vn + h * (a_free[0] * n[0] + a_free[1] * n[1] + a_free[2] * n[2]));
+    } else if (s->pending[wall] > BOUNCE_MIN_SPEED) {
+        c.surface.mode |= dContactMotionN;
+        c.surface.motionN = m->p.restitution * s->pending[wall];
+        s->arrival[wall] = s->pending[wall];
+    } else {
+        c.surface.mode |= dContactBounce;
+        c.surface.bounce = m->p.restitution;
+        c.surface.bounce_vel = BOUNCE_MIN_SPEED;
+        s->arrival[wall] = -vn;
+    }
+    s->pending[wall] = 0.0;
+    s->speculative[wall] = gap > 0.0;
+    s->depth[wall] = c.geom.depth;
+    s->normal[wall][0] = n[0];
+    s->normal[wall][1] = n[1];
+    s->normal[wall][2] = n[2];
+    dJointID j = dJointCreateContact(s->world, s->contacts, &c);
+    dJointAttach(j, s->body, 0);
+    dJointSetFeedback(j, &s->feedback[wall]);
+    s->joined |= 1u << wall;
+}
+
+/* After the step: which contacts acted. A touching contact counts; a
+ * speculative one counts when it pushed, i.e. the sphere arrived at the wall. */
+static void settle_contacts(LevState *s)
+{
+    s->contact_bits = 0;
+    for (int k = 0; k < N_WALLS; k++) {
+        if (!(s->joined & (1u << k)))
+            continue;
+        const dReal *f = s->feedback[k].f1;
+        double fn = f[0] * s->normal[k][0] + f[1] * s->normal[k][1] + f[2] * s->normal[k][2];
+        if (s->speculative[k]) {
+            if (fn <= 0.0)
+                continue;
+            s->pending[k] = s->arrival[k]; /* bounce next step */
+        }
+        s->contact_bits |= 1u << k;
+        s->approach[k] = s->arrival[k];
+    }
+}
+
+static bool finite_state(const LevState *s, const dReal *X, const dReal *V)
+{
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(X[k]) || !isfinite(V[k]) || fabs(X[k]) > 1e3 || fabs(V[k]) > 1e4)
+            return false;
+    return isfinite(s->x[0]) && isfinite(s->x[1]) && fabs(s->x[0]) < 1e6 && fabs(s->x[1]) < 1e7;
+}
+
+int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
+{
+    const LevParams *p = &m->p;
+    const double h = m->dt;
+    const double t = (double)s->n * h;
+
+    /* 2. motor over [t, t + h) at the held voltage: omega at t, t + h/2, t + h */
+    double xm[2], x1[2];
+    lev_motor_advance(&s->zoh, true, s->x, s->v, xm);
+    lev_motor_advance(&s->zoh, false, s->x, s->v, x1);
+    const double w0 = s->x[1], wm = xm[1], w1 = x1[1];
+
+    /* 3. forces. Thrust: the step average of C w^2 (Simpson; paper eq. 6). */
+    double thrust = p->C * (w0 * w0 + 4.0 * wm * wm + w1 * w1) / 6.0;
+    update_disturbance(m, s, t);
+    const dReal *V = dBodyGetLinearVel(s->body);
+    /* Drag -B |v| v at the mid-step velocity, predicted from the free-flight
+     * acceleration at t (contacts, which the predictor does not know, only act
+     * when the sphere is nearly at rest, where the drag vanishes). */
+    double speed0 = sqrt(V[0] * V[0] + V[1] * V[1] + V[2] * V[2]);
+    double a0[3] = {
+        (s->f_dist[0] - p->B * speed0 * V[0]) / p->m,
+        (thrust - p->B * speed0 * V[1]) / p->m - p->g,
+        (s->f_dist[1] - p->B * speed0 * V[2]) / p->m,
+    };
+    double vm[3] = {V[0] + 0.5 * h * a0[0], V[1] + 0.5 * h * a0[1], V[2] + 0.5 * h * a0[2]};
+    double speed = sqrt(vm[0] * vm[0] + vm[1] * vm[1] + vm[2] * vm[2]);
+    dBodyAddForce(s->body, s->f_dist[0] - p->B * speed * vm[0], thrust - p->B * speed * vm[1],
+                  s->f_dist[1] - p->B * speed * vm[2]);
+
+    /* 4. contacts, step, joints emptied. The margin covers this step's travel:
+     * |V| h plus what the forces can add, doubled, plus 0.1 mm. */
+    double a_free[3] = {a0[0], a0[1], a0[2]};
+    double amag = sqrt(a0[0] * a0[0] + a0[1] * a0[1] + a0[2] * a0[2]);
+    double margin = 2.0 * h * (speed0 + h * amag) + 1e-4;
+    dGeomSphereSetRadius(s->sphere, p->radius + margin);
+    s->joined = 0;
+    for (int k = 0; k < N_WALLS; k++) {
+        s->depth[k] = 0.0;
+        s->approach[k] = 0.0;
+        dContactGeom cg;
+        if (dCollide(s->sphere, s->walls[k], 1, &cg, (int)sizeof cg) == 1)
+            add_contact(m, s, k, &cg, margin, a_free);
+        else
+            s->pending[k] = 0.0;
+    }
+    dWorldStep(s->world, h);
+    dJointGroupEmpty(s->contacts);
+    settle_contacts(s);
+
+    s->x[0] = x1[0];
+    s->x[1] = x1[1];
+    s->fan_angle = fmod(s->fan_angle + h * (w0 + 4.0 * wm + w1) / 6.0, 2.0 * M_PI);
+    if (s->fan_angle < 0.0)
+        s->fan_angle += 2.0 * M_PI;
+    s->n++;
+
+    const dReal *X = dBodyGetPosition(s->body);
+    V = dBodyGetLinearVel(s->body);
+    if (!finite_state(s, X, V)) {
+        snprintf(err, err_size,
+                 "sim: numerical blow-up at t = %.6f s: i_a = %g A, omega = %g rad/s, "
+                 "y = %g m, vy = %g m/s (check the scene's parameters and dt)",
+                 (double)s->n * h, s->x[0], s->x[1], X[1] - p->radius, V[1]);
+        return -1;
+    }
+    /* 5. voltage for the next step */
+    choose_voltage(m, s);
+    return 0;
+}
+
+void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
+{
+    const LevParams *p = &m->p;
+    const dReal *X = dBodyGetPosition(s->body);
+    const dReal *V = dBodyGetLinearVel(s->body);
+    const dReal *q = dBodyGetQuaternion(s->body);
+    const double half = 0.5 * m->dt;
+    memset(out, 0, sizeof *out);
+    out->t = (double)s->n * m->dt;
+    out->v = s->v;
+    out->v_cmd = s->v_cmd;
+    out->i_a = s->x[0];
+    out->omega = s->x[1];
+    for (int k = 0; k < 3; k++) {
+        out->pos[k] = X[k] - half * V[k];
+        out->vel[k] = V[k];
+    }
+    for (int k = 0; k < 4; k++)
+        out->quat[k] = q[k];
+    out->y = out->pos[1] - p->radius;
+    out->vy = V[1];
+    out->fan_angle = s->fan_angle;
+    out->radial = hypot(out->pos[0], out->pos[2]);
+    out->contacts = s->contact_bits;
+    for (int k = 0; k < N_WALLS; k++) {
+        out->depth[k] = s->depth[k];
+        out->normal_speed[k] = s->approach[k];
+    }
+    out->sat_voltage = s->sat_voltage;
+    out->sat_current = s->sat_current;
+    out->setpoint = out->y_meas = out->u = NAN;
+    for (int k = 0; k < 4; k++)
+        out->xhat[k] = NAN;
+}
+
+double lev_time(const LevState *s) { return (double)s->n * s->dt; }
+long lev_step_count(const LevState *s) { return s->n; }

@@ -1,0 +1,12 @@
+/* The inside of the tube as an ODE geom: an infinite smooth cylinder wall of
+ * radius R around the world y axis, colliding with spheres that live inside it. */
+#ifndef LEV_TUBE_GEOM_H
+#define LEV_TUBE_GEOM_H
+
+#include <ode/ode.h>
+
+/* Create the wall geom (not in any space). Registers the geom class on first
+ * use (after dInitODE2). Destroy it with dGeomDestroy. */
+dGeomID lev_tube_wall_create(double inner_radius);
+
+#endif
