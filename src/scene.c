@@ -133,18 +133,18 @@ static const KeyRow ROWS[] = {
 
     CHOICE("input.type", "constant|steps|pulse|pulse_train|ramp|sine|csv|pid|state_feedback",
            set_input_type, 0u),
-    NUMA("input.volts", input.volts),
+    HOVER("input.volts", input.volts, input.volts_hover),
     PAIRS("input.steps", input.steps, input.n_steps, "[t, V]", F_T_STRICT),
-    NUMA("input.base", input.base),
-    NUMA("input.level", input.level),
+    HOVER("input.base", input.base, input.base_hover),
+    HOVER("input.level", input.level, input.level_hover),
     NUM("input.start", input.start, GE0),
     NUM("input.width", input.width, GE0),
     PAIRS("input.train", input.train, input.n_train, "[duration, V]", F_T_POSITIVE),
     BOOL("input.repeat", input.repeat),
-    NUMA("input.from", input.from),
-    NUMA("input.to", input.to),
+    HOVER("input.from", input.from, input.from_hover),
+    HOVER("input.to", input.to, input.to_hover),
     NUM("input.duration", input.duration, GE0),
-    NUMA("input.offset", input.offset),
+    HOVER("input.offset", input.offset, input.offset_hover),
     NUMA("input.amplitude", input.amplitude),
     NUM("input.frequency", input.frequency, GE0),          /* Hz */
     NUMA("input.phase", input.phase),                      /* rad */
@@ -900,16 +900,26 @@ static int cross_checks(Ctx *c)
 static int resolve_hover(Ctx *c)
 {
     LevModel *m = c->m;
-    if (!m->init.omega_hover && !m->init.i_a_hover)
-        return 0;
-    if (!(m->p.C > 0))
-        return xfail(c, m->init.omega_hover ? row("initial.omega") : row("initial.i_a"),
-                     "hover needs fan.thrust_coeff > 0 (got %g)", m->p.C);
-    LevEquilibrium e = lev_equilibrium(&m->p);  /* w* = sqrt(g m / C), i* = b w* / k */
-    if (m->init.omega_hover)
-        m->init.omega = e.omega;
-    if (m->init.i_a_hover)
-        m->init.i_a = e.i_a;
+    LevInputSpec *in = &m->input;
+    struct { bool flag; double *dst; const char *key; int what; } hv[] = {
+        {m->init.omega_hover, &m->init.omega, "initial.omega", 0},
+        {m->init.i_a_hover, &m->init.i_a, "initial.i_a", 1},
+        {in->volts_hover, &in->volts, "input.volts", 2},
+        {in->base_hover, &in->base, "input.base", 2},
+        {in->level_hover, &in->level, "input.level", 2},
+        {in->from_hover, &in->from, "input.from", 2},
+        {in->to_hover, &in->to, "input.to", 2},
+        {in->offset_hover, &in->offset, "input.offset", 2},
+    };
+    int n = (int)(sizeof hv / sizeof hv[0]);
+    LevEquilibrium e = lev_equilibrium(&m->p);  /* w* = sqrt(g m / C), i* = b w* / k, v* */
+    for (int k = 0; k < n; k++) {
+        if (!hv[k].flag)
+            continue;
+        if (!(m->p.C > 0))
+            return xfail(c, row(hv[k].key), "hover needs fan.thrust_coeff > 0 (got %g)", m->p.C);
+        *hv[k].dst = hv[k].what == 0 ? e.omega : hv[k].what == 1 ? e.i_a : e.v;
+    }
     return 0;
 }
 

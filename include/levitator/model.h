@@ -77,6 +77,8 @@ typedef struct LevInputSpec {
     bool repeat;                        /* pulse_train repeats forever */
     double from, to, duration;          /* ramp: V, V, s */
     double offset, amplitude, frequency, phase; /* sine: V, V, Hz, rad */
+    /* the scene said `hover` (v* of lev_equilibrium) for these voltages */
+    bool volts_hover, base_hover, level_hover, from_hover, to_hover, offset_hover;
     char *file;                         /* csv: path as resolved against the scene's folder */
     bool linear;                        /* csv: interpolate linearly (else hold) */
     LevPair *samples;  int n_samples;   /* csv: loaded (s, V) samples, sorted */
