@@ -7,8 +7,12 @@
 #include "cli.h"
 #include "csv.h"
 #include "events.h"
+#include "input.h"
+#include "levitator/control.h"
 #include "levitator/scene.h"
 #include "run.h"
+
+#include <math.h>
 
 #include <signal.h>
 #include <stdio.h>
@@ -107,6 +111,27 @@ static int observe_events(void *ctx, const LevSample *s, char *err, size_t n)
     return lev_events_observe(ctx, s);
 }
 
+/* History of height and saturation for the closed-loop summary (issue 5),
+ * preallocated for the whole run. */
+typedef struct StepRecorder {
+    double *t, *y;
+    bool *sat;
+    long n, cap;
+} StepRecorder;
+
+static int observe_steps(void *ctx, const LevSample *s, char *err, size_t n)
+{
+    (void)err; (void)n;
+    StepRecorder *r = ctx;
+    if (r->n < r->cap) {
+        r->t[r->n] = s->t;
+        r->y[r->n] = s->y;
+        r->sat[r->n] = s->sat_voltage || s->sat_current;
+        r->n++;
+    }
+    return 0;
+}
+
 static void print_summary(const LevModel *m, const RunArgs *a, const LevRunResult *r,
                           const LevEventLog *ev, const LevCsvWriter *csv)
 {
@@ -143,6 +168,28 @@ int lev_cli_run(int argc, char **argv)
         fprintf(stderr, "levitator: %s\n", err);
         return LEV_EXIT_USAGE;
     }
+    /* a controller that cannot be designed is a bad scene too (exit 2) */
+    StepRecorder rec;
+    memset(&rec, 0, sizeof rec);
+    if (lev_input_is_closed_loop(&m.input)) {
+        LevController *probe = levc_create(&m, err, sizeof err);
+        if (!probe) {
+            fprintf(stderr, "levitator: %s\n", err);
+            lev_model_free(&m);
+            return LEV_EXIT_USAGE;
+        }
+        levc_destroy(probe);
+        rec.cap = lround(m.duration / m.dt) + 2;
+        rec.t = malloc(sizeof(double) * (size_t)rec.cap);
+        rec.y = malloc(sizeof(double) * (size_t)rec.cap);
+        rec.sat = malloc(sizeof(bool) * (size_t)rec.cap);
+        if (!rec.t || !rec.y || !rec.sat) {
+            fprintf(stderr, "levitator: run: out of memory for the closed-loop history\n");
+            free(rec.t); free(rec.y); free(rec.sat);
+            lev_model_free(&m);
+            return LEV_EXIT_RUNTIME;
+        }
+    }
 
     /* outputs: opened only now that the scene is valid */
     LevCsvWriter csv;
@@ -161,11 +208,13 @@ int lev_cli_run(int argc, char **argv)
         goto fail_open;
     }
 
-    LevObserver obs[2];
+    LevObserver obs[3];
     int n_obs = 0;
     if (csv_on)
         obs[n_obs++] = (LevObserver){&csv, observe_csv};
     obs[n_obs++] = (LevObserver){&ev, observe_events};
+    if (rec.cap > 0)
+        obs[n_obs++] = (LevObserver){&rec, observe_steps};
 
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -180,6 +229,7 @@ int lev_cli_run(int argc, char **argv)
         if (csv_on)
             lev_csv_abort(&csv);
         lev_events_abort(&ev);
+        free(rec.t); free(rec.y); free(rec.sat);
         lev_model_free(&m);
         return LEV_EXIT_RUNTIME;
     }
@@ -192,8 +242,12 @@ int lev_cli_run(int argc, char **argv)
         fprintf(stderr, "levitator: %s\n", err);
         rc = LEV_EXIT_RUNTIME;
     }
-    if (!a.quiet)
+    if (!a.quiet) {
         print_summary(&m, &a, &res, &ev, &csv);
+        if (rec.n > 1)
+            levc_summary_write(&m, rec.t, rec.y, rec.sat, (int)rec.n, stderr);
+    }
+    free(rec.t); free(rec.y); free(rec.sat);
     if (res.interrupted) {
         fprintf(stderr, "levitator: interrupted by signal %d at t = %.4f s; the outputs hold "
                         "the run up to there\n", (int)g_signal, res.t_end);
@@ -204,6 +258,7 @@ int lev_cli_run(int argc, char **argv)
 
 fail_open:
     fprintf(stderr, "levitator: %s\n", err);
+    free(rec.t); free(rec.y); free(rec.sat);
     lev_model_free(&m);
     return rc;
 }

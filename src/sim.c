@@ -18,6 +18,7 @@
  * (step 3). ODE's X runs half a step ahead along the velocity; it is what the
  * contacts see (the offset h/2 |V| vanishes at rest and as dt -> 0). */
 #include "levitator/sim.h"
+#include "levitator/control.h"
 
 #include "input.h"
 #include "motor.h"
@@ -68,6 +69,7 @@ struct LevState {
     double f_dist[2];      /* N, (x, z) */
     double next_redraw;    /* s */
     /* the y of the centre is reported at X - h/2 V (see the header comment) */
+    LevController *ctrl;   /* closed loop (input.type pid, state_feedback), else NULL */
 };
 
 static void ode_init_once(void)
@@ -90,28 +92,40 @@ static double sat(double v, double lo, double hi, bool *hit)
 static void choose_voltage(const LevModel *m, LevState *s)
 {
     double t = (double)s->n * m->dt;
-    /* Evaluate breakpoints a hair after t so that n*dt rounding never delays a
-     * step that is due at this very time (signals are right-continuous). */
-    s->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
+    if (s->ctrl) {
+        /* the controller sees the true state (its sensor model adds the rest)
+         * and the voltage applied over the step that just ended */
+        const dReal *X = dBodyGetPosition(s->body);
+        const dReal *V = dBodyGetLinearVel(s->body);
+        double truth[4] = {s->x[0], s->x[1], X[1] - 0.5 * m->dt * V[1] - m->p.radius, V[1]};
+        s->v_cmd = levc_command(s->ctrl, m, t, truth, s->v);
+    } else {
+        /* Evaluate breakpoints a hair after t so that n*dt rounding never delays a
+         * step that is due at this very time (signals are right-continuous). */
+        s->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
+    }
     double v = sat(s->v_cmd, 0.0, m->p.v_max, &s->sat_voltage);
     s->v = lev_motor_current_limit(&s->zoh, m->p.i_max, s->x, v, &s->sat_current);
 }
 
 LevState *lev_state_create(const LevModel *m, char *err, size_t err_size)
 {
-    if (lev_input_is_closed_loop(&m->input)) {
-        snprintf(err, err_size, "%s: input.type: closed-loop control is not part of this build",
-                 m->source);
-        return NULL;
-    }
     LevState *s = calloc(1, sizeof *s);
     if (!s) {
         snprintf(err, err_size, "sim: out of memory");
         return NULL;
     }
+    if (lev_input_is_closed_loop(&m->input)) {
+        s->ctrl = levc_create(m, err, err_size);
+        if (!s->ctrl) {
+            free(s);
+            return NULL;
+        }
+    }
     if (lev_motor_zoh(&m->p, m->dt, &s->zoh) != 0) {
         snprintf(err, err_size, "%s: motor: cannot discretize the motor at dt = %g s", m->source,
                  m->dt);
+        levc_destroy(s->ctrl);
         free(s);
         return NULL;
     }
@@ -158,6 +172,7 @@ void lev_state_destroy(LevState *s)
     dGeomDestroy(s->sphere);
     dWorldDestroy(s->world); /* destroys the body */
     gsl_rng_free(s->rng);
+    levc_destroy(s->ctrl);
     free(s);
 }
 
@@ -361,6 +376,8 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
     out->setpoint = out->y_meas = out->u = NAN;
     for (int k = 0; k < 4; k++)
         out->xhat[k] = NAN;
+    if (s->ctrl)
+        levc_report(s->ctrl, out);
 }
 
 double lev_time(const LevState *s) { return (double)s->n * s->dt; }
