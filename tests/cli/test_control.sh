@@ -1,0 +1,22 @@
+# Closed-loop runs from the command line (issue 5).
+. tests/cli/lib.sh
+
+expect_exit pid_runs 0 "$LEV" run scenes/pid_setpoints.yaml --csv "$TMP/pid.csv"
+if head -n 1 "$TMP/pid.csv" | grep -q '^t,v,i_a,omega,y,vy,.*setpoint,y_meas,u,xhat_i_a,xhat_omega,xhat_y,xhat_vy'; then
+    pass pid_csv_columns; else fail pid_csv_columns "$(head -n 1 "$TMP/pid.csv")"; fi
+expect_grep pid_summary_per_step 'control: step 2 at 16.000 s: 0.5000 -> 0.3000 m: rise' "$TMP/err"
+
+expect_exit lqr_runs 0 "$LEV" run scenes/lqr_setpoints.yaml --csv "$TMP/lqr.csv"
+# the observer's estimate is in the CSV: finite numbers in xhat_y
+if awk -F, 'NR > 1 && $18 == "nan" { bad = 1 } END { exit bad }' "$TMP/lqr.csv"; then
+    pass lqr_xhat_finite; else fail lqr_xhat_finite; fi
+
+# a design that cannot work is a bad scene: exit 2, message names the key, no CSV written
+expect_exit lqr_bad_weights 2 "$LEV" run scenes/lqr_setpoints.yaml --set 'input.q=[0, 0, 0, 0, 0]' --csv "$TMP/bad.csv"
+expect_grep lqr_bad_weights_message 'input.q' "$TMP/err"
+if [ ! -e "$TMP/bad.csv" ]; then pass lqr_bad_no_csv; else fail lqr_bad_no_csv; fi
+
+# same seed, same bytes
+"$LEV" run scenes/pid_disturbance.yaml --csv "$TMP/d1.csv" --quiet 2>/dev/null
+"$LEV" run scenes/pid_disturbance.yaml --csv "$TMP/d2.csv" --quiet 2>/dev/null
+if cmp -s "$TMP/d1.csv" "$TMP/d2.csv"; then pass disturbance_deterministic; else fail disturbance_deterministic; fi
