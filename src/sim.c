@@ -6,8 +6,8 @@
  *      (input at t, saturated to [0, v_max], current limit) -- s->v;
  *   2. the motor is advanced exactly: omega at t, t + h/2 and t + h;
  *   3. forces on the body: thrust C omega^2 averaged over the step (Simpson),
- *      drag -B |v| v at the mid-step velocity, the lateral disturbance; gravity
- *      is the world's;
+ *      drag -B |v| v at the mid-step velocity (implicit midpoint, closed form),
+ *      the lateral disturbance; gravity is the world's;
  *   4. collisions (grille, wall, cap) -> contact joints; dWorldStep; joints emptied;
  *   5. the voltage for the next step is computed at t + h.
  *
@@ -273,24 +273,30 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
     double thrust = p->C * (w0 * w0 + 4.0 * wm * wm + w1 * w1) / 6.0;
     update_disturbance(m, s, t);
     const dReal *V = dBodyGetLinearVel(s->body);
-    /* Drag -B |v| v at the mid-step velocity, predicted from the free-flight
-     * acceleration at t (contacts, which the predictor does not know, only act
-     * when the sphere is nearly at rest, where the drag vanishes). */
-    double speed0 = sqrt(V[0] * V[0] + V[1] * V[1] + V[2] * V[2]);
-    double a0[3] = {
-        (s->f_dist[0] - p->B * speed0 * V[0]) / p->m,
-        (thrust - p->B * speed0 * V[1]) / p->m - p->g,
-        (s->f_dist[1] - p->B * speed0 * V[2]) / p->m,
-    };
-    double vm[3] = {V[0] + 0.5 * h * a0[0], V[1] + 0.5 * h * a0[1], V[2] + 0.5 * h * a0[2]};
-    double speed = sqrt(vm[0] * vm[0] + vm[1] * vm[1] + vm[2] * vm[2]);
-    dBodyAddForce(s->body, s->f_dist[0] - p->B * speed * vm[0], thrust - p->B * speed * vm[1],
-                  s->f_dist[1] - p->B * speed * vm[2]);
+    /* Drag -B |u| u at the mid-step velocity u, implicit midpoint rule:
+     *   u = W - (h / 2m) B |u| u,   W = V + (h/2) (f / m + g_vec)
+     * so u is parallel to W and |u| (1 + c |u|) = |W| with c = h B / (2 m):
+     *   |u| = 2 |W| / (1 + sqrt(1 + 4 c |W|))
+     * Second order, and stable for any B and dt. Contacts are not in W; they
+     * act only when the sphere is nearly at rest against a wall, where the drag
+     * vanishes. */
+    double f[3] = {s->f_dist[0], thrust, s->f_dist[1]};         /* N, without drag */
+    double W[3] = {V[0] + 0.5 * h * f[0] / p->m, V[1] + 0.5 * h * (f[1] / p->m - p->g),
+                   V[2] + 0.5 * h * f[2] / p->m};
+    double wn = sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]);
+    double cdr = h * p->B / (2.0 * p->m);
+    double un = wn > 0.0 ? 2.0 * wn / (1.0 + sqrt(1.0 + 4.0 * cdr * wn)) : 0.0;
+    double scale = wn > 0.0 ? un / wn : 0.0;                   /* u = scale W */
+    double F[3];
+    for (int k = 0; k < 3; k++)
+        F[k] = f[k] - p->B * un * scale * W[k];
+    dBodyAddForce(s->body, F[0], F[1], F[2]);
+    const double speed0 = sqrt(V[0] * V[0] + V[1] * V[1] + V[2] * V[2]);
+    const double a_free[3] = {F[0] / p->m, F[1] / p->m - p->g, F[2] / p->m};
 
     /* 4. contacts, step, joints emptied. The margin covers this step's travel:
      * |V| h plus what the forces can add, doubled, plus 0.1 mm. */
-    double a_free[3] = {a0[0], a0[1], a0[2]};
-    double amag = sqrt(a0[0] * a0[0] + a0[1] * a0[1] + a0[2] * a0[2]);
+    double amag = sqrt(a_free[0] * a_free[0] + a_free[1] * a_free[1] + a_free[2] * a_free[2]);
     double margin = 2.0 * h * (speed0 + h * amag) + 1e-4;
     dGeomSphereSetRadius(s->sphere, p->radius + margin);
     s->joined = 0;
