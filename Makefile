@@ -68,7 +68,12 @@ demo: $(BUILD)/levitator
 test: $(BUILD)/levitator $(TEST_BIN)
 	@sh tests/run.sh $(BUILD)
 
-bench: $(BUILD)/levitator
+$(BUILD)/bench_%: bench/bench_%.c $(BUILD)/liblevitator.a $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+
+BENCH_BIN = $(patsubst bench/%.c,$(BUILD)/%,$(wildcard bench/bench_*.c))
+bench: $(BUILD)/levitator $(BENCH_BIN)
 	@sh bench/run.sh $(BUILD)
 
 clean:

@@ -1,0 +1,6 @@
+#!/bin/sh
+# make bench: one table of medians. Usage: bench/run.sh BUILD_DIR
+set -eu
+build=${1:-build}
+echo "levitator benchmark ($(nproc) cores; $(date -u +%Y-%m-%d))"
+"$build/bench_physics" scenes/wall_contact.yaml 5
