@@ -140,6 +140,12 @@ LevState *lev_state_create(const LevModel *m, char *err, size_t err_size)
     s->x[0] = m->init.i_a;
     s->x[1] = m->init.omega;
 
+    /* contacts at t = 0: the walls the sphere starts touching */
+    for (int k = 0; k < N_WALLS; k++) {
+        dContactGeom cg;
+        if (dCollide(s->sphere, s->walls[k], 1, &cg, (int)sizeof cg) == 1)
+            s->contact_bits |= 1u << k;
+    }
     s->dt = m->dt;
     s->rng = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(s->rng, (unsigned long)m->seed);
