@@ -778,6 +778,12 @@ static int apply_override(Ctx *c, const char *ov, bool only_preset)
 {
     char key[256];
     const char *value = NULL;
+    if (only_preset) {
+        /* malformed overrides are reported in their turn, after the file's keys */
+        const char *a = ov + strspn(ov, " \t");
+        if (strncmp(a, "preset", 6) != 0 || a[6 + strspn(a + 6, " \t")] != '=')
+            return 0;
+    }
     if (split_override(c, ov, key, sizeof key, &value) < 0)
         return -1;
     bool preset = !strcmp(key, "preset");
@@ -1044,8 +1050,10 @@ static int load_text(Ctx *c, const char *text, size_t len, const char *const *ov
                 rc = apply_preset(c, &ROWS[row("preset")], yaml_document_get_node(&doc, p->value));
         }
     }
+    c->in_set = true;
     for (int i = 0; rc == 0 && i < n_ov; i++)
         rc = apply_override(c, ov[i], true);
+    c->in_set = false;
     /* 2. every key of the file */
     if (rc == 0 && map)
         rc = walk_mapping(c, &doc, root, NULL);

@@ -1,0 +1,3 @@
+# expect: :3: sensor.tachometer: must be true or false (got yes)
+sensor:
+  tachometer: yes

@@ -1,0 +1,2 @@
+# expect: :2: dt: must be a finite number (got .inf)
+dt: .inf

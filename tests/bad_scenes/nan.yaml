@@ -1,0 +1,2 @@
+# expect: :2: gravity: must be a finite number (got .nan)
+gravity: .nan

@@ -1,0 +1,2 @@
+# expect: :2: a scene must be a mapping of keys (got a sequence)
+- duration: 5

@@ -1,0 +1,5 @@
+# expect: :4: input.q: must have 4 to 5 entries (got 3)
+input:
+  type: state_feedback
+  q: [1, 10, 1000]
+  setpoints: [[0, 0.5]]

@@ -1,0 +1,3 @@
+# expect: :3: motor.resistence: unknown key
+motor:
+  resistence: 5.8

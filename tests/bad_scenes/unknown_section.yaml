@@ -1,0 +1,3 @@
+# expect: :2: motors: unknown key
+motors:
+  k: 0.004
