@@ -457,12 +457,15 @@ static int set_numlist(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t 
 {
     char b[80];
     if (n->type != YAML_SEQUENCE_NODE)
-        return vfail(c, n, r->name, "must be a list of %d to %d numbers (got %s)", r->nmin, r->nmax,
-                     got(n, b, sizeof b));
+        return vfail(c, n, r->name, "must be a list of %d %s %d numbers (got %s)", r->nmin,
+                     r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, got(n, b, sizeof b));
     int count = (int)(n->data.sequence.items.top - n->data.sequence.items.start);
     if (count < r->nmin || count > r->nmax)
-        return vfail(c, n, r->name, "must have %d to %d entries (got %d)", r->nmin, r->nmax, count);
-    double v[16];
+        return vfail(c, n, r->name, "must have %d %s %d entries (got %d)", r->nmin,
+                     r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, count);
+    double v[16];   /* nmax <= 16 for every K_NUMLIST row */
+    if (count > 16)
+        return vfail(c, n, r->name, "too many entries (got %d)", count);
     for (int i = 0; i < count; i++) {
         yaml_node_t *e = yaml_document_get_node(d, n->data.sequence.items.start[i]);
         if (get_num(c, r, e, "a number", &v[i]) < 0)
@@ -1075,8 +1078,7 @@ static int load_text(Ctx *c, const char *text, size_t len, const char *const *ov
 static int load_common(const char *name, const char *dir, const char *text, size_t len,
                        const char *const *ov, int n_ov, LevModel *out, char *err, size_t err_size)
 {
-    static Ctx zero;
-    Ctx *c = malloc(sizeof *c);
+    Ctx *c = calloc(1, sizeof *c);
     if (err && err_size)
         err[0] = '\0';
     lev_model_default(out);
@@ -1086,7 +1088,6 @@ static int load_common(const char *name, const char *dir, const char *text, size
             snprintf(err, err_size, "%s: out of memory", name);
         return -1;
     }
-    *c = zero;
     c->m = out;
     c->name = name;
     c->dir = dir;
@@ -1164,4 +1165,50 @@ int levs_scene_load(const char *path, const char *const *overrides, int n_overri
     free(dir);
     free(text);
     return rc;
+}
+
+void levs_keys_print(FILE *f)
+{
+    for (size_t i = 0; i < N_ROWS; i++) {
+        const KeyRow *r = &ROWS[i];
+        char what[200], cl[200];
+        switch (r->kind) {
+        case K_PRESET:
+            snprintf(what, sizeof what, "%s (applied first)", choice_list(r->choices, cl, sizeof cl));
+            break;
+        case K_NUM:
+        case K_INT: {
+            char rb[120];
+            const char *range = range_text(r, -INFINITY, rb, sizeof rb);  /* -inf is outside every range but ANY */
+            const char *type = r->kind == K_INT ? "integer" : "number";
+            if (r->kind == K_INT && r->choices)
+                snprintf(what, sizeof what, "integer: %s", choice_list(r->choices, cl, sizeof cl));
+            else
+                snprintf(what, sizeof what, "%s%s%s%s", type, (r->flags & F_HOVER) ? " or hover" : "",
+                         range ? ", " : "", range ? range + strlen("must be ") : "");
+            break;
+        }
+        case K_U64:
+            snprintf(what, sizeof what, "integer >= 0");
+            break;
+        case K_BOOL:
+            snprintf(what, sizeof what, "true or false");
+            break;
+        case K_CHOICE:
+            snprintf(what, sizeof what, "%s%s", choice_list(r->choices, cl, sizeof cl),
+                     (r->flags & F_BOOL_ALIAS) ? " (true, false alias the first, last)" : "");
+            break;
+        case K_PATH:
+            snprintf(what, sizeof what, "file name, relative to the scene's folder");
+            break;
+        case K_PAIRS:
+            snprintf(what, sizeof what, "list of %s pairs", r->choices);
+            break;
+        case K_NUMLIST:
+            snprintf(what, sizeof what, "list of %d %s %d numbers >= %g", r->nmin,
+                     r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
+            break;
+        }
+        fprintf(f, "%-24s %s\n", r->name, what);
+    }
 }

@@ -459,10 +459,10 @@ static void test_lists(void **st)
                "t.yaml:4: input.train: element 2: duration must be > 0 (got 0)");
     expect_msg("input:\n  setpoints: [[1, 0.3], [0.5, 0.4]]\n",
                "t.yaml:2: input.setpoints: element 2: times must be non-decreasing (got 0.5 after 1)");
-    expect_msg("input:\n  q: [1, 2, 3]\n", "t.yaml:2: input.q: must have 4 to 5 entries (got 3)");
-    expect_msg("input:\n  q: [1, 2, 3, 4, 5, 6]\n", "t.yaml:2: input.q: must have 4 to 5 entries (got 6)");
+    expect_msg("input:\n  q: [1, 2, 3]\n", "t.yaml:2: input.q: must have 4 or 5 entries (got 3)");
+    expect_msg("input:\n  q: [1, 2, 3, 4, 5, 6]\n", "t.yaml:2: input.q: must have 4 or 5 entries (got 6)");
     expect_msg("input:\n  q: [1, 2, -3, 4]\n", "t.yaml:2: input.q: element 3 must be >= 0 (got -3)");
-    expect_msg("input:\n  q: 1\n", "t.yaml:2: input.q: must be a list of 4 to 5 numbers");
+    expect_msg("input:\n  q: 1\n", "t.yaml:2: input.q: must be a list of 4 or 5 numbers");
 }
 
 static void test_yaml_syntax_errors(void **st)
@@ -670,6 +670,49 @@ static void test_csv_errors(void **st)
                "t.yaml:3: input.file: cannot read '/tmp/levs_no_such_file.csv': No such file or directory");
 }
 
+/* ---- the key table against the interface contract (SPEC section 6) ---- */
+
+static void test_contract_keys_exist(void **st)
+{
+    (void)st;
+    static const char *const keys[] = {
+        "preset", "duration", "dt", "seed",
+        "motor.resistance", "motor.inductance", "motor.k", "motor.inertia",
+        "motor.viscous_friction", "motor.v_max", "motor.i_max", "fan.thrust_coeff",
+        "sphere.mass", "sphere.radius", "sphere.drag_coeff", "sphere.restitution", "sphere.friction",
+        "tube.length", "tube.inner_radius", "gravity",
+        "initial.y", "initial.vy", "initial.omega", "initial.i_a",
+        "input.type", "input.steps", "input.kp", "input.ki", "input.kd", "input.sample_period",
+        "input.anti_windup", "input.setpoints", "input.q", "input.r",
+        "sensor.period", "sensor.noise_std", "sensor.quantization", "sensor.delay",
+        "disturbance.force_std", "disturbance.interval", "output.csv_period",
+        "render.width", "render.height", "render.fps", "render.msaa",
+    };
+    char *listing = NULL;
+    size_t size = 0;
+    FILE *f = open_memstream(&listing, &size);
+    assert_non_null(f);
+    levs_keys_print(f);
+    fclose(f);
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+        /* a value of the wrong kind for every key: the error must be about the value */
+        char ov[128], want[160];
+        snprintf(ov, sizeof ov, "%s={a: 1}", keys[i]);
+        const char *const o[] = { ov };
+        LevModel m;
+        assert_int_equal(load("", o, 1, &m), -1);
+        snprintf(want, sizeof want, "--set %s: ", keys[i]);
+        if (strncmp(err, want, strlen(want)) != 0 || strstr(err, "unknown key"))
+            print_error("%s: %s\n", keys[i], err);
+        assert_int_equal(strncmp(err, want, strlen(want)), 0);
+        assert_null(strstr(err, "unknown key"));
+        /* and the listing names it at the start of a line */
+        snprintf(want, sizeof want, "\n%s ", keys[i]);
+        assert_true(strncmp(listing, want + 1, strlen(want + 1)) == 0 || strstr(listing, want));
+    }
+    free(listing);
+}
+
 /* ---- tests/bad_scenes: each file's first line says "# expect: TEXT" ----- */
 
 static int cmp_names(const void *a, const void *b)
@@ -749,6 +792,7 @@ int main(void)
         cmocka_unit_test(test_csv_relative_to_scene_folder),
         cmocka_unit_test(test_csv_without_header),
         cmocka_unit_test(test_csv_errors),
+        cmocka_unit_test(test_contract_keys_exist),
         cmocka_unit_test(test_bad_scenes_folder),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -4,6 +4,8 @@
 
 #include "levitator/model.h"
 
+#include <stdio.h>
+
 /* Load a scene file into *out (filled with lev_model_default() first, then the
  * preset named by the file's `preset` key, then the file's keys, then each
  * override "a.b=value" in order; the value is a YAML scalar or flow sequence).
@@ -22,5 +24,9 @@ int levs_scene_load(const char *path, const char *const *overrides, int n_overri
 int levs_scene_load_string(const char *name, const char *yaml_text,
                            const char *const *overrides, int n_overrides,
                            LevModel *out, char *err, size_t err_size);
+
+/* Print every scene key, one a line: "name  what it takes" (kind, range or
+ * choices), in the order of the key table. */
+void levs_keys_print(FILE *f);
 
 #endif

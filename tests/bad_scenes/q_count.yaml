@@ -1,4 +1,4 @@
-# expect: :4: input.q: must have 4 to 5 entries (got 3)
+# expect: :4: input.q: must have 4 or 5 entries (got 3)
 input:
   type: state_feedback
   q: [1, 10, 1000]
