@@ -369,6 +369,66 @@ static void test_hover_resolved_after_all_keys(void **st)
     lev_model_free(&m);
 }
 
+static void test_hover_voltages(void **st)
+{
+    (void)st;
+    const char *text = "motor: {resistance: 6, k: 0.005, viscous_friction: 2e-6}\n"
+                       "sphere: {mass: 0.003}\nfan: {thrust_coeff: 1.0e-7}\ngravity: 9.5\n"
+                       "input: {volts: hover, base: hover, level: 9, from: hover, to: hover, offset: hover}\n";
+    LevModel m;
+    int rc = load(text, NULL, 0, &m);
+    if (rc)
+        print_error("%s\n", err);
+    assert_int_equal(rc, 0);
+    double w = sqrt(9.5 * 0.003 / 1.0e-7), i = 2e-6 * w / 0.005;
+    double v = 6 * i + 0.005 * w;             /* v* = R i* + k w* */
+    assert_near(m.input.volts, v, 1e-12 * v);
+    assert_near(m.input.base, v, 1e-12 * v);
+    assert_near(m.input.from, v, 1e-12 * v);
+    assert_near(m.input.to, v, 1e-12 * v);
+    assert_near(m.input.offset, v, 1e-12 * v);
+    assert_near(m.input.level, 9, 0);
+    lev_model_free(&m);
+    /* the paper: v* = 3.2075 V (SPEC) */
+    assert_int_equal(load("input: {volts: hover}", NULL, 0, &m), 0);
+    assert_near(m.input.volts, 3.2075, 5e-5);
+    lev_model_free(&m);
+}
+
+/* Every scene shipped in scenes/ loads (the one registry of scenes). */
+static void test_shipped_scenes_load(void **st)
+{
+    (void)st;
+    DIR *d = opendir("scenes");
+    if (!d)
+        print_error("cannot open scenes/ (run from the repository root)\n");
+    assert_non_null(d);
+    int n = 0, failed = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        size_t len = strlen(e->d_name);
+        if (len <= 5 || strcmp(e->d_name + len - 5, ".yaml") != 0)
+            continue;
+        char path[512];
+        snprintf(path, sizeof path, "scenes/%s", e->d_name);
+        LevModel m;
+        if (levs_scene_load(path, NULL, 0, &m, err, sizeof err) != 0) {
+            print_error("%s\n", err);
+            failed++;
+            continue;
+        }
+        if (m.input.type == LEV_INPUT_CSV && m.input.n_samples < 1) {
+            print_error("%s: no CSV samples\n", path);
+            failed++;
+        }
+        lev_model_free(&m);
+        n++;
+    }
+    closedir(d);
+    assert_int_equal(failed, 0);
+    assert_true(n >= 1);
+}
+
 /* ---- error classes: file, line and key --------------------------------- */
 
 static void test_exact_messages(void **st)
@@ -780,6 +840,8 @@ int main(void)
         cmocka_unit_test(test_overrides_win_over_file),
         cmocka_unit_test(test_preset_applied_first),
         cmocka_unit_test(test_hover_resolved_after_all_keys),
+        cmocka_unit_test(test_hover_voltages),
+        cmocka_unit_test(test_shipped_scenes_load),
         cmocka_unit_test(test_exact_messages),
         cmocka_unit_test(test_unknown_and_duplicate_keys),
         cmocka_unit_test(test_wrong_types),
