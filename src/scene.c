@@ -669,6 +669,8 @@ static int apply(Ctx *c, yaml_document_t *d, const char *key, yaml_node_t *key_n
     if (ri >= 0)
         return set_row(c, (size_t)ri, d, v);
     if (is_section(key)) {
+        if (is_null(v))
+            return 0;   /* "motor:" with every key commented out */
         if (v->type != YAML_MAPPING_NODE) {
             char b[80];
             return vfail(c, v, key, "must be a mapping of %s.* keys (got %s)", key, got(v, b, sizeof b));

@@ -85,6 +85,11 @@ static void test_empty_scene_is_default(void **st)
     lev_model_free(&m);
     assert_int_equal(load("~\n", NULL, 0, &m), 0);
     lev_model_free(&m);
+    /* an empty section: every key below it commented out */
+    assert_int_equal(load("motor:\n  # resistance: 6\nduration: 3\n", NULL, 0, &m), 0);
+    assert_near(m.p.R, 5.8, 1e-15);
+    assert_near(m.duration, 3, 0);
+    lev_model_free(&m);
 }
 
 static const char FAMILIES[] =
