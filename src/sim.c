@@ -72,6 +72,17 @@ struct LevState {
     LevController *ctrl;   /* closed loop (input.type pid, state_feedback), else NULL */
 };
 
+/* The reported centre (m) and height y (m): ODE's position taken half a step
+ * back along the velocity (see the header comment). */
+static double reported_centre(const LevModel *m, const LevState *s, double c[3])
+{
+    const dReal *X = dBodyGetPosition(s->body);
+    const dReal *V = dBodyGetLinearVel(s->body);
+    for (int k = 0; k < 3; k++)
+        c[k] = X[k] - 0.5 * m->dt * V[k];
+    return c[1] - m->p.radius;
+}
+
 static void ode_init_once(void)
 {
     static bool done = false;
@@ -95,9 +106,9 @@ static void choose_voltage(const LevModel *m, LevState *s)
     if (s->ctrl) {
         /* the controller sees the true state (its sensor model adds the rest)
          * and the voltage applied over the step that just ended */
-        const dReal *X = dBodyGetPosition(s->body);
-        const dReal *V = dBodyGetLinearVel(s->body);
-        double truth[4] = {s->x[0], s->x[1], X[1] - 0.5 * m->dt * V[1] - m->p.radius, V[1]};
+        double c[3];
+        double y = reported_centre(m, s, c);
+        double truth[4] = {s->x[0], s->x[1], y, dBodyGetLinearVel(s->body)[1]};
         s->v_cmd = levc_command(s->ctrl, m, t, truth, s->v);
     } else {
         /* Evaluate breakpoints a hair after t so that n*dt rounding never delays a
@@ -357,24 +368,19 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
 
 void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
 {
-    const LevParams *p = &m->p;
-    const dReal *X = dBodyGetPosition(s->body);
     const dReal *V = dBodyGetLinearVel(s->body);
     const dReal *q = dBodyGetQuaternion(s->body);
-    const double half = 0.5 * m->dt;
     memset(out, 0, sizeof *out);
     out->t = (double)s->n * m->dt;
     out->v = s->v;
     out->v_cmd = s->v_cmd;
     out->i_a = s->x[0];
     out->omega = s->x[1];
-    for (int k = 0; k < 3; k++) {
-        out->pos[k] = X[k] - half * V[k];
+    out->y = reported_centre(m, s, out->pos);
+    for (int k = 0; k < 3; k++)
         out->vel[k] = V[k];
-    }
     for (int k = 0; k < 4; k++)
         out->quat[k] = q[k];
-    out->y = out->pos[1] - p->radius;
     out->vy = V[1];
     out->fan_angle = s->fan_angle;
     out->radial = hypot(out->pos[0], out->pos[2]);
