@@ -111,24 +111,12 @@ static int observe_events(void *ctx, const LevSample *s, char *err, size_t n)
     return lev_events_observe(ctx, s);
 }
 
-/* History of height and saturation for the closed-loop summary (issue 5),
- * preallocated for the whole run. */
-typedef struct StepRecorder {
-    double *t, *y;
-    bool *sat;
-    long n, cap;
-} StepRecorder;
-
-static int observe_steps(void *ctx, const LevSample *s, char *err, size_t n)
+/* The closed-loop summary (issue 5), streaming: memory fixed at create by the
+ * setpoint schedule, flat however long the run (issue 6). */
+static int observe_metrics(void *ctx, const LevSample *s, char *err, size_t n)
 {
     (void)err; (void)n;
-    StepRecorder *r = ctx;
-    if (r->n < r->cap) {
-        r->t[r->n] = s->t;
-        r->y[r->n] = s->y;
-        r->sat[r->n] = s->sat_voltage || s->sat_current;
-        r->n++;
-    }
+    levc_metrics_add(ctx, s->t, s->y, s->sat_voltage || s->sat_current);
     return 0;
 }
 
@@ -169,8 +157,7 @@ int lev_cli_run(int argc, char **argv)
         return LEV_EXIT_USAGE;
     }
     /* a controller that cannot be designed is a bad scene too (exit 2) */
-    StepRecorder rec;
-    memset(&rec, 0, sizeof rec);
+    LevcMetrics *metrics = NULL;
     if (lev_input_is_closed_loop(&m.input)) {
         LevController *probe = levc_create(&m, err, sizeof err);
         if (!probe) {
@@ -179,13 +166,9 @@ int lev_cli_run(int argc, char **argv)
             return LEV_EXIT_USAGE;
         }
         levc_destroy(probe);
-        rec.cap = lround(m.duration / m.dt) + 2;
-        rec.t = malloc(sizeof(double) * (size_t)rec.cap);
-        rec.y = malloc(sizeof(double) * (size_t)rec.cap);
-        rec.sat = malloc(sizeof(bool) * (size_t)rec.cap);
-        if (!rec.t || !rec.y || !rec.sat) {
-            fprintf(stderr, "levitator: run: out of memory for the closed-loop history\n");
-            free(rec.t); free(rec.y); free(rec.sat);
+        metrics = levc_metrics_create(&m, err, sizeof err);
+        if (!metrics) {
+            fprintf(stderr, "levitator: %s\n", err);
             lev_model_free(&m);
             return LEV_EXIT_RUNTIME;
         }
@@ -213,8 +196,8 @@ int lev_cli_run(int argc, char **argv)
     if (csv_on)
         obs[n_obs++] = (LevObserver){&csv, observe_csv};
     obs[n_obs++] = (LevObserver){&ev, observe_events};
-    if (rec.cap > 0)
-        obs[n_obs++] = (LevObserver){&rec, observe_steps};
+    if (metrics)
+        obs[n_obs++] = (LevObserver){metrics, observe_metrics};
 
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -229,7 +212,7 @@ int lev_cli_run(int argc, char **argv)
         if (csv_on)
             lev_csv_abort(&csv);
         lev_events_abort(&ev);
-        free(rec.t); free(rec.y); free(rec.sat);
+        levc_metrics_destroy(metrics);
         lev_model_free(&m);
         return LEV_EXIT_RUNTIME;
     }
@@ -244,10 +227,10 @@ int lev_cli_run(int argc, char **argv)
     }
     if (!a.quiet) {
         print_summary(&m, &a, &res, &ev, &csv);
-        if (rec.n > 1)
-            levc_summary_write(&m, rec.t, rec.y, rec.sat, (int)rec.n, stderr);
+        if (metrics)
+            levc_metrics_write(metrics, stderr);
     }
-    free(rec.t); free(rec.y); free(rec.sat);
+    levc_metrics_destroy(metrics);
     if (res.interrupted) {
         fprintf(stderr, "levitator: interrupted by signal %d at t = %.4f s; the outputs hold "
                         "the run up to there\n", (int)g_signal, res.t_end);
@@ -258,7 +241,7 @@ int lev_cli_run(int argc, char **argv)
 
 fail_open:
     fprintf(stderr, "levitator: %s\n", err);
-    free(rec.t); free(rec.y); free(rec.sat);
+    levc_metrics_destroy(metrics);
     lev_model_free(&m);
     return rc;
 }

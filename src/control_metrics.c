@@ -2,6 +2,8 @@
 #include "levitator/control.h"
 
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 int levc_step_metrics(const double *t, const double *y, const bool *sat, int n, double t0,
                       double y0, double y1, LevStepMetrics *out)
@@ -75,6 +77,171 @@ int levc_step_metrics(const double *t, const double *y, const bool *sat, int n, 
     return 0;
 }
 
+/* ---- streaming ---------------------------------------------------------------- */
+
+void levc_stream_init(LevcStepStream *s, double t0, double y0, double y1, double t_first,
+                      double t_last)
+{
+    memset(s, 0, sizeof *s);
+    s->t0 = t0;
+    s->y0 = y0;
+    s->y1 = y1;
+    s->t_tail = t_last - 0.1 * (t_last - t_first);
+    s->t10 = s->t90 = NAN;
+    s->t_entry = NAN;
+    s->peak = -INFINITY;
+}
+
+void levc_stream_add(LevcStepStream *s, double t, double y, bool sat)
+{
+    double span = s->y1 - s->y0;
+    double sv = (y - s->y0) / span;          /* progress: 0 at y0, 1 at y1 */
+    double e = y - s->y1;
+    double band = 0.02 * fabs(span);
+    double ea = fabs(e);
+    bool out = ea > band;
+    if (s->n == 0) {
+        s->t_start = t;
+        if (sv >= 0.1) s->t10 = t;
+        if (sv >= 0.9) s->t90 = t;
+    } else {
+        /* first crossings, interpolated between the previous sample and this one */
+        if (isnan(s->t10) && sv >= 0.1)
+            s->t10 = s->t_prev + (0.1 - s->s_prev) / (sv - s->s_prev) * (t - s->t_prev);
+        if (isnan(s->t90) && sv >= 0.9)
+            s->t90 = s->t_prev + (0.9 - s->s_prev) / (sv - s->s_prev) * (t - s->t_prev);
+        /* back into the band: where |y - y1| meets it, between the two samples */
+        if (s->was_out && !out) {
+            double f = (s->e_prev - band) / (s->e_prev - ea);
+            s->t_entry = s->t_prev + f * (t - s->t_prev) - s->t0;
+        }
+    }
+    s->peak = fmax(s->peak, sv);
+    double d = s->y1 - y;
+    s->sum2 += d * d;
+    if (sat)
+        s->n_sat++;
+    if (t >= s->t_tail) {
+        s->sum_tail += d;
+        s->n_tail++;
+    }
+    if (out)
+        s->ever_out = true;
+    s->was_out = out;
+    s->t_prev = t;
+    s->s_prev = sv;
+    s->e_prev = ea;
+    s->n++;
+}
+
+int levc_stream_result(const LevcStepStream *s, LevStepMetrics *out)
+{
+    if (s->n < 2 || s->y1 == s->y0)
+        return -1;
+    out->t0 = s->t0;
+    out->y0 = s->y0;
+    out->y1 = s->y1;
+    out->rise_time = (isnan(s->t10) || isnan(s->t90)) ? NAN : s->t90 - s->t10;
+    out->overshoot = s->peak > 1.0 ? 100.0 * (s->peak - 1.0) : 0.0;
+    out->rms = sqrt(s->sum2 / (double)s->n);
+    out->sat_fraction = (double)s->n_sat / (double)s->n;
+    if (s->was_out)
+        out->settling_time = NAN;            /* outside the band at the end */
+    else if (!s->ever_out)
+        out->settling_time = s->t_start - s->t0;
+    else
+        out->settling_time = s->t_entry;
+    out->sse = s->n_tail > 0 ? s->sum_tail / (double)s->n_tail : NAN;
+    return 0;
+}
+
+/* ---- the schedule's steps ---------------------------------------------------- */
+
+/* A sample at t belongs to the window [ta, tb) when ta - EPS <= t < tb - EPS. */
+#define WIN_EPS 1e-12
+
+typedef struct MetricsStep {
+    double ta, tb;              /* s, the window (tb = INFINITY for the last) */
+    bool reported;              /* a real step (y1 != y0) with samples on the grid */
+    LevcStepStream st;
+} MetricsStep;
+
+struct LevcMetrics {
+    int n;                      /* windows: one per setpoint */
+    int cur;                    /* the window the last sample fell in */
+    MetricsStep *w;
+};
+
+LevcMetrics *levc_metrics_create(const LevModel *m, char *err, size_t err_size)
+{
+    const LevInputSpec *in = &m->input;
+    LevcMetrics *mm = calloc(1, sizeof *mm);
+    int ns = in->n_setpoints;
+    if (mm && ns > 0)
+        mm->w = calloc((size_t)ns, sizeof *mm->w);
+    if (!mm || (ns > 0 && !mm->w)) {
+        if (err && err_size)
+            snprintf(err, err_size, "%s: out of memory for the closed-loop metrics", m->source);
+        free(mm);
+        return NULL;
+    }
+    mm->n = ns;
+    /* the sample grid: t = j dt for j = 0 .. N */
+    const double dt = m->dt;
+    const long N = lround(m->duration / dt);
+    for (int k = 0; k < ns; k++) {
+        MetricsStep *w = &mm->w[k];
+        w->ta = in->setpoints[k].t;
+        w->tb = k + 1 < ns ? in->setpoints[k + 1].t : INFINITY;
+        double y0 = k == 0 ? m->init.y : in->setpoints[k - 1].value;
+        double y1 = in->setpoints[k].value;
+        /* first and last grid samples of the window */
+        long j0 = (long)fmax(0.0, ceil((w->ta - WIN_EPS) / dt) - 1.0);
+        while (j0 <= N && (double)j0 * dt < w->ta - WIN_EPS)
+            j0++;
+        long j1 = N;
+        if (isfinite(w->tb)) {
+            j1 = (long)fmin((double)N, floor((w->tb - WIN_EPS) / dt) + 1.0);
+            while (j1 >= 0 && !((double)j1 * dt < w->tb - WIN_EPS))
+                j1--;
+        }
+        w->reported = fabs(y1 - y0) >= 1e-12 && j1 > j0;
+        levc_stream_init(&w->st, w->ta, y0, y1, (double)j0 * dt, (double)j1 * dt);
+    }
+    return mm;
+}
+
+void levc_metrics_destroy(LevcMetrics *mm)
+{
+    if (!mm)
+        return;
+    free(mm->w);
+    free(mm);
+}
+
+void levc_metrics_add(LevcMetrics *mm, double t, double y, bool sat)
+{
+    while (mm->cur < mm->n && t >= mm->w[mm->cur].tb - WIN_EPS)
+        mm->cur++;
+    if (mm->cur >= mm->n)
+        return;
+    MetricsStep *w = &mm->w[mm->cur];
+    if (t >= w->ta - WIN_EPS && w->reported)
+        levc_stream_add(&w->st, t, y, sat);
+}
+
+int levc_metrics_steps(const LevcMetrics *mm)
+{
+    return mm->n;
+}
+
+int levc_metrics_get(const LevcMetrics *mm, int k, LevStepMetrics *out)
+{
+    if (k < 0 || k >= mm->n || !mm->w[k].reported)
+        return -1;
+    return levc_stream_result(&mm->w[k].st, out);
+}
+
 /* Print one metric, "-" when not defined. */
 static void put(FILE *f, const char *name, double v, double scale, const char *unit, const char *fmt)
 {
@@ -86,33 +253,15 @@ static void put(FILE *f, const char *name, double v, double scale, const char *u
     fprintf(f, " %s", unit);
 }
 
-int levc_summary_write(const LevModel *m, const double *t, const double *y, const bool *sat,
-                       int n, FILE *f)
+int levc_metrics_write(const LevcMetrics *mm, FILE *f)
 {
-    const LevInputSpec *in = &m->input;
     int reported = 0;
-    if (n < 2)
-        return 0;
-    /* steps: (time, from, to); the first from initial.y */
-    int ns = in->n_setpoints;
-    for (int k = 0; k < ns; k++) {
-        double t0 = in->setpoints[k].t;
-        double y0 = k == 0 ? m->init.y : in->setpoints[k - 1].value;
-        double y1 = in->setpoints[k].value;
-        double tend = k + 1 < ns ? in->setpoints[k + 1].t : INFINITY;
-        if (fabs(y1 - y0) < 1e-12 || t0 > t[n - 1])
-            continue;
-        int i0 = 0;
-        while (i0 < n && t[i0] < t0 - 1e-12)
-            i0++;
-        int i1 = i0;
-        while (i1 < n && t[i1] < tend - 1e-12)
-            i1++;
+    for (int k = 0; k < mm->n; k++) {
         LevStepMetrics sm;
-        if (levc_step_metrics(t + i0, y + i0, sat ? sat + i0 : NULL, i1 - i0, t0, y0, y1, &sm) != 0)
+        if (levc_metrics_get(mm, k, &sm) != 0)
             continue;
         reported++;
-        fprintf(f, "control: step %d at %.3f s: %.4f -> %.4f m: ", reported, t0, y0, y1);
+        fprintf(f, "control: step %d at %.3f s: %.4f -> %.4f m: ", reported, sm.t0, sm.y0, sm.y1);
         put(f, "rise", sm.rise_time, 1.0, "s,", "%.3f");
         put(f, " overshoot", sm.overshoot, 1.0, "%,", "%.1f");
         put(f, " settling", sm.settling_time, 1.0, "s,", "%.3f");

@@ -226,6 +226,131 @@ static void test_metrics_refuses_degenerate(void **state)
     assert_true(isnan(sm.settling_time));
 }
 
+/* ---- streaming metrics against the array version ------------------------------ */
+
+static void metrics_equal(const LevStepMetrics *a, const LevStepMetrics *b)
+{
+    const double va[] = {a->t0, a->y0, a->y1, a->rise_time, a->overshoot, a->settling_time,
+                         a->sse, a->rms, a->sat_fraction};
+    const double vb[] = {b->t0, b->y0, b->y1, b->rise_time, b->overshoot, b->settling_time,
+                         b->sse, b->rms, b->sat_fraction};
+    for (size_t i = 0; i < sizeof va / sizeof va[0]; i++) {
+        if (isnan(va[i]) || isnan(vb[i]))
+            assert_true(isnan(va[i]) && isnan(vb[i]));
+        else
+            assert_true(fabs(va[i] - vb[i]) <= 1e-12 * fmax(1.0, fabs(va[i])));
+    }
+}
+
+/* closed-form responses: first order, underdamped second order (overshoot,
+ * several band exits), a response that never settles (a slow ramp) */
+static double closed_form(int kind, double s)
+{
+    switch (kind) {
+    case 0: return 1.0 - exp(-s / 0.4);
+    case 1: return so(s, NULL);
+    default: return 0.2 * s;
+    }
+}
+
+static void test_stream_matches_array(void **state)
+{
+    (void)state;
+    const double h = 1e-3, W = 3.0, t0 = 1.5;
+    int n = (int)lround(W / h) + 1;
+    double *t = malloc(sizeof(double) * (size_t)n), *y = malloc(sizeof(double) * (size_t)n);
+    bool *sat = malloc(sizeof(bool) * (size_t)n);
+    const double steps[2][2] = {{0.2, 0.5}, {0.6, 0.35}};
+    for (int kind = 0; kind < 3; kind++)
+        for (int dir = 0; dir < 2; dir++) {
+            double y0 = steps[dir][0], y1 = steps[dir][1];
+            for (int i = 0; i < n; i++) {
+                t[i] = t0 + 0.004 + i * h;   /* the window starts a little after the step */
+                y[i] = y0 + (y1 - y0) * closed_form(kind, t[i] - t0);
+                sat[i] = (i / 37) % 3 == 0;
+            }
+            LevStepMetrics a, b;
+            assert_int_equal(levc_step_metrics(t, y, sat, n, t0, y0, y1, &a), 0);
+            LevcStepStream st;
+            levc_stream_init(&st, t0, y0, y1, t[0], t[n - 1]);
+            for (int i = 0; i < n; i++)
+                levc_stream_add(&st, t[i], y[i], sat[i]);
+            assert_int_equal(levc_stream_result(&st, &b), 0);
+            metrics_equal(&a, &b);
+            if (kind == 1) {   /* and both are the closed-form overshoot */
+                double os = 100.0 * exp(-M_PI * Z2 / sqrt(1.0 - Z2 * Z2));
+                assert_true(fabs(b.overshoot - os) < 0.01);
+            }
+            if (kind == 2)
+                assert_true(isnan(b.settling_time));
+        }
+    /* degenerate: one sample, or no step */
+    LevcStepStream st;
+    LevStepMetrics b;
+    levc_stream_init(&st, 0.0, 0.0, 1.0, 0.0, 1.0);
+    levc_stream_add(&st, 0.0, 0.0, false);
+    assert_int_equal(levc_stream_result(&st, &b), -1);
+    levc_stream_init(&st, 0.0, 1.0, 1.0, 0.0, 1.0);
+    levc_stream_add(&st, 0.0, 0.0, false);
+    levc_stream_add(&st, 1.0, 0.0, false);
+    assert_int_equal(levc_stream_result(&st, &b), -1);
+    free(t); free(y); free(sat);
+}
+
+/* The schedule observer on a run-like signal (t = j dt): each step's window
+ * cut out here by hand and given to levc_step_metrics gives the same numbers. */
+static void test_metrics_schedule(void **state)
+{
+    (void)state;
+    LevModel m;
+    lev_model_default(&m);
+    m.dt = 1e-3;
+    m.duration = 9.0;
+    m.init.y = 0.1;
+    /* 0.1 -> 0.4 at 0.5 s, no step at 3 s, 0.4 -> 0.25 at 6 s */
+    LevPair sp[3] = {{0.5, 0.4}, {3.0, 0.4}, {6.0, 0.25}};
+    m.input.setpoints = sp;
+    m.input.n_setpoints = 3;
+    char err[256];
+    LevcMetrics *mm = levc_metrics_create(&m, err, sizeof err);
+    assert_non_null(mm);
+    assert_int_equal(levc_metrics_steps(mm), 3);
+    long N = lround(m.duration / m.dt);
+    double *t = malloc(sizeof(double) * (size_t)(N + 1)), *y = malloc(sizeof(double) * (size_t)(N + 1));
+    bool *sat = malloc(sizeof(bool) * (size_t)(N + 1));
+    for (long j = 0; j <= N; j++) {
+        t[j] = (double)j * m.dt;
+        double yy = 0.1;
+        if (t[j] >= 0.5)
+            yy = 0.1 + 0.3 * so(t[j] - 0.5, NULL);
+        if (t[j] >= 6.0)
+            yy = 0.4 - 0.15 * (1.0 - exp(-(t[j] - 6.0) / 0.3));
+        y[j] = yy;
+        sat[j] = j % 5 == 0;
+        levc_metrics_add(mm, t[j], y[j], sat[j]);
+    }
+    /* windows by index: [500, 3000) for step 1, [6000, N] for step 3 */
+    LevStepMetrics a, b;
+    assert_int_equal(levc_step_metrics(t + 500, y + 500, sat + 500, 2500, 0.5, 0.1, 0.4, &a), 0);
+    assert_int_equal(levc_metrics_get(mm, 0, &b), 0);
+    metrics_equal(&a, &b);
+    assert_int_equal(levc_metrics_get(mm, 1, &b), -1);        /* 0.4 -> 0.4: not a step */
+    assert_int_equal(levc_step_metrics(t + 6000, y + 6000, sat + 6000, (int)(N + 1 - 6000), 6.0,
+                                       0.4, 0.25, &a), 0);
+    assert_int_equal(levc_metrics_get(mm, 2, &b), 0);
+    metrics_equal(&a, &b);
+    assert_true(fabs(b.rise_time - 0.3 * log(9.0)) < 1e-3);   /* first order, tau 0.3 s */
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    assert_int_equal(levc_metrics_write(mm, f), 2);
+    fclose(f);
+    assert_non_null(strstr(buf, "control: step 2 at 6.000 s: 0.4000 -> 0.2500 m: rise"));
+    free(buf);
+    levc_metrics_destroy(mm);
+    free(t); free(y); free(sat);
+}
+
 static void test_setpoint_schedule(void **state)
 {
     (void)state;
@@ -639,6 +764,8 @@ int main(void)
         cmocka_unit_test(test_metrics_first_order),
         cmocka_unit_test(test_metrics_second_order),
         cmocka_unit_test(test_metrics_refuses_degenerate),
+        cmocka_unit_test(test_stream_matches_array),
+        cmocka_unit_test(test_metrics_schedule),
         cmocka_unit_test(test_setpoint_schedule),
         cmocka_unit_test(test_zoh_closed_form),
         cmocka_unit_test(test_lqr_satisfies_dare),

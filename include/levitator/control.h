@@ -123,12 +123,60 @@ typedef struct LevStepMetrics {
 int levc_step_metrics(const double *t, const double *y, const bool *sat, int n, double t0,
                       double y0, double y1, LevStepMetrics *out);
 
-/* The end-of-run summary: one line per setpoint step of m's schedule
- * (including the step from initial.y to the first setpoint when they differ),
- * each over the window up to the next step or the end, written to f as
+/* ---- streaming step metrics (O(1) memory per step) ------------------------ */
+
+/* The same metrics as levc_step_metrics, computed sample by sample with
+ * constant memory, for a window whose first and last sample times are known
+ * in advance (so "the last 10 % of the window" is known before it comes):
+ *   rise      first crossings of 10 % and 90 %, interpolated with the previous sample;
+ *   overshoot the running peak of the normalized progress;
+ *   settling  the band entry after the last sample outside +-2 % (updated at each entry);
+ *   sse       sum and count of y1 - y for t >= t_last - 0.1 (t_last - t_first);
+ *   rms       sum of (y1 - y)^2 and the count;
+ *   saturated count of samples with sat set.
+ * Fed the samples t[0..n-1] with t_first = t[0], t_last = t[n-1] it gives
+ * the numbers of levc_step_metrics (same operations, same order). */
+typedef struct LevcStepStream {
+    double t0, y0, y1;          /* s, m, m: the step */
+    double t_tail;              /* s, samples at or after it make the steady-state mean */
+    long n, n_sat, n_tail;      /* samples seen, saturated, in the tail */
+    double t_start;             /* s, the first sample's time */
+    double t_prev, s_prev, e_prev;   /* s, progress, |y - y1| (m) of the previous sample */
+    double t10, t90;            /* s, NaN until crossed */
+    double peak;                /* max progress */
+    double sum2, sum_tail;      /* m^2, m */
+    bool was_out;               /* the previous sample was outside the band */
+    bool ever_out;
+    double t_entry;             /* s, the last entry into the band after leaving it */
+} LevcStepStream;
+
+void levc_stream_init(LevcStepStream *s, double t0, double y0, double y1, double t_first,
+                      double t_last);
+void levc_stream_add(LevcStepStream *s, double t, double y, bool sat);
+/* 0, or -1 when fewer than 2 samples came or y1 == y0.  A window cut short
+ * (interrupted run) has sse NaN if none of its last 10 % came. */
+int levc_stream_result(const LevcStepStream *s, LevStepMetrics *out);
+
+/* The end-of-run summary of a closed-loop run, streaming: one LevcStepStream
+ * per setpoint step of m's schedule (including the step from initial.y to the
+ * first setpoint when they differ; zero-size steps are skipped), each over the
+ * window from its time to the next setpoint time or the end of the run.  The
+ * windows' sample times come from the grid t = j dt, j = 0 .. round(duration
+ * / dt), so memory is fixed at create whatever the duration. */
+typedef struct LevcMetrics LevcMetrics;
+
+/* NULL (with err) when out of memory. m must outlive it. */
+LevcMetrics *levc_metrics_create(const LevModel *m, char *err, size_t err_size);
+void levc_metrics_destroy(LevcMetrics *mm);
+/* One sample (t increasing) of the height y (m); sat: voltage or current saturated. */
+void levc_metrics_add(LevcMetrics *mm, double t, double y, bool sat);
+/* Number of steps in the schedule, and the metrics of step k (0 or -1 as
+ * levc_stream_result). */
+int levc_metrics_steps(const LevcMetrics *mm);
+int levc_metrics_get(const LevcMetrics *mm, int k, LevStepMetrics *out);
+/* Write one line per step with metrics to f:
  *   "control: step K at T s: Y0 -> Y1 m: rise ... s, overshoot ... %, ..."
- * Returns the number of steps reported. */
-int levc_summary_write(const LevModel *m, const double *t, const double *y, const bool *sat,
-                       int n, FILE *f);
+ * Returns the number of steps written. */
+int levc_metrics_write(const LevcMetrics *mm, FILE *f);
 
 #endif

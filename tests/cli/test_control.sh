@@ -20,3 +20,15 @@ if [ ! -e "$TMP/bad.csv" ]; then pass lqr_bad_no_csv; else fail lqr_bad_no_csv; 
 "$LEV" run scenes/pid_disturbance.yaml --csv "$TMP/d1.csv" --quiet 2>/dev/null
 "$LEV" run scenes/pid_disturbance.yaml --csv "$TMP/d2.csv" --quiet 2>/dev/null
 if cmp -s "$TMP/d1.csv" "$TMP/d2.csv"; then pass disturbance_deterministic; else fail disturbance_deterministic; fi
+
+# memory stays flat however long the run (issue 6): a 1-hour closed-loop run
+# (dt 10 ms, 360000 samples) peaks within 1 MB of a 1-minute run; a per-sample
+# history of t, y and saturation would add about 6 MB
+if [ -x /usr/bin/time ]; then
+    short=$(/usr/bin/time -f %M "$LEV" run scenes/lqr_setpoints.yaml --set duration=60 --set dt=0.01 --quiet 2>&1 >/dev/null | tail -n 1)
+    long=$(/usr/bin/time -f %M "$LEV" run scenes/lqr_setpoints.yaml --set duration=3600 --set dt=0.01 --quiet 2>&1 >/dev/null | tail -n 1)
+    if [ "$((long - short))" -lt 1024 ]; then pass flat_memory_1h;
+    else fail flat_memory_1h "peak RSS ${short} KB for 60 s, ${long} KB for 3600 s"; fi
+    "$LEV" run scenes/lqr_setpoints.yaml --set duration=3600 --set dt=0.01 2>"$TMP/err1h" >/dev/null
+    expect_grep summary_1h 'control: step 2 at 16.000 s: 0.5000 -> 0.3000 m: rise' "$TMP/err1h"
+fi
