@@ -557,6 +557,17 @@ LevController *levc_create(const LevModel *m, char *err, size_t err_size)
         set_err(err, err_size, "%s: input.d_filter: must be >= 0", m->source);
         return NULL;
     }
+    /* every height must be reachable: the sphere's lowest point travels from the
+     * grille (0) to the cap (tube.length - 2 sphere.radius) */
+    double travel = m->p.tube_length - 2.0 * m->p.radius;
+    for (int k = 0; k < m->input.n_setpoints; k++) {
+        double h = m->input.setpoints[k].value;
+        if (!(h >= 0.0 && h <= travel + 1e-12)) {   /* (NaN fails too) */
+            set_err(err, err_size, "%s: input.setpoints: height %g m is outside the tube's "
+                    "travel [0, %g] m", m->source, h, travel);
+            return NULL;
+        }
+    }
 
     LevController *c = calloc(1, sizeof *c);
     if (!c) {

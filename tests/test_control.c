@@ -497,6 +497,37 @@ static void test_design_errors(void **state)
     assert_non_null(strstr(err, "input.q"));
 }
 
+/* travel of the paper's sphere: 1.0 - 2 * 0.025 = 0.95 m, for both controllers */
+static void test_setpoints_outside_travel(void **state)
+{
+    (void)state;
+    char err[256];
+    for (int pid = 0; pid < 2; pid++) {
+        const double bad[] = {1.2, -0.01, 0.951}, good[] = {0.0, 0.95};
+        for (int i = 0; i < 5; i++) {
+            LevModel m;
+            sf_model(&m, 5);
+            if (pid)
+                m.input.type = LEV_INPUT_PID;
+            LevPair sp[2] = {{0.0, 0.3}, {1.0, i < 3 ? bad[i] : good[i - 3]}};
+            m.input.setpoints = sp;
+            m.input.n_setpoints = 2;
+            err[0] = '\0';
+            LevController *c = levc_create(&m, err, sizeof err);
+            if (i < 3) {
+                assert_null(c);
+                char want[128];
+                snprintf(want, sizeof want, "input.setpoints: height %g m is outside the tube's "
+                         "travel [0, 0.95] m", bad[i]);
+                assert_non_null(strstr(err, want));
+            } else {
+                assert_non_null(c);
+                levc_destroy(c);
+            }
+        }
+    }
+}
+
 static void test_observer_poles_placed(void **state)
 {
     (void)state;
@@ -770,6 +801,7 @@ int main(void)
         cmocka_unit_test(test_zoh_closed_form),
         cmocka_unit_test(test_lqr_satisfies_dare),
         cmocka_unit_test(test_design_errors),
+        cmocka_unit_test(test_setpoints_outside_travel),
         cmocka_unit_test(test_observer_poles_placed),
         cmocka_unit_test(test_observer_converges),
         cmocka_unit_test(test_pid_anti_windup),

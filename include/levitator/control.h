@@ -42,7 +42,9 @@ typedef struct LevController LevController;   /* opaque, mutable */
  * state_feedback; any other input type is a programmer error (assert).
  * Returns NULL and writes "SOURCE: KEY: what is wrong" to err on a bad
  * design (weights of the wrong sign or count, Riccati iteration that does not
- * converge, unobservable pair).  The model must outlive the controller. */
+ * converge, unobservable pair) or a setpoint height outside the sphere's
+ * travel [0, tube.length - 2 sphere.radius]:
+ *   "SOURCE: input.setpoints: height 1.2 m is outside the tube's travel [0, 0.95] m".  The model must outlive the controller. */
 LevController *levc_create(const LevModel *m, char *err, size_t err_size);
 void levc_destroy(LevController *c);
 

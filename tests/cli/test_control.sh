@@ -32,3 +32,8 @@ if [ -x /usr/bin/time ]; then
     "$LEV" run scenes/lqr_setpoints.yaml --set duration=3600 --set dt=0.01 2>"$TMP/err1h" >/dev/null
     expect_grep summary_1h 'control: step 2 at 16.000 s: 0.5000 -> 0.3000 m: rise' "$TMP/err1h"
 fi
+
+# a setpoint the sphere cannot reach is a bad scene: exit 2, message, no CSV
+expect_exit setpoint_out_of_travel 2 "$LEV" run scenes/pid_setpoints.yaml --set 'input.setpoints=[[0, 0.2], [5, 1.2]]' --csv "$TMP/bad_sp.csv"
+expect_grep setpoint_out_of_travel_message "input.setpoints: height 1.2 m is outside the tube's travel \[0, 0.95\] m" "$TMP/err"
+if [ ! -e "$TMP/bad_sp.csv" ]; then pass setpoint_out_of_travel_no_csv; else fail setpoint_out_of_travel_no_csv; fi
