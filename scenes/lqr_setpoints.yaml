@@ -2,6 +2,9 @@
 # the correct linearization at hover (quasi-static current, see control.h),
 # discretized at the sample period; a Luenberger observer (poles
 # observer_speed times faster) estimates [omega, y, vy] from the height alone.
+# The setpoint enters the proportional term with a weight b chosen at design
+# so the integrator's reference zero cancels the slowest closed-loop pole
+# (b = 0.795 here): about 5 % overshoot for the 0.3 m steps instead of 15 %.
 # Same schedule as pid_setpoints.yaml: 0.2 -> 0.5 -> 0.3 m.
 preset: paper
 duration: 24.0

@@ -59,7 +59,8 @@ struct LevController {
     double y_prev;               /* m */
     /* state feedback */
     double xhat[LEVC_NX];        /* [omega - w_h, y, vy] */
-    double z;                    /* m s, integral of (y_meas - setpoint) */
+    double z;                    /* m s, integral of (y_meas - setpoint), shifted by the set-point weight */
+    double sp_prev;              /* m, the setpoint at the last sample */
 };
 
 static void set_err(char *err, size_t n, const char *fmt, ...)
@@ -489,6 +490,22 @@ int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
             return -1;
         }
 
+    /* set-point weight: the reference zero 1 - K_z T / (b K_y) on the slowest
+     * closed-loop pole when it is real (see control.h) */
+    d->sp_weight = 1.0;
+    d->z_jump = 0.0;
+    if (d->integrator && d->K[1] > 0.0 && d->K[3] > 0.0) {
+        int is = 0;
+        for (int i = 1; i < n; i++)
+            if (hypot(d->ctrl_re[i], d->ctrl_im[i]) > hypot(d->ctrl_re[is], d->ctrl_im[is]))
+                is = i;
+        double ps = d->ctrl_re[is];
+        if (fabs(d->ctrl_im[is]) <= 1e-12 && ps > 0.0 && ps < 1.0) {
+            d->sp_weight = clampd(d->K[3] * d->T / (d->K[1] * (1.0 - ps)), 0.0, 1.0);
+            d->z_jump = (1.0 - d->sp_weight) * d->K[1] / d->K[3];
+        }
+    }
+
     /* observer */
     d->ny = m->sensor.tachometer ? 2 : 1;
     d->Cm[0][1] = 1.0;
@@ -733,6 +750,13 @@ static double sf_sample(LevController *c, const LevModel *m, double sp, double y
         for (int o = 0; o < d->ny; o++)
             x[i] += d->L[i][o] * innov[o];
 
+    /* set-point weighting: the integrator jumps with the setpoint (control.h);
+     * a first setpoint away from initial.y is a step from initial.y */
+    if (!c->started)
+        c->sp_prev = m->init.y;
+    if (d->integrator)
+        c->z += d->z_jump * (sp - c->sp_prev);
+    c->sp_prev = sp;
     double dev[LEVC_NA] = {x[0], x[1] - sp, x[2], c->z};
     double u = d->v_hover;
     for (int i = 0; i < d->n; i++)

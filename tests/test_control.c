@@ -575,6 +575,86 @@ static void test_observer_poles_placed(void **state)
     }
 }
 
+/* Overshoot (%) of the design model's closed loop (perfect state, no
+ * saturation) for a unit reference step, with set-point weight b, simulated
+ * here from Ad, Bd, K in the b form u = -K_w w - K_y (y - b r) - K_v vy - K_z z.
+ * y_out (if not NULL) gets y at samples 0 .. n-1. */
+static double design_step(const LevcDesign *d, double b, double *y_out, int n)
+{
+    double x[4] = {0.0, 0.0, 0.0, 0.0}, peak = 0.0;
+    for (int k = 0; k < n; k++) {
+        if (y_out)
+            y_out[k] = x[1];
+        peak = fmax(peak, x[1]);
+        double u = -d->K[0] * x[0] - d->K[1] * (x[1] - b) - d->K[2] * x[2] - d->K[3] * x[3];
+        double xn[4];
+        for (int i = 0; i < 3; i++) {
+            xn[i] = d->Bd[i] * u;
+            for (int j = 0; j < 3; j++)
+                xn[i] += d->Ad[i][j] * x[j];
+        }
+        xn[3] = x[3] + d->T * (x[1] - 1.0);
+        memcpy(x, xn, sizeof xn);
+    }
+    assert_true(fabs(x[1] - 1.0) < 1e-3);    /* settled on the reference */
+    return 100.0 * fmax(0.0, peak - 1.0);
+}
+
+/* The set-point weight puts the reference zero on the slowest closed-loop
+ * pole (both computed here), overshoots less than the plain servo (b = 1),
+ * and the controller (integrator-jump form) on the full linear plant follows
+ * the b-form response of the design model. */
+static void test_setpoint_weight(void **state)
+{
+    (void)state;
+    LevModel m;
+    sf_model(&m, 5);
+    LevcDesign d;
+    char err[256];
+    assert_int_equal(levc_design(&m, &d, err, sizeof err), 0);
+    double Acl[16], re[4], im[4];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            Acl[i * 4 + j] = d.Ad[i][j] - d.Bd[i] * d.K[j];
+    eig(4, Acl, re, im);
+    int is = 0;
+    for (int i = 1; i < 4; i++)
+        if (hypot(re[i], im[i]) > hypot(re[is], im[is]))
+            is = i;
+    assert_true(fabs(im[is]) < 1e-12);       /* the slowest pole is real for this design */
+    double b = d.sp_weight;
+    assert_true(b > 0.0 && b < 1.0);
+    assert_true(fabs((1.0 - d.K[3] * d.T / (b * d.K[1])) - re[is]) < 1e-9);
+    assert_true(fabs(d.z_jump - (1.0 - b) * d.K[1] / d.K[3]) < 1e-12 * d.z_jump);
+
+    enum { NS = 600 };                       /* 6 s of samples */
+    static double yd[NS];
+    double os_b = design_step(&d, b, yd, NS), os_1 = design_step(&d, 1.0, NULL, NS);
+    print_message("set-point weight b = %.4f: overshoot %.2f %% (b = 1: %.2f %%)\n", b, os_b, os_1);
+    assert_true(os_b < 0.5 * os_1);
+
+    /* the controller on the full plant: a 1 cm step at t = 0.5 s from 0.3 m */
+    LevPair sp[2] = {{0.0, 0.3}, {0.5, 0.31}};
+    m.input.setpoints = sp;
+    m.input.n_setpoints = 2;
+    LevController *c = levc_create(&m, err, sizeof err);
+    assert_non_null(c);
+    Plant pl;
+    plant_init(&pl, &m.p, m.dt);
+    pl.x[2] = 0.3;
+    double v = pl.eq.v, worst = 0.0;
+    for (int k = 0; k < 500 + 10 * NS; k++) {
+        double t = k * m.dt, tr[4];
+        plant_truth(&pl, tr);
+        if (k >= 500 && k % 10 == 0)
+            worst = fmax(worst, fabs((pl.x[2] - 0.3) / 0.01 - yd[(k - 500) / 10]));
+        v = plant_step(&pl, levc_command(c, &m, t, tr, v));
+    }
+    levc_destroy(c);
+    print_message("controller on the full plant vs design-model b-form: worst %.4f of the step\n", worst);
+    assert_true(worst < 0.01);
+}
+
 /* Closed loop on the full linear plant from a wrong initial estimate:
  * the estimate converges to the truth and the height to the setpoint. */
 static void run_observer_convergence(bool tach)
@@ -802,6 +882,7 @@ int main(void)
         cmocka_unit_test(test_lqr_satisfies_dare),
         cmocka_unit_test(test_design_errors),
         cmocka_unit_test(test_setpoints_outside_travel),
+        cmocka_unit_test(test_setpoint_weight),
         cmocka_unit_test(test_observer_poles_placed),
         cmocka_unit_test(test_observer_converges),
         cmocka_unit_test(test_pid_anti_windup),

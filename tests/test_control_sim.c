@@ -1,6 +1,7 @@
 /* Closed-loop scenes in the full 3D simulation (issue 5): PID and state
  * feedback hold each setpoint within +-5 mm with sensor noise on and settle
- * within a stated time; anti-windup reduces the overshoot of pid_windup.yaml;
+ * within a stated time (the LQR, with its set-point weighting, overshoots
+ * less than 8 %); anti-windup reduces the overshoot of pid_windup.yaml;
  * a small step of the state-feedback loop matches the linear closed loop
  * (the same controller on the exact-ZOH 4-state linearization).
  * Run from the repository root (make test does). */
@@ -70,7 +71,7 @@ static void trace_free(Trace *tr)
 
 /* For each setpoint step of the scene: |y - setpoint| <= tol on
  * [t_step + t_settle, next step), and the 2 % settling time <= t_settle. */
-static void check_holds(const char *scene, double t_settle, double tol)
+static void check_holds(const char *scene, double t_settle, double tol, double max_overshoot)
 {
     LevModel m;
     load(scene, NULL, 0, &m);
@@ -99,7 +100,10 @@ static void check_holds(const char *scene, double t_settle, double tol)
             LevStepMetrics sm;
             assert_int_equal(levc_step_metrics(tr.t + i0, tr.y + i0, tr.sat + i0, i1 - i0, t0, y0,
                                                sp, &sm), 0);
+            print_message("%s: step %.3f -> %.3f m: overshoot %.1f %%, settling %.3f s\n", scene,
+                          y0, sp, sm.overshoot, sm.settling_time);
             assert_true(sm.settling_time <= t_settle);
+            assert_true(sm.overshoot <= max_overshoot);
             assert_true(fabs(sm.sse) < 1e-3);
         }
     }
@@ -110,13 +114,13 @@ static void check_holds(const char *scene, double t_settle, double tol)
 static void test_pid_holds_setpoints(void **state)
 {
     (void)state;
-    check_holds("scenes/pid_setpoints.yaml", 7.0, 5e-3);
+    check_holds("scenes/pid_setpoints.yaml", 7.0, 5e-3, 30.0);
 }
 
 static void test_lqr_holds_setpoints(void **state)
 {
     (void)state;
-    check_holds("scenes/lqr_setpoints.yaml", 3.5, 5e-3);
+    check_holds("scenes/lqr_setpoints.yaml", 2.5, 5e-3, 8.0);   /* set-point weighting: 14.6 % without */
 }
 
 static double windup_overshoot(const char *aw)
@@ -147,7 +151,8 @@ static void test_anti_windup_reduces_overshoot(void **state)
 }
 
 /* The same controller on the 4-state linearization, advanced with its exact
- * ZOH over dt (the plant here knows nothing of ODE). */
+ * ZOH over dt (the plant here knows nothing of ODE): the linear closed loop
+ * with the same set-point weighting (the integrator jump of levc_command). */
 static void linear_prediction(const LevModel *m, double *y_out, int n)
 {
     LevLinear lin;
@@ -192,13 +197,24 @@ static void test_lqr_small_step_matches_linear(void **state)
     run(&m, &tr);
     double *yl = malloc(sizeof(double) * (size_t)tr.n);
     linear_prediction(&m, yl, tr.n);
-    double worst = 0.0, peak = 0.0;
+    double worst = 0.0, peak = 0.0, peak_l = 0.0;
     for (int i = 0; i < tr.n; i++) {
         worst = fmax(worst, fabs(tr.y[i] - yl[i]));
         peak = fmax(peak, tr.y[i] - 0.3);
+        peak_l = fmax(peak_l, yl[i] - 0.3);
     }
-    print_message("lqr 1 cm step: worst |y_sim - y_linear| = %.3f mm\n", worst * 1e3);
+    const LevcDesign *d = NULL;
+    char err[256];
+    LevController *c = levc_create(&m, err, sizeof err);
+    assert_non_null(c);
+    d = levc_get_design(c);
+    print_message("lqr 1 cm step (set-point weight %.3f): worst |y_sim - y_linear| = %.3f mm, "
+                  "overshoot %.2f %% (linear %.2f %%)\n", d->sp_weight, worst * 1e3,
+                  100.0 * (peak / 0.01 - 1.0), 100.0 * (peak_l / 0.01 - 1.0));
+    assert_true(d->sp_weight < 1.0);       /* the weighting is on in this scene */
+    levc_destroy(c);
     assert_true(peak > 9e-3);              /* the step happened */
+    assert_true(peak_l < 1.05 * 0.01);     /* the linear loop overshoots less than 5 % */
     assert_true(worst < 0.05 * 0.01);      /* within 5 % of the step */
     assert_true(fabs(tr.y[tr.n - 1] - 0.31) < 2e-4);
     free(yl);

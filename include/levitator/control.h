@@ -25,6 +25,22 @@
  * quasi-static estimate (v - k w_hat) / R.
  * The cost weight q[0] on the current is kept through this relation as a
  * cross term: q0 i^2 = q0 (u - k w)^2 / R^2.
+ *
+ * SET-POINT WEIGHTING (state feedback with the integrator).  With the law
+ *     u = v_h - K_w w - K_y (y - b r) - K_v vy - K_z z,   z+ = z + T (y - r)
+ * the reference r reaches u through (b K_y (q - 1) + K_z T) / (q - 1): a
+ * zero at q0 = 1 - K_z T / (b K_y).  With b = 1 (plain LQR servo) that zero
+ * lies near 1, slower than the slowest closed-loop pole, and the step
+ * response overshoots (14.6 % for 0.2 -> 0.5 m in lqr_setpoints.yaml).
+ * The design takes b so that q0 cancels the slowest closed-loop pole p_s
+ * when that pole is real:  b = K_z T / (K_y (1 - p_s)),  clamped to [0, 1]
+ * (b = 1 when the slowest pole is complex).  Only the reference path
+ * changes: the loop's poles, its disturbance rejection and the zero
+ * steady-state error are those of the LQR.  It is implemented without an
+ * absolute offset as a jump of the integrator at every setpoint change,
+ *     z += (1 - b) (K_y / K_z) (r_k - r_k-1),
+ * which is the same law with z shifted by (1 - b) (K_y / K_z) r (so z = 0 in
+ * steady state at any height and the start is bumpless).
  */
 #ifndef LEVITATOR_CONTROL_H
 #define LEVITATOR_CONTROL_H
@@ -86,6 +102,8 @@ typedef struct LevcDesign {
     double N[LEVC_NA];
     double P[LEVC_NA][LEVC_NA]; /* stabilizing solution of the DARE */
     double K[LEVC_NA];          /* u = v_h - K [x - x_ref; z] */
+    double sp_weight;           /* b: the proportional weight of the setpoint (1 without integrator) */
+    double z_jump;              /* s: (1 - b) K_y / K_z, integrator jump per metre of setpoint change */
     int riccati_iterations;
     double ctrl_re[LEVC_NA], ctrl_im[LEVC_NA];  /* eig(Ad - Bd K), n of them */
     /* observer on the 3 plant states, current-estimator form:
