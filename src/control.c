@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_blas.h>
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_matrix.h>
@@ -59,6 +60,7 @@ struct LevController {
     double y_prev;               /* m */
     /* state feedback */
     double xhat[LEVC_NX];        /* [omega - w_h, y, vy] */
+    double chain[LEVC_MAX_DELAY];/* m, estimated heights 1 .. nd samples ago */
     double z;                    /* m s, integral of (y_meas - setpoint), shifted by the set-point weight */
     double sp_prev;              /* m, the setpoint at the last sample */
 };
@@ -317,6 +319,97 @@ static int place_observer(double Ad[LEVC_NX][LEVC_NX], const double C[LEVC_NX],
     return 0;
 }
 
+/* Ackermann, prediction form, one output, n states (n <= LEVC_NX +
+ * LEVC_MAX_DELAY): eig(A - L C) = the n poles.
+ *   L = phi(A) O^-1 e_n,  O = [C; C A; ...; C A^(n-1)],  phi the pole polynomial.
+ * A is row-major n x n.  0, or -1 when (A, C) is not observable. */
+static int place_prediction(int n, const double *A, const double *C, const double *pre,
+                            const double *pim, double *L)
+{
+    double complex poly[LEVC_NX + LEVC_MAX_DELAY + 1] = {1.0};
+    for (int r = 0; r < n; r++) {
+        double complex p = pre[r] + pim[r] * I;
+        for (int k = r + 1; k >= 1; k--)
+            poly[k] = poly[k - 1] - p * poly[k];
+        poly[0] = -p * poly[0];
+    }
+    gsl_matrix *O = gsl_matrix_alloc((size_t)n, (size_t)n);
+    gsl_matrix *Pw = gsl_matrix_alloc((size_t)n, (size_t)n);    /* A^k */
+    gsl_matrix *Ph = gsl_matrix_calloc((size_t)n, (size_t)n);   /* phi(A) */
+    gsl_matrix *T = gsl_matrix_alloc((size_t)n, (size_t)n);
+    gsl_permutation *perm = gsl_permutation_alloc((size_t)n);
+    gsl_vector *en = gsl_vector_calloc((size_t)n), *q = gsl_vector_alloc((size_t)n);
+    gsl_matrix_const_view Av = gsl_matrix_const_view_array(A, (size_t)n, (size_t)n);
+    gsl_matrix_set_identity(Pw);
+    int rc = 0;
+    for (int k = 0; k <= n; k++) {
+        /* row k of O: C A^k (k < n); phi += c_k A^k */
+        if (k < n)
+            for (int j = 0; j < n; j++) {
+                double s = 0.0;
+                for (int i = 0; i < n; i++)
+                    s += C[i] * gsl_matrix_get(Pw, (size_t)i, (size_t)j);
+                gsl_matrix_set(O, (size_t)k, (size_t)j, s);
+            }
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++)
+                gsl_matrix_set(Ph, (size_t)i, (size_t)j, gsl_matrix_get(Ph, (size_t)i, (size_t)j) +
+                               creal(poly[k]) * gsl_matrix_get(Pw, (size_t)i, (size_t)j));
+        gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1.0, Pw, &Av.matrix, 0.0, T);
+        gsl_matrix_memcpy(Pw, T);
+    }
+    gsl_vector_set(en, (size_t)(n - 1), 1.0);
+    int sg;
+    if (gsl_linalg_LU_decomp(O, perm, &sg) != 0 || gsl_linalg_LU_det(O, sg) == 0.0 ||
+        !isfinite(gsl_linalg_LU_det(O, sg)) || gsl_linalg_LU_solve(O, perm, en, q) != 0)
+        rc = -1;
+    for (int i = 0; rc == 0 && i < n; i++) {
+        double s = 0.0;
+        for (int j = 0; j < n; j++)
+            s += gsl_matrix_get(Ph, (size_t)i, (size_t)j) * gsl_vector_get(q, (size_t)j);
+        L[i] = s;
+        if (!isfinite(s))
+            rc = -1;
+    }
+    gsl_matrix_free(O); gsl_matrix_free(Pw); gsl_matrix_free(Ph); gsl_matrix_free(T);
+    gsl_permutation_free(perm);
+    gsl_vector_free(en); gsl_vector_free(q);
+    return rc;
+}
+
+/* The delay-augmented observer gain (see LevcDesign.nd): the current-form
+ * gain La (3 + nd entries) for the measurement s_nd. */
+static int place_delayed(double Ad[LEVC_NX][LEVC_NX], const double *pre, const double *pim,
+                         int nd, double *La)
+{
+    /* reduced state z = [x; s_1 .. s_nd-1] (n = 2 + nd), the pair (Az, Cz) with
+     * Cz = Ca Aa restricted: it reads s_nd-1 (or y when nd = 1) */
+    enum { NM = LEVC_NX + LEVC_MAX_DELAY };
+    int n = LEVC_NX + nd - 1;
+    double Az[NM * NM] = {0}, Cz[NM] = {0}, zr[NM] = {0}, zi[NM] = {0}, Lz[NM];
+    for (int i = 0; i < LEVC_NX; i++)
+        for (int j = 0; j < LEVC_NX; j++)
+            Az[i * n + j] = Ad[i][j];
+    if (nd >= 2) {
+        Az[LEVC_NX * n + 1] = 1.0;                       /* s_1+ = y */
+        for (int j = 2; j <= nd - 1; j++)                /* s_j+ = s_j-1 */
+            Az[(LEVC_NX + j - 1) * n + (LEVC_NX + j - 2)] = 1.0;
+        Cz[LEVC_NX + nd - 2] = 1.0;
+    } else {
+        Cz[1] = 1.0;
+    }
+    for (int i = 0; i < LEVC_NX; i++) {
+        zr[i] = pre[i];
+        zi[i] = pim[i];
+    }
+    if (place_prediction(n, Az, Cz, zr, zi, Lz) != 0)
+        return -1;
+    for (int i = 0; i < n; i++)
+        La[i] = Lz[i];
+    La[n] = 1.0;                                         /* s_nd: take the reading */
+    return 0;
+}
+
 /* Steady-state Kalman gain (current-estimator form) for ny outputs:
  *   P = A P A' - A P C' (C P C' + V)^-1 C P A' + W  (a priori covariance)
  *   L = P C' (C P C' + V)^-1.  0 or -1. */
@@ -522,7 +615,21 @@ int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
             return -1;
         }
         for (int i = 0; i < LEVC_NX; i++)
-            d->L[i][0] = Lc[i];
+            d->L[i][0] = d->La[i] = Lc[i];
+        /* sensor delay in whole sample periods: augment with the chain */
+        double nd = round(m->sensor.delay / d->T);
+        if (nd > LEVC_MAX_DELAY) {
+            set_err(err, err_size, "%s: sensor.delay: the observer models at most %d sample "
+                    "periods (%g s), got %g s", m->source, LEVC_MAX_DELAY,
+                    LEVC_MAX_DELAY * d->T, m->sensor.delay);
+            return -1;
+        }
+        d->nd = (int)nd;
+        if (d->nd > 0 && place_delayed(Ad3, d->obs_re, d->obs_im, d->nd, d->La) != 0) {
+            set_err(err, err_size, "%s: sensor.delay: the delayed height does not observe the "
+                    "state", m->source);
+            return -1;
+        }
     } else {
         d->kalman = true;
         double W[LEVC_NX][LEVC_NX] = {{0}};
@@ -726,11 +833,14 @@ static double sf_sample(LevController *c, const LevModel *m, double sp, double y
 {
     const LevcDesign *d = &c->d;
     double meas[2] = {ym, wm - d->omega_hover};
-    double *x = c->xhat;
+    double *x = c->xhat, *ch = c->chain;
+    const int nd = d->nd;
     if (!c->started) {
         x[0] = m->init.omega - d->omega_hover;
         x[1] = m->init.y;
         x[2] = m->init.vy;
+        for (int j = 0; j < nd; j++)
+            ch[j] = m->init.y;
     } else {                              /* predict over the last interval */
         double xb[LEVC_NX], du = v_avg - d->v_hover;
         for (int i = 0; i < LEVC_NX; i++) {
@@ -738,17 +848,29 @@ static double sf_sample(LevController *c, const LevModel *m, double sp, double y
             for (int j = 0; j < LEVC_NX; j++)
                 xb[i] += d->Ad[i][j] * x[j];
         }
+        for (int j = nd - 1; j >= 1; j--) /* the delay chain shifts: s_j+ = s_j-1, s_1+ = y */
+            ch[j] = ch[j - 1];
+        if (nd > 0)
+            ch[0] = x[1];
         memcpy(x, xb, sizeof xb);
     }
-    double innov[2];                      /* correct with this sample's readings */
-    for (int o = 0; o < d->ny; o++) {
-        innov[o] = meas[o];
-        for (int j = 0; j < LEVC_NX; j++)
-            innov[o] -= d->Cm[o][j] * x[j];
+    if (nd > 0) {                         /* the reading is the height nd samples ago */
+        double innov = meas[0] - ch[nd - 1];
+        for (int i = 0; i < LEVC_NX; i++)
+            x[i] += d->La[i] * innov;
+        for (int j = 0; j < nd; j++)
+            ch[j] += d->La[LEVC_NX + j] * innov;
+    } else {
+        double innov[2];                  /* correct with this sample's readings */
+        for (int o = 0; o < d->ny; o++) {
+            innov[o] = meas[o];
+            for (int j = 0; j < LEVC_NX; j++)
+                innov[o] -= d->Cm[o][j] * x[j];
+        }
+        for (int i = 0; i < LEVC_NX; i++)
+            for (int o = 0; o < d->ny; o++)
+                x[i] += d->L[i][o] * innov[o];
     }
-    for (int i = 0; i < LEVC_NX; i++)
-        for (int o = 0; o < d->ny; o++)
-            x[i] += d->L[i][o] * innov[o];
 
     /* set-point weighting: the integrator jumps with the setpoint (control.h);
      * a first setpoint away from initial.y is a step from initial.y */
@@ -763,7 +885,10 @@ static double sf_sample(LevController *c, const LevModel *m, double sp, double y
         u -= d->K[i] * dev[i];
     if (d->integrator) {
         double us = clampd(u, 0.0, c->v_max);
-        double e = ym - sp, dz = d->T * e, kz = d->K[3];
+        /* the integral of the height error; with a delayed sensor, of the
+         * estimate of the present height (the reading lags nd samples, which
+         * would put that lag inside the integral loop: overshoot) */
+        double e = (nd > 0 ? x[1] : ym) - sp, dz = d->T * e, kz = d->K[3];
         switch (m->input.anti_windup) {
         case LEV_AW_CLAMP:
             if (!((u > c->v_max && -kz * dz > 0.0) || (u < 0.0 && -kz * dz < 0.0)))

@@ -705,6 +705,128 @@ static void test_observer_converges(void **state)
     run_observer_convergence(true);
 }
 
+/* ---- sensor delay: the augmented observer ------------------------------------- */
+
+/* The error dynamics (I - La Ca) Aa of the delay-augmented observer, built
+ * here: the 3 placed poles and nd poles at 0. */
+static void test_delay_observer_poles(void **state)
+{
+    (void)state;
+    LevModel m;
+    sf_model(&m, 5);
+    m.sensor.delay = 0.04;
+    LevcDesign d;
+    char err[256];
+    assert_int_equal(levc_design(&m, &d, err, sizeof err), 0);
+    assert_int_equal(d.nd, 4);
+    enum { N = 7 };
+    double Aa[N][N] = {{0}}, E[N * N], re[N], im[N];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            Aa[i][j] = d.Ad[i][j];
+    Aa[3][1] = 1.0;                          /* s_1+ = y */
+    for (int j = 4; j < N; j++)
+        Aa[j][j - 1] = 1.0;                  /* s_j+ = s_j-1 */
+    for (int i = 0; i < N; i++)              /* Ca = e_7 */
+        for (int j = 0; j < N; j++)
+            E[i * N + j] = Aa[i][j] - d.La[i] * Aa[N - 1][j];
+    double a[N * N];
+    memcpy(a, E, sizeof a);
+    gsl_matrix_view av = gsl_matrix_view_array(a, N, N);
+    gsl_vector_complex *ev = gsl_vector_complex_alloc(N);
+    gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc(N);
+    assert_int_equal(gsl_eigen_nonsymm(&av.matrix, ev, w), 0);
+    for (int i = 0; i < N; i++) {
+        re[i] = GSL_REAL(gsl_vector_complex_get(ev, (size_t)i));
+        im[i] = GSL_IMAG(gsl_vector_complex_get(ev, (size_t)i));
+    }
+    gsl_eigen_nonsymm_free(w);
+    gsl_vector_complex_free(ev);
+    int placed = 0, zeros = 0;
+    for (int i = 0; i < N; i++) {
+        double best = INFINITY;
+        for (int j = 0; j < 3; j++)
+            best = fmin(best, hypot(re[i] - d.obs_re[j], im[i] - d.obs_im[j]));
+        if (best < 1e-6)
+            placed++;
+        else if (hypot(re[i], im[i]) < 1e-2)   /* a 4-fold root at 0 is found to ~eps^(1/4) */
+            zeros++;
+    }
+    assert_int_equal(placed, 3);
+    assert_int_equal(zeros, 4);
+}
+
+/* A 40 ms delay on the full linear plant, driven open loop (v = v_h + 0.1
+ * cos(2 pi t) V, the controller's output ignored) from a wrong estimate:
+ * the augmented observer's error goes to 0 while the sphere moves; the
+ * 3-state observer of the same design fed the same delayed readings
+ * (computed here) keeps an error of the order of the 40 ms lag. */
+static void test_delay_observer_converges(void **state)
+{
+    (void)state;
+    LevModel m;
+    sf_model(&m, 5);
+    m.sensor.delay = 0.04;
+    LevPair sp[1] = {{0.0, 0.3}};
+    m.input.setpoints = sp;
+    m.input.n_setpoints = 1;
+    char err[256];
+    LevController *c = levc_create(&m, err, sizeof err);
+    assert_non_null(c);
+    const LevcDesign *d = levc_get_design(c);
+    assert_int_equal(d->nd, 4);
+    Plant pl;
+    plant_init(&pl, &m.p, m.dt);
+    pl.x[1] = 10.0;                          /* truth: 10 rad/s fast, 2 cm high */
+    pl.x[2] = 0.32;
+    double hist[8] = {0};                    /* true heights at the last samples */
+    double xn[3] = {0.0, 0.3, 0.0};          /* the naive observer, same start as levc's */
+    double v = pl.eq.v, v_acc = 0.0, err_aug = 0.0, err_naive = 0.0, err0 = 0.0;
+    int n_acc = 0;
+    LevSample s;
+    for (int k = 0; k <= 4000; k++) {
+        double t = k * m.dt, tr[4];
+        plant_truth(&pl, tr);
+        levc_command(c, &m, t, tr, v);
+        if (k % 10 == 0) {                   /* a controller sample */
+            memmove(hist + 1, hist, 7 * sizeof(double));
+            hist[0] = tr[2];
+            double ym = k >= 40 ? hist[4] : 0.32;   /* the reading 40 ms ago (the first one held) */
+            if (k > 0) {                     /* naive: predict, then correct with the delayed reading */
+                double du = v_acc / n_acc - pl.eq.v, xb[3];
+                for (int i = 0; i < 3; i++) {
+                    xb[i] = d->Bd[i] * du;
+                    for (int j = 0; j < 3; j++)
+                        xb[i] += d->Ad[i][j] * xn[j];
+                }
+                memcpy(xn, xb, sizeof xb);
+            }
+            double innov = ym - xn[1];
+            for (int i = 0; i < 3; i++)
+                xn[i] += d->L[i][0] * innov;
+            v_acc = 0.0;
+            n_acc = 0;
+            levc_report(c, &s);
+            if (k == 0)
+                err0 = fabs(s.xhat[2] - tr[2]);
+            if (t >= 2.0) {
+                err_aug = fmax(err_aug, fabs(s.xhat[2] - tr[2]));
+                err_naive = fmax(err_naive, fabs(xn[1] - tr[2]));
+            }
+        }
+        double u = pl.eq.v + 0.1 * cos(2.0 * M_PI * t);
+        v = plant_step(&pl, u);
+        v_acc += v;
+        n_acc++;
+    }
+    levc_destroy(c);
+    print_message("40 ms delay: height estimate error %.2f mm at 0, after 2 s %.4f mm augmented, "
+                  "%.3f mm 3-state\n", err0 * 1e3, err_aug * 1e3, err_naive * 1e3);
+    assert_true(err0 > 1e-3);
+    assert_true(err_aug < 1e-5);             /* converged (the electrical pole is all that differs) */
+    assert_true(err_naive > 1e-3);           /* does not converge */
+}
+
 /* ---- PID anti-windup on a stuck sphere (truth held at y = 0) ------------------ */
 
 static double pid_stuck(LevAntiWindup aw, int samples)
@@ -885,6 +1007,8 @@ int main(void)
         cmocka_unit_test(test_setpoint_weight),
         cmocka_unit_test(test_observer_poles_placed),
         cmocka_unit_test(test_observer_converges),
+        cmocka_unit_test(test_delay_observer_poles),
+        cmocka_unit_test(test_delay_observer_converges),
         cmocka_unit_test(test_pid_anti_windup),
         cmocka_unit_test(test_pid_anti_windup_overshoot),
         cmocka_unit_test(test_sensor_quantization_delay_clip),

@@ -71,10 +71,12 @@ static void trace_free(Trace *tr)
 
 /* For each setpoint step of the scene: |y - setpoint| <= tol on
  * [t_step + t_settle, next step), and the 2 % settling time <= t_settle. */
-static void check_holds(const char *scene, double t_settle, double tol, double max_overshoot)
+static void check_holds(const char *scene, const char *set, double t_settle, double tol,
+                        double max_overshoot)
 {
     LevModel m;
-    load(scene, NULL, 0, &m);
+    const char *sets[1] = {set};
+    load(scene, sets, set ? 1 : 0, &m);
     assert_true(m.sensor.noise_std > 0.0);
     Trace tr;
     run(&m, &tr);
@@ -114,13 +116,15 @@ static void check_holds(const char *scene, double t_settle, double tol, double m
 static void test_pid_holds_setpoints(void **state)
 {
     (void)state;
-    check_holds("scenes/pid_setpoints.yaml", 7.0, 5e-3, 30.0);
+    check_holds("scenes/pid_setpoints.yaml", NULL, 7.0, 5e-3, 30.0);
 }
 
 static void test_lqr_holds_setpoints(void **state)
 {
     (void)state;
-    check_holds("scenes/lqr_setpoints.yaml", 2.5, 5e-3, 8.0);   /* set-point weighting: 14.6 % without */
+    check_holds("scenes/lqr_setpoints.yaml", NULL, 2.5, 5e-3, 8.0);   /* set-point weighting: 14.6 % without */
+    /* a 40 ms sensor delay: the delay-augmented observer keeps it close */
+    check_holds("scenes/lqr_setpoints.yaml", "sensor.delay=0.04", 3.0, 5e-3, 8.0);
 }
 
 static double windup_overshoot(const char *aw)

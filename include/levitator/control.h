@@ -85,6 +85,7 @@ double levc_setpoint(const LevModel *m, double t);
 /* ---- the state-feedback design, for tests and `analyze` -------------------- */
 
 #define LEVC_NX 3   /* design states [omega - w_h (rad/s), y (m), vy (m/s)] */
+#define LEVC_MAX_DELAY 10   /* sample periods of sensor delay the observer models */
 #define LEVC_NA 4   /* with the integrator z of (y - setpoint) (m s) */
 
 typedef struct LevcDesign {
@@ -114,10 +115,27 @@ typedef struct LevcDesign {
     double Cm[2][LEVC_NX];
     double L[LEVC_NX][2];
     double obs_re[LEVC_NX], obs_im[LEVC_NX];    /* poles placed (pole placement only) */
+    /* sensor delay (height-only observer): nd = round(sensor.delay / T)
+     * samples.  The observer then runs on the augmented state
+     *   xi = [x (3); s_1 .. s_nd],  s_j = the height j samples ago,
+     *   x+ = Ad x + Bd u,  s_1+ = y,  s_j+ = s_j-1,  measured: s_nd,
+     * in the same current-estimator form xi = xibar + La (meas - s_nd_bar),
+     * error dynamics (I - La Ca) Aa.  s_nd has a zero column in Aa (it
+     * affects nothing later), so it is not observable through Ca Aa: its
+     * gain is 1 (the estimate takes the reading itself) and its pole is 0;
+     * the other 3 + nd - 1 poles are placed on the reduced pair (Ackermann):
+     * the 3 poles obs_re/obs_im and nd - 1 deadbeat poles at 0 for the chain.
+     * nd = 0: La is L[.][0] and the chain is empty. */
+    int nd;
+    double La[LEVC_NX + LEVC_MAX_DELAY];
 } LevcDesign;
 
 /* Design the state feedback and observer for m (any input type: uses
- * input.sample_period, q, r, observer_speed and sensor.*).  0, or -1 with err. */
+ * input.sample_period, q, r, observer_speed and sensor.*).  0, or -1 with err
+ * (also when sensor.delay exceeds LEVC_MAX_DELAY sample periods).
+ * With a delayed sensor (nd > 0) the integrator integrates the estimate of
+ * the present height instead of the delayed reading.  The tachometer's
+ * Kalman observer (ny = 2) does not model the delay (nd = 0). */
 int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size);
 
 /* The design a controller uses (NULL for PID). */
