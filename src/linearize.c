@@ -13,6 +13,7 @@ void leva_linearize(const LevParams *p, LevaVariant variant, LevLinear *out)
     memset(out, 0, sizeof *out);
     out->variant = variant;
     out->eq = lev_equilibrium(p);
+    out->g = p->g;
 
     /* Motor rows, exact (the motor is linear), paper eq. 18. */
     out->A[0][0] = -p->R / p->L;

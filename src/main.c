@@ -8,8 +8,10 @@
 static const char USAGE[] =
     "usage: levitator run SCENE [--csv FILE] [--events FILE] [--video FILE.mp4] [--frames DIR]\n"
     "                           [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
-    "       levitator analyze SCENE [--json] [--paper]\n"
-    "       levitator identify [FILE.csv] [--json]\n"
+    "       levitator analyze SCENE [--json] [--paper] [--bode FILE.png] [--rlocus FILE.png]\n"
+    "       levitator identify [FILE.csv] [--json] [--plot FILE.png] [--spinup FILE.png]\n"
+    "                          [--tm S] [--resistance OHM] [--inductance H]\n"
+    "       levitator plot CSV... --out FILE.png [--labels a,b,...]\n"
     "       levitator --help | --version\n"
     "\n"
     "Simulates a pneumatic levitator (DC motor, fan, 2 g sphere in a tube) in 3D.\n"
@@ -32,6 +34,8 @@ int main(int argc, char **argv)
     }
     if (!strcmp(cmd, "run"))
         return lev_cli_run(argc - 1, argv + 1);
+    if (!strcmp(cmd, "analyze"))
+        return lev_cli_analyze(argc - 1, argv + 1);
     fprintf(stderr, "levitator: unknown command '%s'\n%s", cmd, USAGE);
     return LEV_EXIT_USAGE;
 }

@@ -3,9 +3,18 @@
  * State x = [i_a (A), omega (rad/s), y (m), vy (m/s)], inputs u = [v (V), g (m/s^2)],
  * output y.  Deviation variables about the hover equilibrium, except for the
  * paper's variant, which is the paper's eq. 28/29 as printed.
+ *
+ * Mapping to absolute values (leva_operating_point):
+ *   LEVA_CORRECT: x_abs = x_op + x with x_op = [i*, w*, 0, 0] (any height is an
+ *                 equilibrium, so y and vy are absolute already), u = u_abs - u_op
+ *                 with u_op = [v*, g]: at the model's gravity the g input is 0.
+ *   LEVA_PAPER:   x_op = 0, u_op = 0: the states are absolute and the second input
+ *                 is gravity itself (B_g g = -24.34 m/s^2 at g = 9.81).
  */
 #ifndef LEVITATOR_ANALYSIS_H
 #define LEVITATOR_ANALYSIS_H
+
+#include <stdbool.h>
 
 #include "levitator/model.h"
 
@@ -21,11 +30,134 @@ typedef struct LevLinear {
     double B[4][2];     /* (4 x 2) columns: v, g */
     double C[4];        /* (1 x 4) output y */
     double D[2];        /* (1 x 2) */
+    double g;           /* m/s^2, the model's gravity (operating value of the g input) */
     /* For LEVA_PAPER the model is affine, not in deviations: the g input is
      * scaled so that g_in = gravity gives the paper's constant -24.34. */
 } LevLinear;
 
 /* Fill *out with the linearization of the model with parameters p. */
 void leva_linearize(const LevParams *p, LevaVariant variant, LevLinear *out);
+
+/* "correct" or "paper". */
+const char *leva_variant_name(LevaVariant v);
+
+/* Operating point of the linear model in absolute values (see the mapping
+ * above): x_abs = x_op + x, u_abs = u_op + u.  */
+void leva_operating_point(const LevLinear *lin, double x_op[4], double u_op[2]);
+
+/* ---- transfer function, poles, zeros ------------------------------------ */
+
+typedef struct LevaComplex {
+    double re, im;
+} LevaComplex;
+
+/* G(s) = num(s) / den(s), descending powers: num[0] s^num_deg + ... + num[num_deg].
+ * den is monic, den_deg = 4.  Leading numerator coefficients that are zero to
+ * rounding are dropped (num_deg < 4), trailing denominator coefficients that
+ * are zero to rounding are set to exactly 0 (poles at the origin). */
+typedef struct LevaTransfer {
+    int num_deg;
+    int den_deg;
+    double num[5];
+    double den[5];
+} LevaTransfer;
+
+/* Transfer function from input `input` (0 = v, 1 = g) to y, from the state
+ * space by Faddeev-LeVerrier: den = det(sI - A), num = C adj(sI - A) b + D det(sI - A). */
+void leva_transfer(const LevLinear *lin, int input, LevaTransfer *tf);
+
+/* Roots of den (poles) or num (zeros), zero roots exact; complex pairs adjacent,
+ * sorted by real part descending.  Returns the count (<= 4), or -1 if GSL fails. */
+int leva_poles(const LevaTransfer *tf, LevaComplex out[4]);
+int leva_zeros(const LevaTransfer *tf, LevaComplex out[4]);
+
+/* G(j w), w in rad/s. */
+LevaComplex leva_freqresp(const LevaTransfer *tf, double w);
+
+/* ---- ranks --------------------------------------------------------------- */
+
+/* Numerical rank of a row-major rows x cols matrix by SVD: columns scaled to unit
+ * norm (rank is invariant), singular values above 1e-10 * sigma_max count. */
+int leva_rank(const double *M, int rows, int cols);
+
+typedef struct LevaRanks {
+    int controllability;        /* [b Ab A^2b A^3b], b = the v column alone */
+    int controllability_vg;     /* same with both inputs [v, g] (4 x 8) */
+    int observability;          /* [C; CA; CA^2; CA^3] */
+    int output_controllability; /* [CB CAB CA^2B CA^3B D] with B = [v, g] (1 x 10) */
+    int output_controllability_v; /* same for v alone (1 x 5) */
+} LevaRanks;
+void leva_ranks(const LevLinear *lin, LevaRanks *out);
+
+/* ---- frequency response and margins ------------------------------------- */
+
+/* Margins of the open loop G = v -> y under negative unity feedback.  NAN where
+ * not defined (no crossing of |G| = 1, or of phase = -180 deg, in the frequency
+ * range [1e-4, 1e7] rad/s scaled to the poles).  With several crossings, the one
+ * closest to instability is reported. */
+typedef struct LevaMargins {
+    double gain;            /* gain margin, factor 1/|G(j w_pc)| (dB = 20 log10) */
+    double gain_crossover;  /* rad/s, |G| = 1 (where the phase margin is read) */
+    double phase_deg;       /* phase margin, deg, 180 + arg G(j w_gc) in (-180, 180] */
+    double phase_crossover; /* rad/s, arg G = -180 deg (where the gain margin is read) */
+} LevaMargins;
+int leva_margins(const LevaTransfer *tf, LevaMargins *out);
+
+/* Bode data on n log-spaced frequencies in [w_min, w_max] rad/s: magnitude in dB,
+ * phase in degrees, unwrapped (continuous, from the factored form). */
+void leva_bode(const LevaTransfer *tf, double w_min, double w_max, int n,
+               double *w, double *mag_db, double *phase_deg);
+
+/* Frequency range covering the poles and zeros (two decades either side). */
+void leva_freq_range(const LevaTransfer *tf, double *w_min, double *w_max);
+
+/* Phase of G(j w), deg, unwrapped as in leva_bode. */
+double leva_phase_deg(const LevaTransfer *tf, double w);
+
+/* Root locus of 1 + K G(s) = 0: for each of the nK gains K[i], the den_deg roots
+ * of den + K num into poles[i * den_deg ...].  Returns 0, or -1 if GSL fails. */
+int leva_rlocus(const LevaTransfer *tf, const double *K, int nK, LevaComplex *poles);
+
+/* ---- stability verdict --------------------------------------------------- */
+
+typedef enum LevaStability {
+    LEVA_STABLE = 0,        /* every pole in the open left half plane */
+    LEVA_MARGINAL,          /* simple poles on the imaginary axis, the rest stable */
+    LEVA_UNSTABLE           /* a pole in the right half plane, or a repeated one on the axis */
+} LevaStability;
+LevaStability leva_stability(const LevaComplex *poles, int n);
+const char *leva_stability_name(LevaStability s);
+
+/* One sentence on the open loop and on proportional feedback, into buf. */
+void leva_verdict(const LevaTransfer *tf, char *buf, size_t size);
+
+/* ---- exact discretisation and linear simulation -------------------------- */
+
+/* Zero-order-hold discretisation over dt (s): x[k+1] = Phi x[k] + Gam u[k], from
+ * the exponential of the augmented matrix [[A B], [0 0]] dt (GSL). */
+void leva_zoh(const LevLinear *lin, double dt, double Phi[4][4], double Gam[4][2]);
+
+/* A linear simulation in absolute values (see the mapping at the top). */
+typedef struct LevaLinSim {
+    LevLinear lin;
+    double dt;              /* s */
+    double Phi[4][4];       /* (4 x 4) */
+    double Gam[4][2];       /* (4 x 2) */
+    double x_op[4], u_op[2];
+    double x[4];            /* deviation state */
+    double y_min, y_max;    /* m, stops for y when clamp (grille, cap) */
+    bool clamp;             /* stop y at [y_min, y_max] with vy = 0 (inelastic) */
+    double t;               /* s */
+} LevaLinSim;
+
+/* x_abs: initial absolute state [i_a, omega, y, vy].  clamp: keep y inside
+ * [0, tube_length - 2 radius] like the tube does (linear models fall through
+ * the grille otherwise). */
+void leva_linsim_init(LevaLinSim *s, const LevParams *p, LevaVariant variant, double dt,
+                      const double x_abs[4], bool clamp);
+/* Advance dt with v (V) and gravity g (m/s^2) held over the step. */
+void leva_linsim_step(LevaLinSim *s, double v, double g);
+/* Current absolute state [i_a, omega, y, vy]. */
+void leva_linsim_state(const LevaLinSim *s, double x_abs[4]);
 
 #endif

@@ -1,0 +1,53 @@
+/* levitator — figures with PLplot (pngcairo).  Private to the library.
+ *
+ * A figure is a grid of panels; each panel has lines or point series, axes
+ * with units and a legend.  Files are written to PATH.tmp and renamed, so a
+ * failed plot leaves nothing half-written. */
+#ifndef LEVA_PLOT_H
+#define LEVA_PLOT_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "levitator/analysis.h"
+
+enum { LEVA_LINE = 0, LEVA_DASH, LEVA_POINTS };
+
+/* colours (PLplot cmap0 indices after leva_plot_panels sets the palette) */
+enum { LEVA_BLACK = 1, LEVA_BLUE, LEVA_RED, LEVA_GREEN, LEVA_ORANGE, LEVA_PURPLE, LEVA_GREY,
+       LEVA_CYAN, LEVA_N_COLORS };
+
+typedef struct LevaSeries {
+    const double *x, *y;    /* n points; non-finite y break the line */
+    int n;
+    const char *label;      /* NULL: not in the legend */
+    int color;              /* LEVA_BLUE ... */
+    int style;              /* LEVA_LINE, LEVA_DASH, LEVA_POINTS */
+    const char *glyph;      /* LEVA_POINTS: UTF-8 glyph, e.g. "×" */
+} LevaSeries;
+
+typedef struct LevaPanel {
+    const char *title, *xlabel, *ylabel;
+    bool logx;              /* x in natural units, drawn on a log10 axis */
+    bool fixed;             /* use xmin..ymax instead of the data range */
+    double xmin, xmax, ymin, ymax;
+    const LevaSeries *series;
+    int n_series;
+    bool legend_left;       /* legend in the top-left corner (default top-right) */
+} LevaPanel;
+
+/* Draw np panels in a cols x rows grid (row-major) into a width x height PNG.
+ * Returns 0, or -1 with err filled. */
+int leva_plot_panels(const char *path, int width, int height, int cols, int rows,
+                     const char *title, const LevaPanel *p, int np, char *err, size_t err_size);
+
+/* Bode magnitude (dB) and phase (deg) of v -> y, correct and paper variants overlaid
+ * (paper Fig. 12). */
+int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTransfer *paper,
+                   char *err, size_t err_size);
+
+/* Root locus of 1 + K G (paper Fig. 11): the whole plane and a zoom on the slow poles. */
+int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
+                     char *err, size_t err_size);
+
+#endif
