@@ -33,10 +33,12 @@ typedef struct RunArgs {
     const char *sets[MAX_SETS];
     int n_sets;
     bool quiet;
+    int model;              /* 0 nonlinear (3D), 1 linear (correct Jacobian), 2 paper-linear */
 } RunArgs;
 
 static const char RUN_USAGE[] =
-    "usage: levitator run SCENE [--csv FILE|-] [--events FILE] [--set KEY=VALUE]... [--quiet]\n";
+    "usage: levitator run SCENE [--csv FILE|-] [--events FILE] [--set KEY=VALUE]... [--quiet]\n"
+    "                           [--model nonlinear|linear|paper-linear]\n";
 
 /* Returns 0, or LEV_EXIT_USAGE after printing the reason. */
 static int parse_args(int argc, char **argv, RunArgs *a)
@@ -45,7 +47,8 @@ static int parse_args(int argc, char **argv, RunArgs *a)
     for (int k = 1; k < argc; k++) {
         const char *o = argv[k];
         const char *val = k + 1 < argc ? argv[k + 1] : NULL;
-        bool takes = !strcmp(o, "--csv") || !strcmp(o, "--events") || !strcmp(o, "--set");
+        bool takes = !strcmp(o, "--csv") || !strcmp(o, "--events") || !strcmp(o, "--set") ||
+                     !strcmp(o, "--model");
         if (takes && !val) {
             fprintf(stderr, "levitator: run: %s needs a value\n%s", o, RUN_USAGE);
             return LEV_EXIT_USAGE;
@@ -62,6 +65,19 @@ static int parse_args(int argc, char **argv, RunArgs *a)
                 return LEV_EXIT_USAGE;
             }
             a->sets[a->n_sets++] = val;
+            k++;
+        } else if (!strcmp(o, "--model")) {
+            if (!strcmp(val, "nonlinear"))
+                a->model = 0;
+            else if (!strcmp(val, "linear"))
+                a->model = 1;
+            else if (!strcmp(val, "paper-linear"))
+                a->model = 2;
+            else {
+                fprintf(stderr, "levitator: run: --model: '%s' is not one of nonlinear, linear, "
+                                "paper-linear\n", val);
+                return LEV_EXIT_USAGE;
+            }
             k++;
         } else if (!strcmp(o, "--quiet") || !strcmp(o, "-q")) {
             a->quiet = true;
@@ -174,7 +190,9 @@ int lev_cli_run(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
 
     LevRunResult res;
-    int run_rc = lev_run(&m, obs, n_obs, &g_stop, &res, err, sizeof err);
+    int run_rc = a.model == 0 ? lev_run(&m, obs, n_obs, &g_stop, &res, err, sizeof err)
+                              : lev_run_linear(&m, a.model == 2, obs, n_obs, &g_stop, &res, err,
+                                               sizeof err);
     if (run_rc != 0) {
         fprintf(stderr, "levitator: %s\n", err);
         if (csv_on)

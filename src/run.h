@@ -25,6 +25,13 @@ typedef struct LevRunResult {
 int lev_run(const LevModel *m, const LevObserver *obs, int n_obs, volatile int *stop_flag,
             LevRunResult *res, char *err, size_t err_size);
 
+/* The same loop for the linearized models (paper != 0: the paper's eq. 28 variant,
+ * else the correct Jacobian at hover; see levitator/analysis.h for the mapping to
+ * absolute values).  Open-loop inputs only; y is stopped at the grille and the cap
+ * (inelastic), the sphere stays on the axis.  Same return convention as lev_run. */
+int lev_run_linear(const LevModel *m, int paper, const LevObserver *obs, int n_obs,
+                   volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size);
+
 double lev_wall_seconds(void);
 
 #endif
