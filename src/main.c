@@ -10,7 +10,7 @@ static const char USAGE[] =
     "                           [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
     "       levitator analyze SCENE [--json] [--paper] [--bode FILE.png] [--rlocus FILE.png]\n"
     "       levitator identify [FILE.csv] [--json] [--plot FILE.png] [--spinup FILE.png]\n"
-    "                          [--tm S] [--resistance OHM] [--inductance H]\n"
+    "                          [--tm S] [--resistance OHM] [--inductance H] [--intercept]\n"
     "       levitator plot CSV... --out FILE.png [--labels a,b,...]\n"
     "       levitator --help | --version\n"
     "\n"
@@ -36,6 +36,8 @@ int main(int argc, char **argv)
         return lev_cli_run(argc - 1, argv + 1);
     if (!strcmp(cmd, "analyze"))
         return lev_cli_analyze(argc - 1, argv + 1);
+    if (!strcmp(cmd, "identify"))
+        return lev_cli_identify(argc - 1, argv + 1);
     fprintf(stderr, "levitator: unknown command '%s'\n%s", cmd, USAGE);
     return LEV_EXIT_USAGE;
 }

@@ -120,7 +120,7 @@ static void draw_legend(const LevaPanel *p)
         k++;
     }
     PLFLT w, h;
-    PLINT pos = PL_POSITION_TOP | PL_POSITION_INSIDE |
+    PLINT pos = (p->legend_bottom ? PL_POSITION_BOTTOM : PL_POSITION_TOP) | PL_POSITION_INSIDE |
                 (p->legend_left ? PL_POSITION_LEFT : PL_POSITION_RIGHT);
     pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.02, 0.03, 0.08,
              0, LEVA_GREY, 1, 0, 0, k, opt, 0.8, 0.8, 1.6, 0.0, tcol,
@@ -171,7 +171,7 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
     /* margins in pixels, converted to page fractions */
     const double top = 1.0 - (title ? 50.0 : 10.0) / height, left = 0.0, right = 0.99, bottom = 0.0;
     const double cw = (right - left) / cols, ch = (top - bottom) / rows;
-    const double ml = 85.0 / width, mb = 62.0 / height, mt = 34.0 / height;
+    const double ml = 100.0 / width, mb = 62.0 / height, mt = 34.0 / height;
     for (int i = 0; i < np; i++) {
         int cx = i % cols, cy = i / cols;
         double x0 = left + cx * cw, y1 = top - cy * ch;

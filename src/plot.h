@@ -34,6 +34,7 @@ typedef struct LevaPanel {
     const LevaSeries *series;
     int n_series;
     bool legend_left;       /* legend in the top-left corner (default top-right) */
+    bool legend_bottom;     /* legend at the bottom instead of the top */
 } LevaPanel;
 
 /* Draw np panels in a cols x rows grid (row-major) into a width x height PNG.

@@ -160,4 +160,43 @@ void leva_linsim_step(LevaLinSim *s, double v, double g);
 /* Current absolute state [i_a, omega, y, vy]. */
 void leva_linsim_state(const LevaLinSim *s, double x_abs[4]);
 
+/* ---- motor identification (paper Tables 3 and 4, eqs. 16, 22, 24) --------- */
+
+/* A least-squares line y = slope x (+ intercept). */
+typedef struct LevaFit {
+    bool has_intercept;
+    double slope, intercept;    /* intercept 0 for the fit through the origin */
+    double slope_se;            /* standard error of the slope */
+    double intercept_se;        /* standard error of the intercept (0 through the origin) */
+    double rss;                 /* residual sum of squares */
+    double r2;                  /* 1 - rss / sum (y - mean y)^2 (centred, for both fits) */
+} LevaFit;
+
+/* Fit through the origin (gsl_fit_mul) or with an intercept (gsl_fit_linear).
+ * n >= 2 (>= 3 with the intercept).  Returns 0, or -1 if the data are degenerate. */
+int leva_fit_line(const double *x, const double *y, int n, bool intercept, LevaFit *out);
+
+typedef struct LevaMotorId {
+    int n;                      /* data points */
+    double R, L, t_m;           /* ohm, H, s: given */
+    LevaFit kv_origin, kv_affine;  /* back-EMF E_a = k_v w (+ c), V vs rad/s */
+    LevaFit b_origin, b_affine;    /* torque k_T i_a = b w (+ tau_0), N m vs rad/s, k_T = k */
+    bool use_intercept;         /* k and b are the slopes of the fits with an intercept */
+    double k;                   /* V s/rad: kv_origin.slope (or kv_affine.slope) */
+    double b;                   /* N m s: b_origin.slope (or b_affine.slope) */
+    double J;                   /* kg m^2, J = t_m (R b + k^2) / R (paper eq. 16 solved, eq. 24) */
+    /* paper eq. 25 coefficients */
+    double inv_L, R_over_L, k_over_L, k_over_J, b_over_J;
+} LevaMotorId;
+
+/* Identify k, b and J from n rows of armature current i (A), speed w (rad/s)
+ * and back-EMF e (V), with R (ohm), L (H) and the mechanical time constant
+ * t_m (s).  k and b are the slopes through the origin (the model's form: no
+ * back-EMF or torque at rest), or with use_intercept the slopes of the affine
+ * fits (the paper's k_v = 0.0038 and B_m = 1.9e-6 are these).
+ * Returns 0, or -1 with err filled (too few or degenerate rows). */
+int leva_identify_motor(const double *i, const double *w, const double *e, int n, double R,
+                        double L, double t_m, bool use_intercept, LevaMotorId *out, char *err,
+                        size_t err_size);
+
 #endif
