@@ -271,8 +271,8 @@ int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTran
         {px[1], py[1], 1, NULL, LEVA_RED, LEVA_POINTS, "●"},
     };
     LevaPanel pan[2] = {
-        {"Magnitude", "", "|G(jω)| (dB)", true, false, 0, 0, 0, 0, sm, 5, false},
-        {"Phase", "ω (rad/s)", "arg G(jω) (deg)", true, false, 0, 0, 0, 0, sp, 5, false},
+        {"Magnitude", "", "|G(jω)| (dB)", true, false, 0, 0, 0, 0, sm, 5, false, false},
+        {"Phase", "ω (rad/s)", "arg G(jω) (deg)", true, false, 0, 0, 0, 0, sp, 5, false, false},
     };
     return leva_plot_panels(path, 1000, 800, 1, 2, "Bode plot of G(s) = Y(s)/V(s) (cf. paper Fig. 12)",
                             pan, 2, err, err_size);
@@ -345,8 +345,8 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
     snprintf(t1, sizeof t1, "whole locus (%s model)", name);
     snprintf(t2, sizeof t2, "zoom on the slow poles (%s model)", name);
     LevaPanel pan[2] = {
-        {t1, "Re s (1/s)", "Im s (1/s)", false, true, -R, 0.3 * R, -0.8 * R, 0.8 * R, s, 5, true},
-        {t2, "Re s (1/s)", "Im s (1/s)", false, true, -2.0 * zx, zx, -1.5 * zx, 1.5 * zx, s, 5, true},
+        {t1, "Re s (1/s)", "Im s (1/s)", false, true, -R, 0.3 * R, -0.8 * R, 0.8 * R, s, 5, true, false},
+        {t2, "Re s (1/s)", "Im s (1/s)", false, true, -2.0 * zx, zx, -1.5 * zx, 1.5 * zx, s, 5, true, false},
     };
     char title[128];
     snprintf(title, sizeof title, "Root locus of 1 + K G(s), %s model (cf. paper Fig. 11)", name);
