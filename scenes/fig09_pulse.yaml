@@ -7,8 +7,8 @@ dt: 0.001
 input:
   type: pulse
   base: 3.0
-  level: 4.0
+  level: 4.8
   start: 1.0
-  width: 1.0
+  width: 0.8
 output:
   csv_period: 0.01

@@ -11,7 +11,7 @@ static const char USAGE[] =
     "       levitator analyze SCENE [--json] [--paper] [--bode FILE.png] [--rlocus FILE.png]\n"
     "       levitator identify [FILE.csv] [--json] [--plot FILE.png] [--spinup FILE.png]\n"
     "                          [--tm S] [--resistance OHM] [--inductance H] [--intercept]\n"
-    "       levitator plot CSV... --out FILE.png [--labels a,b,...]\n"
+    "       levitator plot CSV... --out FILE.png [--labels a,b,...] [--title TEXT]\n"
     "       levitator --help | --version\n"
     "\n"
     "Simulates a pneumatic levitator (DC motor, fan, 2 g sphere in a tube) in 3D.\n"
@@ -38,6 +38,8 @@ int main(int argc, char **argv)
         return lev_cli_analyze(argc - 1, argv + 1);
     if (!strcmp(cmd, "identify"))
         return lev_cli_identify(argc - 1, argv + 1);
+    if (!strcmp(cmd, "plot"))
+        return lev_cli_plot(argc - 1, argv + 1);
     fprintf(stderr, "levitator: unknown command '%s'\n%s", cmd, USAGE);
     return LEV_EXIT_USAGE;
 }

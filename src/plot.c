@@ -169,9 +169,9 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
     pladv(0);
     plschr(0.0, 0.9);
     /* margins in pixels, converted to page fractions */
-    const double top = 1.0 - (title ? 50.0 : 10.0) / height, left = 0.0, right = 0.99, bottom = 0.0;
+    const double top = 1.0 - (title ? 58.0 : 10.0) / height, left = 0.0, right = 0.99, bottom = 0.0;
     const double cw = (right - left) / cols, ch = (top - bottom) / rows;
-    const double ml = 100.0 / width, mb = 62.0 / height, mt = 34.0 / height;
+    const double ml = 100.0 / width, mb = 72.0 / height, mt = 34.0 / height;
     for (int i = 0; i < np; i++) {
         int cx = i % cols, cy = i / cols;
         double x0 = left + cx * cw, y1 = top - cy * ch;
@@ -205,7 +205,7 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
         plwind(0.0, 1.0, 0.0, 1.0);
         plcol0(LEVA_BLACK);
         plschr(0.0, 1.1);
-        plptex(0.5, 1.0 - 28.0 / height, 1.0, 0.0, 0.5, title);
+        plptex(0.5, 1.0 - 24.0 / height, 1.0, 0.0, 0.5, title);
     }
     plend();
     free(bx);
