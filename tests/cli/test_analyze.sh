@@ -1,0 +1,94 @@
+#!/bin/sh
+# levitator analyze / identify / plot / run --model: exit codes, JSON contract,
+# numbers checked against closed forms computed here (python3).
+. "$(dirname "$0")/lib.sh"
+SCENE=scenes/fig09_pulse.yaml
+PY=python3
+
+expect_exit analyze_json_ok 0 "$LEV" analyze "$SCENE" --json
+cp "$TMP/out" "$TMP/correct.json"
+expect_exit analyze_paper_json_ok 0 "$LEV" analyze "$SCENE" --json --paper
+cp "$TMP/out" "$TMP/paper.json"
+
+# every contract key (SPEC section 6), valid JSON, no NaN
+check_keys='
+import json, sys, math
+d = json.load(open(sys.argv[1]), parse_constant=lambda c: sys.exit("non-JSON constant " + c))
+for k in ("omega", "i_a", "v"): assert isinstance(d["equilibrium"][k], float), k
+for k, shape in (("A", (4, 4)), ("B", (4, 2)), ("C", (1, 4)), ("D", (1, 2))):
+    assert len(d[k]) == shape[0] and all(len(r) == shape[1] for r in d[k]), k
+assert isinstance(d["tf"]["num"], list) and len(d["tf"]["den"]) == 5
+for r in d["poles"] + d["zeros"]: assert set(r) >= {"re", "im"}
+for k in ("controllability", "observability", "output_controllability"): assert isinstance(d["rank"][k], int), k
+for k in ("gain", "gain_crossover", "phase_deg", "phase_crossover"): assert k in d["margins"], k
+'
+if $PY -c "$check_keys" "$TMP/correct.json" 2>"$TMP/pyerr" && $PY -c "$check_keys" "$TMP/paper.json" 2>>"$TMP/pyerr"; then
+    pass analyze_json_contract_keys
+else
+    fail analyze_json_contract_keys "$(cat "$TMP/pyerr")"
+fi
+
+# closed forms: w* = sqrt(g m / C), num = (1/L)(k/J)(2 C w*/m) with the paper preset
+if $PY - "$TMP/correct.json" "$TMP/paper.json" <<'PYEOF' 2>"$TMP/pyerr"
+import json, sys, math
+c = json.load(open(sys.argv[1])); p = json.load(open(sys.argv[2]))
+L = 1e-3; R = 5.8; k = 3.8e-3; J = k / 4810.12; b = 2.3 * J; m = 0.002; C = 4.12e-5 * m; g = 9.81
+w = math.sqrt(g * m / C)
+assert abs(c["equilibrium"]["omega"] - w) < 1e-9 * w
+assert abs(c["equilibrium"]["v"] - (R * b * w / k + k * w)) < 1e-9
+num = (1 / L) * (k / J) * (2 * C * w / m)
+assert len(c["tf"]["num"]) == 1 and abs(c["tf"]["num"][0] - num) < 1e-9 * num
+assert c["rank"] == {**c["rank"], "controllability": 4, "observability": 4, "output_controllability": 1}
+assert c["margins"]["gain"] is None and c["margins"]["phase_crossover"] is None
+assert c["margins"]["phase_deg"] < 0
+assert abs(p["tf"]["num"][0] - 166430) < 10
+assert p["margins"]["gain"] > 1 and p["margins"]["phase_deg"] > 0
+assert [r["re"] for r in c["poles"]][:2] == [0, 0]
+PYEOF
+then pass analyze_json_closed_forms; else fail analyze_json_closed_forms "$(cat "$TMP/pyerr")"; fi
+
+expect_exit analyze_text_ok 0 "$LEV" analyze "$SCENE"
+expect_grep analyze_text_names_paper_slope '419.9' "$TMP/out"
+expect_grep analyze_text_names_damping '11.2295' "$TMP/out"
+expect_grep analyze_text_verdict 'Verdict, correct: open loop unstable' "$TMP/out"
+
+expect_exit analyze_missing_scene 2 "$LEV" analyze "$TMP/nope.yaml"
+expect_exit analyze_bad_set 2 "$LEV" analyze "$SCENE" --set motor.resistance=abc
+expect_grep analyze_bad_set_names_key 'motor.resistance' "$TMP/err"
+expect_exit analyze_bad_option 2 "$LEV" analyze "$SCENE" --bogus
+
+expect_exit analyze_plots 0 "$LEV" analyze "$SCENE" --bode "$TMP/bode.png" --rlocus "$TMP/rl.png"
+if [ "$(head -c 4 "$TMP/bode.png" | od -An -c | tr -d ' ')" = "211PNG" ] && [ -s "$TMP/rl.png" ] \
+   && [ ! -e "$TMP/bode.png.tmp" ]; then pass analyze_plots_png; else fail analyze_plots_png; fi
+
+# identify: the fit through the origin is sum(w e) / sum(w^2) of the shipped table
+expect_exit identify_json_ok 0 "$LEV" identify --json
+if $PY - "$TMP/out" data/paper_motor.csv <<'PYEOF' 2>"$TMP/pyerr"
+import json, sys, csv
+d = json.load(open(sys.argv[1]))
+rows = [r for r in csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith("#"))]
+w = [float(r["speed"]) for r in rows]; e = [float(r["back_emf"]) for r in rows]
+kv = sum(a * b for a, b in zip(w, e)) / sum(a * a for a in w)
+assert abs(d["kv_origin"]["slope"] - kv) < 1e-12 * kv, (d["kv_origin"]["slope"], kv)
+assert abs(d["k"] - kv) < 1e-12 * kv and d["n"] == len(rows) == 9
+PYEOF
+then pass identify_json_normal_equation; else fail identify_json_normal_equation "$(cat "$TMP/pyerr")"; fi
+expect_exit identify_text_ok 0 "$LEV" identify --intercept
+expect_grep identify_scene_fragment 'viscous_friction:' "$TMP/out"
+printf 'voltage,current,speed,back_emf\n1,0.1,100,0.3\n2,0.2,abc,0.6\n' >"$TMP/bad.csv"
+expect_exit identify_bad_csv 2 "$LEV" identify "$TMP/bad.csv"
+expect_grep identify_bad_csv_message "bad.csv:3: speed:" "$TMP/err"
+printf 'voltage,current,back_emf\n1,0.1,0.3\n' >"$TMP/nocol.csv"
+expect_exit identify_missing_column 2 "$LEV" identify "$TMP/nocol.csv"
+expect_exit identify_plots 0 "$LEV" identify --plot "$TMP/fit.png" --spinup "$TMP/spin.png"
+
+# run --model linear|paper-linear: same CSV columns; plot overlays them
+expect_exit run_linear_ok 0 "$LEV" run "$SCENE" --model linear --csv "$TMP/lin.csv" --quiet
+expect_exit run_paper_linear_ok 0 "$LEV" run "$SCENE" --model paper-linear --csv "$TMP/pl.csv" --quiet
+if head -n 1 "$TMP/lin.csv" | grep -q '^t,v,i_a,omega,y,vy'; then pass run_linear_columns; else fail run_linear_columns; fi
+expect_exit run_bad_model 2 "$LEV" run "$SCENE" --model quadratic
+expect_exit plot_ok 0 "$LEV" plot "$TMP/lin.csv" "$TMP/pl.csv" --out "$TMP/runs.png" --labels a,b
+if [ -s "$TMP/runs.png" ]; then pass plot_png; else fail plot_png; fi
+expect_exit plot_no_out 2 "$LEV" plot "$TMP/lin.csv"
+expect_exit plot_bad_csv 2 "$LEV" plot "$TMP/bad.csv" --out "$TMP/x.png"
+if [ ! -e "$TMP/x.png" ]; then pass plot_bad_csv_no_file; else fail plot_bad_csv_no_file; fi
