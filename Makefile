@@ -68,10 +68,39 @@ demo: $(BUILD)/levitator
 test: $(BUILD)/levitator $(TEST_BIN)
 	@sh tests/run.sh $(BUILD)
 
+# Figures of the paper, regenerated from the equations (issue 4).
+FIG = renders/figures
+figures: $(BUILD)/levitator
+	@mkdir -p $(FIG) $(BUILD)/figures
+	$(BUILD)/levitator identify --intercept --plot $(FIG)/fig04_06_motor_fits.png \
+	    --spinup $(FIG)/fig05_motor_spinup.png >/dev/null
+	$(BUILD)/levitator analyze scenes/fig09_pulse.yaml --bode $(FIG)/fig12_bode.png \
+	    --rlocus $(FIG)/fig11_rlocus_correct.png >/dev/null
+	$(BUILD)/levitator analyze scenes/fig09_pulse.yaml --paper \
+	    --rlocus $(FIG)/fig11_rlocus_paper.png >/dev/null
+	@for s in fig09_pulse fig10_pulse_train; do \
+	    for m in nonlinear linear paper-linear; do \
+	        $(BUILD)/levitator run scenes/$$s.yaml --model $$m --quiet \
+	            --csv $(BUILD)/figures/$$s-$$m.csv || exit 1; \
+	    done; \
+	done
+	$(BUILD)/levitator plot $(BUILD)/figures/fig09_pulse-nonlinear.csv \
+	    $(BUILD)/figures/fig09_pulse-linear.csv $(BUILD)/figures/fig09_pulse-paper-linear.csv \
+	    --labels "nonlinear (3D),linear (Jacobian at hover),paper linear (eq. 28)" \
+	    --title "Single pulse: nonlinear vs linear models (cf. paper Fig. 9)" \
+	    --out $(FIG)/fig09_pulse.png
+	$(BUILD)/levitator plot $(BUILD)/figures/fig10_pulse_train-nonlinear.csv \
+	    $(BUILD)/figures/fig10_pulse_train-linear.csv \
+	    $(BUILD)/figures/fig10_pulse_train-paper-linear.csv \
+	    --labels "nonlinear (3D),linear (Jacobian at hover),paper linear (eq. 28)" \
+	    --title "Pulse train: nonlinear vs linear models (cf. paper Fig. 10)" \
+	    --out $(FIG)/fig10_pulse_train.png
+	@echo "figures: wrote $(FIG)/*.png"
+
 bench: $(BUILD)/levitator
 	@sh bench/run.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD)
 
-.PHONY: all deps demo test bench clean
+.PHONY: all deps demo test bench clean figures
