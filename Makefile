@@ -97,7 +97,12 @@ figures: $(BUILD)/levitator
 	    --out $(FIG)/fig10_pulse_train.png
 	@echo "figures: wrote $(FIG)/*.png"
 
-bench: $(BUILD)/levitator
+$(BUILD)/bench_%: bench/bench_%.c $(BUILD)/liblevitator.a $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+
+BENCH_BIN = $(patsubst bench/%.c,$(BUILD)/%,$(wildcard bench/bench_*.c))
+bench: $(BUILD)/levitator $(BENCH_BIN)
 	@sh bench/run.sh $(BUILD)
 
 clean:

@@ -133,18 +133,18 @@ static const KeyRow ROWS[] = {
 
     CHOICE("input.type", "constant|steps|pulse|pulse_train|ramp|sine|csv|pid|state_feedback",
            set_input_type, 0u),
-    NUMA("input.volts", input.volts),
+    HOVER("input.volts", input.volts, input.volts_hover),
     PAIRS("input.steps", input.steps, input.n_steps, "[t, V]", F_T_STRICT),
-    NUMA("input.base", input.base),
-    NUMA("input.level", input.level),
+    HOVER("input.base", input.base, input.base_hover),
+    HOVER("input.level", input.level, input.level_hover),
     NUM("input.start", input.start, GE0),
     NUM("input.width", input.width, GE0),
     PAIRS("input.train", input.train, input.n_train, "[duration, V]", F_T_POSITIVE),
     BOOL("input.repeat", input.repeat),
-    NUMA("input.from", input.from),
-    NUMA("input.to", input.to),
+    HOVER("input.from", input.from, input.from_hover),
+    HOVER("input.to", input.to, input.to_hover),
     NUM("input.duration", input.duration, GE0),
-    NUMA("input.offset", input.offset),
+    HOVER("input.offset", input.offset, input.offset_hover),
     NUMA("input.amplitude", input.amplitude),
     NUM("input.frequency", input.frequency, GE0),          /* Hz */
     NUMA("input.phase", input.phase),                      /* rad */
@@ -457,12 +457,15 @@ static int set_numlist(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t 
 {
     char b[80];
     if (n->type != YAML_SEQUENCE_NODE)
-        return vfail(c, n, r->name, "must be a list of %d to %d numbers (got %s)", r->nmin, r->nmax,
-                     got(n, b, sizeof b));
+        return vfail(c, n, r->name, "must be a list of %d %s %d numbers (got %s)", r->nmin,
+                     r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, got(n, b, sizeof b));
     int count = (int)(n->data.sequence.items.top - n->data.sequence.items.start);
     if (count < r->nmin || count > r->nmax)
-        return vfail(c, n, r->name, "must have %d to %d entries (got %d)", r->nmin, r->nmax, count);
-    double v[16];
+        return vfail(c, n, r->name, "must have %d %s %d entries (got %d)", r->nmin,
+                     r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, count);
+    double v[16];   /* nmax <= 16 for every K_NUMLIST row */
+    if (count > 16)
+        return vfail(c, n, r->name, "too many entries (got %d)", count);
     for (int i = 0; i < count; i++) {
         yaml_node_t *e = yaml_document_get_node(d, n->data.sequence.items.start[i]);
         if (get_num(c, r, e, "a number", &v[i]) < 0)
@@ -666,6 +669,8 @@ static int apply(Ctx *c, yaml_document_t *d, const char *key, yaml_node_t *key_n
     if (ri >= 0)
         return set_row(c, (size_t)ri, d, v);
     if (is_section(key)) {
+        if (is_null(v))
+            return 0;   /* "motor:" with every key commented out */
         if (v->type != YAML_MAPPING_NODE) {
             char b[80];
             return vfail(c, v, key, "must be a mapping of %s.* keys (got %s)", key, got(v, b, sizeof b));
@@ -778,6 +783,12 @@ static int apply_override(Ctx *c, const char *ov, bool only_preset)
 {
     char key[256];
     const char *value = NULL;
+    if (only_preset) {
+        /* malformed overrides are reported in their turn, after the file's keys */
+        const char *a = ov + strspn(ov, " \t");
+        if (strncmp(a, "preset", 6) != 0 || a[6 + strspn(a + 6, " \t")] != '=')
+            return 0;
+    }
     if (split_override(c, ov, key, sizeof key, &value) < 0)
         return -1;
     bool preset = !strcmp(key, "preset");
@@ -900,16 +911,26 @@ static int cross_checks(Ctx *c)
 static int resolve_hover(Ctx *c)
 {
     LevModel *m = c->m;
-    if (!m->init.omega_hover && !m->init.i_a_hover)
-        return 0;
-    if (!(m->p.C > 0))
-        return xfail(c, m->init.omega_hover ? row("initial.omega") : row("initial.i_a"),
-                     "hover needs fan.thrust_coeff > 0 (got %g)", m->p.C);
-    LevEquilibrium e = lev_equilibrium(&m->p);  /* w* = sqrt(g m / C), i* = b w* / k */
-    if (m->init.omega_hover)
-        m->init.omega = e.omega;
-    if (m->init.i_a_hover)
-        m->init.i_a = e.i_a;
+    LevInputSpec *in = &m->input;
+    struct { bool flag; double *dst; const char *key; int what; } hv[] = {
+        {m->init.omega_hover, &m->init.omega, "initial.omega", 0},
+        {m->init.i_a_hover, &m->init.i_a, "initial.i_a", 1},
+        {in->volts_hover, &in->volts, "input.volts", 2},
+        {in->base_hover, &in->base, "input.base", 2},
+        {in->level_hover, &in->level, "input.level", 2},
+        {in->from_hover, &in->from, "input.from", 2},
+        {in->to_hover, &in->to, "input.to", 2},
+        {in->offset_hover, &in->offset, "input.offset", 2},
+    };
+    int n = (int)(sizeof hv / sizeof hv[0]);
+    LevEquilibrium e = lev_equilibrium(&m->p);  /* w* = sqrt(g m / C), i* = b w* / k, v* */
+    for (int k = 0; k < n; k++) {
+        if (!hv[k].flag)
+            continue;
+        if (!(m->p.C > 0))
+            return xfail(c, row(hv[k].key), "hover needs fan.thrust_coeff > 0 (got %g)", m->p.C);
+        *hv[k].dst = hv[k].what == 0 ? e.omega : hv[k].what == 1 ? e.i_a : e.v;
+    }
     return 0;
 }
 
@@ -1044,8 +1065,10 @@ static int load_text(Ctx *c, const char *text, size_t len, const char *const *ov
                 rc = apply_preset(c, &ROWS[row("preset")], yaml_document_get_node(&doc, p->value));
         }
     }
+    c->in_set = true;
     for (int i = 0; rc == 0 && i < n_ov; i++)
         rc = apply_override(c, ov[i], true);
+    c->in_set = false;
     /* 2. every key of the file */
     if (rc == 0 && map)
         rc = walk_mapping(c, &doc, root, NULL);
@@ -1067,8 +1090,7 @@ static int load_text(Ctx *c, const char *text, size_t len, const char *const *ov
 static int load_common(const char *name, const char *dir, const char *text, size_t len,
                        const char *const *ov, int n_ov, LevModel *out, char *err, size_t err_size)
 {
-    static Ctx zero;
-    Ctx *c = malloc(sizeof *c);
+    Ctx *c = calloc(1, sizeof *c);
     if (err && err_size)
         err[0] = '\0';
     lev_model_default(out);
@@ -1078,7 +1100,6 @@ static int load_common(const char *name, const char *dir, const char *text, size
             snprintf(err, err_size, "%s: out of memory", name);
         return -1;
     }
-    *c = zero;
     c->m = out;
     c->name = name;
     c->dir = dir;
@@ -1156,4 +1177,50 @@ int levs_scene_load(const char *path, const char *const *overrides, int n_overri
     free(dir);
     free(text);
     return rc;
+}
+
+void levs_keys_print(FILE *f)
+{
+    for (size_t i = 0; i < N_ROWS; i++) {
+        const KeyRow *r = &ROWS[i];
+        char what[200], cl[200];
+        switch (r->kind) {
+        case K_PRESET:
+            snprintf(what, sizeof what, "%s (applied first)", choice_list(r->choices, cl, sizeof cl));
+            break;
+        case K_NUM:
+        case K_INT: {
+            char rb[120];
+            const char *range = range_text(r, -INFINITY, rb, sizeof rb);  /* -inf is outside every range but ANY */
+            const char *type = r->kind == K_INT ? "integer" : "number";
+            if (r->kind == K_INT && r->choices)
+                snprintf(what, sizeof what, "integer: %s", choice_list(r->choices, cl, sizeof cl));
+            else
+                snprintf(what, sizeof what, "%s%s%s%s", type, (r->flags & F_HOVER) ? " or hover" : "",
+                         range ? ", " : "", range ? range + strlen("must be ") : "");
+            break;
+        }
+        case K_U64:
+            snprintf(what, sizeof what, "integer >= 0");
+            break;
+        case K_BOOL:
+            snprintf(what, sizeof what, "true or false");
+            break;
+        case K_CHOICE:
+            snprintf(what, sizeof what, "%s%s", choice_list(r->choices, cl, sizeof cl),
+                     (r->flags & F_BOOL_ALIAS) ? " (true, false alias the first, last)" : "");
+            break;
+        case K_PATH:
+            snprintf(what, sizeof what, "file name, relative to the scene's folder");
+            break;
+        case K_PAIRS:
+            snprintf(what, sizeof what, "list of %s pairs", r->choices);
+            break;
+        case K_NUMLIST:
+            snprintf(what, sizeof what, "list of %d %s %d numbers >= %g", r->nmin,
+                     r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
+            break;
+        }
+        fprintf(f, "%-24s %s\n", r->name, what);
+    }
 }

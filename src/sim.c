@@ -6,8 +6,8 @@
  *      (input at t, saturated to [0, v_max], current limit) -- s->v;
  *   2. the motor is advanced exactly: omega at t, t + h/2 and t + h;
  *   3. forces on the body: thrust C omega^2 averaged over the step (Simpson),
- *      drag -B |v| v at the mid-step velocity, the lateral disturbance; gravity
- *      is the world's;
+ *      drag -B |v| v at the mid-step velocity (implicit midpoint, closed form),
+ *      the lateral disturbance; gravity is the world's;
  *   4. collisions (grille, wall, cap) -> contact joints; dWorldStep; joints emptied;
  *   5. the voltage for the next step is computed at t + h.
  *
@@ -18,6 +18,7 @@
  * (step 3). ODE's X runs half a step ahead along the velocity; it is what the
  * contacts see (the offset h/2 |V| vanishes at rest and as dt -> 0). */
 #include "levitator/sim.h"
+#include "levitator/control.h"
 
 #include "input.h"
 #include "motor.h"
@@ -68,7 +69,19 @@ struct LevState {
     double f_dist[2];      /* N, (x, z) */
     double next_redraw;    /* s */
     /* the y of the centre is reported at X - h/2 V (see the header comment) */
+    LevController *ctrl;   /* closed loop (input.type pid, state_feedback), else NULL */
 };
+
+/* The reported centre (m) and height y (m): ODE's position taken half a step
+ * back along the velocity (see the header comment). */
+static double reported_centre(const LevModel *m, const LevState *s, double c[3])
+{
+    const dReal *X = dBodyGetPosition(s->body);
+    const dReal *V = dBodyGetLinearVel(s->body);
+    for (int k = 0; k < 3; k++)
+        c[k] = X[k] - 0.5 * m->dt * V[k];
+    return c[1] - m->p.radius;
+}
 
 static void ode_init_once(void)
 {
@@ -90,28 +103,40 @@ static double sat(double v, double lo, double hi, bool *hit)
 static void choose_voltage(const LevModel *m, LevState *s)
 {
     double t = (double)s->n * m->dt;
-    /* Evaluate breakpoints a hair after t so that n*dt rounding never delays a
-     * step that is due at this very time (signals are right-continuous). */
-    s->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
+    if (s->ctrl) {
+        /* the controller sees the true state (its sensor model adds the rest)
+         * and the voltage applied over the step that just ended */
+        double c[3];
+        double y = reported_centre(m, s, c);
+        double truth[4] = {s->x[0], s->x[1], y, dBodyGetLinearVel(s->body)[1]};
+        s->v_cmd = levc_command(s->ctrl, m, t, truth, s->v);
+    } else {
+        /* Evaluate breakpoints a hair after t so that n*dt rounding never delays a
+         * step that is due at this very time (signals are right-continuous). */
+        s->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
+    }
     double v = sat(s->v_cmd, 0.0, m->p.v_max, &s->sat_voltage);
     s->v = lev_motor_current_limit(&s->zoh, m->p.i_max, s->x, v, &s->sat_current);
 }
 
 LevState *lev_state_create(const LevModel *m, char *err, size_t err_size)
 {
-    if (lev_input_is_closed_loop(&m->input)) {
-        snprintf(err, err_size, "%s: input.type: closed-loop control is not part of this build",
-                 m->source);
-        return NULL;
-    }
     LevState *s = calloc(1, sizeof *s);
     if (!s) {
         snprintf(err, err_size, "sim: out of memory");
         return NULL;
     }
+    if (lev_input_is_closed_loop(&m->input)) {
+        s->ctrl = levc_create(m, err, err_size);
+        if (!s->ctrl) {
+            free(s);
+            return NULL;
+        }
+    }
     if (lev_motor_zoh(&m->p, m->dt, &s->zoh) != 0) {
         snprintf(err, err_size, "%s: motor: cannot discretize the motor at dt = %g s", m->source,
                  m->dt);
+        levc_destroy(s->ctrl);
         free(s);
         return NULL;
     }
@@ -140,6 +165,12 @@ LevState *lev_state_create(const LevModel *m, char *err, size_t err_size)
     s->x[0] = m->init.i_a;
     s->x[1] = m->init.omega;
 
+    /* contacts at t = 0: the walls the sphere starts touching */
+    for (int k = 0; k < N_WALLS; k++) {
+        dContactGeom cg;
+        if (dCollide(s->sphere, s->walls[k], 1, &cg, (int)sizeof cg) == 1)
+            s->contact_bits |= 1u << k;
+    }
     s->dt = m->dt;
     s->rng = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(s->rng, (unsigned long)m->seed);
@@ -158,6 +189,7 @@ void lev_state_destroy(LevState *s)
     dGeomDestroy(s->sphere);
     dWorldDestroy(s->world); /* destroys the body */
     gsl_rng_free(s->rng);
+    levc_destroy(s->ctrl);
     free(s);
 }
 
@@ -273,24 +305,30 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
     double thrust = p->C * (w0 * w0 + 4.0 * wm * wm + w1 * w1) / 6.0;
     update_disturbance(m, s, t);
     const dReal *V = dBodyGetLinearVel(s->body);
-    /* Drag -B |v| v at the mid-step velocity, predicted from the free-flight
-     * acceleration at t (contacts, which the predictor does not know, only act
-     * when the sphere is nearly at rest, where the drag vanishes). */
-    double speed0 = sqrt(V[0] * V[0] + V[1] * V[1] + V[2] * V[2]);
-    double a0[3] = {
-        (s->f_dist[0] - p->B * speed0 * V[0]) / p->m,
-        (thrust - p->B * speed0 * V[1]) / p->m - p->g,
-        (s->f_dist[1] - p->B * speed0 * V[2]) / p->m,
-    };
-    double vm[3] = {V[0] + 0.5 * h * a0[0], V[1] + 0.5 * h * a0[1], V[2] + 0.5 * h * a0[2]};
-    double speed = sqrt(vm[0] * vm[0] + vm[1] * vm[1] + vm[2] * vm[2]);
-    dBodyAddForce(s->body, s->f_dist[0] - p->B * speed * vm[0], thrust - p->B * speed * vm[1],
-                  s->f_dist[1] - p->B * speed * vm[2]);
+    /* Drag -B |u| u at the mid-step velocity u, implicit midpoint rule:
+     *   u = W - (h / 2m) B |u| u,   W = V + (h/2) (f / m + g_vec)
+     * so u is parallel to W and |u| (1 + c |u|) = |W| with c = h B / (2 m):
+     *   |u| = 2 |W| / (1 + sqrt(1 + 4 c |W|))
+     * Second order, and stable for any B and dt. Contacts are not in W; they
+     * act only when the sphere is nearly at rest against a wall, where the drag
+     * vanishes. */
+    double f[3] = {s->f_dist[0], thrust, s->f_dist[1]};         /* N, without drag */
+    double W[3] = {V[0] + 0.5 * h * f[0] / p->m, V[1] + 0.5 * h * (f[1] / p->m - p->g),
+                   V[2] + 0.5 * h * f[2] / p->m};
+    double wn = sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]);
+    double cdr = h * p->B / (2.0 * p->m);
+    double un = wn > 0.0 ? 2.0 * wn / (1.0 + sqrt(1.0 + 4.0 * cdr * wn)) : 0.0;
+    double scale = wn > 0.0 ? un / wn : 0.0;                   /* u = scale W */
+    double F[3];
+    for (int k = 0; k < 3; k++)
+        F[k] = f[k] - p->B * un * scale * W[k];
+    dBodyAddForce(s->body, F[0], F[1], F[2]);
+    const double speed0 = sqrt(V[0] * V[0] + V[1] * V[1] + V[2] * V[2]);
+    const double a_free[3] = {F[0] / p->m, F[1] / p->m - p->g, F[2] / p->m};
 
     /* 4. contacts, step, joints emptied. The margin covers this step's travel:
      * |V| h plus what the forces can add, doubled, plus 0.1 mm. */
-    double a_free[3] = {a0[0], a0[1], a0[2]};
-    double amag = sqrt(a0[0] * a0[0] + a0[1] * a0[1] + a0[2] * a0[2]);
+    double amag = sqrt(a_free[0] * a_free[0] + a_free[1] * a_free[1] + a_free[2] * a_free[2]);
     double margin = 2.0 * h * (speed0 + h * amag) + 1e-4;
     dGeomSphereSetRadius(s->sphere, p->radius + margin);
     s->joined = 0;
@@ -330,24 +368,19 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
 
 void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
 {
-    const LevParams *p = &m->p;
-    const dReal *X = dBodyGetPosition(s->body);
     const dReal *V = dBodyGetLinearVel(s->body);
     const dReal *q = dBodyGetQuaternion(s->body);
-    const double half = 0.5 * m->dt;
     memset(out, 0, sizeof *out);
     out->t = (double)s->n * m->dt;
     out->v = s->v;
     out->v_cmd = s->v_cmd;
     out->i_a = s->x[0];
     out->omega = s->x[1];
-    for (int k = 0; k < 3; k++) {
-        out->pos[k] = X[k] - half * V[k];
+    out->y = reported_centre(m, s, out->pos);
+    for (int k = 0; k < 3; k++)
         out->vel[k] = V[k];
-    }
     for (int k = 0; k < 4; k++)
         out->quat[k] = q[k];
-    out->y = out->pos[1] - p->radius;
     out->vy = V[1];
     out->fan_angle = s->fan_angle;
     out->radial = hypot(out->pos[0], out->pos[2]);
@@ -361,6 +394,8 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
     out->setpoint = out->y_meas = out->u = NAN;
     for (int k = 0; k < 4; k++)
         out->xhat[k] = NAN;
+    if (s->ctrl)
+        levc_report(s->ctrl, out);
 }
 
 double lev_time(const LevState *s) { return (double)s->n * s->dt; }
