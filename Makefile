@@ -28,7 +28,9 @@ CFLAGS_ALL = $(WARN) $(OPT) $(SAN) -ffp-contract=off -fno-fast-math -Iinclude -I
 LDLIBS_ALL = $(PKG_LIBS) -lpthread -lm $(LDLIBS)
 
 LIB_SRC  = $(filter-out src/main.c,$(wildcard src/*.c))
-LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
+SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
+GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
+LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 HDRS     = $(wildcard include/levitator/*.h src/*.h tests/*.h)
@@ -44,6 +46,15 @@ $(DEPS_STAMP):
 
 # ---- build ------------------------------------------------------------------
 $(BUILD)/obj/%.o: src/%.c $(HDRS) | $(DEPS_STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -c $< -o $@
+
+# GLSL sources embedded into the library (the binary needs no shaders/ at run time).
+$(BUILD)/gen/shaders.c: $(SHADERS) shaders/embed.sh
+	@mkdir -p $(dir $@)
+	sh shaders/embed.sh $@ $(SHADERS)
+
+$(GEN_OBJ): $(BUILD)/gen/shaders.c src/render_shaders.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 

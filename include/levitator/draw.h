@@ -7,6 +7,9 @@
 
 #include <stdbool.h>
 
+#include "levitator/model.h"
+#include "levitator/sim.h"
+
 #define LEV_HISTORY_MAX 1024   /* strip-chart samples the frame can carry */
 
 typedef struct LevDrawFrame {
@@ -34,5 +37,30 @@ typedef struct LevDrawFrame {
     /* camera: "split", "track", "wide" (render.camera) */
     char camera[32];
 } LevDrawFrame;
+
+/* Fill the geometry, HUD values and camera of *f from the model and one
+ * sample (pure data, no GL).  Leaves the strip chart empty (n_history = 0,
+ * history_window = LEV_HISTORY_WINDOW): see lev_draw_history_fill. */
+#define LEV_HISTORY_WINDOW 5.0   /* s */
+void lev_draw_frame_fill(const LevModel *m, const LevSample *s, LevDrawFrame *f);
+
+/* A ring of recent (t, y, v) samples for the strip chart.  Push every sample;
+ * it keeps at most one sample per window / (LEV_HISTORY_MAX - 2) seconds
+ * (the newest one always), so LEV_HISTORY_MAX covers the whole window. */
+typedef struct LevDrawHistory {
+    double window;                 /* s */
+    double spacing;                /* s, minimum time between kept samples */
+    int head;                      /* index of the newest sample */
+    int n;                         /* samples held */
+    double t[LEV_HISTORY_MAX];     /* s */
+    double y[LEV_HISTORY_MAX];     /* m */
+    double v[LEV_HISTORY_MAX];     /* V */
+} LevDrawHistory;
+
+void lev_draw_history_init(LevDrawHistory *h, double window_s);
+void lev_draw_history_push(LevDrawHistory *h, double t, double y, double v);
+/* Copy the samples within the window before the newest one into f (oldest
+ * first) and set f->history_window. */
+void lev_draw_history_fill(const LevDrawHistory *h, LevDrawFrame *f);
 
 #endif

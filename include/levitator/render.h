@@ -1,0 +1,114 @@
+/* levitator — off-screen rendering, PNG and video output.  Prefix: levr_
+ *
+ * Three stages (as in MuJoCo's mjv/mjr): physics fills a LevDrawFrame
+ * (draw.h, pure data), levr_draw() turns it into pixels with GL 3.3+ core
+ * (OSMesa now, behind src/gl_context.h), levr_pixels() hands them out.
+ * Nothing here includes or reads ODE.
+ *
+ * Images are RGBA8, top row first, alpha 255.
+ */
+#ifndef LEVITATOR_RENDER_H
+#define LEVITATOR_RENDER_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "levitator/draw.h"
+#include "levitator/model.h"
+#include "levitator/sim.h"
+
+/* ---- renderer -------------------------------------------------------------- */
+
+typedef struct LevRenderer LevRenderer;
+
+/* Create a renderer of spec->width x spec->height px with spec->msaa samples
+ * (0/1 = none, 2 or 4).  Owns its GL context, FBOs and the HUD font.
+ * NULL with err filled on failure. */
+LevRenderer *levr_create(const LevRenderSpec *spec, char *err, size_t err_size);
+
+/* Draw one frame.  Returns 0, or -1 on a GL error (see levr_last_error). */
+int levr_draw(LevRenderer *r, const LevDrawFrame *f);
+
+/* The last frame's pixels, RGBA8, top row first, valid until the next
+ * levr_draw or levr_destroy.  *w and *h (may be NULL) receive the size. */
+const uint8_t *levr_pixels(const LevRenderer *r, int *w, int *h);
+
+/* Message of the last failure of levr_draw ("" if none). */
+const char *levr_last_error(const LevRenderer *r);
+
+void levr_destroy(LevRenderer *r);
+
+/* Views of a layout: camera "split" has LEVR_VIEW_WHOLE (left) and
+ * LEVR_VIEW_CLOSEUP (right); "track" only the close-up; "wide" only the
+ * whole rig. */
+enum { LEVR_VIEW_WHOLE = 0, LEVR_VIEW_CLOSEUP = 1 };
+
+/* Project the world point xyz (m) through the camera of `view` as levr_draw
+ * would for frame f.  *px, *py: image pixel coordinates (x to the right, y
+ * down from the top row, pixel centres at k + 0.5).  Returns 0, or -1 when
+ * the layout has no such view or the point is behind the camera. */
+int levr_project(const LevRenderer *r, const LevDrawFrame *f, int view,
+                 const double xyz[3], double *px, double *py);
+
+/* ---- PNG ------------------------------------------------------------------- */
+
+/* Write an RGBA8 image (top row first) to path atomically: a temp file in
+ * the same folder, renamed into place.  0, or -1 with err filled. */
+int levr_png_write(const char *path, const uint8_t *rgba, int w, int h,
+                   char *err, size_t err_size);
+
+/* Read any PNG as RGBA8 (top row first).  The caller frees *rgba.
+ * 0, or -1 with err filled. */
+int levr_png_read(const char *path, uint8_t **rgba, int *w, int *h,
+                  char *err, size_t err_size);
+
+/* ---- video ----------------------------------------------------------------- */
+
+/* H.264 MP4 writer (libx264, yuv420p, time base 1/fps).  Frames are encoded
+ * by a worker thread fed through a small bounded queue, so encoding overlaps
+ * rendering; memory stays flat.  Writes to a temp file in the folder of path
+ * and renames it at levr_video_close. */
+typedef struct LevrVideo LevrVideo;
+
+/* Width and height must be even.  NULL with err filled on failure. */
+LevrVideo *levr_video_open(const char *path, int width, int height, double fps,
+                           char *err, size_t err_size);
+/* Queue one RGBA8 frame (top row first; copied, may block while the queue
+ * is full).  0, or -1 with err filled if the encoder failed. */
+int levr_video_push(LevrVideo *v, const uint8_t *rgba, char *err, size_t err_size);
+/* Flush, write the trailer, rename into place and free.  0 or -1. */
+int levr_video_close(LevrVideo *v, char *err, size_t err_size);
+/* Stop, remove the temp file and free (no output). */
+void levr_video_abort(LevrVideo *v);
+
+/* ---- recorder: the renderer as an observer of a run ------------------------ */
+
+typedef struct LevRecordOptions {
+    const char *video_path;        /* NULL: none */
+    const char *frames_dir;        /* NULL: none; frame_000000.png ... at render.fps */
+    int n_snapshots;
+    const double *snapshot_t;      /* s */
+    const char *const *snapshot_path;
+    bool quiet;                    /* no progress bar (also off when stderr is not a tty) */
+} LevRecordOptions;
+
+typedef struct LevRecorder LevRecorder;
+
+/* Validates options against the model (even size for video, fps > 0,
+ * snapshot times within [0, duration], writable folders); on error returns
+ * NULL, fills err and sets *usage_error = true when it is the user's fault
+ * (exit 2), false for a runtime failure (exit 1).  Creates no file on error.
+ * The model must outlive the recorder. */
+LevRecorder *levr_recorder_create(const LevModel *m, const LevRecordOptions *o,
+                                  bool *usage_error, char *err, size_t err_size);
+/* Called with the sample at t = 0 and after every step.  Renders a frame when
+ * t reaches the next frame time (k / fps) or a snapshot time (first sample
+ * with t >= T - dt/2).  Returns 0 or -1 (err filled). */
+int levr_recorder_observe(LevRecorder *rec, const LevSample *s, char *err, size_t err_size);
+/* Flush the video, rename outputs into place.  0 or -1. */
+int levr_recorder_finish(LevRecorder *rec, char *err, size_t err_size);
+/* Free; removes unfinished temp outputs. */
+void levr_recorder_destroy(LevRecorder *rec);
+
+#endif
