@@ -9,5 +9,6 @@
 #define LEV_EXIT_USAGE   2
 
 int lev_cli_run(int argc, char **argv);       /* levitator run SCENE ...      (src/cli_run.c) */
+int lev_cli_imgdiff(int argc, char **argv);   /* levitator imgdiff A B ...    (src/cli_imgdiff.c) */
 
 #endif

@@ -10,6 +10,7 @@ static const char USAGE[] =
     "                           [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
     "       levitator analyze SCENE [--json] [--paper]\n"
     "       levitator identify [FILE.csv] [--json]\n"
+    "       levitator imgdiff A.png B.png [--min-psnr DB] [--diff OUT.png]\n"
     "       levitator --help | --version\n"
     "\n"
     "Simulates a pneumatic levitator (DC motor, fan, 2 g sphere in a tube) in 3D.\n"
@@ -32,6 +33,8 @@ int main(int argc, char **argv)
     }
     if (!strcmp(cmd, "run"))
         return lev_cli_run(argc - 1, argv + 1);
+    if (!strcmp(cmd, "imgdiff"))
+        return lev_cli_imgdiff(argc - 1, argv + 1);
     fprintf(stderr, "levitator: unknown command '%s'\n%s", cmd, USAGE);
     return LEV_EXIT_USAGE;
 }
