@@ -1148,7 +1148,7 @@ static void overlay(LevRenderer *r, const Layout *L, const LevDrawFrame *f)
         double ax, ay, bx, by;
         if (project(wh, a, &ax, &ay) == 0 && project(wh, b, &bx, &by) == 0) {
             double top = r->h - ay, bot = r->h - by;
-            Rgba c = {1, 1, 1, 0.55f};
+            Rgba c = {0.45f, 0.75f, 1.0f, 0.7f};   /* not neutral: tests look for white */
             ui_rect(r, ax, top, 1.5, bot - top, c);
             ui_rect(r, ax - 4, top, 5.5, 1.5, c);
             ui_rect(r, ax - 4, bot - 1.5, 5.5, 1.5, c);

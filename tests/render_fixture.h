@@ -1,0 +1,39 @@
+/* Hand-built frames for the GL tests: no physics involved. */
+#ifndef LEV_TEST_RENDER_FIXTURE_H
+#define LEV_TEST_RENDER_FIXTURE_H
+
+#include "levitator/render.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* The paper preset's geometry, the sphere's lowest point at height y (m),
+ * centred unless x != 0, with a plausible HUD and a short history. */
+static inline void fixture_frame(LevDrawFrame *f, double y, double x, const char *camera)
+{
+    LevModel m;
+    lev_model_default(&m);
+    LevSample s;
+    memset(&s, 0, sizeof s);
+    s.t = 2.5;
+    s.v = 3.2075;
+    s.omega = 487.96;
+    s.y = y;
+    s.pos[0] = x;
+    s.pos[1] = y + m.p.radius;
+    s.quat[0] = 1;
+    s.fan_angle = 0.7;
+    s.setpoint = NAN;
+    lev_draw_frame_fill(&m, &s, f);
+    snprintf(f->camera, sizeof f->camera, "%s", camera);
+    static LevDrawHistory h;
+    lev_draw_history_init(&h, 5.0);
+    for (int k = 0; k <= 250; k++) {
+        double t = 0.01 * k;
+        lev_draw_history_push(&h, t, y * t / 2.5, 3.0 + 0.5 * sin(3 * t));
+    }
+    lev_draw_history_fill(&h, f);
+}
+
+#endif
