@@ -82,7 +82,19 @@ test: $(BUILD)/levitator $(TEST_BIN)
 bench: $(BUILD)/levitator
 	@sh bench/run.sh $(BUILD)
 
+# Regenerate the golden images of tests/test_render_golden.c (check them with
+# the image viewer before committing; note the Mesa version in tests/golden/README.md).
+golden: $(BUILD)/tests/test_render_golden
+	$(BUILD)/tests/test_render_golden --write tests/golden
+
+# Renderer benchmark: frames/s at 640x480 4x MSAA, 10 s 30 fps video wall time.
+$(BUILD)/bench_render: bench/render.c $(BUILD)/liblevitator.a $(HDRS)
+	$(CC) $(CFLAGS_ALL) -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+
+bench-render: $(BUILD)/bench_render
+	$(BUILD)/bench_render
+
 clean:
 	rm -rf $(BUILD)
 
-.PHONY: all deps demo test bench clean
+.PHONY: all deps demo test bench bench-render golden clean

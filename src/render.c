@@ -480,8 +480,8 @@ LevRenderer *levr_create(const LevRenderSpec *spec, char *err, size_t err_size)
     r->uu.atlas = glGetUniformLocation(r->prog_ui, "u_atlas");
     r->uu.textured = glGetUniformLocation(r->prog_ui, "u_textured");
 
-    int small = r->h / 40 > 9 ? r->h / 40 : 9;
-    int large = r->h / 27 > 11 ? r->h / 27 : 11;
+    int small = r->h / 40 > 8 ? r->h / 40 : 8;
+    int large = r->h / 27 > 9 ? r->h / 27 : 9;
     if (levr_font_load(&r->font[0], LEVR_FONT_PATH, small, err, err_size) != 0 ||
         levr_font_load(&r->font[1], LEVR_FONT_PATH, large, err, err_size) != 0) {
         levr_destroy(r);
@@ -1092,7 +1092,10 @@ static void overlay_chart(LevRenderer *r, const Layout *L, const LevDrawFrame *f
     ui_text(r, 0, px1 + 4, py1 + sm->ascent * 0.4, 0, C_V, "0");
     double ty = y + 4 + sm->ascent;
     double tx = px0 + ui_text(r, 0, px0, ty, 0, C_Y, "height (mm)") + 14;
-    tx += ui_text(r, 0, tx, ty, 0, C_V, "voltage (V)") + 14;
+    if (tx + levr_font_width(sm, "voltage (V)") < px1 + rm)
+        tx += ui_text(r, 0, tx, ty, 0, C_V, "voltage (V)") + 14;
+    else
+        tx = px1 + rm;
     char last[32];
     snprintf(last, sizeof last, "last %.0f s", win);
     if (tx + levr_font_width(sm, last) < px1)
