@@ -28,7 +28,9 @@ CFLAGS_ALL = $(WARN) $(OPT) $(SAN) -ffp-contract=off -fno-fast-math -Iinclude -I
 LDLIBS_ALL = $(PKG_LIBS) -lpthread -lm $(LDLIBS)
 
 LIB_SRC  = $(filter-out src/main.c,$(wildcard src/*.c))
-LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
+SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
+GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
+LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 HDRS     = $(wildcard include/levitator/*.h src/*.h tests/*.h)
@@ -44,6 +46,15 @@ $(DEPS_STAMP):
 
 # ---- build ------------------------------------------------------------------
 $(BUILD)/obj/%.o: src/%.c $(HDRS) | $(DEPS_STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -c $< -o $@
+
+# GLSL sources embedded into the library (the binary needs no shaders/ at run time).
+$(BUILD)/gen/shaders.c: $(SHADERS) shaders/embed.sh
+	@mkdir -p $(dir $@)
+	sh shaders/embed.sh $@ $(SHADERS)
+
+$(GEN_OBJ): $(BUILD)/gen/shaders.c src/render_shaders.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
@@ -105,7 +116,19 @@ BENCH_BIN = $(patsubst bench/%.c,$(BUILD)/%,$(wildcard bench/bench_*.c))
 bench: $(BUILD)/levitator $(BENCH_BIN)
 	@sh bench/run.sh $(BUILD)
 
+# Regenerate the golden images of tests/test_render_golden.c (check them with
+# the image viewer before committing; note the Mesa version in tests/golden/README.md).
+golden: $(BUILD)/tests/test_render_golden
+	$(BUILD)/tests/test_render_golden --write tests/golden
+
+# Renderer benchmark: frames/s at 640x480 4x MSAA, 10 s 30 fps video wall time.
+$(BUILD)/bench_render: bench/render.c $(BUILD)/liblevitator.a $(HDRS)
+	$(CC) $(CFLAGS_ALL) -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+
+bench-render: $(BUILD)/bench_render
+	$(BUILD)/bench_render
+
 clean:
 	rm -rf $(BUILD)
 
-.PHONY: all deps demo test bench clean figures
+.PHONY: all deps demo test bench bench-render golden clean figures

@@ -21,5 +21,6 @@ int lev_cli_plot(int argc, char **argv);      /* levitator plot CSV... --out  (s
  * lev_model_free).  Returns 0, or -1 with the loader's message in err. */
 int lev_cli_load_scene(const char *path, const char *const *sets, int n_sets, LevModel *m,
                        char *err, size_t err_size);
+int lev_cli_imgdiff(int argc, char **argv);   /* levitator imgdiff A B ...    (src/cli_imgdiff.c) */
 
 #endif
