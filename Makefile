@@ -70,29 +70,32 @@ test: $(BUILD)/levitator $(TEST_BIN)
 
 # Figures of the paper, regenerated from the equations (issue 4).
 FIG = renders/figures
+# The paper's linear model (eq. 28) needs 0.0346 omega > 24.34, omega > 703 rad/s,
+# v > 4.62 V to lift the sphere: at these pulses (3.0-3.55 V) it stays on the grille.
+FIG_LABELS = nonlinear (3D),linear (Jacobian),paper eq. 28 (lifts > 4.62 V)
 figures: $(BUILD)/levitator
 	@mkdir -p $(FIG) $(BUILD)/figures
 	$(BUILD)/levitator identify --intercept --plot $(FIG)/fig04_06_motor_fits.png \
 	    --spinup $(FIG)/fig05_motor_spinup.png >/dev/null
-	$(BUILD)/levitator analyze scenes/fig09_pulse.yaml --bode $(FIG)/fig12_bode.png \
+	$(BUILD)/levitator analyze scenes/paper_pulse.yaml --bode $(FIG)/fig12_bode.png \
 	    --rlocus $(FIG)/fig11_rlocus_correct.png >/dev/null
-	$(BUILD)/levitator analyze scenes/fig09_pulse.yaml --paper \
+	$(BUILD)/levitator analyze scenes/paper_pulse.yaml --paper \
 	    --rlocus $(FIG)/fig11_rlocus_paper.png >/dev/null
-	@for s in fig09_pulse fig10_pulse_train; do \
+	@for s in paper_pulse paper_pulse_train; do \
 	    for m in nonlinear linear paper-linear; do \
-	        $(BUILD)/levitator run scenes/$$s.yaml --model $$m --quiet \
+	        $(BUILD)/levitator run scenes/$$s.yaml --model $$m --quiet --set output.csv_period=0.01 \
 	            --csv $(BUILD)/figures/$$s-$$m.csv || exit 1; \
 	    done; \
 	done
-	$(BUILD)/levitator plot $(BUILD)/figures/fig09_pulse-nonlinear.csv \
-	    $(BUILD)/figures/fig09_pulse-linear.csv $(BUILD)/figures/fig09_pulse-paper-linear.csv \
-	    --labels "nonlinear (3D),linear (Jacobian at hover),paper linear (eq. 28)" \
+	$(BUILD)/levitator plot $(BUILD)/figures/paper_pulse-nonlinear.csv \
+	    $(BUILD)/figures/paper_pulse-linear.csv $(BUILD)/figures/paper_pulse-paper-linear.csv \
+	    --labels "$(FIG_LABELS)" \
 	    --title "Single pulse: nonlinear vs linear models (cf. paper Fig. 9)" \
 	    --out $(FIG)/fig09_pulse.png
-	$(BUILD)/levitator plot $(BUILD)/figures/fig10_pulse_train-nonlinear.csv \
-	    $(BUILD)/figures/fig10_pulse_train-linear.csv \
-	    $(BUILD)/figures/fig10_pulse_train-paper-linear.csv \
-	    --labels "nonlinear (3D),linear (Jacobian at hover),paper linear (eq. 28)" \
+	$(BUILD)/levitator plot $(BUILD)/figures/paper_pulse_train-nonlinear.csv \
+	    $(BUILD)/figures/paper_pulse_train-linear.csv \
+	    $(BUILD)/figures/paper_pulse_train-paper-linear.csv \
+	    --labels "$(FIG_LABELS)" \
 	    --title "Pulse train: nonlinear vs linear models (cf. paper Fig. 10)" \
 	    --out $(FIG)/fig10_pulse_train.png
 	@echo "figures: wrote $(FIG)/*.png"

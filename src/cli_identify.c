@@ -114,9 +114,8 @@ static int plot_spinup(const char *path, const LevaMotorId *id, char *err, size_
         {tmx, tmy, 2, NULL, LEVA_GREY, LEVA_DASH, NULL},
         {t_63, tl, 2, NULL, LEVA_GREY, LEVA_LINE, NULL},
     };
-    LevaPanel pan = {"Motor speed after a 0 → 9 V step", "t (s)", "ω (rad/s)", false, false,
-                     0, 0, 0, 0, s, 5, false, false};
-    pan.legend_bottom = true;
+    LevaPanel pan = {.title = "Motor speed after a 0 → 9 V step", .xlabel = "t (s)",
+                     .ylabel = "ω (rad/s)", .series = s, .n_series = 5, .legend_bottom = true};
     return leva_plot_panels(path, 1000, 600, 1, 1, "DC motor spin-up transient (cf. paper Fig. 5)",
                             &pan, 1, err, n);
 }
@@ -160,10 +159,10 @@ static int plot_fits(const char *path, const LevaMotorId *id, const double *w, c
         {lx, t1, 2, b1, LEVA_GREEN, LEVA_DASH, NULL},
     };
     LevaPanel pan[2] = {
-        {"Back-EMF vs speed (cf. paper Fig. 4)", "ω (rad/s)", "E_a (V)", false, false, 0, 0, 0, 0,
-         s1, 3, true, false},
-        {"Torque vs speed (cf. paper Fig. 6)", "ω (rad/s)", "τ = k_T i_a (mN m)", false, false, 0,
-         0, 0, 0, s2, 3, true, false},
+        {.title = "Back-EMF vs speed (cf. paper Fig. 4)", .xlabel = "ω (rad/s)",
+         .ylabel = "E_a (V)", .series = s1, .n_series = 3, .legend_left = true},
+        {.title = "Torque vs speed (cf. paper Fig. 6)", .xlabel = "ω (rad/s)",
+         .ylabel = "τ = k_T i_a (mN m)", .series = s2, .n_series = 3, .legend_left = true},
     };
     int rc = leva_plot_panels(path, 1200, 560, 2, 1, "Motor identification by least squares", pan,
                               2, err, esz);

@@ -100,12 +100,17 @@ int lev_cli_plot(int argc, char **argv)
                 s[p][i] = (LevaSeries){col[i][0], col[i][p + 1], t[i].n_rows,
                                        p == 0 ? lab[i] : NULL, colors[i],
                                        i % 2 ? LEVA_DASH : LEVA_LINE, NULL};
+        /* the height (the panel that matters) gets the most room */
+        const double TOP = 1.0 - (title ? 62.0 : 12.0) / 1100.0;
         LevaPanel pan[3] = {
-            {"Sphere height", "", "y (m)", false, false, 0, 0, 0, 0, s[0], n, true, false},
-            {"Applied voltage", "", "v (V)", false, false, 0, 0, 0, 0, s[1], n, true, false},
-            {"Fan speed", "t (s)", "ω (rad/s)", false, false, 0, 0, 0, 0, s[2], n, true, false},
+            {.title = "Sphere height", .ylabel = "y (m)", .series = s[0], .n_series = n,
+             .cell = {0.0, 0.99, 0.52, TOP}},
+            {.title = "Applied voltage", .ylabel = "v (V)", .series = s[1], .n_series = n,
+             .cell = {0.0, 0.99, 0.26, 0.52}},
+            {.title = "Fan speed", .xlabel = "t (s)", .ylabel = "ω (rad/s)", .series = s[2],
+             .n_series = n, .cell = {0.0, 0.99, 0.0, 0.26}},
         };
-        if (leva_plot_panels(out, 1000, 1000, 1, 3, title, pan, 3, err, sizeof err) != 0) {
+        if (leva_plot_panels(out, 1000, 1100, 1, 3, title, pan, 3, err, sizeof err) != 0) {
             fprintf(stderr, "plot: %s\n", err);
             rc = LEV_EXIT_RUNTIME;
         }

@@ -11,7 +11,8 @@
 
 #include "levitator/analysis.h"
 
-enum { LEVA_LINE = 0, LEVA_DASH, LEVA_POINTS };
+/* LEVA_NOTE: a text line in the legend only (no data, n = 0, x = y = NULL). */
+enum { LEVA_LINE = 0, LEVA_DASH, LEVA_POINTS, LEVA_NOTE };
 
 /* colours (PLplot cmap0 indices after leva_plot_panels sets the palette) */
 enum { LEVA_BLACK = 1, LEVA_BLUE, LEVA_RED, LEVA_GREEN, LEVA_ORANGE, LEVA_PURPLE, LEVA_GREY,
@@ -22,7 +23,7 @@ typedef struct LevaSeries {
     int n;
     const char *label;      /* NULL: not in the legend */
     int color;              /* LEVA_BLUE ... */
-    int style;              /* LEVA_LINE, LEVA_DASH, LEVA_POINTS */
+    int style;              /* LEVA_LINE, LEVA_DASH, LEVA_POINTS, LEVA_NOTE */
     const char *glyph;      /* LEVA_POINTS: UTF-8 glyph, e.g. "×" */
 } LevaSeries;
 
@@ -33,11 +34,20 @@ typedef struct LevaPanel {
     double xmin, xmax, ymin, ymax;
     const LevaSeries *series;
     int n_series;
-    bool legend_left;       /* legend in the top-left corner (default top-right) */
-    bool legend_bottom;     /* legend at the bottom instead of the top */
+    /* The legend goes into the inside corner where it covers the fewest data
+     * (line samples and points); if every corner covers some and the range is
+     * not fixed, the y range grows at the top to make room.  These two only
+     * choose the corner tried first (default top-right): */
+    bool legend_left;
+    bool legend_bottom;
+    bool equal_aspect;      /* same units per pixel on both axes (root locus) */
+    bool text_only;         /* no axes: only the legend's lines (notes), top-left */
+    double cell[4];         /* page fractions x0, x1, y0, y1 of the panel's cell;
+                             * all 0: the grid position */
 } LevaPanel;
 
-/* Draw np panels in a cols x rows grid (row-major) into a width x height PNG.
+/* Draw np panels in a cols x rows grid (row-major, or each panel's cell) into a
+ * width x height PNG.
  * Returns 0, or -1 with err filled. */
 int leva_plot_panels(const char *path, int width, int height, int cols, int rows,
                      const char *title, const LevaPanel *p, int np, char *err, size_t err_size);
@@ -47,7 +57,10 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
 int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTransfer *paper,
                    char *err, size_t err_size);
 
-/* Root locus of 1 + K G (paper Fig. 11): the whole plane and a zoom on the slow poles. */
+/* Root locus of 1 + K G (paper Fig. 11): a large panel on the slow poles and the
+ * branches leaving the origin (equal scales), a small one with the whole plane
+ * (the fast electrical pole) and the zoom region boxed, and notes: the poles, the
+ * imaginary-axis crossing (gain margin) or that no K > 0 stabilises. */
 int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
                      char *err, size_t err_size);
 
