@@ -301,10 +301,10 @@ static void text_report(const LevModel *m, const Report *c, const Report *p)
            c->tf.num[c->tf.num_deg]);
 }
 
-static void usage(void)
+static void usage(FILE *f)
 {
     fputs("usage: levitator analyze SCENE [--json] [--paper] [--bode FILE.png] "
-          "[--rlocus FILE.png] [--set KEY=VALUE]...\n", stderr);
+          "[--rlocus FILE.png] [--set KEY=VALUE]...\n", f);
 }
 
 int lev_cli_analyze(int argc, char **argv)
@@ -326,28 +326,40 @@ int lev_cli_analyze(int argc, char **argv)
         else if (!strcmp(a, "--set") && i + 1 < argc && n_sets < 64)
             sets[n_sets++] = argv[++i];
         else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage();
+            usage(stdout);
             return LEV_EXIT_OK;
         } else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr, "levitator: analyze: unknown or incomplete option '%s'\n", a);
-            usage();
+            usage(stderr);
             return LEV_EXIT_USAGE;
         } else if (!scene)
             scene = a;
         else {
             fprintf(stderr, "levitator: analyze: unexpected argument '%s'\n", a);
-            usage();
+            usage(stderr);
             return LEV_EXIT_USAGE;
         }
     }
     if (!scene) {
-        usage();
+        usage(stderr);
         return LEV_EXIT_USAGE;
     }
     LevModel m;
     char err[1024];
     if (lev_cli_load_scene(scene, (const char *const *)sets, n_sets, &m, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
+        return LEV_EXIT_USAGE;
+    }
+    if (!(m.p.C > 0.0) || !(m.p.g >= 0.0)) {
+        /* no hover: omega* = sqrt(g m / C) needs C > 0 (the loader allows C = 0 for a
+         * fan that does not lift, e.g. free fall) */
+        if (!(m.p.C > 0.0))
+            fprintf(stderr, "%s: fan.thrust_coeff: must be > 0 to linearize at hover (got %g)\n",
+                    scene, m.p.C);
+        else
+            fprintf(stderr, "%s: gravity: must be >= 0 to linearize at hover (got %g)\n", scene,
+                    m.p.g);
+        lev_model_free(&m);
         return LEV_EXIT_USAGE;
     }
     Report rc, rp;

@@ -2,7 +2,7 @@
 # levitator analyze / identify / plot / run --model: exit codes, JSON contract,
 # numbers checked against closed forms computed here (python3).
 . "$(dirname "$0")/lib.sh"
-SCENE=scenes/fig09_pulse.yaml
+SCENE=scenes/paper_pulse.yaml
 PY=python3
 
 expect_exit analyze_json_ok 0 "$LEV" analyze "$SCENE" --json
@@ -56,6 +56,11 @@ expect_exit analyze_missing_scene 2 "$LEV" analyze "$TMP/nope.yaml"
 expect_exit analyze_bad_set 2 "$LEV" analyze "$SCENE" --set motor.resistance=abc
 expect_grep analyze_bad_set_names_key 'motor.resistance' "$TMP/err"
 expect_exit analyze_bad_option 2 "$LEV" analyze "$SCENE" --bogus
+expect_exit analyze_no_hover 2 "$LEV" analyze "$SCENE" --set fan.thrust_coeff=0
+expect_grep analyze_no_hover_names_key 'paper_pulse.yaml: fan.thrust_coeff:' "$TMP/err"
+expect_exit analyze_help 0 "$LEV" analyze --help
+expect_exit identify_missing_file 2 "$LEV" identify "$TMP/nope.csv"
+expect_grep identify_missing_file_names_it 'nope.csv' "$TMP/err"
 
 expect_exit analyze_plots 0 "$LEV" analyze "$SCENE" --bode "$TMP/bode.png" --rlocus "$TMP/rl.png"
 if [ "$(head -c 4 "$TMP/bode.png" | od -An -c | tr -d ' ')" = "211PNG" ] && [ -s "$TMP/rl.png" ] \
