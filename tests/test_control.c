@@ -226,6 +226,131 @@ static void test_metrics_refuses_degenerate(void **state)
     assert_true(isnan(sm.settling_time));
 }
 
+/* ---- streaming metrics against the array version ------------------------------ */
+
+static void metrics_equal(const LevStepMetrics *a, const LevStepMetrics *b)
+{
+    const double va[] = {a->t0, a->y0, a->y1, a->rise_time, a->overshoot, a->settling_time,
+                         a->sse, a->rms, a->sat_fraction};
+    const double vb[] = {b->t0, b->y0, b->y1, b->rise_time, b->overshoot, b->settling_time,
+                         b->sse, b->rms, b->sat_fraction};
+    for (size_t i = 0; i < sizeof va / sizeof va[0]; i++) {
+        if (isnan(va[i]) || isnan(vb[i]))
+            assert_true(isnan(va[i]) && isnan(vb[i]));
+        else
+            assert_true(fabs(va[i] - vb[i]) <= 1e-12 * fmax(1.0, fabs(va[i])));
+    }
+}
+
+/* closed-form responses: first order, underdamped second order (overshoot,
+ * several band exits), a response that never settles (a slow ramp) */
+static double closed_form(int kind, double s)
+{
+    switch (kind) {
+    case 0: return 1.0 - exp(-s / 0.4);
+    case 1: return so(s, NULL);
+    default: return 0.2 * s;
+    }
+}
+
+static void test_stream_matches_array(void **state)
+{
+    (void)state;
+    const double h = 1e-3, W = 3.0, t0 = 1.5;
+    int n = (int)lround(W / h) + 1;
+    double *t = malloc(sizeof(double) * (size_t)n), *y = malloc(sizeof(double) * (size_t)n);
+    bool *sat = malloc(sizeof(bool) * (size_t)n);
+    const double steps[2][2] = {{0.2, 0.5}, {0.6, 0.35}};
+    for (int kind = 0; kind < 3; kind++)
+        for (int dir = 0; dir < 2; dir++) {
+            double y0 = steps[dir][0], y1 = steps[dir][1];
+            for (int i = 0; i < n; i++) {
+                t[i] = t0 + 0.004 + i * h;   /* the window starts a little after the step */
+                y[i] = y0 + (y1 - y0) * closed_form(kind, t[i] - t0);
+                sat[i] = (i / 37) % 3 == 0;
+            }
+            LevStepMetrics a, b;
+            assert_int_equal(levc_step_metrics(t, y, sat, n, t0, y0, y1, &a), 0);
+            LevcStepStream st;
+            levc_stream_init(&st, t0, y0, y1, t[0], t[n - 1]);
+            for (int i = 0; i < n; i++)
+                levc_stream_add(&st, t[i], y[i], sat[i]);
+            assert_int_equal(levc_stream_result(&st, &b), 0);
+            metrics_equal(&a, &b);
+            if (kind == 1) {   /* and both are the closed-form overshoot */
+                double os = 100.0 * exp(-M_PI * Z2 / sqrt(1.0 - Z2 * Z2));
+                assert_true(fabs(b.overshoot - os) < 0.01);
+            }
+            if (kind == 2)
+                assert_true(isnan(b.settling_time));
+        }
+    /* degenerate: one sample, or no step */
+    LevcStepStream st;
+    LevStepMetrics b;
+    levc_stream_init(&st, 0.0, 0.0, 1.0, 0.0, 1.0);
+    levc_stream_add(&st, 0.0, 0.0, false);
+    assert_int_equal(levc_stream_result(&st, &b), -1);
+    levc_stream_init(&st, 0.0, 1.0, 1.0, 0.0, 1.0);
+    levc_stream_add(&st, 0.0, 0.0, false);
+    levc_stream_add(&st, 1.0, 0.0, false);
+    assert_int_equal(levc_stream_result(&st, &b), -1);
+    free(t); free(y); free(sat);
+}
+
+/* The schedule observer on a run-like signal (t = j dt): each step's window
+ * cut out here by hand and given to levc_step_metrics gives the same numbers. */
+static void test_metrics_schedule(void **state)
+{
+    (void)state;
+    LevModel m;
+    lev_model_default(&m);
+    m.dt = 1e-3;
+    m.duration = 9.0;
+    m.init.y = 0.1;
+    /* 0.1 -> 0.4 at 0.5 s, no step at 3 s, 0.4 -> 0.25 at 6 s */
+    LevPair sp[3] = {{0.5, 0.4}, {3.0, 0.4}, {6.0, 0.25}};
+    m.input.setpoints = sp;
+    m.input.n_setpoints = 3;
+    char err[256];
+    LevcMetrics *mm = levc_metrics_create(&m, err, sizeof err);
+    assert_non_null(mm);
+    assert_int_equal(levc_metrics_steps(mm), 3);
+    long N = lround(m.duration / m.dt);
+    double *t = malloc(sizeof(double) * (size_t)(N + 1)), *y = malloc(sizeof(double) * (size_t)(N + 1));
+    bool *sat = malloc(sizeof(bool) * (size_t)(N + 1));
+    for (long j = 0; j <= N; j++) {
+        t[j] = (double)j * m.dt;
+        double yy = 0.1;
+        if (t[j] >= 0.5)
+            yy = 0.1 + 0.3 * so(t[j] - 0.5, NULL);
+        if (t[j] >= 6.0)
+            yy = 0.4 - 0.15 * (1.0 - exp(-(t[j] - 6.0) / 0.3));
+        y[j] = yy;
+        sat[j] = j % 5 == 0;
+        levc_metrics_add(mm, t[j], y[j], sat[j]);
+    }
+    /* windows by index: [500, 3000) for step 1, [6000, N] for step 3 */
+    LevStepMetrics a, b;
+    assert_int_equal(levc_step_metrics(t + 500, y + 500, sat + 500, 2500, 0.5, 0.1, 0.4, &a), 0);
+    assert_int_equal(levc_metrics_get(mm, 0, &b), 0);
+    metrics_equal(&a, &b);
+    assert_int_equal(levc_metrics_get(mm, 1, &b), -1);        /* 0.4 -> 0.4: not a step */
+    assert_int_equal(levc_step_metrics(t + 6000, y + 6000, sat + 6000, (int)(N + 1 - 6000), 6.0,
+                                       0.4, 0.25, &a), 0);
+    assert_int_equal(levc_metrics_get(mm, 2, &b), 0);
+    metrics_equal(&a, &b);
+    assert_true(fabs(b.rise_time - 0.3 * log(9.0)) < 1e-3);   /* first order, tau 0.3 s */
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    assert_int_equal(levc_metrics_write(mm, f), 2);
+    fclose(f);
+    assert_non_null(strstr(buf, "control: step 2 at 6.000 s: 0.4000 -> 0.2500 m: rise"));
+    free(buf);
+    levc_metrics_destroy(mm);
+    free(t); free(y); free(sat);
+}
+
 static void test_setpoint_schedule(void **state)
 {
     (void)state;
@@ -372,6 +497,37 @@ static void test_design_errors(void **state)
     assert_non_null(strstr(err, "input.q"));
 }
 
+/* travel of the paper's sphere: 1.0 - 2 * 0.025 = 0.95 m, for both controllers */
+static void test_setpoints_outside_travel(void **state)
+{
+    (void)state;
+    char err[256];
+    for (int pid = 0; pid < 2; pid++) {
+        const double bad[] = {1.2, -0.01, 0.951}, good[] = {0.0, 0.95};
+        for (int i = 0; i < 5; i++) {
+            LevModel m;
+            sf_model(&m, 5);
+            if (pid)
+                m.input.type = LEV_INPUT_PID;
+            LevPair sp[2] = {{0.0, 0.3}, {1.0, i < 3 ? bad[i] : good[i - 3]}};
+            m.input.setpoints = sp;
+            m.input.n_setpoints = 2;
+            err[0] = '\0';
+            LevController *c = levc_create(&m, err, sizeof err);
+            if (i < 3) {
+                assert_null(c);
+                char want[128];
+                snprintf(want, sizeof want, "input.setpoints: height %g m is outside the tube's "
+                         "travel [0, 0.95] m", bad[i]);
+                assert_non_null(strstr(err, want));
+            } else {
+                assert_non_null(c);
+                levc_destroy(c);
+            }
+        }
+    }
+}
+
 static void test_observer_poles_placed(void **state)
 {
     (void)state;
@@ -417,6 +573,86 @@ static void test_observer_poles_placed(void **state)
         for (int i = 0; i < 3; i++)
             assert_true(fabs(om[i] - pow(cm[i], 2.5)) < 1e-6);
     }
+}
+
+/* Overshoot (%) of the design model's closed loop (perfect state, no
+ * saturation) for a unit reference step, with set-point weight b, simulated
+ * here from Ad, Bd, K in the b form u = -K_w w - K_y (y - b r) - K_v vy - K_z z.
+ * y_out (if not NULL) gets y at samples 0 .. n-1. */
+static double design_step(const LevcDesign *d, double b, double *y_out, int n)
+{
+    double x[4] = {0.0, 0.0, 0.0, 0.0}, peak = 0.0;
+    for (int k = 0; k < n; k++) {
+        if (y_out)
+            y_out[k] = x[1];
+        peak = fmax(peak, x[1]);
+        double u = -d->K[0] * x[0] - d->K[1] * (x[1] - b) - d->K[2] * x[2] - d->K[3] * x[3];
+        double xn[4];
+        for (int i = 0; i < 3; i++) {
+            xn[i] = d->Bd[i] * u;
+            for (int j = 0; j < 3; j++)
+                xn[i] += d->Ad[i][j] * x[j];
+        }
+        xn[3] = x[3] + d->T * (x[1] - 1.0);
+        memcpy(x, xn, sizeof xn);
+    }
+    assert_true(fabs(x[1] - 1.0) < 1e-3);    /* settled on the reference */
+    return 100.0 * fmax(0.0, peak - 1.0);
+}
+
+/* The set-point weight puts the reference zero on the slowest closed-loop
+ * pole (both computed here), overshoots less than the plain servo (b = 1),
+ * and the controller (integrator-jump form) on the full linear plant follows
+ * the b-form response of the design model. */
+static void test_setpoint_weight(void **state)
+{
+    (void)state;
+    LevModel m;
+    sf_model(&m, 5);
+    LevcDesign d;
+    char err[256];
+    assert_int_equal(levc_design(&m, &d, err, sizeof err), 0);
+    double Acl[16], re[4], im[4];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            Acl[i * 4 + j] = d.Ad[i][j] - d.Bd[i] * d.K[j];
+    eig(4, Acl, re, im);
+    int is = 0;
+    for (int i = 1; i < 4; i++)
+        if (hypot(re[i], im[i]) > hypot(re[is], im[is]))
+            is = i;
+    assert_true(fabs(im[is]) < 1e-12);       /* the slowest pole is real for this design */
+    double b = d.sp_weight;
+    assert_true(b > 0.0 && b < 1.0);
+    assert_true(fabs((1.0 - d.K[3] * d.T / (b * d.K[1])) - re[is]) < 1e-9);
+    assert_true(fabs(d.z_jump - (1.0 - b) * d.K[1] / d.K[3]) < 1e-12 * d.z_jump);
+
+    enum { NS = 600 };                       /* 6 s of samples */
+    static double yd[NS];
+    double os_b = design_step(&d, b, yd, NS), os_1 = design_step(&d, 1.0, NULL, NS);
+    print_message("set-point weight b = %.4f: overshoot %.2f %% (b = 1: %.2f %%)\n", b, os_b, os_1);
+    assert_true(os_b < 0.5 * os_1);
+
+    /* the controller on the full plant: a 1 cm step at t = 0.5 s from 0.3 m */
+    LevPair sp[2] = {{0.0, 0.3}, {0.5, 0.31}};
+    m.input.setpoints = sp;
+    m.input.n_setpoints = 2;
+    LevController *c = levc_create(&m, err, sizeof err);
+    assert_non_null(c);
+    Plant pl;
+    plant_init(&pl, &m.p, m.dt);
+    pl.x[2] = 0.3;
+    double v = pl.eq.v, worst = 0.0;
+    for (int k = 0; k < 500 + 10 * NS; k++) {
+        double t = k * m.dt, tr[4];
+        plant_truth(&pl, tr);
+        if (k >= 500 && k % 10 == 0)
+            worst = fmax(worst, fabs((pl.x[2] - 0.3) / 0.01 - yd[(k - 500) / 10]));
+        v = plant_step(&pl, levc_command(c, &m, t, tr, v));
+    }
+    levc_destroy(c);
+    print_message("controller on the full plant vs design-model b-form: worst %.4f of the step\n", worst);
+    assert_true(worst < 0.01);
 }
 
 /* Closed loop on the full linear plant from a wrong initial estimate:
@@ -467,6 +703,128 @@ static void test_observer_converges(void **state)
     (void)state;
     run_observer_convergence(false);
     run_observer_convergence(true);
+}
+
+/* ---- sensor delay: the augmented observer ------------------------------------- */
+
+/* The error dynamics (I - La Ca) Aa of the delay-augmented observer, built
+ * here: the 3 placed poles and nd poles at 0. */
+static void test_delay_observer_poles(void **state)
+{
+    (void)state;
+    LevModel m;
+    sf_model(&m, 5);
+    m.sensor.delay = 0.04;
+    LevcDesign d;
+    char err[256];
+    assert_int_equal(levc_design(&m, &d, err, sizeof err), 0);
+    assert_int_equal(d.nd, 4);
+    enum { N = 7 };
+    double Aa[N][N] = {{0}}, E[N * N], re[N], im[N];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            Aa[i][j] = d.Ad[i][j];
+    Aa[3][1] = 1.0;                          /* s_1+ = y */
+    for (int j = 4; j < N; j++)
+        Aa[j][j - 1] = 1.0;                  /* s_j+ = s_j-1 */
+    for (int i = 0; i < N; i++)              /* Ca = e_7 */
+        for (int j = 0; j < N; j++)
+            E[i * N + j] = Aa[i][j] - d.La[i] * Aa[N - 1][j];
+    double a[N * N];
+    memcpy(a, E, sizeof a);
+    gsl_matrix_view av = gsl_matrix_view_array(a, N, N);
+    gsl_vector_complex *ev = gsl_vector_complex_alloc(N);
+    gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc(N);
+    assert_int_equal(gsl_eigen_nonsymm(&av.matrix, ev, w), 0);
+    for (int i = 0; i < N; i++) {
+        re[i] = GSL_REAL(gsl_vector_complex_get(ev, (size_t)i));
+        im[i] = GSL_IMAG(gsl_vector_complex_get(ev, (size_t)i));
+    }
+    gsl_eigen_nonsymm_free(w);
+    gsl_vector_complex_free(ev);
+    int placed = 0, zeros = 0;
+    for (int i = 0; i < N; i++) {
+        double best = INFINITY;
+        for (int j = 0; j < 3; j++)
+            best = fmin(best, hypot(re[i] - d.obs_re[j], im[i] - d.obs_im[j]));
+        if (best < 1e-6)
+            placed++;
+        else if (hypot(re[i], im[i]) < 1e-2)   /* a 4-fold root at 0 is found to ~eps^(1/4) */
+            zeros++;
+    }
+    assert_int_equal(placed, 3);
+    assert_int_equal(zeros, 4);
+}
+
+/* A 40 ms delay on the full linear plant, driven open loop (v = v_h + 0.1
+ * cos(2 pi t) V, the controller's output ignored) from a wrong estimate:
+ * the augmented observer's error goes to 0 while the sphere moves; the
+ * 3-state observer of the same design fed the same delayed readings
+ * (computed here) keeps an error of the order of the 40 ms lag. */
+static void test_delay_observer_converges(void **state)
+{
+    (void)state;
+    LevModel m;
+    sf_model(&m, 5);
+    m.sensor.delay = 0.04;
+    LevPair sp[1] = {{0.0, 0.3}};
+    m.input.setpoints = sp;
+    m.input.n_setpoints = 1;
+    char err[256];
+    LevController *c = levc_create(&m, err, sizeof err);
+    assert_non_null(c);
+    const LevcDesign *d = levc_get_design(c);
+    assert_int_equal(d->nd, 4);
+    Plant pl;
+    plant_init(&pl, &m.p, m.dt);
+    pl.x[1] = 10.0;                          /* truth: 10 rad/s fast, 2 cm high */
+    pl.x[2] = 0.32;
+    double hist[8] = {0};                    /* true heights at the last samples */
+    double xn[3] = {0.0, 0.3, 0.0};          /* the naive observer, same start as levc's */
+    double v = pl.eq.v, v_acc = 0.0, err_aug = 0.0, err_naive = 0.0, err0 = 0.0;
+    int n_acc = 0;
+    LevSample s;
+    for (int k = 0; k <= 4000; k++) {
+        double t = k * m.dt, tr[4];
+        plant_truth(&pl, tr);
+        levc_command(c, &m, t, tr, v);
+        if (k % 10 == 0) {                   /* a controller sample */
+            memmove(hist + 1, hist, 7 * sizeof(double));
+            hist[0] = tr[2];
+            double ym = k >= 40 ? hist[4] : 0.32;   /* the reading 40 ms ago (the first one held) */
+            if (k > 0) {                     /* naive: predict, then correct with the delayed reading */
+                double du = v_acc / n_acc - pl.eq.v, xb[3];
+                for (int i = 0; i < 3; i++) {
+                    xb[i] = d->Bd[i] * du;
+                    for (int j = 0; j < 3; j++)
+                        xb[i] += d->Ad[i][j] * xn[j];
+                }
+                memcpy(xn, xb, sizeof xb);
+            }
+            double innov = ym - xn[1];
+            for (int i = 0; i < 3; i++)
+                xn[i] += d->L[i][0] * innov;
+            v_acc = 0.0;
+            n_acc = 0;
+            levc_report(c, &s);
+            if (k == 0)
+                err0 = fabs(s.xhat[2] - tr[2]);
+            if (t >= 2.0) {
+                err_aug = fmax(err_aug, fabs(s.xhat[2] - tr[2]));
+                err_naive = fmax(err_naive, fabs(xn[1] - tr[2]));
+            }
+        }
+        double u = pl.eq.v + 0.1 * cos(2.0 * M_PI * t);
+        v = plant_step(&pl, u);
+        v_acc += v;
+        n_acc++;
+    }
+    levc_destroy(c);
+    print_message("40 ms delay: height estimate error %.2f mm at 0, after 2 s %.4f mm augmented, "
+                  "%.3f mm 3-state\n", err0 * 1e3, err_aug * 1e3, err_naive * 1e3);
+    assert_true(err0 > 1e-3);
+    assert_true(err_aug < 1e-5);             /* converged (the electrical pole is all that differs) */
+    assert_true(err_naive > 1e-3);           /* does not converge */
 }
 
 /* ---- PID anti-windup on a stuck sphere (truth held at y = 0) ------------------ */
@@ -639,12 +997,18 @@ int main(void)
         cmocka_unit_test(test_metrics_first_order),
         cmocka_unit_test(test_metrics_second_order),
         cmocka_unit_test(test_metrics_refuses_degenerate),
+        cmocka_unit_test(test_stream_matches_array),
+        cmocka_unit_test(test_metrics_schedule),
         cmocka_unit_test(test_setpoint_schedule),
         cmocka_unit_test(test_zoh_closed_form),
         cmocka_unit_test(test_lqr_satisfies_dare),
         cmocka_unit_test(test_design_errors),
+        cmocka_unit_test(test_setpoints_outside_travel),
+        cmocka_unit_test(test_setpoint_weight),
         cmocka_unit_test(test_observer_poles_placed),
         cmocka_unit_test(test_observer_converges),
+        cmocka_unit_test(test_delay_observer_poles),
+        cmocka_unit_test(test_delay_observer_converges),
         cmocka_unit_test(test_pid_anti_windup),
         cmocka_unit_test(test_pid_anti_windup_overshoot),
         cmocka_unit_test(test_sensor_quantization_delay_clip),

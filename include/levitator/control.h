@@ -25,6 +25,22 @@
  * quasi-static estimate (v - k w_hat) / R.
  * The cost weight q[0] on the current is kept through this relation as a
  * cross term: q0 i^2 = q0 (u - k w)^2 / R^2.
+ *
+ * SET-POINT WEIGHTING (state feedback with the integrator).  With the law
+ *     u = v_h - K_w w - K_y (y - b r) - K_v vy - K_z z,   z+ = z + T (y - r)
+ * the reference r reaches u through (b K_y (q - 1) + K_z T) / (q - 1): a
+ * zero at q0 = 1 - K_z T / (b K_y).  With b = 1 (plain LQR servo) that zero
+ * lies near 1, slower than the slowest closed-loop pole, and the step
+ * response overshoots (14.6 % for 0.2 -> 0.5 m in lqr_setpoints.yaml).
+ * The design takes b so that q0 cancels the slowest closed-loop pole p_s
+ * when that pole is real:  b = K_z T / (K_y (1 - p_s)),  clamped to [0, 1]
+ * (b = 1 when the slowest pole is complex).  Only the reference path
+ * changes: the loop's poles, its disturbance rejection and the zero
+ * steady-state error are those of the LQR.  It is implemented without an
+ * absolute offset as a jump of the integrator at every setpoint change,
+ *     z += (1 - b) (K_y / K_z) (r_k - r_k-1),
+ * which is the same law with z shifted by (1 - b) (K_y / K_z) r (so z = 0 in
+ * steady state at any height and the start is bumpless).
  */
 #ifndef LEVITATOR_CONTROL_H
 #define LEVITATOR_CONTROL_H
@@ -42,7 +58,9 @@ typedef struct LevController LevController;   /* opaque, mutable */
  * state_feedback; any other input type is a programmer error (assert).
  * Returns NULL and writes "SOURCE: KEY: what is wrong" to err on a bad
  * design (weights of the wrong sign or count, Riccati iteration that does not
- * converge, unobservable pair).  The model must outlive the controller. */
+ * converge, unobservable pair) or a setpoint height outside the sphere's
+ * travel [0, tube.length - 2 sphere.radius]:
+ *   "SOURCE: input.setpoints: height 1.2 m is outside the tube's travel [0, 0.95] m".  The model must outlive the controller. */
 LevController *levc_create(const LevModel *m, char *err, size_t err_size);
 void levc_destroy(LevController *c);
 
@@ -67,6 +85,7 @@ double levc_setpoint(const LevModel *m, double t);
 /* ---- the state-feedback design, for tests and `analyze` -------------------- */
 
 #define LEVC_NX 3   /* design states [omega - w_h (rad/s), y (m), vy (m/s)] */
+#define LEVC_MAX_DELAY 10   /* sample periods of sensor delay the observer models */
 #define LEVC_NA 4   /* with the integrator z of (y - setpoint) (m s) */
 
 typedef struct LevcDesign {
@@ -84,6 +103,8 @@ typedef struct LevcDesign {
     double N[LEVC_NA];
     double P[LEVC_NA][LEVC_NA]; /* stabilizing solution of the DARE */
     double K[LEVC_NA];          /* u = v_h - K [x - x_ref; z] */
+    double sp_weight;           /* b: the proportional weight of the setpoint (1 without integrator) */
+    double z_jump;              /* s: (1 - b) K_y / K_z, integrator jump per metre of setpoint change */
     int riccati_iterations;
     double ctrl_re[LEVC_NA], ctrl_im[LEVC_NA];  /* eig(Ad - Bd K), n of them */
     /* observer on the 3 plant states, current-estimator form:
@@ -94,10 +115,27 @@ typedef struct LevcDesign {
     double Cm[2][LEVC_NX];
     double L[LEVC_NX][2];
     double obs_re[LEVC_NX], obs_im[LEVC_NX];    /* poles placed (pole placement only) */
+    /* sensor delay (height-only observer): nd = round(sensor.delay / T)
+     * samples.  The observer then runs on the augmented state
+     *   xi = [x (3); s_1 .. s_nd],  s_j = the height j samples ago,
+     *   x+ = Ad x + Bd u,  s_1+ = y,  s_j+ = s_j-1,  measured: s_nd,
+     * in the same current-estimator form xi = xibar + La (meas - s_nd_bar),
+     * error dynamics (I - La Ca) Aa.  s_nd has a zero column in Aa (it
+     * affects nothing later), so it is not observable through Ca Aa: its
+     * gain is 1 (the estimate takes the reading itself) and its pole is 0;
+     * the other 3 + nd - 1 poles are placed on the reduced pair (Ackermann):
+     * the 3 poles obs_re/obs_im and nd - 1 deadbeat poles at 0 for the chain.
+     * nd = 0: La is L[.][0] and the chain is empty. */
+    int nd;
+    double La[LEVC_NX + LEVC_MAX_DELAY];
 } LevcDesign;
 
 /* Design the state feedback and observer for m (any input type: uses
- * input.sample_period, q, r, observer_speed and sensor.*).  0, or -1 with err. */
+ * input.sample_period, q, r, observer_speed and sensor.*).  0, or -1 with err
+ * (also when sensor.delay exceeds LEVC_MAX_DELAY sample periods).
+ * With a delayed sensor (nd > 0) the integrator integrates the estimate of
+ * the present height instead of the delayed reading.  The tachometer's
+ * Kalman observer (ny = 2) does not model the delay (nd = 0). */
 int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size);
 
 /* The design a controller uses (NULL for PID). */
@@ -123,12 +161,60 @@ typedef struct LevStepMetrics {
 int levc_step_metrics(const double *t, const double *y, const bool *sat, int n, double t0,
                       double y0, double y1, LevStepMetrics *out);
 
-/* The end-of-run summary: one line per setpoint step of m's schedule
- * (including the step from initial.y to the first setpoint when they differ),
- * each over the window up to the next step or the end, written to f as
+/* ---- streaming step metrics (O(1) memory per step) ------------------------ */
+
+/* The same metrics as levc_step_metrics, computed sample by sample with
+ * constant memory, for a window whose first and last sample times are known
+ * in advance (so "the last 10 % of the window" is known before it comes):
+ *   rise      first crossings of 10 % and 90 %, interpolated with the previous sample;
+ *   overshoot the running peak of the normalized progress;
+ *   settling  the band entry after the last sample outside +-2 % (updated at each entry);
+ *   sse       sum and count of y1 - y for t >= t_last - 0.1 (t_last - t_first);
+ *   rms       sum of (y1 - y)^2 and the count;
+ *   saturated count of samples with sat set.
+ * Fed the samples t[0..n-1] with t_first = t[0], t_last = t[n-1] it gives
+ * the numbers of levc_step_metrics (same operations, same order). */
+typedef struct LevcStepStream {
+    double t0, y0, y1;          /* s, m, m: the step */
+    double t_tail;              /* s, samples at or after it make the steady-state mean */
+    long n, n_sat, n_tail;      /* samples seen, saturated, in the tail */
+    double t_start;             /* s, the first sample's time */
+    double t_prev, s_prev, e_prev;   /* s, progress, |y - y1| (m) of the previous sample */
+    double t10, t90;            /* s, NaN until crossed */
+    double peak;                /* max progress */
+    double sum2, sum_tail;      /* m^2, m */
+    bool was_out;               /* the previous sample was outside the band */
+    bool ever_out;
+    double t_entry;             /* s, the last entry into the band after leaving it */
+} LevcStepStream;
+
+void levc_stream_init(LevcStepStream *s, double t0, double y0, double y1, double t_first,
+                      double t_last);
+void levc_stream_add(LevcStepStream *s, double t, double y, bool sat);
+/* 0, or -1 when fewer than 2 samples came or y1 == y0.  A window cut short
+ * (interrupted run) has sse NaN if none of its last 10 % came. */
+int levc_stream_result(const LevcStepStream *s, LevStepMetrics *out);
+
+/* The end-of-run summary of a closed-loop run, streaming: one LevcStepStream
+ * per setpoint step of m's schedule (including the step from initial.y to the
+ * first setpoint when they differ; zero-size steps are skipped), each over the
+ * window from its time to the next setpoint time or the end of the run.  The
+ * windows' sample times come from the grid t = j dt, j = 0 .. round(duration
+ * / dt), so memory is fixed at create whatever the duration. */
+typedef struct LevcMetrics LevcMetrics;
+
+/* NULL (with err) when out of memory. m must outlive it. */
+LevcMetrics *levc_metrics_create(const LevModel *m, char *err, size_t err_size);
+void levc_metrics_destroy(LevcMetrics *mm);
+/* One sample (t increasing) of the height y (m); sat: voltage or current saturated. */
+void levc_metrics_add(LevcMetrics *mm, double t, double y, bool sat);
+/* Number of steps in the schedule, and the metrics of step k (0 or -1 as
+ * levc_stream_result). */
+int levc_metrics_steps(const LevcMetrics *mm);
+int levc_metrics_get(const LevcMetrics *mm, int k, LevStepMetrics *out);
+/* Write one line per step with metrics to f:
  *   "control: step K at T s: Y0 -> Y1 m: rise ... s, overshoot ... %, ..."
- * Returns the number of steps reported. */
-int levc_summary_write(const LevModel *m, const double *t, const double *y, const bool *sat,
-                       int n, FILE *f);
+ * Returns the number of steps written. */
+int levc_metrics_write(const LevcMetrics *mm, FILE *f);
 
 #endif
