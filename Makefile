@@ -73,8 +73,10 @@ $(BUILD)/tests/%: tests/%.c $(BUILD)/liblevitator.a $(HDRS)
 # ---- use --------------------------------------------------------------------
 demo: $(BUILD)/levitator
 	@mkdir -p renders
-	$(BUILD)/levitator run scenes/default.yaml --csv renders/default.csv
-	@echo "demo: wrote renders/default.csv"
+	$(BUILD)/levitator run scenes/default.yaml --csv renders/default.csv \
+	    --events renders/default-events.csv --video renders/default.mp4 \
+	    --snapshot 1.5=renders/default.png
+	@echo "demo: wrote renders/default.csv, default-events.csv, default.mp4, default.png"
 
 test: $(BUILD)/levitator $(TEST_BIN)
 	@sh tests/run.sh $(BUILD)

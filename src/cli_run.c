@@ -1,4 +1,6 @@
-/* levitator run SCENE [--csv FILE] [--events FILE] [--set KEY=VALUE]... [--quiet]
+/* levitator run SCENE [--csv FILE] [--events FILE] [--video FILE.mp4] [--frames DIR]
+ *                     [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]
+ *                     [--model nonlinear|linear|paper-linear]
  *
  * Loads and validates everything before any output is opened, so a bad scene
  * or bad option exits 2 with no file created or touched. Outputs are written
@@ -9,6 +11,7 @@
 #include "events.h"
 #include "input.h"
 #include "levitator/control.h"
+#include "levitator/render.h"
 #include "levitator/scene.h"
 #include "run.h"
 
@@ -20,6 +23,7 @@
 #include <string.h>
 
 #define MAX_SETS 256
+#define MAX_SNAPSHOTS 256
 
 static volatile sig_atomic_t g_signal = 0;
 static volatile int g_stop = 0;
@@ -36,13 +40,39 @@ typedef struct RunArgs {
     const char *events_path;
     const char *sets[MAX_SETS];
     int n_sets;
+    const char *video_path;
+    const char *frames_dir;
+    double snap_t[MAX_SNAPSHOTS];               /* s */
+    const char *snap_path[MAX_SNAPSHOTS];
+    int n_snaps;
     bool quiet;
     int model;              /* 0 nonlinear (3D), 1 linear (correct Jacobian), 2 paper-linear */
 } RunArgs;
 
 static const char RUN_USAGE[] =
-    "usage: levitator run SCENE [--csv FILE|-] [--events FILE] [--set KEY=VALUE]... [--quiet]\n"
+    "usage: levitator run SCENE [--csv FILE|-] [--events FILE] [--video FILE.mp4] [--frames DIR]\n"
+    "                           [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
     "                           [--model nonlinear|linear|paper-linear]\n";
+
+/* "T=FILE.png" -> T (s) and FILE. Returns 0 or -1. */
+static int parse_snapshot(const char *arg, double *t, const char **path)
+{
+    const char *eq = strchr(arg, '=');
+    if (!eq || eq == arg || eq[1] == '\0')
+        return -1;
+    char num[64];
+    size_t n = (size_t)(eq - arg);
+    if (n >= sizeof num)
+        return -1;
+    memcpy(num, arg, n);
+    num[n] = '\0';
+    char *end;
+    *t = strtod(num, &end);
+    if (*end != '\0' || !isfinite(*t))
+        return -1;
+    *path = eq + 1;
+    return 0;
+}
 
 /* Returns 0, or LEV_EXIT_USAGE after printing the reason. */
 static int parse_args(int argc, char **argv, RunArgs *a)
@@ -52,7 +82,8 @@ static int parse_args(int argc, char **argv, RunArgs *a)
         const char *o = argv[k];
         const char *val = k + 1 < argc ? argv[k + 1] : NULL;
         bool takes = !strcmp(o, "--csv") || !strcmp(o, "--events") || !strcmp(o, "--set") ||
-                     !strcmp(o, "--model");
+                     !strcmp(o, "--model") || !strcmp(o, "--video") || !strcmp(o, "--frames") ||
+                     !strcmp(o, "--snapshot");
         if (takes && !val) {
             fprintf(stderr, "levitator: run: %s needs a value\n%s", o, RUN_USAGE);
             return LEV_EXIT_USAGE;
@@ -69,6 +100,24 @@ static int parse_args(int argc, char **argv, RunArgs *a)
                 return LEV_EXIT_USAGE;
             }
             a->sets[a->n_sets++] = val;
+            k++;
+        } else if (!strcmp(o, "--video")) {
+            a->video_path = val;
+            k++;
+        } else if (!strcmp(o, "--frames")) {
+            a->frames_dir = val;
+            k++;
+        } else if (!strcmp(o, "--snapshot")) {
+            if (a->n_snaps == MAX_SNAPSHOTS) {
+                fprintf(stderr, "levitator: run: more than %d --snapshot options\n", MAX_SNAPSHOTS);
+                return LEV_EXIT_USAGE;
+            }
+            if (parse_snapshot(val, &a->snap_t[a->n_snaps], &a->snap_path[a->n_snaps]) != 0) {
+                fprintf(stderr, "levitator: run: --snapshot '%s': expected T=FILE.png with T in "
+                                "seconds\n", val);
+                return LEV_EXIT_USAGE;
+            }
+            a->n_snaps++;
             k++;
         } else if (!strcmp(o, "--model")) {
             if (!strcmp(val, "nonlinear"))
@@ -159,6 +208,98 @@ static void print_summary(const LevModel *m, const RunArgs *a, const LevRunResul
         fprintf(stderr, "  events       %s\n", a->events_path);
 }
 
+static int observe_recorder(void *ctx, const LevSample *s, char *err, size_t n)
+{
+    return levr_recorder_observe(ctx, s, err, n);
+}
+
+/* Everything a run writes, so that one path can commit or discard it all. */
+typedef struct RunOutputs {
+    LevCsvWriter csv;
+    bool csv_on;
+    LevEventLog ev;
+    bool ev_on;
+    LevRecorder *rec;
+    LevcMetrics *metrics;
+} RunOutputs;
+
+static void outputs_discard(RunOutputs *o)
+{
+    if (o->csv_on)
+        lev_csv_abort(&o->csv);
+    if (o->ev_on)
+        lev_events_abort(&o->ev);
+    levr_recorder_destroy(o->rec);   /* removes its unfinished temporaries */
+    levc_metrics_destroy(o->metrics);
+    memset(o, 0, sizeof *o);
+}
+
+/* Commit every output; returns 0, or -1 after printing each failure. */
+static int outputs_commit(RunOutputs *o)
+{
+    char err[1024];
+    int rc = 0;
+    if (o->rec && levr_recorder_finish(o->rec, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator: %s\n", err);
+        rc = -1;
+    }
+    if (o->csv_on && lev_csv_end(&o->csv, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator: %s\n", err);
+        rc = -1;
+    }
+    o->csv_on = false;
+    if (o->ev_on && lev_events_end(&o->ev, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator: %s\n", err);
+        rc = -1;
+    }
+    o->ev_on = false;
+    return rc;
+}
+
+/* Open the outputs of a valid model. Returns 0, or an exit status after
+ * printing the reason (nothing is left behind). */
+static int outputs_open(const LevModel *m, const RunArgs *a, RunOutputs *o)
+{
+    char err[1024];
+    memset(o, 0, sizeof *o);
+    if (lev_input_is_closed_loop(&m->input)) {
+        /* a controller that cannot be designed is a bad scene too (exit 2) */
+        LevController *probe = levc_create(m, err, sizeof err);
+        if (!probe) {
+            fprintf(stderr, "levitator: %s\n", err);
+            return LEV_EXIT_USAGE;
+        }
+        levc_destroy(probe);
+        o->metrics = levc_metrics_create(m, err, sizeof err);
+        if (!o->metrics)
+            goto runtime;
+    }
+    if (a->video_path || a->frames_dir || a->n_snaps > 0) {
+        LevRecordOptions ro = {a->video_path, a->frames_dir, a->n_snaps, a->snap_t,
+                               a->snap_path, a->quiet};
+        bool usage = false;
+        o->rec = levr_recorder_create(m, &ro, &usage, err, sizeof err);
+        if (!o->rec) {
+            fprintf(stderr, "levitator: %s\n", err);
+            outputs_discard(o);
+            return usage ? LEV_EXIT_USAGE : LEV_EXIT_RUNTIME;
+        }
+    }
+    if (a->csv_path) {
+        if (lev_csv_begin(&o->csv, m, a->csv_path, err, sizeof err) != 0)
+            goto runtime;
+        o->csv_on = true;
+    }
+    if (lev_events_begin(&o->ev, m, a->events_path, err, sizeof err) != 0)
+        goto runtime;
+    o->ev_on = true;
+    return 0;
+runtime:
+    fprintf(stderr, "levitator: %s\n", err);
+    outputs_discard(o);
+    return LEV_EXIT_RUNTIME;
+}
+
 int lev_cli_run(int argc, char **argv)
 {
     RunArgs a;
@@ -172,48 +313,22 @@ int lev_cli_run(int argc, char **argv)
         fprintf(stderr, "levitator: %s\n", err);
         return LEV_EXIT_USAGE;
     }
-    /* a controller that cannot be designed is a bad scene too (exit 2) */
-    LevcMetrics *metrics = NULL;
-    if (lev_input_is_closed_loop(&m.input)) {
-        LevController *probe = levc_create(&m, err, sizeof err);
-        if (!probe) {
-            fprintf(stderr, "levitator: %s\n", err);
-            lev_model_free(&m);
-            return LEV_EXIT_USAGE;
-        }
-        levc_destroy(probe);
-        metrics = levc_metrics_create(&m, err, sizeof err);
-        if (!metrics) {
-            fprintf(stderr, "levitator: %s\n", err);
-            lev_model_free(&m);
-            return LEV_EXIT_RUNTIME;
-        }
-    }
-
     /* outputs: opened only now that the scene is valid */
-    LevCsvWriter csv;
-    LevEventLog ev;
-    bool csv_on = false;
-    memset(&csv, 0, sizeof csv);
-    rc = LEV_EXIT_RUNTIME;
-    if (a.csv_path) {
-        if (lev_csv_begin(&csv, &m, a.csv_path, err, sizeof err) != 0)
-            goto fail_open;
-        csv_on = true;
+    RunOutputs out;
+    rc = outputs_open(&m, &a, &out);
+    if (rc != 0) {
+        lev_model_free(&m);
+        return rc;
     }
-    if (lev_events_begin(&ev, &m, a.events_path, err, sizeof err) != 0) {
-        if (csv_on)
-            lev_csv_abort(&csv);
-        goto fail_open;
-    }
-
-    LevObserver obs[3];
+    LevObserver obs[4];
     int n_obs = 0;
-    if (csv_on)
-        obs[n_obs++] = (LevObserver){&csv, observe_csv};
-    obs[n_obs++] = (LevObserver){&ev, observe_events};
-    if (metrics)
-        obs[n_obs++] = (LevObserver){metrics, observe_metrics};
+    if (out.csv_on)
+        obs[n_obs++] = (LevObserver){&out.csv, observe_csv};
+    obs[n_obs++] = (LevObserver){&out.ev, observe_events};
+    if (out.metrics)
+        obs[n_obs++] = (LevObserver){out.metrics, observe_metrics};
+    if (out.rec)
+        obs[n_obs++] = (LevObserver){out.rec, observe_recorder};
 
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -227,39 +342,29 @@ int lev_cli_run(int argc, char **argv)
                                                sizeof err);
     if (run_rc != 0) {
         fprintf(stderr, "levitator: %s\n", err);
-        if (csv_on)
-            lev_csv_abort(&csv);
-        lev_events_abort(&ev);
-        levc_metrics_destroy(metrics);
+        outputs_discard(&out);
         lev_model_free(&m);
         return LEV_EXIT_RUNTIME;
     }
-    rc = LEV_EXIT_OK;
-    if (csv_on && lev_csv_end(&csv, err, sizeof err) != 0) {
-        fprintf(stderr, "levitator: %s\n", err);
-        rc = LEV_EXIT_RUNTIME;
-    }
-    if (lev_events_end(&ev, err, sizeof err) != 0) {
-        fprintf(stderr, "levitator: %s\n", err);
-        rc = LEV_EXIT_RUNTIME;
-    }
+    /* an interrupted run still commits: the outputs hold the run up to there */
+    rc = outputs_commit(&out) == 0 ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
     if (!a.quiet) {
-        print_summary(&m, &a, &res, &ev, &csv);
-        if (metrics)
-            levc_metrics_write(metrics, stderr);
+        print_summary(&m, &a, &res, &out.ev, &out.csv);
+        if (a.video_path)
+            fprintf(stderr, "  video        %s\n", a.video_path);
+        if (a.frames_dir)
+            fprintf(stderr, "  frames       %s/\n", a.frames_dir);
+        for (int k = 0; k < a.n_snaps; k++)
+            fprintf(stderr, "  snapshot     %s (t = %g s)\n", a.snap_path[k], a.snap_t[k]);
+        if (out.metrics)
+            levc_metrics_write(out.metrics, stderr);
     }
-    levc_metrics_destroy(metrics);
+    outputs_discard(&out);  /* everything committed: this only frees */
     if (res.interrupted) {
         fprintf(stderr, "levitator: interrupted by signal %d at t = %.4f s; the outputs hold "
                         "the run up to there\n", (int)g_signal, res.t_end);
         rc = 128 + (int)g_signal;
     }
-    lev_model_free(&m);
-    return rc;
-
-fail_open:
-    fprintf(stderr, "levitator: %s\n", err);
-    levc_metrics_destroy(metrics);
     lev_model_free(&m);
     return rc;
 }
