@@ -76,6 +76,29 @@ BENCH_BIN = $(patsubst bench/%.c,$(BUILD)/%,$(wildcard bench/bench_*.c))
 bench: $(BUILD)/levitator $(BENCH_BIN)
 	@sh bench/run.sh $(BUILD)
 
+# ---- hardening: sanitizer build ---------------------------------------------
+# make asan: everything rebuilt into build-asan/ with ASan + UBSan, then the
+# whole suite run there. Any sanitizer report fails the run: every runtime
+# exits with status 86 (which no test expects, so the test that ran it fails);
+# ASan/LSan also write their reports under build-asan/san-logs/ and the target
+# fails if any is there (UBSan prints its report on the test's stderr).
+ASAN_BUILD = build-asan
+ASAN_SAN   = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+ASAN_LOGS  = $(abspath $(ASAN_BUILD))/san-logs
+ASAN_ENV   = ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=0:exitcode=86:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=$(ASAN_LOGS)/asan \
+             UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=86:log_path=$(ASAN_LOGS)/ubsan \
+             LSAN_OPTIONS=suppressions=$(abspath tests/lsan.supp):print_suppressions=0:exitcode=86
+
+asan:
+	@rm -rf $(ASAN_LOGS) && mkdir -p $(ASAN_LOGS)
+	$(MAKE) BUILD=$(ASAN_BUILD) OPT='-O1 -g' SAN='$(ASAN_SAN)' all $(TEST_SRC:tests/%.c=$(ASAN_BUILD)/tests/%)
+	@$(ASAN_ENV) sh tests/run.sh $(ASAN_BUILD); rc=$$?; \
+	if ls $(ASAN_LOGS) | grep -q .; then \
+	    echo "asan: sanitizer reports:"; cat $(ASAN_LOGS)/*; rc=1; \
+	else echo "asan: no sanitizer reports"; fi; exit $$rc
+
+.PHONY: asan
+
 clean:
 	rm -rf $(BUILD)
 

@@ -32,8 +32,8 @@ awk -F, 'NR>1 && $5 > 0.95 + 0.0001 { bad = 1 } END { exit bad }' "$TMP/c.csv" &
 "$LEV" run scenes/wall_contact.yaml --set duration=5 --csv "$TMP/w1.csv" -q &&
 "$LEV" run scenes/wall_contact.yaml --set duration=5 --csv "$TMP/w2.csv" -q &&
     cmp -s "$TMP/w1.csv" "$TMP/w2.csv" && pass "two runs give byte-identical CSV" || fail "determinism"
-"$LEV" run scenes/wall_contact.yaml --set duration=5 --set seed=8 --csv "$TMP/w3.csv" -q
-cmp -s "$TMP/w1.csv" "$TMP/w3.csv" && fail "another seed gives another run" || pass "another seed gives another run"
+"$LEV" run scenes/wall_contact.yaml --set duration=5 --set seed=8 --csv "$TMP/w3.csv" -q &&
+    ! cmp -s "$TMP/w1.csv" "$TMP/w3.csv" && pass "another seed gives another run" || fail "another seed gives another run"
 
 # --- usage ---------------------------------------------------------------------
 expect_exit "--help" 0 "$LEV" --help
