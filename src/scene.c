@@ -115,13 +115,15 @@ static const KeyRow ROWS[] = {
     NUM("motor.v_max", p.v_max, 0.0, 1000.0, F_GT_MIN),
     NUM("motor.i_max", p.i_max, GE0),                     /* 0 = no limit */
     NUM("fan.thrust_coeff", p.C, GE0),
-    NUM("sphere.mass", p.m, GT0),
-    NUM("sphere.radius", p.radius, GT0),
+    /* Bounds far outside any levitator: ODE's mass and inertia (2/5 m r^2) and
+     * the forces m g stay normal numbers, and ODE never sees an overflow. */
+    NUM("sphere.mass", p.m, 1e-9, 1e3, 0u),                /* kg */
+    NUM("sphere.radius", p.radius, 1e-6, 10.0, 0u),        /* m */
     NUM("sphere.drag_coeff", p.B, GE0),
     NUM("sphere.restitution", p.restitution, 0.0, 1.0, 0u),
     NUM("sphere.friction", p.friction, GE0),
-    NUM("tube.length", p.tube_length, GT0),
-    NUM("tube.inner_radius", p.tube_radius, GT0),
+    NUM("tube.length", p.tube_length, 0.0, 1e4, F_GT_MIN), /* m */
+    NUM("tube.inner_radius", p.tube_radius, 0.0, 100.0, F_GT_MIN), /* m */
     NUM("gravity", p.g, 0.0, 1000.0, 0u),
 
     NUMA("initial.y", init.y),
@@ -563,6 +565,10 @@ static int set_row(Ctx *c, size_t ri, yaml_document_t *d, yaml_node_t *n)
         double x;
         if (get_num(c, r, n, "an integer", &x) < 0)
             return -1;
+        /* out of range first: 1e9 is an integer, but not a width */
+        const char *bad = r->choices ? NULL : range_text(r, x, rb, sizeof rb);
+        if (bad)
+            return vfail(c, n, r->name, "%s (got %s)", bad, got(n, b, sizeof b));
         char *end;
         errno = 0;
         long v = strtol(stext(n), &end, 10);
@@ -571,7 +577,7 @@ static int set_row(Ctx *c, size_t ri, yaml_document_t *d, yaml_node_t *n)
         if (r->choices && choice_index(r->choices, stext(n)) < 0)
             return vfail(c, n, r->name, "must be %s (got %s)", choice_list(r->choices, rb, sizeof rb),
                          got(n, b, sizeof b));
-        const char *bad = range_text(r, (double)v, rb, sizeof rb);
+        bad = range_text(r, (double)v, rb, sizeof rb);
         if (bad)
             return vfail(c, n, r->name, "%s (got %s)", bad, got(n, b, sizeof b));
         *(int *)(base + r->off) = (int)v;

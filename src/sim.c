@@ -263,6 +263,17 @@ static bool finite_state(const LevState *s, const dReal *X, const dReal *V)
     return isfinite(s->x[0]) && isfinite(s->x[1]) && fabs(s->x[0]) < 1e6 && fabs(s->x[1]) < 1e7;
 }
 
+/* The blow-up message: time and state. Returns -1. */
+static int blowup(const LevModel *m, const LevState *s, double t, const dReal *X, const dReal *V,
+                  char *err, size_t err_size)
+{
+    snprintf(err, err_size,
+             "sim: numerical blow-up at t = %.6f s: i_a = %g A, omega = %g rad/s, "
+             "y = %g m, vy = %g m/s (check the scene's parameters and dt)",
+             t, s->x[0], s->x[1], X[1] - m->p.radius, V[1]);
+    return -1;
+}
+
 int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
 {
     const LevParams *p = &m->p;
@@ -304,6 +315,11 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
      * |V| h plus what the forces can add, doubled, plus 0.1 mm. */
     double amag = sqrt(a_free[0] * a_free[0] + a_free[1] * a_free[1] + a_free[2] * a_free[2]);
     double margin = 2.0 * h * (speed0 + h * amag) + 1e-4;
+    /* Absurd parameters (thrust or forces overflowing) must stop the run here:
+     * ODE aborts the process on a non-finite radius or force. */
+    if (!isfinite(margin) || !isfinite(F[0]) || !isfinite(F[1]) || !isfinite(F[2]) ||
+        !isfinite(x1[0]) || !isfinite(x1[1]))
+        return blowup(m, s, t, dBodyGetPosition(s->body), V, err, err_size);
     dGeomSphereSetRadius(s->sphere, p->radius + margin);
     s->joined = 0;
     for (int k = 0; k < N_WALLS; k++) {
@@ -328,13 +344,8 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
 
     const dReal *X = dBodyGetPosition(s->body);
     V = dBodyGetLinearVel(s->body);
-    if (!finite_state(s, X, V)) {
-        snprintf(err, err_size,
-                 "sim: numerical blow-up at t = %.6f s: i_a = %g A, omega = %g rad/s, "
-                 "y = %g m, vy = %g m/s (check the scene's parameters and dt)",
-                 (double)s->n * h, s->x[0], s->x[1], X[1] - p->radius, V[1]);
-        return -1;
-    }
+    if (!finite_state(s, X, V))
+        return blowup(m, s, (double)s->n * h, X, V, err, err_size);
     /* 5. voltage for the next step */
     choose_voltage(m, s);
     return 0;

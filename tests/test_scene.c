@@ -441,7 +441,7 @@ static void test_exact_messages(void **st)
     (void)st;
     LevModel m;
     assert_int_equal(load("# a scene\nsphere:\n  radius: 0.02\n\n  mass: -0.002\n", NULL, 0, &m), -1);
-    assert_string_equal(err, "t.yaml:5: sphere.mass: must be > 0 (got -0.002)");
+    assert_string_equal(err, "t.yaml:5: sphere.mass: must be in [1e-09, 1000] (got -0.002)");
     assert_int_equal(load("dt: 1\n", NULL, 0, &m), -1);
     assert_string_equal(err, "t.yaml:1: dt: must be in [1e-05, 0.01] (got 1)");
     const char *const ov[] = { "motor.v_max=2000" };
@@ -803,7 +803,7 @@ static void test_bad_scenes_folder(void **st)
     }
     closedir(d);
     qsort(names, (size_t)n, sizeof names[0], cmp_names);
-    assert_true(n >= 20);
+    assert_true(n >= 40);
     int failed = 0;
     for (int i = 0; i < n; i++) {
         char path[512], line[512];

@@ -1,0 +1,3 @@
+# expect: :3: input.type: input.type csv needs input.file
+input:
+  type: csv

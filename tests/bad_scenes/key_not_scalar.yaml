@@ -1,0 +1,2 @@
+# expect: :2: scene: keys must be names
+[a, b]: 1

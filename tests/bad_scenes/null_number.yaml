@@ -1,0 +1,2 @@
+# expect: :2: duration: must be a number (got null)
+duration:

@@ -1,0 +1,2 @@
+# expect: :2: preset: unknown preset; known: paper (got a sequence)
+preset: [paper]

@@ -1,0 +1,2 @@
+# expect: :2: seed: must be >= 0 (got -1)
+seed: -1
