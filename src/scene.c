@@ -30,6 +30,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* A scene is text of a few kB; anything larger is the wrong file (or a
+ * device such as /dev/zero) and is refused rather than read into memory. */
+#define LEVS_MAX_SCENE_BYTES (16 * 1024 * 1024)
+/* The longest line of an input.type csv file (the rows are "t,v"). */
+#define LEVS_MAX_CSV_LINE 4096
+
 /* ---- the key table ------------------------------------------------------- */
 
 typedef enum KeyKind {
@@ -975,12 +981,19 @@ static int load_csv(Ctx *c)
     FILE *f = fopen(path, "r");
     if (!f)
         return xfail(c, row(key), "cannot read '%s': %s", path, strerror(errno));
-    char *line = NULL;
-    size_t cap = 0;
+    char line[LEVS_MAX_CSV_LINE + 2];
     int lineno = 0, rows = 0, n = 0, alloc = 0, rc = 0;
     LevPair *s = NULL;
-    while (getline(&line, &cap, f) >= 0) {
+    while (fgets(line, (int)sizeof line, f)) {
         lineno++;
+        if (!strchr(line, '\n') && !feof(f)) {   /* a binary file, /dev/zero */
+            rc = report(c, path, lineno, key, "line longer than %d characters", LEVS_MAX_CSV_LINE);
+            break;
+        }
+        if (n == INT32_MAX / 2) {
+            rc = report(c, path, lineno, key, "too many rows");
+            break;
+        }
         char *hash = strchr(line, '#');
         if (hash)
             *hash = '\0';
@@ -1035,7 +1048,6 @@ static int load_csv(Ctx *c)
         rc = xfail(c, row(key), "cannot read '%s': %s", path, strerror(errno));
     if (rc == 0 && n == 0)
         rc = report(c, path, 0, key, "no samples (rows 't,v')");
-    free(line);
     fclose(f);
     if (rc < 0) {
         free(s);
@@ -1136,6 +1148,10 @@ int levs_scene_load(const char *path, const char *const *overrides, int n_overri
     int e = 0;
     if (f) {
         for (;;) {
+            if (len > LEVS_MAX_SCENE_BYTES) {   /* /dev/zero, a wrong file */
+                e = EFBIG;
+                break;
+            }
             if (len + 4096 + 1 > cap) {
                 size_t nc = cap ? 2 * cap : 16384;
                 char *nt = realloc(text, nc);
@@ -1162,7 +1178,13 @@ int levs_scene_load(const char *path, const char *const *overrides, int n_overri
         free(text);
         lev_model_default(out);
         if (err && err_size)
-            snprintf(err, err_size, "%s: cannot read: %s", path, strerror(e));
+        {
+            if (e == EFBIG)
+                snprintf(err, err_size, "%s: cannot read: larger than %d bytes, not a scene", path,
+                         LEVS_MAX_SCENE_BYTES);
+            else
+                snprintf(err, err_size, "%s: cannot read: %s", path, strerror(e));
+        }
         return -1;
     }
     text[len] = '\0';

@@ -71,6 +71,7 @@ bad_set "geometry"               'sphere.radius=0.03'   'sphere.radius'
 bad_set "start above the cap"    'initial.y=2'          '--set initial.y: needs initial.y in'
 bad_set "missing input file"     'input.file=/nonexistent/in.csv' "--set input.file: cannot read '/nonexistent/in.csv'" input.type=csv
 bad_set "input file is a folder" 'input.file=tests'      "--set input.file: cannot read 'tests'" input.type=csv
+bad_set "endless input file"     'input.file=/dev/zero' "/dev/zero:1: input.file: line longer than 4096 characters" input.type=csv
 bad_set "malformed input csv"    'input.file=tests/bad_scenes/data/bad_number.csv' 'bad_number.csv:4: input.file: not a number' input.type=csv
 
 long=$(head -c 5000 /dev/zero | tr '\0' k)
@@ -99,6 +100,9 @@ timeout 20 "$LEV" run scenes/default.yaml --csv "$TMP/o.csv" --set sphere.mass=-
 timeout 20 "$LEV" run "$TMP" --csv "$TMP/o.csv" >"$TMP/out" 2>"$TMP/err"; rc=$?
 [ "$rc" -eq 2 ] && grep -q 'cannot read' "$TMP/err" && [ ! -e "$TMP/o.csv" ] &&
     pass "a folder as the scene" || fail "a folder as the scene" "exit $rc: $(cat "$TMP/err")"
+timeout 20 "$LEV" run /dev/zero --csv "$TMP/o.csv" >"$TMP/out" 2>"$TMP/err"; rc=$?
+[ "$rc" -eq 2 ] && grep -q '/dev/zero: cannot read: larger than' "$TMP/err" && [ ! -e "$TMP/o.csv" ] &&
+    pass "an endless scene (/dev/zero)" || fail "an endless scene (/dev/zero)" "exit $rc: $(cat "$TMP/err")"
 printf 'duration: 5\n' >"$TMP/noread.yaml"; chmod 000 "$TMP/noread.yaml"
 if [ "$(id -u)" -ne 0 ]; then
     timeout 20 "$LEV" run "$TMP/noread.yaml" --csv "$TMP/o.csv" >"$TMP/out" 2>"$TMP/err"; rc=$?
