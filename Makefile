@@ -99,6 +99,73 @@ asan:
 
 .PHONY: asan
 
+# ---- hardening: fuzzing -----------------------------------------------------
+# make fuzz [FUZZ_SECONDS=60]: the library rebuilt with clang into build-fuzz/
+# (ASan + UBSan + libFuzzer coverage), build-fuzz/fuzz_scene linked from
+# tests/fuzz/fuzz_scene.c, then run for FUZZ_SECONDS. The corpus grows in
+# build-fuzz/corpus, seeded with scenes/, tests/bad_scenes/ and
+# tests/fuzz/regress/; a crashing input lands in build-fuzz/crash-* (copy it to
+# tests/fuzz/regress/ once fixed: tests/test_fuzz_regress.c loads each).
+FUZZ_BUILD   = build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_CC      = clang
+FUZZ_SAN     = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all \
+               -fno-omit-frame-pointer
+FUZZ_LOGS    = $(abspath $(FUZZ_BUILD))/san-logs
+
+$(FUZZ_BUILD)/fuzz_scene: tests/fuzz/fuzz_scene.c tests/fuzz/fuzz_input.h $(LIB_SRC) $(HDRS)
+	$(MAKE) CC=$(FUZZ_CC) BUILD=$(FUZZ_BUILD) OPT='-O1 -g' SAN='$(FUZZ_SAN)' $(FUZZ_BUILD)/liblevitator.a
+	$(FUZZ_CC) $(WARN) -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
+	    -Iinclude -Itests/fuzz $(DEFS) -o $@ tests/fuzz/fuzz_scene.c $(FUZZ_BUILD)/liblevitator.a $(LDLIBS_ALL)
+
+fuzz: $(FUZZ_BUILD)/fuzz_scene
+	@mkdir -p $(FUZZ_BUILD)/corpus
+	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
+	$(FUZZ_BUILD)/fuzz_scene -max_total_time=$(FUZZ_SECONDS) -timeout=10 -max_len=16384 \
+	    -rss_limit_mb=2048 -dict=tests/fuzz/scene.dict -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crash- \
+	    $(FUZZ_BUILD)/corpus scenes tests/bad_scenes tests/fuzz/regress
+
+.PHONY: fuzz
+
+# ---- packaging --------------------------------------------------------------
+# make install [PREFIX=/usr/local] [DESTDIR=]: the program, the static library,
+# the public headers, scenes, data, shaders, the man page and levitator.pc.
+# The installed program is built apart (BUILD/install-obj) with the installed
+# shader and data folders compiled in, so it runs from any folder.
+INST_BUILD   = $(BUILD)/install-tree
+INST_DATADIR = $(PREFIX)/share/levitator
+LEV_VERSION_STR = $(shell sed -n 's/^\#define LEV_VERSION "\(.*\)"/\1/p' include/levitator/version.h)
+
+$(INST_BUILD)/levitator.pc: tools/levitator.pc.in include/levitator/version.h
+	@mkdir -p $(dir $@)
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(LEV_VERSION_STR)|' -e 's|@PKGS@|$(PKGS)|' $< >$@.tmp
+	mv $@.tmp $@
+
+install-build:
+	$(MAKE) BUILD=$(INST_BUILD) DEFS='-D_DEFAULT_SOURCE -DLEV_SHADER_DIR="\"$(INST_DATADIR)/shaders\"" -DLEV_DATA_DIR="\"$(INST_DATADIR)/data\""' \
+	    $(INST_BUILD)/levitator $(INST_BUILD)/liblevitator.a
+
+install: install-build $(INST_BUILD)/levitator.pc
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
+	    $(DESTDIR)$(PREFIX)/include/levitator $(DESTDIR)$(PREFIX)/share/man/man1 \
+	    $(DESTDIR)$(INST_DATADIR)/scenes $(DESTDIR)$(INST_DATADIR)/data $(DESTDIR)$(INST_DATADIR)/shaders
+	install -m 755 $(INST_BUILD)/levitator $(DESTDIR)$(PREFIX)/bin/levitator
+	install -m 644 $(INST_BUILD)/liblevitator.a $(DESTDIR)$(PREFIX)/lib/liblevitator.a
+	install -m 644 $(INST_BUILD)/levitator.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/levitator.pc
+	install -m 644 include/levitator/*.h $(DESTDIR)$(PREFIX)/include/levitator/
+	install -m 644 docs/levitator.1 $(DESTDIR)$(PREFIX)/share/man/man1/levitator.1
+	install -m 644 scenes/*.yaml $(DESTDIR)$(INST_DATADIR)/scenes/
+	cp -R data/. $(DESTDIR)$(INST_DATADIR)/data/
+	if [ -d shaders ]; then cp -R shaders/. $(DESTDIR)$(INST_DATADIR)/shaders/; fi
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/levitator $(DESTDIR)$(PREFIX)/lib/liblevitator.a \
+	    $(DESTDIR)$(PREFIX)/lib/pkgconfig/levitator.pc $(DESTDIR)$(PREFIX)/share/man/man1/levitator.1
+	rm -rf $(DESTDIR)$(PREFIX)/include/levitator $(DESTDIR)$(INST_DATADIR)
+
+.PHONY: install install-build uninstall
+
 clean:
 	rm -rf $(BUILD)
 

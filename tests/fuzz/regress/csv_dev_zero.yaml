@@ -1,0 +1,3 @@
+input:
+  type: csv
+  file: /dev/zero
