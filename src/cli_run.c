@@ -7,8 +7,12 @@
 #include "cli.h"
 #include "csv.h"
 #include "events.h"
+#include "input.h"
+#include "levitator/control.h"
 #include "levitator/scene.h"
 #include "run.h"
+
+#include <math.h>
 
 #include <signal.h>
 #include <stdio.h>
@@ -33,10 +37,12 @@ typedef struct RunArgs {
     const char *sets[MAX_SETS];
     int n_sets;
     bool quiet;
+    int model;              /* 0 nonlinear (3D), 1 linear (correct Jacobian), 2 paper-linear */
 } RunArgs;
 
 static const char RUN_USAGE[] =
-    "usage: levitator run SCENE [--csv FILE|-] [--events FILE] [--set KEY=VALUE]... [--quiet]\n";
+    "usage: levitator run SCENE [--csv FILE|-] [--events FILE] [--set KEY=VALUE]... [--quiet]\n"
+    "                           [--model nonlinear|linear|paper-linear]\n";
 
 /* Returns 0, or LEV_EXIT_USAGE after printing the reason. */
 static int parse_args(int argc, char **argv, RunArgs *a)
@@ -45,7 +51,8 @@ static int parse_args(int argc, char **argv, RunArgs *a)
     for (int k = 1; k < argc; k++) {
         const char *o = argv[k];
         const char *val = k + 1 < argc ? argv[k + 1] : NULL;
-        bool takes = !strcmp(o, "--csv") || !strcmp(o, "--events") || !strcmp(o, "--set");
+        bool takes = !strcmp(o, "--csv") || !strcmp(o, "--events") || !strcmp(o, "--set") ||
+                     !strcmp(o, "--model");
         if (takes && !val) {
             fprintf(stderr, "levitator: run: %s needs a value\n%s", o, RUN_USAGE);
             return LEV_EXIT_USAGE;
@@ -62,6 +69,19 @@ static int parse_args(int argc, char **argv, RunArgs *a)
                 return LEV_EXIT_USAGE;
             }
             a->sets[a->n_sets++] = val;
+            k++;
+        } else if (!strcmp(o, "--model")) {
+            if (!strcmp(val, "nonlinear"))
+                a->model = 0;
+            else if (!strcmp(val, "linear"))
+                a->model = 1;
+            else if (!strcmp(val, "paper-linear"))
+                a->model = 2;
+            else {
+                fprintf(stderr, "levitator: run: --model: '%s' is not one of nonlinear, linear, "
+                                "paper-linear\n", val);
+                return LEV_EXIT_USAGE;
+            }
             k++;
         } else if (!strcmp(o, "--quiet") || !strcmp(o, "-q")) {
             a->quiet = true;
@@ -107,6 +127,15 @@ static int observe_events(void *ctx, const LevSample *s, char *err, size_t n)
     return lev_events_observe(ctx, s);
 }
 
+/* The closed-loop summary (issue 5), streaming: memory fixed at create by the
+ * setpoint schedule, flat however long the run (issue 6). */
+static int observe_metrics(void *ctx, const LevSample *s, char *err, size_t n)
+{
+    (void)err; (void)n;
+    levc_metrics_add(ctx, s->t, s->y, s->sat_voltage || s->sat_current);
+    return 0;
+}
+
 static void print_summary(const LevModel *m, const RunArgs *a, const LevRunResult *r,
                           const LevEventLog *ev, const LevCsvWriter *csv)
 {
@@ -143,6 +172,23 @@ int lev_cli_run(int argc, char **argv)
         fprintf(stderr, "levitator: %s\n", err);
         return LEV_EXIT_USAGE;
     }
+    /* a controller that cannot be designed is a bad scene too (exit 2) */
+    LevcMetrics *metrics = NULL;
+    if (lev_input_is_closed_loop(&m.input)) {
+        LevController *probe = levc_create(&m, err, sizeof err);
+        if (!probe) {
+            fprintf(stderr, "levitator: %s\n", err);
+            lev_model_free(&m);
+            return LEV_EXIT_USAGE;
+        }
+        levc_destroy(probe);
+        metrics = levc_metrics_create(&m, err, sizeof err);
+        if (!metrics) {
+            fprintf(stderr, "levitator: %s\n", err);
+            lev_model_free(&m);
+            return LEV_EXIT_RUNTIME;
+        }
+    }
 
     /* outputs: opened only now that the scene is valid */
     LevCsvWriter csv;
@@ -161,11 +207,13 @@ int lev_cli_run(int argc, char **argv)
         goto fail_open;
     }
 
-    LevObserver obs[2];
+    LevObserver obs[3];
     int n_obs = 0;
     if (csv_on)
         obs[n_obs++] = (LevObserver){&csv, observe_csv};
     obs[n_obs++] = (LevObserver){&ev, observe_events};
+    if (metrics)
+        obs[n_obs++] = (LevObserver){metrics, observe_metrics};
 
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -174,12 +222,15 @@ int lev_cli_run(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
 
     LevRunResult res;
-    int run_rc = lev_run(&m, obs, n_obs, &g_stop, &res, err, sizeof err);
+    int run_rc = a.model == 0 ? lev_run(&m, obs, n_obs, &g_stop, &res, err, sizeof err)
+                              : lev_run_linear(&m, a.model == 2, obs, n_obs, &g_stop, &res, err,
+                                               sizeof err);
     if (run_rc != 0) {
         fprintf(stderr, "levitator: %s\n", err);
         if (csv_on)
             lev_csv_abort(&csv);
         lev_events_abort(&ev);
+        levc_metrics_destroy(metrics);
         lev_model_free(&m);
         return LEV_EXIT_RUNTIME;
     }
@@ -192,8 +243,12 @@ int lev_cli_run(int argc, char **argv)
         fprintf(stderr, "levitator: %s\n", err);
         rc = LEV_EXIT_RUNTIME;
     }
-    if (!a.quiet)
+    if (!a.quiet) {
         print_summary(&m, &a, &res, &ev, &csv);
+        if (metrics)
+            levc_metrics_write(metrics, stderr);
+    }
+    levc_metrics_destroy(metrics);
     if (res.interrupted) {
         fprintf(stderr, "levitator: interrupted by signal %d at t = %.4f s; the outputs hold "
                         "the run up to there\n", (int)g_signal, res.t_end);
@@ -204,6 +259,7 @@ int lev_cli_run(int argc, char **argv)
 
 fail_open:
     fprintf(stderr, "levitator: %s\n", err);
+    levc_metrics_destroy(metrics);
     lev_model_free(&m);
     return rc;
 }

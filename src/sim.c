@@ -18,6 +18,7 @@
  * (step 3). ODE's X runs half a step ahead along the velocity; it is what the
  * contacts see (the offset h/2 |V| vanishes at rest and as dt -> 0). */
 #include "levitator/sim.h"
+#include "levitator/control.h"
 
 #include "input.h"
 #include "motor.h"
@@ -68,7 +69,19 @@ struct LevState {
     double f_dist[2];      /* N, (x, z) */
     double next_redraw;    /* s */
     /* the y of the centre is reported at X - h/2 V (see the header comment) */
+    LevController *ctrl;   /* closed loop (input.type pid, state_feedback), else NULL */
 };
+
+/* The reported centre (m) and height y (m): ODE's position taken half a step
+ * back along the velocity (see the header comment). */
+static double reported_centre(const LevModel *m, const LevState *s, double c[3])
+{
+    const dReal *X = dBodyGetPosition(s->body);
+    const dReal *V = dBodyGetLinearVel(s->body);
+    for (int k = 0; k < 3; k++)
+        c[k] = X[k] - 0.5 * m->dt * V[k];
+    return c[1] - m->p.radius;
+}
 
 static void ode_init_once(void)
 {
@@ -90,28 +103,40 @@ static double sat(double v, double lo, double hi, bool *hit)
 static void choose_voltage(const LevModel *m, LevState *s)
 {
     double t = (double)s->n * m->dt;
-    /* Evaluate breakpoints a hair after t so that n*dt rounding never delays a
-     * step that is due at this very time (signals are right-continuous). */
-    s->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
+    if (s->ctrl) {
+        /* the controller sees the true state (its sensor model adds the rest)
+         * and the voltage applied over the step that just ended */
+        double c[3];
+        double y = reported_centre(m, s, c);
+        double truth[4] = {s->x[0], s->x[1], y, dBodyGetLinearVel(s->body)[1]};
+        s->v_cmd = levc_command(s->ctrl, m, t, truth, s->v);
+    } else {
+        /* Evaluate breakpoints a hair after t so that n*dt rounding never delays a
+         * step that is due at this very time (signals are right-continuous). */
+        s->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
+    }
     double v = sat(s->v_cmd, 0.0, m->p.v_max, &s->sat_voltage);
     s->v = lev_motor_current_limit(&s->zoh, m->p.i_max, s->x, v, &s->sat_current);
 }
 
 LevState *lev_state_create(const LevModel *m, char *err, size_t err_size)
 {
-    if (lev_input_is_closed_loop(&m->input)) {
-        snprintf(err, err_size, "%s: input.type: closed-loop control is not part of this build",
-                 m->source);
-        return NULL;
-    }
     LevState *s = calloc(1, sizeof *s);
     if (!s) {
         snprintf(err, err_size, "sim: out of memory");
         return NULL;
     }
+    if (lev_input_is_closed_loop(&m->input)) {
+        s->ctrl = levc_create(m, err, err_size);
+        if (!s->ctrl) {
+            free(s);
+            return NULL;
+        }
+    }
     if (lev_motor_zoh(&m->p, m->dt, &s->zoh) != 0) {
         snprintf(err, err_size, "%s: motor: cannot discretize the motor at dt = %g s", m->source,
                  m->dt);
+        levc_destroy(s->ctrl);
         free(s);
         return NULL;
     }
@@ -164,6 +189,7 @@ void lev_state_destroy(LevState *s)
     dGeomDestroy(s->sphere);
     dWorldDestroy(s->world); /* destroys the body */
     gsl_rng_free(s->rng);
+    levc_destroy(s->ctrl);
     free(s);
 }
 
@@ -353,24 +379,19 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
 
 void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
 {
-    const LevParams *p = &m->p;
-    const dReal *X = dBodyGetPosition(s->body);
     const dReal *V = dBodyGetLinearVel(s->body);
     const dReal *q = dBodyGetQuaternion(s->body);
-    const double half = 0.5 * m->dt;
     memset(out, 0, sizeof *out);
     out->t = (double)s->n * m->dt;
     out->v = s->v;
     out->v_cmd = s->v_cmd;
     out->i_a = s->x[0];
     out->omega = s->x[1];
-    for (int k = 0; k < 3; k++) {
-        out->pos[k] = X[k] - half * V[k];
+    out->y = reported_centre(m, s, out->pos);
+    for (int k = 0; k < 3; k++)
         out->vel[k] = V[k];
-    }
     for (int k = 0; k < 4; k++)
         out->quat[k] = q[k];
-    out->y = out->pos[1] - p->radius;
     out->vy = V[1];
     out->fan_angle = s->fan_angle;
     out->radial = hypot(out->pos[0], out->pos[2]);
@@ -384,6 +405,8 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
     out->setpoint = out->y_meas = out->u = NAN;
     for (int k = 0; k < 4; k++)
         out->xhat[k] = NAN;
+    if (s->ctrl)
+        levc_report(s->ctrl, out);
 }
 
 double lev_time(const LevState *s) { return (double)s->n * s->dt; }
