@@ -47,6 +47,10 @@ cd "$TMP/elsewhere"
     2>"$TMP/err" && pass "installed csv_input scene finds the installed data" ||
     fail "installed csv_input scene finds the installed data" "$(cat "$TMP/err")"
 
+"$prefix/bin/levitator" identify --json >"$TMP/out" 2>"$TMP/err" && grep -q '{' "$TMP/out" &&
+    pass "installed identify finds the installed paper tables" ||
+    fail "installed identify finds the installed paper tables" "$(cat "$TMP/err")"
+
 # man page: renders without warnings, and names every subcommand and option
 man1="$prefix/share/man/man1/levitator.1"
 if command -v groff >/dev/null 2>&1; then
