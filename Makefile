@@ -15,7 +15,7 @@ TESTPKGS = cmocka
 APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri \
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
-           fonts-dejavu-core libcmocka-dev
+           fonts-dejavu-core libcmocka-dev time python3
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \
           -Wvla -Werror
@@ -140,10 +140,7 @@ bench-render: $(BUILD)/bench_render
 # ASan/LSan also write their reports under build-asan/san-logs/ and the target
 # fails if any is there (UBSan prints its report on the test's stderr).
 ASAN_BUILD = build-asan
-# -Wno-format-truncation: at -O1 GCC's truncation guesses differ from -O2 (src/plot.c's
-# labels); the normal build keeps that warning as an error.
-ASAN_SAN   = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all \
-             -Wno-format-truncation
+ASAN_SAN   = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 ASAN_LOGS  = $(abspath $(ASAN_BUILD))/san-logs
 ASAN_ENV   = ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=0:exitcode=86:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=$(ASAN_LOGS)/asan \
              UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=86:log_path=$(ASAN_LOGS)/ubsan \

@@ -445,7 +445,7 @@ int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTran
         py[v][0] = isfinite(px[v][0]) ? -180.0 : NAN;
     }
     double one_x[2] = {lo, hi}, zero_db[2] = {0.0, 0.0}, m180[2] = {-180.0, -180.0};
-    char lab[2][96];
+    char lab[2][128];
     for (int v = 0; v < 2; v++) {
         const LevaMargins *q = &m[v];
         char gm[40] = "GM none", pm[40] = "PM none";

@@ -23,8 +23,11 @@ if cmp -s "$TMP/d1.csv" "$TMP/d2.csv"; then pass disturbance_deterministic; else
 
 # memory stays flat however long the run (issue 6): a 1-hour closed-loop run
 # (dt 10 ms, 360000 samples) peaks within 1 MB of a 1-minute run; a per-sample
-# history of t, y and saturation would add about 6 MB
-if [ -x /usr/bin/time ]; then
+# history of t, y and saturation would add about 6 MB. Not under the sanitizers,
+# whose own bookkeeping (ASan's quarantine) grows with the number of frees.
+if [ -n "${ASAN_OPTIONS:-}" ]; then
+    echo "skip: flat_memory_1h under ASan"
+elif [ -x /usr/bin/time ]; then
     short=$(/usr/bin/time -f %M "$LEV" run scenes/lqr_setpoints.yaml --set duration=60 --set dt=0.01 --quiet 2>&1 >/dev/null | tail -n 1)
     long=$(/usr/bin/time -f %M "$LEV" run scenes/lqr_setpoints.yaml --set duration=3600 --set dt=0.01 --quiet 2>&1 >/dev/null | tail -n 1)
     if [ "$((long - short))" -lt 1024 ]; then pass flat_memory_1h;
