@@ -1,8 +1,13 @@
 #!/bin/sh
-# make bench: one table of medians. Usage: bench/run.sh BUILD_DIR
+# make bench: one markdown table of medians (each bench_* binary prints its rows;
+# a row whose value column names a unit heads the rows below it).
+# Usage: bench/run.sh BUILD_DIR
 set -eu
 build=${1:-build}
-echo "levitator benchmark ($(nproc) cores; $(date -u +%Y-%m-%d))"
+echo "levitator benchmark: $(nproc) cores, $(date -u +%Y-%m-%d), medians (the machine may be shared: compare ratios within one run)"
+echo
+printf '| %-46s | %12s | %10s |\n' "benchmark" "value" "ratio/rate"
+printf '|%s|%s|%s|\n' "------------------------------------------------" "--------------:" "-----------:"
 "$build/bench_physics" scenes/wall_contact.yaml 5
 "$build/bench_analysis" scenes/paper_pulse.yaml 21
 "$build/bench_rss" "$build/levitator"
