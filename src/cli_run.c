@@ -262,14 +262,20 @@ static int outputs_open(const LevModel *m, const RunArgs *a, RunOutputs *o)
 {
     char err[1024];
     memset(o, 0, sizeof *o);
+    /* What the simulator refuses (a controller that cannot be designed, a motor
+     * that cannot be discretized) is a bad scene too: exit 2, nothing written. */
+    if (a->model != 0 && lev_input_is_closed_loop(&m->input)) {
+        fprintf(stderr, "levitator: %s: input.type: --model %s runs open-loop inputs only\n",
+                m->source, a->model == 1 ? "linear" : "paper-linear");
+        return LEV_EXIT_USAGE;
+    }
+    LevState *probe = lev_state_create(m, err, sizeof err);
+    if (!probe) {
+        fprintf(stderr, "levitator: %s\n", err);
+        return LEV_EXIT_USAGE;
+    }
+    lev_state_destroy(probe);
     if (lev_input_is_closed_loop(&m->input)) {
-        /* a controller that cannot be designed is a bad scene too (exit 2) */
-        LevController *probe = levc_create(m, err, sizeof err);
-        if (!probe) {
-            fprintf(stderr, "levitator: %s\n", err);
-            return LEV_EXIT_USAGE;
-        }
-        levc_destroy(probe);
         o->metrics = levc_metrics_create(m, err, sizeof err);
         if (!o->metrics)
             goto runtime;

@@ -2,6 +2,7 @@
  * See include/levitator/control.h for the design model and the conventions. */
 #include "levitator/control.h"
 #include "levitator/analysis.h"
+#include "levitator/sim.h"
 
 #include <assert.h>
 #include <complex.h>
@@ -17,9 +18,6 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
-/* Sensor noise stream: the scene seed mixed with this constant, so it never
- * coincides with the disturbance stream (which uses the seed itself). */
-#define LEVC_SEED_MIX 0x5E45C0DE2A1B3C4DULL
 
 #define RICCATI_MAX_ITER 200000
 #define RICCATI_TOL      1e-13   /* relative change of P per iteration */
@@ -731,7 +729,7 @@ LevController *levc_create(const LevModel *m, char *err, size_t err_size)
     }
     c->rb_y = c->rb_t + c->cap;
     c->rb_w = c->rb_y + c->cap;
-    gsl_rng_set(c->rng, (unsigned long)((m->seed ^ LEVC_SEED_MIX) * 0x9E3779B97F4A7C15ULL));
+    gsl_rng_set(c->rng, lev_seed32(m->seed, 1));   /* stream 1: the sensor */
     c->setpoint = levc_setpoint(m, 0.0);
     c->u = c->v_hover;
     c->u_sat_last = clampd(c->u, 0.0, c->v_max);

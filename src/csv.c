@@ -12,8 +12,9 @@ static const double POW10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9,
 
 int lev_fmt_fixed(char *p, double x, int decimals)
 {
+    /* out of the fast path (huge or not finite): %.17g, at most 24 characters */
     if (decimals > 12 || !isfinite(x) || fabs(x) * POW10[decimals] >= 9e15)
-        return sprintf(p, isnan(x) ? "nan" : "%.*f", decimals, x);
+        return sprintf(p, "%.17g", x);
     /* |x| 10^d < 9e15 < 2^53: the scaled value rounds exactly into an integer */
     int64_t q = llround(x * POW10[decimals]);
     char *start = p;

@@ -68,7 +68,8 @@ int lev_events_observe(LevEventLog *e, const LevSample *s)
             close_event(e, k, s->t);
         }
         if (on[k]) {
-            e->time_in[k] += e->dt;
+            if (e->samples > 1)   /* the sample describes the step that ended at s->t */
+                e->time_in[k] += e->dt;
             if (k <= LEV_EV_CAP) {
                 if (s->depth[k] > e->peak[k]) e->peak[k] = s->depth[k];
                 if (s->depth[k] > e->peak_all[k]) e->peak_all[k] = s->depth[k];

@@ -1,6 +1,8 @@
 /* Exact zero-order-hold discretization of the DC motor (see motor.h). */
 #include "motor.h"
 
+#include <math.h>
+
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_matrix.h>
@@ -27,12 +29,30 @@ static int zoh(const LevParams *p, double h, double Phi[2][2], double Gam[2])
     return 0;
 }
 
+/* The steady state the discrete motor holds, (I - Phi)^-1 Gam per volt, must be
+ * the DC gain of the continuous one, -A^-1 b = [b, k] / (R b + k^2): a matrix
+ * exponential that lost its precision (a badly scaled A: tiny L or J) fails. */
+static bool holds_dc_gain(const LevParams *p, double Phi[2][2], const double Gam[2])
+{
+    double a = 1.0 - Phi[0][0], bb = -Phi[0][1], c = -Phi[1][0], d = 1.0 - Phi[1][1];
+    double det = a * d - bb * c;
+    if (!(fabs(det) > 0.0))
+        return false;
+    double i_ss = (d * Gam[0] - bb * Gam[1]) / det;
+    double w_ss = (a * Gam[1] - c * Gam[0]) / det;
+    double den = p->R * p->b + p->k * p->k;
+    return fabs(i_ss - p->b / den) <= 1e-6 * fabs(p->b / den) + 1e-12 &&
+           fabs(w_ss - p->k / den) <= 1e-6 * fabs(p->k / den);
+}
+
 int lev_motor_zoh(const LevParams *p, double h, LevMotorZoh *out)
 {
     out->h = h;
-    if (zoh(p, h, out->Phi, out->Gam) != 0)
+    if (zoh(p, h, out->Phi, out->Gam) != 0 || zoh(p, 0.5 * h, out->Phi_half, out->Gam_half) != 0)
         return -1;
-    return zoh(p, 0.5 * h, out->Phi_half, out->Gam_half);
+    if (!holds_dc_gain(p, out->Phi, out->Gam) || !holds_dc_gain(p, out->Phi_half, out->Gam_half))
+        return -1;
+    return 0;
 }
 
 void lev_motor_advance(const LevMotorZoh *z, bool half, const double x[2], double v,
@@ -52,13 +72,18 @@ double lev_motor_current_limit(const LevMotorZoh *z, double i_max, const double 
     *limited = false;
     if (i_max <= 0.0)
         return v;
+    /* i(t + h) = free_i + Gam_i v, linear in the held voltage */
     double free_i = z->Phi[0][0] * x[0] + z->Phi[0][1] * x[1]; /* current at v = 0 */
-    if (free_i + z->Gam[0] * v <= i_max)
-        return v;
-    /* i(t + h) = free_i + Gam_i v_lim = i_max */
-    double v_lim = (i_max - free_i) / z->Gam[0];
-    *limited = true;
-    if (v_lim < 0.0)
-        v_lim = 0.0;
-    return v_lim < v ? v_lim : v;
+    double i_end = free_i + z->Gam[0] * v;
+    if (i_end > i_max) {
+        /* driving: lower the voltage, not below 0 */
+        *limited = true;
+        return fmax(0.0, fmin(v, (i_max - free_i) / z->Gam[0]));
+    }
+    if (i_end < -i_max) {
+        /* braking (the back-EMF drives the current negative): raise the voltage */
+        *limited = true;
+        return fmax(v, (-i_max - free_i) / z->Gam[0]);
+    }
+    return v;
 }

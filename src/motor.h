@@ -18,7 +18,8 @@ typedef struct LevMotorZoh {
     double Gam_half[2];
 } LevMotorZoh;
 
-/* Discretize the motor of p at step h (s). Returns 0, or -1 if GSL fails. */
+/* Discretize the motor of p at step h (s). Returns 0, or -1 if GSL fails or
+ * the result does not hold the motor's DC gain to 1e-6 (lost precision). */
 int lev_motor_zoh(const LevParams *p, double h, LevMotorZoh *out);
 
 /* x_next = Phi x + Gam v over the full step, or over half of it when `half`
@@ -26,10 +27,15 @@ int lev_motor_zoh(const LevParams *p, double h, LevMotorZoh *out);
 void lev_motor_advance(const LevMotorZoh *z, bool half, const double x[2], double v,
                        double x_next[2]);
 
-/* Voltage a current-limited driver applies when v is commanded: v itself if the
- * current at the end of the step stays within i_max (or i_max == 0), else the
- * voltage that brings the current exactly to i_max, clamped to [0, v]. *limited
- * tells whether the limit acted. */
+/* Voltage a current-limited driver applies when v (already within [0, v_max])
+ * is commanded: v itself if the current at the end of the step stays within
+ * [-i_max, i_max] (or i_max == 0), else the voltage that brings it exactly to
+ * the limit: lowered (not below 0) when driving, raised when the back-EMF
+ * brakes the motor (the raised voltage may exceed v_max by what the limit
+ * needs; a driver that can source the limit current can also apply it). The
+ * limit holds at the ends of the steps; within a step of h >> L/R the current
+ * follows the electrical time constant L/R (0.17 ms) and can overshoot the
+ * limit by a few per cent at dt = 10 ms. *limited tells whether it acted. */
 double lev_motor_current_limit(const LevMotorZoh *z, double i_max, const double x[2], double v,
                                bool *limited);
 

@@ -19,6 +19,13 @@ static int notify(const LevObserver *obs, int n_obs, const LevSample *s, char *e
     return 0;
 }
 
+long lev_run_steps(const LevModel *m)
+{
+    /* the last sample is at the largest n dt <= duration (1e-9 relative slack
+     * for rounding: 10 s at 1 ms is 10000 steps, 0.5 s at 3 ms is 166) */
+    return (long)floor(m->duration / m->dt * (1.0 + 1e-9));
+}
+
 int lev_run(const LevModel *m, const LevObserver *obs, int n_obs, volatile int *stop_flag,
             LevRunResult *res, char *err, size_t err_size)
 {
@@ -31,8 +38,7 @@ int lev_run(const LevModel *m, const LevObserver *obs, int n_obs, volatile int *
         res->wall_s = 0.0;
         return -1;
     }
-    /* steps to take: duration / dt, rounded (a duration of 10 s at 1 ms is 10000 steps) */
-    long n_steps = lround(m->duration / m->dt);
+    long n_steps = lev_run_steps(m);
     LevSample smp;
     lev_sample(m, s, &smp);
     int rc = notify(obs, n_obs, &smp, err, err_size);

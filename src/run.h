@@ -34,4 +34,7 @@ int lev_run_linear(const LevModel *m, int paper, const LevObserver *obs, int n_o
 
 double lev_wall_seconds(void);
 
+/* Steps of a run of m: the last sample is at the largest n dt <= duration. */
+long lev_run_steps(const LevModel *m);
+
 #endif

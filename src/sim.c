@@ -37,6 +37,9 @@ enum { WALL_GRILLE = 0, WALL_TUBE = 1, WALL_CAP = 2, N_WALLS = 3 };
 /* Contact softness (PLATFORM.md: resting penetration ~1e-4 mm for a 2 g sphere). */
 #define CONTACT_SOFT_ERP  0.5
 #define CONTACT_SOFT_CFM  1e-4
+/* Impacts (a speculative arrival, a bounce) use a hard contact, so that the
+ * restitution does not depend on the contact softness and thus on dt. */
+#define CONTACT_HARD_CFM  1e-10
 #define BOUNCE_MIN_SPEED  0.02  /* m/s, below this an impact does not bounce */
 
 struct LevState {
@@ -61,6 +64,7 @@ struct LevState {
     double approach[N_WALLS];         /* m/s, approach speed of the contact */
     double arrival[N_WALLS];          /* m/s, approach speed if the contact acts */
     double pending[N_WALLS];          /* m/s, arrival speed to bounce back from next step */
+    double bounce_min[N_WALLS];       /* m/s, slowest arrival that bounces (see add_contact) */
     bool   speculative[N_WALLS];
     double normal[N_WALLS][3];
     dJointFeedback feedback[N_WALLS];
@@ -73,14 +77,35 @@ struct LevState {
 };
 
 /* The reported centre (m) and height y (m): ODE's position taken half a step
- * back along the velocity (see the header comment). */
+ * back along the velocity (see the header comment). Rolling round the curved
+ * wall, that back-extrapolation along the tangent would leave the circle by
+ * (h v_t / 2)^2 / (2 rho), a second-order amount: the horizontal position is
+ * put back within the wall's reach. */
 static double reported_centre(const LevModel *m, const LevState *s, double c[3])
 {
     const dReal *X = dBodyGetPosition(s->body);
     const dReal *V = dBodyGetLinearVel(s->body);
     for (int k = 0; k < 3; k++)
         c[k] = X[k] - 0.5 * m->dt * V[k];
+    const double lim = m->p.tube_radius - m->p.radius;
+    double rho = hypot(c[0], c[2]);
+    if (rho > lim) {
+        c[0] *= lim / rho;
+        c[2] *= lim / rho;
+    }
     return c[1] - m->p.radius;
+}
+
+unsigned long lev_seed32(uint64_t seed, uint64_t stream)
+{
+    /* splitmix64 (Steele, Lea, Flood 2014) of seed and stream, folded to 32
+     * bits: GSL's mt19937 keeps 32 bits of its seed and maps 0 to 4357 */
+    uint64_t z = seed + 0x9e3779b97f4a7c15ull * (stream + 1);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    unsigned long s32 = (unsigned long)((z ^ (z >> 32)) & 0xffffffffu);
+    return s32 ? s32 : 1;
 }
 
 static void ode_init_once(void)
@@ -134,8 +159,11 @@ LevState *lev_state_create(const LevModel *m, char *err, size_t err_size)
         }
     }
     if (lev_motor_zoh(&m->p, m->dt, &s->zoh) != 0) {
-        snprintf(err, err_size, "%s: motor: cannot discretize the motor at dt = %g s", m->source,
-                 m->dt);
+        snprintf(err, err_size,
+                 "%s: motor: these parameters cannot be advanced exactly at dt = %g s "
+                 "(the discrete motor misses its DC gain k / (R b + k^2); electrical time "
+                 "constant L/R = %g s, mechanical J/b = %g s): check motor.inductance, "
+                 "motor.k, motor.inertia", m->source, m->dt, m->p.L / m->p.R, m->p.J / m->p.b);
         levc_destroy(s->ctrl);
         free(s);
         return NULL;
@@ -157,23 +185,32 @@ LevState *lev_state_create(const LevModel *m, char *err, size_t err_size)
 
     /* initial state: reported centre x0 -> ODE's X0 = x0 + h/2 V0 */
     double h = m->dt;
-    double vel[3] = {0.0, m->init.vy, 0.0};
-    double c[3] = {m->init.x, m->init.y + p->radius, m->init.z};
-    dBodySetPosition(s->body, c[0] + 0.5 * h * vel[0], c[1] + 0.5 * h * vel[1],
-                     c[2] + 0.5 * h * vel[2]);
+    double vel[3] = {m->init.vx, m->init.vy, m->init.vz};
+    double X0[3] = {m->init.x + 0.5 * h * vel[0], m->init.y + p->radius + 0.5 * h * vel[1],
+                    m->init.z + 0.5 * h * vel[2]};
+    /* ...but never inside a wall: a start at a wall moving into it starts on it */
+    X0[1] = fmin(fmax(X0[1], p->radius), p->tube_length - p->radius);
+    double rho0 = hypot(X0[0], X0[2]), lim = p->tube_radius - p->radius;
+    if (rho0 > lim) {
+        X0[0] *= lim / rho0;
+        X0[2] *= lim / rho0;
+    }
+    dBodySetPosition(s->body, X0[0], X0[1], X0[2]);
     dBodySetLinearVel(s->body, vel[0], vel[1], vel[2]);
     s->x[0] = m->init.i_a;
     s->x[1] = m->init.omega;
 
-    /* contacts at t = 0: the walls the sphere starts touching */
+    /* contacts at t = 0: the walls the sphere starts touching (within 1 nm) */
+    dGeomSphereSetRadius(s->sphere, p->radius + 1e-9);
     for (int k = 0; k < N_WALLS; k++) {
         dContactGeom cg;
         if (dCollide(s->sphere, s->walls[k], 1, &cg, (int)sizeof cg) == 1)
             s->contact_bits |= 1u << k;
     }
+    dGeomSphereSetRadius(s->sphere, p->radius);
     s->dt = m->dt;
     s->rng = gsl_rng_alloc(gsl_rng_mt19937);
-    gsl_rng_set(s->rng, (unsigned long)m->seed);
+    gsl_rng_set(s->rng, lev_seed32(m->seed, 0));
     s->next_redraw = 0.0;
     choose_voltage(m, s);
     return s;
@@ -223,6 +260,12 @@ static void add_contact(const LevModel *m, LevState *s, int wall, const dContact
     const dReal *n = cg->normal;   /* the way the sphere moves to separate (o1 = sphere) */
     double gap = margin - cg->depth; /* m, > 0: not touching yet */
     double vn = V[0] * n[0] + V[1] * n[1] + V[2] * n[2];
+    double w0 = -vn;                                                    /* m/s toward the wall */
+    double a_in = -(a_free[0] * n[0] + a_free[1] * n[1] + a_free[2] * n[2]); /* m/s^2 toward it */
+    /* A bounce slower than 2 h |a| would be over within about four steps (its
+     * flight lasts 2 u / a): the step cannot resolve it, so such an arrival is
+     * inelastic. This also keeps a sphere pressed against a wall at rest. */
+    double bounce_min = fmax(BOUNCE_MIN_SPEED, 2.0 * h * fabs(a_in));
 
     dContact c;
     memset(&c, 0, sizeof c);
@@ -237,18 +280,25 @@ static void add_contact(const LevModel *m, LevState *s, int wall, const dContact
     if (gap > 0.0) {
         c.surface.mode |= dContactMotionN;
         c.surface.motionN = -gap / h;
-        /* the speed it would hit with, should it arrive during this step */
-        s->arrival[wall] = -(vn + h * (a_free[0] * n[0] + a_free[1] * n[1] + a_free[2] * n[2]));
-    } else if (s->pending[wall] > BOUNCE_MIN_SPEED) {
+        c.surface.soft_cfm = CONTACT_HARD_CFM;
+        /* the speed it would hit with, should it arrive during this step:
+         * free flight over the gap, w^2 = w0^2 + 2 a gap */
+        double w2 = w0 * w0 + 2.0 * a_in * gap;
+        s->arrival[wall] = w2 > 0.0 ? sqrt(w2) : 0.0;
+    } else if (s->pending[wall] > 0.0) {
         c.surface.mode |= dContactMotionN;
         c.surface.motionN = m->p.restitution * s->pending[wall];
+        c.surface.soft_cfm = CONTACT_HARD_CFM;
         s->arrival[wall] = s->pending[wall];
     } else {
         c.surface.mode |= dContactBounce;
         c.surface.bounce = m->p.restitution;
-        c.surface.bounce_vel = BOUNCE_MIN_SPEED;
-        s->arrival[wall] = -vn;
+        c.surface.bounce_vel = bounce_min;
+        if (w0 > bounce_min)
+            c.surface.soft_cfm = CONTACT_HARD_CFM;
+        s->arrival[wall] = w0;
     }
+    s->bounce_min[wall] = bounce_min;
     s->pending[wall] = 0.0;
     s->speculative[wall] = gap > 0.0;
     s->depth[wall] = c.geom.depth;
@@ -259,6 +309,35 @@ static void add_contact(const LevModel *m, LevState *s, int wall, const dContact
     dJointAttach(j, s->body, 0);
     dJointSetFeedback(j, &s->feedback[wall]);
     s->joined |= 1u << wall;
+}
+
+/* The wall is curved, its contact a tangent plane: a sphere rolling round the
+ * 3.5 mm of play at speed v leaves the circle by about (v h)^2 / (2 rho) per
+ * step (3 mm at 0.45 m/s and dt = 10 ms), and a tangent-plane constraint would
+ * also shave v (1 - cos(v h / rho)) off its speed every step. After the step,
+ * a centre beyond the wall's reach R - r is put back on it (position
+ * projection) and the horizontal velocity is carried round with it: its
+ * radial and tangential components in the frame at the start of the step
+ * (old_n) become those in the frame at the new position, as in exact
+ * circular motion, and an outward radial component is removed. Returns true
+ * if it acted. */
+static bool project_onto_tube(const LevModel *m, LevState *s, const double old_n[2])
+{
+    const double lim = m->p.tube_radius - m->p.radius;   /* m, reach of the centre */
+    const dReal *X = dBodyGetPosition(s->body);
+    const dReal *V = dBodyGetLinearVel(s->body);
+    double rho = hypot(X[0], X[2]);
+    if (rho <= lim || rho <= 0.0)
+        return false;
+    double nx = X[0] / rho, nz = X[2] / rho;      /* new radial direction; tangent (-nz, nx) */
+    double vr = V[0] * old_n[0] + V[2] * old_n[1];          /* m/s, outward, old frame */
+    double vt = -V[0] * old_n[1] + V[2] * old_n[0];         /* m/s, tangential, old frame */
+    if (vr > 0.0)
+        vr = 0.0;
+    dBodySetLinearVel(s->body, vr * nx - vt * nz, V[1], vr * nz + vt * nx);
+    double r_new = lim + 0.5 * m->dt * vr;        /* so that X - h/2 V is at lim */
+    dBodySetPosition(s->body, nx * r_new, X[1], nz * r_new);
+    return true;
 }
 
 /* After the step: which contacts acted. A touching contact counts; a
@@ -274,15 +353,21 @@ static void settle_contacts(LevState *s)
         if (s->speculative[k]) {
             if (fn <= 0.0)
                 continue;
-            s->pending[k] = s->arrival[k]; /* bounce next step */
+            /* bounce next step, if fast enough to resolve */
+            s->pending[k] = s->arrival[k] > s->bounce_min[k] ? s->arrival[k] : 0.0;
         }
         s->contact_bits |= 1u << k;
         s->approach[k] = s->arrival[k];
     }
 }
 
-static bool finite_state(const LevState *s, const dReal *X, const dReal *V)
+static bool finite_state(const LevModel *m, const LevState *s, const dReal *X, const dReal *V)
 {
+    /* the centre may not leave the tube by more than a radius (contacts hold
+     * it within millimetres; only absurd forces push it through) */
+    const LevParams *p = &m->p;
+    if (X[1] < 0.0 || X[1] > p->tube_length || hypot(X[0], X[2]) > p->tube_radius)
+        return false;
     for (int k = 0; k < 3; k++)
         if (!isfinite(X[k]) || !isfinite(V[k]) || fabs(X[k]) > 1e3 || fabs(V[k]) > 1e4)
             return false;
@@ -320,9 +405,10 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
      *   u = W - (h / 2m) B |u| u,   W = V + (h/2) (f / m + g_vec)
      * so u is parallel to W and |u| (1 + c |u|) = |W| with c = h B / (2 m):
      *   |u| = 2 |W| / (1 + sqrt(1 + 4 c |W|))
-     * Second order, and stable for any B and dt. Contacts are not in W; they
-     * act only when the sphere is nearly at rest against a wall, where the drag
-     * vanishes. */
+     * Second order, and stable for any B and dt. Contacts are not in W: at
+     * rest against a wall the drag vanishes anyway; on an impact step it is
+     * that of free flight, an error of one step's drag in the bounce speed
+     * (h B v^2 / m, 0.01 m/s at 0.93 m/s and dt = 1 ms), which vanishes with dt. */
     double f[3] = {s->f_dist[0], thrust, s->f_dist[1]};         /* N, without drag */
     double W[3] = {V[0] + 0.5 * h * f[0] / p->m, V[1] + 0.5 * h * (f[1] / p->m - p->g),
                    V[2] + 0.5 * h * f[2] / p->m};
@@ -357,9 +443,14 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
         else
             s->pending[k] = 0.0;
     }
+    const dReal *X0 = dBodyGetPosition(s->body);
+    double rho0 = hypot(X0[0], X0[2]);
+    double old_n[2] = {rho0 > 0.0 ? X0[0] / rho0 : 1.0, rho0 > 0.0 ? X0[2] / rho0 : 0.0};
     dWorldStep(s->world, h);
     dJointGroupEmpty(s->contacts);
     settle_contacts(s);
+    if (project_onto_tube(m, s, old_n))
+        s->contact_bits |= LEV_CONTACT_WALL;
 
     s->x[0] = x1[0];
     s->x[1] = x1[1];
@@ -370,7 +461,7 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
 
     const dReal *X = dBodyGetPosition(s->body);
     V = dBodyGetLinearVel(s->body);
-    if (!finite_state(s, X, V))
+    if (!finite_state(m, s, X, V))
         return blowup(m, s, (double)s->n * h, X, V, err, err_size);
     /* 5. voltage for the next step */
     choose_voltage(m, s);

@@ -134,6 +134,38 @@ static void current_limit_holds(void **st)
     assert_true(REL(x[1], p.k * 0.3 / p.b) < 1e-6);
 }
 
+/* A current-limited driver limits the braking current too: spun up to full
+ * speed, then switched to 0 V, the back-EMF would drive -k w / R = -0.9 A. */
+static void current_limit_both_ways(void **st)
+{
+    (void)st;
+    LevParams p;
+    lev_params_paper(&p);
+    LevMotorZoh z;
+    assert_int_equal(lev_motor_zoh(&p, 1e-3, &z), 0);
+    double x[2] = {0, 0};
+    bool braked = false;
+    for (int s = 0; s < 8000; s++) {
+        double cmd = s < 4000 ? 9.0 : 0.0;
+        bool lim;
+        double v = lev_motor_current_limit(&z, 0.4, x, cmd, &lim);
+        if (s >= 4000 && lim) {
+            braked = true;
+            assert_true(v > 0.0);   /* the driver raises the voltage to hold the limit */
+        }
+        lev_motor_advance(&z, false, x, v, x);
+        assert_true(fabs(x[0]) <= 0.4 + 1e-12);
+    }
+    assert_true(braked);
+    /* without the limit the same braking reaches well below -0.4 A */
+    double y[2] = {0, 0}, i_min = 0;
+    for (int s = 0; s < 8000; s++) {
+        lev_motor_advance(&z, false, y, s < 4000 ? 9.0 : 0.0, y);
+        i_min = fmin(i_min, y[0]);
+    }
+    assert_true(i_min < -0.5);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -141,6 +173,7 @@ int main(void)
         cmocka_unit_test(zoh_matches_analytic_at_every_dt),
         cmocka_unit_test(steady_state_matches_dc_gain),
         cmocka_unit_test(current_limit_holds),
+        cmocka_unit_test(current_limit_both_ways),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

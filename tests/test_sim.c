@@ -9,6 +9,7 @@
 
 #include "levitator/model.h"
 #include "levitator/sim.h"
+#include "events.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -283,6 +284,201 @@ static void same_seed_same_bits(void **st)
     free(a.buf); free(b.buf); free(c.buf);
 }
 
+
+/* ---- at rest against a wall: no chatter, at any dt ------------------------------ */
+typedef struct { double t_from, vy_max, y_min, y_max; unsigned need; long missing; } RestCtx;
+static void rest_fn(const LevSample *s, void *c)
+{
+    RestCtx *r = c;
+    if (s->t < r->t_from)
+        return;
+    r->vy_max = fmax(r->vy_max, fabs(s->vy));
+    r->y_min = fmin(r->y_min, s->y);
+    r->y_max = fmax(r->y_max, s->y);
+    if (!(s->contacts & r->need))
+        r->missing++;
+}
+static void rest_without_chatter(void **st)
+{
+    (void)st;
+    const double dts[] = {1e-3, 1e-2};
+    for (int k = 0; k < 2; k++) {
+        LevModel m;
+        lev_model_default(&m);   /* pinned under the cap at 9 V */
+        m.dt = dts[k];
+        m.input.volts = 9.0;
+        m.duration = 5.0;
+        RestCtx r = {4.0, 0, 1e9, -1e9, LEV_CONTACT_CAP, 0};
+        run(&m, rest_fn, &r);
+        double top = m.p.tube_length - 2 * m.p.radius;
+        fprintf(stderr, "cap, dt = %g: |vy| <= %.3g m/s, y - top in [%.3g, %.3g] m\n", dts[k],
+                r.vy_max, r.y_min - top, r.y_max - top);
+        assert_true(r.vy_max < 1e-6);
+        assert_true(r.y_max <= top + 1e-4 && r.y_min >= top - 1e-4);
+        assert_int_equal(r.missing, 0);
+        lev_model_default(&m);   /* resting on the grille after a fall */
+        m.dt = dts[k];
+        m.init.y = 0.9;
+        m.duration = 4.0;
+        RestCtx g = {3.0, 0, 1e9, -1e9, LEV_CONTACT_GRILLE, 0};
+        run(&m, rest_fn, &g);
+        assert_true(g.vy_max < 1e-6);
+        assert_true(fabs(g.y_max) < 1e-4 && fabs(g.y_min) < 1e-4);
+        assert_int_equal(g.missing, 0);
+    }
+}
+
+/* ---- restitution: rebound / impact speed = e, at any dt ------------------------- */
+typedef struct { double v_in, v_out; int phase; } BounceCtx;
+static void bounce_fn(const LevSample *s, void *c)
+{
+    BounceCtx *b = c;
+    if (b->phase == 0) {                 /* falling: fastest approach */
+        b->v_in = fmin(b->v_in, s->vy);
+        if (s->contacts & LEV_CONTACT_GRILLE)
+            b->phase = 1;
+    } else if (b->phase == 1) {          /* rebounding: fastest departure */
+        if (s->vy > b->v_out)
+            b->v_out = s->vy;
+        else if (b->v_out > 0 && s->vy < b->v_out)
+            b->phase = 2;
+    }
+}
+static void restitution_at_every_dt(void **st)
+{
+    (void)st;
+    const double dts[] = {1e-5, 1e-3, 1e-2};
+    const double es[] = {0.8, 0.3};
+    for (int k = 0; k < 3; k++)
+        for (int j = 0; j < 2; j++) {
+            LevModel m;
+            lev_model_default(&m);
+            m.dt = dts[k];
+            m.init.y = 0.3;
+            m.p.restitution = es[j];
+            m.duration = 1.0;
+            BounceCtx b = {0, 0, 0};
+            run(&m, bounce_fn, &b);
+            /* the sample after the bounce step has already felt a step of gravity
+             * and drag: allow for it */
+            double ratio = b.v_out / -b.v_in, slack = 0.002 + dts[k] * 9.81 / 0.9;
+            fprintf(stderr, "restitution %.1f, dt = %g: rebound / impact = %.5f\n", es[j], dts[k],
+                    ratio);
+            assert_true(b.phase == 2);
+            assert_true(fabs(ratio - es[j]) <= slack * es[j] + 1e-3);
+        }
+}
+
+/* ---- round the curved wall: frictionless sliding loses speed to the drag only ------- */
+typedef struct { double speed_end, r_min, r_max; } OrbitCtx;
+static void orbit_fn(const LevSample *s, void *c)
+{
+    OrbitCtx *o = c;
+    o->speed_end = hypot(s->vel[0], s->vel[2]);
+    if (s->t > 0.1) {
+        o->r_min = fmin(o->r_min, s->radial);
+        o->r_max = fmax(o->r_max, s->radial);
+    }
+}
+static void wall_orbit_keeps_speed(void **st)
+{
+    (void)st;
+    const double dts[] = {1e-4, 1e-3, 1e-2};
+    for (int k = 0; k < 3; k++) {
+        LevModel m;
+        hover_model(&m, 0.5);
+        m.dt = dts[k];
+        m.duration = 2.0;
+        m.p.friction = 0.0;
+        double lim = m.p.tube_radius - m.p.radius;
+        m.init.x = lim;
+        m.init.vz = 0.3;          /* m/s along the wall: 0.3 / 3.5 mm = 86 rad/s */
+        OrbitCtx o = {0, 1e9, -1e9};
+        run(&m, orbit_fn, &o);
+        /* the wall's normal force does no work: only the drag acts along the path,
+         * dv/dt = -(B/m) v^2, so v(t) = v0 / (1 + (B/m) v0 t) */
+        double expect = 0.3 / (1.0 + m.p.B / m.p.m * 0.3 * m.duration);
+        fprintf(stderr, "orbit, dt = %g: speed %.5f m/s after 2 s (drag alone: %.5f), radial in "
+                        "[%.4f, %.4f] mm\n", dts[k], o.speed_end, expect, o.r_min * 1e3,
+                o.r_max * 1e3);
+        /* at 10 ms a step turns the sphere by up to 0.86 rad (7 steps a turn):
+         * allow 3 % and 0.2 mm off the wall there, 1 % and 0.1 mm otherwise */
+        bool coarse = dts[k] > 5e-3;
+        assert_true(fabs(o.speed_end - expect) < (coarse ? 0.03 : 0.01) * expect);
+        assert_true(o.r_min > lim - (coarse ? 2e-4 : 1e-4) && o.r_max <= lim + 1e-9);
+    }
+}
+
+/* ---- wall contact at the largest dt: the contact holds within 0.1 mm ------------------ */
+typedef struct { double depth_max, rho_x_max; long wall_steps; } WallDtCtx;
+static void wall_dt_fn(const LevSample *s, void *c)
+{
+    WallDtCtx *w = c;
+    w->depth_max = fmax(w->depth_max, s->depth[1]);
+    if (s->contacts & LEV_CONTACT_WALL)
+        w->wall_steps++;
+}
+static void wall_holds_at_large_dt(void **st)
+{
+    (void)st;
+    LevModel m;
+    hover_model(&m, 0.5);
+    m.dt = 1e-2;
+    m.duration = 60.0;
+    m.dist_force_std = 0.01;
+    m.dist_interval = 0.05;
+    WallDtCtx w = {0, 0, 0};
+    run(&m, wall_dt_fn, &w);
+    fprintf(stderr, "wall, dt = 10 ms: peak penetration %.3g mm, %ld steps at the wall\n",
+            w.depth_max * 1e3, w.wall_steps);
+    assert_true(w.depth_max < 1e-4);
+    assert_true(w.wall_steps > 100);
+}
+
+/* ---- seeds: each 64-bit seed its own disturbance ------------------------------------ */
+static void every_seed_its_own_run(void **st)
+{
+    (void)st;
+    const uint64_t pairs[][2] = {{0, 4357}, {1, 4294967297ull}, {0, 1}};
+    for (int k = 0; k < 3; k++) {
+        LevModel m;
+        hover_model(&m, 0.5);
+        m.duration = 1.0;
+        m.dist_force_std = 0.01;
+        RecCtx a = {calloc(8100, sizeof(double)), 0, 8100};
+        RecCtx b = {calloc(8100, sizeof(double)), 0, 8100};
+        m.seed = pairs[k][0];
+        run(&m, rec_fn, &a);
+        m.seed = pairs[k][1];
+        run(&m, rec_fn, &b);
+        assert_true(memcmp(a.buf, b.buf, (size_t)a.n * sizeof(double)) != 0);
+        free(a.buf);
+        free(b.buf);
+    }
+}
+
+/* ---- time in contact counts the steps, not the samples -------------------------------- */
+static void time_in_contact_counts_steps(void **st)
+{
+    (void)st;
+    LevModel m;
+    lev_model_default(&m);
+    m.dt = 0.01;
+    LevEventLog e;
+    char err[256];
+    assert_int_equal(lev_events_begin(&e, &m, NULL, err, sizeof err), 0);
+    LevSample s;
+    memset(&s, 0, sizeof s);
+    s.contacts = LEV_CONTACT_GRILLE;
+    for (int k = 0; k <= 100; k++) {   /* t = 0 .. 1 s, touching throughout */
+        s.t = k * 0.01;
+        lev_events_observe(&e, &s);
+    }
+    assert_int_equal(lev_events_end(&e, err, sizeof err), 0);
+    assert_true(fabs(e.time_in[LEV_EV_GRILLE] - 1.0) < 1e-12);
+    assert_int_equal(e.count[LEV_EV_GRILLE], 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -293,6 +489,12 @@ int main(void)
         cmocka_unit_test(cap_pins_sphere_and_voltage_saturates),
         cmocka_unit_test(wall_contains_sphere),
         cmocka_unit_test(same_seed_same_bits),
+        cmocka_unit_test(rest_without_chatter),
+        cmocka_unit_test(restitution_at_every_dt),
+        cmocka_unit_test(wall_orbit_keeps_speed),
+        cmocka_unit_test(wall_holds_at_large_dt),
+        cmocka_unit_test(every_seed_its_own_run),
+        cmocka_unit_test(time_in_contact_counts_steps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -115,6 +115,7 @@ typedef struct LevRenderSpec {
 typedef struct LevInitial {
     double y, vy;                       /* m (lowest point above grille), m/s */
     double x, z;                        /* m, horizontal offset of the centre from the axis */
+    double vx, vz;                      /* m/s, horizontal velocity */
     double omega, i_a;                  /* rad/s, A (resolved: "hover" already replaced) */
     bool omega_hover, i_a_hover;        /* the scene said "hover" */
 } LevInitial;

@@ -64,6 +64,10 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size);
 void lev_sample(const LevModel *m, const LevState *s, LevSample *out);
 
 double lev_time(const LevState *s);   /* s */
+
+/* A 32-bit, never zero seed for GSL's generators from the scene's 64-bit seed
+ * and a stream number (0: disturbance), so that every seed gives its own run. */
+unsigned long lev_seed32(uint64_t seed, uint64_t stream);
 long   lev_step_count(const LevState *s);
 
 #endif

@@ -111,8 +111,15 @@ if [ "$(id -u)" -ne 0 ]; then
 fi    # (root reads it anyway: no check)
 chmod 644 "$TMP/noread.yaml"
 
+# --- a motor that cannot be discretized is a bad scene: exit 2 naming the motor keys ----------
+for s in motor.k=1e300 motor.inductance=1e-15; do
+    timeout 20 "$LEV" run scenes/default.yaml --csv "$TMP/o.csv" --set "$s" >"$TMP/out" 2>"$TMP/err"; rc=$?
+    [ "$rc" -eq 2 ] && grep -q 'motor: these parameters cannot be advanced exactly' "$TMP/err" && [ ! -e "$TMP/o.csv" ] &&
+        pass "bad motor exits 2: $s" || fail "bad motor exits 2: $s" "exit $rc: $(head -c 400 "$TMP/err")"
+done
+
 # --- absurd but valid parameters: a numerical blow-up exits 1 with the time, no crash --------
-for s in fan.thrust_coeff=1e300 motor.k=1e300 disturbance.force_std=1e300 initial.vy=1e300; do
+for s in fan.thrust_coeff=1e300 disturbance.force_std=1e300 initial.vy=1e300; do
     timeout 20 "$LEV" run scenes/default.yaml --csv "$TMP/o.csv" --set "$s" >"$TMP/out" 2>"$TMP/err"; rc=$?
     [ "$rc" -eq 1 ] && grep -q 'blow-up at t = ' "$TMP/err" && [ ! -e "$TMP/o.csv" ] &&
         pass "blow-up exits 1: $s" || fail "blow-up exits 1: $s" "exit $rc: $(head -c 400 "$TMP/err")"
