@@ -227,7 +227,7 @@ int lev_cli_identify(int argc, char **argv)
     for (int c = 0; c < 4; c++)
         if ((ci[c] = lev_csvread_col(&t, cols[c])) < 0) {
             fprintf(stderr, "%s:%d: %s: missing column (the header needs %s,%s,%s,%s)\n", file,
-                    1, cols[c], cols[0], cols[1], cols[2], cols[3]);
+                    t.header_line, cols[c], cols[0], cols[1], cols[2], cols[3]);
             lev_csvread_free(&t);
             return LEV_EXIT_USAGE;
         }

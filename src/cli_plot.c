@@ -77,8 +77,8 @@ int lev_cli_plot(int argc, char **argv)
         for (int c = 0; c < 4; c++) {
             int j = lev_csvread_col(&t[i], names[c]);
             if (j < 0) {
-                fprintf(stderr, "%s:1: %s: missing column (a run CSV starts t,v,i_a,omega,y,vy)\n",
-                        files[i], names[c]);
+                fprintf(stderr, "%s:%d: %s: missing column (a run CSV starts t,v,i_a,omega,y,vy)\n",
+                        files[i], t[i].header_line, names[c]);
                 rc = LEV_EXIT_USAGE;
                 break;
             }

@@ -1,20 +1,64 @@
-/* A small numeric CSV reader: '#' comment lines and blank lines are skipped,
- * the first other line is the header (column names), every later line holds
- * one number per column.  Used by `identify` and `plot`. */
+/* The one numeric CSV reader of levitator: '#' starts a comment (a whole line
+ * or the rest of one), blank lines are skipped, fields are separated by ','
+ * and trimmed of white space, every data line holds one finite number per
+ * column.  Lines are at most LevCsvOptions.max_line characters, so a binary
+ * file or a device such as /dev/zero is refused at its first line instead of
+ * being read into memory.
+ *
+ * Used by `identify` and `plot` (the defaults: a header line names the
+ * columns) and by the scene loader for the samples of input.type csv
+ * (header optional, columns "t,v" by position, more fields ignored). */
 #ifndef LEV_CSVREAD_H
 #define LEV_CSVREAD_H
 
+#include <stdbool.h>
 #include <stddef.h>
+
+/* The default longest line, in characters without the newline. */
+#define LEV_CSV_MAX_LINE 4096
 
 typedef struct LevCsvTable {
     int n_cols, n_rows;
     char **names;       /* n_cols column names */
     double *data;       /* n_rows x n_cols, row-major */
     int *line;          /* file line of each row (for messages) */
+    int header_line;    /* file line of the header, 0 when the file has none */
 } LevCsvTable;
 
-/* Read path into *t.  Returns 0, or -1 with err = "FILE:LINE: COLUMN: what is
- * wrong" (or "FILE: ...") and *t empty.  The caller frees with lev_csvread_free. */
+typedef struct LevCsvOptions {
+    /* false: the first line that is not blank or a comment is the header (the
+     * default).  true: that line is a header only when its first field is not
+     * a number; otherwise it is the first row. */
+    bool header_optional;
+    /* NULL: the header names the columns (without a header they are named by
+     * position, "1", "2", ..., as many as the first row has fields).
+     * Otherwise the table has exactly these n_names columns, in this order,
+     * whatever a header says; a header then only has to have as many fields,
+     * and a short line is reported as "expected 'a,b' (got 'LINE')". */
+    const char *const *names;
+    int n_names;
+    /* true: fields past the last column are ignored; false: they are an error. */
+    bool ignore_extra;
+    /* The longest line in characters (without the newline); 0: LEV_CSV_MAX_LINE. */
+    int max_line;
+} LevCsvOptions;
+
+/* What went wrong, for a caller that words its own message (the scene loader
+ * writes "CSV:LINE: input.file: WHAT").  lev_csvread() writes
+ * "FILE:LINE: WHERE: WHAT" (or "FILE: WHAT" when line is 0). */
+typedef struct LevCsvError {
+    int sys_errno;      /* != 0: the file could not be opened or read (what = strerror) */
+    int line;           /* file line, 0 when the error is about the whole file */
+    char where[128];    /* a column name, "header" or "row"; "" when none */
+    char what[640];     /* what is wrong */
+} LevCsvError;
+
+/* Read path into *t with opt (NULL: the defaults, header required).
+ * Returns 0, or -1 with *e filled (e may be NULL) and *t empty.
+ * A file with no rows is not an error here.  Free with lev_csvread_free. */
+int lev_csvread_opt(const char *path, const LevCsvOptions *opt, LevCsvTable *t, LevCsvError *e);
+/* lev_csvread_opt with the defaults; err = "FILE:LINE: COLUMN: what is wrong"
+ * (or "FILE: ..."), for example "run.csv:7: omega: not a number: 'x'". */
 int lev_csvread(const char *path, LevCsvTable *t, char *err, size_t err_size);
 /* Index of the column named `name`, or -1. */
 int lev_csvread_col(const LevCsvTable *t, const char *name);

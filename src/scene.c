@@ -19,6 +19,8 @@
  */
 #include "levitator/scene.h"
 
+#include "csvread.h"
+
 #include <yaml.h>
 
 #include <errno.h>
@@ -946,116 +948,54 @@ static int resolve_hover(Ctx *c)
     return 0;
 }
 
-/* Trim spaces, tabs and CR at both ends, in place. */
-static char *trim(char *s)
-{
-    while (*s == ' ' || *s == '\t')
-        s++;
-    size_t n = strlen(s);
-    while (n && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r' || s[n - 1] == '\n'))
-        s[--n] = '\0';
-    return s;
-}
-
-/* A CSV field as a finite number.  0 ok, 1 not a number, 2 not finite. */
-static int csv_num(const char *s, double *x)
-{
-    char *end;
-    double v = strtod(s, &end);
-    if (end == s || *end != '\0')
-        return 1;
-    if (!isfinite(v))
-        return 2;
-    *x = v;
-    return 0;
-}
-
-/* The samples of input.type csv: optional header, rows "t,v" (more columns
- * are ignored), '#' comments and blank lines skipped, times >= 0 and
+/* The samples of input.type csv (lev_csvread_opt): optional header, rows
+ * "t,v" (more columns are ignored), '#' comments and blank lines skipped,
+ * lines of at most LEVS_MAX_CSV_LINE characters; here: times >= 0 and
  * non-decreasing, at least one row. */
 static int load_csv(Ctx *c)
 {
     LevInputSpec *in = &c->m->input;
     const char *path = in->file;
     const char *key = "input.file";
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return xfail(c, row(key), "cannot read '%s': %s", path, strerror(errno));
-    char line[LEVS_MAX_CSV_LINE + 2];
-    int lineno = 0, rows = 0, n = 0, alloc = 0, rc = 0;
-    LevPair *s = NULL;
-    while (fgets(line, (int)sizeof line, f)) {
-        lineno++;
-        if (!strchr(line, '\n') && !feof(f)) {   /* a binary file, /dev/zero */
-            rc = report(c, path, lineno, key, "line longer than %d characters", LEVS_MAX_CSV_LINE);
-            break;
-        }
-        if (n == INT32_MAX / 2) {
-            rc = report(c, path, lineno, key, "too many rows");
-            break;
-        }
-        char *hash = strchr(line, '#');
-        if (hash)
-            *hash = '\0';
-        char *t = trim(line);
-        if (!*t)
-            continue;
-        char *comma = strchr(t, ',');
-        if (!comma) {
-            rc = report(c, path, lineno, key, "expected 't,v' (got '%s')", t);
-            break;
-        }
-        *comma = '\0';
-        char *a = trim(t), *b = comma + 1;
-        char *comma2 = strchr(b, ',');
-        if (comma2)
-            *comma2 = '\0';
-        b = trim(b);
-        double tv = 0, vv = 0;
-        int ea = csv_num(a, &tv), eb = csv_num(b, &vv);
-        rows++;
-        if (rows == 1 && ea == 1 && n == 0)
-            continue;   /* header */
-        if (ea || eb) {
-            const char *bad = ea ? a : b;
-            rc = report(c, path, lineno, key, "%s: '%s'", (ea ? ea : eb) == 2 ? "not a finite number" : "not a number",
-                        bad);
-            break;
-        }
-        if (!(tv >= 0)) {
-            rc = report(c, path, lineno, key, "time must be >= 0 (got %g)", tv);
-            break;
-        }
-        if (n > 0 && tv < s[n - 1].t) {
-            rc = report(c, path, lineno, key, "times must be non-decreasing (got %g after %g)", tv, s[n - 1].t);
-            break;
-        }
-        if (n == alloc) {
-            int na = alloc ? 2 * alloc : 64;
-            LevPair *ns = realloc(s, (size_t)na * sizeof *ns);
-            if (!ns) {
-                rc = report(c, path, lineno, key, "out of memory");
-                break;
-            }
-            s = ns;
-            alloc = na;
-        }
-        s[n].t = tv;
-        s[n].value = vv;
-        n++;
+    static const char *const cols[2] = { "t", "v" };
+    const LevCsvOptions opt = { .header_optional = true, .names = cols, .n_names = 2,
+                                .ignore_extra = true, .max_line = LEVS_MAX_CSV_LINE };
+    LevCsvTable t;
+    LevCsvError e;
+    if (lev_csvread_opt(path, &opt, &t, &e) != 0) {
+        if (e.sys_errno)
+            return xfail(c, row(key), "cannot read '%s': %s", path, strerror(e.sys_errno));
+        return report(c, path, e.line, key, "%s", e.what);
     }
-    if (rc == 0 && ferror(f))
-        rc = xfail(c, row(key), "cannot read '%s': %s", path, strerror(errno));
-    if (rc == 0 && n == 0)
-        rc = report(c, path, 0, key, "no samples (rows 't,v')");
-    fclose(f);
-    if (rc < 0) {
-        free(s);
-        return -1;
+    if (t.n_rows == 0) {
+        lev_csvread_free(&t);
+        return report(c, path, 0, key, "no samples (rows 't,v')");
+    }
+    LevPair *s = malloc((size_t)t.n_rows * sizeof *s);
+    if (!s) {
+        lev_csvread_free(&t);
+        return report(c, path, 0, key, "out of memory");
+    }
+    for (int i = 0; i < t.n_rows; i++) {
+        const double tv = t.data[2 * i], vv = t.data[2 * i + 1];
+        int rc = 0;
+        if (!(tv >= 0))
+            rc = report(c, path, t.line[i], key, "time must be >= 0 (got %g)", tv);
+        else if (i > 0 && tv < s[i - 1].t)
+            rc = report(c, path, t.line[i], key, "times must be non-decreasing (got %g after %g)", tv,
+                        s[i - 1].t);
+        if (rc < 0) {
+            free(s);
+            lev_csvread_free(&t);
+            return -1;
+        }
+        s[i].t = tv;
+        s[i].value = vv;
     }
     free(in->samples);
     in->samples = s;
-    in->n_samples = n;
+    in->n_samples = t.n_rows;
+    lev_csvread_free(&t);
     return 0;
 }
 
