@@ -91,8 +91,7 @@ static int split(char *s, char **fld, int cap)
     }
 }
 
-/* A field as a finite number.  0 ok, 1 not a number, 2 not finite. */
-static int parse_num(const char *s, double *x)
+int lev_csvread_number(const char *s, double *x)
 {
     char *end;
     double v = strtod(s, &end);
@@ -197,7 +196,7 @@ int lev_csvread_opt(const char *path, const LevCsvOptions *opt, LevCsvTable *t, 
 
         if (!have_cols) {
             double x;
-            bool header = !o->header_optional || parse_num(fld[0], &x) == 1;
+            bool header = !o->header_optional || lev_csvread_number(fld[0], &x) == 1;
             if (header && !o->names)
                 for (int c = 0; c < n_f; c++)
                     if (fld[c][0] == '\0') {
@@ -256,7 +255,7 @@ int lev_csvread_opt(const char *path, const LevCsvOptions *opt, LevCsvTable *t, 
         }
         double *row = t->data + (size_t)t->n_rows * (size_t)t->n_cols;
         for (int c = 0; c < t->n_cols; c++) {
-            int k = parse_num(fld[c], &row[c]);
+            int k = lev_csvread_number(fld[c], &row[c]);
             if (k) {
                 rc = fail(e, lineno, t->names[c], "%s: '%s'",
                           k == 2 ? "not a finite number" : "not a number", fld[c]);

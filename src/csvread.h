@@ -60,6 +60,10 @@ int lev_csvread_opt(const char *path, const LevCsvOptions *opt, LevCsvTable *t, 
 /* lev_csvread_opt with the defaults; err = "FILE:LINE: COLUMN: what is wrong"
  * (or "FILE: ..."), for example "run.csv:7: omega: not a number: 'x'". */
 int lev_csvread(const char *path, LevCsvTable *t, char *err, size_t err_size);
+/* The whole of s as a finite number (strtod): 0 ok (*x set), 1 not a number,
+ * 2 a number that is not finite (inf, nan, 1e999).  Shared with the scene
+ * loader's YAML scalars. */
+int lev_csvread_number(const char *s, double *x);
 /* Index of the column named `name`, or -1. */
 int lev_csvread_col(const LevCsvTable *t, const char *name);
 void lev_csvread_free(LevCsvTable *t);

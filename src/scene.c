@@ -337,15 +337,7 @@ static int parse_num(const yaml_node_t *n, double *x)
     if (!strcmp(t, ".inf") || !strcmp(t, ".Inf") || !strcmp(t, ".INF") ||
         !strcmp(t, ".nan") || !strcmp(t, ".NaN") || !strcmp(t, ".NAN"))
         return 2;
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (end == s || *end != '\0')
-        return 1;
-    if (!isfinite(v))
-        return 2;
-    *x = v;
-    return 0;
+    return lev_csvread_number(s, x);
 }
 
 static int parse_bool(const yaml_node_t *n, bool *b)

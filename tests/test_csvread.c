@@ -305,9 +305,29 @@ static void test_named_columns_ignore_extra(void **st)
     assert_int_equal(read_text("a\n", &bad, &t, &e), -1);
 }
 
+static void test_number(void **st)
+{
+    (void)st;
+    static const struct { const char *s; int rc; double x; } cases[] = {
+        { "0", 0, 0 }, { "-2.5", 0, -2.5 }, { "+1e3", 0, 1000 }, { ".25", 0, 0.25 },
+        { "0x10", 0, 16 }, { "1e-400", 0, 0 },   /* underflow to zero is a number */
+        { "", 1, 0 }, { "abc", 1, 0 }, { "1 2", 1, 0 }, { "1,", 1, 0 }, { " 1", 0, 1 },
+        { "inf", 2, 0 }, { "-Infinity", 2, 0 }, { "nan", 2, 0 }, { "1e999", 2, 0 },
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        double x = -7;
+        int rc = lev_csvread_number(cases[i].s, &x);
+        if (rc != cases[i].rc)
+            print_error("'%s': %d, want %d\n", cases[i].s, rc, cases[i].rc);
+        assert_int_equal(rc, cases[i].rc);
+        assert_true(x == (rc == 0 ? cases[i].x : -7));   /* untouched unless a number */
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_number),
         cmocka_unit_test(test_default_reads_rows),
         cmocka_unit_test(test_default_header_only),
         cmocka_unit_test(test_default_errors),
