@@ -1,16 +1,40 @@
 /* Output files written atomically: data goes to a temporary file in the same
- * folder, renamed over the target only when complete. A failed or interrupted
- * run never leaves a half-written file and never clobbers an existing one. */
+ * folder as the target, renamed over it only when complete. A failed or
+ * interrupted run never leaves a half-written file and never clobbers an
+ * existing one. Symbolic links are followed (the file they name is replaced,
+ * the link kept); an existing device or FIFO (/dev/null, /dev/stdout, a pipe)
+ * is written in place where the caller allows it; a folder is refused. */
 #ifndef LEV_OUTFILE_H
 #define LEV_OUTFILE_H
 
 #include <stdbool.h>
 #include <stdio.h>
 
+typedef struct LevOutPath {
+    char path[1024];      /* as the user named it (for messages) */
+    char final[4096];     /* where the data ends up: symbolic links resolved */
+    char tmp[4096];       /* the temporary file, "" when written in place */
+    bool direct;          /* an existing device or FIFO: written in place */
+} LevOutPath;
+
+/* Prepare an atomic write of `path`: creates the (empty) temporary file, so a
+ * missing or unwritable folder fails here, before any work. allow_direct: an
+ * existing non-regular file may be written in place (else it is an error).
+ * Returns 0, or -1 with err filled ("PATH: what is wrong"). */
+int  lev_outpath_begin(LevOutPath *o, const char *path, bool allow_direct, char *err,
+                       size_t err_size);
+/* The file to write: the temporary one, or the target when direct. */
+const char *lev_outpath_file(const LevOutPath *o);
+/* Rename the temporary file over the target. Returns 0, or -1 with err filled
+ * (the temporary file is removed). */
+int  lev_outpath_commit(LevOutPath *o, char *err, size_t err_size);
+/* Remove the temporary file (no-op if none). */
+void lev_outpath_abort(LevOutPath *o);
+
 typedef struct LevOutFile {
     FILE *fp;             /* write here */
-    char path[1024];      /* the target ("-" = stdout, written directly) */
-    char tmp[1040];       /* the temporary file, "" for stdout */
+    LevOutPath where;     /* "-" = stdout, written directly */
+    char path[1024];      /* the target as named */
 } LevOutFile;
 
 /* Open `path` for writing (or stdout for "-"). Returns 0, or -1 with err filled. */

@@ -1,5 +1,6 @@
 /* Figures with PLplot's pngcairo device (see plot.h). */
 #include "plot.h"
+#include "outfile.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -292,20 +293,9 @@ static PLINT legend_place(const LevaPanel *p, Legend *L, double win[4])
 int leva_plot_panels(const char *path, int width, int height, int cols, int rows,
                      const char *title, const LevaPanel *p, int np, char *err, size_t err_size)
 {
-    size_t plen = strlen(path);
-    char *tmp = malloc(plen + 8);
-    if (!tmp) {
-        snprintf(err, err_size, "%s: out of memory", path);
+    LevOutPath out;   /* written atomically (outfile.h) */
+    if (lev_outpath_begin(&out, path, false, err, err_size) != 0)
         return -1;
-    }
-    snprintf(tmp, plen + 8, "%s.tmp", path);
-    FILE *probe = fopen(tmp, "wb");
-    if (!probe) {
-        snprintf(err, err_size, "%s: cannot write", path);
-        free(tmp);
-        return -1;
-    }
-    fclose(probe);
     int maxn = 2;
     for (int i = 0; i < np; i++)
         for (int s = 0; s < p[i].n_series; s++)
@@ -314,14 +304,13 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
     if (!bx || !by) {
         free(bx);
         free(by);
-        remove(tmp);
-        free(tmp);
+        lev_outpath_abort(&out);
         snprintf(err, err_size, "%s: out of memory", path);
         return -1;
     }
 
     plsdev("pngcairo");
-    plsfnam(tmp);
+    plsfnam(lev_outpath_file(&out));
     plspage(0.0, 0.0, width, height, 0, 0);
     plscmap0n(LEVA_N_COLORS);
     for (int c = 0; c < LEVA_N_COLORS; c++)
@@ -410,14 +399,7 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
     plend();
     free(bx);
     free(by);
-    if (rename(tmp, path) != 0) {
-        snprintf(err, err_size, "%s: cannot rename the temporary file", path);
-        remove(tmp);
-        free(tmp);
-        return -1;
-    }
-    free(tmp);
-    return 0;
+    return lev_outpath_commit(&out, err, err_size);
 }
 
 /* ---- Bode ------------------------------------------------------------------ */

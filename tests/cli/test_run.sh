@@ -98,3 +98,19 @@ wait $pid; rc=$?
 grep -q "interrupted" "$TMP/sigerr" && pass "SIGINT message" || fail "SIGINT message" "$(cat "$TMP/sigerr")"
 [ "$(wc -l <"$TMP/sig.csv")" -gt 100 ] && head -n 1 "$TMP/sig.csv" | grep -q '^t,v' && pass "SIGINT leaves the csv so far" || fail "SIGINT csv"
 tail -c 1 "$TMP/sig.csv" | od -c | grep -q '\\n' && pass "SIGINT csv ends with a whole row" || fail "SIGINT csv whole rows"
+
+# --- output targets: a symbolic link's file is replaced (the link kept), a FIFO or
+# --- /dev/null is written in place (not replaced by a file), a folder is refused
+echo old >"$TMP/real.csv"; ln -s real.csv "$TMP/link.csv"
+"$LEV" run scenes/freefall.yaml --csv "$TMP/link.csv" -q
+[ -L "$TMP/link.csv" ] && head -n 1 "$TMP/real.csv" | grep -q '^t,v,' && pass "csv through a symbolic link" ||
+    fail "csv through a symbolic link" "$(ls -la "$TMP")"
+mkfifo "$TMP/fifo"; cat "$TMP/fifo" >"$TMP/fifo.out" &
+"$LEV" run scenes/freefall.yaml --csv "$TMP/fifo" -q; wait
+[ -p "$TMP/fifo" ] && [ "$(wc -l <"$TMP/fifo.out")" -eq 3001 ] && pass "csv into a FIFO, written in place" ||
+    fail "csv into a FIFO" "$(ls -la "$TMP")"
+"$LEV" run scenes/freefall.yaml --csv /dev/null -q && [ -c /dev/null ] && pass "csv to /dev/null leaves the device" ||
+    fail "csv to /dev/null"
+mkdir "$TMP/folder"
+expect_exit "csv onto a folder is refused" 1 "$LEV" run scenes/freefall.yaml --csv "$TMP/folder"
+expect_grep "folder message" "is a folder" "$TMP/err"
