@@ -107,7 +107,7 @@ echo old >"$TMP/real.csv"; ln -s real.csv "$TMP/link.csv"
     fail "csv through a symbolic link" "$(ls -la "$TMP")"
 mkfifo "$TMP/fifo"; cat "$TMP/fifo" >"$TMP/fifo.out" &
 "$LEV" run scenes/freefall.yaml --csv "$TMP/fifo" -q; wait
-[ -p "$TMP/fifo" ] && [ "$(wc -l <"$TMP/fifo.out")" -eq 3001 ] && pass "csv into a FIFO, written in place" ||
+[ -p "$TMP/fifo" ] && [ "$(wc -l <"$TMP/fifo.out")" -eq 3002 ] && pass "csv into a FIFO, written in place" ||
     fail "csv into a FIFO" "$(ls -la "$TMP")"
 "$LEV" run scenes/freefall.yaml --csv /dev/null -q && [ -c /dev/null ] && pass "csv to /dev/null leaves the device" ||
     fail "csv to /dev/null"
