@@ -5,11 +5,15 @@
 in vec3 v_world;
 in vec3 v_normal;
 in vec3 v_obj;
-uniform int   u_mode;        // 0 lit, 1 glass, 2 grille, 3 floor, 4 unlit, 5 sphere
+// MODE (0 lit, 1 glass, 2 grille, 3 floor, 4 unlit, 5 sphere) is #defined by
+// the renderer: one program per material, so each runs only its own code.
+#ifndef MODE
+#define MODE 0
+#endif
 uniform vec4  u_color;       // albedo (rgb), alpha
 uniform vec3  u_eye;         // m, camera position
 uniform vec3  u_light;       // unit vector toward the key light
-uniform vec4  u_sphere;      // centre (m), radius (m): occluder
+uniform vec4  u_sphere;      // centre (m), radius (m): occluder; radius <= 0: none
 uniform float u_shininess;
 uniform float u_specular;
 out vec4 o_color;
@@ -39,7 +43,7 @@ vec3 shade(vec3 albedo, vec3 n, bool occluded)
     float sky = 0.5 + 0.5 * n.y;
     vec3 amb = mix(vec3(0.30, 0.29, 0.28), vec3(0.58, 0.60, 0.64), sky);
     float sh = 1.0, ao = 1.0;
-    if (occluded) {
+    if (occluded && u_sphere.w > 0.0) {
         sh = sphere_shadow(v_world);
         ao = sphere_ao(v_world, n);
     }
@@ -56,7 +60,7 @@ void main()
     vec3 n = normalize(v_normal);
     if (!gl_FrontFacing)
         n = -n;
-    if (u_mode == 1) {                                 // glass: fresnel-ish rim
+    if (MODE == 1) {                                 // glass: fresnel-ish rim
         vec3 v = normalize(u_eye - v_world);
         float c = abs(dot(n, v));
         float fres = pow(1.0 - c, 3.0);
@@ -66,23 +70,23 @@ void main()
         o_color = vec4(u_color.rgb * (0.6 + 0.6 * fres) + vec3(spec), min(a + spec, 1.0));
         return;
     }
-    if (u_mode == 4) {
+    if (MODE == 4) {
         o_color = u_color;
         return;
     }
     vec3 albedo = u_color.rgb;
-    if (u_mode == 2) {                                 // woven grille: square holes 3 mm pitch
+    if (MODE == 2) {                                 // woven grille: square holes 3 mm pitch
         vec2 g = fract(v_world.xz / 0.003);
         if (g.x > 0.3 && g.y > 0.3)
             discard;
     }
-    if (u_mode == 5) {                                 // sphere: a faint seam shows the spin
+    if (MODE == 5) {                                 // sphere: a faint seam shows the spin
         if (abs(v_obj.y) < 0.025)
             albedo *= 0.86;
     }
-    vec3 c = shade(albedo, n, u_mode != 5);
+    vec3 c = shade(albedo, n, MODE != 5);
     float a = u_color.a;
-    if (u_mode == 3) {                                 // floor fades into the background
+    if (MODE == 3) {                                 // floor fades into the background
         float r = length(v_world.xz);
         a *= 1.0 - smoothstep(0.25, 0.9, r);
         c *= 0.55 + 0.45 * smoothstep(0.08, 0.30, r);  // contact darkening under the base

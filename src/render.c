@@ -27,6 +27,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -60,25 +61,51 @@ typedef struct Camera {
 typedef struct Layout {
     int n_views;
     Camera cam[2];
+    /* tube_only[k]: no end of the tube is in view k, whose static layer is
+     * then the glass of an endless tube seen by canon[k], the same camera
+     * at target height 0: the picture of an endless vertical tube does not
+     * change when the camera moves along it, so one layer serves all heights */
+    int tube_only[2];
+    Camera canon[2];
     int view_id[2];            /* LEVR_VIEW_* of each camera */
-    double hud[4];             /* x, y (top-left), w, h: image px */
+    double hud[4];             /* x, y (top-left), w, h: image px; hud[0] is the right edge */
     double chart[4];           /* x, y (top-left), w, h: image px; w = 0: none */
-    double split_x;            /* px, divider between panels (0: none) */
+    int hud_font;              /* font of the HUD rows: 1 large, 0 small */
+    double column_x;           /* px, left edge of the 2-D column (split), 0: none */
+    double scene_w;            /* px, width of the 3-D part (resolved from MSAA) */
 } Layout;
+
+#define N_MODES 6              /* MODE_* below: one program each */
+#define N_SPHERE_LOD 3
+#define N_TUBE_LOD 2
+
+/* What the static layer of a view depends on (compared bytewise). */
+typedef struct ViewKey {
+    double view_proj[16], vp[4], eye[3], px_per_m;
+    double tube_length, tube_radius;
+    int closeup, tube_layer, valid;
+} ViewKey;
 
 struct LevRenderer {
     LevGlContext *gl;
     int w, h, msaa;
-    GLuint fbo_ms, rb_ms_color, rb_ms_depth;
-    GLuint fbo, rb_color, rb_depth;
-    GLuint prog_mesh, prog_ui;
+    /* scene: the 3-D views, msaa samples, colour + depth/stencil; cache: the
+     * static layer of each view (same format); out: single-sample colour,
+     * the resolved views plus the 2-D overlay */
+    GLuint fbo_scene, rb_scene_color, rb_scene_ds;
+    GLuint fbo_cache, rb_cache_color, rb_cache_ds;
+    GLuint fbo, rb_color;
+    ViewKey cached[2];         /* static layers held by fbo_cache */
+    GLuint prog_mesh[N_MODES], prog_ui;
     struct {
-        GLint model, normal, viewproj, mode, color, eye, light, sphere, shininess, specular;
-    } um;
+        GLint model, normal, viewproj, color, eye, light, sphere, shininess, specular;
+    } um[N_MODES];
+    int cur_mode;              /* program in use, -1: other */
     struct {
         GLint screen, atlas, textured;
     } uu;
-    Mesh cyl, tube, box, sphere, disk;
+    Mesh cyl, box, disk;
+    Mesh sphere[N_SPHERE_LOD], tube[N_TUBE_LOD];
     GLuint ui_vao, ui_vbo;
     float *ui[3];              /* layers: 0 solid, 1 small font, 2 large font */
     int n_ui[3];               /* vertices */
@@ -86,6 +113,9 @@ struct LevRenderer {
     uint8_t *pixels;           /* w * h * 4, top row first */
     uint8_t *readback;         /* w * h * 4, bottom row first */
     char err[256];
+    int timing;                /* LEVR_TIMING set: per-pass times on stderr */
+    double tm_acc[5], tm_t0;
+    long tm_n;
 };
 
 /* ---- small matrix helpers (column-major) ------------------------------------ */
@@ -358,15 +388,33 @@ static const char *shader_source(const char *name)
     return NULL;
 }
 
-static GLuint compile(GLenum type, const char *name, char *err, size_t err_size)
+/* Compile shaders/name; define (may be NULL) goes right after the #version line. */
+static GLuint compile(GLenum type, const char *name, const char *define, char *err, size_t err_size)
 {
     const char *src = shader_source(name);
     if (!src) {
         snprintf(err, err_size, "render: shader %s is not embedded", name);
         return 0;
     }
+    const char *nl = strchr(src, '\n');
+    const char *parts[3];
+    GLint lens[3];
+    int n = 0;
+    if (define && nl) {
+        parts[0] = src;
+        lens[0] = (GLint)(nl + 1 - src);
+        parts[1] = define;
+        lens[1] = (GLint)strlen(define);
+        parts[2] = nl + 1;
+        lens[2] = (GLint)strlen(nl + 1);
+        n = 3;
+    } else {
+        parts[0] = src;
+        lens[0] = (GLint)strlen(src);
+        n = 1;
+    }
     GLuint s = glCreateShader(type);
-    glShaderSource(s, 1, &src, NULL);
+    glShaderSource(s, n, parts, lens);
     glCompileShader(s);
     GLint ok = 0;
     glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -380,12 +428,13 @@ static GLuint compile(GLenum type, const char *name, char *err, size_t err_size)
     return s;
 }
 
-static GLuint program(const char *vs_name, const char *fs_name, char *err, size_t err_size)
+static GLuint program(const char *vs_name, const char *fs_name, const char *fs_define,
+                      char *err, size_t err_size)
 {
-    GLuint vs = compile(GL_VERTEX_SHADER, vs_name, err, err_size);
+    GLuint vs = compile(GL_VERTEX_SHADER, vs_name, NULL, err, err_size);
     if (!vs)
         return 0;
-    GLuint fs = compile(GL_FRAGMENT_SHADER, fs_name, err, err_size);
+    GLuint fs = compile(GL_FRAGMENT_SHADER, fs_name, fs_define, err, err_size);
     if (!fs) {
         glDeleteShader(vs);
         return 0;
@@ -410,7 +459,8 @@ static GLuint program(const char *vs_name, const char *fs_name, char *err, size_
 
 /* ---- create / destroy -------------------------------------------------------- */
 
-static int make_fbo(GLuint *fbo, GLuint *color, GLuint *depth, int w, int h, int samples)
+/* FBO with an RGBA8 colour and (ds != NULL) a depth24/stencil8 renderbuffer. */
+static int make_fbo(GLuint *fbo, GLuint *color, GLuint *ds, int w, int h, int samples)
 {
     glGenFramebuffers(1, fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, *fbo);
@@ -418,10 +468,12 @@ static int make_fbo(GLuint *fbo, GLuint *color, GLuint *depth, int w, int h, int
     glBindRenderbuffer(GL_RENDERBUFFER, *color);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, *color);
-    glGenRenderbuffers(1, depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, *depth);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, *depth);
+    if (ds) {
+        glGenRenderbuffers(1, ds);
+        glBindRenderbuffer(GL_RENDERBUFFER, *ds);
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH24_STENCIL8, w, h);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, *ds);
+    }
     return glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE ? 0 : -1;
 }
 
@@ -443,6 +495,8 @@ LevRenderer *levr_create(const LevRenderSpec *spec, char *err, size_t err_size)
     r->w = spec->width;
     r->h = spec->height;
     r->msaa = spec->msaa > 1 ? spec->msaa : 0;
+    r->cur_mode = -1;
+    r->timing = getenv("LEVR_TIMING") != NULL;
     r->gl = levgl_create(16, 16, err, err_size);   /* we draw into our own FBOs */
     if (!r->gl) {
         free(r);
@@ -458,24 +512,33 @@ LevRenderer *levr_create(const LevRenderSpec *spec, char *err, size_t err_size)
         levr_destroy(r);
         return NULL;
     }
-    if (make_fbo(&r->fbo, &r->rb_color, &r->rb_depth, r->w, r->h, 0) != 0 ||
-        (r->msaa && make_fbo(&r->fbo_ms, &r->rb_ms_color, &r->rb_ms_depth, r->w, r->h, r->msaa) != 0)) {
+    if (make_fbo(&r->fbo, &r->rb_color, NULL, r->w, r->h, 0) != 0 ||
+        make_fbo(&r->fbo_scene, &r->rb_scene_color, &r->rb_scene_ds, r->w, r->h, r->msaa) != 0 ||
+        make_fbo(&r->fbo_cache, &r->rb_cache_color, &r->rb_cache_ds, r->w, r->h, r->msaa) != 0) {
         snprintf(err, err_size, "render: framebuffer %dx%d with %d samples is incomplete",
                  r->w, r->h, r->msaa);
         levr_destroy(r);
         return NULL;
     }
-    r->prog_mesh = program("mesh.vert", "mesh.frag", err, err_size);
-    r->prog_ui = r->prog_mesh ? program("ui.vert", "ui.frag", err, err_size) : 0;
+    for (int k = 0; k < N_MODES; k++) {
+        char def[32];
+        snprintf(def, sizeof def, "#define MODE %d\n", k);
+        r->prog_mesh[k] = program("mesh.vert", "mesh.frag", def, err, err_size);
+        if (!r->prog_mesh[k]) {
+            levr_destroy(r);
+            return NULL;
+        }
+#define UM(f, n) r->um[k].f = glGetUniformLocation(r->prog_mesh[k], n)
+        UM(model, "u_model"); UM(normal, "u_normal"); UM(viewproj, "u_viewproj");
+        UM(color, "u_color"); UM(eye, "u_eye"); UM(light, "u_light");
+        UM(sphere, "u_sphere"); UM(shininess, "u_shininess"); UM(specular, "u_specular");
+#undef UM
+    }
+    r->prog_ui = program("ui.vert", "ui.frag", NULL, err, err_size);
     if (!r->prog_ui) {
         levr_destroy(r);
         return NULL;
     }
-#define UM(f, n) r->um.f = glGetUniformLocation(r->prog_mesh, n)
-    UM(model, "u_model"); UM(normal, "u_normal"); UM(viewproj, "u_viewproj");
-    UM(mode, "u_mode"); UM(color, "u_color"); UM(eye, "u_eye"); UM(light, "u_light");
-    UM(sphere, "u_sphere"); UM(shininess, "u_shininess"); UM(specular, "u_specular");
-#undef UM
     r->uu.screen = glGetUniformLocation(r->prog_ui, "u_screen");
     r->uu.atlas = glGetUniformLocation(r->prog_ui, "u_atlas");
     r->uu.textured = glGetUniformLocation(r->prog_ui, "u_textured");
@@ -488,10 +551,15 @@ LevRenderer *levr_create(const LevRenderSpec *spec, char *err, size_t err_size)
         return NULL;
     }
     r->cyl = mesh_cylinder(48, 1);
-    r->tube = mesh_cylinder(96, 0);
     r->box = mesh_box();
-    r->sphere = mesh_sphere(64, 32);
     r->disk = mesh_disk(96);
+    /* levels of detail: llvmpipe pays per triangle, so a sphere a few px
+     * across gets a coarse mesh (see pick_lod) */
+    r->sphere[0] = mesh_sphere(12, 6);
+    r->sphere[1] = mesh_sphere(20, 10);
+    r->sphere[2] = mesh_sphere(36, 18);
+    r->tube[0] = mesh_cylinder(24, 0);
+    r->tube[1] = mesh_cylinder(72, 0);
 
     glGenVertexArrays(1, &r->ui_vao);
     glBindVertexArray(r->ui_vao);
@@ -520,24 +588,27 @@ void levr_destroy(LevRenderer *r)
     if (r->gl) {
         levgl_make_current(r->gl);
         mesh_free(&r->cyl);
-        mesh_free(&r->tube);
         mesh_free(&r->box);
-        mesh_free(&r->sphere);
         mesh_free(&r->disk);
+        for (int k = 0; k < N_SPHERE_LOD; k++)
+            mesh_free(&r->sphere[k]);
+        for (int k = 0; k < N_TUBE_LOD; k++)
+            mesh_free(&r->tube[k]);
         levr_font_free(&r->font[0]);
         levr_font_free(&r->font[1]);
         if (r->ui_vao) {
             glDeleteVertexArrays(1, &r->ui_vao);
             glDeleteBuffers(1, &r->ui_vbo);
         }
-        if (r->prog_mesh)
-            glDeleteProgram(r->prog_mesh);
+        for (int k = 0; k < N_MODES; k++)
+            if (r->prog_mesh[k])
+                glDeleteProgram(r->prog_mesh[k]);
         if (r->prog_ui)
             glDeleteProgram(r->prog_ui);
-        GLuint fbos[2] = {r->fbo, r->fbo_ms};
-        GLuint rbs[4] = {r->rb_color, r->rb_depth, r->rb_ms_color, r->rb_ms_depth};
-        glDeleteFramebuffers(2, fbos);
-        glDeleteRenderbuffers(4, rbs);
+        GLuint fbos[3] = {r->fbo, r->fbo_scene, r->fbo_cache};
+        GLuint rbs[5] = {r->rb_color, r->rb_scene_color, r->rb_scene_ds, r->rb_cache_color, r->rb_cache_ds};
+        glDeleteFramebuffers(3, fbos);
+        glDeleteRenderbuffers(5, rbs);
         levgl_destroy(r->gl);
     }
     for (int k = 0; k < 3; k++)
@@ -596,20 +667,48 @@ static void cam_whole(Camera *c, const LevDrawFrame *f, double x, double y, doub
     camera_frame(c, target, (top - bottom) * 1.10, 0.34, 0.30, 0.10, 24 * M_PI / 180);
 }
 
-static void cam_closeup(Camera *c, const LevDrawFrame *f, double x, double y, double w, double h)
+/* The close-up follows the sphere: view_h m shown vertically at least (more
+ * when `width` m across needs it), target tx m right of the axis. */
+static void cam_closeup(Camera *c, const LevDrawFrame *f, double x, double y, double w, double h,
+                        double view_h, double width, double tx, Camera *canon, int *tube_only)
 {
     c->vp[0] = x; c->vp[1] = y; c->vp[2] = w; c->vp[3] = h;
     c->closeup = 1;
-    double view_h = 0.20;   /* m shown vertically */
+    double aspect = w / h, shown = view_h;
+    if (width / aspect > shown)
+        shown = width / aspect;
     double ty = f->sphere_pos[1];
-    double lo = RIG_FAN_Y - 0.01 + view_h / 2, hi = f->tube_length + 0.03 - view_h / 2;
+    double lo = RIG_FAN_Y - 0.01 + shown / 2, hi = f->tube_length + 0.03 - shown / 2;
     if (ty < lo)
         ty = lo;
     if (ty > hi)
         ty = hi;
-    /* the tube sits left of centre: the scale on its left, the HUD on the right */
-    double target[3] = {0.035, ty, 0};
-    camera_frame(c, target, view_h, 0.16, 0.30, 0.12, 30 * M_PI / 180);
+    double target[3] = {tx, ty, 0};
+    camera_frame(c, target, view_h, width, 0.30, 0.12, 30 * M_PI / 180);
+    if (canon) {
+        /* rows seen, with a margin for perspective (the near and far sides of
+         * the tube) and the elevation */
+        double lo_vis = ty - 0.6 * shown - 0.02, hi_vis = ty + 0.6 * shown + 0.02;
+        *tube_only = lo_vis > 0.005 && hi_vis < f->tube_length - 0.005;
+        *canon = *c;
+        double t0[3] = {tx, 0, 0};
+        camera_frame(canon, t0, view_h, width, 0.30, 0.12, 30 * M_PI / 180);
+    }
+}
+
+/* Height (px) of the HUD box: rows of the large font and the contact pills. */
+static double hud_width(const LevRenderer *r, int font)
+{
+    const LevrFont *big = &r->font[font];
+    return levr_font_width(big, "setpoint") + big->px * 0.6 + levr_font_width(big, "00000.000 s") + 16;
+}
+
+static double hud_height(const LevRenderer *r, const LevDrawFrame *f, int font)
+{
+    const LevrFont *big = &r->font[font], *sm = &r->font[0];
+    double line = big->ascent + big->descent + 3;
+    int rows = 4 + (isfinite(f->setpoint) ? 1 : 0);
+    return rows * line + sm->ascent + sm->descent + 14;
 }
 
 static void make_layout(const LevRenderer *r, const LevDrawFrame *f, Layout *L)
@@ -617,39 +716,44 @@ static void make_layout(const LevRenderer *r, const LevDrawFrame *f, Layout *L)
     memset(L, 0, sizeof *L);
     double W = r->w, H = r->h;
     double pad = floor(H * 0.02);
-    if (!strcmp(f->camera, "track")) {
+    L->scene_w = W;
+    /* HUD anchored at the top-right corner (hud[0] is its right edge) */
+    L->hud[0] = W - pad;
+    L->hud[1] = pad;
+    L->hud_font = 1;
+    if (!strcmp(f->camera, "track") || !strcmp(f->camera, "wide")) {
         L->n_views = 1;
-        L->view_id[0] = LEVR_VIEW_CLOSEUP;
-        cam_closeup(&L->cam[0], f, 0, 0, W, H);
+        if (f->camera[0] == 't') {
+            L->view_id[0] = LEVR_VIEW_CLOSEUP;
+            /* the tube left of centre: the scale on its left, the HUD on the right */
+            cam_closeup(&L->cam[0], f, 0, 0, W, H, 0.20, 0.16, 0.035, &L->canon[0], &L->tube_only[0]);
+        } else {
+            L->view_id[0] = LEVR_VIEW_WHOLE;
+            cam_whole(&L->cam[0], f, 0, 0, W, H);
+        }
         L->chart[2] = floor(W * 0.40);
         L->chart[3] = floor(H * 0.26);
         L->chart[0] = W - L->chart[2] - pad;
         L->chart[1] = H - L->chart[3] - pad;
-    } else if (!strcmp(f->camera, "wide")) {
-        L->n_views = 1;
-        L->view_id[0] = LEVR_VIEW_WHOLE;
-        cam_whole(&L->cam[0], f, 0, 0, W, H);
-        L->chart[2] = floor(W * 0.40);
-        L->chart[3] = floor(H * 0.26);
-        L->chart[0] = W - L->chart[2] - pad;
-        L->chart[1] = H - L->chart[3] - pad;
-    } else {   /* split */
-        double sx = floor(W * 0.36);
-        L->split_x = sx;
+    } else {
+        /* split: the whole rig | the close-up, full height | HUD over the chart.
+         * Nothing 2-D covers the 3-D views but the scale labels. */
+        double x0 = floor(W * 0.30), x1 = floor(W * 0.66);
         L->n_views = 2;
         L->view_id[0] = LEVR_VIEW_WHOLE;
         L->view_id[1] = LEVR_VIEW_CLOSEUP;
-        double chart_h = floor(H * 0.30);
-        cam_whole(&L->cam[0], f, 0, 0, sx, H);
-        cam_closeup(&L->cam[1], f, sx, chart_h, W - sx, H - chart_h);
-        L->chart[0] = sx + pad;
-        L->chart[1] = H - chart_h + pad * 0.5;
-        L->chart[2] = W - sx - 2 * pad;
-        L->chart[3] = chart_h - pad * 1.5;
+        cam_whole(&L->cam[0], f, 0, 0, x0, H);
+        cam_closeup(&L->cam[1], f, x0, 0, x1 - x0, H, 0.20, 0.125, -0.022, &L->canon[1], &L->tube_only[1]);
+        L->column_x = x1;
+        L->scene_w = x1;
+        L->hud[2] = W - x1 - 2 * pad;
+        L->hud_font = hud_width(r, 1) <= L->hud[2] ? 1 : 0;   /* the small font when narrow */
+        L->hud[3] = hud_height(r, f, L->hud_font);
+        L->chart[0] = x1 + pad;
+        L->chart[1] = L->hud[1] + L->hud[3] + pad;
+        L->chart[2] = W - x1 - 2 * pad;
+        L->chart[3] = H - pad - L->chart[1];
     }
-    /* HUD anchored at the top-right corner (x is its right edge) */
-    L->hud[0] = W - pad;
-    L->hud[1] = pad;
 }
 
 /* World -> image px through a camera (0, or -1 behind the camera). */
@@ -690,6 +794,10 @@ int levr_project(const LevRenderer *r, const LevDrawFrame *f, int view,
 
 enum { MODE_LIT = 0, MODE_GLASS, MODE_GRILLE, MODE_FLOOR, MODE_UNLIT, MODE_SPHERE };
 
+typedef struct Rgba {
+    float r, g, b, a;
+} Rgba;
+
 typedef struct Material {
     int mode;
     float rgba[4];
@@ -721,12 +829,16 @@ static void draw_mesh(LevRenderer *r, const Mesh *m, const double *model, const 
         for (int i = 0; i < 3; i++)
             nf[c * 3 + i] = (float)(model[c * 4 + i] / (l2 > 0 ? l2 : 1));
     }
-    glUniformMatrix4fv(r->um.model, 1, GL_FALSE, mf);
-    glUniformMatrix3fv(r->um.normal, 1, GL_FALSE, nf);
-    glUniform1i(r->um.mode, mat->mode);
-    glUniform4fv(r->um.color, 1, mat->rgba);
-    glUniform1f(r->um.shininess, mat->shininess);
-    glUniform1f(r->um.specular, mat->specular);
+    int k = mat->mode;
+    if (r->cur_mode != k) {
+        glUseProgram(r->prog_mesh[k]);
+        r->cur_mode = k;
+    }
+    glUniformMatrix4fv(r->um[k].model, 1, GL_FALSE, mf);
+    glUniformMatrix3fv(r->um[k].normal, 1, GL_FALSE, nf);
+    glUniform4fv(r->um[k].color, 1, mat->rgba);
+    glUniform1f(r->um[k].shininess, mat->shininess);
+    glUniform1f(r->um[k].specular, mat->specular);
     glBindVertexArray(m->vao);
     glDrawElements(GL_TRIANGLES, m->n_index, GL_UNSIGNED_INT, (void *)0);
 }
@@ -742,12 +854,94 @@ static void draw_ts(LevRenderer *r, const Mesh *m, const Material *mat,
     draw_mesh(r, m, t, mat);
 }
 
-static void draw_rig(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
+/* Coarser meshes where they are small on screen (radius in px at the target). */
+static const Mesh *sphere_lod(const LevRenderer *r, const Camera *c, double radius)
+{
+    double px = radius * c->px_per_m;
+    return &r->sphere[px < 8 ? 0 : px < 20 ? 1 : 2];
+}
+
+static const Mesh *tube_lod(const LevRenderer *r, const Camera *c, double radius)
+{
+    return &r->tube[radius * c->px_per_m < 16 ? 0 : 1];
+}
+
+/* The view's camera and light into every mesh program; occluder: the
+ * sphere casts its soft shadow and occlusion (NULL: nothing does). */
+static void view_uniforms(LevRenderer *r, const Camera *c, const LevDrawFrame *occluder)
+{
+    float vp[16];
+    to_float(vp, c->view_proj, 16);
+    /* key light: high, in front and to the right of the rig */
+    double l[3] = {0.35, 1.0, 0.45};
+    double ln = sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+    for (int k = 0; k < N_MODES; k++) {
+        glUseProgram(r->prog_mesh[k]);
+        glUniformMatrix4fv(r->um[k].viewproj, 1, GL_FALSE, vp);
+        glUniform3f(r->um[k].eye, (float)c->eye[0], (float)c->eye[1], (float)c->eye[2]);
+        glUniform3f(r->um[k].light, (float)(l[0] / ln), (float)(l[1] / ln), (float)(l[2] / ln));
+        if (occluder)
+            glUniform4f(r->um[k].sphere, (float)occluder->sphere_pos[0], (float)occluder->sphere_pos[1],
+                        (float)occluder->sphere_pos[2], (float)occluder->sphere_radius);
+        else
+            glUniform4f(r->um[k].sphere, 0, 0, 0, -1);
+    }
+    r->cur_mode = -1;
+}
+
+/* Height scale: spine and ticks beside the tube, on the camera's left (the
+ * close-up draws only the ticks in view). */
+static void draw_scale(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
+{
+    double L = f->tube_length, ro = f->tube_radius + RIG_WALL;
+    double px = 1.0 / c->px_per_m;               /* m per px at the target */
+    double th = 1.6 * px > 0.0008 ? 1.6 * px : 0.0008;
+    double sx = -(ro + RIG_SCALE_GAP);
+    double shown = c->vp[3] * px, lo = c->target[1] - shown, hi = c->target[1] + shown;
+    draw_ts(r, &r->box, &MAT_TICK, sx, L / 2, 0, th, L, th);
+    int n_minor = (int)floor(L / 0.01 + 1e-9);
+    for (int k = 0; k <= n_minor; k++) {
+        int major = k % 10 == 0, half = k % 5 == 0;
+        if (!major && !c->closeup)
+            continue;
+        if (c->closeup && (0.01 * k < lo || 0.01 * k > hi))
+            continue;
+        double len = major ? 0.012 : half ? 0.008 : 0.004;
+        if (!c->closeup)
+            len = 0.014 * (px * 80 > 1 ? px * 80 : 1);
+        draw_ts(r, &r->box, &MAT_TICK, sx - len / 2, 0.01 * k, 0, len, major ? th * 1.3 : th * 0.8, th);
+    }
+}
+
+/* The glass of an endless tube (1 m above and below the target) for a
+ * canonical close-up camera (Layout.canon). */
+static void draw_tube_layer(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
+{
+    double ro = f->tube_radius + RIG_WALL;
+    const Mesh *tube = tube_lod(r, c, ro);
+    view_uniforms(r, c, NULL);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_FRONT);
+    draw_ts(r, tube, &MAT_GLASS, 0, c->target[1] - 1, 0, ro, 2, ro);
+    glCullFace(GL_BACK);
+    draw_ts(r, tube, &MAT_GLASS, 0, c->target[1] - 1, 0, ro, 2, ro);
+    glDisable(GL_CULL_FACE);
+    glDepthMask(GL_TRUE);
+}
+
+/* The static layer of a view: everything that depends only on the camera
+ * and the tube (ViewKey), drawn in this order: opaque rig, height scale,
+ * glass back faces, glass front faces (blended, no depth writes).  The
+ * sphere's shadow does not fall on it. */
+static void draw_static(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
 {
     double L = f->tube_length, ri = f->tube_radius, ro = ri + RIG_WALL;
     double base_top = RIG_FLOOR_Y + RIG_BASE_H;
     double flange_bot = -RIG_FLANGE_H;
+    (void)ri;
 
+    view_uniforms(r, c, NULL);
     draw_ts(r, &r->disk, &MAT_FLOOR, 0, RIG_FLOOR_Y, 0, 1.0, 1, 1.0);
     draw_ts(r, &r->box, &MAT_BASE, 0, RIG_FLOOR_Y + RIG_BASE_H / 2, 0, 0.20, RIG_BASE_H, 0.15);
     /* motor and shaft */
@@ -762,8 +956,35 @@ static void draw_rig(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
     /* flange ring around the tube bottom (grille sits on it) and top cap */
     draw_ts(r, &r->cyl, &MAT_ANOD, 0, flange_bot, 0, ro + 0.016, RIG_FLANGE_H, ro + 0.016);
     draw_ts(r, &r->cyl, &MAT_ANOD, 0, L, 0, ro + 0.006, 0.012, ro + 0.006);
-    /* fan: hub and five pitched blades at the simulated angle */
+    /* fan hub (the blades turn: dynamic) */
     draw_ts(r, &r->cyl, &MAT_MOTOR, 0, RIG_FAN_Y - 0.006, 0, 0.007, 0.012, 0.007);
+
+    draw_scale(r, c, f);
+
+    /* glass: back faces, then front faces */
+    const Mesh *tube = tube_lod(r, c, ro);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_FRONT);
+    draw_ts(r, tube, &MAT_GLASS, 0, 0, 0, ro, L, ro);
+    glCullFace(GL_BACK);
+    draw_ts(r, tube, &MAT_GLASS, 0, 0, 0, ro, L, ro);
+    glDisable(GL_CULL_FACE);
+    glDepthMask(GL_TRUE);
+}
+
+/* The moving parts over the static layer: grille (it catches the sphere's
+ * shadow), fan blades, setpoint marker and the sphere mark the stencil; the
+ * glass front faces are blended again where the stencil is set, so what
+ * lies inside the tube is seen through the glass exactly once. */
+static void draw_dynamic(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
+{
+    double L = f->tube_length, ri = f->tube_radius, ro = ri + RIG_WALL;
+    view_uniforms(r, c, f);
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_ALWAYS, 1, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    /* fan: five pitched blades at the simulated angle */
     for (int k = 0; k < 5; k++) {
         double a = f->fan_angle + 2 * M_PI * k / 5;
         double m[16], t[16];
@@ -783,51 +1004,45 @@ static void draw_rig(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
     glPolygonOffset(-1, -1);
     draw_ts(r, &r->disk, &MAT_GRILLE, 0, 0.0004, 0, ri + 0.001, 1, ri + 0.001);
     glDisable(GL_POLYGON_OFFSET_FILL);
-
-    /* height scale: spine and ticks beside the tube, on the camera's left */
-    double px = 1.0 / c->px_per_m;               /* m per px at the target */
-    double th = 1.6 * px > 0.0008 ? 1.6 * px : 0.0008;
-    double sx = -(ro + RIG_SCALE_GAP);
-    draw_ts(r, &r->box, &MAT_TICK, sx, L / 2, 0, th, L, th);
-    int n_minor = (int)floor(L / 0.01 + 1e-9);
-    for (int k = 0; k <= n_minor; k++) {
-        int major = k % 10 == 0, half = k % 5 == 0;
-        if (!major && !c->closeup)
-            continue;
-        double len = major ? 0.012 : half ? 0.008 : 0.004;
-        if (!c->closeup)
-            len = 0.014 * (px * 80 > 1 ? px * 80 : 1);
-        draw_ts(r, &r->box, &MAT_TICK, sx - len / 2, 0.01 * k, 0, len, major ? th * 1.3 : th * 0.8, th);
-    }
     if (isfinite(f->setpoint)) {   /* setpoint marker on the scale */
+        double px = 1.0 / c->px_per_m;
+        double th = 1.6 * px > 0.0008 ? 1.6 * px : 0.0008;
+        double sx = -(ro + RIG_SCALE_GAP);
         double len = c->closeup ? 0.016 : 0.02 * (px * 80 > 1 ? px * 80 : 1);
         draw_ts(r, &r->box, &MAT_SETPT, sx + len / 2, f->setpoint + f->sphere_radius, 0,
                 len, th * 2.5, th * 2);
     }
-
-    /* the sphere */
-    {
+    {   /* the sphere */
         double m[16], t[16];
         m4_translate(m, f->sphere_pos[0], f->sphere_pos[1], f->sphere_pos[2]);
         m4_quat(t, f->sphere_quat);
         m4_mul(m, m, t);
         m4_scale(t, f->sphere_radius, f->sphere_radius, f->sphere_radius);
         m4_mul(m, m, t);
-        draw_mesh(r, &r->sphere, m, &MAT_SPHERE);
+        glEnable(GL_CULL_FACE);   /* closed mesh, wound CCW seen from outside */
+        glCullFace(GL_BACK);
+        draw_mesh(r, sphere_lod(r, c, f->sphere_radius), m, &MAT_SPHERE);
+        glDisable(GL_CULL_FACE);
     }
-
-    /* glass: back faces, then front faces, blended, no depth writes */
+    /* the glass in front of what was just drawn: bands of the tube around
+     * the sphere, the marker and the grille (the stencil limits it to them) */
+    glStencilFunc(GL_EQUAL, 1, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
     glDepthMask(GL_FALSE);
     glEnable(GL_CULL_FACE);
-    glCullFace(GL_FRONT);
-    draw_ts(r, &r->tube, &MAT_GLASS, 0, 0, 0, ro, L, ro);
     glCullFace(GL_BACK);
-    draw_ts(r, &r->tube, &MAT_GLASS, 0, 0, 0, ro, L, ro);
+    const Mesh *tube = tube_lod(r, c, ro);
+    double sy = f->sphere_pos[1], sr = f->sphere_radius + 0.002;
+    draw_ts(r, tube, &MAT_GLASS, 0, sy - sr, 0, ro, 2 * sr, ro);
+    if (isfinite(f->setpoint))
+        draw_ts(r, tube, &MAT_GLASS, 0, f->setpoint + f->sphere_radius - 0.006, 0, ro, 0.012, ro);
+    draw_ts(r, tube, &MAT_GLASS, 0, 0, 0, ro, 0.004, ro);
     glDisable(GL_CULL_FACE);
+    glDisable(GL_STENCIL_TEST);
     /* contacts: a red glow band on the tube where the sphere touches it */
-    if (f->contacts & LEV_CONTACT_WALL) {
-        draw_ts(r, &r->tube, &MAT_HILITE, 0, f->sphere_pos[1] - 0.006, 0, ro + 0.0005, 0.012, ro + 0.0005);
-    }
+    if (f->contacts & LEV_CONTACT_WALL)
+        draw_ts(r, tube_lod(r, c, ro), &MAT_HILITE, 0, f->sphere_pos[1] - 0.006, 0,
+                ro + 0.0005, 0.012, ro + 0.0005);
     if (f->contacts & LEV_CONTACT_CAP)
         draw_ts(r, &r->disk, &MAT_HILITE, 0, L - 0.001, 0, ri, 1, ri);
     if (f->contacts & LEV_CONTACT_GRILLE)
@@ -835,34 +1050,104 @@ static void draw_rig(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
     glDepthMask(GL_TRUE);
 }
 
-static void draw_view(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
+static void view_scissor(const Camera *c)
 {
     glViewport((GLint)c->vp[0], (GLint)c->vp[1], (GLsizei)c->vp[2], (GLsizei)c->vp[3]);
     glEnable(GL_SCISSOR_TEST);
     glScissor((GLint)c->vp[0], (GLint)c->vp[1], (GLsizei)c->vp[2], (GLsizei)c->vp[3]);
-    glClear(GL_DEPTH_BUFFER_BIT);
+}
+
+static void view_key(ViewKey *k, const Camera *c, const LevDrawFrame *f)
+{
+    memset(k, 0, sizeof *k);
+    memcpy(k->view_proj, c->view_proj, sizeof k->view_proj);
+    memcpy(k->vp, c->vp, sizeof k->vp);
+    memcpy(k->eye, c->eye, sizeof k->eye);
+    k->px_per_m = c->px_per_m;
+    k->tube_length = f->tube_length;
+    k->tube_radius = f->tube_radius;
+    k->closeup = c->closeup;
+    k->valid = 1;
+}
+
+static int rects_overlap(const double *a, const double *b)
+{
+    return a[0] < b[0] + b[2] && b[0] < a[0] + a[2] && a[1] < b[1] + b[3] && b[1] < a[1] + a[3];
+}
+
+static void ui_gradient(LevRenderer *r, double x, double y, double w, double h, Rgba top, Rgba bottom);
+static void ui_flush(LevRenderer *r);
+
+/* Make sure fbo_cache holds the static layer of camera c (slot k), drawing
+ * it when the camera or the tube changed. */
+static void ensure_static(LevRenderer *r, int slot, const Camera *c, const LevDrawFrame *f,
+                          int tube_layer)
+{
+    ViewKey key;
+    view_key(&key, c, f);
+    key.tube_layer = tube_layer;
+    if (!memcmp(&key, &r->cached[slot], sizeof key))
+        return;
+    for (int k = 0; k < 2; k++)   /* layers this one paints over are gone */
+        if (r->cached[k].valid && rects_overlap(r->cached[k].vp, c->vp))
+            r->cached[k].valid = 0;
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo_cache);
+    view_scissor(c);
+    glDepthMask(GL_TRUE);
+    glStencilMask(0xff);
+    glClearStencil(0);
+    glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    /* background: a soft studio gradient */
+    Rgba top = {0.20f, 0.23f, 0.28f, 1}, bottom = {0.06f, 0.07f, 0.09f, 1};
+    glViewport(0, 0, r->w, r->h);
+    ui_gradient(r, c->vp[0], r->h - (c->vp[1] + c->vp[3]), c->vp[2], c->vp[3], top, bottom);
+    ui_flush(r);
+    view_scissor(c);
+    glEnable(GL_BLEND);
     glEnable(GL_DEPTH_TEST);
-    glUseProgram(r->prog_mesh);
-    float vp[16];
-    to_float(vp, c->view_proj, 16);
-    glUniformMatrix4fv(r->um.viewproj, 1, GL_FALSE, vp);
-    glUniform3f(r->um.eye, (float)c->eye[0], (float)c->eye[1], (float)c->eye[2]);
-    /* key light: high, in front and to the right of the rig */
-    double l[3] = {0.35, 1.0, 0.45};
-    double ln = sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
-    glUniform3f(r->um.light, (float)(l[0] / ln), (float)(l[1] / ln), (float)(l[2] / ln));
-    glUniform4f(r->um.sphere, (float)f->sphere_pos[0], (float)f->sphere_pos[1],
-                (float)f->sphere_pos[2], (float)f->sphere_radius);
-    draw_rig(r, c, f);
+    if (tube_layer)
+        draw_tube_layer(r, c, f);
+    else
+        draw_static(r, c, f);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_SCISSOR_TEST);
+    r->cached[slot] = key;
+}
+
+static void blit_rect(GLuint from, GLuint to, const double *vp, GLbitfield what)
+{
+    GLint x0 = (GLint)vp[0], y0 = (GLint)vp[1], x1 = x0 + (GLint)vp[2], y1 = y0 + (GLint)vp[3];
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1, what, GL_NEAREST);
+}
+
+/* One view: static layer from the cache, moving parts, resolved into fbo.
+ * canon: the canonical camera when only the tube is in view (Layout). */
+static void draw_view(LevRenderer *r, int slot, const Camera *c, const Camera *canon,
+                      const LevDrawFrame *f)
+{
+    ensure_static(r, slot, canon ? canon : c, f, canon != NULL);
+    blit_rect(r->fbo_cache, r->fbo_scene, c->vp,
+              GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo_scene);
+    view_scissor(c);
+    glEnable(GL_BLEND);
+    glEnable(GL_DEPTH_TEST);
+    if (canon) {   /* the scale moves with the camera: not in the tube layer */
+        view_uniforms(r, c, NULL);
+        draw_scale(r, c, f);
+    }
+    draw_dynamic(r, c, f);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_SCISSOR_TEST);
+    blit_rect(r->fbo_scene, r->fbo, c->vp, GL_COLOR_BUFFER_BIT);
 }
 
 /* ---- 2-D overlay --------------------------------------------------------------- */
 
-typedef struct Rgba {
-    float r, g, b, a;
-} Rgba;
 
 static const Rgba C_TEXT  = {0.93f, 0.94f, 0.96f, 1};
 static const Rgba C_DIM   = {0.62f, 0.66f, 0.72f, 1};
@@ -908,18 +1193,22 @@ static void ui_gradient(LevRenderer *r, double x, double y, double w, double h, 
     ui_quad(r, 0, xy, NULL, cs);
 }
 
+/* A line of `width` px with analytic antialiasing (ui.frag): the quad is one
+ * px wider on each side than the line and carries the distance across it. */
 static void ui_line(LevRenderer *r, double x0, double y0, double x1, double y1, double width, Rgba c)
 {
     double dx = x1 - x0, dy = y1 - y0, l = sqrt(dx * dx + dy * dy);
     if (!(l > 1e-9))
         return;
-    double nx = -dy / l * width / 2, ny = dx / l * width / 2;
+    double hw = width / 2, e = hw + 1;
+    double nx = -dy / l * e, ny = dx / l * e;
     /* extend by half a width so consecutive segments join */
-    double ex = dx / l * width / 2, ey = dy / l * width / 2;
+    double ex = dx / l * hw, ey = dy / l * hw;
     double xy[8] = {x0 - ex + nx, y0 - ey + ny, x1 + ex + nx, y1 + ey + ny,
                     x1 + ex - nx, y1 + ey - ny, x0 - ex - nx, y0 - ey - ny};
+    double uv[8] = {hw + 0.5, e, hw + 0.5, e, hw + 0.5, -e, hw + 0.5, -e};
     Rgba cs[4] = {c, c, c, c};
-    ui_quad(r, 0, xy, NULL, cs);
+    ui_quad(r, 0, xy, uv, cs);
 }
 
 static void ui_frame(LevRenderer *r, double x, double y, double w, double h, double t, Rgba c)
@@ -1016,31 +1305,34 @@ static void overlay_scale(LevRenderer *r, const Camera *c, const LevDrawFrame *f
 
 static void overlay_hud(LevRenderer *r, const Layout *L, const LevDrawFrame *f)
 {
-    const LevrFont *big = &r->font[1], *sm = &r->font[0];
+    int fb = L->hud_font;
+    const LevrFont *big = &r->font[fb], *sm = &r->font[0];
     double line = big->ascent + big->descent + 3;
     int rows = 4 + (isfinite(f->setpoint) ? 1 : 0);
     double colw = levr_font_width(big, "setpoint") + big->px * 0.6;
-    double w = colw + levr_font_width(big, "00000.000 s") + 16;
+    double w = hud_width(r, fb);
+    if (L->hud[2] > w)
+        w = L->hud[2];
     double x = L->hud[0] - w, y = L->hud[1];
     double h = rows * line + sm->ascent + sm->descent + 14;
     ui_rect(r, x, y, w, h, C_PANEL);
     double bx = x + 8, by = y + 6 + big->ascent;
     double rpm = f->omega * 60 / (2 * M_PI);
-    ui_text(r, 1, bx, by, 0, C_DIM, "time");
-    ui_textf(r, 1, bx + colw, by, 0, C_TEXT, "%.3f s", f->t);
+    ui_text(r, fb, bx, by, 0, C_DIM, "time");
+    ui_textf(r, fb, bx + colw, by, 0, C_TEXT, "%.3f s", f->t);
     by += line;
-    ui_text(r, 1, bx, by, 0, C_DIM, "voltage");
-    ui_textf(r, 1, bx + colw, by, 0, (f->v >= f->v_max - 1e-9 || f->v <= 0) ? C_WARN : C_V, "%.3f V", f->v);
+    ui_text(r, fb, bx, by, 0, C_DIM, "voltage");
+    ui_textf(r, fb, bx + colw, by, 0, (f->v >= f->v_max - 1e-9 || f->v <= 0) ? C_WARN : C_V, "%.3f V", f->v);
     by += line;
-    ui_text(r, 1, bx, by, 0, C_DIM, "fan");
-    ui_textf(r, 1, bx + colw, by, 0, C_TEXT, "%.0f rpm", rpm);
+    ui_text(r, fb, bx, by, 0, C_DIM, "fan");
+    ui_textf(r, fb, bx + colw, by, 0, C_TEXT, "%.0f rpm", rpm);
     by += line;
-    ui_text(r, 1, bx, by, 0, C_DIM, "height");
-    ui_textf(r, 1, bx + colw, by, 0, C_Y, "%.1f mm", f->y * 1000);
+    ui_text(r, fb, bx, by, 0, C_DIM, "height");
+    ui_textf(r, fb, bx + colw, by, 0, C_Y, "%.1f mm", f->y * 1000);
     by += line;
     if (isfinite(f->setpoint)) {
-        ui_text(r, 1, bx, by, 0, C_DIM, "setpoint");
-        ui_textf(r, 1, bx + colw, by, 0, C_SETPT, "%.1f mm", f->setpoint * 1000);
+        ui_text(r, fb, bx, by, 0, C_DIM, "setpoint");
+        ui_textf(r, fb, bx + colw, by, 0, C_SETPT, "%.1f mm", f->setpoint * 1000);
         by += line;
     }
     /* contact pills */
@@ -1143,7 +1435,7 @@ static void overlay(LevRenderer *r, const Layout *L, const LevDrawFrame *f)
     for (int k = 0; k < L->n_views; k++)
         overlay_scale(r, &L->cam[k], f);
     if (L->n_views == 2) {
-        /* the close-up's window on the whole tube, and the panel divider */
+        /* the close-up's window on the whole tube, and the panel dividers */
         const Camera *cu = &L->cam[1], *wh = &L->cam[0];
         double half = 0.5 / cu->px_per_m * cu->vp[3];
         double ro = f->tube_radius + RIG_WALL;
@@ -1156,7 +1448,8 @@ static void overlay(LevRenderer *r, const Layout *L, const LevDrawFrame *f)
             ui_rect(r, ax - 4, top, 5.5, 1.5, c);
             ui_rect(r, ax - 4, bot - 1.5, 5.5, 1.5, c);
         }
-        ui_rect(r, L->split_x - 1, 0, 2, r->h, (Rgba){0, 0, 0, 0.6f});
+        ui_rect(r, cu->vp[0] - 1, 0, 2, r->h, (Rgba){0, 0, 0, 0.6f});
+        ui_rect(r, L->column_x - 1, 0, 2, r->h, (Rgba){0, 0, 0, 0.6f});
     }
     overlay_hud(r, L, f);
     overlay_chart(r, L, f);
@@ -1165,6 +1458,26 @@ static void overlay(LevRenderer *r, const Layout *L, const LevDrawFrame *f)
 
 /* ---- frame --------------------------------------------------------------------- */
 
+/* LEVR_TIMING=1: glFinish after each pass and print the mean times to
+ * stderr every 100 frames (a debug aid; the pixels do not change). */
+static double tm_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static void tm_mark(LevRenderer *r, int k)
+{
+    if (!r->timing)
+        return;
+    glFinish();
+    double t = tm_now();
+    if (k > 0)
+        r->tm_acc[k] += t - r->tm_t0;
+    r->tm_t0 = t;
+}
+
 int levr_draw(LevRenderer *r, const LevDrawFrame *f)
 {
     r->err[0] = 0;
@@ -1172,35 +1485,30 @@ int levr_draw(LevRenderer *r, const LevDrawFrame *f)
         snprintf(r->err, sizeof r->err, "render: cannot make the GL context current");
         return -1;
     }
+    tm_mark(r, 0);
     Layout L;
     make_layout(r, f, &L);
-    glBindFramebuffer(GL_FRAMEBUFFER, r->msaa ? r->fbo_ms : r->fbo);
-    glViewport(0, 0, r->w, r->h);
-    glDepthMask(GL_TRUE);
-    glClearColor(0.07f, 0.08f, 0.10f, 1);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     /* blending keeps the destination alpha at 1 (PLATFORM.md) */
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    glEnable(GL_BLEND);
-    glDisable(GL_DEPTH_TEST);
-    /* background: a soft studio gradient per panel */
-    Rgba top = {0.20f, 0.23f, 0.28f, 1}, bottom = {0.06f, 0.07f, 0.09f, 1};
+    glDepthMask(GL_TRUE);
     for (int k = 0; k < L.n_views; k++) {
-        const Camera *c = &L.cam[k];
-        ui_gradient(r, c->vp[0], r->h - (c->vp[1] + c->vp[3]), c->vp[2], c->vp[3], top, bottom);
+        draw_view(r, k, &L.cam[k], L.tube_only[k] ? &L.canon[k] : NULL, f);
+        tm_mark(r, 1 + k);
     }
-    ui_flush(r);
-    for (int k = 0; k < L.n_views; k++)
-        draw_view(r, &L.cam[k], f);
+    /* 2-D, single-sample: the column (split), labels, HUD and chart */
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    glViewport(0, 0, r->w, r->h);
+    if (L.column_x > 0) {
+        glEnable(GL_SCISSOR_TEST);
+        glScissor((GLint)L.column_x, 0, r->w - (GLint)L.column_x, r->h);
+        glClearColor(0.09f, 0.10f, 0.12f, 1);
+        glClear(GL_COLOR_BUFFER_BIT);
+        glDisable(GL_SCISSOR_TEST);
+    }
     overlay(r, &L, f);
+    tm_mark(r, 3);
 
-    if (r->msaa) {
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo_ms);
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r->fbo);
-        glBlitFramebuffer(0, 0, r->w, r->h, 0, 0, r->w, r->h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    }
     glBindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo);
-    glFinish();
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, r->w, r->h, GL_RGBA, GL_UNSIGNED_BYTE, r->readback);
     GLenum e = glGetError();
@@ -1211,5 +1519,10 @@ int levr_draw(LevRenderer *r, const LevDrawFrame *f)
     size_t row = (size_t)r->w * 4;
     for (int y = 0; y < r->h; y++)
         memcpy(r->pixels + (size_t)y * row, r->readback + (size_t)(r->h - 1 - y) * row, row);
+    tm_mark(r, 4);
+    if (r->timing && ++r->tm_n % 100 == 0)
+        fprintf(stderr, "render: ms/frame: view 0 %.2f, view 1 %.2f, 2-D %.2f, read %.2f\n",
+                1e3 * r->tm_acc[1] / r->tm_n, 1e3 * r->tm_acc[2] / r->tm_n,
+                1e3 * r->tm_acc[3] / r->tm_n, 1e3 * r->tm_acc[4] / r->tm_n);
     return 0;
 }
