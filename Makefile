@@ -126,12 +126,9 @@ bench: $(BUILD)/levitator $(BENCH_BIN)
 golden: $(BUILD)/tests/test_render_golden
 	$(BUILD)/tests/test_render_golden --write tests/golden
 
-# Renderer benchmark: frames/s at 640x480 4x MSAA, 10 s 30 fps video wall time.
-$(BUILD)/bench_render: bench/render.c $(BUILD)/liblevitator.a $(HDRS)
-	$(CC) $(CFLAGS_ALL) -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL)
-
-bench-render: $(BUILD)/bench_render
-	$(BUILD)/bench_render
+# Renderer benchmark alone: frames/s at 640x480 4x MSAA, 10 s 30 fps video wall time.
+bench-render: $(BUILD)/levitator $(BUILD)/bench_render
+	$(BUILD)/bench_render $(BUILD)/levitator
 
 clean:
 	rm -rf $(BUILD)

@@ -5,7 +5,7 @@
 in vec3 v_world;
 in vec3 v_normal;
 in vec3 v_obj;
-// MODE (0 lit, 1 glass, 2 grille, 3 floor, 4 unlit, 5 sphere) is #defined by
+// MODE (0 lit, 1 glass, 2 grille, 3 floor, 4 unlit, 5 sphere, 6 blob shadow) is #defined by
 // the renderer: one program per material, so each runs only its own code.
 #ifndef MODE
 #define MODE 0
@@ -68,6 +68,13 @@ void main()
         float spec = pow(max(dot(n, h), 0.0), 80.0) * 0.8;
         float a = u_color.a + (0.75 - u_color.a) * fres;
         o_color = vec4(u_color.rgb * (0.6 + 0.6 * fres) + vec3(spec), min(a + spec, 1.0));
+        return;
+    }
+    if (MODE == 6) {                                 // soft shadow blob on a disk mesh:
+        float d = length(v_obj.xz);                    // radial fall-off in the disk's frame,
+        if (length(v_world.xz) > u_specular)           // clipped to u_specular m (the grille)
+            discard;
+        o_color = vec4(u_color.rgb, u_color.a * (1.0 - smoothstep(0.15, 1.0, d)));
         return;
     }
     if (MODE == 4) {

@@ -75,7 +75,7 @@ typedef struct Layout {
     double scene_w;            /* px, width of the 3-D part (resolved from MSAA) */
 } Layout;
 
-#define N_MODES 6              /* MODE_* below: one program each */
+#define N_MODES 7              /* MODE_* below: one program each */
 #define N_SPHERE_LOD 3
 #define N_TUBE_LOD 2
 
@@ -86,6 +86,16 @@ typedef struct ViewKey {
     int closeup, tube_layer, valid;
 } ViewKey;
 
+/* What the resolved picture of a view depends on: its camera and the
+ * moving parts (compared bytewise; a view whose key did not change since it
+ * was last drawn is not drawn again). */
+typedef struct FrameKey {
+    ViewKey view;
+    double sphere_pos[3], sphere_quat[4], sphere_radius, fan_angle, setpoint;
+    unsigned contacts;
+    int tube_only;
+} FrameKey;
+
 struct LevRenderer {
     LevGlContext *gl;
     int w, h, msaa;
@@ -95,7 +105,10 @@ struct LevRenderer {
     GLuint fbo_scene, rb_scene_color, rb_scene_ds;
     GLuint fbo_cache, rb_cache_color, rb_cache_ds;
     GLuint fbo, rb_color;
+    GLuint fbo_out, rb_out;    /* fbo + the 2-D overlay: what levr_pixels returns */
     ViewKey cached[2];         /* static layers held by fbo_cache */
+    FrameKey drawn[2];         /* views held (resolved) by fbo */
+    double dirty[2][4];        /* GL px rect of each view's moving parts when last drawn */
     GLuint prog_mesh[N_MODES], prog_ui;
     struct {
         GLint model, normal, viewproj, color, eye, light, sphere, shininess, specular;
@@ -112,6 +125,7 @@ struct LevRenderer {
     LevrFont font[2];          /* 0 small, 1 large */
     uint8_t *pixels;           /* w * h * 4, top row first */
     uint8_t *readback;         /* w * h * 4, bottom row first */
+    LevDrawFrame fq;           /* the frame being drawn, quantized (quantize_frame) */
     char err[256];
     int timing;                /* LEVR_TIMING set: per-pass times on stderr */
     double tm_acc[5], tm_t0;
@@ -513,6 +527,7 @@ LevRenderer *levr_create(const LevRenderSpec *spec, char *err, size_t err_size)
         return NULL;
     }
     if (make_fbo(&r->fbo, &r->rb_color, NULL, r->w, r->h, 0) != 0 ||
+        make_fbo(&r->fbo_out, &r->rb_out, NULL, r->w, r->h, 0) != 0 ||
         make_fbo(&r->fbo_scene, &r->rb_scene_color, &r->rb_scene_ds, r->w, r->h, r->msaa) != 0 ||
         make_fbo(&r->fbo_cache, &r->rb_cache_color, &r->rb_cache_ds, r->w, r->h, r->msaa) != 0) {
         snprintf(err, err_size, "render: framebuffer %dx%d with %d samples is incomplete",
@@ -605,10 +620,11 @@ void levr_destroy(LevRenderer *r)
                 glDeleteProgram(r->prog_mesh[k]);
         if (r->prog_ui)
             glDeleteProgram(r->prog_ui);
-        GLuint fbos[3] = {r->fbo, r->fbo_scene, r->fbo_cache};
-        GLuint rbs[5] = {r->rb_color, r->rb_scene_color, r->rb_scene_ds, r->rb_cache_color, r->rb_cache_ds};
-        glDeleteFramebuffers(3, fbos);
-        glDeleteRenderbuffers(5, rbs);
+        GLuint fbos[4] = {r->fbo, r->fbo_scene, r->fbo_cache, r->fbo_out};
+        GLuint rbs[6] = {r->rb_color, r->rb_scene_color, r->rb_scene_ds, r->rb_cache_color,
+                         r->rb_cache_ds, r->rb_out};
+        glDeleteFramebuffers(4, fbos);
+        glDeleteRenderbuffers(6, rbs);
         levgl_destroy(r->gl);
     }
     for (int k = 0; k < 3; k++)
@@ -687,7 +703,11 @@ static void cam_closeup(Camera *c, const LevDrawFrame *f, double x, double y, do
     camera_frame(c, target, view_h, width, 0.30, 0.12, 30 * M_PI / 180);
     if (canon) {
         /* rows seen, with a margin for perspective (the near and far sides of
-         * the tube) and the elevation */
+         * the tube) and the elevation.  Checked: the steepest ray (elevation
+         * + fovy / 2 below the horizontal) first meets the flange (y = 0) at
+         * ty < 0.16 m, the topmost ray the cap at ty > L - 0.14 m; this
+         * switches at ty ~ 0.19 m and L - 0.19 m.  Nothing else of the rig
+         * is seen from there (the close-up has no floor). */
         double lo_vis = ty - 0.6 * shown - 0.02, hi_vis = ty + 0.6 * shown + 0.02;
         *tube_only = lo_vis > 0.005 && hi_vis < f->tube_length - 0.005;
         *canon = *c;
@@ -756,6 +776,30 @@ static void make_layout(const LevRenderer *r, const LevDrawFrame *f, Layout *L)
     }
 }
 
+/* The moving parts on fixed grids far below a pixel (sphere 1 um, its
+ * rotation 1e-6, fan blades 0.1 degree modulo the 72 degree blade
+ * symmetry), so that a scene at rest draws the very same picture frame
+ * after frame and the views need not be drawn again (FrameKey). */
+static double quantize(double x, double step)
+{
+    return round(x / step) * step;
+}
+
+static void quantize_frame(const LevDrawFrame *in, LevDrawFrame *out)
+{
+    memcpy(out, in, sizeof *out);
+    for (int k = 0; k < 3; k++)
+        out->sphere_pos[k] = quantize(in->sphere_pos[k], 1e-6);
+    for (int k = 0; k < 4; k++)
+        out->sphere_quat[k] = quantize(in->sphere_quat[k], 1e-6);
+    double sector = 2 * M_PI / 5, a = fmod(in->fan_angle, sector);
+    if (!isfinite(a))
+        a = 0;
+    if (a < 0)
+        a += sector;
+    out->fan_angle = fmod(quantize(a, sector / 720), sector);
+}
+
 /* World -> image px through a camera (0, or -1 behind the camera). */
 static int project(const Camera *c, const double *p, double *px, double *py)
 {
@@ -775,8 +819,10 @@ static int project(const Camera *c, const double *p, double *px, double *py)
 int levr_project(const LevRenderer *r, const LevDrawFrame *f, int view,
                  const double xyz[3], double *px, double *py)
 {
+    static _Thread_local LevDrawFrame q;
+    quantize_frame(f, &q);
     Layout L;
-    make_layout(r, f, &L);
+    make_layout(r, &q, &L);
     for (int k = 0; k < L.n_views; k++) {
         if (L.view_id[k] != view)
             continue;
@@ -792,7 +838,7 @@ int levr_project(const LevRenderer *r, const LevDrawFrame *f, int view,
 
 /* ---- 3-D drawing -------------------------------------------------------------- */
 
-enum { MODE_LIT = 0, MODE_GLASS, MODE_GRILLE, MODE_FLOOR, MODE_UNLIT, MODE_SPHERE };
+enum { MODE_LIT = 0, MODE_GLASS, MODE_GRILLE, MODE_FLOOR, MODE_UNLIT, MODE_SPHERE, MODE_BLOB };
 
 typedef struct Rgba {
     float r, g, b, a;
@@ -939,10 +985,11 @@ static void draw_static(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
     double L = f->tube_length, ri = f->tube_radius, ro = ri + RIG_WALL;
     double base_top = RIG_FLOOR_Y + RIG_BASE_H;
     double flange_bot = -RIG_FLANGE_H;
-    (void)ri;
-
     view_uniforms(r, c, NULL);
-    draw_ts(r, &r->disk, &MAT_FLOOR, 0, RIG_FLOOR_Y, 0, 1.0, 1, 1.0);
+    /* the floor only in the whole rig: a close-up low in the tube would see
+     * it far behind the rig, and higher up (tube layer) not */
+    if (!c->closeup)
+        draw_ts(r, &r->disk, &MAT_FLOOR, 0, RIG_FLOOR_Y, 0, 1.0, 1, 1.0);
     draw_ts(r, &r->box, &MAT_BASE, 0, RIG_FLOOR_Y + RIG_BASE_H / 2, 0, 0.20, RIG_BASE_H, 0.15);
     /* motor and shaft */
     draw_ts(r, &r->cyl, &MAT_MOTOR, 0, base_top, 0, 0.017, 0.050, 0.017);
@@ -958,6 +1005,11 @@ static void draw_static(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
     draw_ts(r, &r->cyl, &MAT_ANOD, 0, L, 0, ro + 0.006, 0.012, ro + 0.006);
     /* fan hub (the blades turn: dynamic) */
     draw_ts(r, &r->cyl, &MAT_MOTOR, 0, RIG_FAN_Y - 0.006, 0, 0.007, 0.012, 0.007);
+    /* grille (woven mesh, holes discarded in the shader) */
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(-1, -1);
+    draw_ts(r, &r->disk, &MAT_GRILLE, 0, 0.0004, 0, ri + 0.001, 1, ri + 0.001);
+    glDisable(GL_POLYGON_OFFSET_FILL);
 
     draw_scale(r, c, f);
 
@@ -973,10 +1025,11 @@ static void draw_static(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
     glDepthMask(GL_TRUE);
 }
 
-/* The moving parts over the static layer: grille (it catches the sphere's
- * shadow), fan blades, setpoint marker and the sphere mark the stencil; the
- * glass front faces are blended again where the stencil is set, so what
- * lies inside the tube is seen through the glass exactly once. */
+/* The moving parts over the static layer.  The opaque ones (fan blades,
+ * setpoint marker, sphere) mark the stencil, and the glass front faces are
+ * blended again where it is set, so what lies inside the tube is seen
+ * through the glass exactly once.  The sphere's shadow on the grille is a
+ * translucent blob over the static layer (its glass included): no stencil. */
 static void draw_dynamic(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
 {
     double L = f->tube_length, ri = f->tube_radius, ro = ri + RIG_WALL;
@@ -999,11 +1052,24 @@ static void draw_dynamic(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
         m4_mul(m, m, t);
         draw_mesh(r, &r->box, m, &MAT_BLADE);
     }
-    /* grille (woven mesh, holes discarded in the shader) */
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(-1, -1);
-    draw_ts(r, &r->disk, &MAT_GRILLE, 0, 0.0004, 0, ri + 0.001, 1, ri + 0.001);
-    glDisable(GL_POLYGON_OFFSET_FILL);
+    /* the sphere's shadow on the grille: a soft blob where the key light
+     * projects the centre onto y = 0, spreading and fading with the height
+     * (h = 0: a contact shadow under the sphere; gone above 8 cm) */
+    double h = f->sphere_pos[1] - f->sphere_radius;
+    if (h < 0.08) {
+        double l[3] = {0.35, 1.0, 0.45}, k = f->sphere_pos[1] / l[1];
+        double bx = f->sphere_pos[0] - k * l[0], bz = f->sphere_pos[2] - k * l[2];
+        double br = f->sphere_radius * (0.8 + 12 * (h > 0 ? h : 0));
+        Material blob = {MODE_BLOB, {0, 0, 0, (float)(0.6 * (1 - h / 0.08))}, 1, (float)(ri + 0.001)};
+        glEnable(GL_POLYGON_OFFSET_FILL);
+        glPolygonOffset(-2, -2);
+        glDepthMask(GL_FALSE);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+        draw_ts(r, &r->disk, &blob, bx, 0.0006, bz, br, 1, br);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+        glDepthMask(GL_TRUE);
+        glDisable(GL_POLYGON_OFFSET_FILL);
+    }
     if (isfinite(f->setpoint)) {   /* setpoint marker on the scale */
         double px = 1.0 / c->px_per_m;
         double th = 1.6 * px > 0.0008 ? 1.6 * px : 0.0008;
@@ -1032,11 +1098,13 @@ static void draw_dynamic(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
     glEnable(GL_CULL_FACE);
     glCullFace(GL_BACK);
     const Mesh *tube = tube_lod(r, c, ro);
-    double sy = f->sphere_pos[1], sr = f->sphere_radius + 0.002;
-    draw_ts(r, tube, &MAT_GLASS, 0, sy - sr, 0, ro, 2 * sr, ro);
+    /* a ray from the camera (looking down) meets the front wall up to
+     * 2 ri tan(elevation) ~ 8 mm above the point behind it */
+    double sy = f->sphere_pos[1], sr = f->sphere_radius;
+    draw_ts(r, tube, &MAT_GLASS, 0, sy - sr - 0.002, 0, ro, 2 * sr + 0.012, ro);
     if (isfinite(f->setpoint))
-        draw_ts(r, tube, &MAT_GLASS, 0, f->setpoint + f->sphere_radius - 0.006, 0, ro, 0.012, ro);
-    draw_ts(r, tube, &MAT_GLASS, 0, 0, 0, ro, 0.004, ro);
+        draw_ts(r, tube, &MAT_GLASS, 0, f->setpoint + f->sphere_radius - 0.006, 0, ro, 0.016, ro);
+
     glDisable(GL_CULL_FACE);
     glDisable(GL_STENCIL_TEST);
     /* contacts: a red glow band on the tube where the sphere touches it */
@@ -1124,16 +1192,99 @@ static void blit_rect(GLuint from, GLuint to, const double *vp, GLbitfield what)
     glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1, what, GL_NEAREST);
 }
 
-/* One view: static layer from the cache, moving parts, resolved into fbo.
+static void frame_key(FrameKey *k, const Camera *c, const LevDrawFrame *f, int tube_only)
+{
+    memset(k, 0, sizeof *k);
+    view_key(&k->view, c, f);
+    memcpy(k->sphere_pos, f->sphere_pos, sizeof k->sphere_pos);
+    memcpy(k->sphere_quat, f->sphere_quat, sizeof k->sphere_quat);
+    k->sphere_radius = f->sphere_radius;
+    k->fan_angle = f->fan_angle;
+    k->setpoint = f->setpoint;
+    k->contacts = f->contacts;
+    k->tube_only = tube_only;
+}
+
+/* Grow the GL px rect box (x0, y0, x1, y1) by the projection of the world
+ * AABB lo..hi; -1 when a corner is behind the camera. */
+static int bbox_add(const Camera *c, const double *lo, const double *hi, double *box)
+{
+    for (int k = 0; k < 8; k++) {
+        double p[3] = {k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]}, gx, gy;
+        if (project(c, p, &gx, &gy) != 0)
+            return -1;
+        box[0] = fmin(box[0], gx);
+        box[1] = fmin(box[1], gy);
+        box[2] = fmax(box[2], gx);
+        box[3] = fmax(box[3], gy);
+    }
+    return 0;
+}
+
+/* The screen rect (GL px x, y, w, h within the viewport; w = 0: none) that
+ * draw_dynamic can touch: boxes around every moving part, 2 px margin. */
+static void dynamic_rect(const Camera *c, const LevDrawFrame *f, double *rect)
+{
+    double L = f->tube_length, ri = f->tube_radius, ro = ri + RIG_WALL, sr = f->sphere_radius + 0.001;
+    const double *p = f->sphere_pos;
+    double box[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+    int bad = 0;
+    {   /* the sphere (its glass band is drawn only on its pixels) */
+        double lo[3] = {p[0] - sr, p[1] - sr, p[2] - sr}, hi[3] = {p[0] + sr, p[1] + sr, p[2] + sr};
+        bad |= bbox_add(c, lo, hi, box);
+    }
+    {   /* fan blades */
+        double lo[3] = {-0.03, RIG_FAN_Y - 0.007, -0.03}, hi[3] = {0.03, RIG_FAN_Y + 0.007, 0.03};
+        bad |= bbox_add(c, lo, hi, box);
+    }
+    double g = ri + 0.002;
+    if (p[1] - f->sphere_radius < 0.08 || (f->contacts & LEV_CONTACT_GRILLE)) {   /* shadow blob, glow */
+        double lo[3] = {-g, 0, -g}, hi[3] = {g, 0.002, g};
+        bad |= bbox_add(c, lo, hi, box);
+    }
+    if (f->contacts & LEV_CONTACT_CAP) {
+        double lo[3] = {-g, L - 0.002, -g}, hi[3] = {g, L, g};
+        bad |= bbox_add(c, lo, hi, box);
+    }
+    if (f->contacts & LEV_CONTACT_WALL) {
+        double o = ro + 0.001, lo[3] = {-o, p[1] - 0.007, -o}, hi[3] = {o, p[1] + 0.007, o};
+        bad |= bbox_add(c, lo, hi, box);
+    }
+    if (isfinite(f->setpoint)) {   /* the marker (see draw_dynamic), generously */
+        double px = 1.0 / c->px_per_m, th = 1.6 * px > 0.0008 ? 1.6 * px : 0.0008;
+        double len = c->closeup ? 0.016 : 0.02 * (px * 80 > 1 ? px * 80 : 1);
+        double sx = -(ro + RIG_SCALE_GAP), y = f->setpoint + f->sphere_radius;
+        double lo[3] = {sx - 0.001, y - 2 * th - 0.001, -th - 0.001};
+        double hi[3] = {sx + len + 0.001, y + 2 * th + 0.001, th + 0.001};
+        bad |= bbox_add(c, lo, hi, box);
+    }
+    double x0 = c->vp[0], y0 = c->vp[1], x1 = x0 + c->vp[2], y1 = y0 + c->vp[3];
+    if (!bad) {
+        x0 = fmax(x0, floor(box[0]) - 2);
+        y0 = fmax(y0, floor(box[1]) - 2);
+        x1 = fmin(x1, ceil(box[2]) + 2);
+        y1 = fmin(y1, ceil(box[3]) + 2);
+    }
+    rect[0] = x0;
+    rect[1] = y0;
+    rect[2] = x1 > x0 ? x1 - x0 : 0;
+    rect[3] = y1 > y0 ? y1 - y0 : 0;
+}
+
+/* One view: static layer from the cache, moving parts, resolved into fbo,
+ * all within rect (GL px; the whole viewport when the camera moved).
  * canon: the canonical camera when only the tube is in view (Layout). */
 static void draw_view(LevRenderer *r, int slot, const Camera *c, const Camera *canon,
-                      const LevDrawFrame *f)
+                      const LevDrawFrame *f, const double *rect)
 {
     ensure_static(r, slot, canon ? canon : c, f, canon != NULL);
-    blit_rect(r->fbo_cache, r->fbo_scene, c->vp,
+    if (rect[2] <= 0 || rect[3] <= 0)
+        return;
+    blit_rect(r->fbo_cache, r->fbo_scene, rect,
               GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
     glBindFramebuffer(GL_FRAMEBUFFER, r->fbo_scene);
     view_scissor(c);
+    glScissor((GLint)rect[0], (GLint)rect[1], (GLsizei)rect[2], (GLsizei)rect[3]);
     glEnable(GL_BLEND);
     glEnable(GL_DEPTH_TEST);
     if (canon) {   /* the scale moves with the camera: not in the tube layer */
@@ -1143,7 +1294,7 @@ static void draw_view(LevRenderer *r, int slot, const Camera *c, const Camera *c
     draw_dynamic(r, c, f);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_SCISSOR_TEST);
-    blit_rect(r->fbo_scene, r->fbo, c->vp, GL_COLOR_BUFFER_BIT);
+    blit_rect(r->fbo_scene, r->fbo, rect, GL_COLOR_BUFFER_BIT);
 }
 
 /* ---- 2-D overlay --------------------------------------------------------------- */
@@ -1486,17 +1637,51 @@ int levr_draw(LevRenderer *r, const LevDrawFrame *f)
         return -1;
     }
     tm_mark(r, 0);
+    quantize_frame(f, &r->fq);
+    f = &r->fq;
     Layout L;
     make_layout(r, f, &L);
     /* blending keeps the destination alpha at 1 (PLATFORM.md) */
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_TRUE);
     for (int k = 0; k < L.n_views; k++) {
-        draw_view(r, k, &L.cam[k], L.tube_only[k] ? &L.canon[k] : NULL, f);
+        FrameKey key;
+        frame_key(&key, &L.cam[k], f, L.tube_only[k]);
+        if (memcmp(&key, &r->drawn[k], sizeof key) != 0) {
+            for (int j = 0; j < 2; j++)   /* views this one paints over are gone */
+                if (j != k && r->drawn[j].view.valid && rects_overlap(r->drawn[j].view.vp, L.cam[k].vp))
+                    r->drawn[j].view.valid = 0;
+            /* the same camera: only the moving parts' rects of this frame and
+             * the last one change (elsewhere fbo holds the static layer) */
+            double now[4], rect[4];
+            dynamic_rect(&L.cam[k], f, now);
+            int same_camera = r->drawn[k].view.valid && r->drawn[k].tube_only == key.tube_only &&
+                              !memcmp(&r->drawn[k].view, &key.view, sizeof key.view);
+            if (same_camera) {
+                const double *a = now, *b = r->dirty[k];
+                if (b[2] <= 0 || b[3] <= 0)
+                    memcpy(rect, a, sizeof rect);
+                else if (a[2] <= 0 || a[3] <= 0)
+                    memcpy(rect, b, sizeof rect);
+                else {
+                    rect[0] = fmin(a[0], b[0]);
+                    rect[1] = fmin(a[1], b[1]);
+                    rect[2] = fmax(a[0] + a[2], b[0] + b[2]) - rect[0];
+                    rect[3] = fmax(a[1] + a[3], b[1] + b[3]) - rect[1];
+                }
+            } else {
+                memcpy(rect, L.cam[k].vp, sizeof rect);
+            }
+            draw_view(r, k, &L.cam[k], L.tube_only[k] ? &L.canon[k] : NULL, f, rect);
+            r->drawn[k] = key;
+            memcpy(r->dirty[k], now, sizeof now);
+        }
         tm_mark(r, 1 + k);
     }
-    /* 2-D, single-sample: the column (split), labels, HUD and chart */
-    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    /* 2-D, single-sample, over a copy of the views: the column (split),
+     * labels, HUD and chart */
+    blit_rect(r->fbo, r->fbo_out, (double[4]){0, 0, r->w, r->h}, GL_COLOR_BUFFER_BIT);
+    glBindFramebuffer(GL_FRAMEBUFFER, r->fbo_out);
     glViewport(0, 0, r->w, r->h);
     if (L.column_x > 0) {
         glEnable(GL_SCISSOR_TEST);
@@ -1508,7 +1693,7 @@ int levr_draw(LevRenderer *r, const LevDrawFrame *f)
     overlay(r, &L, f);
     tm_mark(r, 3);
 
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo_out);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, r->w, r->h, GL_RGBA, GL_UNSIGNED_BYTE, r->readback);
     GLenum e = glGetError();
