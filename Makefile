@@ -121,10 +121,12 @@ BENCH_BIN = $(patsubst bench/%.c,$(BUILD)/%,$(wildcard bench/bench_*.c))
 bench: $(BUILD)/levitator $(BENCH_BIN)
 	@sh bench/run.sh $(BUILD)
 
-# Regenerate the golden images of tests/test_render_golden.c (check them with
+# Regenerate the golden images of tests/test_render_golden.c and the scene
+# snapshots of tests/golden/scenes.sh (check them with
 # the image viewer before committing; note the Mesa version in tests/golden/README.md).
-golden: $(BUILD)/tests/test_render_golden
+golden: $(BUILD)/levitator $(BUILD)/tests/test_render_golden
 	$(BUILD)/tests/test_render_golden --write tests/golden
+	sh tests/golden/scenes.sh $(BUILD)/levitator tests/golden
 
 # Renderer benchmark alone: frames/s at 640x480 4x MSAA, 10 s 30 fps video wall time.
 bench-render: $(BUILD)/levitator $(BUILD)/bench_render

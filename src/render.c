@@ -720,7 +720,7 @@ static void cam_closeup(Camera *c, const LevDrawFrame *f, double x, double y, do
 static double hud_width(const LevRenderer *r, int font)
 {
     const LevrFont *big = &r->font[font];
-    return levr_font_width(big, "setpoint") + big->px * 0.6 + levr_font_width(big, "00000.000 s") + 16;
+    return levr_font_width(big, "setpoint") + big->px * 0.6 + levr_font_width(big, "000.000 s") + 16;
 }
 
 static double hud_height(const LevRenderer *r, const LevDrawFrame *f, int font)

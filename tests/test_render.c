@@ -8,6 +8,7 @@
 #include <cmocka.h>
 
 #include "render_fixture.h"
+#include "sphere_check.h"
 
 #include <stdlib.h>
 #include <sys/wait.h>
@@ -24,66 +25,6 @@ static LevRenderer *make_renderer(int w, int h)
     return r;
 }
 
-/* The white (bright, neutral) pixels within `win` px of (cx, cy): centroid,
- * extents (px, pixel edges). */
-typedef struct Blob {
-    double mx, my;
-    double left, right, top, bottom;
-} Blob;
-
-static int is_white(const uint8_t *p)
-{
-    int lo = p[0], hi = p[0];
-    for (int c = 1; c < 3; c++) {
-        lo = p[c] < lo ? p[c] : lo;
-        hi = p[c] > hi ? p[c] : hi;
-    }
-    return lo > 140 && hi - lo < 24;
-}
-
-/* The connected region of white pixels that contains (sx, sy), limited to
- * `win` px around it (so HUD text or labels elsewhere never count). */
-static int white_blob(const uint8_t *px, int w, int h, double cx, double cy, double win, Blob *b)
-{
-    int x0 = (int)(cx - win), y0 = (int)(cy - win), side = (int)(2 * win) + 1;
-    unsigned char *seen = calloc((size_t)side * (size_t)side, 1);
-    int *stack = malloc((size_t)side * (size_t)side * sizeof *stack);
-    double sx = 0, sy = 0;
-    int n = 0, top = 0;
-    b->left = b->top = 1e9;
-    b->right = b->bottom = -1e9;
-    int start = ((int)cy - y0) * side + ((int)cx - x0);
-    stack[top++] = start;
-    seen[start] = 1;
-    while (top > 0) {
-        int i = stack[--top], x = x0 + i % side, y = y0 + i / side;
-        if (x < 0 || y < 0 || x >= w || y >= h || !is_white(px + 4 * ((size_t)y * (size_t)w + (size_t)x)))
-            continue;
-        sx += x + 0.5;
-        sy += y + 0.5;
-        n++;
-        b->left = x < b->left ? x : b->left;
-        b->right = x + 1 > b->right ? x + 1 : b->right;
-        b->top = y < b->top ? y : b->top;
-        b->bottom = y + 1 > b->bottom ? y + 1 : b->bottom;
-        static const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
-        for (int k = 0; k < 4; k++) {
-            int xx = x + dx[k] - x0, yy = y + dy[k] - y0;
-            if (xx < 0 || yy < 0 || xx >= side || yy >= side || seen[yy * side + xx])
-                continue;
-            seen[yy * side + xx] = 1;
-            stack[top++] = yy * side + xx;
-        }
-    }
-    free(seen);
-    free(stack);
-    if (n) {
-        b->mx = sx / n;
-        b->my = sy / n;
-    }
-    return n;
-}
-
 static void check_sphere(LevRenderer *r, const char *camera, int view, double y, double x)
 {
     static LevDrawFrame f;
@@ -91,31 +32,7 @@ static void check_sphere(LevRenderer *r, const char *camera, int view, double y,
     assert_int_equal(levr_draw(r, &f), 0);
     int w, h;
     const uint8_t *px = levr_pixels(r, &w, &h);
-    double c[3] = {f.sphere_pos[0], f.sphere_pos[1], f.sphere_pos[2]};
-    double top[3] = {c[0], c[1] + f.sphere_radius, c[2]};
-    double pcx, pcy, ptx, pty;
-    assert_int_equal(levr_project(r, &f, view, c, &pcx, &pcy), 0);
-    assert_int_equal(levr_project(r, &f, view, top, &ptx, &pty), 0);
-    double rad = fabs(pcy - pty);   /* px */
-    Blob b = {0, 0, 0, 0, 0, 0};
-    /* start a third of a radius above the centre: lit, so white */
-    int n = white_blob(px, w, h, pcx, pcy - rad / 3, 1.6 * rad + 2, &b);
-    /* most of the disc must be white (its lower part is in the shade): pi r^2 */
-    double area = M_PI * rad * rad;
-    print_message("%s view %d y=%.3f: centre (%.1f, %.1f), r %.1f px, white %d (disc %.0f), "
-                  "centroid (%.1f, %.1f), x %.1f..%.1f, top %.1f\n",
-                  camera, view, y, pcx, pcy, rad, n, area, b.mx, b.my, b.left, b.right, b.top);
-    assert_true(n > 0.55 * area);
-    assert_true(n < 1.2 * area + 10);
-    /* The key light comes from above, so the white region is the lit top of
-     * the disc: check its horizontal centre and width and its top edge,
-     * which lighting does not move. */
-    double tol = 1.5 + 0.03 * rad;   /* px */
-    assert_true(fabs(b.mx - pcx) < tol);
-    assert_true(fabs(0.5 * (b.left + b.right) - pcx) < tol);
-    assert_true(fabs(0.5 * (b.right - b.left) - rad) < tol);
-    assert_true(fabs(b.top - (pcy - rad)) < tol);
-    assert_true(b.my < pcy && b.my > pcy - 0.5 * rad);
+    assert_sphere_at(r, &f, view, px, w, h);
 }
 
 static void test_sphere_position_split(void **state)
@@ -236,6 +153,57 @@ static void test_deterministic_threads(void **state)
     free(b);
 }
 
+/* The renderer keeps static layers, skips views that did not change and
+ * redraws only the moving parts' rects: none of it may show.  A sequence of
+ * frames (sphere rising from the grille through the tube, fan turning,
+ * contacts and setpoint coming and going, the camera switching layouts, a
+ * frame repeated) drawn by one renderer equals each frame drawn by a fresh
+ * renderer, pixel for pixel. */
+static void test_history_independent(void **state)
+{
+    (void)state;
+    static const struct { double y, x, fan; unsigned contacts; double setpoint; const char *camera; } seq[] = {
+        {0.0, 0, 0.0, LEV_CONTACT_GRILLE, NAN, "split"},
+        {0.0, 0, 0.3, LEV_CONTACT_GRILLE, NAN, "split"},     /* only the fan moved */
+        {0.0, 0, 0.3, LEV_CONTACT_GRILLE, NAN, "split"},     /* nothing moved */
+        {0.02, 0, 0.6, 0, 0.3, "split"},                     /* blob shadow, setpoint */
+        {0.12, 0, 0.9, 0, 0.3, "split"},                     /* close-up camera moves, bottom in view */
+        {0.35, 0, 1.2, 0, 0.3, "split"},                     /* endless-tube layer */
+        {0.36, 0.0035, 1.5, LEV_CONTACT_WALL, NAN, "split"},
+        {0.5, 0, 1.5, 0, NAN, "wide"},
+        {0.5, 0, 1.5, 0, NAN, "split"},
+        {0.95, 0, 1.8, LEV_CONTACT_CAP, NAN, "split"},
+        {0.95, 0, 1.8, LEV_CONTACT_CAP, NAN, "track"},
+        {0.3, 0, 2.1, 0, NAN, "split"},
+    };
+    int n = (int)(sizeof seq / sizeof seq[0]);
+    LevRenderer *r = make_renderer(320, 240);
+    size_t bytes = 320 * 240 * 4;
+    uint8_t *a = malloc(bytes);
+    static LevDrawFrame f;
+    for (int k = 0; k < n; k++) {
+        fixture_frame(&f, seq[k].y, seq[k].x, seq[k].camera);
+        f.fan_angle = seq[k].fan;
+        f.contacts = seq[k].contacts;
+        f.setpoint = seq[k].setpoint;
+        assert_int_equal(levr_draw(r, &f), 0);
+        memcpy(a, levr_pixels(r, NULL, NULL), bytes);
+        LevRenderer *fresh = make_renderer(320, 240);
+        assert_int_equal(levr_draw(fresh, &f), 0);
+        const uint8_t *b = levr_pixels(fresh, NULL, NULL);
+        size_t diff = 0;
+        for (size_t i = 0; i < bytes; i++)
+            diff += a[i] != b[i];
+        if (diff)
+            print_error("frame %d (y %.2f, %s): %zu bytes differ from a fresh renderer\n", k, seq[k].y,
+                        seq[k].camera, diff);
+        assert_int_equal(diff, 0);
+        levr_destroy(fresh);
+    }
+    free(a);
+    levr_destroy(r);
+}
+
 static void test_bad_spec(void **state)
 {
     (void)state;
@@ -257,6 +225,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_sphere_position_track_wide),
         cmocka_unit_test(test_deterministic_twice),
         cmocka_unit_test(test_deterministic_threads),
+        cmocka_unit_test(test_history_independent),
         cmocka_unit_test(test_bad_spec),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

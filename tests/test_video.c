@@ -244,9 +244,44 @@ static void test_recorder_run(void **state)
     assert_int_equal(count_entries(tmpdir), 3);   /* run.mp4, frames/, snap.png: no temp files */
 }
 
-int main(void)
+/* `levitator run --video` end to end: the CLI (next to this binary's
+ * folder: BUILD/levitator) writes an MP4 that decodes to duration * fps + 1
+ * frames of 640x480 and lasts that long; the sphere rises, so frames differ. */
+static char cli[600] = "build/levitator";
+
+static void test_cli_video(void **state)
 {
+    (void)state;
+    char video[300], cmd[1400];
+    snprintf(video, sizeof video, "%s/cli.mp4", tmpdir);
+    snprintf(cmd, sizeof cmd, "'%s' run scenes/default.yaml --quiet --set duration=2 --video '%s'",
+             cli, video);
+    assert_int_equal(system(cmd), 0);
+    int n, w = 0, h = 0, n_differ;
+    double dur;
+    decode(video, &n, &w, &h, &dur, &n_differ);
+    print_message("cli.mp4: %d frames %dx%d, %.3f s, %d consecutive pairs differ\n", n, w, h, dur, n_differ);
+    assert_int_equal(n, 2 * 30 + 1);
+    assert_int_equal(w, 640);
+    assert_int_equal(h, 480);
+    assert_true(fabs(dur - 61.0 / 30) < 0.04);
+    assert_true(n_differ >= 30);   /* the HUD clock alone changes every frame */
+    assert_int_equal(count_entries(tmpdir), 1);   /* no temp file left */
+}
+
+int main(int argc, char **argv)
+{
+    if (argc > 0 && strrchr(argv[0], '/')) {   /* BUILD/tests/test_video -> BUILD/levitator */
+        snprintf(cli, sizeof cli, "%s", argv[0]);
+        *strrchr(cli, '/') = 0;
+        char *up = strrchr(cli, '/');
+        if (up)
+            snprintf(up + 1, sizeof cli - (size_t)(up + 1 - cli), "levitator");
+        else
+            snprintf(cli, sizeof cli, "levitator");
+    }
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_cli_video, setup, teardown),
         cmocka_unit_test_setup_teardown(test_video_moving_sphere, setup, teardown),
         cmocka_unit_test_setup_teardown(test_recorder_bad_settings, setup, teardown),
         cmocka_unit_test_setup_teardown(test_recorder_run, setup, teardown),

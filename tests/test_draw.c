@@ -1,0 +1,122 @@
+/* The strip-chart history ring (draw.h): window trimming, wrap-around of
+ * the ring, order oldest-first, thinning of samples closer than the spacing;
+ * expectations computed by hand from the rules in draw.h. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "levitator/draw.h"
+
+static LevDrawHistory h;
+static LevDrawFrame f;
+
+static void test_empty(void **state)
+{
+    (void)state;
+    lev_draw_history_init(&h, 2.0);
+    f.n_history = 99;
+    lev_draw_history_fill(&h, &f);
+    assert_int_equal(f.n_history, 0);
+    assert_true(f.history_window == 2.0);
+    lev_draw_history_init(&h, -1);   /* no window: the default */
+    assert_true(h.window == LEV_HISTORY_WINDOW);
+}
+
+/* Window 1 s, samples every 1/64 s (exact in binary) from 0 to 3 s: the
+ * chart gets t = 2 .. 3 s (65 samples) and the one sample before, 127/64 s,
+ * so the line reaches the left edge; oldest first. */
+static void test_window_trimming(void **state)
+{
+    (void)state;
+    lev_draw_history_init(&h, 1.0);
+    for (int k = 0; k <= 192; k++)
+        lev_draw_history_push(&h, k / 64.0, 0.001 * k, -k);
+    lev_draw_history_fill(&h, &f);
+    assert_int_equal(f.n_history, 66);
+    assert_true(f.history_window == 1.0);
+    for (int i = 0; i < 66; i++) {
+        int k = 127 + i;
+        assert_true(f.hist_t[i] == k / 64.0);
+        assert_true(f.hist_y[i] == 0.001 * k);
+        assert_true(f.hist_v[i] == -k);
+    }
+    /* all inside the window: no extra sample */
+    lev_draw_history_init(&h, 1.0);
+    for (int k = 0; k <= 10; k++)
+        lev_draw_history_push(&h, k / 64.0, k, k);
+    lev_draw_history_fill(&h, &f);
+    assert_int_equal(f.n_history, 11);
+    assert_true(f.hist_t[0] == 0 && f.hist_t[10] == 10 / 64.0);
+}
+
+/* 3000 samples 1/8 s apart through a ring of LEV_HISTORY_MAX = 1024 slots
+ * (head wraps twice): window 100 s holds 801 samples (t = 274.875 .. 374.875)
+ * plus one before, in order. */
+static void test_wrap_around(void **state)
+{
+    (void)state;
+    assert_int_equal(LEV_HISTORY_MAX, 1024);
+    lev_draw_history_init(&h, 100.0);   /* spacing 100 / 1022 s < 1/8 s: every sample kept */
+    int n = 3000;
+    for (int k = 0; k < n; k++)
+        lev_draw_history_push(&h, k / 8.0, k, 2 * k);
+    assert_int_equal(h.n, LEV_HISTORY_MAX);
+    assert_int_equal(h.head, (n - 1) % LEV_HISTORY_MAX);
+    lev_draw_history_fill(&h, &f);
+    assert_int_equal(f.n_history, 802);
+    for (int i = 0; i < f.n_history; i++) {
+        int k = n - 802 + i;   /* 2198 .. 2999 */
+        assert_true(f.hist_t[i] == k / 8.0);
+        assert_true(f.hist_y[i] == k);
+        assert_true(f.hist_v[i] == 2 * k);
+    }
+}
+
+/* Window 255.5 s: spacing = window / (1024 - 2) = 0.25 s.  Samples every
+ * 0.1 s: a sample less than 0.25 s after the one before the newest replaces
+ * the newest (the chart always ends at the current sample):
+ *   0 | 0 .1 | 0 .2 | 0 .2 .3 | 0 .2 .4 | 0 .2 .4 .5 | 0 .2 .4 .6 | 0 .2 .4 .6 .7 */
+static void test_thinning(void **state)
+{
+    (void)state;
+    lev_draw_history_init(&h, 255.5);
+    assert_true(h.spacing == 0.25);
+    for (int k = 0; k <= 7; k++)
+        lev_draw_history_push(&h, 0.1 * k, k, 10 * k);
+    lev_draw_history_fill(&h, &f);
+    const int kept[5] = {0, 2, 4, 6, 7};
+    assert_int_equal(f.n_history, 5);
+    for (int i = 0; i < 5; i++) {
+        assert_true(f.hist_t[i] == 0.1 * kept[i]);
+        assert_true(f.hist_y[i] == kept[i]);
+        assert_true(f.hist_v[i] == 10 * kept[i]);
+    }
+}
+
+/* A time step back (a new run in the same ring) starts a new slot instead of
+ * overwriting: t = 0, 1, then 0.5 -> three samples, the newest last. */
+static void test_time_back(void **state)
+{
+    (void)state;
+    lev_draw_history_init(&h, 5.0);
+    lev_draw_history_push(&h, 0, 1, 1);
+    lev_draw_history_push(&h, 1, 2, 2);
+    lev_draw_history_push(&h, 0.5, 3, 3);
+    lev_draw_history_fill(&h, &f);
+    assert_int_equal(f.n_history, 3);
+    assert_true(f.hist_t[2] == 0.5 && f.hist_y[2] == 3);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_empty),
+        cmocka_unit_test(test_window_trimming),
+        cmocka_unit_test(test_wrap_around),
+        cmocka_unit_test(test_thinning),
+        cmocka_unit_test(test_time_back),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
