@@ -118,9 +118,10 @@ int main(int argc, char **argv)
     }
     unlink(path);
     qsort(video, 3, sizeof *video, cmp);
-    printf("| %-46s | %12s | %10s |\n", "render (640x480, 4x MSAA, split camera)", "value", "target");
-    printf("| %-46s | %8.1f fps | %10s |\n", "frames/s, LP_NUM_THREADS=1 (median of 3)", f1, ">= 100");
-    printf("| %-46s | %8.1f fps | %10s |\n", "frames/s, LP_NUM_THREADS=2 (median of 3)", f2, ">= 100");
-    printf("| %-46s | %10.2f s | %10s |\n", "default.yaml 10 s video end to end (median of 3)", video[1], "<= 4 s");
+    printf("| %-46s | %12s | %10s |\n", "render 640x480 4x MSAA split (median of 3)", "frames/s", "target");
+    printf("| %-46s | %12.1f | %10s |\n", "LP_NUM_THREADS=1", f1, ">= 100");
+    printf("| %-46s | %12.1f | %10s |\n", "LP_NUM_THREADS=2", f2, ">= 100");
+    printf("| %-46s | %12s | %10s |\n", "video end to end (median of 3)", "s", "target");
+    printf("| %-46s | %12.2f | %10s |\n", "default.yaml 10 s, 30 fps, 640x480 (run --video)", video[1], "<= 4");
     return 0;
 }

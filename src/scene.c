@@ -30,6 +30,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* A scene is text of a few kB; anything larger is the wrong file (or a
+ * device such as /dev/zero) and is refused rather than read into memory. */
+#define LEVS_MAX_SCENE_BYTES (16 * 1024 * 1024)
+/* The longest line of an input.type csv file (the rows are "t,v"). */
+#define LEVS_MAX_CSV_LINE 4096
+
 /* ---- the key table ------------------------------------------------------- */
 
 typedef enum KeyKind {
@@ -115,13 +121,15 @@ static const KeyRow ROWS[] = {
     NUM("motor.v_max", p.v_max, 0.0, 1000.0, F_GT_MIN),
     NUM("motor.i_max", p.i_max, GE0),                     /* 0 = no limit */
     NUM("fan.thrust_coeff", p.C, GE0),
-    NUM("sphere.mass", p.m, GT0),
-    NUM("sphere.radius", p.radius, GT0),
+    /* Bounds far outside any levitator: ODE's mass and inertia (2/5 m r^2) and
+     * the forces m g stay normal numbers, and ODE never sees an overflow. */
+    NUM("sphere.mass", p.m, 1e-9, 1e3, 0u),                /* kg */
+    NUM("sphere.radius", p.radius, 1e-6, 10.0, 0u),        /* m */
     NUM("sphere.drag_coeff", p.B, GE0),
     NUM("sphere.restitution", p.restitution, 0.0, 1.0, 0u),
     NUM("sphere.friction", p.friction, GE0),
-    NUM("tube.length", p.tube_length, GT0),
-    NUM("tube.inner_radius", p.tube_radius, GT0),
+    NUM("tube.length", p.tube_length, 0.0, 1e4, F_GT_MIN), /* m */
+    NUM("tube.inner_radius", p.tube_radius, 0.0, 100.0, F_GT_MIN), /* m */
     NUM("gravity", p.g, 0.0, 1000.0, 0u),
 
     NUMA("initial.y", init.y),
@@ -563,6 +571,10 @@ static int set_row(Ctx *c, size_t ri, yaml_document_t *d, yaml_node_t *n)
         double x;
         if (get_num(c, r, n, "an integer", &x) < 0)
             return -1;
+        /* out of range first: 1e9 is an integer, but not a width */
+        const char *bad = r->choices ? NULL : range_text(r, x, rb, sizeof rb);
+        if (bad)
+            return vfail(c, n, r->name, "%s (got %s)", bad, got(n, b, sizeof b));
         char *end;
         errno = 0;
         long v = strtol(stext(n), &end, 10);
@@ -571,7 +583,7 @@ static int set_row(Ctx *c, size_t ri, yaml_document_t *d, yaml_node_t *n)
         if (r->choices && choice_index(r->choices, stext(n)) < 0)
             return vfail(c, n, r->name, "must be %s (got %s)", choice_list(r->choices, rb, sizeof rb),
                          got(n, b, sizeof b));
-        const char *bad = range_text(r, (double)v, rb, sizeof rb);
+        bad = range_text(r, (double)v, rb, sizeof rb);
         if (bad)
             return vfail(c, n, r->name, "%s (got %s)", bad, got(n, b, sizeof b));
         *(int *)(base + r->off) = (int)v;
@@ -969,12 +981,19 @@ static int load_csv(Ctx *c)
     FILE *f = fopen(path, "r");
     if (!f)
         return xfail(c, row(key), "cannot read '%s': %s", path, strerror(errno));
-    char *line = NULL;
-    size_t cap = 0;
+    char line[LEVS_MAX_CSV_LINE + 2];
     int lineno = 0, rows = 0, n = 0, alloc = 0, rc = 0;
     LevPair *s = NULL;
-    while (getline(&line, &cap, f) >= 0) {
+    while (fgets(line, (int)sizeof line, f)) {
         lineno++;
+        if (!strchr(line, '\n') && !feof(f)) {   /* a binary file, /dev/zero */
+            rc = report(c, path, lineno, key, "line longer than %d characters", LEVS_MAX_CSV_LINE);
+            break;
+        }
+        if (n == INT32_MAX / 2) {
+            rc = report(c, path, lineno, key, "too many rows");
+            break;
+        }
         char *hash = strchr(line, '#');
         if (hash)
             *hash = '\0';
@@ -1029,7 +1048,6 @@ static int load_csv(Ctx *c)
         rc = xfail(c, row(key), "cannot read '%s': %s", path, strerror(errno));
     if (rc == 0 && n == 0)
         rc = report(c, path, 0, key, "no samples (rows 't,v')");
-    free(line);
     fclose(f);
     if (rc < 0) {
         free(s);
@@ -1130,6 +1148,10 @@ int levs_scene_load(const char *path, const char *const *overrides, int n_overri
     int e = 0;
     if (f) {
         for (;;) {
+            if (len > LEVS_MAX_SCENE_BYTES) {   /* /dev/zero, a wrong file */
+                e = EFBIG;
+                break;
+            }
             if (len + 4096 + 1 > cap) {
                 size_t nc = cap ? 2 * cap : 16384;
                 char *nt = realloc(text, nc);
@@ -1156,7 +1178,13 @@ int levs_scene_load(const char *path, const char *const *overrides, int n_overri
         free(text);
         lev_model_default(out);
         if (err && err_size)
-            snprintf(err, err_size, "%s: cannot read: %s", path, strerror(e));
+        {
+            if (e == EFBIG)
+                snprintf(err, err_size, "%s: cannot read: larger than %d bytes, not a scene", path,
+                         LEVS_MAX_SCENE_BYTES);
+            else
+                snprintf(err, err_size, "%s: cannot read: %s", path, strerror(e));
+        }
         return -1;
     }
     text[len] = '\0';
