@@ -122,6 +122,6 @@ int main(int argc, char **argv)
     printf("| %-46s | %12.1f | %10s |\n", "LP_NUM_THREADS=1", f1, ">= 100");
     printf("| %-46s | %12.1f | %10s |\n", "LP_NUM_THREADS=2", f2, ">= 100");
     printf("| %-46s | %12s | %10s |\n", "video end to end (median of 3)", "s", "target");
-    printf("| %-46s | %12.2f | %10s |\n", "default.yaml 10 s, 30 fps, 640x480 (run --video)", video[1], "<= 4");
+    printf("| %-46s | %12.2f | %10s |\n", "default.yaml 10 s 30 fps 640x480, run --video", video[1], "<= 4");
     return 0;
 }
