@@ -1,5 +1,6 @@
 /* levitator run SCENE [--csv FILE] [--events FILE] [--video FILE.mp4] [--frames DIR]
  *                     [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]
+ *                     [--gl osmesa|egl|auto]
  *                     [--model nonlinear|linear|paper-linear]
  *
  * Loads and validates everything before any output is opened, so a bad scene
@@ -46,13 +47,14 @@ typedef struct RunArgs {
     const char *snap_path[MAX_SNAPSHOTS];
     int n_snaps;
     bool quiet;
+    const char *gl;         /* --gl osmesa|egl|auto (NULL: auto) */
     int model;              /* 0 nonlinear (3D), 1 linear (correct Jacobian), 2 paper-linear */
 } RunArgs;
 
 static const char RUN_USAGE[] =
     "usage: levitator run SCENE [--csv FILE|-] [--events FILE] [--video FILE.mp4] [--frames DIR]\n"
     "                           [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
-    "                           [--model nonlinear|linear|paper-linear]\n";
+    "                           [--model nonlinear|linear|paper-linear] [--gl osmesa|egl|auto]\n";
 
 /* "T=FILE.png" -> T (s) and FILE. Returns 0 or -1. */
 static int parse_snapshot(const char *arg, double *t, const char **path)
@@ -83,7 +85,7 @@ static int parse_args(int argc, char **argv, RunArgs *a)
         const char *val = k + 1 < argc ? argv[k + 1] : NULL;
         bool takes = !strcmp(o, "--csv") || !strcmp(o, "--events") || !strcmp(o, "--set") ||
                      !strcmp(o, "--model") || !strcmp(o, "--video") || !strcmp(o, "--frames") ||
-                     !strcmp(o, "--snapshot");
+                     !strcmp(o, "--snapshot") || !strcmp(o, "--gl");
         if (takes && !val) {
             fprintf(stderr, "levitator: run: %s needs a value\n%s", o, RUN_USAGE);
             return LEV_EXIT_USAGE;
@@ -131,6 +133,13 @@ static int parse_args(int argc, char **argv, RunArgs *a)
                                 "paper-linear\n", val);
                 return LEV_EXIT_USAGE;
             }
+            k++;
+        } else if (!strcmp(o, "--gl")) {
+            if (strcmp(val, "osmesa") && strcmp(val, "egl") && strcmp(val, "auto")) {
+                fprintf(stderr, "levitator: run: --gl: '%s' is not one of osmesa, egl, auto\n", val);
+                return LEV_EXIT_USAGE;
+            }
+            a->gl = val;
             k++;
         } else if (!strcmp(o, "--quiet") || !strcmp(o, "-q")) {
             a->quiet = true;
@@ -276,7 +285,7 @@ static int outputs_open(const LevModel *m, const RunArgs *a, RunOutputs *o)
     }
     if (a->video_path || a->frames_dir || a->n_snaps > 0) {
         LevRecordOptions ro = {a->video_path, a->frames_dir, a->n_snaps, a->snap_t,
-                               a->snap_path, a->quiet};
+                               a->snap_path, a->quiet, a->gl};
         bool usage = false;
         o->rec = levr_recorder_create(m, &ro, &usage, err, sizeof err);
         if (!o->rec) {

@@ -7,19 +7,24 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-struct LevGlContext {
+typedef struct OsmContext {
+    const LevGlOps *ops;    /* first: see gl_context.c */
     OSMesaContext ctx;
     int width, height;      /* px */
     unsigned char *buffer;  /* width * height * 4, the default framebuffer */
-};
+} OsmContext;
 
-LevGlContext *levgl_create(int width, int height, char *err, size_t err_size)
+static int osm_make_current(LevGlContext *gc);
+static void osm_destroy(LevGlContext *gc);
+static const LevGlOps OSM_OPS = {"osmesa", osm_make_current, osm_destroy};
+
+LevGlContext *levgl_osmesa_create(int width, int height, char *err, size_t err_size)
 {
     if (width <= 0 || height <= 0) {
         snprintf(err, err_size, "gl: bad size %dx%d", width, height);
         return NULL;
     }
-    LevGlContext *c = calloc(1, sizeof *c);
+    OsmContext *c = calloc(1, sizeof *c);
     if (!c) {
         snprintf(err, err_size, "gl: out of memory");
         return NULL;
@@ -36,40 +41,38 @@ LevGlContext *levgl_create(int width, int height, char *err, size_t err_size)
     };
     c->ctx = OSMesaCreateContextAttribs(attribs, NULL);
     if (!c->ctx) {
-        snprintf(err, err_size, "gl: OSMesaCreateContextAttribs (core 3.3) failed");
+        snprintf(err, err_size, "gl: osmesa: OSMesaCreateContextAttribs (core 3.3) failed");
         free(c);
         return NULL;
     }
+    c->ops = &OSM_OPS;
     c->width = width;
     c->height = height;
     c->buffer = malloc((size_t)width * (size_t)height * 4);
-    if (!c->buffer || levgl_make_current(c) != 0) {
-        snprintf(err, err_size, "gl: cannot make the OSMesa context current");
-        levgl_destroy(c);
+    if (!c->buffer || osm_make_current((LevGlContext *)c) != 0) {
+        snprintf(err, err_size, "gl: osmesa: cannot make the context current");
+        osm_destroy((LevGlContext *)c);
         return NULL;
     }
-    return c;
+    return (LevGlContext *)c;
 }
 
-int levgl_make_current(LevGlContext *c)
+static int osm_make_current(LevGlContext *gc)
 {
+    OsmContext *c = (OsmContext *)gc;
     if (!OSMesaMakeCurrent(c->ctx, c->buffer, GL_UNSIGNED_BYTE, c->width, c->height))
         return -1;
     OSMesaPixelStore(OSMESA_Y_UP, 0);   /* row 0 = top, like images */
     return 0;
 }
 
-void levgl_destroy(LevGlContext *c)
+static void osm_destroy(LevGlContext *gc)
 {
+    OsmContext *c = (OsmContext *)gc;
     if (!c)
         return;
     if (c->ctx)
         OSMesaDestroyContext(c->ctx);
     free(c->buffer);
     free(c);
-}
-
-const char *levgl_backend(void)
-{
-    return "osmesa";
 }

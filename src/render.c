@@ -493,6 +493,16 @@ static int make_fbo(GLuint *fbo, GLuint *color, GLuint *ds, int w, int h, int sa
 
 LevRenderer *levr_create(const LevRenderSpec *spec, char *err, size_t err_size)
 {
+    return levr_create_gl(spec, NULL, err, err_size);
+}
+
+const char *levr_gl_backend(const LevRenderer *r)
+{
+    return levgl_backend(r->gl);
+}
+
+LevRenderer *levr_create_gl(const LevRenderSpec *spec, const char *gl, char *err, size_t err_size)
+{
     if (spec->width < 16 || spec->height < 16 || spec->width > 8192 || spec->height > 8192) {
         snprintf(err, err_size, "render: size %dx%d is outside 16..8192", spec->width, spec->height);
         return NULL;
@@ -511,7 +521,7 @@ LevRenderer *levr_create(const LevRenderSpec *spec, char *err, size_t err_size)
     r->msaa = spec->msaa > 1 ? spec->msaa : 0;
     r->cur_mode = -1;
     r->timing = getenv("LEVR_TIMING") != NULL;
-    r->gl = levgl_create(16, 16, err, err_size);   /* we draw into our own FBOs */
+    r->gl = levgl_create(gl, 16, 16, err, err_size);   /* we draw into our own FBOs */
     if (!r->gl) {
         free(r);
         return NULL;

@@ -74,6 +74,8 @@ LevRecorder *levr_recorder_create(const LevModel *m, const LevRecordOptions *o,
         *usage_error = true;
         return NULL;
     }
+    if (o->gl && strcmp(o->gl, "auto") && strcmp(o->gl, "osmesa") && strcmp(o->gl, "egl"))
+        return usage_fail(usage_error, err, err_size, "--gl: '%s' is not osmesa, egl or auto", o->gl);
     if (rs->msaa != 0 && rs->msaa != 1 && rs->msaa != 2 && rs->msaa != 4)
         return usage_fail(usage_error, err, err_size, "render.msaa: %d is not 0, 1, 2 or 4", rs->msaa);
     if (!is_camera(rs->camera))
@@ -124,7 +126,7 @@ LevRecorder *levr_recorder_create(const LevModel *m, const LevRecordOptions *o,
     rec->last_t = NAN;
     rec->last_pct = -1;
     lev_draw_history_init(&rec->hist, LEV_HISTORY_WINDOW);
-    rec->r = levr_create(rs, err, err_size);
+    rec->r = levr_create_gl(rs, o->gl, err, err_size);
     if (!rec->r) {
         levr_recorder_destroy(rec);
         return NULL;

@@ -204,6 +204,33 @@ static void test_history_independent(void **state)
     levr_destroy(r);
 }
 
+/* The EGL backend (surfaceless Mesa) draws the very pixels OSMesa draws. */
+static void test_backends_agree(void **state)
+{
+    (void)state;
+    LevRenderSpec spec = {.width = 320, .height = 240, .fps = 30, .msaa = 4, .camera = "split"};
+    char err[512] = "";
+    static LevDrawFrame f;
+    fixture_frame(&f, 0.3, 0, "split");
+    LevRenderer *a = levr_create_gl(&spec, "osmesa", err, sizeof err);
+    assert_non_null(a);
+    assert_string_equal(levr_gl_backend(a), "osmesa");
+    LevRenderer *b = levr_create_gl(&spec, "egl", err, sizeof err);
+    if (!b)
+        fail_msg("EGL backend: %s", err);
+    assert_string_equal(levr_gl_backend(b), "egl");
+    assert_int_equal(levr_draw(a, &f), 0);
+    assert_int_equal(levr_draw(b, &f), 0);
+    assert_memory_equal(levr_pixels(a, NULL, NULL), levr_pixels(b, NULL, NULL), 320 * 240 * 4);
+    /* and the comparison sees a difference: another frame */
+    fixture_frame(&f, 0.6, 0, "split");
+    assert_int_equal(levr_draw(b, &f), 0);
+    assert_memory_not_equal(levr_pixels(a, NULL, NULL), levr_pixels(b, NULL, NULL), 320 * 240 * 4);
+    levr_destroy(a);
+    levr_destroy(b);
+    assert_null(levr_create_gl(&spec, "vulkan", err, sizeof err));
+}
+
 static void test_bad_spec(void **state)
 {
     (void)state;
@@ -226,6 +253,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_deterministic_twice),
         cmocka_unit_test(test_deterministic_threads),
         cmocka_unit_test(test_history_independent),
+        cmocka_unit_test(test_backends_agree),
         cmocka_unit_test(test_bad_spec),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -2,7 +2,8 @@
  *
  * Three stages (as in MuJoCo's mjv/mjr): physics fills a LevDrawFrame
  * (draw.h, pure data), levr_draw() turns it into pixels with GL 3.3+ core
- * (OSMesa now, behind src/gl_context.h), levr_pixels() hands them out.
+ * (OSMesa or EGL surfaceless, behind src/gl_context.h), levr_pixels() hands
+ * them out.
  * Nothing here includes or reads ODE.
  *
  * Images are RGBA8, top row first, alpha 255.
@@ -26,6 +27,11 @@ typedef struct LevRenderer LevRenderer;
  * (0/1 = none, 2 or 4).  Owns its GL context, FBOs and the HUD font.
  * NULL with err filled on failure. */
 LevRenderer *levr_create(const LevRenderSpec *spec, char *err, size_t err_size);
+/* The same with a GL backend: "osmesa", "egl" (Mesa's surfaceless EGL) or
+ * "auto" / NULL (OSMesa if it works, else EGL). */
+LevRenderer *levr_create_gl(const LevRenderSpec *spec, const char *gl, char *err, size_t err_size);
+/* The backend r runs on: "osmesa" or "egl". */
+const char *levr_gl_backend(const LevRenderer *r);
 
 /* Draw one frame.  Returns 0, or -1 on a GL error (see levr_last_error). */
 int levr_draw(LevRenderer *r, const LevDrawFrame *f);
@@ -91,6 +97,7 @@ typedef struct LevRecordOptions {
     const double *snapshot_t;      /* s */
     const char *const *snapshot_path;
     bool quiet;                    /* no progress bar (also off when stderr is not a tty) */
+    const char *gl;                /* GL backend (levr_create_gl); NULL: auto */
 } LevRecordOptions;
 
 typedef struct LevRecorder LevRecorder;

@@ -4,11 +4,14 @@
 . tests/cli/lib.sh
 
 # ---- golden images of scenes (regenerate with `make golden`) ----------------
-mkdir -p "$TMP/golden"
-if sh tests/golden/scenes.sh "$LEV" "$TMP/golden" 2>"$TMP/err"; then pass "render golden scenes"; else fail "render golden scenes" "$(head -c 600 "$TMP/err")"; fi
-for ref in tests/golden/scene_*.png; do
-    g=$(basename "$ref" .png)
-    expect_exit "golden $g (PSNR >= 40 dB)" 0 "$LEV" imgdiff "$TMP/golden/$g.png" "$ref" --min-psnr 40
+# the same images from both GL backends (gl_context.h: OSMesa, EGL surfaceless)
+for gl in osmesa egl; do
+    mkdir -p "$TMP/golden-$gl"
+    if sh tests/golden/scenes.sh "$LEV" "$TMP/golden-$gl" --gl $gl 2>"$TMP/err"; then pass "render golden scenes ($gl)"; else fail "render golden scenes ($gl)" "$(head -c 600 "$TMP/err")"; fi
+    for ref in tests/golden/scene_*.png; do
+        g=$(basename "$ref" .png)
+        expect_exit "golden $g, $gl (PSNR >= 40 dB)" 0 "$LEV" imgdiff "$TMP/golden-$gl/$g.png" "$ref" --min-psnr 40
+    done
 done
 # and the check can fail: two different scenes are far apart
 expect_exit "golden images differ between scenes" 1 "$LEV" imgdiff \
@@ -40,3 +43,4 @@ bad "unknown camera" "render.camera" --set render.camera=fisheye --video "$TMP/o
 bad "unwritable --video path" "not writable" --video /proc/levitator/v.mp4 --snapshot 0.1="$TMP/o/s.png"
 bad "zero fps with --frames" "render.fps" --set render.fps=0 --frames "$TMP/o/f"
 bad "snapshot after the end" "outside" --snapshot 5="$TMP/o/s.png"
+bad "unknown --gl" "--gl" --gl vulkan --snapshot 0.1="$TMP/o/s.png"
