@@ -703,8 +703,18 @@ static void cam_closeup(Camera *c, const LevDrawFrame *f, double x, double y, do
     double aspect = w / h, shown = view_h;
     if (width / aspect > shown)
         shown = width / aspect;
-    double ty = f->sphere_pos[1];
+    double sy = f->sphere_pos[1], ty = sy;
     double lo = RIG_FAN_Y - 0.01 + shown / 2, hi = f->tube_length + 0.03 - shown / 2;
+    /* At the ends the camera stops (showing the fan and grille, or the cap).
+     * It leaves them over a short stretch of the sphere's travel, s1..s2,
+     * catching up to follow it 1:1 from where no end is in sight (s2: the
+     * tube_only test below), since views of an end are the costly ones. */
+    double s2 = 0.6 * shown + 0.026, s1 = lo + 0.2 * shown;
+    double t2 = f->tube_length - 0.6 * shown - 0.026, t1 = hi - 0.2 * shown;
+    if (s2 > s1 + 0.01 && s2 > lo && sy < s2)
+        ty = sy <= s1 ? lo : lo + (sy - s1) * (s2 - lo) / (s2 - s1);
+    if (t2 < t1 - 0.01 && t2 < hi && sy > t2)
+        ty = sy >= t1 ? hi : t2 + (sy - t2) * (hi - t2) / (t1 - t2);
     if (ty < lo)
         ty = lo;
     if (ty > hi)
