@@ -8,11 +8,12 @@ PREFIX  ?= /usr/local
 BUILD   ?= build
 OPT     ?= -O2 -g
 SAN     ?=
-PKGS     = ode osmesa libavcodec libavformat libswscale libavutil libpng gsl yaml-0.1 plplot freetype2
+PKGS     = ode osmesa egl libavcodec libavformat libswscale libavutil libpng gsl yaml-0.1 plplot freetype2
 TESTPKGS = cmocka
 
 # Debian packages behind PKGS (and the tests, fonts and tools the project uses).
 APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri \
+           libegl-dev libegl-mesa0 \
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
            fonts-dejavu-core libcmocka-dev time python3
@@ -121,17 +122,16 @@ BENCH_BIN = $(patsubst bench/%.c,$(BUILD)/%,$(wildcard bench/bench_*.c))
 bench: $(BUILD)/levitator $(BENCH_BIN)
 	@sh bench/run.sh $(BUILD)
 
-# Regenerate the golden images of tests/test_render_golden.c (check them with
+# Regenerate the golden images of tests/test_render_golden.c and the scene
+# snapshots of tests/golden/scenes.sh (check them with
 # the image viewer before committing; note the Mesa version in tests/golden/README.md).
-golden: $(BUILD)/tests/test_render_golden
+golden: $(BUILD)/levitator $(BUILD)/tests/test_render_golden
 	$(BUILD)/tests/test_render_golden --write tests/golden
+	sh tests/golden/scenes.sh $(BUILD)/levitator tests/golden
 
-# Renderer benchmark: frames/s at 640x480 4x MSAA, 10 s 30 fps video wall time.
-$(BUILD)/bench_render: bench/render.c $(BUILD)/liblevitator.a $(HDRS)
-	$(CC) $(CFLAGS_ALL) -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL)
-
-bench-render: $(BUILD)/bench_render
-	$(BUILD)/bench_render
+# Renderer benchmark alone: frames/s at 640x480 4x MSAA, 10 s 30 fps video wall time.
+bench-render: $(BUILD)/levitator $(BUILD)/bench_render
+	$(BUILD)/bench_render $(BUILD)/levitator
 
 # ---- hardening: sanitizer build ---------------------------------------------
 # make asan: everything rebuilt into build-asan/ with ASan + UBSan, then the
