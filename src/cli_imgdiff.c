@@ -31,6 +31,9 @@ int lev_cli_imgdiff(int argc, char **argv)
             }
         } else if (!strcmp(argv[k], "--diff") && k + 1 < argc) {
             diff_path = argv[++k];
+        } else if (!strcmp(argv[k], "--help") || !strcmp(argv[k], "-h")) {
+            fputs(IMGDIFF_USAGE, stdout);
+            return LEV_EXIT_OK;
         } else if (argv[k][0] == '-' && argv[k][1]) {
             fprintf(stderr, "imgdiff: unknown or incomplete option '%s'\n%s", argv[k], IMGDIFF_USAGE);
             return LEV_EXIT_USAGE;

@@ -6,9 +6,11 @@
 #include <string.h>
 
 static const char USAGE[] =
-    "usage: levitator run SCENE [--csv FILE] [--events FILE] [--video FILE.mp4] [--frames DIR]\n"
+    "usage: levitator run SCENE [--csv FILE|-] [--events FILE] [--video FILE.mp4] [--frames DIR]\n"
     "                           [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
+    "                           [--model nonlinear|linear|paper-linear]\n"
     "       levitator analyze SCENE [--json] [--paper] [--bode FILE.png] [--rlocus FILE.png]\n"
+    "                               [--set KEY=VALUE]...\n"
     "       levitator identify [FILE.csv] [--json] [--plot FILE.png] [--spinup FILE.png]\n"
     "                          [--tm S] [--resistance OHM] [--inductance H] [--intercept]\n"
     "       levitator plot CSV... --out FILE.png [--labels a,b,...] [--title TEXT]\n"
@@ -16,7 +18,8 @@ static const char USAGE[] =
     "       levitator --help | --version\n"
     "\n"
     "Simulates a pneumatic levitator (DC motor, fan, 2 g sphere in a tube) in 3D.\n"
-    "Exit status: 0 success, 1 runtime failure, 2 bad usage or bad scene.\n";
+    "Exit status: 0 success, 1 runtime failure, 2 bad usage or bad scene,\n"
+    "128 + signal when run is interrupted (SIGINT 130, SIGTERM 143).\n";
 
 int main(int argc, char **argv)
 {

@@ -138,6 +138,8 @@ static const KeyRow ROWS[] = {
     NUMA("initial.vy", init.vy),
     NUMA("initial.x", init.x),
     NUMA("initial.z", init.z),
+    NUMA("initial.vx", init.vx),                           /* m/s, horizontal velocity */
+    NUMA("initial.vz", init.vz),
     HOVER("initial.omega", init.omega, init.omega_hover),
     HOVER("initial.i_a", init.i_a, init.i_a_hover),
 
@@ -204,6 +206,7 @@ typedef struct RowSrc {
     int src;                    /* SRC_* */
     int line;                   /* 1-based line in the file (SRC_FILE) */
     int seq;                    /* order in which keys were set, 1.. (0 = default) */
+    int *elem_line;             /* K_PAIRS from the file: line of each pair (malloc'd), else NULL */
 } RowSrc;
 
 typedef struct Ctx {
@@ -405,8 +408,13 @@ static int set_pairs(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t *n
         return vfail(c, n, r->name, "must be a list of %s pairs (got %s)", r->choices, got(n, b, sizeof b));
     int count = (int)(n->data.sequence.items.top - n->data.sequence.items.start);
     LevPair *list = count ? calloc((size_t)count, sizeof *list) : NULL;
-    if (count && !list)
+    /* the line of each pair, for the cross-checks (the file only) */
+    int *lines = count && !c->in_set ? calloc((size_t)count, sizeof *lines) : NULL;
+    if (count && (!list || (!c->in_set && !lines))) {
+        free(list);
+        free(lines);
         return vfail(c, n, r->name, "out of memory");
+    }
     const char *first = (r->flags & F_T_POSITIVE) ? "duration" : "time";
     for (int i = 0; i < count; i++) {
         yaml_node_t *e = yaml_document_get_node(d, n->data.sequence.items.start[i]);
@@ -418,6 +426,7 @@ static int set_pairs(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t *n
             int pe = s ? parse_num(s, &v[j]) : 1;
             if (pe == 2) {
                 free(list);
+                free(lines);
                 return vfail(c, s, r->name, "element %d: must be finite numbers (got %s)", i + 1,
                              got(s, b, sizeof b));
             }
@@ -425,6 +434,7 @@ static int set_pairs(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t *n
         }
         if (!ok) {
             free(list);
+            free(lines);
             return vfail(c, e ? e : n, r->name, "element %d must be a %s pair of numbers (got %s)",
                          i + 1, r->choices, e ? got(e, b, sizeof b) : "nothing");
         }
@@ -435,22 +445,29 @@ static int set_pairs(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t *n
             bad = "must be >= 0";
         if (bad) {
             free(list);
+            free(lines);
             return vfail(c, e, r->name, "element %d: %s %s (got %g)", i + 1, first, bad, v[0]);
         }
         if (i > 0 && (((r->flags & F_T_STRICT) && !(v[0] > list[i - 1].t)) ||
                       ((r->flags & F_T_NONDECR) && !(v[0] >= list[i - 1].t)))) {
             double prev = list[i - 1].t;
             free(list);
+            free(lines);
             return vfail(c, e, r->name, "element %d: times must be %s (got %g after %g)", i + 1,
                          (r->flags & F_T_STRICT) ? "strictly increasing" : "non-decreasing", v[0], prev);
         }
         list[i].t = v[0];
         list[i].value = v[1];
+        if (lines)
+            lines[i] = (int)e->start_mark.line + 1;
     }
     char *base = (char *)c->m;
     LevPair **dst = (LevPair **)(base + r->off);
     free(*dst);
     *dst = list;
+    RowSrc *src = &c->src[r - ROWS];
+    free(src->elem_line);
+    src->elem_line = lines;
     *(int *)(base + r->off2) = count;
     return 0;
 }
@@ -850,6 +867,22 @@ static const char *type_name(LevInputType t)
     return (unsigned)t < sizeof names / sizeof names[0] ? names[t] : "?";
 }
 
+/* A cross-check message about element k of input.setpoints: the line of that
+ * pair when it came from the file. */
+static int setpoint_fail(Ctx *c, int k, const char *fmt, ...)
+{
+    char body[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(body, sizeof body, fmt, ap);
+    va_end(ap);
+    size_t ri = row("input.setpoints");
+    const RowSrc *s = &c->src[ri];
+    if (s->src == SRC_FILE && s->elem_line)
+        return report(c, c->name, s->elem_line[k], ROWS[ri].name, "%s", body);
+    return xfail(c, ri, "%s", body);
+}
+
 static int cross_checks(Ctx *c)
 {
     const LevModel *m = c->m;
@@ -907,6 +940,14 @@ static int cross_checks(Ctx *c)
         if (in->n_setpoints < 1)
             return xfail(c, PICK("input.type", "input.setpoints"),
                          "input.type %s needs a non-empty input.setpoints list of [t, height] pairs", tn);
+        /* every height reachable: the sphere's lowest point travels from the grille
+         * (0) to the cap (tube.length - 2 sphere.radius); levc_create checks it
+         * again, without a line */
+        for (int k = 0; k < in->n_setpoints; k++) {
+            double h = in->setpoints[k].value;
+            if (!(h >= 0.0 && h <= top + 1e-12))   /* the tolerance of levc_create */
+                return setpoint_fail(c, k, "height %g m is outside the tube's travel [0, %g] m", h, top);
+        }
         break;
     default:
         break;
@@ -1056,6 +1097,8 @@ static int load_common(const char *name, const char *dir, const char *text, size
     c->err = err;
     c->err_size = err_size;
     int rc = load_text(c, text, len, ov, n_ov);
+    for (size_t i = 0; i < N_ROWS; i++)
+        free(c->src[i].elem_line);
     free(c);
     if (rc < 0) {
         lev_model_free(out);

@@ -7,6 +7,7 @@
 #include <cmocka.h>
 
 #include "levitator/scene.h"
+#include "levitator/sim.h"
 
 #include <dirent.h>
 #include <math.h>
@@ -111,7 +112,7 @@ static const char FAMILIES[] =
     "  length: 1.2\n"
     "  inner_radius: 0.03\n"
     "gravity: 1.62\n"
-    "initial: {y: 0.1, vy: -0.5, x: 0.001, z: -0.002, omega: 100, i_a: 0.25}\n"
+    "initial: {y: 0.1, vy: -0.5, x: 0.001, z: -0.002, vx: 0.03, vz: -0.04, omega: 100, i_a: 0.25}\n"
     "input:\n"
     "  type: pid\n"
     "  volts: 4.5\n"
@@ -189,6 +190,8 @@ static void test_every_family(void **st)
     assert_near(m.init.vy, -0.5, 0);
     assert_near(m.init.x, 0.001, 0);
     assert_near(m.init.z, -0.002, 0);
+    assert_near(m.init.vx, 0.03, 0);
+    assert_near(m.init.vz, -0.04, 0);
     assert_near(m.init.omega, 100, 0);
     assert_near(m.init.i_a, 0.25, 0);
     assert_false(m.init.omega_hover);
@@ -567,6 +570,37 @@ static void test_cross_checks(void **st)
                "t.yaml:3: input.setpoints: input.type state_feedback needs a non-empty input.setpoints");
     expect_msg("fan: {thrust_coeff: 0}\n\ninitial: {omega: hover}\n",
                "t.yaml:3: initial.omega: hover needs fan.thrust_coeff > 0 (got 0)");
+    /* setpoint heights within the travel [0, tube.length - 2 sphere.radius]:
+     * the paper's 1 m tube and 25 mm sphere give [0, 0.95] m; the line of the pair */
+    expect_msg("input:\n  type: pid\n  setpoints:\n    - [0, 0.2]\n    - [5, 1.2]\n    - [9, 0.3]\n",
+               "t.yaml:5: input.setpoints: height 1.2 m is outside the tube's travel [0, 0.95] m");
+    expect_msg("input:\n  type: state_feedback\n  setpoints:\n    - [0, -0.01]\n",
+               "t.yaml:4: input.setpoints: height -0.01 m is outside the tube's travel [0, 0.95] m");
+    expect_msg("input: {type: pid, setpoints: [[0, 0.2], [1, 0.951]]}\n",
+               "t.yaml:1: input.setpoints: height 0.951 m is outside the tube's travel [0, 0.95] m");
+    /* a shorter tube from another key: still the pair's line, with the new travel
+     * 0.5 - 2 x 0.025 = 0.45 m */
+    expect_msg("input:\n  type: pid\n  setpoints:\n    - [0, 0.2]\n    - [8, 0.5]\ntube: {length: 0.5}\n",
+               "t.yaml:5: input.setpoints: height 0.5 m is outside the tube's travel [0, 0.45] m");
+    const char *const ovsp[] = { "input.setpoints=[[0, 0.2], [5, 1.2]]" };
+    expect_fail("input:\n  type: pid\n  setpoints:\n    - [0, 0.2]\n", ovsp, 1,
+                "--set input.setpoints: height 1.2 m is outside the tube's travel [0, 0.95] m");
+    {
+        /* the ends of the travel are reachable; open-loop inputs ignore setpoints */
+        static const char *const good[] = {
+            "input: {type: pid, setpoints: [[0, 0], [1, 0.95]]}\n",
+            "input: {type: state_feedback, setpoints: [[0, 0.95]]}\n",
+            "input: {type: constant, setpoints: [[0, 2.0]]}\n",
+        };
+        for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
+            LevModel m;
+            int rc = load(good[i], NULL, 0, &m);
+            if (rc)
+                print_error("%s: %s\n", good[i], err);
+            assert_int_equal(rc, 0);
+            lev_model_free(&m);
+        }
+    }
     /* an override broke it: --set and that key */
     const char *const ov[] = { "sphere.radius=0.029" };
     expect_fail("duration: 1\n", ov, 1, "--set sphere.radius: needs sphere.radius < tube.inner_radius");
@@ -735,6 +769,49 @@ static void test_csv_errors(void **st)
                "t.yaml:3: input.file: cannot read '/tmp/levs_no_such_file.csv': No such file or directory");
 }
 
+/* ---- initial.vx / vz reach the simulation ------------------------------ */
+
+/* No gravity, no drag, no thrust, away from every wall: the sphere flies
+ * straight, x(t) = x0 + vx t, z(t) = z0 + vz t, at constant velocity. */
+static void test_initial_horizontal_velocity(void **st)
+{
+    (void)st;
+    const double vx = 0.02, vz = -0.01, x0 = 0.0005, z0 = 0.0002;   /* m/s, m */
+    const char *text = "gravity: 0\nsphere: {drag_coeff: 0}\nfan: {thrust_coeff: 0}\n"
+                       "duration: 0.1\ndt: 0.001\n"
+                       "initial: {y: 0.4, x: 0.0005, z: 0.0002, vx: 0.02}\n";
+    const char *const ov[] = { "initial.vz=-0.01" };
+    LevModel m;
+    int rc = load(text, ov, 1, &m);
+    if (rc)
+        print_error("%s\n", err);
+    assert_int_equal(rc, 0);
+    assert_near(m.init.vx, vx, 0);
+    assert_near(m.init.vz, vz, 0);
+    char e[512];
+    LevState *s = lev_state_create(&m, e, sizeof e);
+    if (!s)
+        print_error("%s\n", e);
+    assert_non_null(s);
+    LevSample smp;
+    lev_sample(&m, s, &smp);
+    assert_near(smp.pos[0], x0, 1e-12);
+    assert_near(smp.pos[2], z0, 1e-12);
+    for (int k = 0; k < 100; k++) {   /* 0.1 s: 2 mm out of the 3.5 mm of play */
+        assert_int_equal(lev_step(&m, s, e, sizeof e), 0);
+        lev_sample(&m, s, &smp);
+        assert_int_equal(smp.contacts, 0u);
+    }
+    assert_near(smp.t, 0.1, 1e-12);
+    assert_near(smp.pos[0], x0 + vx * 0.1, 1e-9);
+    assert_near(smp.pos[2], z0 + vz * 0.1, 1e-9);
+    assert_near(smp.vel[0], vx, 1e-9);
+    assert_near(smp.vel[2], vz, 1e-9);
+    assert_near(smp.y, 0.4, 1e-9);
+    lev_state_destroy(s);
+    lev_model_free(&m);
+}
+
 /* ---- the key table against the interface contract (SPEC section 6) ---- */
 
 static void test_contract_keys_exist(void **st)
@@ -746,7 +823,8 @@ static void test_contract_keys_exist(void **st)
         "motor.viscous_friction", "motor.v_max", "motor.i_max", "fan.thrust_coeff",
         "sphere.mass", "sphere.radius", "sphere.drag_coeff", "sphere.restitution", "sphere.friction",
         "tube.length", "tube.inner_radius", "gravity",
-        "initial.y", "initial.vy", "initial.omega", "initial.i_a",
+        "initial.y", "initial.vy", "initial.x", "initial.z", "initial.vx", "initial.vz",
+        "initial.omega", "initial.i_a",
         "input.type", "input.steps", "input.kp", "input.ki", "input.kd", "input.sample_period",
         "input.anti_windup", "input.setpoints", "input.q", "input.r",
         "sensor.period", "sensor.noise_std", "sensor.quantization", "sensor.delay",
@@ -859,6 +937,7 @@ int main(void)
         cmocka_unit_test(test_csv_relative_to_scene_folder),
         cmocka_unit_test(test_csv_without_header),
         cmocka_unit_test(test_csv_errors),
+        cmocka_unit_test(test_initial_horizontal_velocity),
         cmocka_unit_test(test_contract_keys_exist),
         cmocka_unit_test(test_bad_scenes_folder),
     };
