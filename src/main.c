@@ -8,7 +8,7 @@
 static const char USAGE[] =
     "usage: levitator run SCENE [--csv FILE|-] [--events FILE] [--video FILE.mp4] [--frames DIR]\n"
     "                           [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
-    "                           [--model nonlinear|linear|paper-linear]\n"
+    "                           [--model nonlinear|linear|paper-linear] [--gl osmesa|egl|auto]\n"
     "       levitator analyze SCENE [--json] [--paper] [--bode FILE.png] [--rlocus FILE.png]\n"
     "                               [--set KEY=VALUE]...\n"
     "       levitator identify [FILE.csv] [--json] [--plot FILE.png] [--spinup FILE.png]\n"
