@@ -1,6 +1,7 @@
 /* PNG files through libpng's simplified API: atomic writes (temp file in the
  * same folder, then rename) and a reader for imgdiff and the tests. */
 #include "levitator/render.h"
+#include "outfile.h"
 
 #include <errno.h>
 #include <png.h>
@@ -12,14 +13,13 @@
 int levr_png_write(const char *path, const uint8_t *rgba, int w, int h,
                    char *err, size_t err_size)
 {
-    char tmp[4096];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid()) >= (int)sizeof tmp) {
-        snprintf(err, err_size, "%s: path too long", path);
+    LevOutPath out;   /* atomic (outfile.h) */
+    if (lev_outpath_begin(&out, path, false, err, err_size) != 0)
         return -1;
-    }
-    FILE *f = fopen(tmp, "wb");
+    FILE *f = fopen(lev_outpath_file(&out), "wb");
     if (!f) {
         snprintf(err, err_size, "%s: cannot write: %s", path, strerror(errno));
+        lev_outpath_abort(&out);
         return -1;
     }
     png_image img;
@@ -35,15 +35,10 @@ int levr_png_write(const char *path, const uint8_t *rgba, int w, int h,
         snprintf(err, err_size, "%s: cannot write PNG: %s", path,
                  img.message[0] ? img.message : "I/O error");
         png_image_free(&img);
-        unlink(tmp);
+        lev_outpath_abort(&out);
         return -1;
     }
-    if (rename(tmp, path) != 0) {
-        snprintf(err, err_size, "%s: cannot rename the temp file: %s", path, strerror(errno));
-        unlink(tmp);
-        return -1;
-    }
-    return 0;
+    return lev_outpath_commit(&out, err, err_size);
 }
 
 int levr_png_read(const char *path, uint8_t **rgba, int *w, int *h,

@@ -1,9 +1,10 @@
 /* H.264 MP4 writer with an encoder thread (see render.h, PLATFORM.md for the
  * libav* call sequence).  The renderer pushes RGBA frames into a bounded
  * queue of LEVR_VIDEO_QUEUE slots; the worker converts them to yuv420p with
- * swscale, encodes with libx264 and muxes.  Output goes to PATH.tmpPID and
- * is renamed to PATH by levr_video_close. */
+ * swscale, encodes with libx264 and muxes.  Output goes to a temporary file
+ * beside PATH (outfile.h), renamed to PATH by levr_video_close. */
 #include "levitator/render.h"
+#include "outfile.h"
 
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -21,7 +22,8 @@
 #define LEVR_VIDEO_QUEUE 4   /* frames in flight: memory = 4 x w x h x 4 bytes */
 
 struct LevrVideo {
-    char path[4096], tmp[4096];
+    char path[4096];
+    LevOutPath out;        /* the atomic output (outfile.h) */
     int w, h;                       /* px */
     AVFormatContext *oc;
     AVStream *st;
@@ -164,14 +166,13 @@ LevrVideo *levr_video_open(const char *path, int width, int height, double fps,
     pthread_cond_init(&v->cv_work, NULL);
     v->w = width;
     v->h = height;
-    if (snprintf(v->path, sizeof v->path, "%s", path) >= (int)sizeof v->path ||
-        snprintf(v->tmp, sizeof v->tmp, "%s.tmp%ld", path, (long)getpid()) >= (int)sizeof v->tmp) {
+    if (snprintf(v->path, sizeof v->path, "%s", path) >= (int)sizeof v->path) {
         snprintf(err, err_size, "%s: path too long", path);
         video_free(v);
         return NULL;
     }
     av_log_set_level(AV_LOG_ERROR);
-    int rc = avformat_alloc_output_context2(&v->oc, NULL, "mp4", v->tmp);
+    int rc = avformat_alloc_output_context2(&v->oc, NULL, "mp4", v->path);
     if (rc < 0 || !v->oc) {
         averr(err, err_size, "video: mp4 muxer", rc);
         video_free(v);
@@ -223,22 +224,27 @@ LevrVideo *levr_video_open(const char *path, int width, int height, double fps,
             return NULL;
         }
     /* the first file is created here, after every check */
-    if ((rc = avio_open(&v->oc->pb, v->tmp, AVIO_FLAG_WRITE)) < 0) {
+    if (lev_outpath_begin(&v->out, path, false, err, err_size) != 0) {
+        video_free(v);
+        return NULL;
+    }
+    if ((rc = avio_open(&v->oc->pb, lev_outpath_file(&v->out), AVIO_FLAG_WRITE)) < 0) {
         char what[4200];
         snprintf(what, sizeof what, "%s: cannot write", path);
         averr(err, err_size, what, rc);
+        lev_outpath_abort(&v->out);
         video_free(v);
         return NULL;
     }
     if ((rc = avformat_write_header(v->oc, NULL)) < 0) {
         averr(err, err_size, "video: writing the header", rc);
-        unlink(v->tmp);
+        lev_outpath_abort(&v->out);
         video_free(v);
         return NULL;
     }
     if (pthread_create(&v->thread, NULL, worker, v) != 0) {
         snprintf(err, err_size, "video: cannot start the encoder thread");
-        unlink(v->tmp);
+        lev_outpath_abort(&v->out);
         video_free(v);
         return NULL;
     }
@@ -294,13 +300,11 @@ int levr_video_close(LevrVideo *v, char *err, size_t err_size)
         snprintf(v->err, sizeof v->err, "%.400s: error closing the file", v->path);
         ok = 0;
     }
-    if (ok && rename(v->tmp, v->path) != 0) {
-        snprintf(v->err, sizeof v->err, "%.400s: cannot rename the temp file: %s", v->path, strerror(errno));
+    if (ok && lev_outpath_commit(&v->out, v->err, sizeof v->err) != 0)
         ok = 0;
-    }
     if (!ok) {
         snprintf(err, err_size, "%s", v->err);
-        unlink(v->tmp);
+        lev_outpath_abort(&v->out);
     }
     video_free(v);
     return ok ? 0 : -1;
@@ -316,6 +320,6 @@ void levr_video_abort(LevrVideo *v)
     stop_worker(v);
     if (v->oc && v->oc->pb)
         avio_closep(&v->oc->pb);
-    unlink(v->tmp);
+    lev_outpath_abort(&v->out);
     video_free(v);
 }

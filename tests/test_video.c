@@ -6,6 +6,8 @@
 #include <setjmp.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <sys/wait.h>
+#include <signal.h>
 
 #include "render_fixture.h"
 
@@ -269,6 +271,50 @@ static void test_cli_video(void **state)
     assert_int_equal(count_entries(tmpdir), 1);   /* no temp file left */
 }
 
+/* SIGTERM in the middle of a long video run (issue 6): exit 143, the MP4 so far
+ * finalized and decodable, the CSV flushed, no temporary file left. */
+static void test_cli_video_sigterm(void **state)
+{
+    (void)state;
+    char video[300], csv[300];
+    snprintf(video, sizeof video, "%s/long.mp4", tmpdir);
+    snprintf(csv, sizeof csv, "%s/long.csv", tmpdir);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        freopen("/dev/null", "w", stderr);
+        execl(cli, cli, "run", "scenes/default.yaml", "--set", "duration=600", "--set",
+              "render.width=320", "--set", "render.height=240", "--video", video, "--csv", csv,
+              (char *)NULL);
+        _exit(127);
+    }
+    sleep(2);
+    kill(pid, SIGTERM);
+    int status = 0;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 128 + SIGTERM);
+    int n, w = 0, h = 0, n_differ;
+    double dur;
+    decode(video, &n, &w, &h, &dur, &n_differ);
+    print_message("interrupted: %d frames %dx%d, %.3f s\n", n, w, h, dur);
+    assert_true(n >= 5);                     /* it was rendering for about two seconds */
+    assert_true(n < 600 * 30);
+    assert_int_equal(w, 320);
+    assert_true(fabs(dur - n / 30.0) < 0.1); /* a whole, playable file */
+    FILE *f = fopen(csv, "r");
+    assert_non_null(f);
+    int lines = 0, c, last = 0;
+    while ((c = fgetc(f)) != EOF) {
+        lines += c == '\n';
+        last = c;
+    }
+    fclose(f);
+    assert_true(lines > 100);
+    assert_int_equal(last, '\n');           /* whole rows */
+    assert_int_equal(count_entries(tmpdir), 2);   /* the video and the CSV, no temporaries */
+}
+
 int main(int argc, char **argv)
 {
     if (argc > 0 && strrchr(argv[0], '/')) {   /* BUILD/tests/test_video -> BUILD/levitator */
@@ -282,6 +328,7 @@ int main(int argc, char **argv)
     }
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_cli_video, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_cli_video_sigterm, setup, teardown),
         cmocka_unit_test_setup_teardown(test_video_moving_sphere, setup, teardown),
         cmocka_unit_test_setup_teardown(test_recorder_bad_settings, setup, teardown),
         cmocka_unit_test_setup_teardown(test_recorder_run, setup, teardown),

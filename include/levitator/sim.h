@@ -42,7 +42,7 @@ typedef struct LevSample {
     double depth[3];     /* m, penetration at grille, wall, cap in the last step (0 if none) */
     double normal_speed[3]; /* m/s, approach speed toward grille, wall, cap at the start of the last step */
     bool sat_voltage;    /* v_cmd was outside [0, v_max] */
-    bool sat_current;    /* the driver's current limit reduced the voltage */
+    bool sat_current;    /* the driver's current limit changed the voltage (lowered when driving, raised when braking) */
     /* closed loop (NaN in open loop) */
     double setpoint;     /* m */
     double y_meas;       /* m, last sensor reading the controller used */
