@@ -10,24 +10,40 @@
 
 static const double POW10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12};
 
+/* "00" .. "99": two digits per division */
+static const char DIGITS2[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
 int lev_fmt_fixed(char *p, double x, int decimals)
 {
     /* out of the fast path (huge or not finite): %.17g, at most 24 characters */
     if (decimals > 12 || !isfinite(x) || fabs(x) * POW10[decimals] >= 9e15)
         return sprintf(p, "%.17g", x);
-    /* |x| 10^d < 9e15 < 2^53: the scaled value rounds exactly into an integer */
-    int64_t q = llround(x * POW10[decimals]);
+    /* |x| 10^d < 9e15 < 2^53: the scaled value fits an integer exactly;
+     * rounded half away from zero, as llround */
+    double a = fabs(x) * POW10[decimals];
+    uint64_t q = (uint64_t)(a + 0.5);
     char *start = p;
-    if (q < 0) {
+    if (x < 0.0 && q > 0)
         *p++ = '-';
-        q = -q;
-    }
     char digits[24];
     int nd = 0;
-    do {
-        digits[nd++] = (char)('0' + q % 10);
-        q /= 10;
-    } while (q > 0 || nd <= decimals);
+    while (q >= 100) {
+        unsigned r = (unsigned)(q % 100);
+        q /= 100;
+        digits[nd++] = DIGITS2[2 * r + 1];
+        digits[nd++] = DIGITS2[2 * r];
+    }
+    if (q >= 10) {
+        digits[nd++] = DIGITS2[2 * q + 1];
+        digits[nd++] = DIGITS2[2 * q];
+    } else {
+        digits[nd++] = (char)('0' + q);
+    }
+    while (nd <= decimals)   /* at least one digit before the point */
+        digits[nd++] = '0';
     while (nd > decimals)
         *p++ = digits[--nd];
     if (decimals > 0) {

@@ -25,8 +25,10 @@ int  lev_csv_end(LevCsvWriter *w, char *err, size_t n);    /* commit the file */
 void lev_csv_abort(LevCsvWriter *w);
 
 /* Write x with `decimals` digits after the point into p (no terminator);
- * returns the number of characters (at most 24 + decimals). Exact decimal
- * rounding of x, much faster than printf for the fixed formats of a CSV;
+ * returns the number of characters (at most 24 + decimals). Rounds x 10^d
+ * half away from zero (so within half a unit of the last digit, but for ties
+ * blurred by the product's own rounding), several times faster than printf
+ * for the fixed formats of a CSV; no "-0";
  * values too large for that (|x| 10^decimals >= 9e15), inf and nan are
  * written with %.17g. */
 int lev_fmt_fixed(char *p, double x, int decimals);
