@@ -206,6 +206,14 @@ LevaComplex leva_freqresp(const LevaTransfer *tf, double w)
 
 /* ---- ranks ---------------------------------------------------------------- */
 
+/* Scale v so that its largest |entry| is 1 (no-op for a zero vector). */
+static void scale_to_unit_max(gsl_vector *v)
+{
+    double s = fmax(fabs(gsl_vector_max(v)), fabs(gsl_vector_min(v)));
+    if (s > 0.0)
+        gsl_vector_scale(v, 1.0 / s);
+}
+
 int leva_rank(const double *M, int rows, int cols)
 {
     /* SVD needs rows >= cols: work on the transpose if not. */
@@ -223,17 +231,11 @@ int leva_rank(const double *M, int rows, int cols)
     for (int it = 0; it < 8; it++) {
         for (int i = 0; i < m; i++) {
             gsl_vector_view r = gsl_matrix_row(X, (size_t)i);
-            double mx = gsl_vector_max(&r.vector), mn = gsl_vector_min(&r.vector);
-            double s = fmax(fabs(mx), fabs(mn));
-            if (s > 0.0)
-                gsl_vector_scale(&r.vector, 1.0 / s);
+            scale_to_unit_max(&r.vector);
         }
         for (int j = 0; j < n; j++) {
             gsl_vector_view c = gsl_matrix_column(X, (size_t)j);
-            double mx = gsl_vector_max(&c.vector), mn = gsl_vector_min(&c.vector);
-            double s = fmax(fabs(mx), fabs(mn));
-            if (s > 0.0)
-                gsl_vector_scale(&c.vector, 1.0 / s);
+            scale_to_unit_max(&c.vector);
         }
     }
     gsl_linalg_SV_decomp(X, V, S, work);
