@@ -222,8 +222,11 @@ static int observe_recorder(void *ctx, const LevSample *s, char *err, size_t n)
     return levr_recorder_observe(ctx, s, err, n);
 }
 
-/* Everything a run writes, so that one path can commit or discard it all. */
+/* Everything a run writes, and the simulation state it runs (created before
+ * any output, to refuse a bad model first), so that one path can commit or
+ * discard it all. */
 typedef struct RunOutputs {
+    LevState *state;     /* the 3-D simulation; NULL for the linear models */
     LevCsvWriter csv;
     bool csv_on;
     LevEventLog ev;
@@ -240,6 +243,7 @@ static void outputs_discard(RunOutputs *o)
         lev_events_abort(&o->ev);
     levr_recorder_destroy(o->rec);   /* removes its unfinished temporaries */
     levc_metrics_destroy(o->metrics);
+    lev_state_destroy(o->state);
     memset(o, 0, sizeof *o);
 }
 
@@ -278,12 +282,15 @@ static int outputs_open(const LevModel *m, const RunArgs *a, RunOutputs *o)
                 m->source, a->model == 1 ? "linear" : "paper-linear");
         return LEV_EXIT_USAGE;
     }
-    LevState *probe = lev_state_create(m, err, sizeof err);
-    if (!probe) {
+    o->state = lev_state_create(m, err, sizeof err);
+    if (!o->state) {
         fprintf(stderr, "levitator: %s\n", err);
         return LEV_EXIT_USAGE;
     }
-    lev_state_destroy(probe);
+    if (a->model != 0) {   /* the linear models run their own state: this was a check */
+        lev_state_destroy(o->state);
+        o->state = NULL;
+    }
     if (lev_input_is_closed_loop(&m->input)) {
         o->metrics = levc_metrics_create(m, err, sizeof err);
         if (!o->metrics)
@@ -352,7 +359,8 @@ int lev_cli_run(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
 
     LevRunResult res;
-    int run_rc = a.model == 0 ? lev_run(&m, obs, n_obs, &g_stop, &res, err, sizeof err)
+    int run_rc = a.model == 0 ? lev_run_state(&m, out.state, obs, n_obs, &g_stop, &res, err,
+                                              sizeof err)
                               : lev_run_linear(&m, a.model == 2, obs, n_obs, &g_stop, &res, err,
                                                sizeof err);
     if (run_rc != 0) {

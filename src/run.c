@@ -2,6 +2,7 @@
 #include "run.h"
 
 #include <math.h>
+#include <string.h>
 #include <time.h>
 
 double lev_wall_seconds(void)
@@ -26,23 +27,16 @@ long lev_run_steps(const LevModel *m)
     return (long)floor(m->duration / m->dt * (1.0 + 1e-9));
 }
 
-int lev_run(const LevModel *m, const LevObserver *obs, int n_obs, volatile int *stop_flag,
-            LevRunResult *res, char *err, size_t err_size)
+int lev_run_state(const LevModel *m, LevState *s, const LevObserver *obs, int n_obs,
+                  volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size)
 {
     double t0 = lev_wall_seconds();
-    res->t_end = 0.0;
-    res->steps = 0;
     res->interrupted = false;
-    LevState *s = lev_state_create(m, err, err_size);
-    if (!s) {
-        res->wall_s = 0.0;
-        return -1;
-    }
     long n_steps = lev_run_steps(m);
     LevSample smp;
     lev_sample(m, s, &smp);
     int rc = notify(obs, n_obs, &smp, err, err_size);
-    for (long k = 0; rc == 0 && k < n_steps; k++) {
+    for (long k = lev_step_count(s); rc == 0 && k < n_steps; k++) {
         if (stop_flag && *stop_flag) {
             res->interrupted = true;
             break;
@@ -56,7 +50,18 @@ int lev_run(const LevModel *m, const LevObserver *obs, int n_obs, volatile int *
     }
     res->t_end = lev_time(s);
     res->steps = lev_step_count(s);
-    lev_state_destroy(s);
     res->wall_s = lev_wall_seconds() - t0;
+    return rc;
+}
+
+int lev_run(const LevModel *m, const LevObserver *obs, int n_obs, volatile int *stop_flag,
+            LevRunResult *res, char *err, size_t err_size)
+{
+    memset(res, 0, sizeof *res);
+    LevState *s = lev_state_create(m, err, err_size);
+    if (!s)
+        return -1;
+    int rc = lev_run_state(m, s, obs, n_obs, stop_flag, res, err, err_size);
+    lev_state_destroy(s);
     return rc;
 }

@@ -32,6 +32,12 @@ int lev_run(const LevModel *m, const LevObserver *obs, int n_obs, volatile int *
 int lev_run_linear(const LevModel *m, int paper, const LevObserver *obs, int n_obs,
                    volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size);
 
+/* The same loop on a state the caller created (and still owns), from its
+ * current step: a caller that must know the model runs before it opens any
+ * output creates the state first. */
+int lev_run_state(const LevModel *m, LevState *s, const LevObserver *obs, int n_obs,
+                  volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size);
+
 double lev_wall_seconds(void);
 
 /* Steps of a run of m: the last sample is at the largest n dt <= duration. */
