@@ -28,13 +28,16 @@ CFLAGS_ALL = $(WARN) $(OPT) $(SAN) -ffp-contract=off -fno-fast-math -Iinclude -I
              $(DEFS) $(PKG_CFLAGS) $(CFLAGS)
 LDLIBS_ALL = $(PKG_LIBS) -lpthread -lm $(LDLIBS)
 
-LIB_SRC  = $(filter-out src/main.c,$(wildcard src/*.c))
+# Sources live in one folder per layer (src/LAYER/LAYER_*.c, src/render/gl/); the
+# program's entry point is src/cli/main.c.
+SRC_ALL  = $(wildcard src/*/*.c src/*/*/*.c)
+LIB_SRC  = $(filter-out src/cli/main.c,$(SRC_ALL))
 SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
 GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
 LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
-TEST_SRC = $(wildcard tests/test_*.c)
+TEST_SRC = $(wildcard tests/*/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
-HDRS     = $(wildcard include/levitator/*.h src/*.h tests/*.h)
+HDRS     = $(wildcard include/levitator/*.h src/*/*.h src/*/*/*.h tests/*.h tests/fuzz/*.h)
 DEPS_STAMP = $(BUILD)/.deps-ok
 
 all: $(BUILD)/levitator
@@ -55,7 +58,7 @@ $(BUILD)/gen/shaders.c: $(SHADERS) shaders/embed.sh
 	@mkdir -p $(dir $@)
 	sh shaders/embed.sh $@ $(SHADERS)
 
-$(GEN_OBJ): $(BUILD)/gen/shaders.c src/render_shaders.h
+$(GEN_OBJ): $(BUILD)/gen/shaders.c src/render/render_shaders.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
@@ -63,8 +66,8 @@ $(BUILD)/liblevitator.a: $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $(LIB_OBJ)
 
-$(BUILD)/levitator: $(BUILD)/obj/main.o $(BUILD)/liblevitator.a
-	$(CC) $(OPT) $(SAN) -o $@ $(BUILD)/obj/main.o $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+$(BUILD)/levitator: $(BUILD)/obj/cli/main.o $(BUILD)/liblevitator.a
+	$(CC) $(OPT) $(SAN) -o $@ $(BUILD)/obj/cli/main.o $(BUILD)/liblevitator.a $(LDLIBS_ALL)
 
 $(BUILD)/tests/%: tests/%.c $(BUILD)/liblevitator.a $(HDRS)
 	@mkdir -p $(dir $@)
@@ -122,11 +125,11 @@ BENCH_BIN = $(patsubst bench/%.c,$(BUILD)/%,$(wildcard bench/bench_*.c))
 bench: $(BUILD)/levitator $(BENCH_BIN)
 	@sh bench/run.sh $(BUILD)
 
-# Regenerate the golden images of tests/test_render_golden.c and the scene
+# Regenerate the golden images of tests/render/test_render_golden.c and the scene
 # snapshots of tests/golden/scenes.sh (check them with
 # the image viewer before committing; note the Mesa version in tests/golden/README.md).
-golden: $(BUILD)/levitator $(BUILD)/tests/test_render_golden
-	$(BUILD)/tests/test_render_golden --write tests/golden
+golden: $(BUILD)/levitator $(BUILD)/tests/render/test_render_golden
+	$(BUILD)/tests/render/test_render_golden --write tests/golden
 	sh tests/golden/scenes.sh $(BUILD)/levitator tests/golden
 
 # Renderer benchmark alone: frames/s at 640x480 4x MSAA, 10 s 30 fps video wall time.
@@ -162,7 +165,7 @@ asan:
 # tests/fuzz/fuzz_scene.c, then run for FUZZ_SECONDS. The corpus grows in
 # build-fuzz/corpus, seeded with scenes/, tests/bad_scenes/ and
 # tests/fuzz/regress/; a crashing input lands in build-fuzz/crash-* (copy it to
-# tests/fuzz/regress/ once fixed: tests/test_fuzz_regress.c loads each).
+# tests/fuzz/regress/ once fixed: tests/scene/test_fuzz_regress.c loads each).
 FUZZ_BUILD   = build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_CC      = clang

@@ -7,10 +7,10 @@
  *     (data in memory) and with the CSV read (data/paper_motor.csv).
  * Nothing is written.  Usage: bench_analysis [SCENE] [REPEATS] (default
  * scenes/paper_pulse.yaml, 21; REPEATS odd, at most 101). */
-#include "csvread.h"
+#include "util/util_csvread.h"
 #include "levitator/analysis.h"
 #include "levitator/scene.h"
-#include "run.h"
+#include "run/run.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -1,9 +1,9 @@
 /* Physics benchmark: steps per second of a scene (default scenes/wall_contact.yaml,
  * 60 s at 1 ms) with no output and with a CSV row at every step, median of 5.
  * Usage: bench_physics [SCENE] [REPEATS] */
-#include "csv.h"
+#include "run/run_csv.h"
 #include "levitator/scene.h"
-#include "run.h"
+#include "run/run.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -7,11 +7,11 @@ build=${1:-build}
 filter=${2:-}
 pass=0; fail=0; failed=""
 log=$(mktemp); trap 'rm -f "$log"' EXIT
-for t in "$build"/tests/test_*; do
+for t in "$build"/tests/*/test_*; do
     [ -x "$t" ] || continue
     case "$t" in *"$filter"*) ;; *) continue ;; esac
     name=$(basename "$t")
-    CMOCKA_MESSAGE_OUTPUT=stdout "$t" >"$log" 2>&1; rc=$?
+    LEV="$build/levitator" CMOCKA_MESSAGE_OUTPUT=stdout "$t" >"$log" 2>&1; rc=$?
     p=$(grep -o '\[  PASSED  \] [0-9]* test' "$log" | tail -n 1 | tr -dc 0-9)
     f=$(grep -o '\[  FAILED  \] [0-9]* test' "$log" | tail -n 1 | tr -dc 0-9)
     p=${p:-0}; f=${f:-0}

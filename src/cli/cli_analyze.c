@@ -1,0 +1,389 @@
+/* levitator analyze SCENE [--json] [--paper] [--bode FILE.png] [--rlocus FILE.png]
+ *
+ * Linearization at hover of the scene's model: the correct Jacobian and the
+ * paper's eq. 28 variant side by side (text), or one of them as JSON (SPEC 6). */
+#include "cli/cli.h"
+#include "levitator/scene.h"
+#include "plot/plot.h"
+#include "levitator/analysis.h"
+#include "levitator/model.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct Report {
+    LevLinear lin;
+    LevaTransfer tf;        /* v -> y */
+    LevaTransfer tf_g;      /* g -> y */
+    LevaComplex poles[4], zeros[4];
+    int np, nz;
+    LevaRanks rank;
+    LevaMargins mg;
+    LevaStability stab;
+    char verdict[256];
+} Report;
+
+static int report_make(const LevParams *p, LevaVariant v, Report *r)
+{
+    memset(r, 0, sizeof *r);
+    leva_linearize(p, v, &r->lin);
+    leva_transfer(&r->lin, 0, &r->tf);
+    leva_transfer(&r->lin, 1, &r->tf_g);
+    r->np = leva_poles(&r->tf, r->poles);
+    r->nz = leva_zeros(&r->tf, r->zeros);
+    if (r->np < 0 || r->nz < 0)
+        return -1;
+    leva_ranks(&r->lin, &r->rank);
+    leva_margins(&r->tf, &r->mg);
+    r->stab = leva_stability(r->poles, r->np);
+    leva_verdict(&r->tf, r->verdict, sizeof r->verdict);
+    return 0;
+}
+
+/* ---- JSON ------------------------------------------------------------------- */
+
+static void jnum(FILE *f, double x)
+{
+    if (isfinite(x))
+        fprintf(f, "%.17g", x);
+    else
+        fputs("null", f);
+}
+
+static void jarr(FILE *f, const double *x, int n)
+{
+    fputc('[', f);
+    for (int i = 0; i < n; i++) {
+        if (i)
+            fputs(", ", f);
+        jnum(f, x[i]);
+    }
+    fputc(']', f);
+}
+
+static void jroots(FILE *f, const LevaComplex *z, int n)
+{
+    fputc('[', f);
+    for (int i = 0; i < n; i++) {
+        fputs(i ? ", {\"re\": " : "{\"re\": ", f);
+        jnum(f, z[i].re);
+        fputs(", \"im\": ", f);
+        jnum(f, z[i].im);
+        fputc('}', f);
+    }
+    fputc(']', f);
+}
+
+static void json_report(FILE *f, const LevModel *m, const Report *r)
+{
+    const LevLinear *L = &r->lin;
+    fputs("{\n", f);
+    fprintf(f, "  \"variant\": \"%s\",\n", leva_variant_name(L->variant));
+    fputs("  \"scene\": ", f);
+    fputc('"', f);
+    for (const char *c = m->source; *c; c++) {
+        if (*c == '"' || *c == '\\')
+            fputc('\\', f);
+        if ((unsigned char)*c >= 0x20)
+            fputc(*c, f);
+    }
+    fputs("\",\n", f);
+    fputs("  \"equilibrium\": {\"omega\": ", f);
+    jnum(f, L->eq.omega);
+    fputs(", \"i_a\": ", f);
+    jnum(f, L->eq.i_a);
+    fputs(", \"v\": ", f);
+    jnum(f, L->eq.v);
+    fputs("},\n  \"inputs\": [\"v\", \"g\"],\n  \"states\": [\"i_a\", \"omega\", \"y\", \"vy\"],\n", f);
+    fputs("  \"A\": [", f);
+    for (int i = 0; i < 4; i++) {
+        fputs(i ? ", " : "", f);
+        jarr(f, L->A[i], 4);
+    }
+    fputs("],\n  \"B\": [", f);
+    for (int i = 0; i < 4; i++) {
+        fputs(i ? ", " : "", f);
+        jarr(f, L->B[i], 2);
+    }
+    fputs("],\n  \"C\": [", f);
+    jarr(f, L->C, 4);
+    fputs("],\n  \"D\": [", f);
+    jarr(f, L->D, 2);
+    fputs("],\n  \"tf\": {\"input\": \"v\", \"num\": ", f);
+    jarr(f, r->tf.num, r->tf.num_deg + 1);
+    fputs(", \"den\": ", f);
+    jarr(f, r->tf.den, r->tf.den_deg + 1);
+    fputs("},\n  \"tf_g\": {\"input\": \"g\", \"num\": ", f);
+    jarr(f, r->tf_g.num, r->tf_g.num_deg + 1);
+    fputs(", \"den\": ", f);
+    jarr(f, r->tf_g.den, r->tf_g.den_deg + 1);
+    fputs("},\n  \"poles\": ", f);
+    jroots(f, r->poles, r->np);
+    fputs(",\n  \"zeros\": ", f);
+    jroots(f, r->zeros, r->nz);
+    fprintf(f, ",\n  \"rank\": {\"controllability\": %d, \"controllability_vg\": %d, "
+               "\"observability\": %d, \"output_controllability\": %d, "
+               "\"output_controllability_v\": %d, \"order\": 4},\n",
+            r->rank.controllability, r->rank.controllability_vg, r->rank.observability,
+            r->rank.output_controllability, r->rank.output_controllability_v);
+    fputs("  \"margins\": {\"gain\": ", f);
+    jnum(f, r->mg.gain);
+    fputs(", \"gain_db\": ", f);
+    jnum(f, isfinite(r->mg.gain) ? 20.0 * log10(r->mg.gain) : NAN);
+    fputs(", \"gain_crossover\": ", f);
+    jnum(f, r->mg.gain_crossover);
+    fputs(", \"phase_deg\": ", f);
+    jnum(f, r->mg.phase_deg);
+    fputs(", \"phase_crossover\": ", f);
+    jnum(f, r->mg.phase_crossover);
+    fprintf(f, "},\n  \"stability\": \"%s\",\n  \"verdict\": \"%s\"\n}\n",
+            leva_stability_name(r->stab), r->verdict);
+}
+
+/* ---- text, two columns ---------------------------------------------------- */
+
+#define COLW 40
+
+static void row(const char *label, const char *a, const char *b)
+{
+    printf("  %-22s %-*s %s\n", label, COLW, a, b);
+}
+
+static void fmt_poly(char *buf, size_t n, const double *c, int deg)
+{
+    size_t w = 0;
+    buf[0] = '\0';
+    for (int k = 0; k <= deg && w < n; k++) {
+        int pw = deg - k;
+        double a = c[k];
+        if (a == 0.0 && deg > 0)
+            continue;
+        const char *sign = w == 0 ? (a < 0 ? "-" : "") : (a < 0 ? " - " : " + ");
+        char term[48];
+        if (pw == 0)
+            snprintf(term, sizeof term, "%.6g", fabs(a));
+        else if (fabs(a) == 1.0)
+            snprintf(term, sizeof term, pw == 1 ? "s" : "s^%d", pw);
+        else
+            snprintf(term, sizeof term, pw == 1 ? "%.6g s" : "%.6g s^%d", fabs(a), pw);
+        w += (size_t)snprintf(buf + w, n - w, "%s%s", sign, term);
+    }
+    if (w == 0)
+        snprintf(buf, n, "0");
+}
+
+static void fmt_root(char *buf, size_t n, LevaComplex z)
+{
+    if (z.im == 0.0)
+        snprintf(buf, n, "%.6g", z.re);
+    else
+        snprintf(buf, n, "%.6g %c %.6gj", z.re, z.im < 0 ? '-' : '+', fabs(z.im));
+}
+
+static void fmt_opt(char *buf, size_t n, double x, const char *unit, const char *none)
+{
+    if (isfinite(x))
+        snprintf(buf, n, "%.6g%s", x, unit);
+    else
+        snprintf(buf, n, "%s", none);
+}
+
+static void text_report(const LevModel *m, const Report *c, const Report *p)
+{
+    char a[160], b[160];
+    const LevParams *P = &m->p;
+    const LevEquilibrium *e = &c->lin.eq;
+    printf("levitator analyze: %s (preset %s)\n\n", m->source, m->preset);
+    printf("Equilibrium at hover (any height y; vy = 0):\n");
+    printf("  omega* = sqrt(g m / C) = %.6g rad/s\n", e->omega);
+    printf("  i_a*   = b omega* / k  = %.6g A\n", e->i_a);
+    printf("  v*     = R i_a* + k omega* = %.6g V\n\n", e->v);
+    printf("States x = [i_a, omega, y, vy], inputs u = [v, g], output y.\n\n");
+    row("", "correct (Jacobian at hover)", "paper (eq. 28-30 as printed)");
+    row("states", "deviations from hover", "absolute");
+    snprintf(a, sizeof a, "%.6g (= 2 C omega*/m)", c->lin.A[3][1]);
+    snprintf(b, sizeof b, "%.6g (= 2 C w/m at w = %.4g)", p->lin.A[3][1],
+             p->lin.A[3][1] * P->m / (2.0 * P->C));
+    row("dvy'/domega  1/(m s)", a, b);
+    snprintf(a, sizeof a, "%.6g (drag B|vy|vy has slope 0 at rest)", c->lin.A[3][3]);
+    snprintf(b, sizeof b, "%.6g (B/m taken as linear damping)", p->lin.A[3][3]);
+    row("dvy'/dvy     1/s", a, b);
+    snprintf(a, sizeof a, "%.6g (dvy'/dg)", c->lin.B[3][1]);
+    snprintf(b, sizeof b, "%.6g (x g = %.4g m/s^2, eq. 28 constant)", p->lin.B[3][1],
+             p->lin.B[3][1] * P->g);
+    row("B[vy][g]", a, b);
+    printf("\n");
+    const Report *rs[2] = {c, p};
+    for (int v = 0; v < 2; v++) {
+        const LevLinear *L = &rs[v]->lin;
+        printf("%s model:\n", v ? "Paper's" : "Correct");
+        for (int i = 0; i < 4; i++)
+            printf("  %s [%12.6g %12.6g %12.6g %12.6g]   %s [%10.6g %10.6g]\n",
+                   i == 0 ? "A =" : "   ", L->A[i][0], L->A[i][1], L->A[i][2], L->A[i][3],
+                   i == 0 ? "B =" : "   ", L->B[i][0], L->B[i][1]);
+        printf("  C = [%g %g %g %g]   D = [%g %g]\n\n", L->C[0], L->C[1], L->C[2], L->C[3],
+               L->D[0], L->D[1]);
+    }
+    row("", "correct", "paper");
+    fmt_poly(a, sizeof a, c->tf.num, c->tf.num_deg);
+    fmt_poly(b, sizeof b, p->tf.num, p->tf.num_deg);
+    row("G(s) = Y/V  num", a, b);
+    fmt_poly(a, sizeof a, c->tf.den, c->tf.den_deg);
+    fmt_poly(b, sizeof b, p->tf.den, p->tf.den_deg);
+    row("            den", a, b);
+    fmt_poly(a, sizeof a, c->tf_g.num, c->tf_g.num_deg);
+    fmt_poly(b, sizeof b, p->tf_g.num, p->tf_g.num_deg);
+    row("Y/G_in      num", a, b);
+    for (int i = 0; i < 4; i++) {
+        a[0] = b[0] = '\0';
+        if (i < c->np)
+            fmt_root(a, sizeof a, c->poles[i]);
+        if (i < p->np)
+            fmt_root(b, sizeof b, p->poles[i]);
+        row(i == 0 ? "poles  1/s" : "", a, b);
+    }
+    snprintf(a, sizeof a, "%s", c->nz ? "" : "none");
+    snprintf(b, sizeof b, "%s", p->nz ? "" : "none");
+    if (c->nz)
+        fmt_root(a, sizeof a, c->zeros[0]);
+    if (p->nz)
+        fmt_root(b, sizeof b, p->zeros[0]);
+    row("zeros  1/s", a, b);
+    snprintf(a, sizeof a, "%d (v alone), %d (v and g)", c->rank.controllability,
+             c->rank.controllability_vg);
+    snprintf(b, sizeof b, "%d (v alone), %d (v and g)", p->rank.controllability,
+             p->rank.controllability_vg);
+    row("rank controllability", a, b);
+    snprintf(a, sizeof a, "%d", c->rank.observability);
+    snprintf(b, sizeof b, "%d", p->rank.observability);
+    row("rank observability", a, b);
+    snprintf(a, sizeof a, "%d (of 1)", c->rank.output_controllability);
+    snprintf(b, sizeof b, "%d (of 1)", p->rank.output_controllability);
+    row("rank output ctrl.", a, b);
+    char t[64];
+    if (isfinite(c->mg.gain))
+        snprintf(a, sizeof a, "%.6g (%.4g dB) at %.6g rad/s", c->mg.gain,
+                 20 * log10(c->mg.gain), c->mg.phase_crossover);
+    else
+        snprintf(a, sizeof a, "none (phase never crosses -180)");
+    if (isfinite(p->mg.gain))
+        snprintf(b, sizeof b, "%.6g (%.4g dB) at %.6g rad/s", p->mg.gain,
+                 20 * log10(p->mg.gain), p->mg.phase_crossover);
+    else
+        snprintf(b, sizeof b, "none (phase never crosses -180)");
+    row("gain margin", a, b);
+    fmt_opt(t, sizeof t, c->mg.phase_deg, " deg", "none (|G| never 1)");
+    if (isfinite(c->mg.phase_deg))
+        snprintf(a, sizeof a, "%s at %.6g rad/s", t, c->mg.gain_crossover);
+    else
+        snprintf(a, sizeof a, "%s", t);
+    fmt_opt(t, sizeof t, p->mg.phase_deg, " deg", "none (|G| never 1)");
+    if (isfinite(p->mg.phase_deg))
+        snprintf(b, sizeof b, "%s at %.6g rad/s", t, p->mg.gain_crossover);
+    else
+        snprintf(b, sizeof b, "%s", t);
+    row("phase margin", a, b);
+    row("open loop", leva_stability_name(c->stab), leva_stability_name(p->stab));
+    printf("\nVerdict, correct: %s.\n", c->verdict);
+    printf("Verdict, paper:   %s.\n\n", p->verdict);
+    printf("Where they differ:\n"
+           "  - damping: the paper linearizes the drag B|vy|vy (its eq. 28: -11.2295 vy, i.e.\n"
+           "    B/m as if the drag were linear); the Jacobian of B|vy|vy at vy = 0 is 0, so the\n"
+           "    correct model has a double integrator (poles 0, 0) where the paper has 0 and\n"
+           "    -11.2295: the paper's open loop looks marginally stable, the true one is unstable.\n"
+           "  - slope: 0.0346 is not 2 C omega*/m = %.5g at the hover speed %.5g rad/s;\n"
+           "    it corresponds to omega = %.4g rad/s. Numerator %.6g (paper) vs %.6g.\n"
+           "  - the paper carries gravity and the Taylor constant (-24.34 m/s^2) on the g input\n"
+           "    of an affine model in absolute states; the correct model uses deviations, so\n"
+           "    its g input is the deviation of gravity (B = -1).\n",
+           c->lin.A[3][1], e->omega, p->lin.A[3][1] * P->m / (2.0 * P->C), p->tf.num[p->tf.num_deg],
+           c->tf.num[c->tf.num_deg]);
+}
+
+static void usage(FILE *f)
+{
+    fputs("usage: levitator analyze SCENE [--json] [--paper] [--bode FILE.png] "
+          "[--rlocus FILE.png] [--set KEY=VALUE]...\n", f);
+}
+
+int lev_cli_analyze(int argc, char **argv)
+{
+    const char *scene = NULL, *bode = NULL, *rlocus = NULL;
+    const char *sets[64];
+    int n_sets = 0;
+    int json = 0, paper = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--json"))
+            json = 1;
+        else if (!strcmp(a, "--paper"))
+            paper = 1;
+        else if (!strcmp(a, "--bode") && i + 1 < argc)
+            bode = argv[++i];
+        else if (!strcmp(a, "--rlocus") && i + 1 < argc)
+            rlocus = argv[++i];
+        else if (!strcmp(a, "--set") && i + 1 < argc && n_sets < 64)
+            sets[n_sets++] = argv[++i];
+        else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return LEV_EXIT_OK;
+        } else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "levitator: analyze: unknown or incomplete option '%s'\n", a);
+            usage(stderr);
+            return LEV_EXIT_USAGE;
+        } else if (!scene)
+            scene = a;
+        else {
+            fprintf(stderr, "levitator: analyze: unexpected argument '%s'\n", a);
+            usage(stderr);
+            return LEV_EXIT_USAGE;
+        }
+    }
+    if (!scene) {
+        usage(stderr);
+        return LEV_EXIT_USAGE;
+    }
+    LevModel m;
+    char err[1024];
+    if (levs_scene_load(scene, (const char *const *)sets, n_sets, &m, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return LEV_EXIT_USAGE;
+    }
+    if (!(m.p.C > 0.0) || !(m.p.g >= 0.0)) {
+        /* no hover: omega* = sqrt(g m / C) needs C > 0 (the loader allows C = 0 for a
+         * fan that does not lift, e.g. free fall) */
+        if (!(m.p.C > 0.0))
+            fprintf(stderr, "%s: fan.thrust_coeff: must be > 0 to linearize at hover (got %g)\n",
+                    scene, m.p.C);
+        else
+            fprintf(stderr, "%s: gravity: must be >= 0 to linearize at hover (got %g)\n", scene,
+                    m.p.g);
+        lev_model_free(&m);
+        return LEV_EXIT_USAGE;
+    }
+    Report rc, rp;
+    if (report_make(&m.p, LEVA_CORRECT, &rc) != 0 || report_make(&m.p, LEVA_PAPER, &rp) != 0) {
+        fputs("analyze: root finding failed\n", stderr);
+        lev_model_free(&m);
+        return LEV_EXIT_RUNTIME;
+    }
+    const Report *sel = paper ? &rp : &rc;
+    int rcode = LEV_EXIT_OK;
+    if (json)
+        json_report(stdout, &m, sel);
+    else
+        text_report(&m, &rc, &rp);
+    if (bode && leva_plot_bode(bode, &rc.tf, &rp.tf, err, sizeof err) != 0) {
+        fprintf(stderr, "analyze: %s\n", err);
+        rcode = LEV_EXIT_RUNTIME;
+    }
+    if (rlocus && leva_plot_rlocus(rlocus, &sel->tf, leva_variant_name(sel->lin.variant),
+                                   err, sizeof err) != 0) {
+        fprintf(stderr, "analyze: %s\n", err);
+        rcode = LEV_EXIT_RUNTIME;
+    }
+    lev_model_free(&m);
+    return rcode;
+}

@@ -1,0 +1,89 @@
+/* Exact zero-order-hold discretization of the DC motor (see motor.h). */
+#include "core/core_motor.h"
+
+#include <math.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_matrix.h>
+
+/* e^{M h} of the augmented 3x3 matrix M = [[A, b], [0, 0]] holds Phi and Gam:
+ *   e^{M h} = [[Phi, Gam], [0, 1]]. */
+static int zoh(const LevParams *p, double h, double Phi[2][2], double Gam[2])
+{
+    double m[9] = {
+        -p->R / p->L * h, -p->k / p->L * h, 1.0 / p->L * h,
+         p->k / p->J * h, -p->b / p->J * h, 0.0,
+         0.0,              0.0,             0.0,
+    };
+    double e[9];
+    gsl_matrix_view M = gsl_matrix_view_array(m, 3, 3);
+    gsl_matrix_view E = gsl_matrix_view_array(e, 3, 3);
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    int rc = gsl_linalg_exponential_ss(&M.matrix, &E.matrix, GSL_PREC_DOUBLE);
+    gsl_set_error_handler(old);
+    if (rc != GSL_SUCCESS)
+        return -1;
+    Phi[0][0] = e[0]; Phi[0][1] = e[1]; Gam[0] = e[2];
+    Phi[1][0] = e[3]; Phi[1][1] = e[4]; Gam[1] = e[5];
+    return 0;
+}
+
+/* The steady state the discrete motor holds, (I - Phi)^-1 Gam per volt, must be
+ * the DC gain of the continuous one, -A^-1 b = [b, k] / (R b + k^2): a matrix
+ * exponential that lost its precision (a badly scaled A: tiny L or J) fails. */
+static bool holds_dc_gain(const LevParams *p, double Phi[2][2], const double Gam[2])
+{
+    double a = 1.0 - Phi[0][0], bb = -Phi[0][1], c = -Phi[1][0], d = 1.0 - Phi[1][1];
+    double det = a * d - bb * c;
+    if (!(fabs(det) > 0.0))
+        return false;
+    double i_ss = (d * Gam[0] - bb * Gam[1]) / det;
+    double w_ss = (a * Gam[1] - c * Gam[0]) / det;
+    double den = p->R * p->b + p->k * p->k;
+    return fabs(i_ss - p->b / den) <= 1e-6 * fabs(p->b / den) + 1e-12 &&
+           fabs(w_ss - p->k / den) <= 1e-6 * fabs(p->k / den);
+}
+
+int lev_motor_zoh(const LevParams *p, double h, LevMotorZoh *out)
+{
+    out->h = h;
+    if (zoh(p, h, out->Phi, out->Gam) != 0 || zoh(p, 0.5 * h, out->Phi_half, out->Gam_half) != 0)
+        return -1;
+    if (!holds_dc_gain(p, out->Phi, out->Gam) || !holds_dc_gain(p, out->Phi_half, out->Gam_half))
+        return -1;
+    return 0;
+}
+
+void lev_motor_advance(const LevMotorZoh *z, bool half, const double x[2], double v,
+                       double x_next[2])
+{
+    const double(*Phi)[2] = half ? z->Phi_half : z->Phi;
+    const double *Gam = half ? z->Gam_half : z->Gam;
+    double i = Phi[0][0] * x[0] + Phi[0][1] * x[1] + Gam[0] * v;
+    double w = Phi[1][0] * x[0] + Phi[1][1] * x[1] + Gam[1] * v;
+    x_next[0] = i;
+    x_next[1] = w;
+}
+
+double lev_motor_current_limit(const LevMotorZoh *z, double i_max, const double x[2], double v,
+                               bool *limited)
+{
+    *limited = false;
+    if (i_max <= 0.0)
+        return v;
+    /* i(t + h) = free_i + Gam_i v, linear in the held voltage */
+    double free_i = z->Phi[0][0] * x[0] + z->Phi[0][1] * x[1]; /* current at v = 0 */
+    double i_end = free_i + z->Gam[0] * v;
+    if (i_end > i_max) {
+        /* driving: lower the voltage, not below 0 */
+        *limited = true;
+        return fmax(0.0, fmin(v, (i_max - free_i) / z->Gam[0]));
+    }
+    if (i_end < -i_max) {
+        /* braking (the back-EMF drives the current negative): raise the voltage */
+        *limited = true;
+        return fmax(v, (-i_max - free_i) / z->Gam[0]);
+    }
+    return v;
+}

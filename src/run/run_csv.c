@@ -1,0 +1,117 @@
+/* CSV writer of a run (see csv.h). */
+#include "run/run_csv.h"
+
+#include "core/core_input.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+static const double POW10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12};
+
+/* "00" .. "99": two digits per division */
+static const char DIGITS2[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+int lev_fmt_fixed(char *p, double x, int decimals)
+{
+    /* out of the fast path (huge or not finite): %.17g, at most 24 characters */
+    if (decimals > 12 || !isfinite(x) || fabs(x) * POW10[decimals] >= 9e15)
+        return sprintf(p, "%.17g", x);
+    /* |x| 10^d < 9e15 < 2^53: the scaled value fits an integer exactly;
+     * rounded half away from zero, as llround */
+    double a = fabs(x) * POW10[decimals];
+    uint64_t q = (uint64_t)(a + 0.5);
+    char *start = p;
+    if (x < 0.0 && q > 0)
+        *p++ = '-';
+    char digits[24];
+    int nd = 0;
+    while (q >= 100) {
+        unsigned r = (unsigned)(q % 100);
+        q /= 100;
+        digits[nd++] = DIGITS2[2 * r + 1];
+        digits[nd++] = DIGITS2[2 * r];
+    }
+    if (q >= 10) {
+        digits[nd++] = DIGITS2[2 * q + 1];
+        digits[nd++] = DIGITS2[2 * q];
+    } else {
+        digits[nd++] = (char)('0' + q);
+    }
+    while (nd <= decimals)   /* at least one digit before the point */
+        digits[nd++] = '0';
+    while (nd > decimals)
+        *p++ = digits[--nd];
+    if (decimals > 0) {
+        *p++ = '.';
+        while (nd > 0)
+            *p++ = digits[--nd];
+    }
+    return (int)(p - start);
+}
+
+int lev_csv_begin(LevCsvWriter *w, const LevModel *m, const char *path, char *err, size_t n)
+{
+    memset(w, 0, sizeof *w);
+    w->period = m->csv_period;
+    w->half_dt = 0.5 * m->dt;
+    w->closed_loop = lev_input_is_closed_loop(&m->input);
+    if (lev_outfile_open(&w->out, path, err, n) != 0)
+        return -1;
+    fputs("t,v,i_a,omega,y,vy,v_cmd,x,z,grille,wall,cap", w->out.fp);
+    if (w->closed_loop)
+        fputs(",setpoint,y_meas,u,xhat_i_a,xhat_omega,xhat_y,xhat_vy", w->out.fp);
+    fputc('\n', w->out.fp);
+    return 0;
+}
+
+int lev_csv_observe(LevCsvWriter *w, const LevSample *s)
+{
+    if (w->period > 0.0) {
+        if (s->t < w->next - w->half_dt)
+            return 0;
+        while (w->next <= s->t + w->half_dt)
+            w->next += w->period;
+    }
+    char line[512];
+    char *p = line;
+    /* decimals: t to 0.1 us, V to uV, A to 0.1 uA, rad/s to 1e-4, m to nm */
+    p += lev_fmt_fixed(p, s->t, 7);       *p++ = ',';
+    p += lev_fmt_fixed(p, s->v, 6);       *p++ = ',';
+    p += lev_fmt_fixed(p, s->i_a, 7);     *p++ = ',';
+    p += lev_fmt_fixed(p, s->omega, 4);   *p++ = ',';
+    p += lev_fmt_fixed(p, s->y, 9);       *p++ = ',';
+    p += lev_fmt_fixed(p, s->vy, 9);      *p++ = ',';
+    p += lev_fmt_fixed(p, s->v_cmd, 6);   *p++ = ',';
+    p += lev_fmt_fixed(p, s->pos[0], 9);  *p++ = ',';
+    p += lev_fmt_fixed(p, s->pos[2], 9);  *p++ = ',';
+    *p++ = (s->contacts & LEV_CONTACT_GRILLE) ? '1' : '0'; *p++ = ',';
+    *p++ = (s->contacts & LEV_CONTACT_WALL) ? '1' : '0';   *p++ = ',';
+    *p++ = (s->contacts & LEV_CONTACT_CAP) ? '1' : '0';
+    if (w->closed_loop) {
+        *p++ = ','; p += lev_fmt_fixed(p, s->setpoint, 9);
+        *p++ = ','; p += lev_fmt_fixed(p, s->y_meas, 9);
+        *p++ = ','; p += lev_fmt_fixed(p, s->u, 6);
+        *p++ = ','; p += lev_fmt_fixed(p, s->xhat[0], 7);
+        *p++ = ','; p += lev_fmt_fixed(p, s->xhat[1], 4);
+        *p++ = ','; p += lev_fmt_fixed(p, s->xhat[2], 9);
+        *p++ = ','; p += lev_fmt_fixed(p, s->xhat[3], 9);
+    }
+    *p++ = '\n';
+    w->rows++;
+    return fwrite(line, 1, (size_t)(p - line), w->out.fp) == (size_t)(p - line) ? 0 : -1;
+}
+
+int lev_csv_end(LevCsvWriter *w, char *err, size_t n)
+{
+    return lev_outfile_commit(&w->out, err, n);
+}
+
+void lev_csv_abort(LevCsvWriter *w)
+{
+    lev_outfile_abort(&w->out);
+}

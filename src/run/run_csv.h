@@ -1,0 +1,36 @@
+/* The run's CSV (SPEC section 6): header, then one row per output.csv_period
+ * starting at t = 0. Columns:
+ *   t,v,i_a,omega,y,vy            the contract (s, V applied, A, rad/s, m, m/s)
+ *   v_cmd,x,z                     V commanded; m, horizontal centre position
+ *   grille,wall,cap               1 when in contact during the last step
+ *   setpoint,y_meas,u,xhat_i_a,xhat_omega,xhat_y,xhat_vy   closed loop only   */
+#ifndef LEV_CSV_H
+#define LEV_CSV_H
+
+#include "levitator/sim.h"
+#include "util/util_outfile.h"
+
+typedef struct LevCsvWriter {
+    LevOutFile out;
+    double period;       /* s, 0 = every sample */
+    double next;         /* s, time of the next row */
+    double half_dt;      /* s */
+    bool   closed_loop;
+    long   rows;
+} LevCsvWriter;
+
+int  lev_csv_begin(LevCsvWriter *w, const LevModel *m, const char *path, char *err, size_t n);
+int  lev_csv_observe(LevCsvWriter *w, const LevSample *s);
+int  lev_csv_end(LevCsvWriter *w, char *err, size_t n);    /* commit the file */
+void lev_csv_abort(LevCsvWriter *w);
+
+/* Write x with `decimals` digits after the point into p (no terminator);
+ * returns the number of characters (at most 24 + decimals). Rounds x 10^d
+ * half away from zero (so within half a unit of the last digit, but for ties
+ * blurred by the product's own rounding), several times faster than printf
+ * for the fixed formats of a CSV; no "-0";
+ * values too large for that (|x| 10^decimals >= 9e15), inf and nan are
+ * written with %.17g. */
+int lev_fmt_fixed(char *p, double x, int decimals);
+
+#endif

@@ -1,0 +1,504 @@
+/* The levitator in ODE: one dynamic sphere in a tube (grille, wall, cap), the
+ * DC motor advanced exactly, fan thrust and drag applied as forces each step.
+ *
+ * Time stepping (each step of h = dt, SPEC section 2):
+ *   1. the voltage for [t, t + h) was fixed at the end of the previous step
+ *      (input at t, saturated to [0, v_max], current limit) -- s->v;
+ *   2. the motor is advanced exactly: omega at t, t + h/2 and t + h;
+ *   3. forces on the body: thrust C omega^2 averaged over the step (Simpson),
+ *      drag -B |v| v at the mid-step velocity (implicit midpoint, closed form),
+ *      the lateral disturbance; gravity is the world's;
+ *   4. collisions (grille, wall, cap) -> contact joints; dWorldStep; joints emptied;
+ *   5. the voltage for the next step is computed at t + h.
+ *
+ * Why the reported position is X - h/2 V: dWorldStep is symplectic Euler,
+ *   V' = V + h a,  X' = X + h V'.
+ * With x := X - (h/2) V it follows x' = x + h (V + V') / 2, the trapezoidal rule,
+ * so (x, V) is second-order accurate when a is the step's average acceleration
+ * (step 3). ODE's X runs half a step ahead along the velocity; it is what the
+ * contacts see (the offset h/2 |V| vanishes at rest and as dt -> 0). */
+#include "levitator/sim.h"
+#include "levitator/control.h"
+
+#include "core/core_input.h"
+#include "core/core_motor.h"
+#include "sim/sim_tube.h"
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <ode/ode.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { WALL_GRILLE = 0, WALL_TUBE = 1, WALL_CAP = 2, N_WALLS = 3 };
+
+/* Contact softness (PLATFORM.md: resting penetration ~1e-4 mm for a 2 g sphere). */
+#define CONTACT_SOFT_ERP  0.5
+#define CONTACT_SOFT_CFM  1e-4
+/* Impacts (a speculative arrival, a bounce) use a hard contact, so that the
+ * restitution does not depend on the contact softness and thus on dt. */
+#define CONTACT_HARD_CFM  1e-10
+#define BOUNCE_MIN_SPEED  0.02  /* m/s, below this an impact does not bounce */
+
+struct LevState {
+    /* time */
+    long   n;              /* steps taken; t = n * dt */
+    double dt;             /* s, copy of the model's */
+    /* motor [i_a, omega] at t and the voltage held over [t, t + dt) */
+    double x[2];
+    double v, v_cmd;       /* V */
+    bool   sat_voltage, sat_current;
+    double fan_angle;      /* rad */
+    LevMotorZoh zoh;
+    /* ODE */
+    dWorldID world;
+    dBodyID  body;
+    dGeomID  sphere, walls[N_WALLS];
+    dJointGroupID contacts;
+    /* contacts: the last step's, and what carries into the next */
+    unsigned contact_bits;            /* LEV_CONTACT_* that acted in the last step */
+    unsigned joined;                  /* walls with a contact joint this step */
+    double depth[N_WALLS];            /* m, penetration at the step's start */
+    double approach[N_WALLS];         /* m/s, approach speed of the contact */
+    double arrival[N_WALLS];          /* m/s, approach speed if the contact acts */
+    double pending[N_WALLS];          /* m/s, arrival speed to bounce back from next step */
+    double bounce_min[N_WALLS];       /* m/s, slowest arrival that bounces (see add_contact) */
+    bool   speculative[N_WALLS];
+    double normal[N_WALLS][3];
+    dJointFeedback feedback[N_WALLS];
+    /* disturbance */
+    gsl_rng *rng;
+    double f_dist[2];      /* N, (x, z) */
+    double next_redraw;    /* s */
+    /* the y of the centre is reported at X - h/2 V (see the header comment) */
+    LevController *ctrl;   /* closed loop (input.type pid, state_feedback), else NULL */
+};
+
+/* The reported centre (m) and height y (m): ODE's position taken half a step
+ * back along the velocity (see the header comment). Rolling round the curved
+ * wall, that back-extrapolation along the tangent would leave the circle by
+ * (h v_t / 2)^2 / (2 rho), a second-order amount: the horizontal position is
+ * put back within the wall's reach. */
+static double reported_centre(const LevModel *m, const LevState *s, double c[3])
+{
+    const dReal *X = dBodyGetPosition(s->body);
+    const dReal *V = dBodyGetLinearVel(s->body);
+    for (int k = 0; k < 3; k++)
+        c[k] = X[k] - 0.5 * m->dt * V[k];
+    const double lim = m->p.tube_radius - m->p.radius;
+    double rho = hypot(c[0], c[2]);
+    if (rho > lim) {
+        c[0] *= lim / rho;
+        c[2] *= lim / rho;
+    }
+    return c[1] - m->p.radius;
+}
+
+unsigned long lev_seed32(uint64_t seed, uint64_t stream)
+{
+    /* splitmix64 (Steele, Lea, Flood 2014) of seed and stream, folded to 32
+     * bits: GSL's mt19937 keeps 32 bits of its seed and maps 0 to 4357 */
+    uint64_t z = seed + 0x9e3779b97f4a7c15ull * (stream + 1);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    unsigned long s32 = (unsigned long)((z ^ (z >> 32)) & 0xffffffffu);
+    return s32 ? s32 : 1;
+}
+
+static void ode_init_once(void)
+{
+    static bool done = false;
+    if (!done) {
+        dInitODE2(0);
+        atexit(dCloseODE);
+        done = true;
+    }
+}
+
+static double sat(double v, double lo, double hi, bool *hit)
+{
+    *hit = v < lo || v > hi;
+    return v < lo ? lo : v > hi ? hi : v;
+}
+
+/* Fix the voltage for the step that starts now (SPEC section 2, first item). */
+static void choose_voltage(const LevModel *m, LevState *s)
+{
+    double t = (double)s->n * m->dt;
+    if (s->ctrl) {
+        /* the controller sees the true state (its sensor model adds the rest)
+         * and the voltage applied over the step that just ended */
+        double c[3];
+        double y = reported_centre(m, s, c);
+        double truth[4] = {s->x[0], s->x[1], y, dBodyGetLinearVel(s->body)[1]};
+        s->v_cmd = levc_command(s->ctrl, m, t, truth, s->v);
+    } else {
+        /* Evaluate breakpoints a hair after t so that n*dt rounding never delays a
+         * step that is due at this very time (signals are right-continuous). */
+        s->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
+    }
+    double v = sat(s->v_cmd, 0.0, m->p.v_max, &s->sat_voltage);
+    s->v = lev_motor_current_limit(&s->zoh, m->p.i_max, s->x, v, &s->sat_current);
+}
+
+LevState *lev_state_create(const LevModel *m, char *err, size_t err_size)
+{
+    LevState *s = calloc(1, sizeof *s);
+    if (!s) {
+        snprintf(err, err_size, "sim: out of memory");
+        return NULL;
+    }
+    if (lev_input_is_closed_loop(&m->input)) {
+        s->ctrl = levc_create(m, err, err_size);
+        if (!s->ctrl) {
+            free(s);
+            return NULL;
+        }
+    }
+    if (lev_motor_zoh(&m->p, m->dt, &s->zoh) != 0) {
+        snprintf(err, err_size,
+                 "%s: motor: these parameters cannot be advanced exactly at dt = %g s "
+                 "(the discrete motor misses its DC gain k / (R b + k^2); electrical time "
+                 "constant L/R = %g s, mechanical J/b = %g s): check motor.inductance, "
+                 "motor.k, motor.inertia", m->source, m->dt, m->p.L / m->p.R, m->p.J / m->p.b);
+        levc_destroy(s->ctrl);
+        free(s);
+        return NULL;
+    }
+    ode_init_once();
+    const LevParams *p = &m->p;
+    s->world = dWorldCreate();
+    dWorldSetGravity(s->world, 0.0, -p->g, 0.0);
+    s->body = dBodyCreate(s->world);
+    dMass mass;
+    dMassSetSphereTotal(&mass, p->m, p->radius);
+    dBodySetMass(s->body, &mass);
+    s->sphere = dCreateSphere(0, p->radius);
+    dGeomSetBody(s->sphere, s->body);
+    s->walls[WALL_GRILLE] = dCreatePlane(0, 0.0, 1.0, 0.0, 0.0);             /* y >= 0 */
+    s->walls[WALL_TUBE] = lev_tube_wall_create(p->tube_radius);
+    s->walls[WALL_CAP] = dCreatePlane(0, 0.0, -1.0, 0.0, -p->tube_length);   /* y <= L */
+    s->contacts = dJointGroupCreate(0);
+
+    /* initial state: reported centre x0 -> ODE's X0 = x0 + h/2 V0 */
+    double h = m->dt;
+    double vel[3] = {m->init.vx, m->init.vy, m->init.vz};
+    double X0[3] = {m->init.x + 0.5 * h * vel[0], m->init.y + p->radius + 0.5 * h * vel[1],
+                    m->init.z + 0.5 * h * vel[2]};
+    /* ...but never inside a wall: a start at a wall moving into it starts on it */
+    X0[1] = fmin(fmax(X0[1], p->radius), p->tube_length - p->radius);
+    double rho0 = hypot(X0[0], X0[2]), lim = p->tube_radius - p->radius;
+    if (rho0 > lim) {
+        X0[0] *= lim / rho0;
+        X0[2] *= lim / rho0;
+    }
+    dBodySetPosition(s->body, X0[0], X0[1], X0[2]);
+    dBodySetLinearVel(s->body, vel[0], vel[1], vel[2]);
+    s->x[0] = m->init.i_a;
+    s->x[1] = m->init.omega;
+
+    /* contacts at t = 0: the walls the sphere starts touching (within 1 nm) */
+    dGeomSphereSetRadius(s->sphere, p->radius + 1e-9);
+    for (int k = 0; k < N_WALLS; k++) {
+        dContactGeom cg;
+        if (dCollide(s->sphere, s->walls[k], 1, &cg, (int)sizeof cg) == 1)
+            s->contact_bits |= 1u << k;
+    }
+    dGeomSphereSetRadius(s->sphere, p->radius);
+    s->dt = m->dt;
+    s->rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(s->rng, lev_seed32(m->seed, 0));
+    s->next_redraw = 0.0;
+    choose_voltage(m, s);
+    return s;
+}
+
+void lev_state_destroy(LevState *s)
+{
+    if (!s)
+        return;
+    dJointGroupDestroy(s->contacts);
+    for (int k = 0; k < N_WALLS; k++)
+        dGeomDestroy(s->walls[k]);
+    dGeomDestroy(s->sphere);
+    dWorldDestroy(s->world); /* destroys the body */
+    gsl_rng_free(s->rng);
+    levc_destroy(s->ctrl);
+    free(s);
+}
+
+
+/* Redraw the lateral disturbance every `interval` seconds (N, per axis). */
+static void update_disturbance(const LevModel *m, LevState *s, double t)
+{
+    if (m->dist_force_std <= 0.0)
+        return;
+    if (t + 1e-6 * m->dt >= s->next_redraw) {
+        s->f_dist[0] = gsl_ran_gaussian_ziggurat(s->rng, m->dist_force_std);
+        s->f_dist[1] = gsl_ran_gaussian_ziggurat(s->rng, m->dist_force_std);
+        s->next_redraw += m->dist_interval;
+    }
+}
+
+/* Contacts are speculative (Catto's "speculative contacts"): the sphere's
+ * collision geom is inflated by a margin that covers this step's travel, so a
+ * wall is seen before it is reached. For a wall at gap d > 0 the contact only
+ * forbids approaching faster than d / h (dContactMotionN = -d / h): the sphere
+ * arrives exactly at the wall instead of sinking up to |v| h into it. The true
+ * approach speed of such an arrival is kept and used as the bounce target of
+ * the next step (restitution), since ODE's own bounce sees only the limited
+ * speed. */
+static void add_contact(const LevModel *m, LevState *s, int wall, const dContactGeom *cg,
+                        double margin, const double a_free[3])
+{
+    const double h = m->dt;
+    const dReal *X = dBodyGetPosition(s->body);
+    const dReal *V = dBodyGetLinearVel(s->body);
+    const dReal *n = cg->normal;   /* the way the sphere moves to separate (o1 = sphere) */
+    double gap = margin - cg->depth; /* m, > 0: not touching yet */
+    double vn = V[0] * n[0] + V[1] * n[1] + V[2] * n[2];
+    double w0 = -vn;                                                    /* m/s toward the wall */
+    double a_in = -(a_free[0] * n[0] + a_free[1] * n[1] + a_free[2] * n[2]); /* m/s^2 toward it */
+    /* A bounce slower than 2 h |a| would be over within about four steps (its
+     * flight lasts 2 u / a): the step cannot resolve it, so such an arrival is
+     * inelastic. This also keeps a sphere pressed against a wall at rest. */
+    double bounce_min = fmax(BOUNCE_MIN_SPEED, 2.0 * h * fabs(a_in));
+
+    dContact c;
+    memset(&c, 0, sizeof c);
+    c.geom = *cg;
+    c.geom.depth = gap < 0.0 ? -gap : 0.0;
+    for (int k = 0; k < 3; k++)
+        c.geom.pos[k] = X[k] - n[k] * m->p.radius;   /* on the sphere's surface */
+    c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
+    c.surface.mu = m->p.friction;
+    c.surface.soft_erp = CONTACT_SOFT_ERP;
+    c.surface.soft_cfm = CONTACT_SOFT_CFM;
+    if (gap > 0.0) {
+        c.surface.mode |= dContactMotionN;
+        c.surface.motionN = -gap / h;
+        c.surface.soft_cfm = CONTACT_HARD_CFM;
+        /* the speed it would hit with, should it arrive during this step:
+         * free flight over the gap, w^2 = w0^2 + 2 a gap */
+        double w2 = w0 * w0 + 2.0 * a_in * gap;
+        s->arrival[wall] = w2 > 0.0 ? sqrt(w2) : 0.0;
+    } else if (s->pending[wall] > 0.0) {
+        c.surface.mode |= dContactMotionN;
+        c.surface.motionN = m->p.restitution * s->pending[wall];
+        c.surface.soft_cfm = CONTACT_HARD_CFM;
+        s->arrival[wall] = s->pending[wall];
+    } else {
+        c.surface.mode |= dContactBounce;
+        c.surface.bounce = m->p.restitution;
+        c.surface.bounce_vel = bounce_min;
+        if (w0 > bounce_min)
+            c.surface.soft_cfm = CONTACT_HARD_CFM;
+        s->arrival[wall] = w0;
+    }
+    s->bounce_min[wall] = bounce_min;
+    s->pending[wall] = 0.0;
+    s->speculative[wall] = gap > 0.0;
+    s->depth[wall] = c.geom.depth;
+    s->normal[wall][0] = n[0];
+    s->normal[wall][1] = n[1];
+    s->normal[wall][2] = n[2];
+    dJointID j = dJointCreateContact(s->world, s->contacts, &c);
+    dJointAttach(j, s->body, 0);
+    dJointSetFeedback(j, &s->feedback[wall]);
+    s->joined |= 1u << wall;
+}
+
+/* The wall is curved, its contact a tangent plane: a sphere rolling round the
+ * 3.5 mm of play at speed v leaves the circle by about (v h)^2 / (2 rho) per
+ * step (3 mm at 0.45 m/s and dt = 10 ms), and a tangent-plane constraint would
+ * also shave v (1 - cos(v h / rho)) off its speed every step. After the step,
+ * a centre beyond the wall's reach R - r is put back on it (position
+ * projection) and the horizontal velocity is carried round with it: its
+ * radial and tangential components in the frame at the start of the step
+ * (old_n) become those in the frame at the new position, as in exact
+ * circular motion, and an outward radial component is removed. Returns true
+ * if it acted. */
+static bool project_onto_tube(const LevModel *m, LevState *s, const double old_n[2])
+{
+    const double lim = m->p.tube_radius - m->p.radius;   /* m, reach of the centre */
+    const dReal *X = dBodyGetPosition(s->body);
+    const dReal *V = dBodyGetLinearVel(s->body);
+    double rho = hypot(X[0], X[2]);
+    if (rho <= lim || rho <= 0.0)
+        return false;
+    double nx = X[0] / rho, nz = X[2] / rho;      /* new radial direction; tangent (-nz, nx) */
+    double vr = V[0] * old_n[0] + V[2] * old_n[1];          /* m/s, outward, old frame */
+    double vt = -V[0] * old_n[1] + V[2] * old_n[0];         /* m/s, tangential, old frame */
+    if (vr > 0.0)
+        vr = 0.0;
+    dBodySetLinearVel(s->body, vr * nx - vt * nz, V[1], vr * nz + vt * nx);
+    double r_new = lim + 0.5 * m->dt * vr;        /* so that X - h/2 V is at lim */
+    dBodySetPosition(s->body, nx * r_new, X[1], nz * r_new);
+    return true;
+}
+
+/* After the step: which contacts acted. A touching contact counts; a
+ * speculative one counts when it pushed, i.e. the sphere arrived at the wall. */
+static void settle_contacts(LevState *s)
+{
+    s->contact_bits = 0;
+    for (int k = 0; k < N_WALLS; k++) {
+        if (!(s->joined & (1u << k)))
+            continue;
+        const dReal *f = s->feedback[k].f1;
+        double fn = f[0] * s->normal[k][0] + f[1] * s->normal[k][1] + f[2] * s->normal[k][2];
+        if (s->speculative[k]) {
+            if (fn <= 0.0)
+                continue;
+            /* bounce next step, if fast enough to resolve */
+            s->pending[k] = s->arrival[k] > s->bounce_min[k] ? s->arrival[k] : 0.0;
+        }
+        s->contact_bits |= 1u << k;
+        s->approach[k] = s->arrival[k];
+    }
+}
+
+static bool finite_state(const LevModel *m, const LevState *s, const dReal *X, const dReal *V)
+{
+    /* the centre may not leave the tube by more than a radius (contacts hold
+     * it within millimetres; only absurd forces push it through) */
+    const LevParams *p = &m->p;
+    if (X[1] < 0.0 || X[1] > p->tube_length || hypot(X[0], X[2]) > p->tube_radius)
+        return false;
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(X[k]) || !isfinite(V[k]) || fabs(X[k]) > 1e3 || fabs(V[k]) > 1e4)
+            return false;
+    return isfinite(s->x[0]) && isfinite(s->x[1]) && fabs(s->x[0]) < 1e6 && fabs(s->x[1]) < 1e7;
+}
+
+/* The blow-up message: time and state. Returns -1. */
+static int blowup(const LevModel *m, const LevState *s, double t, const dReal *X, const dReal *V,
+                  char *err, size_t err_size)
+{
+    snprintf(err, err_size,
+             "sim: numerical blow-up at t = %.6f s: i_a = %g A, omega = %g rad/s, "
+             "y = %g m, vy = %g m/s (check the scene's parameters and dt)",
+             t, s->x[0], s->x[1], X[1] - m->p.radius, V[1]);
+    return -1;
+}
+
+int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
+{
+    const LevParams *p = &m->p;
+    const double h = m->dt;
+    const double t = (double)s->n * h;
+
+    /* 2. motor over [t, t + h) at the held voltage: omega at t, t + h/2, t + h */
+    double xm[2], x1[2];
+    lev_motor_advance(&s->zoh, true, s->x, s->v, xm);
+    lev_motor_advance(&s->zoh, false, s->x, s->v, x1);
+    const double w0 = s->x[1], wm = xm[1], w1 = x1[1];
+
+    /* 3. forces. Thrust: the step average of C w^2 (Simpson; paper eq. 6). */
+    double thrust = p->C * (w0 * w0 + 4.0 * wm * wm + w1 * w1) / 6.0;
+    update_disturbance(m, s, t);
+    const dReal *V = dBodyGetLinearVel(s->body);
+    /* Drag -B |u| u at the mid-step velocity u, implicit midpoint rule:
+     *   u = W - (h / 2m) B |u| u,   W = V + (h/2) (f / m + g_vec)
+     * so u is parallel to W and |u| (1 + c |u|) = |W| with c = h B / (2 m):
+     *   |u| = 2 |W| / (1 + sqrt(1 + 4 c |W|))
+     * Second order, and stable for any B and dt. Contacts are not in W: at
+     * rest against a wall the drag vanishes anyway; on an impact step it is
+     * that of free flight, an error of one step's drag in the bounce speed
+     * (h B v^2 / m, 0.01 m/s at 0.93 m/s and dt = 1 ms), which vanishes with dt. */
+    double f[3] = {s->f_dist[0], thrust, s->f_dist[1]};         /* N, without drag */
+    double W[3] = {V[0] + 0.5 * h * f[0] / p->m, V[1] + 0.5 * h * (f[1] / p->m - p->g),
+                   V[2] + 0.5 * h * f[2] / p->m};
+    double wn = sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]);
+    double cdr = h * p->B / (2.0 * p->m);
+    double un = wn > 0.0 ? 2.0 * wn / (1.0 + sqrt(1.0 + 4.0 * cdr * wn)) : 0.0;
+    double scale = wn > 0.0 ? un / wn : 0.0;                   /* u = scale W */
+    double F[3];
+    for (int k = 0; k < 3; k++)
+        F[k] = f[k] - p->B * un * scale * W[k];
+    dBodyAddForce(s->body, F[0], F[1], F[2]);
+    const double speed0 = sqrt(V[0] * V[0] + V[1] * V[1] + V[2] * V[2]);
+    const double a_free[3] = {F[0] / p->m, F[1] / p->m - p->g, F[2] / p->m};
+
+    /* 4. contacts, step, joints emptied. The margin covers this step's travel:
+     * |V| h plus what the forces can add, doubled, plus 0.1 mm. */
+    double amag = sqrt(a_free[0] * a_free[0] + a_free[1] * a_free[1] + a_free[2] * a_free[2]);
+    double margin = 2.0 * h * (speed0 + h * amag) + 1e-4;
+    /* Absurd parameters (thrust or forces overflowing) must stop the run here:
+     * ODE aborts the process on a non-finite radius or force. */
+    if (!isfinite(margin) || !isfinite(F[0]) || !isfinite(F[1]) || !isfinite(F[2]) ||
+        !isfinite(x1[0]) || !isfinite(x1[1]))
+        return blowup(m, s, t, dBodyGetPosition(s->body), V, err, err_size);
+    dGeomSphereSetRadius(s->sphere, p->radius + margin);
+    s->joined = 0;
+    for (int k = 0; k < N_WALLS; k++) {
+        s->depth[k] = 0.0;
+        s->approach[k] = 0.0;
+        dContactGeom cg;
+        if (dCollide(s->sphere, s->walls[k], 1, &cg, (int)sizeof cg) == 1)
+            add_contact(m, s, k, &cg, margin, a_free);
+        else
+            s->pending[k] = 0.0;
+    }
+    const dReal *X0 = dBodyGetPosition(s->body);
+    double rho0 = hypot(X0[0], X0[2]);
+    double old_n[2] = {rho0 > 0.0 ? X0[0] / rho0 : 1.0, rho0 > 0.0 ? X0[2] / rho0 : 0.0};
+    dWorldStep(s->world, h);
+    dJointGroupEmpty(s->contacts);
+    settle_contacts(s);
+    if (project_onto_tube(m, s, old_n))
+        s->contact_bits |= LEV_CONTACT_WALL;
+
+    s->x[0] = x1[0];
+    s->x[1] = x1[1];
+    s->fan_angle = fmod(s->fan_angle + h * (w0 + 4.0 * wm + w1) / 6.0, 2.0 * M_PI);
+    if (s->fan_angle < 0.0)
+        s->fan_angle += 2.0 * M_PI;
+    s->n++;
+
+    const dReal *X = dBodyGetPosition(s->body);
+    V = dBodyGetLinearVel(s->body);
+    if (!finite_state(m, s, X, V))
+        return blowup(m, s, (double)s->n * h, X, V, err, err_size);
+    /* 5. voltage for the next step */
+    choose_voltage(m, s);
+    return 0;
+}
+
+void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
+{
+    const dReal *V = dBodyGetLinearVel(s->body);
+    const dReal *q = dBodyGetQuaternion(s->body);
+    memset(out, 0, sizeof *out);
+    out->t = (double)s->n * m->dt;
+    out->v = s->v;
+    out->v_cmd = s->v_cmd;
+    out->i_a = s->x[0];
+    out->omega = s->x[1];
+    out->y = reported_centre(m, s, out->pos);
+    for (int k = 0; k < 3; k++)
+        out->vel[k] = V[k];
+    for (int k = 0; k < 4; k++)
+        out->quat[k] = q[k];
+    out->vy = V[1];
+    out->fan_angle = s->fan_angle;
+    out->radial = hypot(out->pos[0], out->pos[2]);
+    out->contacts = s->contact_bits;
+    for (int k = 0; k < N_WALLS; k++) {
+        out->depth[k] = s->depth[k];
+        out->normal_speed[k] = s->approach[k];
+    }
+    out->sat_voltage = s->sat_voltage;
+    out->sat_current = s->sat_current;
+    out->setpoint = out->y_meas = out->u = NAN;
+    for (int k = 0; k < 4; k++)
+        out->xhat[k] = NAN;
+    if (s->ctrl)
+        levc_report(s->ctrl, out);
+}
+
+double lev_time(const LevState *s) { return (double)s->n * s->dt; }
+long lev_step_count(const LevState *s) { return s->n; }

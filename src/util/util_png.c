@@ -1,0 +1,72 @@
+/* PNG files through libpng's simplified API: atomic writes (temp file in the
+ * same folder, then rename) and a reader for imgdiff and the tests. */
+#include "levitator/render.h"
+#include "util/util_outfile.h"
+
+#include <errno.h>
+#include <png.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+int levr_png_write(const char *path, const uint8_t *rgba, int w, int h,
+                   char *err, size_t err_size)
+{
+    LevOutPath out;   /* atomic (outfile.h) */
+    if (lev_outpath_begin(&out, path, false, err, err_size) != 0)
+        return -1;
+    FILE *f = fopen(lev_outpath_file(&out), "wb");
+    if (!f) {
+        snprintf(err, err_size, "%s: cannot write: %s", path, strerror(errno));
+        lev_outpath_abort(&out);
+        return -1;
+    }
+    png_image img;
+    memset(&img, 0, sizeof img);
+    img.version = PNG_IMAGE_VERSION;
+    img.width = (png_uint_32)w;
+    img.height = (png_uint_32)h;
+    img.format = PNG_FORMAT_RGBA;
+    int ok = png_image_write_to_stdio(&img, f, 0, rgba, (png_int_32)w * 4, NULL);
+    if (fclose(f) != 0)
+        ok = 0;
+    if (!ok) {
+        snprintf(err, err_size, "%s: cannot write PNG: %s", path,
+                 img.message[0] ? img.message : "I/O error");
+        png_image_free(&img);
+        lev_outpath_abort(&out);
+        return -1;
+    }
+    return lev_outpath_commit(&out, err, err_size);
+}
+
+int levr_png_read(const char *path, uint8_t **rgba, int *w, int *h,
+                  char *err, size_t err_size)
+{
+    png_image img;
+    memset(&img, 0, sizeof img);
+    img.version = PNG_IMAGE_VERSION;
+    *rgba = NULL;
+    if (!png_image_begin_read_from_file(&img, path)) {
+        snprintf(err, err_size, "%s: cannot read PNG: %s", path, img.message);
+        return -1;
+    }
+    img.format = PNG_FORMAT_RGBA;
+    size_t n = PNG_IMAGE_SIZE(img);
+    uint8_t *buf = malloc(n);
+    if (!buf) {
+        png_image_free(&img);
+        snprintf(err, err_size, "%s: out of memory", path);
+        return -1;
+    }
+    if (!png_image_finish_read(&img, NULL, buf, 0, NULL)) {
+        snprintf(err, err_size, "%s: cannot decode PNG: %s", path, img.message);
+        free(buf);
+        return -1;
+    }
+    *rgba = buf;
+    *w = (int)img.width;
+    *h = (int)img.height;
+    return 0;
+}

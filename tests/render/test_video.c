@@ -1,0 +1,345 @@
+/* Video and recorder tests: encode a moving sphere, decode the MP4 with
+ * libavformat/libavcodec (frame count, size, duration, frames differ);
+ * bad settings fail with usage_error and create no file. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <sys/wait.h>
+#include <signal.h>
+
+#include "render_fixture.h"
+
+#include <dirent.h>
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static char tmpdir[256];
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/levr_video_XXXXXX");
+    return mkdtemp(tmpdir) ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+static int count_entries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    int n = 0;
+    for (struct dirent *e; d && (e = readdir(d));)
+        if (e->d_name[0] != '.')
+            n++;
+    if (d)
+        closedir(d);
+    return n;
+}
+
+/* Decode every frame: count, size, duration (s), and how many consecutive
+ * pairs differ in luma. */
+static void decode(const char *path, int *n, int *w, int *h, double *duration, int *n_differ)
+{
+    AVFormatContext *fc = NULL;
+    assert_int_equal(avformat_open_input(&fc, path, NULL, NULL), 0);
+    assert_true(avformat_find_stream_info(fc, NULL) >= 0);
+    int si = av_find_best_stream(fc, AVMEDIA_TYPE_VIDEO, -1, -1, NULL, 0);
+    assert_true(si >= 0);
+    AVStream *st = fc->streams[si];
+    assert_int_equal(st->codecpar->codec_id, AV_CODEC_ID_H264);
+    assert_int_equal(st->codecpar->format, AV_PIX_FMT_YUV420P);
+    const AVCodec *dec = avcodec_find_decoder(st->codecpar->codec_id);
+    AVCodecContext *cc = avcodec_alloc_context3(dec);
+    avcodec_parameters_to_context(cc, st->codecpar);
+    assert_int_equal(avcodec_open2(cc, dec, NULL), 0);
+    *duration = fc->duration / (double)AV_TIME_BASE;
+    AVPacket *pkt = av_packet_alloc();
+    AVFrame *fr = av_frame_alloc();
+    uint8_t *prev = NULL;
+    *n = 0;
+    *n_differ = 0;
+    for (int flushing = 0;;) {
+        if (!flushing) {
+            if (av_read_frame(fc, pkt) < 0) {
+                flushing = 1;
+                avcodec_send_packet(cc, NULL);
+            } else {
+                if (pkt->stream_index == si)
+                    avcodec_send_packet(cc, pkt);
+                av_packet_unref(pkt);
+            }
+        }
+        int rc;
+        while ((rc = avcodec_receive_frame(cc, fr)) == 0) {
+            *w = fr->width;
+            *h = fr->height;
+            size_t sz = (size_t)fr->width * (size_t)fr->height;
+            uint8_t *luma = malloc(sz);
+            for (int y = 0; y < fr->height; y++)
+                memcpy(luma + (size_t)y * (size_t)fr->width, fr->data[0] + (size_t)y * (size_t)fr->linesize[0], (size_t)fr->width);
+            if (prev && memcmp(prev, luma, sz) != 0)
+                (*n_differ)++;
+            free(prev);
+            prev = luma;
+            (*n)++;
+        }
+        if (flushing && rc == AVERROR_EOF)
+            break;
+    }
+    free(prev);
+    av_frame_free(&fr);
+    av_packet_free(&pkt);
+    avcodec_free_context(&cc);
+    avformat_close_input(&fc);
+}
+
+static void test_video_moving_sphere(void **state)
+{
+    (void)state;
+    char path[300];
+    snprintf(path, sizeof path, "%s/move.mp4", tmpdir);
+    LevRenderSpec spec = {.width = 320, .height = 240, .fps = 30, .msaa = 4, .camera = "split"};
+    char err[512] = "";
+    LevRenderer *r = levr_create(&spec, err, sizeof err);
+    assert_non_null(r);
+    LevrVideo *v = levr_video_open(path, 320, 240, 30, err, sizeof err);
+    assert_non_null(v);
+    static LevDrawFrame f;
+    for (int k = 0; k < 30; k++) {
+        fixture_frame(&f, 0.1 + 0.02 * k, 0, "split");
+        f.t = k / 30.0;
+        f.fan_angle = 0.3 * k;
+        assert_int_equal(levr_draw(r, &f), 0);
+        assert_int_equal(levr_video_push(v, levr_pixels(r, NULL, NULL), err, sizeof err), 0);
+    }
+    struct stat st;
+    assert_int_not_equal(stat(path, &st), 0);   /* not in place before close */
+    assert_int_equal(levr_video_close(v, err, sizeof err), 0);
+    levr_destroy(r);
+    assert_int_equal(count_entries(tmpdir), 1);   /* no temp file left */
+    int n, w = 0, h = 0, n_differ;
+    double dur;
+    decode(path, &n, &w, &h, &dur, &n_differ);
+    assert_int_equal(n, 30);
+    assert_int_equal(w, 320);
+    assert_int_equal(h, 240);
+    assert_true(fabs(dur - 1.0) < 0.05);   /* 30 frames at 30 fps */
+    assert_int_equal(n_differ, 29);
+    unlink(path);
+}
+
+static void expect_usage_error(const LevModel *m, const LevRecordOptions *o, const char *what)
+{
+    bool usage = false;
+    char err[512] = "";
+    LevRecorder *rec = levr_recorder_create(m, o, &usage, err, sizeof err);
+    print_message("%s -> %s\n", what, err);
+    assert_null(rec);
+    assert_true(usage);
+    assert_true(strlen(err) > 0);
+    assert_int_equal(count_entries(tmpdir), 0);   /* nothing created */
+}
+
+static void test_recorder_bad_settings(void **state)
+{
+    (void)state;
+    LevModel m;
+    lev_model_default(&m);
+    m.duration = 1.0;
+    char video[300], frames[300], snap[300], bad[300];
+    snprintf(video, sizeof video, "%s/v.mp4", tmpdir);
+    snprintf(frames, sizeof frames, "%s/frames", tmpdir);
+    snprintf(snap, sizeof snap, "%s/s.png", tmpdir);
+    snprintf(bad, sizeof bad, "%s/no/such/dir/v.mp4", tmpdir);
+    LevRecordOptions o = {.video_path = video, .quiet = true};
+
+    m.render.width = 321;
+    expect_usage_error(&m, &o, "odd width");
+    m.render.width = 320;
+    m.render.height = 240;
+    m.render.fps = 0;
+    expect_usage_error(&m, &o, "zero fps");
+    m.render.fps = 30;
+    o.video_path = bad;
+    expect_usage_error(&m, &o, "missing folder");
+    o.video_path = "/dev/null/v.mp4";   /* a file, not a folder (root may write anywhere) */
+    expect_usage_error(&m, &o, "unwritable path");
+    o.video_path = NULL;
+    o.frames_dir = bad;
+    expect_usage_error(&m, &o, "frames in a missing folder");
+    o.frames_dir = NULL;
+    double t = 2.0;
+    const char *paths[1] = {snap};
+    o.n_snapshots = 1;
+    o.snapshot_t = &t;
+    o.snapshot_path = paths;
+    expect_usage_error(&m, &o, "snapshot after the end");
+    t = 0.5;
+    snprintf(m.render.camera, sizeof m.render.camera, "fisheye");
+    expect_usage_error(&m, &o, "unknown camera");
+    (void)frames;
+}
+
+/* A hand-driven run at dt = 10 ms: the recorder writes one PNG per frame time
+ * k / fps in [0, duration] and the snapshot, and a video of as many frames. */
+static void test_recorder_run(void **state)
+{
+    (void)state;
+    LevModel m;
+    lev_model_default(&m);
+    m.duration = 0.5;
+    m.dt = 0.01;
+    m.render.width = 160;
+    m.render.height = 120;
+    m.render.fps = 20;
+    char video[300], frames[300], snap[300];
+    snprintf(video, sizeof video, "%s/run.mp4", tmpdir);
+    snprintf(frames, sizeof frames, "%s/frames", tmpdir);
+    snprintf(snap, sizeof snap, "%s/snap.png", tmpdir);
+    double t_snap = 0.25;
+    const char *paths[1] = {snap};
+    LevRecordOptions o = {.video_path = video, .frames_dir = frames, .n_snapshots = 1,
+                          .snapshot_t = &t_snap, .snapshot_path = paths, .quiet = true};
+    bool usage = true;
+    char err[512] = "";
+    LevRecorder *rec = levr_recorder_create(&m, &o, &usage, err, sizeof err);
+    assert_non_null(rec);
+    LevSample s;
+    memset(&s, 0, sizeof s);
+    s.quat[0] = 1;
+    s.setpoint = NAN;
+    for (int k = 0; k <= 50; k++) {
+        s.t = k * m.dt;
+        s.y = 0.3 * s.t;
+        s.pos[1] = s.y + m.p.radius;
+        assert_int_equal(levr_recorder_observe(rec, &s, err, sizeof err), 0);
+    }
+    assert_int_equal(levr_recorder_finish(rec, err, sizeof err), 0);
+    levr_recorder_destroy(rec);
+    assert_int_equal(count_entries(frames), 11);   /* t = 0, 0.05, ..., 0.5 */
+    char f10[400];
+    snprintf(f10, sizeof f10, "%s/frame_000010.png", frames);
+    uint8_t *px = NULL;
+    int w, h;
+    assert_int_equal(levr_png_read(f10, &px, &w, &h, err, sizeof err), 0);
+    assert_int_equal(w, 160);
+    assert_int_equal(h, 120);
+    free(px);
+    assert_int_equal(levr_png_read(snap, &px, &w, &h, err, sizeof err), 0);
+    free(px);
+    int n, vw = 0, vh = 0, n_differ;
+    double dur;
+    decode(video, &n, &vw, &vh, &dur, &n_differ);
+    assert_int_equal(n, 11);
+    assert_int_equal(vw, 160);
+    assert_int_equal(count_entries(tmpdir), 3);   /* run.mp4, frames/, snap.png: no temp files */
+}
+
+/* `levitator run --video` end to end: the CLI (next to this binary's
+ * folder: BUILD/levitator) writes an MP4 that decodes to duration * fps + 1
+ * frames of 640x480 and lasts that long; the sphere rises, so frames differ. */
+static char cli[600] = "build/levitator";
+
+static void test_cli_video(void **state)
+{
+    (void)state;
+    char video[300], cmd[1400];
+    snprintf(video, sizeof video, "%s/cli.mp4", tmpdir);
+    snprintf(cmd, sizeof cmd, "'%s' run scenes/default.yaml --quiet --set duration=2 --video '%s'",
+             cli, video);
+    assert_int_equal(system(cmd), 0);
+    int n, w = 0, h = 0, n_differ;
+    double dur;
+    decode(video, &n, &w, &h, &dur, &n_differ);
+    print_message("cli.mp4: %d frames %dx%d, %.3f s, %d consecutive pairs differ\n", n, w, h, dur, n_differ);
+    assert_int_equal(n, 2 * 30 + 1);
+    assert_int_equal(w, 640);
+    assert_int_equal(h, 480);
+    assert_true(fabs(dur - 61.0 / 30) < 0.04);
+    assert_true(n_differ >= 30);   /* the HUD clock alone changes every frame */
+    assert_int_equal(count_entries(tmpdir), 1);   /* no temp file left */
+}
+
+/* SIGTERM in the middle of a long video run (issue 6): exit 143, the MP4 so far
+ * finalized and decodable, the CSV flushed, no temporary file left. */
+static void test_cli_video_sigterm(void **state)
+{
+    (void)state;
+    char video[300], csv[300];
+    snprintf(video, sizeof video, "%s/long.mp4", tmpdir);
+    snprintf(csv, sizeof csv, "%s/long.csv", tmpdir);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        freopen("/dev/null", "w", stderr);
+        execl(cli, cli, "run", "scenes/default.yaml", "--set", "duration=600", "--set",
+              "render.width=320", "--set", "render.height=240", "--video", video, "--csv", csv,
+              (char *)NULL);
+        _exit(127);
+    }
+    sleep(2);
+    kill(pid, SIGTERM);
+    int status = 0;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 128 + SIGTERM);
+    int n, w = 0, h = 0, n_differ;
+    double dur;
+    decode(video, &n, &w, &h, &dur, &n_differ);
+    print_message("interrupted: %d frames %dx%d, %.3f s\n", n, w, h, dur);
+    assert_true(n >= 5);                     /* it was rendering for about two seconds */
+    assert_true(n < 600 * 30);
+    assert_int_equal(w, 320);
+    assert_true(fabs(dur - n / 30.0) < 0.1); /* a whole, playable file */
+    FILE *f = fopen(csv, "r");
+    assert_non_null(f);
+    int lines = 0, c, last = 0;
+    while ((c = fgetc(f)) != EOF) {
+        lines += c == '\n';
+        last = c;
+    }
+    fclose(f);
+    assert_true(lines > 100);
+    assert_int_equal(last, '\n');           /* whole rows */
+    assert_int_equal(count_entries(tmpdir), 2);   /* the video and the CSV, no temporaries */
+}
+
+int main(int argc, char **argv)
+{
+    /* BUILD/tests/render/test_video -> BUILD/levitator (tests/run.sh also sets LEV) */
+    const char *lev = getenv("LEV");
+    if (lev && *lev) {
+        snprintf(cli, sizeof cli, "%s", lev);
+    } else if (argc > 0) {
+        snprintf(cli, sizeof cli, "%s", argv[0]);
+        for (int up = 0; up < 3; up++) {
+            char *slash = strrchr(cli, '/');
+            if (!slash) {
+                cli[0] = 0;
+                break;
+            }
+            *slash = 0;
+        }
+        size_t n = strlen(cli);
+        snprintf(cli + n, sizeof cli - n, "%slevitator", n ? "/" : "");
+    }
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_cli_video, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_cli_video_sigterm, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_video_moving_sphere, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_recorder_bad_settings, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_recorder_run, setup, teardown),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
