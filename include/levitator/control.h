@@ -50,7 +50,7 @@
 #include <stdio.h>
 
 #include "levitator/model.h"
-#include "levitator/sim.h"
+#include "levitator/sample.h"
 
 typedef struct LevController LevController;   /* opaque, mutable */
 

@@ -146,6 +146,15 @@ void lev_model_default(LevModel *m);
 /* Free what a loaded model owns (lists, strings); the struct itself is the caller's. */
 void lev_model_free(LevModel *m);
 
+/* Steps of a run of m: the last sample is at the largest n dt <= duration
+ * (with 1e-9 relative slack for rounding), the one count every plant uses. */
+long lev_run_steps(const LevModel *m);
+
+/* A 32-bit, never zero seed for GSL's generators from the scene's 64-bit seed
+ * and a stream number (0: disturbance, 1: sensor noise), so that every seed
+ * gives its own run. */
+unsigned long lev_seed32(uint64_t seed, uint64_t stream);
+
 /* Hover equilibrium of the 1-D model: w* = sqrt(g m / C), i* = b w* / k,
  * v* = R i* + k w*. */
 typedef struct LevEquilibrium {

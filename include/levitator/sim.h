@@ -1,10 +1,15 @@
 /* levitator — the simulation: ODE world, motor, forces, contacts.  Prefix: lev_
  *
+ * The simulator knows nothing of who drives it: an open-loop input comes from
+ * the model (input.type constant, steps, pulse, ...), a closed loop from a
+ * controller handed in through LevSimController (the built-in PID and LQR,
+ * a C plugin, an external process: see src/run/run_control.c).
+ *
  * Usage:
- *     LevState *s = lev_state_create(&model, err, sizeof err);
+ *     LevState *s = lev_state_create(&model, err, sizeof err);   // + the model's controller
  *     LevSample smp;
  *     lev_sample(&model, s, &smp);                // t = 0
- *     while (lev_time(s) < model.duration - model.dt/2) {
+ *     for (long k = 0; k < lev_run_steps(&model); k++) {
  *         if (lev_step(&model, s, err, sizeof err) != 0) break;   // blow-up
  *         lev_sample(&model, s, &smp);
  *     }
@@ -13,61 +18,55 @@
 #ifndef LEVITATOR_SIM_H
 #define LEVITATOR_SIM_H
 
+#include <stddef.h>
+
 #include "levitator/model.h"
+#include "levitator/sample.h"
 
 typedef struct LevState LevState;   /* opaque, mutable, owns the ODE world */
 
-enum {
-    LEV_CONTACT_GRILLE = 1u << 0,
-    LEV_CONTACT_WALL   = 1u << 1,
-    LEV_CONTACT_CAP    = 1u << 2,
-};
+/* A controller as the simulator sees it (function pointers + context, like
+ * MuJoCo's mjcb_control).  The simulator calls `command` at the start of every
+ * physics step, `report` when it describes a sample, and `destroy` (if not
+ * NULL) from lev_state_destroy: the state owns ctx once it is created. */
+typedef struct LevSimController {
+    void *ctx;
+    /* The command (V, before saturation: the simulator clamps it) for the step
+     * that starts at t (s), from the true state truth = [i_a (A), omega (rad/s),
+     * y (m), vy (m/s)] (the controller's sensor model adds the rest) and the
+     * voltage applied over the step that just ended (V; 0 at t = 0).  Returns 0,
+     * or -1 with err filled: the run stops as a runtime failure. */
+    int (*command)(void *ctx, const LevModel *m, double t, const double truth[4],
+                   double v_prev, double *v_cmd, char *err, size_t err_size);
+    /* Fill the closed-loop fields of a sample (setpoint, y_meas, u, xhat). */
+    void (*report)(const void *ctx, LevSample *out);
+    void (*destroy)(void *ctx);
+} LevSimController;
 
-/* What an observer (CSV, events, renderer, summary) sees after each step.
- * Plain values: nothing here points into ODE. */
-typedef struct LevSample {
-    double t;            /* s */
-    double v;            /* V, applied over the step that starts at t (after saturation and current limit) */
-    double v_cmd;        /* V, commanded by the input or controller, before saturation */
-    double i_a;          /* A */
-    double omega;        /* rad/s */
-    double y;            /* m, lowest point above the grille */
-    double vy;           /* m/s */
-    double pos[3];       /* m, sphere centre in the world frame */
-    double vel[3];       /* m/s */
-    double quat[4];      /* sphere orientation (w, x, y, z) */
-    double fan_angle;    /* rad, integral of omega, wrapped to [0, 2 pi) */
-    double radial;       /* m, distance of the centre from the tube axis */
-    unsigned contacts;   /* LEV_CONTACT_* bits during the last step */
-    double depth[3];     /* m, penetration at grille, wall, cap in the last step (0 if none) */
-    double normal_speed[3]; /* m/s, approach speed toward grille, wall, cap at the start of the last step */
-    bool sat_voltage;    /* v_cmd was outside [0, v_max] */
-    bool sat_current;    /* the driver's current limit changed the voltage (lowered when driving, raised when braking) */
-    /* closed loop (NaN in open loop) */
-    double setpoint;     /* m */
-    double y_meas;       /* m, last sensor reading the controller used */
-    double u;            /* V, controller output before saturation (= v_cmd) */
-    double xhat[4];      /* observer estimate [i_a, omega, y, vy] (NaN if none) */
-} LevSample;
+/* Create the world at t = 0 from the model's initial state, driven by ctrl
+ * (NULL: the model's open-loop input).  The state takes ownership of ctrl's
+ * context, also when creation fails.  Returns NULL and fills err on failure
+ * (bad model for the simulator, or a controller that fails at t = 0).  The
+ * model must outlive the state. */
+LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *err,
+                         size_t err_size);
 
-/* Create the world at t = 0 from the model's initial state.  Returns NULL and
- * fills err on failure (bad model for the simulator).  The model must outlive
- * the state. */
+/* lev_sim_create with the controller the model's input names (none for the
+ * open-loop inputs; the built-in PID/LQR, a plugin or an external process for
+ * the closed-loop ones).  Defined in the run layer, which knows the
+ * controllers (src/run/run_control.c). */
 LevState *lev_state_create(const LevModel *m, char *err, size_t err_size);
 void lev_state_destroy(LevState *s);
 
 /* Advance one step of m->dt.  Returns 0, or -1 with err filled ("t = ...:
- * state ...") when the state is no longer finite or runs away. */
+ * state ...") when the state is no longer finite or runs away, or when the
+ * controller fails. */
 int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size);
 
 /* Describe the current state (after the last step, or t = 0). */
 void lev_sample(const LevModel *m, const LevState *s, LevSample *out);
 
 double lev_time(const LevState *s);   /* s */
-
-/* A 32-bit, never zero seed for GSL's generators from the scene's 64-bit seed
- * and a stream number (0: disturbance), so that every seed gives its own run. */
-unsigned long lev_seed32(uint64_t seed, uint64_t stream);
 long   lev_step_count(const LevState *s);
 
 #endif

@@ -226,7 +226,7 @@ static int observe_recorder(void *ctx, const LevSample *s, char *err, size_t n)
  * any output, to refuse a bad model first), so that one path can commit or
  * discard it all. */
 typedef struct RunOutputs {
-    LevState *state;     /* the 3-D simulation; NULL for the linear models */
+    LevPlant plant;      /* the 3-D model or a linear one */
     LevCsvWriter csv;
     bool csv_on;
     LevEventLog ev;
@@ -243,7 +243,7 @@ static void outputs_discard(RunOutputs *o)
         lev_events_abort(&o->ev);
     levr_recorder_destroy(o->rec);   /* removes its unfinished temporaries */
     levc_metrics_destroy(o->metrics);
-    lev_state_destroy(o->state);
+    lev_plant_destroy(&o->plant);
     memset(o, 0, sizeof *o);
 }
 
@@ -277,19 +277,9 @@ static int outputs_open(const LevModel *m, const RunArgs *a, RunOutputs *o)
     memset(o, 0, sizeof *o);
     /* What the simulator refuses (a controller that cannot be designed, a motor
      * that cannot be discretized) is a bad scene too: exit 2, nothing written. */
-    if (a->model != 0 && lev_input_is_closed_loop(&m->input)) {
-        fprintf(stderr, "levitator: %s: input.type: --model %s runs open-loop inputs only\n",
-                m->source, a->model == 1 ? "linear" : "paper-linear");
-        return LEV_EXIT_USAGE;
-    }
-    o->state = lev_state_create(m, err, sizeof err);
-    if (!o->state) {
+    if (lev_plant_create(m, (LevPlantKind)a->model, &o->plant, err, sizeof err) != 0) {
         fprintf(stderr, "levitator: %s\n", err);
         return LEV_EXIT_USAGE;
-    }
-    if (a->model != 0) {   /* the linear models run their own state: this was a check */
-        lev_state_destroy(o->state);
-        o->state = NULL;
     }
     if (lev_input_is_closed_loop(&m->input)) {
         o->metrics = levc_metrics_create(m, err, sizeof err);
@@ -359,10 +349,7 @@ int lev_cli_run(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
 
     LevRunResult res;
-    int run_rc = a.model == 0 ? lev_run_state(&m, out.state, obs, n_obs, &g_stop, &res, err,
-                                              sizeof err)
-                              : lev_run_linear(&m, a.model == 2, obs, n_obs, &g_stop, &res, err,
-                                               sizeof err);
+    int run_rc = lev_run_plant(&m, &out.plant, obs, n_obs, &g_stop, &res, err, sizeof err);
     if (run_rc != 0) {
         fprintf(stderr, "levitator: %s\n", err);
         outputs_discard(&out);

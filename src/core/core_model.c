@@ -78,3 +78,10 @@ LevEquilibrium lev_equilibrium(const LevParams *p)
     e.v = p->R * e.i_a + p->k * e.omega;  /* v = R i + k w */
     return e;
 }
+
+long lev_run_steps(const LevModel *m)
+{
+    /* the last sample is at the largest n dt <= duration (1e-9 relative slack
+     * for rounding: 10 s at 1 ms is 10000 steps, 0.5 s at 3 ms is 166) */
+    return (long)floor(m->duration / m->dt * (1.0 + 1e-9));
+}

@@ -1,4 +1,4 @@
-/* The run loop (see run.h). */
+/* The run loop (see run/run.h): one loop, one step count, for every plant. */
 #include "run/run.h"
 
 #include <math.h>
@@ -20,48 +20,105 @@ static int notify(const LevObserver *obs, int n_obs, const LevSample *s, char *e
     return 0;
 }
 
-long lev_run_steps(const LevModel *m)
-{
-    /* the last sample is at the largest n dt <= duration (1e-9 relative slack
-     * for rounding: 10 s at 1 ms is 10000 steps, 0.5 s at 3 ms is 166) */
-    return (long)floor(m->duration / m->dt * (1.0 + 1e-9));
-}
-
-int lev_run_state(const LevModel *m, LevState *s, const LevObserver *obs, int n_obs,
+int lev_run_plant(const LevModel *m, LevPlant *p, const LevObserver *obs, int n_obs,
                   volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size)
 {
     double t0 = lev_wall_seconds();
     res->interrupted = false;
     long n_steps = lev_run_steps(m);
     LevSample smp;
-    lev_sample(m, s, &smp);
+    p->sample(m, p->ctx, &smp);
     int rc = notify(obs, n_obs, &smp, err, err_size);
-    for (long k = lev_step_count(s); rc == 0 && k < n_steps; k++) {
+    for (long k = p->steps_done(p->ctx); rc == 0 && k < n_steps; k++) {
         if (stop_flag && *stop_flag) {
             res->interrupted = true;
             break;
         }
-        if (lev_step(m, s, err, err_size) != 0) {
+        if (p->step(m, p->ctx, err, err_size) != 0) {
             rc = -1;
             break;
         }
-        lev_sample(m, s, &smp);
+        p->sample(m, p->ctx, &smp);
         rc = notify(obs, n_obs, &smp, err, err_size);
     }
-    res->t_end = lev_time(s);
-    res->steps = lev_step_count(s);
+    res->steps = p->steps_done(p->ctx);
+    res->t_end = (double)res->steps * m->dt;
     res->wall_s = lev_wall_seconds() - t0;
+    return rc;
+}
+
+/* ---- the 3-D plant ----------------------------------------------------------- */
+
+static int ode_step(const LevModel *m, void *ctx, char *err, size_t n)
+{
+    return lev_step(m, ctx, err, n);
+}
+static void ode_sample(const LevModel *m, const void *ctx, LevSample *out)
+{
+    lev_sample(m, ctx, out);
+}
+static long ode_steps(const void *ctx) { return lev_step_count(ctx); }
+static void ode_destroy(void *ctx) { lev_state_destroy(ctx); }
+
+void lev_plant_from_state(LevState *s, LevPlant *out)
+{
+    *out = (LevPlant){s, ode_step, ode_sample, ode_steps, ode_destroy};
+}
+
+int lev_plant_create(const LevModel *m, LevPlantKind kind, LevPlant *out, char *err,
+                     size_t err_size)
+{
+    memset(out, 0, sizeof *out);
+    if (kind != LEV_PLANT_NONLINEAR)
+        return lev_plant_linear(m, kind == LEV_PLANT_PAPER_LINEAR, out, err, err_size);
+    LevState *s = lev_state_create(m, err, err_size);
+    if (!s)
+        return -1;
+    lev_plant_from_state(s, out);
+    return 0;
+}
+
+void lev_plant_destroy(LevPlant *p)
+{
+    if (p && p->destroy)
+        p->destroy(p->ctx);
+    if (p)
+        memset(p, 0, sizeof *p);
+}
+
+/* ---- shorthands ----------------------------------------------------------------- */
+
+static int run_kind(const LevModel *m, LevPlantKind kind, const LevObserver *obs, int n_obs,
+                    volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size)
+{
+    memset(res, 0, sizeof *res);
+    LevPlant p;
+    if (lev_plant_create(m, kind, &p, err, err_size) != 0)
+        return -1;
+    int rc = lev_run_plant(m, &p, obs, n_obs, stop_flag, res, err, err_size);
+    lev_plant_destroy(&p);
     return rc;
 }
 
 int lev_run(const LevModel *m, const LevObserver *obs, int n_obs, volatile int *stop_flag,
             LevRunResult *res, char *err, size_t err_size)
 {
-    memset(res, 0, sizeof *res);
-    LevState *s = lev_state_create(m, err, err_size);
-    if (!s)
-        return -1;
-    int rc = lev_run_state(m, s, obs, n_obs, stop_flag, res, err, err_size);
-    lev_state_destroy(s);
-    return rc;
+    return run_kind(m, LEV_PLANT_NONLINEAR, obs, n_obs, stop_flag, res, err, err_size);
+}
+
+int lev_run_linear(const LevModel *m, int paper, const LevObserver *obs, int n_obs,
+                   volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size)
+{
+    return run_kind(m, paper ? LEV_PLANT_PAPER_LINEAR : LEV_PLANT_LINEAR, obs, n_obs, stop_flag,
+                    res, err, err_size);
+}
+
+int lev_run_state(const LevModel *m, LevState *s, const LevObserver *obs, int n_obs,
+                  volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size)
+{
+    /* a borrowed state: a plant without destroy */
+    LevPlant p;
+    lev_plant_from_state(s, &p);
+    p.destroy = NULL;
+    return lev_run_plant(m, &p, obs, n_obs, stop_flag, res, err, err_size);
 }

@@ -1,6 +1,11 @@
-/* The fixed-step run loop with observers (CSV, events, recorder, ...).
- * Observers see the sample at t = 0 and after every step; they are not part of
- * the physics. */
+/* levitator — the run layer: one fixed-step loop over a plant, with observers
+ * (CSV, events, metrics, recorder, summary).  Observers see the sample at
+ * t = 0 and after every step; they are not part of the physics.
+ *
+ * A plant is whatever advances the levitator by one dt and describes its
+ * state as a LevSample: the 3-D ODE model (levitator/sim.h), the correct
+ * linearization at hover, or the paper's linear model (levitator/analysis.h).
+ * Every plant runs the same number of steps, lev_run_steps(m). */
 #ifndef LEV_RUN_H
 #define LEV_RUN_H
 
@@ -19,28 +24,58 @@ typedef struct LevRunResult {
     bool   interrupted;    /* stopped by *stop_flag */
 } LevRunResult;
 
-/* Run the model for m->duration. `stop_flag`, if not NULL, is polled every step
- * (for signal handlers). Returns 0, or -1 with err filled (blow-up or an
- * observer failure); *res is filled in every case. */
+typedef enum LevPlantKind {
+    LEV_PLANT_NONLINEAR = 0,   /* the 3-D ODE model */
+    LEV_PLANT_LINEAR,          /* the correct Jacobian at hover */
+    LEV_PLANT_PAPER_LINEAR,    /* the paper's eq. 28 variant */
+} LevPlantKind;
+
+typedef struct LevPlant {
+    void *ctx;
+    /* Advance one step of m->dt: 0, or -1 with err (blow-up, controller failure). */
+    int  (*step)(const LevModel *m, void *ctx, char *err, size_t err_size);
+    void (*sample)(const LevModel *m, const void *ctx, LevSample *out);
+    long (*steps_done)(const void *ctx);
+    void (*destroy)(void *ctx);
+} LevPlant;
+
+/* The plant of kind for m (with the model's controller for the nonlinear
+ * one).  Returns 0, or -1 with err: what the plant refuses (a controller that
+ * cannot be designed, a motor that cannot be discretized, a closed loop on a
+ * linear model) is a bad scene.  lev_plant_destroy frees it. */
+int  lev_plant_create(const LevModel *m, LevPlantKind kind, LevPlant *out, char *err,
+                      size_t err_size);
+/* A nonlinear plant around a state the caller created; the plant owns it. */
+void lev_plant_from_state(LevState *s, LevPlant *out);
+void lev_plant_destroy(LevPlant *p);
+
+/* Run the plant from its current step to lev_run_steps(m).  `stop_flag`, if
+ * not NULL, is polled every step (for signal handlers).  Returns 0, or -1
+ * with err filled (blow-up or an observer failure); *res is filled in every
+ * case. */
+int lev_run_plant(const LevModel *m, LevPlant *p, const LevObserver *obs, int n_obs,
+                  volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size);
+
+/* Shorthands: a run of the 3-D model from a fresh state (lev_run), from a
+ * state the caller owns (lev_run_state), and of a linear model (paper != 0:
+ * the paper's eq. 28 variant, else the correct Jacobian; open-loop inputs
+ * only, y stopped inelastically at the grille and the cap). */
 int lev_run(const LevModel *m, const LevObserver *obs, int n_obs, volatile int *stop_flag,
             LevRunResult *res, char *err, size_t err_size);
-
-/* The same loop for the linearized models (paper != 0: the paper's eq. 28 variant,
- * else the correct Jacobian at hover; see levitator/analysis.h for the mapping to
- * absolute values).  Open-loop inputs only; y is stopped at the grille and the cap
- * (inelastic), the sphere stays on the axis.  Same return convention as lev_run. */
+int lev_run_state(const LevModel *m, LevState *s, const LevObserver *obs, int n_obs,
+                  volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size);
 int lev_run_linear(const LevModel *m, int paper, const LevObserver *obs, int n_obs,
                    volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size);
 
-/* The same loop on a state the caller created (and still owns), from its
- * current step: a caller that must know the model runs before it opens any
- * output creates the state first. */
-int lev_run_state(const LevModel *m, LevState *s, const LevObserver *obs, int n_obs,
-                  volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size);
+/* The controller the model's input names, behind the simulator's interface:
+ * out->command == NULL for the open-loop inputs.  0, or -1 with err (a
+ * design that fails).  The caller hands *out to lev_sim_create, which takes
+ * ownership. */
+int lev_controller_for(const LevModel *m, LevSimController *out, char *err, size_t err_size);
+
+/* The linear plants (src/run/run_linear.c). */
+int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, size_t err_size);
 
 double lev_wall_seconds(void);
-
-/* Steps of a run of m: the last sample is at the largest n dt <= duration. */
-long lev_run_steps(const LevModel *m);
 
 #endif

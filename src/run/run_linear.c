@@ -1,6 +1,7 @@
-/* The run loop for the linearized models (`levitator run --model linear|paper-linear`):
- * the same input, saturation, sampling and observers as lev_run, with the
- * state advanced exactly by the zero-order-hold discretisation (leva_zoh). */
+/* The linear plants (`levitator run --model linear|paper-linear`): the same
+ * input, saturation and sample as the 3-D plant, with the state advanced
+ * exactly by the zero-order-hold discretisation (leva_linsim_*), run by the
+ * one loop of run.c. */
 #include "run/run.h"
 #include "core/core_input.h"
 #include "core/core_motor.h"
@@ -8,6 +9,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 typedef struct LinRun {
@@ -59,67 +61,59 @@ static void sample(const LevModel *m, const LinRun *r, LevSample *out)
         out->xhat[k] = NAN;
 }
 
-int lev_run_linear(const LevModel *m, int paper, const LevObserver *obs, int n_obs,
-                   volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size)
+static int linear_step(const LevModel *m, void *ctx, char *err, size_t err_size)
 {
-    double t0 = lev_wall_seconds();
-    res->t_end = 0.0;
-    res->steps = 0;
-    res->interrupted = false;
-    res->wall_s = 0.0;
+    LinRun *r = ctx;
+    double w0 = r->ls.x_op[1] + r->ls.x[1];
+    leva_linsim_step(&r->ls, r->v, m->p.g);
+    r->n++;
+    double x[4];
+    leva_linsim_state(&r->ls, x);
+    for (int i = 0; i < 4; i++)
+        if (!isfinite(x[i]) || fabs(x[i]) > 1e9) {
+            snprintf(err, err_size,
+                     "sim: linear model blew up at t = %.6f s: i_a = %g A, omega = %g rad/s, "
+                     "y = %g m, vy = %g m/s", (double)r->n * m->dt, x[0], x[1], x[2], x[3]);
+            return -1;
+        }
+    r->contacts = (x[2] <= r->ls.y_min ? LEV_CONTACT_GRILLE : 0u) |
+                  (x[2] >= r->ls.y_max ? LEV_CONTACT_CAP : 0u);
+    r->fan_angle = fmod(r->fan_angle + 0.5 * (w0 + x[1]) * m->dt, 2.0 * M_PI);
+    if (r->fan_angle < 0.0)
+        r->fan_angle += 2.0 * M_PI;
+    choose_voltage(m, r);
+    return 0;
+}
+
+static void linear_sample(const LevModel *m, const void *ctx, LevSample *out)
+{
+    sample(m, ctx, out);
+}
+
+static long linear_steps(const void *ctx) { return ((const LinRun *)ctx)->n; }
+
+int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, size_t err_size)
+{
+    memset(out, 0, sizeof *out);
     if (lev_input_is_closed_loop(&m->input)) {
         snprintf(err, err_size, "%s: input.type: the linear models run open-loop inputs only",
                  m->source);
         return -1;
     }
-    static LinRun r;    /* one run at a time; keeps the loop free of allocation */
-    memset(&r, 0, sizeof r);
-    if (lev_motor_zoh(&m->p, m->dt, &r.zoh) != 0) {
+    LinRun *r = calloc(1, sizeof *r);
+    if (!r) {
+        snprintf(err, err_size, "sim: out of memory");
+        return -1;
+    }
+    if (lev_motor_zoh(&m->p, m->dt, &r->zoh) != 0) {
         snprintf(err, err_size, "%s: motor: cannot discretize the motor at dt = %g s", m->source,
                  m->dt);
+        free(r);
         return -1;
     }
     const double x0[4] = {m->init.i_a, m->init.omega, m->init.y, m->init.vy};
-    leva_linsim_init(&r.ls, &m->p, paper ? LEVA_PAPER : LEVA_CORRECT, m->dt, x0, true);
-    choose_voltage(m, &r);
-    long n_steps = lround(m->duration / m->dt);
-    LevSample smp;
-    sample(m, &r, &smp);
-    int rc = 0;
-    for (int k = 0; k < n_obs && rc == 0; k++)
-        rc = obs[k].observe(obs[k].ctx, &smp, err, err_size);
-    for (long k = 0; rc == 0 && k < n_steps; k++) {
-        if (stop_flag && *stop_flag) {
-            res->interrupted = true;
-            break;
-        }
-        double w0 = r.ls.x_op[1] + r.ls.x[1];
-        leva_linsim_step(&r.ls, r.v, m->p.g);
-        r.n++;
-        double x[4];
-        leva_linsim_state(&r.ls, x);
-        for (int i = 0; i < 4; i++)
-            if (!isfinite(x[i]) || fabs(x[i]) > 1e9) {
-                snprintf(err, err_size,
-                         "sim: linear model blew up at t = %.6f s: i_a = %g A, omega = %g rad/s, "
-                         "y = %g m, vy = %g m/s", (double)r.n * m->dt, x[0], x[1], x[2], x[3]);
-                rc = -1;
-                break;
-            }
-        if (rc != 0)
-            break;
-        r.contacts = (x[2] <= r.ls.y_min ? LEV_CONTACT_GRILLE : 0u) |
-                     (x[2] >= r.ls.y_max ? LEV_CONTACT_CAP : 0u);
-        r.fan_angle = fmod(r.fan_angle + 0.5 * (w0 + x[1]) * m->dt, 2.0 * M_PI);
-        if (r.fan_angle < 0.0)
-            r.fan_angle += 2.0 * M_PI;
-        choose_voltage(m, &r);
-        sample(m, &r, &smp);
-        for (int j = 0; j < n_obs && rc == 0; j++)
-            rc = obs[j].observe(obs[j].ctx, &smp, err, err_size);
-    }
-    res->t_end = (double)r.n * m->dt;
-    res->steps = r.n;
-    res->wall_s = lev_wall_seconds() - t0;
-    return rc;
+    leva_linsim_init(&r->ls, &m->p, paper ? LEVA_PAPER : LEVA_CORRECT, m->dt, x0, true);
+    choose_voltage(m, r);
+    *out = (LevPlant){r, linear_step, linear_sample, linear_steps, free};
+    return 0;
 }

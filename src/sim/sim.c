@@ -1,7 +1,7 @@
 /* The levitator in ODE: one dynamic sphere in a tube (grille, wall, cap), the
  * DC motor advanced exactly, fan thrust and drag applied as forces each step.
  *
- * Time stepping (each step of h = dt, SPEC section 2):
+ * Time stepping (each step of h = dt; docs/design.md, "Time stepping"):
  *   1. the voltage for [t, t + h) was fixed at the end of the previous step
  *      (input at t, saturated to [0, v_max], current limit) -- s->v;
  *   2. the motor is advanced exactly: omega at t, t + h/2 and t + h;
@@ -18,7 +18,6 @@
  * (step 3). ODE's X runs half a step ahead along the velocity; it is what the
  * contacts see (the offset h/2 |V| vanishes at rest and as dt -> 0). */
 #include "levitator/sim.h"
-#include "levitator/control.h"
 
 #include "core/core_input.h"
 #include "core/core_motor.h"
@@ -34,7 +33,8 @@
 
 enum { WALL_GRILLE = 0, WALL_TUBE = 1, WALL_CAP = 2, N_WALLS = 3 };
 
-/* Contact softness (PLATFORM.md: resting penetration ~1e-4 mm for a 2 g sphere). */
+/* Contact softness (measured: resting penetration ~1e-4 mm for a 2 g sphere;
+ * docs/design.md, "Platform facts"). */
 #define CONTACT_SOFT_ERP  0.5
 #define CONTACT_SOFT_CFM  1e-4
 /* Impacts (a speculative arrival, a bounce) use a hard contact, so that the
@@ -72,8 +72,8 @@ struct LevState {
     gsl_rng *rng;
     double f_dist[2];      /* N, (x, z) */
     double next_redraw;    /* s */
-    /* the y of the centre is reported at X - h/2 V (see the header comment) */
-    LevController *ctrl;   /* closed loop (input.type pid, state_feedback), else NULL */
+    /* closed loop: the controller (ctx owned by the state), else ctrl.command == NULL */
+    LevSimController ctrl;
 };
 
 /* The reported centre (m) and height y (m): ODE's position taken half a step
@@ -96,18 +96,6 @@ static double reported_centre(const LevModel *m, const LevState *s, double c[3])
     return c[1] - m->p.radius;
 }
 
-unsigned long lev_seed32(uint64_t seed, uint64_t stream)
-{
-    /* splitmix64 (Steele, Lea, Flood 2014) of seed and stream, folded to 32
-     * bits: GSL's mt19937 keeps 32 bits of its seed and maps 0 to 4357 */
-    uint64_t z = seed + 0x9e3779b97f4a7c15ull * (stream + 1);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    unsigned long s32 = (unsigned long)((z ^ (z >> 32)) & 0xffffffffu);
-    return s32 ? s32 : 1;
-}
-
 static void ode_init_once(void)
 {
     static bool done = false;
@@ -124,17 +112,19 @@ static double sat(double v, double lo, double hi, bool *hit)
     return v < lo ? lo : v > hi ? hi : v;
 }
 
-/* Fix the voltage for the step that starts now (SPEC section 2, first item). */
-static void choose_voltage(const LevModel *m, LevState *s)
+/* Fix the voltage for the step that starts now (docs/design.md, "Time
+ * stepping", first item).  Returns 0, or -1 when the controller fails. */
+static int choose_voltage(const LevModel *m, LevState *s, char *err, size_t err_size)
 {
     double t = (double)s->n * m->dt;
-    if (s->ctrl) {
+    if (s->ctrl.command) {
         /* the controller sees the true state (its sensor model adds the rest)
          * and the voltage applied over the step that just ended */
         double c[3];
         double y = reported_centre(m, s, c);
         double truth[4] = {s->x[0], s->x[1], y, dBodyGetLinearVel(s->body)[1]};
-        s->v_cmd = levc_command(s->ctrl, m, t, truth, s->v);
+        if (s->ctrl.command(s->ctrl.ctx, m, t, truth, s->v, &s->v_cmd, err, err_size) != 0)
+            return -1;
     } else {
         /* Evaluate breakpoints a hair after t so that n*dt rounding never delays a
          * step that is due at this very time (signals are right-continuous). */
@@ -142,29 +132,34 @@ static void choose_voltage(const LevModel *m, LevState *s)
     }
     double v = sat(s->v_cmd, 0.0, m->p.v_max, &s->sat_voltage);
     s->v = lev_motor_current_limit(&s->zoh, m->p.i_max, s->x, v, &s->sat_current);
+    return 0;
 }
 
-LevState *lev_state_create(const LevModel *m, char *err, size_t err_size)
+static void controller_destroy(LevSimController *c)
 {
+    if (c->destroy)
+        c->destroy(c->ctx);
+    memset(c, 0, sizeof *c);
+}
+
+LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *err,
+                         size_t err_size)
+{
+    LevSimController c = ctrl ? *ctrl : (LevSimController){0};
     LevState *s = calloc(1, sizeof *s);
     if (!s) {
         snprintf(err, err_size, "sim: out of memory");
+        controller_destroy(&c);
         return NULL;
     }
-    if (lev_input_is_closed_loop(&m->input)) {
-        s->ctrl = levc_create(m, err, err_size);
-        if (!s->ctrl) {
-            free(s);
-            return NULL;
-        }
-    }
+    s->ctrl = c;
     if (lev_motor_zoh(&m->p, m->dt, &s->zoh) != 0) {
         snprintf(err, err_size,
                  "%s: motor: these parameters cannot be advanced exactly at dt = %g s "
                  "(the discrete motor misses its DC gain k / (R b + k^2); electrical time "
                  "constant L/R = %g s, mechanical J/b = %g s): check motor.inductance, "
                  "motor.k, motor.inertia", m->source, m->dt, m->p.L / m->p.R, m->p.J / m->p.b);
-        levc_destroy(s->ctrl);
+        controller_destroy(&s->ctrl);
         free(s);
         return NULL;
     }
@@ -212,7 +207,10 @@ LevState *lev_state_create(const LevModel *m, char *err, size_t err_size)
     s->rng = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(s->rng, lev_seed32(m->seed, 0));
     s->next_redraw = 0.0;
-    choose_voltage(m, s);
+    if (choose_voltage(m, s, err, err_size) != 0) {
+        lev_state_destroy(s);
+        return NULL;
+    }
     return s;
 }
 
@@ -226,7 +224,7 @@ void lev_state_destroy(LevState *s)
     dGeomDestroy(s->sphere);
     dWorldDestroy(s->world); /* destroys the body */
     gsl_rng_free(s->rng);
-    levc_destroy(s->ctrl);
+    controller_destroy(&s->ctrl);
     free(s);
 }
 
@@ -464,8 +462,7 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
     if (!finite_state(m, s, X, V))
         return blowup(m, s, (double)s->n * h, X, V, err, err_size);
     /* 5. voltage for the next step */
-    choose_voltage(m, s);
-    return 0;
+    return choose_voltage(m, s, err, err_size);
 }
 
 void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
@@ -496,8 +493,8 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
     out->setpoint = out->y_meas = out->u = NAN;
     for (int k = 0; k < 4; k++)
         out->xhat[k] = NAN;
-    if (s->ctrl)
-        levc_report(s->ctrl, out);
+    if (s->ctrl.report)
+        s->ctrl.report(s->ctrl.ctx, out);
 }
 
 double lev_time(const LevState *s) { return (double)s->n * s->dt; }
