@@ -1,0 +1,208 @@
+/* Scene loading, after every key: cross-checks between keys, `hover`, and
+ * the samples of input.type csv (see scene_internal.h). */
+#include "scene/scene_internal.h"
+
+#include "util/util_csvread.h"
+
+#include <errno.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- after every key: cross-checks, hover, CSV --------------------------- */
+
+size_t levs_row(const char *name)
+{
+    int i = levs_find_row(name);
+    return i < 0 ? 0 : (size_t)i;   /* every name here is in the table (tests load each) */
+}
+
+/* Which key a cross-check names: the last one set among `names` (NULL-ended),
+ * or the first if none was set. */
+static size_t pick(const Ctx *c, const char *const *names)
+{
+    size_t best = levs_row(names[0]);
+    for (int i = 0; names[i]; i++) {
+        size_t r = levs_row(names[i]);
+        if (c->src[r].seq > c->src[best].seq)
+            best = r;
+    }
+    return best;
+}
+#define PICK(...) pick(c, (const char *const[]){ __VA_ARGS__, NULL })
+
+static const char *type_name(LevInputType t)
+{
+    static const char *const names[] = { "constant", "steps", "pulse", "pulse_train", "ramp",
+                                         "sine", "csv", "pid", "state_feedback" };
+    return (unsigned)t < sizeof names / sizeof names[0] ? names[t] : "?";
+}
+
+/* A cross-check message about element k of input.setpoints: the line of that
+ * pair when it came from the file. */
+static int setpoint_fail(Ctx *c, int k, const char *fmt, ...)
+{
+    char body[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(body, sizeof body, fmt, ap);
+    va_end(ap);
+    size_t ri = levs_row("input.setpoints");
+    const RowSrc *s = &c->src[ri];
+    if (s->src == SRC_FILE && s->elem_line)
+        return levs_report(c, c->name, s->elem_line[k], levs_rows[ri].name, "%s", body);
+    return levs_xfail(c, ri, "%s", body);
+}
+
+int levs_cross_checks(Ctx *c)
+{
+    const LevModel *m = c->m;
+    const LevParams *p = &m->p;
+    if (!(p->radius < p->tube_radius))
+        return levs_xfail(c, PICK("sphere.radius", "tube.inner_radius"),
+                     "needs sphere.radius < tube.inner_radius (got %g >= %g)", p->radius, p->tube_radius);
+    if (!(p->tube_length > 2 * p->radius))
+        return levs_xfail(c, PICK("tube.length", "sphere.radius"),
+                     "needs tube.length > 2 sphere.radius (got %g <= 2 x %g)", p->tube_length, p->radius);
+    double top = p->tube_length - 2 * p->radius;   /* m, highest lowest-point: sphere at the cap */
+    if (!(m->init.y >= 0 && m->init.y <= top))
+        return levs_xfail(c, PICK("initial.y", "tube.length", "sphere.radius"),
+                     "needs initial.y in [0, tube.length - 2 sphere.radius] = [0, %g] (got %g)", top,
+                     m->init.y);
+    double room = p->tube_radius - p->radius;      /* m, lateral play of the centre */
+    double off = hypot(m->init.x, m->init.z);
+    if (!(off <= room))
+        return levs_xfail(c, PICK("initial.x", "initial.z", "tube.inner_radius", "sphere.radius"),
+                     "needs hypot(initial.x, initial.z) <= tube.inner_radius - sphere.radius = %g (got %g)",
+                     room, off);
+    if (!(m->dt <= m->duration))
+        return levs_xfail(c, PICK("dt", "duration"), "needs dt <= duration (got %g > %g)", m->dt, m->duration);
+    if (!(m->input.sample_period >= m->dt))
+        return levs_xfail(c, PICK("input.sample_period", "dt"), "needs input.sample_period >= dt (got %g < %g)",
+                     m->input.sample_period, m->dt);
+    if (!(m->sensor.range_min < m->sensor.range_max))
+        return levs_xfail(c, PICK("sensor.range_min", "sensor.range_max"),
+                     "needs sensor.range_min < sensor.range_max (got %g >= %g)", m->sensor.range_min,
+                     m->sensor.range_max);
+    const LevInputSpec *in = &m->input;
+    const char *tn = type_name(in->type);
+    switch (in->type) {
+    case LEV_INPUT_STEPS:
+        if (in->n_steps < 1)
+            return levs_xfail(c, PICK("input.type", "input.steps"),
+                         "input.type %s needs a non-empty input.steps list of [t, V] pairs", tn);
+        break;
+    case LEV_INPUT_PULSE:
+        if (!(in->width > 0))
+            return levs_xfail(c, PICK("input.type", "input.width"), "input.type %s needs input.width > 0 (got %g)",
+                         tn, in->width);
+        break;
+    case LEV_INPUT_PULSE_TRAIN:
+        if (in->n_train < 1)
+            return levs_xfail(c, PICK("input.type", "input.train"),
+                         "input.type %s needs a non-empty input.train list of [duration, V] pairs", tn);
+        break;
+    case LEV_INPUT_CSV:
+        if (!in->file)
+            return levs_xfail(c, PICK("input.type", "input.file"), "input.type %s needs input.file", tn);
+        break;
+    case LEV_INPUT_PID:
+    case LEV_INPUT_STATE_FEEDBACK:
+        if (in->n_setpoints < 1)
+            return levs_xfail(c, PICK("input.type", "input.setpoints"),
+                         "input.type %s needs a non-empty input.setpoints list of [t, height] pairs", tn);
+        /* every height reachable: the sphere's lowest point travels from the grille
+         * (0) to the cap (tube.length - 2 sphere.radius); levc_create checks it
+         * again, without a line */
+        for (int k = 0; k < in->n_setpoints; k++) {
+            double h = in->setpoints[k].value;
+            if (!(h >= 0.0 && h <= top + 1e-12))   /* the tolerance of levc_create */
+                return setpoint_fail(c, k, "height %g m is outside the tube's travel [0, %g] m", h, top);
+        }
+        break;
+    default:
+        break;
+    }
+    return 0;
+}
+
+int levs_resolve_hover(Ctx *c)
+{
+    LevModel *m = c->m;
+    LevInputSpec *in = &m->input;
+    struct { bool flag; double *dst; const char *key; int what; } hv[] = {
+        {m->init.omega_hover, &m->init.omega, "initial.omega", 0},
+        {m->init.i_a_hover, &m->init.i_a, "initial.i_a", 1},
+        {in->volts_hover, &in->volts, "input.volts", 2},
+        {in->base_hover, &in->base, "input.base", 2},
+        {in->level_hover, &in->level, "input.level", 2},
+        {in->from_hover, &in->from, "input.from", 2},
+        {in->to_hover, &in->to, "input.to", 2},
+        {in->offset_hover, &in->offset, "input.offset", 2},
+    };
+    int n = (int)(sizeof hv / sizeof hv[0]);
+    LevEquilibrium e = lev_equilibrium(&m->p);  /* w* = sqrt(g m / C), i* = b w* / k, v* */
+    for (int k = 0; k < n; k++) {
+        if (!hv[k].flag)
+            continue;
+        if (!(m->p.C > 0))
+            return levs_xfail(c, levs_row(hv[k].key), "hover needs fan.thrust_coeff > 0 (got %g)", m->p.C);
+        *hv[k].dst = hv[k].what == 0 ? e.omega : hv[k].what == 1 ? e.i_a : e.v;
+    }
+    return 0;
+}
+
+/* The samples of input.type csv (lev_csvread_opt): optional header, rows
+ * "t,v" (more columns are ignored), '#' comments and blank lines skipped,
+ * lines of at most LEVS_MAX_CSV_LINE characters; here: times >= 0 and
+ * non-decreasing, at least one row. */
+int levs_load_csv(Ctx *c)
+{
+    LevInputSpec *in = &c->m->input;
+    const char *path = in->file;
+    const char *key = "input.file";
+    static const char *const cols[2] = { "t", "v" };
+    const LevCsvOptions opt = { .header_optional = true, .names = cols, .n_names = 2,
+                                .ignore_extra = true, .max_line = LEVS_MAX_CSV_LINE };
+    LevCsvTable t;
+    LevCsvError e;
+    if (lev_csvread_opt(path, &opt, &t, &e) != 0) {
+        if (e.sys_errno)
+            return levs_xfail(c, levs_row(key), "cannot read '%s': %s", path, strerror(e.sys_errno));
+        return levs_report(c, path, e.line, key, "%s", e.what);
+    }
+    if (t.n_rows == 0) {
+        lev_csvread_free(&t);
+        return levs_report(c, path, 0, key, "no samples (rows 't,v')");
+    }
+    LevPair *s = malloc((size_t)t.n_rows * sizeof *s);
+    if (!s) {
+        lev_csvread_free(&t);
+        return levs_report(c, path, 0, key, "out of memory");
+    }
+    for (int i = 0; i < t.n_rows; i++) {
+        const double tv = t.data[2 * i], vv = t.data[2 * i + 1];
+        int rc = 0;
+        if (!(tv >= 0))
+            rc = levs_report(c, path, t.line[i], key, "time must be >= 0 (got %g)", tv);
+        else if (i > 0 && tv < s[i - 1].t)
+            rc = levs_report(c, path, t.line[i], key, "times must be non-decreasing (got %g after %g)", tv,
+                        s[i - 1].t);
+        if (rc < 0) {
+            free(s);
+            lev_csvread_free(&t);
+            return -1;
+        }
+        s[i].t = tv;
+        s[i].value = vv;
+    }
+    free(in->samples);
+    in->samples = s;
+    in->n_samples = t.n_rows;
+    lev_csvread_free(&t);
+    return 0;
+}

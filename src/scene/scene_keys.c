@@ -1,0 +1,187 @@
+/* The key table: the single source of truth for every scene key (its kind,
+ * destination in LevModel, range, flags), and levs_keys_print. */
+#include "scene/scene_internal.h"
+
+#include "util/util_csvread.h"
+
+#include <errno.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void set_input_type(LevModel *m, int i, const char *s)
+{
+    (void)s;
+    m->input.type = (LevInputType)i;       /* choices listed in enum order */
+}
+static void set_anti_windup(LevModel *m, int i, const char *s)
+{
+    (void)s;
+    m->input.anti_windup = (LevAntiWindup)i; /* clamp, back_calculation, off: enum order */
+}
+static void set_interp(LevModel *m, int i, const char *s)
+{
+    (void)s;
+    m->input.linear = (i == 1);
+}
+static void set_camera(LevModel *m, int i, const char *s)
+{
+    (void)i;
+    snprintf(m->render.camera, sizeof m->render.camera, "%s", s);
+}
+
+#define OFF(f) offsetof(LevModel, f)
+#define GT0 0.0, INFINITY, F_GT_MIN
+#define GE0 0.0, INFINITY, 0u
+/* NUM(key, field, lo, hi, flags); GT0 / GE0 stand for the last three */
+#define NUM(...) NUM_(__VA_ARGS__)
+#define NUM_(k, f, lo_, hi_, fl_) { .name = k, .kind = K_NUM, .off = OFF(f), .lo = lo_, .hi = hi_, .flags = fl_ }
+#define NUMA(k, f)            { .name = k, .kind = K_NUM, .off = OFF(f), .lo = -INFINITY, .hi = INFINITY }
+#define HOVER(k, f, flag)     { .name = k, .kind = K_NUM, .off = OFF(f), .off2 = OFF(flag), \
+                                .lo = -INFINITY, .hi = INFINITY, .flags = F_HOVER }
+#define INT(k, f, lo_, hi_, ch) { .name = k, .kind = K_INT, .off = OFF(f), .lo = lo_, .hi = hi_, .choices = ch }
+#define BOOL(k, f)            { .name = k, .kind = K_BOOL, .off = OFF(f) }
+#define CHOICE(k, ch, fn, fl_) { .name = k, .kind = K_CHOICE, .choices = ch, .set_choice = fn, .flags = fl_ }
+#define PAIRS(k, f, n, show, fl_) { .name = k, .kind = K_PAIRS, .off = OFF(f), .off2 = OFF(n), \
+                                    .lo = -INFINITY, .hi = INFINITY, .choices = show, .flags = fl_ }
+
+const KeyRow levs_rows[] = {
+    { .name = "preset", .kind = K_PRESET, .choices = "paper" },
+    NUM("duration", duration, 0.0, 1e6, F_GT_MIN),
+    NUM("dt", dt, 1e-5, 1e-2, 0u),
+    { .name = "seed", .kind = K_U64, .off = OFF(seed) },
+
+    NUM("motor.resistance", p.R, GT0),
+    NUM("motor.inductance", p.L, GT0),
+    NUM("motor.k", p.k, GT0),
+    NUM("motor.inertia", p.J, GT0),
+    NUM("motor.viscous_friction", p.b, GE0),
+    NUM("motor.v_max", p.v_max, 0.0, 1000.0, F_GT_MIN),
+    NUM("motor.i_max", p.i_max, GE0),                     /* 0 = no limit */
+    NUM("fan.thrust_coeff", p.C, GE0),
+    /* Bounds far outside any levitator: ODE's mass and inertia (2/5 m r^2) and
+     * the forces m g stay normal numbers, and ODE never sees an overflow. */
+    NUM("sphere.mass", p.m, 1e-9, 1e3, 0u),                /* kg */
+    NUM("sphere.radius", p.radius, 1e-6, 10.0, 0u),        /* m */
+    NUM("sphere.drag_coeff", p.B, GE0),
+    NUM("sphere.restitution", p.restitution, 0.0, 1.0, 0u),
+    NUM("sphere.friction", p.friction, GE0),
+    NUM("tube.length", p.tube_length, 0.0, 1e4, F_GT_MIN), /* m */
+    NUM("tube.inner_radius", p.tube_radius, 0.0, 100.0, F_GT_MIN), /* m */
+    NUM("gravity", p.g, 0.0, 1000.0, 0u),
+
+    NUMA("initial.y", init.y),
+    NUMA("initial.vy", init.vy),
+    NUMA("initial.x", init.x),
+    NUMA("initial.z", init.z),
+    NUMA("initial.vx", init.vx),                           /* m/s, horizontal velocity */
+    NUMA("initial.vz", init.vz),
+    HOVER("initial.omega", init.omega, init.omega_hover),
+    HOVER("initial.i_a", init.i_a, init.i_a_hover),
+
+    CHOICE("input.type", "constant|steps|pulse|pulse_train|ramp|sine|csv|pid|state_feedback",
+           set_input_type, 0u),
+    HOVER("input.volts", input.volts, input.volts_hover),
+    PAIRS("input.steps", input.steps, input.n_steps, "[t, V]", F_T_STRICT),
+    HOVER("input.base", input.base, input.base_hover),
+    HOVER("input.level", input.level, input.level_hover),
+    NUM("input.start", input.start, GE0),
+    NUM("input.width", input.width, GE0),
+    PAIRS("input.train", input.train, input.n_train, "[duration, V]", F_T_POSITIVE),
+    BOOL("input.repeat", input.repeat),
+    HOVER("input.from", input.from, input.from_hover),
+    HOVER("input.to", input.to, input.to_hover),
+    NUM("input.duration", input.duration, GE0),
+    HOVER("input.offset", input.offset, input.offset_hover),
+    NUMA("input.amplitude", input.amplitude),
+    NUM("input.frequency", input.frequency, GE0),          /* Hz */
+    NUMA("input.phase", input.phase),                      /* rad */
+    { .name = "input.file", .kind = K_PATH, .off = OFF(input.file) },
+    CHOICE("input.interp", "hold|linear", set_interp, 0u),
+
+    NUMA("input.kp", input.kp),
+    NUMA("input.ki", input.ki),
+    NUMA("input.kd", input.kd),
+    NUM("input.d_filter", input.d_filter, GE0),
+    NUM("input.sample_period", input.sample_period, GT0),
+    CHOICE("input.anti_windup", "clamp|back_calculation|off", set_anti_windup, F_BOOL_ALIAS),
+    NUM("input.tracking_time", input.tracking_time, GT0),
+    PAIRS("input.setpoints", input.setpoints, input.n_setpoints, "[t, height]", F_T_NONDECR),
+    BOOL("input.setpoint_ramp", input.setpoint_ramp),
+    { .name = "input.q", .kind = K_NUMLIST, .off = OFF(input.q), .off2 = OFF(input.n_q),
+      .lo = 0.0, .hi = INFINITY, .nmin = 4, .nmax = 5 },
+    NUM("input.r", input.r, GT0),
+    NUM("input.observer_speed", input.observer_speed, GT0),
+
+    NUM("sensor.period", sensor.period, GE0),
+    NUM("sensor.noise_std", sensor.noise_std, GE0),
+    NUM("sensor.quantization", sensor.quantization, GE0),
+    NUM("sensor.delay", sensor.delay, GE0),
+    NUMA("sensor.range_min", sensor.range_min),
+    NUMA("sensor.range_max", sensor.range_max),
+    BOOL("sensor.tachometer", sensor.tachometer),
+    NUM("sensor.tach_noise_std", sensor.tach_noise_std, GE0),
+
+    NUM("disturbance.force_std", dist_force_std, GE0),
+    NUM("disturbance.interval", dist_interval, GT0),
+    NUM("output.csv_period", csv_period, GE0),
+
+    INT("render.width", render.width, 16.0, 8192.0, NULL),
+    INT("render.height", render.height, 16.0, 8192.0, NULL),
+    NUM("render.fps", render.fps, 0.0, 1000.0, F_GT_MIN),
+    INT("render.msaa", render.msaa, 0.0, 4.0, "0|1|2|4"),
+    CHOICE("render.camera", "split|track|wide", set_camera, 0u),
+};
+const size_t levs_n_rows = sizeof levs_rows / sizeof levs_rows[0];
+_Static_assert(sizeof levs_rows / sizeof levs_rows[0] <= LEVS_MAX_ROWS, "LEVS_MAX_ROWS too small");
+
+
+void levs_keys_print(FILE *f)
+{
+    for (size_t i = 0; i < levs_n_rows; i++) {
+        const KeyRow *r = &levs_rows[i];
+        char what[200], cl[200];
+        switch (r->kind) {
+        case K_PRESET:
+            snprintf(what, sizeof what, "%s (applied first)", levs_choice_list(r->choices, cl, sizeof cl));
+            break;
+        case K_NUM:
+        case K_INT: {
+            char rb[120];
+            const char *range = levs_range_text(r, -INFINITY, rb, sizeof rb);  /* -inf is outside every range but ANY */
+            const char *type = r->kind == K_INT ? "integer" : "number";
+            if (r->kind == K_INT && r->choices)
+                snprintf(what, sizeof what, "integer: %s", levs_choice_list(r->choices, cl, sizeof cl));
+            else
+                snprintf(what, sizeof what, "%s%s%s%s", type, (r->flags & F_HOVER) ? " or hover" : "",
+                         range ? ", " : "", range ? range + strlen("must be ") : "");
+            break;
+        }
+        case K_U64:
+            snprintf(what, sizeof what, "integer >= 0");
+            break;
+        case K_BOOL:
+            snprintf(what, sizeof what, "true or false");
+            break;
+        case K_CHOICE:
+            snprintf(what, sizeof what, "%s%s", levs_choice_list(r->choices, cl, sizeof cl),
+                     (r->flags & F_BOOL_ALIAS) ? " (true, false alias the first, last)" : "");
+            break;
+        case K_PATH:
+            snprintf(what, sizeof what, "file name, relative to the scene's folder");
+            break;
+        case K_PAIRS:
+            snprintf(what, sizeof what, "list of %s pairs", r->choices);
+            break;
+        case K_NUMLIST:
+            snprintf(what, sizeof what, "list of %d %s %d numbers >= %g", r->nmin,
+                     r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
+            break;
+        }
+        fprintf(f, "%-24s %s\n", r->name, what);
+    }
+}
