@@ -134,8 +134,9 @@ void leva_verdict(const LevaTransfer *tf, char *buf, size_t size);
 /* ---- exact discretisation and linear simulation -------------------------- */
 
 /* Zero-order-hold discretisation over dt (s): x[k+1] = Phi x[k] + Gam u[k], from
- * the exponential of the augmented matrix [[A B], [0 0]] dt (GSL). */
-void leva_zoh(const LevLinear *lin, double dt, double Phi[4][4], double Gam[4][2]);
+ * the exponential of the augmented matrix [[A B], [0 0]] dt (GSL).  Returns 0,
+ * or -1 when the exponential fails or is not finite. */
+int leva_zoh(const LevLinear *lin, double dt, double Phi[4][4], double Gam[4][2]);
 
 /* A linear simulation in absolute values (see the mapping at the top). */
 typedef struct LevaLinSim {
@@ -152,8 +153,8 @@ typedef struct LevaLinSim {
 
 /* x_abs: initial absolute state [i_a, omega, y, vy].  clamp: keep y inside
  * [0, tube_length - 2 radius] like the tube does (linear models fall through
- * the grille otherwise). */
-void leva_linsim_init(LevaLinSim *s, const LevParams *p, LevaVariant variant, double dt,
+ * the grille otherwise).  Returns 0, or -1 when leva_zoh fails. */
+int leva_linsim_init(LevaLinSim *s, const LevParams *p, LevaVariant variant, double dt,
                       const double x_abs[4], bool clamp);
 /* Advance dt with v (V) and gravity g (m/s^2) held over the step. */
 void leva_linsim_step(LevaLinSim *s, double v, double g);

@@ -2,6 +2,7 @@
  * margins, Bode and root-locus data, exact zero-order-hold discretisation.
  * Linear algebra, roots and the matrix exponential come from GSL. */
 #include "levitator/analysis.h"
+#include "core/core_zoh.h"
 
 #include <assert.h>
 #include <float.h>
@@ -543,41 +544,25 @@ void leva_verdict(const LevaTransfer *tf, char *buf, size_t size)
 
 /* ---- zero-order hold -------------------------------------------------------- */
 
-void leva_zoh(const LevLinear *lin, double dt, double Phi[4][4], double Gam[4][2])
+int leva_zoh(const LevLinear *lin, double dt, double Phi[4][4], double Gam[4][2])
 {
-    /* exp([[A B], [0 0]] dt) = [[Phi Gam], [0 I]] */
-    gsl_matrix *M = gsl_matrix_calloc(N + 2, N + 2), *E = gsl_matrix_alloc(N + 2, N + 2);
-    assert(M && E);
-    for (int i = 0; i < N; i++) {
-        for (int j = 0; j < N; j++)
-            gsl_matrix_set(M, (size_t)i, (size_t)j, lin->A[i][j] * dt);
-        for (int u = 0; u < 2; u++)
-            gsl_matrix_set(M, (size_t)i, (size_t)(N + u), lin->B[i][u] * dt);
-    }
-    gsl_linalg_exponential_ss(M, E, GSL_PREC_DOUBLE);
-    for (int i = 0; i < N; i++) {
-        for (int j = 0; j < N; j++)
-            Phi[i][j] = gsl_matrix_get(E, (size_t)i, (size_t)j);
-        for (int u = 0; u < 2; u++)
-            Gam[i][u] = gsl_matrix_get(E, (size_t)i, (size_t)(N + u));
-    }
-    gsl_matrix_free(M);
-    gsl_matrix_free(E);
+    return lev_zoh(N, 2, &lin->A[0][0], &lin->B[0][0], dt, &Phi[0][0], &Gam[0][0]);
 }
 
-void leva_linsim_init(LevaLinSim *s, const LevParams *p, LevaVariant variant, double dt,
+int leva_linsim_init(LevaLinSim *s, const LevParams *p, LevaVariant variant, double dt,
                       const double x_abs[4], bool clamp)
 {
     memset(s, 0, sizeof *s);
     leva_linearize(p, variant, &s->lin);
     s->dt = dt;
-    leva_zoh(&s->lin, dt, s->Phi, s->Gam);
+    int rc = leva_zoh(&s->lin, dt, s->Phi, s->Gam);
     leva_operating_point(&s->lin, s->x_op, s->u_op);
     for (int i = 0; i < N; i++)
         s->x[i] = x_abs[i] - s->x_op[i];
     s->clamp = clamp;
     s->y_min = 0.0;
     s->y_max = p->tube_length - 2.0 * p->radius;
+    return rc;
 }
 
 void leva_linsim_step(LevaLinSim *s, double v, double g)

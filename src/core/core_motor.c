@@ -1,32 +1,16 @@
 /* Exact zero-order-hold discretization of the DC motor (see motor.h). */
 #include "core/core_motor.h"
+#include "core/core_zoh.h"
 
 #include <math.h>
 
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_linalg.h>
-#include <gsl/gsl_matrix.h>
 
-/* e^{M h} of the augmented 3x3 matrix M = [[A, b], [0, 0]] holds Phi and Gam:
- *   e^{M h} = [[Phi, Gam], [0, 1]]. */
+/* Phi, Gam of the motor over h (core_zoh.h). */
 static int zoh(const LevParams *p, double h, double Phi[2][2], double Gam[2])
 {
-    double m[9] = {
-        -p->R / p->L * h, -p->k / p->L * h, 1.0 / p->L * h,
-         p->k / p->J * h, -p->b / p->J * h, 0.0,
-         0.0,              0.0,             0.0,
-    };
-    double e[9];
-    gsl_matrix_view M = gsl_matrix_view_array(m, 3, 3);
-    gsl_matrix_view E = gsl_matrix_view_array(e, 3, 3);
-    gsl_error_handler_t *old = gsl_set_error_handler_off();
-    int rc = gsl_linalg_exponential_ss(&M.matrix, &E.matrix, GSL_PREC_DOUBLE);
-    gsl_set_error_handler(old);
-    if (rc != GSL_SUCCESS)
-        return -1;
-    Phi[0][0] = e[0]; Phi[0][1] = e[1]; Gam[0] = e[2];
-    Phi[1][0] = e[3]; Phi[1][1] = e[4]; Gam[1] = e[5];
-    return 0;
+    const double A[4] = {-p->R / p->L, -p->k / p->L, p->k / p->J, -p->b / p->J};
+    const double B[2] = {1.0 / p->L, 0.0};
+    return lev_zoh(2, 1, A, B, h, &Phi[0][0], Gam);
 }
 
 /* The steady state the discrete motor holds, (I - Phi)^-1 Gam per volt, must be

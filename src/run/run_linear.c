@@ -112,7 +112,12 @@ int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, siz
         return -1;
     }
     const double x0[4] = {m->init.i_a, m->init.omega, m->init.y, m->init.vy};
-    leva_linsim_init(&r->ls, &m->p, paper ? LEVA_PAPER : LEVA_CORRECT, m->dt, x0, true);
+    if (leva_linsim_init(&r->ls, &m->p, paper ? LEVA_PAPER : LEVA_CORRECT, m->dt, x0, true) != 0) {
+        snprintf(err, err_size, "%s: cannot discretize the %s linear model at dt = %g s",
+                 m->source, paper ? "paper's" : "correct", m->dt);
+        free(r);
+        return -1;
+    }
     choose_voltage(m, r);
     *out = (LevPlant){r, linear_step, linear_sample, linear_steps, free};
     return 0;

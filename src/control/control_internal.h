@@ -1,0 +1,17 @@
+/* levitator — closed-loop control, shared by the files of src/control/ (not
+ * public).
+ *   control_design.c   the state-feedback design: ZOH, DARE, observer poles, Kalman
+ *   control.c          the controller at run time: sensor, setpoints, PID, LQR
+ *   control_metrics.c  step-response metrics */
+#ifndef LEV_CONTROL_INTERNAL_H
+#define LEV_CONTROL_INTERNAL_H
+
+#include "levitator/control.h"
+
+#include <stddef.h>
+
+/* printf into err (if not NULL and err_size > 0). */
+void levc_set_err(char *err, size_t err_size, const char *fmt, ...);
+double levc_clamp(double x, double lo, double hi);
+
+#endif
