@@ -112,6 +112,23 @@ typedef struct LevRenderSpec {
     char camera[32];                    /* "split" (default), "track", "wide" */
 } LevRenderSpec;
 
+#define LEV_RENDER_MIN_PX 16            /* render.width, render.height */
+#define LEV_RENDER_MAX_PX 8192
+#define LEV_RENDER_MAX_FPS 1000.0
+
+/* The one check of render settings (the scene's key table enforces the same
+ * ranges; this serves callers that fill a LevRenderSpec themselves): size
+ * within LEV_RENDER_MIN_PX..MAX_PX, msaa 0, 1, 2 or 4, a known camera; with
+ * `moving` (video or frames) fps in (0, LEV_RENDER_MAX_FPS]; with `video` an
+ * even width and height (H.264).  Returns 0, or -1 with
+ * "render.KEY: what is wrong" in err. */
+int lev_render_spec_check(const LevRenderSpec *rs, bool moving, bool video, char *err,
+                          size_t err_size);
+
+/* The GL backends a run may ask for (--gl): "osmesa", "egl", "auto". */
+bool lev_gl_backend_valid(const char *name);
+#define LEV_GL_BACKENDS "osmesa, egl or auto"
+
 typedef struct LevInitial {
     double y, vy;                       /* m (lowest point above grille), m/s */
     double x, z;                        /* m, horizontal offset of the centre from the axis */

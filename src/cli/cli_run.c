@@ -135,7 +135,7 @@ static int parse_args(int argc, char **argv, RunArgs *a)
             }
             k++;
         } else if (!strcmp(o, "--gl")) {
-            if (strcmp(val, "osmesa") && strcmp(val, "egl") && strcmp(val, "auto")) {
+            if (!lev_gl_backend_valid(val)) {
                 fprintf(stderr, "levitator: run: --gl: '%s' is not one of osmesa, egl, auto\n", val);
                 return LEV_EXIT_USAGE;
             }

@@ -85,3 +85,39 @@ long lev_run_steps(const LevModel *m)
      * for rounding: 10 s at 1 ms is 10000 steps, 0.5 s at 3 ms is 166) */
     return (long)floor(m->duration / m->dt * (1.0 + 1e-9));
 }
+
+int lev_render_spec_check(const LevRenderSpec *rs, bool moving, bool video, char *err,
+                          size_t err_size)
+{
+    if (rs->width < LEV_RENDER_MIN_PX || rs->height < LEV_RENDER_MIN_PX ||
+        rs->width > LEV_RENDER_MAX_PX || rs->height > LEV_RENDER_MAX_PX) {
+        snprintf(err, err_size, "render.width/height: %dx%d is outside %d..%d px", rs->width,
+                 rs->height, LEV_RENDER_MIN_PX, LEV_RENDER_MAX_PX);
+        return -1;
+    }
+    if (rs->msaa != 0 && rs->msaa != 1 && rs->msaa != 2 && rs->msaa != 4) {
+        snprintf(err, err_size, "render.msaa: %d is not 0, 1, 2 or 4", rs->msaa);
+        return -1;
+    }
+    const char *c = rs->camera;
+    if (c[0] && strcmp(c, "split") && strcmp(c, "track") && strcmp(c, "wide")) {
+        snprintf(err, err_size, "render.camera: '%s' is not split, track or wide", c);
+        return -1;
+    }
+    if (moving && !(rs->fps > 0 && rs->fps <= LEV_RENDER_MAX_FPS)) {
+        snprintf(err, err_size, "render.fps: %g must be in (0, %g]", rs->fps, LEV_RENDER_MAX_FPS);
+        return -1;
+    }
+    if (video && (rs->width % 2 || rs->height % 2)) {
+        snprintf(err, err_size,
+                 "render.width/height: H.264 video needs an even render.width and "
+                 "render.height, not %dx%d", rs->width, rs->height);
+        return -1;
+    }
+    return 0;
+}
+
+bool lev_gl_backend_valid(const char *name)
+{
+    return name && (!strcmp(name, "osmesa") || !strcmp(name, "egl") || !strcmp(name, "auto"));
+}

@@ -503,14 +503,8 @@ const char *levr_gl_backend(const LevRenderer *r)
 
 LevRenderer *levr_create_gl(const LevRenderSpec *spec, const char *gl, char *err, size_t err_size)
 {
-    if (spec->width < 16 || spec->height < 16 || spec->width > 8192 || spec->height > 8192) {
-        snprintf(err, err_size, "render: size %dx%d is outside 16..8192", spec->width, spec->height);
+    if (lev_render_spec_check(spec, false, false, err, err_size) != 0)
         return NULL;
-    }
-    if (spec->msaa != 0 && spec->msaa != 1 && spec->msaa != 2 && spec->msaa != 4) {
-        snprintf(err, err_size, "render: msaa %d is not 0, 1, 2 or 4", spec->msaa);
-        return NULL;
-    }
     LevRenderer *r = calloc(1, sizeof *r);
     if (!r) {
         snprintf(err, err_size, "render: out of memory");

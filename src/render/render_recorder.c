@@ -26,11 +26,6 @@ struct LevRecorder {
     int last_pct;
 };
 
-static int is_camera(const char *c)
-{
-    return !c[0] || !strcmp(c, "split") || !strcmp(c, "track") || !strcmp(c, "wide");
-}
-
 /* The folder of path is writable ("." when path has no slash). */
 static int folder_writable(const char *path, char *dir, size_t n)
 {
@@ -69,27 +64,13 @@ LevRecorder *levr_recorder_create(const LevModel *m, const LevRecordOptions *o,
         *usage_error = true;
         return NULL;
     }
-    if (rs->width < 16 || rs->height < 16 || rs->width > 8192 || rs->height > 8192) {
-        snprintf(err, err_size, "render.width/height: %dx%d is outside 16..8192 px", rs->width, rs->height);
+    if (o->gl && !lev_gl_backend_valid(o->gl))
+        return usage_fail(usage_error, err, err_size, "--gl: '%s' is not " LEV_GL_BACKENDS, o->gl);
+    if (lev_render_spec_check(rs, moving, o->video_path != NULL, err, err_size) != 0) {
         *usage_error = true;
         return NULL;
     }
-    if (o->gl && strcmp(o->gl, "auto") && strcmp(o->gl, "osmesa") && strcmp(o->gl, "egl"))
-        return usage_fail(usage_error, err, err_size, "--gl: '%s' is not osmesa, egl or auto", o->gl);
-    if (rs->msaa != 0 && rs->msaa != 1 && rs->msaa != 2 && rs->msaa != 4)
-        return usage_fail(usage_error, err, err_size, "render.msaa: %d is not 0, 1, 2 or 4", rs->msaa);
-    if (!is_camera(rs->camera))
-        return usage_fail(usage_error, err, err_size, "render.camera: '%s' is not split, track or wide",
-                          rs->camera);
-    if (moving && !(rs->fps > 0 && rs->fps <= 1000))
-        return usage_fail(usage_error, err, err_size, "render.fps: %g must be in (0, 1000]", rs->fps);
     if (o->video_path) {
-        if (rs->width % 2 || rs->height % 2) {
-            snprintf(err, err_size, "%s: H.264 video needs an even render.width and render.height, not %dx%d",
-                     o->video_path, rs->width, rs->height);
-            *usage_error = true;
-            return NULL;
-        }
         if (!folder_writable(o->video_path, dir, sizeof dir))
             return usage_fail(usage_error, err, err_size, "%s: folder is missing or not writable", o->video_path);
     }

@@ -130,9 +130,9 @@ const KeyRow levs_rows[] = {
     NUM("disturbance.interval", dist_interval, GT0),
     NUM("output.csv_period", csv_period, GE0),
 
-    INT("render.width", render.width, 16.0, 8192.0, NULL),
-    INT("render.height", render.height, 16.0, 8192.0, NULL),
-    NUM("render.fps", render.fps, 0.0, 1000.0, F_GT_MIN),
+    INT("render.width", render.width, LEV_RENDER_MIN_PX, LEV_RENDER_MAX_PX, NULL),
+    INT("render.height", render.height, LEV_RENDER_MIN_PX, LEV_RENDER_MAX_PX, NULL),
+    NUM("render.fps", render.fps, 0.0, LEV_RENDER_MAX_FPS, F_GT_MIN),
     INT("render.msaa", render.msaa, 0.0, 4.0, "0|1|2|4"),
     CHOICE("render.camera", "split|track|wide", set_camera, 0u),
 };
