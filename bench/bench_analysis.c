@@ -39,7 +39,7 @@ static int cmp_double(const void *a, const void *b)
 
 static int analyze_one(const LevParams *p, LevaVariant v, Work *wk)
 {
-    LevLinear lin;
+    LevaLinear lin;
     LevaTransfer tf, tf_g;
     LevaComplex poles[4], zeros[4];
     LevaRanks rk;

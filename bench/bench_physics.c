@@ -32,7 +32,7 @@ static double timed(const LevModel *m, int reps, const char *csv_path, long *ste
         LevObserver obs = {&w, observe_csv};
         int n_obs = 0;
         if (csv_path) {
-            if (lev_csv_begin(&w, m, csv_path, err, sizeof err) != 0) {
+            if (lev_csv_create(&w, m, csv_path, err, sizeof err) != 0) {
                 fprintf(stderr, "bench: %s\n", err);
                 exit(1);
             }
@@ -44,7 +44,7 @@ static double timed(const LevModel *m, int reps, const char *csv_path, long *ste
             fprintf(stderr, "bench: %s\n", err);
             exit(1);
         }
-        if (csv_path && lev_csv_end(&w, err, sizeof err) != 0) {
+        if (csv_path && lev_csv_finish(&w, err, sizeof err) != 0) {
             fprintf(stderr, "bench: %s\n", err);
             exit(1);
         }

@@ -30,7 +30,7 @@ static int cmp(const void *a, const void *b)
 
 /* A sphere sweeping 0 .. 0.94 m (both tube ends in the close-up) with a
  * plausible HUD. */
-static void frame_at(const LevModel *m, LevDrawHistory *h, LevDrawFrame *f, double t)
+static void frame_at(const LevModel *m, LevrHistory *h, LevrFrame *f, double t)
 {
     LevSample s;
     memset(&s, 0, sizeof s);
@@ -42,9 +42,9 @@ static void frame_at(const LevModel *m, LevDrawHistory *h, LevDrawFrame *f, doub
     s.quat[0] = 1;
     s.fan_angle = fmod(s.omega * t, 2 * M_PI);
     s.setpoint = NAN;
-    lev_draw_history_push(h, t, s.y, s.v);
-    lev_draw_frame_fill(m, &s, f);
-    lev_draw_history_fill(h, f);
+    levr_history_push(h, t, s.y, s.v);
+    levr_frame_fill(m, &s, f);
+    levr_history_fill(h, f);
 }
 
 /* Frames/s of one 200-frame run (after a warm-up frame: shader compile). */
@@ -53,14 +53,14 @@ static double fps_run(void)
     LevModel m;
     lev_model_default(&m);   /* 640x480, 30 fps, 4x MSAA, split */
     char err[512];
-    static LevDrawFrame f;
-    static LevDrawHistory h;
-    LevRenderer *r = levr_create(&m.render, err, sizeof err);
+    static LevrFrame f;
+    static LevrHistory h;
+    LevrRenderer *r = levr_create(&m.render, err, sizeof err);
     if (!r) {
         fprintf(stderr, "bench_render: %s\n", err);
         exit(1);
     }
-    lev_draw_history_init(&h, 5);
+    levr_history_init(&h, 5);
     frame_at(&m, &h, &f, 0);
     levr_draw(r, &f);
     double t0 = now();

@@ -10,7 +10,7 @@
 
 /* The paper preset's geometry, the sphere's lowest point at height y (m),
  * centred unless x != 0, with a plausible HUD and a short history. */
-static inline void fixture_frame(LevDrawFrame *f, double y, double x, const char *camera)
+static inline void fixture_frame(LevrFrame *f, double y, double x, const char *camera)
 {
     LevModel m;
     lev_model_default(&m);
@@ -25,15 +25,15 @@ static inline void fixture_frame(LevDrawFrame *f, double y, double x, const char
     s.quat[0] = 1;
     s.fan_angle = 0.7;
     s.setpoint = NAN;
-    lev_draw_frame_fill(&m, &s, f);
+    levr_frame_fill(&m, &s, f);
     snprintf(f->camera, sizeof f->camera, "%s", camera);
-    static LevDrawHistory h;
-    lev_draw_history_init(&h, 5.0);
+    static LevrHistory h;
+    levr_history_init(&h, 5.0);
     for (int k = 0; k <= 250; k++) {
         double t = 0.01 * k;
-        lev_draw_history_push(&h, t, y * t / 2.5, 3.0 + 0.5 * sin(3 * t));
+        levr_history_push(&h, t, y * t / 2.5, 3.0 + 0.5 * sin(3 * t));
     }
-    lev_draw_history_fill(&h, f);
+    levr_history_fill(&h, f);
 }
 
 #endif

@@ -72,7 +72,7 @@ static inline int white_blob(const uint8_t *px, int w, int h, double cx, double 
 
 /* The sphere of frame f (just drawn by r, pixels px) sits where its centre
  * projects through the camera of `view`. */
-static inline void assert_sphere_at(LevRenderer *r, const LevDrawFrame *f, int view,
+static inline void assert_sphere_at(LevrRenderer *r, const LevrFrame *f, int view,
                                     const uint8_t *px, int w, int h)
 {
     double c[3] = {f->sphere_pos[0], f->sphere_pos[1], f->sphere_pos[2]};

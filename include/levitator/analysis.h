@@ -23,7 +23,7 @@ typedef enum LevaVariant {
     LEVA_PAPER          /* paper eq. 28: vy' = 0.0346 w - 11.2295 vy - 24.34 (constant carried by the g input) */
 } LevaVariant;
 
-typedef struct LevLinear {
+typedef struct LevaLinear {
     LevaVariant variant;
     LevEquilibrium eq;  /* operating point (hover) */
     double A[4][4];     /* (4 x 4) 1/s */
@@ -33,17 +33,17 @@ typedef struct LevLinear {
     double g;           /* m/s^2, the model's gravity (operating value of the g input) */
     /* For LEVA_PAPER the model is affine, not in deviations: the g input is
      * scaled so that g_in = gravity gives the paper's constant -24.34. */
-} LevLinear;
+} LevaLinear;
 
 /* Fill *out with the linearization of the model with parameters p. */
-void leva_linearize(const LevParams *p, LevaVariant variant, LevLinear *out);
+void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear *out);
 
 /* "correct" or "paper". */
 const char *leva_variant_name(LevaVariant v);
 
 /* Operating point of the linear model in absolute values (see the mapping
  * above): x_abs = x_op + x, u_abs = u_op + u.  */
-void leva_operating_point(const LevLinear *lin, double x_op[4], double u_op[2]);
+void leva_operating_point(const LevaLinear *lin, double x_op[4], double u_op[2]);
 
 /* ---- transfer function, poles, zeros ------------------------------------ */
 
@@ -64,7 +64,7 @@ typedef struct LevaTransfer {
 
 /* Transfer function from input `input` (0 = v, 1 = g) to y, from the state
  * space by Faddeev-LeVerrier: den = det(sI - A), num = C adj(sI - A) b + D det(sI - A). */
-void leva_transfer(const LevLinear *lin, int input, LevaTransfer *tf);
+void leva_transfer(const LevaLinear *lin, int input, LevaTransfer *tf);
 
 /* Roots of den (poles) or num (zeros), zero roots exact; complex pairs adjacent,
  * sorted by real part descending.  Returns the count (<= 4), or -1 if GSL fails. */
@@ -87,7 +87,7 @@ typedef struct LevaRanks {
     int output_controllability; /* [CB CAB CA^2B CA^3B D] with B = [v, g] (1 x 10) */
     int output_controllability_v; /* same for v alone (1 x 5) */
 } LevaRanks;
-void leva_ranks(const LevLinear *lin, LevaRanks *out);
+void leva_ranks(const LevaLinear *lin, LevaRanks *out);
 
 /* ---- frequency response and margins ------------------------------------- */
 
@@ -136,11 +136,11 @@ void leva_verdict(const LevaTransfer *tf, char *buf, size_t size);
 /* Zero-order-hold discretisation over dt (s): x[k+1] = Phi x[k] + Gam u[k], from
  * the exponential of the augmented matrix [[A B], [0 0]] dt (GSL).  Returns 0,
  * or -1 when the exponential fails or is not finite. */
-int leva_zoh(const LevLinear *lin, double dt, double Phi[4][4], double Gam[4][2]);
+int leva_zoh(const LevaLinear *lin, double dt, double Phi[4][4], double Gam[4][2]);
 
 /* A linear simulation in absolute values (see the mapping at the top). */
 typedef struct LevaLinSim {
-    LevLinear lin;
+    LevaLinear lin;
     double dt;              /* s */
     double Phi[4][4];       /* (4 x 4) */
     double Gam[4][2];       /* (4 x 2) */
@@ -199,5 +199,8 @@ typedef struct LevaMotorId {
 int leva_identify_motor(const double *i, const double *w, const double *e, int n, double R,
                         double L, double t_m, bool use_intercept, LevaMotorId *out, char *err,
                         size_t err_size);
+
+/* Names before the prefixes were made one per module (kept for one release). */
+typedef LevaLinear LevLinear;
 
 #endif

@@ -1,6 +1,6 @@
 /* levitator — closed-loop position control (issue 5).  Prefix: levc_
  *
- * A LevController is designed once from the model (levc_create) and then
+ * A LevcController is designed once from the model (levc_create) and then
  * called by the simulator at the start of every physics step.  It owns the
  * sensor model (sample period, Gaussian noise, quantization, delay, range
  * clipping, optional tachometer), the setpoint schedule, and one of
@@ -52,7 +52,7 @@
 #include "levitator/model.h"
 #include "levitator/sample.h"
 
-typedef struct LevController LevController;   /* opaque, mutable */
+typedef struct LevcController LevcController;   /* opaque, mutable */
 
 /* Design at load time from the model.  For input.type pid and
  * state_feedback; any other input type is a programmer error (assert).
@@ -61,8 +61,8 @@ typedef struct LevController LevController;   /* opaque, mutable */
  * converge, unobservable pair) or a setpoint height outside the sphere's
  * travel [0, tube.length - 2 sphere.radius]:
  *   "SOURCE: input.setpoints: height 1.2 m is outside the tube's travel [0, 0.95] m".  The model must outlive the controller. */
-LevController *levc_create(const LevModel *m, char *err, size_t err_size);
-void levc_destroy(LevController *c);
+LevcController *levc_create(const LevModel *m, char *err, size_t err_size);
+void levc_destroy(LevcController *c);
 
 /* Called at the start of EVERY physics step at time t (s) with the true
  * state truth = [i_a (A), omega (rad/s), y (m), vy (m/s)] and the voltage
@@ -70,12 +70,12 @@ void levc_destroy(LevController *c);
  * limit; ignored at the first call).  Samples the sensor and runs the
  * controller when their sample times come (the first at t = 0) and returns
  * the held command (V, before saturation: the caller clamps it). */
-double levc_command(LevController *c, const LevModel *m, double t, const double truth[4],
+double levc_command(LevcController *c, const LevModel *m, double t, const double truth[4],
                     double v_applied_prev);
 
 /* Fill out->setpoint, y_meas, u and xhat (NaN for PID, which has no
  * estimate) from the last call of levc_command. */
-void levc_report(const LevController *c, LevSample *out);
+void levc_report(const LevcController *c, LevSample *out);
 
 /* Setpoint (m) of the schedule input.setpoints at time t (s): held, or linear
  * between points when input.setpoint_ramp; the first height before the first
@@ -139,11 +139,11 @@ typedef struct LevcDesign {
 int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size);
 
 /* The design a controller uses (NULL for PID). */
-const LevcDesign *levc_get_design(const LevController *c);
+const LevcDesign *levc_get_design(const LevcController *c);
 
 /* ---- step-response metrics (pure) --------------------------------------- */
 
-typedef struct LevStepMetrics {
+typedef struct LevcStepMetrics {
     double t0, y0, y1;      /* s, m, m: the step */
     double rise_time;       /* s, 10 % to 90 % of the step (NaN if 90 % never reached) */
     double overshoot;       /* %, of |y1 - y0| beyond y1 (0 if none) */
@@ -151,7 +151,7 @@ typedef struct LevStepMetrics {
     double sse;             /* m, mean of y1 - y over the last 10 % of the window */
     double rms;             /* m, RMS of y1 - y over the window */
     double sat_fraction;    /* 0..1, fraction of samples with sat set (0 if sat is NULL) */
-} LevStepMetrics;
+} LevcStepMetrics;
 
 /* Metrics of the response y(t) (n samples, t increasing, the window the
  * caller chose, starting at or after t0) to a setpoint step from y0 to y1 at
@@ -159,7 +159,7 @@ typedef struct LevStepMetrics {
  * over samples (uniform sampling assumed).  Returns 0, or -1 if n < 2 or
  * y1 == y0. */
 int levc_step_metrics(const double *t, const double *y, const bool *sat, int n, double t0,
-                      double y0, double y1, LevStepMetrics *out);
+                      double y0, double y1, LevcStepMetrics *out);
 
 /* ---- streaming step metrics (O(1) memory per step) ------------------------ */
 
@@ -193,7 +193,7 @@ void levc_stream_init(LevcStepStream *s, double t0, double y0, double y1, double
 void levc_stream_add(LevcStepStream *s, double t, double y, bool sat);
 /* 0, or -1 when fewer than 2 samples came or y1 == y0.  A window cut short
  * (interrupted run) has sse NaN if none of its last 10 % came. */
-int levc_stream_result(const LevcStepStream *s, LevStepMetrics *out);
+int levc_stream_result(const LevcStepStream *s, LevcStepMetrics *out);
 
 /* The end-of-run summary of a closed-loop run, streaming: one LevcStepStream
  * per setpoint step of m's schedule (including the step from initial.y to the
@@ -211,10 +211,14 @@ void levc_metrics_add(LevcMetrics *mm, double t, double y, bool sat);
 /* Number of steps in the schedule, and the metrics of step k (0 or -1 as
  * levc_stream_result). */
 int levc_metrics_steps(const LevcMetrics *mm);
-int levc_metrics_get(const LevcMetrics *mm, int k, LevStepMetrics *out);
+int levc_metrics_get(const LevcMetrics *mm, int k, LevcStepMetrics *out);
 /* Write one line per step with metrics to f:
  *   "control: step K at T s: Y0 -> Y1 m: rise ... s, overshoot ... %, ..."
  * Returns the number of steps written. */
 int levc_metrics_write(const LevcMetrics *mm, FILE *f);
+
+/* Names before the prefixes were made one per module (kept for one release). */
+typedef LevcController LevController;
+typedef LevcStepMetrics LevStepMetrics;
 
 #endif

@@ -1,5 +1,5 @@
 /* levitator — the plain description of one picture.  Physics fills it
- * (lev_draw_frame_fill), the renderer reads only this: no ODE, no model
+ * (levr_frame_fill), the renderer reads only this: no ODE, no model
  * internals.  All lengths in metres in the world frame of model.h (y up,
  * grille at y = 0, tube axis through x = z = 0). */
 #ifndef LEVITATOR_DRAW_H
@@ -12,7 +12,7 @@
 
 #define LEV_HISTORY_MAX 1024   /* strip-chart samples the frame can carry */
 
-typedef struct LevDrawFrame {
+typedef struct LevrFrame {
     /* geometry */
     double tube_length;      /* m */
     double tube_radius;      /* m, inner */
@@ -36,18 +36,18 @@ typedef struct LevDrawFrame {
     double history_window;            /* s shown by the strip chart */
     /* camera: "split", "track", "wide" (render.camera) */
     char camera[32];
-} LevDrawFrame;
+} LevrFrame;
 
 /* Fill the geometry, HUD values and camera of *f from the model and one
  * sample (pure data, no GL).  Leaves the strip chart empty (n_history = 0,
- * history_window = LEV_HISTORY_WINDOW): see lev_draw_history_fill. */
+ * history_window = LEV_HISTORY_WINDOW): see levr_history_fill. */
 #define LEV_HISTORY_WINDOW 5.0   /* s */
-void lev_draw_frame_fill(const LevModel *m, const LevSample *s, LevDrawFrame *f);
+void levr_frame_fill(const LevModel *m, const LevSample *s, LevrFrame *f);
 
 /* A ring of recent (t, y, v) samples for the strip chart.  Push every sample;
  * it keeps at most one sample per window / (LEV_HISTORY_MAX - 2) seconds
  * (the newest one always), so LEV_HISTORY_MAX covers the whole window. */
-typedef struct LevDrawHistory {
+typedef struct LevrHistory {
     double window;                 /* s */
     double spacing;                /* s, minimum time between kept samples */
     int head;                      /* index of the newest sample */
@@ -55,12 +55,20 @@ typedef struct LevDrawHistory {
     double t[LEV_HISTORY_MAX];     /* s */
     double y[LEV_HISTORY_MAX];     /* m */
     double v[LEV_HISTORY_MAX];     /* V */
-} LevDrawHistory;
+} LevrHistory;
 
-void lev_draw_history_init(LevDrawHistory *h, double window_s);
-void lev_draw_history_push(LevDrawHistory *h, double t, double y, double v);
+void levr_history_init(LevrHistory *h, double window_s);
+void levr_history_push(LevrHistory *h, double t, double y, double v);
 /* Copy the samples within the window before the newest one into f (oldest
  * first) and set f->history_window. */
-void lev_draw_history_fill(const LevDrawHistory *h, LevDrawFrame *f);
+void levr_history_fill(const LevrHistory *h, LevrFrame *f);
+
+/* Names before the prefixes were made one per module (kept for one release). */
+typedef LevrFrame LevDrawFrame;
+typedef LevrHistory LevDrawHistory;
+#define lev_draw_frame_fill   levr_frame_fill
+#define lev_draw_history_init levr_history_init
+#define lev_draw_history_push levr_history_push
+#define lev_draw_history_fill levr_history_fill
 
 #endif

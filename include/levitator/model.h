@@ -167,6 +167,15 @@ void lev_model_free(LevModel *m);
  * (with 1e-9 relative slack for rounding), the one count every plant uses. */
 long lev_run_steps(const LevModel *m);
 
+/* m, the top of the travel of the sphere's lowest point: heights lie in
+ * [0, tube.length - 2 sphere.radius]. */
+double lev_travel_top(const LevParams *p);
+
+/* The index of the first setpoint height outside [0, lev_travel_top] (NaN
+ * included), or -1 when all are reachable: the one check the scene (with the
+ * line of the pair) and the controllers (without) make. */
+int lev_setpoint_unreachable(const LevModel *m);
+
 /* A 32-bit, never zero seed for GSL's generators from the scene's 64-bit seed
  * and a stream number (0: disturbance, 1: sensor noise), so that every seed
  * gives its own run. */

@@ -1,6 +1,6 @@
 /* levitator — off-screen rendering, PNG and video output.  Prefix: levr_
  *
- * Three stages (as in MuJoCo's mjv/mjr): physics fills a LevDrawFrame
+ * Three stages (as in MuJoCo's mjv/mjr): physics fills a LevrFrame
  * (draw.h, pure data), levr_draw() turns it into pixels with GL 3.3+ core
  * (OSMesa or EGL surfaceless, behind src/gl_context.h), levr_pixels() hands
  * them out.
@@ -21,29 +21,29 @@
 
 /* ---- renderer -------------------------------------------------------------- */
 
-typedef struct LevRenderer LevRenderer;
+typedef struct LevrRenderer LevrRenderer;
 
 /* Create a renderer of spec->width x spec->height px with spec->msaa samples
  * (0/1 = none, 2 or 4).  Owns its GL context, FBOs and the HUD font.
  * NULL with err filled on failure. */
-LevRenderer *levr_create(const LevRenderSpec *spec, char *err, size_t err_size);
+LevrRenderer *levr_create(const LevRenderSpec *spec, char *err, size_t err_size);
 /* The same with a GL backend: "osmesa", "egl" (Mesa's surfaceless EGL) or
  * "auto" / NULL (OSMesa if it works, else EGL). */
-LevRenderer *levr_create_gl(const LevRenderSpec *spec, const char *gl, char *err, size_t err_size);
+LevrRenderer *levr_create_gl(const LevRenderSpec *spec, const char *gl, char *err, size_t err_size);
 /* The backend r runs on: "osmesa" or "egl". */
-const char *levr_gl_backend(const LevRenderer *r);
+const char *levr_gl_backend(const LevrRenderer *r);
 
 /* Draw one frame.  Returns 0, or -1 on a GL error (see levr_last_error). */
-int levr_draw(LevRenderer *r, const LevDrawFrame *f);
+int levr_draw(LevrRenderer *r, const LevrFrame *f);
 
 /* The last frame's pixels, RGBA8, top row first, valid until the next
  * levr_draw or levr_destroy.  *w and *h (may be NULL) receive the size. */
-const uint8_t *levr_pixels(const LevRenderer *r, int *w, int *h);
+const uint8_t *levr_pixels(const LevrRenderer *r, int *w, int *h);
 
 /* Message of the last failure of levr_draw ("" if none). */
-const char *levr_last_error(const LevRenderer *r);
+const char *levr_last_error(const LevrRenderer *r);
 
-void levr_destroy(LevRenderer *r);
+void levr_destroy(LevrRenderer *r);
 
 /* Views of a layout: camera "split" has LEVR_VIEW_WHOLE (left) and
  * LEVR_VIEW_CLOSEUP (right); "track" only the close-up; "wide" only the
@@ -54,7 +54,7 @@ enum { LEVR_VIEW_WHOLE = 0, LEVR_VIEW_CLOSEUP = 1 };
  * would for frame f.  *px, *py: image pixel coordinates (x to the right, y
  * down from the top row, pixel centres at k + 0.5).  Returns 0, or -1 when
  * the layout has no such view or the point is behind the camera. */
-int levr_project(const LevRenderer *r, const LevDrawFrame *f, int view,
+int levr_project(const LevrRenderer *r, const LevrFrame *f, int view,
                  const double xyz[3], double *px, double *py);
 
 /* ---- PNG ------------------------------------------------------------------- */
@@ -74,23 +74,23 @@ int levr_png_read(const char *path, uint8_t **rgba, int *w, int *h,
 /* H.264 MP4 writer (libx264, yuv420p, time base 1/fps).  Frames are encoded
  * by a worker thread fed through a small bounded queue, so encoding overlaps
  * rendering; memory stays flat.  Writes to a temp file in the folder of path
- * and renames it at levr_video_close. */
+ * and renames it at levr_video_finish. */
 typedef struct LevrVideo LevrVideo;
 
 /* Width and height must be even.  NULL with err filled on failure. */
-LevrVideo *levr_video_open(const char *path, int width, int height, double fps,
+LevrVideo *levr_video_create(const char *path, int width, int height, double fps,
                            char *err, size_t err_size);
 /* Queue one RGBA8 frame (top row first; copied, may block while the queue
  * is full).  0, or -1 with err filled if the encoder failed. */
-int levr_video_push(LevrVideo *v, const uint8_t *rgba, char *err, size_t err_size);
+int levr_video_observe(LevrVideo *v, const uint8_t *rgba, char *err, size_t err_size);
 /* Flush, write the trailer, rename into place and free.  0 or -1. */
-int levr_video_close(LevrVideo *v, char *err, size_t err_size);
+int levr_video_finish(LevrVideo *v, char *err, size_t err_size);
 /* Stop, remove the temp file and free (no output). */
 void levr_video_abort(LevrVideo *v);
 
 /* ---- recorder: the renderer as an observer of a run ------------------------ */
 
-typedef struct LevRecordOptions {
+typedef struct LevrRecordOptions {
     const char *video_path;        /* NULL: none */
     const char *frames_dir;        /* NULL: none; frame_000000.png ... at render.fps */
     int n_snapshots;
@@ -98,24 +98,32 @@ typedef struct LevRecordOptions {
     const char *const *snapshot_path;
     bool quiet;                    /* no progress bar (also off when stderr is not a tty) */
     const char *gl;                /* GL backend (levr_create_gl); NULL: auto */
-} LevRecordOptions;
+} LevrRecordOptions;
 
-typedef struct LevRecorder LevRecorder;
+typedef struct LevrRecorder LevrRecorder;
 
 /* Validates options against the model (even size for video, fps > 0,
  * snapshot times within [0, duration], writable folders); on error returns
  * NULL, fills err and sets *usage_error = true when it is the user's fault
  * (exit 2), false for a runtime failure (exit 1).  Creates no file on error.
  * The model must outlive the recorder. */
-LevRecorder *levr_recorder_create(const LevModel *m, const LevRecordOptions *o,
+LevrRecorder *levr_recorder_create(const LevModel *m, const LevrRecordOptions *o,
                                   bool *usage_error, char *err, size_t err_size);
 /* Called with the sample at t = 0 and after every step.  Renders a frame when
  * t reaches the next frame time (k / fps) or a snapshot time (first sample
  * with t >= T - dt/2).  Returns 0 or -1 (err filled). */
-int levr_recorder_observe(LevRecorder *rec, const LevSample *s, char *err, size_t err_size);
+int levr_recorder_observe(LevrRecorder *rec, const LevSample *s, char *err, size_t err_size);
 /* Flush the video, rename outputs into place.  0 or -1. */
-int levr_recorder_finish(LevRecorder *rec, char *err, size_t err_size);
+int levr_recorder_finish(LevrRecorder *rec, char *err, size_t err_size);
 /* Free; removes unfinished temp outputs. */
-void levr_recorder_destroy(LevRecorder *rec);
+void levr_recorder_destroy(LevrRecorder *rec);
+
+/* Names before the prefixes were made one per module (kept for one release). */
+typedef LevrRenderer LevRenderer;
+typedef LevrRecorder LevRecorder;
+typedef LevrRecordOptions LevRecordOptions;
+#define levr_video_open  levr_video_create
+#define levr_video_push  levr_video_observe
+#define levr_video_close levr_video_finish
 
 #endif

@@ -27,7 +27,7 @@ const char *leva_variant_name(LevaVariant v)
     return v == LEVA_PAPER ? "paper" : "correct";
 }
 
-void leva_operating_point(const LevLinear *lin, double x_op[4], double u_op[2])
+void leva_operating_point(const LevaLinear *lin, double x_op[4], double u_op[2])
 {
     memset(x_op, 0, 4 * sizeof *x_op);
     memset(u_op, 0, 2 * sizeof *u_op);
@@ -55,7 +55,7 @@ static void matmul(const double X[N][N], const double Y[N][N], double Z[N][N])
 
 /* ---- transfer function ---------------------------------------------------- */
 
-void leva_transfer(const LevLinear *lin, int input, LevaTransfer *tf)
+void leva_transfer(const LevaLinear *lin, int input, LevaTransfer *tf)
 {
     assert(input == 0 || input == 1);
     double b[N];
@@ -252,7 +252,7 @@ int leva_rank(const double *M, int rows, int cols)
     return r;
 }
 
-void leva_ranks(const LevLinear *lin, LevaRanks *out)
+void leva_ranks(const LevaLinear *lin, LevaRanks *out)
 {
     /* Krylov blocks K_k = A^k B, (4 x 2) each. */
     double K[N][N][2];
@@ -544,7 +544,7 @@ void leva_verdict(const LevaTransfer *tf, char *buf, size_t size)
 
 /* ---- zero-order hold -------------------------------------------------------- */
 
-int leva_zoh(const LevLinear *lin, double dt, double Phi[4][4], double Gam[4][2])
+int leva_zoh(const LevaLinear *lin, double dt, double Phi[4][4], double Gam[4][2])
 {
     return lev_zoh(N, 2, &lin->A[0][0], &lin->B[0][0], dt, &Phi[0][0], &Gam[0][0]);
 }

@@ -8,7 +8,7 @@
 #define PAPER_DAMPING  11.2295  /* 1/s */
 #define PAPER_CONSTANT (-24.34) /* m/s^2 */
 
-void leva_linearize(const LevParams *p, LevaVariant variant, LevLinear *out)
+void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear *out)
 {
     memset(out, 0, sizeof *out);
     out->variant = variant;

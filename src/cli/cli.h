@@ -9,6 +9,7 @@
 #define LEV_EXIT_USAGE   2
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "levitator/model.h"
 
@@ -18,5 +19,21 @@ int lev_cli_identify(int argc, char **argv);  /* levitator identify [CSV] ... (s
 int lev_cli_plot(int argc, char **argv);      /* levitator plot CSV... --out  (src/cli_plot.c) */
 
 int lev_cli_imgdiff(int argc, char **argv);   /* levitator imgdiff A B ...    (src/cli_imgdiff.c) */
+
+/* The commands of the program, their synopses and entry points (one table:
+ * src/cli/cli_usage.c), ended by a row of NULLs. */
+typedef struct LevCliCommand {
+    const char *name;
+    int (*main)(int argc, char **argv);
+    const char *synopsis;   /* after "levitator NAME "; '\n' starts a continuation line */
+    const char *details;    /* printed after the synopsis by the command's --help, or NULL */
+} LevCliCommand;
+
+extern const LevCliCommand lev_cli_commands[];
+const LevCliCommand *lev_cli_find(const char *name);
+
+/* Print the usage of command `name` ("usage: levitator NAME ..."), or of
+ * every command and the exit statuses when name is NULL. */
+void lev_cli_usage(FILE *f, const char *name);
 
 #endif

@@ -14,7 +14,7 @@
 #include <string.h>
 
 typedef struct Report {
-    LevLinear lin;
+    LevaLinear lin;
     LevaTransfer tf;        /* v -> y */
     LevaTransfer tf_g;      /* g -> y */
     LevaComplex poles[4], zeros[4];
@@ -78,7 +78,7 @@ static void jroots(FILE *f, const LevaComplex *z, int n)
 
 static void json_report(FILE *f, const LevModel *m, const Report *r)
 {
-    const LevLinear *L = &r->lin;
+    const LevaLinear *L = &r->lin;
     fputs("{\n", f);
     fprintf(f, "  \"variant\": \"%s\",\n", leva_variant_name(L->variant));
     fputs("  \"scene\": ", f);
@@ -217,7 +217,7 @@ static void text_report(const LevModel *m, const Report *c, const Report *p)
     printf("\n");
     const Report *rs[2] = {c, p};
     for (int v = 0; v < 2; v++) {
-        const LevLinear *L = &rs[v]->lin;
+        const LevaLinear *L = &rs[v]->lin;
         printf("%s model:\n", v ? "Paper's" : "Correct");
         for (int i = 0; i < 4; i++)
             printf("  %s [%12.6g %12.6g %12.6g %12.6g]   %s [%10.6g %10.6g]\n",
@@ -302,11 +302,6 @@ static void text_report(const LevModel *m, const Report *c, const Report *p)
            c->tf.num[c->tf.num_deg]);
 }
 
-static void usage(FILE *f)
-{
-    fputs("usage: levitator analyze SCENE [--json] [--paper] [--bode FILE.png] "
-          "[--rlocus FILE.png] [--set KEY=VALUE]...\n", f);
-}
 
 int lev_cli_analyze(int argc, char **argv)
 {
@@ -327,22 +322,22 @@ int lev_cli_analyze(int argc, char **argv)
         else if (!strcmp(a, "--set") && i + 1 < argc && n_sets < 64)
             sets[n_sets++] = argv[++i];
         else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
+            lev_cli_usage(stdout, "analyze");
             return LEV_EXIT_OK;
         } else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr, "levitator: analyze: unknown or incomplete option '%s'\n", a);
-            usage(stderr);
+            lev_cli_usage(stderr, "analyze");
             return LEV_EXIT_USAGE;
         } else if (!scene)
             scene = a;
         else {
             fprintf(stderr, "levitator: analyze: unexpected argument '%s'\n", a);
-            usage(stderr);
+            lev_cli_usage(stderr, "analyze");
             return LEV_EXIT_USAGE;
         }
     }
     if (!scene) {
-        usage(stderr);
+        lev_cli_usage(stderr, "analyze");
         return LEV_EXIT_USAGE;
     }
     LevModel m;

@@ -17,12 +17,6 @@
 #define LEV_DATA_DIR "data"
 #endif
 
-static const char ID_USAGE[] =
-    "usage: levitator identify [FILE.csv] [--json] [--plot FILE.png] [--spinup FILE.png]\n"
-    "                          [--tm S] [--resistance OHM] [--inductance H] [--intercept]\n"
-    "--intercept: take k and b from the fits with an intercept (as the paper did)\n"
-    "FILE.csv: header voltage,current,speed,back_emf (V, A, rad/s, V); default "
-    LEV_DATA_DIR "/paper_motor.csv\n";
 
 static int parse_pos(const char *opt, const char *val, double *out)
 {
@@ -181,7 +175,8 @@ int lev_cli_identify(int argc, char **argv)
         int takes = !strcmp(o, "--plot") || !strcmp(o, "--spinup") || !strcmp(o, "--tm") ||
                     !strcmp(o, "--resistance") || !strcmp(o, "--inductance");
         if (takes && !val) {
-            fprintf(stderr, "levitator: identify: %s needs a value\n%s", o, ID_USAGE);
+            fprintf(stderr, "levitator: identify: %s needs a value\n", o);
+            lev_cli_usage(stderr, "identify");
             return LEV_EXIT_USAGE;
         }
         if (!strcmp(o, "--json"))
@@ -202,15 +197,17 @@ int lev_cli_identify(int argc, char **argv)
             if (parse_pos(o, argv[++k], &L))
                 return LEV_EXIT_USAGE;
         } else if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            fputs(ID_USAGE, stdout);
+            lev_cli_usage(stdout, "identify");
             return LEV_EXIT_OK;
         } else if (o[0] == '-' && o[1] != '\0') {
-            fprintf(stderr, "levitator: identify: unknown option '%s'\n%s", o, ID_USAGE);
+            fprintf(stderr, "levitator: identify: unknown option '%s'\n", o);
+            lev_cli_usage(stderr, "identify");
             return LEV_EXIT_USAGE;
         } else if (!file)
             file = o;
         else {
-            fprintf(stderr, "levitator: identify: unexpected argument '%s'\n%s", o, ID_USAGE);
+            fprintf(stderr, "levitator: identify: unexpected argument '%s'\n", o);
+            lev_cli_usage(stderr, "identify");
             return LEV_EXIT_USAGE;
         }
     }

@@ -14,8 +14,6 @@
 #define IMGDIFF_DEFAULT_PSNR 40.0   /* dB */
 #define IMGDIFF_GAIN 8              /* difference image: |a - b| x gain */
 
-static const char IMGDIFF_USAGE[] =
-    "usage: levitator imgdiff A.png B.png [--min-psnr DB] [--diff OUT.png]\n";
 
 int lev_cli_imgdiff(int argc, char **argv)
 {
@@ -26,28 +24,32 @@ int lev_cli_imgdiff(int argc, char **argv)
             char *end;
             min_psnr = strtod(argv[++k], &end);
             if (*end || end == argv[k] || isnan(min_psnr)) {
-                fprintf(stderr, "imgdiff: --min-psnr: '%s' is not a number\n%s", argv[k], IMGDIFF_USAGE);
+                fprintf(stderr, "imgdiff: --min-psnr: '%s' is not a number\n", argv[k]);
+                lev_cli_usage(stderr, "imgdiff");
                 return LEV_EXIT_USAGE;
             }
         } else if (!strcmp(argv[k], "--diff") && k + 1 < argc) {
             diff_path = argv[++k];
         } else if (!strcmp(argv[k], "--help") || !strcmp(argv[k], "-h")) {
-            fputs(IMGDIFF_USAGE, stdout);
+            lev_cli_usage(stdout, "imgdiff");
             return LEV_EXIT_OK;
         } else if (argv[k][0] == '-' && argv[k][1]) {
-            fprintf(stderr, "imgdiff: unknown or incomplete option '%s'\n%s", argv[k], IMGDIFF_USAGE);
+            fprintf(stderr, "imgdiff: unknown or incomplete option '%s'\n", argv[k]);
+            lev_cli_usage(stderr, "imgdiff");
             return LEV_EXIT_USAGE;
         } else if (!a_path) {
             a_path = argv[k];
         } else if (!b_path) {
             b_path = argv[k];
         } else {
-            fprintf(stderr, "imgdiff: too many arguments\n%s", IMGDIFF_USAGE);
+            fprintf(stderr, "imgdiff: too many arguments\n");
+            lev_cli_usage(stderr, "imgdiff");
             return LEV_EXIT_USAGE;
         }
     }
     if (!b_path) {
-        fprintf(stderr, "imgdiff: two images are needed\n%s", IMGDIFF_USAGE);
+        fprintf(stderr, "imgdiff: two images are needed\n");
+        lev_cli_usage(stderr, "imgdiff");
         return LEV_EXIT_USAGE;
     }
     char err[512];

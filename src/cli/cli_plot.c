@@ -12,8 +12,6 @@
 
 #define MAX_RUNS 8
 
-static const char PLOT_USAGE[] =
-    "usage: levitator plot CSV... --out FILE.png [--labels a,b,...] [--title TEXT]\n";
 
 int lev_cli_plot(int argc, char **argv)
 {
@@ -23,7 +21,8 @@ int lev_cli_plot(int argc, char **argv)
         const char *o = argv[k];
         int takes = !strcmp(o, "--out") || !strcmp(o, "--labels") || !strcmp(o, "--title");
         if (takes && k + 1 >= argc) {
-            fprintf(stderr, "levitator: plot: %s needs a value\n%s", o, PLOT_USAGE);
+            fprintf(stderr, "levitator: plot: %s needs a value\n", o);
+            lev_cli_usage(stderr, "plot");
             return LEV_EXIT_USAGE;
         }
         if (!strcmp(o, "--out"))
@@ -33,10 +32,11 @@ int lev_cli_plot(int argc, char **argv)
         else if (!strcmp(o, "--title"))
             title = argv[++k];
         else if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            fputs(PLOT_USAGE, stdout);
+            lev_cli_usage(stdout, "plot");
             return LEV_EXIT_OK;
         } else if (o[0] == '-' && o[1] != '\0') {
-            fprintf(stderr, "levitator: plot: unknown option '%s'\n%s", o, PLOT_USAGE);
+            fprintf(stderr, "levitator: plot: unknown option '%s'\n", o);
+            lev_cli_usage(stderr, "plot");
             return LEV_EXIT_USAGE;
         } else if (n == MAX_RUNS) {
             fprintf(stderr, "levitator: plot: at most %d CSV files\n", MAX_RUNS);
@@ -45,8 +45,8 @@ int lev_cli_plot(int argc, char **argv)
             files[n++] = o;
     }
     if (n == 0 || !out) {
-        fprintf(stderr, "levitator: plot: %s\n%s", n ? "no --out FILE.png" : "no CSV file",
-                PLOT_USAGE);
+        fprintf(stderr, "levitator: plot: %s\n", n ? "no --out FILE.png" : "no CSV file");
+        lev_cli_usage(stderr, "plot");
         return LEV_EXIT_USAGE;
     }
     /* labels: comma-separated, else the file names */

@@ -51,10 +51,6 @@ typedef struct RunArgs {
     int model;              /* 0 nonlinear (3D), 1 linear (correct Jacobian), 2 paper-linear */
 } RunArgs;
 
-static const char RUN_USAGE[] =
-    "usage: levitator run SCENE [--csv FILE|-] [--events FILE] [--video FILE.mp4] [--frames DIR]\n"
-    "                           [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
-    "                           [--model nonlinear|linear|paper-linear] [--gl osmesa|egl|auto]\n";
 
 /* "T=FILE.png" -> T (s) and FILE. Returns 0 or -1. */
 static int parse_snapshot(const char *arg, double *t, const char **path)
@@ -87,7 +83,8 @@ static int parse_args(int argc, char **argv, RunArgs *a)
                      !strcmp(o, "--model") || !strcmp(o, "--video") || !strcmp(o, "--frames") ||
                      !strcmp(o, "--snapshot") || !strcmp(o, "--gl");
         if (takes && !val) {
-            fprintf(stderr, "levitator: run: %s needs a value\n%s", o, RUN_USAGE);
+            fprintf(stderr, "levitator: run: %s needs a value\n", o);
+            lev_cli_usage(stderr, "run");
             return LEV_EXIT_USAGE;
         }
         if (!strcmp(o, "--csv")) {
@@ -144,20 +141,23 @@ static int parse_args(int argc, char **argv, RunArgs *a)
         } else if (!strcmp(o, "--quiet") || !strcmp(o, "-q")) {
             a->quiet = true;
         } else if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            fputs(RUN_USAGE, stdout);
+            lev_cli_usage(stdout, "run");
             exit(LEV_EXIT_OK);
         } else if (o[0] == '-' && o[1] != '\0') {
-            fprintf(stderr, "levitator: run: unknown option '%s'\n%s", o, RUN_USAGE);
+            fprintf(stderr, "levitator: run: unknown option '%s'\n", o);
+            lev_cli_usage(stderr, "run");
             return LEV_EXIT_USAGE;
         } else if (!a->scene) {
             a->scene = o;
         } else {
-            fprintf(stderr, "levitator: run: unexpected argument '%s'\n%s", o, RUN_USAGE);
+            fprintf(stderr, "levitator: run: unexpected argument '%s'\n", o);
+            lev_cli_usage(stderr, "run");
             return LEV_EXIT_USAGE;
         }
     }
     if (!a->scene) {
-        fprintf(stderr, "levitator: run: no scene file given\n%s", RUN_USAGE);
+        fprintf(stderr, "levitator: run: no scene file given\n");
+        lev_cli_usage(stderr, "run");
         return LEV_EXIT_USAGE;
     }
     if (a->csv_path && a->events_path && !strcmp(a->csv_path, a->events_path) &&
@@ -231,7 +231,7 @@ typedef struct RunOutputs {
     bool csv_on;
     LevEventLog ev;
     bool ev_on;
-    LevRecorder *rec;
+    LevrRecorder *rec;
     LevcMetrics *metrics;
 } RunOutputs;
 
@@ -256,12 +256,12 @@ static int outputs_commit(RunOutputs *o)
         fprintf(stderr, "levitator: %s\n", err);
         rc = -1;
     }
-    if (o->csv_on && lev_csv_end(&o->csv, err, sizeof err) != 0) {
+    if (o->csv_on && lev_csv_finish(&o->csv, err, sizeof err) != 0) {
         fprintf(stderr, "levitator: %s\n", err);
         rc = -1;
     }
     o->csv_on = false;
-    if (o->ev_on && lev_events_end(&o->ev, err, sizeof err) != 0) {
+    if (o->ev_on && lev_events_finish(&o->ev, err, sizeof err) != 0) {
         fprintf(stderr, "levitator: %s\n", err);
         rc = -1;
     }
@@ -287,7 +287,7 @@ static int outputs_open(const LevModel *m, const RunArgs *a, RunOutputs *o)
             goto runtime;
     }
     if (a->video_path || a->frames_dir || a->n_snaps > 0) {
-        LevRecordOptions ro = {a->video_path, a->frames_dir, a->n_snaps, a->snap_t,
+        LevrRecordOptions ro = {a->video_path, a->frames_dir, a->n_snaps, a->snap_t,
                                a->snap_path, a->quiet, a->gl};
         bool usage = false;
         o->rec = levr_recorder_create(m, &ro, &usage, err, sizeof err);
@@ -298,11 +298,11 @@ static int outputs_open(const LevModel *m, const RunArgs *a, RunOutputs *o)
         }
     }
     if (a->csv_path) {
-        if (lev_csv_begin(&o->csv, m, a->csv_path, err, sizeof err) != 0)
+        if (lev_csv_create(&o->csv, m, a->csv_path, err, sizeof err) != 0)
             goto runtime;
         o->csv_on = true;
     }
-    if (lev_events_begin(&o->ev, m, a->events_path, err, sizeof err) != 0)
+    if (lev_events_create(&o->ev, m, a->events_path, err, sizeof err) != 0)
         goto runtime;
     o->ev_on = true;
     return 0;

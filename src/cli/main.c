@@ -1,51 +1,30 @@
-/* levitator — command-line entry point: dispatches to the subcommands. */
+/* levitator — command-line entry point: dispatches to the subcommands of
+ * lev_cli_commands (src/cli/cli_usage.c). */
 #include "cli/cli.h"
 #include "levitator/version.h"
 
 #include <stdio.h>
 #include <string.h>
 
-static const char USAGE[] =
-    "usage: levitator run SCENE [--csv FILE|-] [--events FILE] [--video FILE.mp4] [--frames DIR]\n"
-    "                           [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
-    "                           [--model nonlinear|linear|paper-linear] [--gl osmesa|egl|auto]\n"
-    "       levitator analyze SCENE [--json] [--paper] [--bode FILE.png] [--rlocus FILE.png]\n"
-    "                               [--set KEY=VALUE]...\n"
-    "       levitator identify [FILE.csv] [--json] [--plot FILE.png] [--spinup FILE.png]\n"
-    "                          [--tm S] [--resistance OHM] [--inductance H] [--intercept]\n"
-    "       levitator plot CSV... --out FILE.png [--labels a,b,...] [--title TEXT]\n"
-    "       levitator imgdiff A.png B.png [--min-psnr DB] [--diff OUT.png]\n"
-    "       levitator --help | --version\n"
-    "\n"
-    "Simulates a pneumatic levitator (DC motor, fan, 2 g sphere in a tube) in 3D.\n"
-    "Exit status: 0 success, 1 runtime failure, 2 bad usage or bad scene,\n"
-    "128 + signal when run is interrupted (SIGINT 130, SIGTERM 143).\n";
-
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        fputs(USAGE, stderr);
+        lev_cli_usage(stderr, NULL);
         return LEV_EXIT_USAGE;
     }
     const char *cmd = argv[1];
     if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
-        fputs(USAGE, stdout);
+        lev_cli_usage(stdout, NULL);
         return LEV_EXIT_OK;
     }
     if (!strcmp(cmd, "--version")) {
         printf("levitator %s\n", LEV_VERSION);
         return LEV_EXIT_OK;
     }
-    if (!strcmp(cmd, "run"))
-        return lev_cli_run(argc - 1, argv + 1);
-    if (!strcmp(cmd, "analyze"))
-        return lev_cli_analyze(argc - 1, argv + 1);
-    if (!strcmp(cmd, "identify"))
-        return lev_cli_identify(argc - 1, argv + 1);
-    if (!strcmp(cmd, "plot"))
-        return lev_cli_plot(argc - 1, argv + 1);
-    if (!strcmp(cmd, "imgdiff"))
-        return lev_cli_imgdiff(argc - 1, argv + 1);
-    fprintf(stderr, "levitator: unknown command '%s'\n%s", cmd, USAGE);
+    const LevCliCommand *c = lev_cli_find(cmd);
+    if (c)
+        return c->main(argc - 1, argv + 1);
+    fprintf(stderr, "levitator: unknown command '%s'\n", cmd);
+    lev_cli_usage(stderr, NULL);
     return LEV_EXIT_USAGE;
 }

@@ -13,7 +13,7 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
-struct LevController {
+struct LevcController {
     LevInputType type;
     bool sf;                     /* state feedback (else PID) */
     LevcDesign d;
@@ -83,14 +83,10 @@ double levc_setpoint(const LevModel *m, double t)
 
 /* ---- the controller ------------------------------------------------------- */
 
-LevController *levc_create(const LevModel *m, char *err, size_t err_size)
+LevcController *levc_create(const LevModel *m, char *err, size_t err_size)
 {
     assert(m->input.type == LEV_INPUT_PID || m->input.type == LEV_INPUT_STATE_FEEDBACK);
     const LevSensorSpec *sn = &m->sensor;
-    if (!(m->input.sample_period > 0.0)) {
-        levc_set_err(err, err_size, "%s: input.sample_period: must be > 0", m->source);
-        return NULL;
-    }
     if (sn->period < 0.0 || sn->noise_std < 0.0 || sn->quantization < 0.0 || sn->delay < 0.0 ||
         sn->tach_noise_std < 0.0) {
         levc_set_err(err, err_size, "%s: sensor: period, noise_std, quantization, delay and "
@@ -110,19 +106,18 @@ LevController *levc_create(const LevModel *m, char *err, size_t err_size)
         levc_set_err(err, err_size, "%s: input.d_filter: must be >= 0", m->source);
         return NULL;
     }
-    /* every height must be reachable: the sphere's lowest point travels from the
-     * grille (0) to the cap (tube.length - 2 sphere.radius) */
-    double travel = m->p.tube_length - 2.0 * m->p.radius;
-    for (int k = 0; k < m->input.n_setpoints; k++) {
-        double h = m->input.setpoints[k].value;
-        if (!(h >= 0.0 && h <= travel + 1e-12)) {   /* (NaN fails too) */
-            levc_set_err(err, err_size, "%s: input.setpoints: height %g m is outside the tube's "
-                    "travel [0, %g] m", m->source, h, travel);
-            return NULL;
-        }
+    int bad = lev_setpoint_unreachable(m);
+    if (bad >= 0) {
+        levc_set_err(err, err_size, "%s: input.setpoints: height %g m is outside the tube's "
+                "travel [0, %g] m", m->source, m->input.setpoints[bad].value,
+                lev_travel_top(&m->p));
+        return NULL;
     }
+    double T;
+    if (levc_sample_period(m, &T, err, err_size) != 0)
+        return NULL;
 
-    LevController *c = calloc(1, sizeof *c);
+    LevcController *c = calloc(1, sizeof *c);
     if (!c) {
         levc_set_err(err, err_size, "%s: out of memory", m->source);
         return NULL;
@@ -136,7 +131,7 @@ LevController *levc_create(const LevModel *m, char *err, size_t err_size)
         }
         c->T = c->d.T;
     } else {
-        c->T = fmax(1.0, round(m->input.sample_period / m->dt)) * m->dt;
+        c->T = T;
     }
     c->v_hover = lev_equilibrium(&m->p).v;
     c->v_max = m->p.v_max;
@@ -169,7 +164,7 @@ LevController *levc_create(const LevModel *m, char *err, size_t err_size)
     return c;
 }
 
-void levc_destroy(LevController *c)
+void levc_destroy(LevcController *c)
 {
     if (!c)
         return;
@@ -178,7 +173,7 @@ void levc_destroy(LevController *c)
     free(c);
 }
 
-const LevcDesign *levc_get_design(const LevController *c)
+const LevcDesign *levc_get_design(const LevcController *c)
 {
     return c->sf ? &c->d : NULL;
 }
@@ -191,7 +186,7 @@ static bool due(double t, long k, double P)
 }
 
 /* One sensor reading at t: noise, quantization, clipping (in that order). */
-static void sensor_read(LevController *c, const LevModel *m, double t, const double truth[4])
+static void sensor_read(LevcController *c, const LevModel *m, double t, const double truth[4])
 {
     const LevSensorSpec *sn = &m->sensor;
     double y = truth[2];
@@ -213,7 +208,7 @@ static void sensor_read(LevController *c, const LevModel *m, double t, const dou
 
 /* The newest reading taken at or before t - delay (the oldest one held
  * before the first reading has come through the delay). */
-static void sensor_latest(const LevController *c, const LevModel *m, double t, double *y, double *w)
+static void sensor_latest(const LevcController *c, const LevModel *m, double t, double *y, double *w)
 {
     double tlim = t - m->sensor.delay + 1e-9 * c->Ts;
     int best = -1;
@@ -228,7 +223,7 @@ static void sensor_latest(const LevController *c, const LevModel *m, double t, d
     *w = c->rb_w[best];
 }
 
-static double pid_sample(LevController *c, const LevModel *m, double sp, double ym)
+static double pid_sample(LevcController *c, const LevModel *m, double sp, double ym)
 {
     const LevInputSpec *in = &m->input;
     double T = c->T;
@@ -257,7 +252,7 @@ static double pid_sample(LevController *c, const LevModel *m, double sp, double 
     return u;
 }
 
-static double sf_sample(LevController *c, const LevModel *m, double sp, double ym, double wm,
+static double sf_sample(LevcController *c, const LevModel *m, double sp, double ym, double wm,
                         double v_avg)
 {
     const LevcDesign *d = &c->d;
@@ -336,7 +331,7 @@ static double sf_sample(LevController *c, const LevModel *m, double sp, double y
     return u;
 }
 
-double levc_command(LevController *c, const LevModel *m, double t, const double truth[4],
+double levc_command(LevcController *c, const LevModel *m, double t, const double truth[4],
                     double v_applied_prev)
 {
     if (c->started || c->n_acc > 0) {
@@ -368,7 +363,7 @@ double levc_command(LevController *c, const LevModel *m, double t, const double 
     return c->u;
 }
 
-void levc_report(const LevController *c, LevSample *out)
+void levc_report(const LevcController *c, LevSample *out)
 {
     out->setpoint = c->setpoint;
     out->y_meas = c->y_meas;

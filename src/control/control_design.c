@@ -387,21 +387,27 @@ static int kalman_gain(double Ad[LEVC_NX][LEVC_NX], int ny, double C[2][LEVC_NX]
     return -1;
 }
 
+int levc_sample_period(const LevModel *m, double *T, char *err, size_t err_size)
+{
+    if (!(m->input.sample_period > 0.0)) {
+        levc_set_err(err, err_size, "%s: input.sample_period: must be > 0", m->source);
+        return -1;
+    }
+    /* the controller samples on physics steps: a whole number of steps */
+    *T = fmax(1.0, round(m->input.sample_period / m->dt)) * m->dt;
+    return 0;
+}
+
 int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
 {
     const LevParams *p = &m->p;
     const LevInputSpec *in = &m->input;
     memset(d, 0, sizeof *d);
 
-    if (!(in->sample_period > 0.0)) {
-        levc_set_err(err, err_size, "%s: input.sample_period: must be > 0", m->source);
+    if (levc_sample_period(m, &d->T, err, err_size) != 0)
         return -1;
-    }
-    /* the controller samples on physics steps: a whole number of steps */
-    double nsteps = fmax(1.0, round(in->sample_period / m->dt));
-    d->T = nsteps * m->dt;
 
-    LevLinear lin;
+    LevaLinear lin;
     leva_linearize(p, LEVA_CORRECT, &lin);
     d->v_hover = lin.eq.v;
     d->omega_hover = lin.eq.omega;

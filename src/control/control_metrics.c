@@ -6,7 +6,7 @@
 #include <string.h>
 
 int levc_step_metrics(const double *t, const double *y, const bool *sat, int n, double t0,
-                      double y0, double y1, LevStepMetrics *out)
+                      double y0, double y1, LevcStepMetrics *out)
 {
     if (n < 2 || y1 == y0)
         return -1;
@@ -134,7 +134,7 @@ void levc_stream_add(LevcStepStream *s, double t, double y, bool sat)
     s->n++;
 }
 
-int levc_stream_result(const LevcStepStream *s, LevStepMetrics *out)
+int levc_stream_result(const LevcStepStream *s, LevcStepMetrics *out)
 {
     if (s->n < 2 || s->y1 == s->y0)
         return -1;
@@ -235,7 +235,7 @@ int levc_metrics_steps(const LevcMetrics *mm)
     return mm->n;
 }
 
-int levc_metrics_get(const LevcMetrics *mm, int k, LevStepMetrics *out)
+int levc_metrics_get(const LevcMetrics *mm, int k, LevcStepMetrics *out)
 {
     if (k < 0 || k >= mm->n || !mm->w[k].reported)
         return -1;
@@ -257,7 +257,7 @@ int levc_metrics_write(const LevcMetrics *mm, FILE *f)
 {
     int reported = 0;
     for (int k = 0; k < mm->n; k++) {
-        LevStepMetrics sm;
+        LevcStepMetrics sm;
         if (levc_metrics_get(mm, k, &sm) != 0)
             continue;
         reported++;

@@ -1,6 +1,6 @@
 /* Open-loop input signals (model.h LevInputType). */
-#ifndef LEV_INPUT_H
-#define LEV_INPUT_H
+#ifndef LEV_CORE_INPUT_H
+#define LEV_CORE_INPUT_H
 
 #include "levitator/model.h"
 

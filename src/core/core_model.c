@@ -121,3 +121,16 @@ bool lev_gl_backend_valid(const char *name)
 {
     return name && (!strcmp(name, "osmesa") || !strcmp(name, "egl") || !strcmp(name, "auto"));
 }
+
+double lev_travel_top(const LevParams *p) { return p->tube_length - 2.0 * p->radius; }
+
+int lev_setpoint_unreachable(const LevModel *m)
+{
+    const double top = lev_travel_top(&m->p);
+    for (int k = 0; k < m->input.n_setpoints; k++) {
+        double h = m->input.setpoints[k].value;
+        if (!(h >= 0.0 && h <= top + 1e-12))   /* (NaN fails too) */
+            return k;
+    }
+    return -1;
+}

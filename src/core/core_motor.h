@@ -5,8 +5,8 @@
  *   x(t + h) = Phi x(t) + Gam v,  Phi = e^{A h},  Gam = (integral_0^h e^{A s} ds) b
  *
  * Exact for any h, so stable with the electrical pole near -5800 1/s at any dt. */
-#ifndef LEV_MOTOR_H
-#define LEV_MOTOR_H
+#ifndef LEV_CORE_MOTOR_H
+#define LEV_CORE_MOTOR_H
 
 #include "levitator/model.h"
 

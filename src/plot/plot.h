@@ -3,8 +3,8 @@
  * A figure is a grid of panels; each panel has lines or point series, axes
  * with units and a legend.  Files are written to PATH.tmp and renamed, so a
  * failed plot leaves nothing half-written. */
-#ifndef LEVA_PLOT_H
-#define LEVA_PLOT_H
+#ifndef LEV_PLOT_H
+#define LEV_PLOT_H
 
 #include <stdbool.h>
 #include <stddef.h>

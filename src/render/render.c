@@ -1,4 +1,4 @@
-/* The renderer: a LevDrawFrame -> RGBA8 pixels with GL 3.3 core.
+/* The renderer: a LevrFrame -> RGBA8 pixels with GL 3.3 core.
  *
  * CONVENTIONS
  *   - World frame of model.h: metres, y up, tube axis along y through
@@ -96,7 +96,7 @@ typedef struct FrameKey {
     int tube_only;
 } FrameKey;
 
-struct LevRenderer {
+struct LevrRenderer {
     LevGlContext *gl;
     int w, h, msaa;
     /* scene: the 3-D views, msaa samples, colour + depth/stencil; cache: the
@@ -125,7 +125,7 @@ struct LevRenderer {
     LevrFont font[2];          /* 0 small, 1 large */
     uint8_t *pixels;           /* w * h * 4, top row first */
     uint8_t *readback;         /* w * h * 4, bottom row first */
-    LevDrawFrame fq;           /* the frame being drawn, quantized (quantize_frame) */
+    LevrFrame fq;           /* the frame being drawn, quantized (quantize_frame) */
     char err[256];
     int timing;                /* LEVR_TIMING set: per-pass times on stderr */
     double tm_acc[5], tm_t0;
@@ -491,21 +491,21 @@ static int make_fbo(GLuint *fbo, GLuint *color, GLuint *ds, int w, int h, int sa
     return glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE ? 0 : -1;
 }
 
-LevRenderer *levr_create(const LevRenderSpec *spec, char *err, size_t err_size)
+LevrRenderer *levr_create(const LevRenderSpec *spec, char *err, size_t err_size)
 {
     return levr_create_gl(spec, NULL, err, err_size);
 }
 
-const char *levr_gl_backend(const LevRenderer *r)
+const char *levr_gl_backend(const LevrRenderer *r)
 {
     return levgl_backend(r->gl);
 }
 
-LevRenderer *levr_create_gl(const LevRenderSpec *spec, const char *gl, char *err, size_t err_size)
+LevrRenderer *levr_create_gl(const LevRenderSpec *spec, const char *gl, char *err, size_t err_size)
 {
     if (lev_render_spec_check(spec, false, false, err, err_size) != 0)
         return NULL;
-    LevRenderer *r = calloc(1, sizeof *r);
+    LevrRenderer *r = calloc(1, sizeof *r);
     if (!r) {
         snprintf(err, err_size, "render: out of memory");
         return NULL;
@@ -600,7 +600,7 @@ LevRenderer *levr_create_gl(const LevRenderSpec *spec, const char *gl, char *err
     return r;
 }
 
-void levr_destroy(LevRenderer *r)
+void levr_destroy(LevrRenderer *r)
 {
     if (!r)
         return;
@@ -638,7 +638,7 @@ void levr_destroy(LevRenderer *r)
     free(r);
 }
 
-const uint8_t *levr_pixels(const LevRenderer *r, int *w, int *h)
+const uint8_t *levr_pixels(const LevrRenderer *r, int *w, int *h)
 {
     if (w)
         *w = r->w;
@@ -647,7 +647,7 @@ const uint8_t *levr_pixels(const LevRenderer *r, int *w, int *h)
     return r->pixels;
 }
 
-const char *levr_last_error(const LevRenderer *r)
+const char *levr_last_error(const LevrRenderer *r)
 {
     return r->err;
 }
@@ -678,7 +678,7 @@ static void camera_frame(Camera *c, const double *target, double height, double 
     c->px_per_m = c->vp[3] / (2 * d * half);
 }
 
-static void cam_whole(Camera *c, const LevDrawFrame *f, double x, double y, double w, double h)
+static void cam_whole(Camera *c, const LevrFrame *f, double x, double y, double w, double h)
 {
     c->vp[0] = x; c->vp[1] = y; c->vp[2] = w; c->vp[3] = h;
     c->closeup = 0;
@@ -689,7 +689,7 @@ static void cam_whole(Camera *c, const LevDrawFrame *f, double x, double y, doub
 
 /* The close-up follows the sphere: view_h m shown vertically at least (more
  * when `width` m across needs it), target tx m right of the axis. */
-static void cam_closeup(Camera *c, const LevDrawFrame *f, double x, double y, double w, double h,
+static void cam_closeup(Camera *c, const LevrFrame *f, double x, double y, double w, double h,
                         double view_h, double width, double tx, Camera *canon, int *tube_only)
 {
     c->vp[0] = x; c->vp[1] = y; c->vp[2] = w; c->vp[3] = h;
@@ -731,13 +731,13 @@ static void cam_closeup(Camera *c, const LevDrawFrame *f, double x, double y, do
 }
 
 /* Height (px) of the HUD box: rows of the large font and the contact pills. */
-static double hud_width(const LevRenderer *r, int font)
+static double hud_width(const LevrRenderer *r, int font)
 {
     const LevrFont *big = &r->font[font];
     return levr_font_width(big, "setpoint") + big->px * 0.6 + levr_font_width(big, "000.000 s") + 16;
 }
 
-static double hud_height(const LevRenderer *r, const LevDrawFrame *f, int font)
+static double hud_height(const LevrRenderer *r, const LevrFrame *f, int font)
 {
     const LevrFont *big = &r->font[font], *sm = &r->font[0];
     double line = big->ascent + big->descent + 3;
@@ -745,7 +745,7 @@ static double hud_height(const LevRenderer *r, const LevDrawFrame *f, int font)
     return rows * line + sm->ascent + sm->descent + 14;
 }
 
-static void make_layout(const LevRenderer *r, const LevDrawFrame *f, Layout *L)
+static void make_layout(const LevrRenderer *r, const LevrFrame *f, Layout *L)
 {
     memset(L, 0, sizeof *L);
     double W = r->w, H = r->h;
@@ -799,7 +799,7 @@ static double quantize(double x, double step)
     return round(x / step) * step;
 }
 
-static void quantize_frame(const LevDrawFrame *in, LevDrawFrame *out)
+static void quantize_frame(const LevrFrame *in, LevrFrame *out)
 {
     memcpy(out, in, sizeof *out);
     for (int k = 0; k < 3; k++)
@@ -830,10 +830,10 @@ static int project(const Camera *c, const double *p, double *px, double *py)
     return 0;
 }
 
-int levr_project(const LevRenderer *r, const LevDrawFrame *f, int view,
+int levr_project(const LevrRenderer *r, const LevrFrame *f, int view,
                  const double xyz[3], double *px, double *py)
 {
-    static _Thread_local LevDrawFrame q;
+    static _Thread_local LevrFrame q;
     quantize_frame(f, &q);
     Layout L;
     make_layout(r, &q, &L);
@@ -877,7 +877,7 @@ static const Material MAT_SETPT  = {MODE_UNLIT, {0.30f, 0.95f, 0.45f, 1}, 1, 0};
 static const Material MAT_GLASS  = {MODE_GLASS, {0.70f, 0.85f, 1.00f, 0.07f}, 1, 0};
 static const Material MAT_HILITE = {MODE_UNLIT, {1.00f, 0.30f, 0.20f, 0.55f}, 1, 0};
 
-static void draw_mesh(LevRenderer *r, const Mesh *m, const double *model, const Material *mat)
+static void draw_mesh(LevrRenderer *r, const Mesh *m, const double *model, const Material *mat)
 {
     float mf[16], nf[9];
     to_float(mf, model, 16);
@@ -904,7 +904,7 @@ static void draw_mesh(LevRenderer *r, const Mesh *m, const double *model, const 
 }
 
 /* model = T(x, y, z) * S(sx, sy, sz) */
-static void draw_ts(LevRenderer *r, const Mesh *m, const Material *mat,
+static void draw_ts(LevrRenderer *r, const Mesh *m, const Material *mat,
                     double x, double y, double z, double sx, double sy, double sz)
 {
     double t[16], s[16];
@@ -915,20 +915,20 @@ static void draw_ts(LevRenderer *r, const Mesh *m, const Material *mat,
 }
 
 /* Coarser meshes where they are small on screen (radius in px at the target). */
-static const Mesh *sphere_lod(const LevRenderer *r, const Camera *c, double radius)
+static const Mesh *sphere_lod(const LevrRenderer *r, const Camera *c, double radius)
 {
     double px = radius * c->px_per_m;
     return &r->sphere[px < 8 ? 0 : px < 20 ? 1 : 2];
 }
 
-static const Mesh *tube_lod(const LevRenderer *r, const Camera *c, double radius)
+static const Mesh *tube_lod(const LevrRenderer *r, const Camera *c, double radius)
 {
     return &r->tube[radius * c->px_per_m < 16 ? 0 : 1];
 }
 
 /* The view's camera and light into every mesh program; occluder: the
  * sphere casts its soft shadow and occlusion (NULL: nothing does). */
-static void view_uniforms(LevRenderer *r, const Camera *c, const LevDrawFrame *occluder)
+static void view_uniforms(LevrRenderer *r, const Camera *c, const LevrFrame *occluder)
 {
     float vp[16];
     to_float(vp, c->view_proj, 16);
@@ -951,7 +951,7 @@ static void view_uniforms(LevRenderer *r, const Camera *c, const LevDrawFrame *o
 
 /* Height scale: spine and ticks beside the tube, on the camera's left (the
  * close-up draws only the ticks in view). */
-static void draw_scale(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
+static void draw_scale(LevrRenderer *r, const Camera *c, const LevrFrame *f)
 {
     double L = f->tube_length, ro = f->tube_radius + RIG_WALL;
     double px = 1.0 / c->px_per_m;               /* m per px at the target */
@@ -975,7 +975,7 @@ static void draw_scale(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
 
 /* The glass of an endless tube (1 m above and below the target) for a
  * canonical close-up camera (Layout.canon). */
-static void draw_tube_layer(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
+static void draw_tube_layer(LevrRenderer *r, const Camera *c, const LevrFrame *f)
 {
     double ro = f->tube_radius + RIG_WALL;
     const Mesh *tube = tube_lod(r, c, ro);
@@ -994,7 +994,7 @@ static void draw_tube_layer(LevRenderer *r, const Camera *c, const LevDrawFrame 
  * and the tube (ViewKey), drawn in this order: opaque rig, height scale,
  * glass back faces, glass front faces (blended, no depth writes).  The
  * sphere's shadow does not fall on it. */
-static void draw_static(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
+static void draw_static(LevrRenderer *r, const Camera *c, const LevrFrame *f)
 {
     double L = f->tube_length, ri = f->tube_radius, ro = ri + RIG_WALL;
     double base_top = RIG_FLOOR_Y + RIG_BASE_H;
@@ -1044,7 +1044,7 @@ static void draw_static(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
  * blended again where it is set, so what lies inside the tube is seen
  * through the glass exactly once.  The sphere's shadow on the grille is a
  * translucent blob over the static layer (its glass included): no stencil. */
-static void draw_dynamic(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
+static void draw_dynamic(LevrRenderer *r, const Camera *c, const LevrFrame *f)
 {
     double L = f->tube_length, ri = f->tube_radius, ro = ri + RIG_WALL;
     view_uniforms(r, c, f);
@@ -1139,7 +1139,7 @@ static void view_scissor(const Camera *c)
     glScissor((GLint)c->vp[0], (GLint)c->vp[1], (GLsizei)c->vp[2], (GLsizei)c->vp[3]);
 }
 
-static void view_key(ViewKey *k, const Camera *c, const LevDrawFrame *f)
+static void view_key(ViewKey *k, const Camera *c, const LevrFrame *f)
 {
     memset(k, 0, sizeof *k);
     memcpy(k->view_proj, c->view_proj, sizeof k->view_proj);
@@ -1157,12 +1157,12 @@ static int rects_overlap(const double *a, const double *b)
     return a[0] < b[0] + b[2] && b[0] < a[0] + a[2] && a[1] < b[1] + b[3] && b[1] < a[1] + a[3];
 }
 
-static void ui_gradient(LevRenderer *r, double x, double y, double w, double h, Rgba top, Rgba bottom);
-static void ui_flush(LevRenderer *r);
+static void ui_gradient(LevrRenderer *r, double x, double y, double w, double h, Rgba top, Rgba bottom);
+static void ui_flush(LevrRenderer *r);
 
 /* Make sure fbo_cache holds the static layer of camera c (slot k), drawing
  * it when the camera or the tube changed. */
-static void ensure_static(LevRenderer *r, int slot, const Camera *c, const LevDrawFrame *f,
+static void ensure_static(LevrRenderer *r, int slot, const Camera *c, const LevrFrame *f,
                           int tube_layer)
 {
     ViewKey key;
@@ -1206,7 +1206,7 @@ static void blit_rect(GLuint from, GLuint to, const double *vp, GLbitfield what)
     glBlitFramebuffer(x0, y0, x1, y1, x0, y0, x1, y1, what, GL_NEAREST);
 }
 
-static void frame_key(FrameKey *k, const Camera *c, const LevDrawFrame *f, int tube_only)
+static void frame_key(FrameKey *k, const Camera *c, const LevrFrame *f, int tube_only)
 {
     memset(k, 0, sizeof *k);
     view_key(&k->view, c, f);
@@ -1237,7 +1237,7 @@ static int bbox_add(const Camera *c, const double *lo, const double *hi, double 
 
 /* The screen rect (GL px x, y, w, h within the viewport; w = 0: none) that
  * draw_dynamic can touch: boxes around every moving part, 2 px margin. */
-static void dynamic_rect(const Camera *c, const LevDrawFrame *f, double *rect)
+static void dynamic_rect(const Camera *c, const LevrFrame *f, double *rect)
 {
     double L = f->tube_length, ri = f->tube_radius, ro = ri + RIG_WALL, sr = f->sphere_radius + 0.001;
     const double *p = f->sphere_pos;
@@ -1288,8 +1288,8 @@ static void dynamic_rect(const Camera *c, const LevDrawFrame *f, double *rect)
 /* One view: static layer from the cache, moving parts, resolved into fbo,
  * all within rect (GL px; the whole viewport when the camera moved).
  * canon: the canonical camera when only the tube is in view (Layout). */
-static void draw_view(LevRenderer *r, int slot, const Camera *c, const Camera *canon,
-                      const LevDrawFrame *f, const double *rect)
+static void draw_view(LevrRenderer *r, int slot, const Camera *c, const Camera *canon,
+                      const LevrFrame *f, const double *rect)
 {
     ensure_static(r, slot, canon ? canon : c, f, canon != NULL);
     if (rect[2] <= 0 || rect[3] <= 0)
@@ -1324,7 +1324,7 @@ static const Rgba C_PANEL = {0.04f, 0.05f, 0.07f, 0.72f};
 static const Rgba C_GRID  = {1, 1, 1, 0.10f};
 static const Rgba C_WARN  = {1.00f, 0.30f, 0.20f, 1};
 
-static void ui_vert(LevRenderer *r, int layer, double x, double y, double u, double v, Rgba c)
+static void ui_vert(LevrRenderer *r, int layer, double x, double y, double u, double v, Rgba c)
 {
     if (r->n_ui[layer] >= UI_MAX_VERTS)
         return;
@@ -1333,7 +1333,7 @@ static void ui_vert(LevRenderer *r, int layer, double x, double y, double u, dou
     p[4] = c.r; p[5] = c.g; p[6] = c.b; p[7] = c.a;
 }
 
-static void ui_quad(LevRenderer *r, int layer, const double *xy, const double *uv, const Rgba *c)
+static void ui_quad(LevrRenderer *r, int layer, const double *xy, const double *uv, const Rgba *c)
 {
     if (r->n_ui[layer] + 6 > UI_MAX_VERTS)
         return;
@@ -1344,14 +1344,14 @@ static void ui_quad(LevRenderer *r, int layer, const double *xy, const double *u
     }
 }
 
-static void ui_rect(LevRenderer *r, double x, double y, double w, double h, Rgba c)
+static void ui_rect(LevrRenderer *r, double x, double y, double w, double h, Rgba c)
 {
     double xy[8] = {x, y, x + w, y, x + w, y + h, x, y + h};
     Rgba cs[4] = {c, c, c, c};
     ui_quad(r, 0, xy, NULL, cs);
 }
 
-static void ui_gradient(LevRenderer *r, double x, double y, double w, double h, Rgba top, Rgba bottom)
+static void ui_gradient(LevrRenderer *r, double x, double y, double w, double h, Rgba top, Rgba bottom)
 {
     double xy[8] = {x, y, x + w, y, x + w, y + h, x, y + h};
     Rgba cs[4] = {top, top, bottom, bottom};
@@ -1360,7 +1360,7 @@ static void ui_gradient(LevRenderer *r, double x, double y, double w, double h, 
 
 /* A line of `width` px with analytic antialiasing (ui.frag): the quad is one
  * px wider on each side than the line and carries the distance across it. */
-static void ui_line(LevRenderer *r, double x0, double y0, double x1, double y1, double width, Rgba c)
+static void ui_line(LevrRenderer *r, double x0, double y0, double x1, double y1, double width, Rgba c)
 {
     double dx = x1 - x0, dy = y1 - y0, l = sqrt(dx * dx + dy * dy);
     if (!(l > 1e-9))
@@ -1376,7 +1376,7 @@ static void ui_line(LevRenderer *r, double x0, double y0, double x1, double y1, 
     ui_quad(r, 0, xy, uv, cs);
 }
 
-static void ui_frame(LevRenderer *r, double x, double y, double w, double h, double t, Rgba c)
+static void ui_frame(LevrRenderer *r, double x, double y, double w, double h, double t, Rgba c)
 {
     ui_rect(r, x, y, w, t, c);
     ui_rect(r, x, y + h - t, w, t, c);
@@ -1385,7 +1385,7 @@ static void ui_frame(LevRenderer *r, double x, double y, double w, double h, dou
 }
 
 /* Text with its baseline at y; align 0 left, 1 centre, 2 right.  Returns the width. */
-static double ui_text(LevRenderer *r, int font, double x, double y, int align, Rgba c, const char *s)
+static double ui_text(LevrRenderer *r, int font, double x, double y, int align, Rgba c, const char *s)
 {
     const LevrFont *fo = &r->font[font];
     double w = levr_font_width(fo, s);
@@ -1408,7 +1408,7 @@ static double ui_text(LevRenderer *r, int font, double x, double y, int align, R
     return w;
 }
 
-static double ui_textf(LevRenderer *r, int font, double x, double y, int align, Rgba c, const char *fmt, ...)
+static double ui_textf(LevrRenderer *r, int font, double x, double y, int align, Rgba c, const char *fmt, ...)
 {
     char buf[128];
     va_list ap;
@@ -1418,7 +1418,7 @@ static double ui_textf(LevRenderer *r, int font, double x, double y, int align, 
     return ui_text(r, font, x, y, align, c, buf);
 }
 
-static void ui_flush(LevRenderer *r)
+static void ui_flush(LevrRenderer *r)
 {
     glViewport(0, 0, r->w, r->h);
     glUseProgram(r->prog_ui);
@@ -1440,7 +1440,7 @@ static void ui_flush(LevRenderer *r)
 }
 
 /* Labels of the height scale, placed by projecting the tick ends. */
-static void overlay_scale(LevRenderer *r, const Camera *c, const LevDrawFrame *f)
+static void overlay_scale(LevrRenderer *r, const Camera *c, const LevrFrame *f)
 {
     double ro = f->tube_radius + RIG_WALL, sx = -(ro + RIG_SCALE_GAP);
     double px = 1.0 / c->px_per_m;
@@ -1468,7 +1468,7 @@ static void overlay_scale(LevRenderer *r, const Camera *c, const LevDrawFrame *f
     }
 }
 
-static void overlay_hud(LevRenderer *r, const Layout *L, const LevDrawFrame *f)
+static void overlay_hud(LevrRenderer *r, const Layout *L, const LevrFrame *f)
 {
     int fb = L->hud_font;
     const LevrFont *big = &r->font[fb], *sm = &r->font[0];
@@ -1515,7 +1515,7 @@ static void overlay_hud(LevRenderer *r, const Layout *L, const LevDrawFrame *f)
     }
 }
 
-static void overlay_chart(LevRenderer *r, const Layout *L, const LevDrawFrame *f)
+static void overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
 {
     if (L->chart[2] <= 0)
         return;
@@ -1594,7 +1594,7 @@ static void overlay_chart(LevRenderer *r, const Layout *L, const LevDrawFrame *f
     }
 }
 
-static void overlay(LevRenderer *r, const Layout *L, const LevDrawFrame *f)
+static void overlay(LevrRenderer *r, const Layout *L, const LevrFrame *f)
 {
     glEnable(GL_BLEND);
     for (int k = 0; k < L->n_views; k++)
@@ -1632,7 +1632,7 @@ static double tm_now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-static void tm_mark(LevRenderer *r, int k)
+static void tm_mark(LevrRenderer *r, int k)
 {
     if (!r->timing)
         return;
@@ -1643,7 +1643,7 @@ static void tm_mark(LevRenderer *r, int k)
     r->tm_t0 = t;
 }
 
-int levr_draw(LevRenderer *r, const LevDrawFrame *f)
+int levr_draw(LevrRenderer *r, const LevrFrame *f)
 {
     r->err[0] = 0;
     if (levgl_make_current(r->gl) != 0) {

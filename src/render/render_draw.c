@@ -1,4 +1,4 @@
-/* The plain picture description: from a sample to a LevDrawFrame, and the
+/* The plain picture description: from a sample to a LevrFrame, and the
  * strip-chart history ring.  No GL, no ODE. */
 #include "levitator/draw.h"
 
@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
-void lev_draw_frame_fill(const LevModel *m, const LevSample *s, LevDrawFrame *f)
+void levr_frame_fill(const LevModel *m, const LevSample *s, LevrFrame *f)
 {
     f->tube_length = m->p.tube_length;
     f->tube_radius = m->p.tube_radius;
@@ -28,7 +28,7 @@ void lev_draw_frame_fill(const LevModel *m, const LevSample *s, LevDrawFrame *f)
     snprintf(f->camera, sizeof f->camera, "%s", m->render.camera[0] ? m->render.camera : "split");
 }
 
-void lev_draw_history_init(LevDrawHistory *h, double window_s)
+void levr_history_init(LevrHistory *h, double window_s)
 {
     memset(h, 0, sizeof *h);
     h->window = window_s > 0 ? window_s : LEV_HISTORY_WINDOW;
@@ -36,7 +36,7 @@ void lev_draw_history_init(LevDrawHistory *h, double window_s)
     h->head = -1;
 }
 
-void lev_draw_history_push(LevDrawHistory *h, double t, double y, double v)
+void levr_history_push(LevrHistory *h, double t, double y, double v)
 {
     /* The newest slot is overwritten until it lies `spacing` after the one
      * before it: the chart always ends at the current sample. */
@@ -56,7 +56,7 @@ void lev_draw_history_push(LevDrawHistory *h, double t, double y, double v)
     h->v[h->head] = v;
 }
 
-void lev_draw_history_fill(const LevDrawHistory *h, LevDrawFrame *f)
+void levr_history_fill(const LevrHistory *h, LevrFrame *f)
 {
     f->history_window = h->window;
     f->n_history = 0;

@@ -11,13 +11,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-struct LevRecorder {
+struct LevrRecorder {
     const LevModel *m;
-    LevRecordOptions o;
-    LevRenderer *r;
+    LevrRecordOptions o;
+    LevrRenderer *r;
     LevrVideo *video;
-    LevDrawHistory hist;
-    LevDrawFrame frame;
+    LevrHistory hist;
+    LevrFrame frame;
     long next_frame;        /* index k of the next frame time k / fps */
     long frames_written;
     int *snap_done;         /* per snapshot */
@@ -42,7 +42,7 @@ static int folder_writable(const char *path, char *dir, size_t n)
 }
 
 /* A user mistake: fill err, set *usage, return NULL. */
-static LevRecorder *usage_fail(bool *usage, char *err, size_t n, const char *fmt, ...)
+static LevrRecorder *usage_fail(bool *usage, char *err, size_t n, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -52,7 +52,7 @@ static LevRecorder *usage_fail(bool *usage, char *err, size_t n, const char *fmt
     return NULL;
 }
 
-LevRecorder *levr_recorder_create(const LevModel *m, const LevRecordOptions *o,
+LevrRecorder *levr_recorder_create(const LevModel *m, const LevrRecordOptions *o,
                                   bool *usage_error, char *err, size_t err_size)
 {
     char dir[4096];
@@ -94,7 +94,7 @@ LevRecorder *levr_recorder_create(const LevModel *m, const LevRecordOptions *o,
             return usage_fail(usage_error, err, err_size, "%s: folder is missing or not writable", o->snapshot_path[k]);
     }
 
-    LevRecorder *rec = calloc(1, sizeof *rec);
+    LevrRecorder *rec = calloc(1, sizeof *rec);
     if (rec)
         rec->snap_done = calloc((size_t)(o->n_snapshots > 0 ? o->n_snapshots : 1), sizeof *rec->snap_done);
     if (!rec || !rec->snap_done) {
@@ -106,7 +106,7 @@ LevRecorder *levr_recorder_create(const LevModel *m, const LevRecordOptions *o,
     rec->o = *o;
     rec->last_t = NAN;
     rec->last_pct = -1;
-    lev_draw_history_init(&rec->hist, LEV_HISTORY_WINDOW);
+    levr_history_init(&rec->hist, LEV_HISTORY_WINDOW);
     rec->r = levr_create_gl(rs, o->gl, err, err_size);
     if (!rec->r) {
         levr_recorder_destroy(rec);
@@ -118,7 +118,7 @@ LevRecorder *levr_recorder_create(const LevModel *m, const LevRecordOptions *o,
         return NULL;
     }
     if (o->video_path) {
-        rec->video = levr_video_open(o->video_path, rs->width, rs->height, rs->fps, err, err_size);
+        rec->video = levr_video_create(o->video_path, rs->width, rs->height, rs->fps, err, err_size);
         if (!rec->video) {
             levr_recorder_destroy(rec);
             return NULL;
@@ -128,12 +128,12 @@ LevRecorder *levr_recorder_create(const LevModel *m, const LevRecordOptions *o,
     return rec;
 }
 
-static int render_sample(LevRecorder *rec, const LevSample *s, char *err, size_t err_size)
+static int render_sample(LevrRecorder *rec, const LevSample *s, char *err, size_t err_size)
 {
     if (rec->last_t == s->t)
         return 0;   /* the renderer already holds this sample's picture */
-    lev_draw_frame_fill(rec->m, s, &rec->frame);
-    lev_draw_history_fill(&rec->hist, &rec->frame);
+    levr_frame_fill(rec->m, s, &rec->frame);
+    levr_history_fill(&rec->hist, &rec->frame);
     if (levr_draw(rec->r, &rec->frame) != 0) {
         snprintf(err, err_size, "%s", levr_last_error(rec->r));
         return -1;
@@ -142,7 +142,7 @@ static int render_sample(LevRecorder *rec, const LevSample *s, char *err, size_t
     return 0;
 }
 
-static void progress(LevRecorder *rec, double t)
+static void progress(LevrRecorder *rec, double t)
 {
     if (!rec->progress)
         return;
@@ -161,10 +161,10 @@ static void progress(LevRecorder *rec, double t)
     fflush(stderr);
 }
 
-int levr_recorder_observe(LevRecorder *rec, const LevSample *s, char *err, size_t err_size)
+int levr_recorder_observe(LevrRecorder *rec, const LevSample *s, char *err, size_t err_size)
 {
     double half = 0.5 * rec->m->dt;
-    lev_draw_history_push(&rec->hist, s->t, s->y, s->v);
+    levr_history_push(&rec->hist, s->t, s->y, s->v);
     if (rec->video || rec->o.frames_dir) {
         double fps = rec->m->render.fps;
         /* every frame time k / fps reached by this sample (several when fps > 1 / dt) */
@@ -173,7 +173,7 @@ int levr_recorder_observe(LevRecorder *rec, const LevSample *s, char *err, size_
                 return -1;
             int w, h;
             const uint8_t *px = levr_pixels(rec->r, &w, &h);
-            if (rec->video && levr_video_push(rec->video, px, err, err_size) != 0)
+            if (rec->video && levr_video_observe(rec->video, px, err, err_size) != 0)
                 return -1;
             if (rec->o.frames_dir) {
                 char path[4200];
@@ -200,7 +200,7 @@ int levr_recorder_observe(LevRecorder *rec, const LevSample *s, char *err, size_
     return 0;
 }
 
-int levr_recorder_finish(LevRecorder *rec, char *err, size_t err_size)
+int levr_recorder_finish(LevrRecorder *rec, char *err, size_t err_size)
 {
     if (rec->progress) {
         rec->last_pct = -1;
@@ -216,13 +216,13 @@ int levr_recorder_finish(LevRecorder *rec, char *err, size_t err_size)
     if (rec->video) {
         LevrVideo *v = rec->video;
         rec->video = NULL;
-        if (levr_video_close(v, err, err_size) != 0)
+        if (levr_video_finish(v, err, err_size) != 0)
             return -1;
     }
     return 0;
 }
 
-void levr_recorder_destroy(LevRecorder *rec)
+void levr_recorder_destroy(LevrRecorder *rec)
 {
     if (!rec)
         return;

@@ -2,7 +2,7 @@
  * libav* call sequence).  The renderer pushes RGBA frames into a bounded
  * queue of LEVR_VIDEO_QUEUE slots; the worker converts them to yuv420p with
  * swscale, encodes with libx264 and muxes.  Output goes to a temporary file
- * beside PATH (outfile.h), renamed to PATH by levr_video_close. */
+ * beside PATH (outfile.h), renamed to PATH by levr_video_finish. */
 #include "levitator/render.h"
 #include "util/util_outfile.h"
 
@@ -140,7 +140,7 @@ static void video_free(LevrVideo *v)
     free(v);
 }
 
-LevrVideo *levr_video_open(const char *path, int width, int height, double fps,
+LevrVideo *levr_video_create(const char *path, int width, int height, double fps,
                            char *err, size_t err_size)
 {
     if (width <= 0 || height <= 0 || width % 2 || height % 2) {
@@ -252,7 +252,7 @@ LevrVideo *levr_video_open(const char *path, int width, int height, double fps,
     return v;
 }
 
-int levr_video_push(LevrVideo *v, const uint8_t *rgba, char *err, size_t err_size)
+int levr_video_observe(LevrVideo *v, const uint8_t *rgba, char *err, size_t err_size)
 {
     pthread_mutex_lock(&v->mu);
     while (v->count == LEVR_VIDEO_QUEUE && !v->failed)
@@ -285,7 +285,7 @@ static void stop_worker(LevrVideo *v)
     v->thread_started = 0;
 }
 
-int levr_video_close(LevrVideo *v, char *err, size_t err_size)
+int levr_video_finish(LevrVideo *v, char *err, size_t err_size)
 {
     stop_worker(v);
     int ok = !v->failed && encode(v, NULL) == 0;

@@ -28,7 +28,7 @@ int lev_controller_for(const LevModel *m, LevSimController *out, char *err, size
     *out = (LevSimController){0};
     if (!lev_input_is_closed_loop(&m->input))
         return 0;
-    LevController *c = levc_create(m, err, err_size);
+    LevcController *c = levc_create(m, err, err_size);
     if (!c)
         return -1;
     *out = (LevSimController){c, builtin_command, builtin_report, builtin_destroy};

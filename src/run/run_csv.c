@@ -54,7 +54,7 @@ int lev_fmt_fixed(char *p, double x, int decimals)
     return (int)(p - start);
 }
 
-int lev_csv_begin(LevCsvWriter *w, const LevModel *m, const char *path, char *err, size_t n)
+int lev_csv_create(LevCsvWriter *w, const LevModel *m, const char *path, char *err, size_t n)
 {
     memset(w, 0, sizeof *w);
     w->period = m->csv_period;
@@ -106,7 +106,7 @@ int lev_csv_observe(LevCsvWriter *w, const LevSample *s)
     return fwrite(line, 1, (size_t)(p - line), w->out.fp) == (size_t)(p - line) ? 0 : -1;
 }
 
-int lev_csv_end(LevCsvWriter *w, char *err, size_t n)
+int lev_csv_finish(LevCsvWriter *w, char *err, size_t n)
 {
     return lev_outfile_commit(&w->out, err, n);
 }

@@ -4,8 +4,8 @@
  *   v_cmd,x,z                     V commanded; m, horizontal centre position
  *   grille,wall,cap               1 when in contact during the last step
  *   setpoint,y_meas,u,xhat_i_a,xhat_omega,xhat_y,xhat_vy   closed loop only   */
-#ifndef LEV_CSV_H
-#define LEV_CSV_H
+#ifndef LEV_RUN_CSV_H
+#define LEV_RUN_CSV_H
 
 #include "levitator/sim.h"
 #include "util/util_outfile.h"
@@ -19,9 +19,9 @@ typedef struct LevCsvWriter {
     long   rows;
 } LevCsvWriter;
 
-int  lev_csv_begin(LevCsvWriter *w, const LevModel *m, const char *path, char *err, size_t n);
+int  lev_csv_create(LevCsvWriter *w, const LevModel *m, const char *path, char *err, size_t n);
 int  lev_csv_observe(LevCsvWriter *w, const LevSample *s);
-int  lev_csv_end(LevCsvWriter *w, char *err, size_t n);    /* commit the file */
+int  lev_csv_finish(LevCsvWriter *w, char *err, size_t n);    /* commit the file */
 void lev_csv_abort(LevCsvWriter *w);
 
 /* Write x with `decimals` digits after the point into p (no terminator);

@@ -10,7 +10,7 @@ static const char *const KIND_NAMES[LEV_EV_KINDS] = {"grille", "wall", "cap", "v
 
 const char *lev_event_kind_name(LevEventKind k) { return KIND_NAMES[k]; }
 
-int lev_events_begin(LevEventLog *e, const LevModel *m, const char *path, char *err, size_t n)
+int lev_events_create(LevEventLog *e, const LevModel *m, const char *path, char *err, size_t n)
 {
     memset(e, 0, sizeof *e);
     e->dt = m->dt;
@@ -79,7 +79,7 @@ int lev_events_observe(LevEventLog *e, const LevSample *s)
     return 0;
 }
 
-int lev_events_end(LevEventLog *e, char *err, size_t n)
+int lev_events_finish(LevEventLog *e, char *err, size_t n)
 {
     for (int k = 0; k < LEV_EV_KINDS; k++)
         if (e->active[k])

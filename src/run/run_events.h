@@ -5,8 +5,8 @@
  * saturated. It starts at the first sample that shows it and ends at the first
  * that does not (or at the end of the run). For contacts it records the
  * approach speed at the first contact (m/s) and the peak penetration (m). */
-#ifndef LEV_EVENTS_H
-#define LEV_EVENTS_H
+#ifndef LEV_RUN_EVENTS_H
+#define LEV_RUN_EVENTS_H
 
 #include "levitator/sim.h"
 #include "util/util_outfile.h"
@@ -35,10 +35,10 @@ typedef struct LevEventLog {
 } LevEventLog;
 
 /* path NULL: statistics only. */
-int  lev_events_begin(LevEventLog *e, const LevModel *m, const char *path, char *err, size_t n);
+int  lev_events_create(LevEventLog *e, const LevModel *m, const char *path, char *err, size_t n);
 int  lev_events_observe(LevEventLog *e, const LevSample *s);
 /* Close open events at the last sample's time and commit the file. */
-int  lev_events_end(LevEventLog *e, char *err, size_t n);
+int  lev_events_finish(LevEventLog *e, char *err, size_t n);
 void lev_events_abort(LevEventLog *e);
 
 const char *lev_event_kind_name(LevEventKind k);

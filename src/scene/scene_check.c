@@ -68,7 +68,7 @@ int levs_cross_checks(Ctx *c)
     if (!(p->tube_length > 2 * p->radius))
         return levs_xfail(c, PICK("tube.length", "sphere.radius"),
                      "needs tube.length > 2 sphere.radius (got %g <= 2 x %g)", p->tube_length, p->radius);
-    double top = p->tube_length - 2 * p->radius;   /* m, highest lowest-point: sphere at the cap */
+    double top = lev_travel_top(p);   /* m, highest lowest-point: sphere at the cap */
     if (!(m->init.y >= 0 && m->init.y <= top))
         return levs_xfail(c, PICK("initial.y", "tube.length", "sphere.radius"),
                      "needs initial.y in [0, tube.length - 2 sphere.radius] = [0, %g] (got %g)", top,
@@ -111,19 +111,17 @@ int levs_cross_checks(Ctx *c)
             return levs_xfail(c, PICK("input.type", "input.file"), "input.type %s needs input.file", tn);
         break;
     case LEV_INPUT_PID:
-    case LEV_INPUT_STATE_FEEDBACK:
+    case LEV_INPUT_STATE_FEEDBACK: {
         if (in->n_setpoints < 1)
             return levs_xfail(c, PICK("input.type", "input.setpoints"),
                          "input.type %s needs a non-empty input.setpoints list of [t, height] pairs", tn);
-        /* every height reachable: the sphere's lowest point travels from the grille
-         * (0) to the cap (tube.length - 2 sphere.radius); levc_create checks it
-         * again, without a line */
-        for (int k = 0; k < in->n_setpoints; k++) {
-            double h = in->setpoints[k].value;
-            if (!(h >= 0.0 && h <= top + 1e-12))   /* the tolerance of levc_create */
-                return setpoint_fail(c, k, "height %g m is outside the tube's travel [0, %g] m", h, top);
-        }
+        /* every height reachable (the controllers check it again, without a line) */
+        int bad = lev_setpoint_unreachable(m);
+        if (bad >= 0)
+            return setpoint_fail(c, bad, "height %g m is outside the tube's travel [0, %g] m",
+                                 in->setpoints[bad].value, top);
         break;
+    }
     default:
         break;
     }

@@ -1,7 +1,7 @@
 /* The inside of the tube as an ODE geom: an infinite smooth cylinder wall of
  * radius R around the world y axis, colliding with spheres that live inside it. */
-#ifndef LEV_TUBE_GEOM_H
-#define LEV_TUBE_GEOM_H
+#ifndef LEV_SIM_TUBE_H
+#define LEV_SIM_TUBE_H
 
 #include <ode/ode.h>
 

@@ -8,8 +8,8 @@
  * Used by `identify` and `plot` (the defaults: a header line names the
  * columns) and by the scene loader for the samples of input.type csv
  * (header optional, columns "t,v" by position, more fields ignored). */
-#ifndef LEV_CSVREAD_H
-#define LEV_CSVREAD_H
+#ifndef LEV_UTIL_CSVREAD_H
+#define LEV_UTIL_CSVREAD_H
 
 #include <stdbool.h>
 #include <stddef.h>

@@ -4,8 +4,8 @@
  * existing one. Symbolic links are followed (the file they name is replaced,
  * the link kept); an existing device or FIFO (/dev/null, /dev/stdout, a pipe)
  * is written in place where the caller allows it; a folder is refused. */
-#ifndef LEV_OUTFILE_H
-#define LEV_OUTFILE_H
+#ifndef LEV_UTIL_OUTFILE_H
+#define LEV_UTIL_OUTFILE_H
 
 #include <stdbool.h>
 #include <stdio.h>

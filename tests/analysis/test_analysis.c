@@ -24,7 +24,7 @@ static void assert_rel(double got, double want, double tol)
 }
 
 /* G(jw) = C (jw I - A)^-1 b straight from the state space (complex LU). */
-static gsl_complex g_direct(const LevLinear *L, double w)
+static gsl_complex g_direct(const LevaLinear *L, double w)
 {
     gsl_matrix_complex *M = gsl_matrix_complex_alloc(4, 4);
     gsl_vector_complex *b = gsl_vector_complex_alloc(4), *x = gsl_vector_complex_alloc(4);
@@ -52,7 +52,7 @@ static void test_equilibrium(void **state)
     (void)state;
     LevParams p;
     lev_params_paper(&p);
-    LevLinear L;
+    LevaLinear L;
     leva_linearize(&p, LEVA_CORRECT, &L);
     double w = sqrt(p.g * p.m / p.C);
     assert_rel(L.eq.omega, w, 1e-14);
@@ -67,7 +67,7 @@ static void test_correct_tf(void **state)
     (void)state;
     LevParams p;
     lev_params_paper(&p);
-    LevLinear L;
+    LevaLinear L;
     leva_linearize(&p, LEVA_CORRECT, &L);
     LevaTransfer tf;
     leva_transfer(&L, 0, &tf);
@@ -104,7 +104,7 @@ static void test_ranks(void **state)
     LevParams p;
     lev_params_paper(&p);
     for (int v = 0; v < 2; v++) {
-        LevLinear L;
+        LevaLinear L;
         leva_linearize(&p, v ? LEVA_PAPER : LEVA_CORRECT, &L);
         LevaRanks r;
         leva_ranks(&L, &r);
@@ -123,7 +123,7 @@ static void test_ranks(void **state)
         for (int j = 0; j < 4; j++)
             M[i * 4 + j] = u1[i] * v1[j] + u2[i] * v2[j];
     assert_int_equal(leva_rank(M, 4, 4), 2);
-    LevLinear L;
+    LevaLinear L;
     leva_linearize(&p, LEVA_CORRECT, &L);
     L.A[3][1] = 0.0;
     LevaRanks r;
@@ -137,7 +137,7 @@ static void test_paper_tf(void **state)
     (void)state;
     LevParams p;
     lev_params_paper(&p);
-    LevLinear L;
+    LevaLinear L;
     leva_linearize(&p, LEVA_PAPER, &L);
     LevaTransfer tf;
     leva_transfer(&L, 0, &tf);
@@ -165,7 +165,7 @@ static void test_margins(void **state)
     LevParams p;
     lev_params_paper(&p);
     for (int v = 0; v < 2; v++) {
-        LevLinear L;
+        LevaLinear L;
         leva_linearize(&p, v ? LEVA_PAPER : LEVA_CORRECT, &L);
         LevaTransfer tf;
         leva_transfer(&L, 0, &tf);
@@ -203,7 +203,7 @@ static void test_freqresp_and_bode(void **state)
     (void)state;
     LevParams p;
     lev_params_paper(&p);
-    LevLinear L;
+    LevaLinear L;
     leva_linearize(&p, LEVA_PAPER, &L);
     LevaTransfer tf;
     leva_transfer(&L, 0, &tf);
@@ -226,7 +226,7 @@ static void test_rlocus(void **state)
     (void)state;
     LevParams p;
     lev_params_paper(&p);
-    LevLinear L;
+    LevaLinear L;
     leva_linearize(&p, LEVA_PAPER, &L);
     LevaTransfer tf;
     leva_transfer(&L, 0, &tf);
@@ -289,7 +289,7 @@ static void test_zoh(void **state)
 {
     (void)state;
     /* double integrator y'' = u: Phi = [[1, dt], [0, 1]], Gam = [dt^2/2, dt] */
-    LevLinear L;
+    LevaLinear L;
     memset(&L, 0, sizeof L);
     L.A[2][3] = 1.0;
     L.B[3][0] = 1.0;

@@ -49,7 +49,7 @@ typedef struct Plant {
 
 static void plant_init(Plant *pl, const LevParams *p, double dt)
 {
-    LevLinear lin;
+    LevaLinear lin;
     leva_linearize(p, LEVA_CORRECT, &lin);
     double M[25] = {0}, E[25];
     for (int i = 0; i < 4; i++) {
@@ -128,7 +128,7 @@ static void check_first_order(double y0, double y1)
         sat[i] = t[i] < t0 + 0.25;
         nsat += sat[i];
     }
-    LevStepMetrics sm;
+    LevcStepMetrics sm;
     assert_int_equal(levc_step_metrics(t, y, sat, n, t0, y0, y1, &sm), 0);
     assert_true(fabs(sm.rise_time - tau * log(9.0)) < 1e-6);
     assert_true(sm.overshoot == 0.0);
@@ -191,7 +191,7 @@ static void test_metrics_second_order(void **state)
         t[i] = t0 + i * h;
         y[i] = y0 + (y1 - y0) * so(i * h, NULL);
     }
-    LevStepMetrics sm;
+    LevcStepMetrics sm;
     assert_int_equal(levc_step_metrics(t, y, NULL, n, t0, y0, y1, &sm), 0);
     double os = 100.0 * exp(-M_PI * Z2 / sqrt(1.0 - Z2 * Z2));      /* closed form */
     assert_true(fabs(sm.overshoot - os) < 0.01);
@@ -216,7 +216,7 @@ static void test_metrics_refuses_degenerate(void **state)
 {
     (void)state;
     double t[3] = {0, 1, 2}, y[3] = {0, 1, 1};
-    LevStepMetrics sm;
+    LevcStepMetrics sm;
     assert_int_equal(levc_step_metrics(t, y, NULL, 1, 0.0, 0.0, 1.0, &sm), -1);
     assert_int_equal(levc_step_metrics(t, y, NULL, 3, 0.0, 1.0, 1.0, &sm), -1);
     /* never reaching 90 %: no rise time, no settling */
@@ -228,7 +228,7 @@ static void test_metrics_refuses_degenerate(void **state)
 
 /* ---- streaming metrics against the array version ------------------------------ */
 
-static void metrics_equal(const LevStepMetrics *a, const LevStepMetrics *b)
+static void metrics_equal(const LevcStepMetrics *a, const LevcStepMetrics *b)
 {
     const double va[] = {a->t0, a->y0, a->y1, a->rise_time, a->overshoot, a->settling_time,
                          a->sse, a->rms, a->sat_fraction};
@@ -269,7 +269,7 @@ static void test_stream_matches_array(void **state)
                 y[i] = y0 + (y1 - y0) * closed_form(kind, t[i] - t0);
                 sat[i] = (i / 37) % 3 == 0;
             }
-            LevStepMetrics a, b;
+            LevcStepMetrics a, b;
             assert_int_equal(levc_step_metrics(t, y, sat, n, t0, y0, y1, &a), 0);
             LevcStepStream st;
             levc_stream_init(&st, t0, y0, y1, t[0], t[n - 1]);
@@ -286,7 +286,7 @@ static void test_stream_matches_array(void **state)
         }
     /* degenerate: one sample, or no step */
     LevcStepStream st;
-    LevStepMetrics b;
+    LevcStepMetrics b;
     levc_stream_init(&st, 0.0, 0.0, 1.0, 0.0, 1.0);
     levc_stream_add(&st, 0.0, 0.0, false);
     assert_int_equal(levc_stream_result(&st, &b), -1);
@@ -330,7 +330,7 @@ static void test_metrics_schedule(void **state)
         levc_metrics_add(mm, t[j], y[j], sat[j]);
     }
     /* windows by index: [500, 3000) for step 1, [6000, N] for step 3 */
-    LevStepMetrics a, b;
+    LevcStepMetrics a, b;
     assert_int_equal(levc_step_metrics(t + 500, y + 500, sat + 500, 2500, 0.5, 0.1, 0.4, &a), 0);
     assert_int_equal(levc_metrics_get(mm, 0, &b), 0);
     metrics_equal(&a, &b);
@@ -399,7 +399,7 @@ static void test_zoh_closed_form(void **state)
         assert_true(fabs(d.Bd[i] - bd[i]) < 1e-9 * fabs(bd[i]));
     }
     /* the reduced pole is within 0.1 % of the full motor's slow pole */
-    LevLinear lin;
+    LevaLinear lin;
     leva_linearize(p, LEVA_CORRECT, &lin);
     double tr = lin.A[0][0] + lin.A[1][1];
     double det = lin.A[0][0] * lin.A[1][1] - lin.A[0][1] * lin.A[1][0];
@@ -513,7 +513,7 @@ static void test_setpoints_outside_travel(void **state)
             m.input.setpoints = sp;
             m.input.n_setpoints = 2;
             err[0] = '\0';
-            LevController *c = levc_create(&m, err, sizeof err);
+            LevcController *c = levc_create(&m, err, sizeof err);
             if (i < 3) {
                 assert_null(c);
                 char want[128];
@@ -637,7 +637,7 @@ static void test_setpoint_weight(void **state)
     LevPair sp[2] = {{0.0, 0.3}, {0.5, 0.31}};
     m.input.setpoints = sp;
     m.input.n_setpoints = 2;
-    LevController *c = levc_create(&m, err, sizeof err);
+    LevcController *c = levc_create(&m, err, sizeof err);
     assert_non_null(c);
     Plant pl;
     plant_init(&pl, &m.p, m.dt);
@@ -666,7 +666,7 @@ static void run_observer_convergence(bool tach)
     m.input.setpoints = sp;
     m.input.n_setpoints = 1;
     char err[256];
-    LevController *c = levc_create(&m, err, sizeof err);
+    LevcController *c = levc_create(&m, err, sizeof err);
     assert_non_null(c);
     assert_int_equal(levc_get_design(c)->kalman, tach);
     Plant pl;
@@ -771,7 +771,7 @@ static void test_delay_observer_converges(void **state)
     m.input.setpoints = sp;
     m.input.n_setpoints = 1;
     char err[256];
-    LevController *c = levc_create(&m, err, sizeof err);
+    LevcController *c = levc_create(&m, err, sizeof err);
     assert_non_null(c);
     const LevcDesign *d = levc_get_design(c);
     assert_int_equal(d->nd, 4);
@@ -843,7 +843,7 @@ static double pid_stuck(LevAntiWindup aw, int samples)
     m.input.setpoints = sp;
     m.input.n_setpoints = 1;
     char err[256];
-    LevController *c = levc_create(&m, err, sizeof err);
+    LevcController *c = levc_create(&m, err, sizeof err);
     assert_non_null(c);
     double tr[4] = {0.0, 0.0, 0.0, 0.0}, u = 0.0;
     for (int k = 0; k <= samples * 10; k++)      /* T = 10 dt */
@@ -887,7 +887,7 @@ static double pid_overshoot(LevAntiWindup aw, double kp, double ki, double kd)
     m.input.n_setpoints = 2;
     m.init.y = 0.1;
     char err[256];
-    LevController *c = levc_create(&m, err, sizeof err);
+    LevcController *c = levc_create(&m, err, sizeof err);
     assert_non_null(c);
     Plant pl;
     plant_init(&pl, &m.p, m.dt);
@@ -928,7 +928,7 @@ static void test_sensor_quantization_delay_clip(void **state)
     m.sensor.delay = 0.03;
     m.sensor.range_max = 0.3;
     char err[256];
-    LevController *c = levc_create(&m, err, sizeof err);
+    LevcController *c = levc_create(&m, err, sizeof err);
     assert_non_null(c);
     LevSample s;
     int checked = 0;
@@ -960,7 +960,7 @@ static void noise_run(uint64_t seed, double *out, int n)
     m.sensor.period = 0.002;
     m.dt = 0.01;
     char err[256];
-    LevController *c = levc_create(&m, err, sizeof err);
+    LevcController *c = levc_create(&m, err, sizeof err);
     assert_non_null(c);
     LevSample s;
     double tr[4] = {0.0, 0.0, 0.5, 0.0};

@@ -99,7 +99,7 @@ static void check_holds(const char *scene, const char *set, double t_settle, dou
                       sp, t0, t_settle, worst * 1e3);
         assert_true(worst <= tol);
         if (fabs(sp - y0) > 1e-9) {
-            LevStepMetrics sm;
+            LevcStepMetrics sm;
             assert_int_equal(levc_step_metrics(tr.t + i0, tr.y + i0, tr.sat + i0, i1 - i0, t0, y0,
                                                sp, &sm), 0);
             print_message("%s: step %.3f -> %.3f m: overshoot %.1f %%, settling %.3f s\n", scene,
@@ -136,7 +136,7 @@ static double windup_overshoot(const char *aw)
     load("scenes/pid_windup.yaml", sets, 1, &m);
     Trace tr;
     run(&m, &tr);
-    LevStepMetrics sm;
+    LevcStepMetrics sm;
     assert_int_equal(levc_step_metrics(tr.t, tr.y, tr.sat, tr.n, 0.0, m.init.y,
                                        m.input.setpoints[0].value, &sm), 0);
     assert_true(sm.sat_fraction > 0.005);      /* the gains do saturate */
@@ -159,7 +159,7 @@ static void test_anti_windup_reduces_overshoot(void **state)
  * with the same set-point weighting (the integrator jump of levc_command). */
 static void linear_prediction(const LevModel *m, double *y_out, int n)
 {
-    LevLinear lin;
+    LevaLinear lin;
     leva_linearize(&m->p, LEVA_CORRECT, &lin);
     double M[25] = {0}, E[25];
     for (int i = 0; i < 4; i++) {
@@ -170,7 +170,7 @@ static void linear_prediction(const LevModel *m, double *y_out, int n)
     gsl_matrix_view mv = gsl_matrix_view_array(M, 5, 5), ev = gsl_matrix_view_array(E, 5, 5);
     assert_int_equal(gsl_linalg_exponential_ss(&mv.matrix, &ev.matrix, GSL_PREC_DOUBLE), 0);
     char err[256];
-    LevController *c = levc_create(m, err, sizeof err);
+    LevcController *c = levc_create(m, err, sizeof err);
     assert_non_null(c);
     double x[4] = {m->init.i_a - lin.eq.i_a, m->init.omega - lin.eq.omega, m->init.y, m->init.vy};
     double v = 0.0;
@@ -209,7 +209,7 @@ static void test_lqr_small_step_matches_linear(void **state)
     }
     const LevcDesign *d = NULL;
     char err[256];
-    LevController *c = levc_create(&m, err, sizeof err);
+    LevcController *c = levc_create(&m, err, sizeof err);
     assert_non_null(c);
     d = levc_get_design(c);
     print_message("lqr 1 cm step (set-point weight %.3f): worst |y_sim - y_linear| = %.3f mm, "

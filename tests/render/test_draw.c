@@ -9,18 +9,18 @@
 
 #include "levitator/draw.h"
 
-static LevDrawHistory h;
-static LevDrawFrame f;
+static LevrHistory h;
+static LevrFrame f;
 
 static void test_empty(void **state)
 {
     (void)state;
-    lev_draw_history_init(&h, 2.0);
+    levr_history_init(&h, 2.0);
     f.n_history = 99;
-    lev_draw_history_fill(&h, &f);
+    levr_history_fill(&h, &f);
     assert_int_equal(f.n_history, 0);
     assert_true(f.history_window == 2.0);
-    lev_draw_history_init(&h, -1);   /* no window: the default */
+    levr_history_init(&h, -1);   /* no window: the default */
     assert_true(h.window == LEV_HISTORY_WINDOW);
 }
 
@@ -30,10 +30,10 @@ static void test_empty(void **state)
 static void test_window_trimming(void **state)
 {
     (void)state;
-    lev_draw_history_init(&h, 1.0);
+    levr_history_init(&h, 1.0);
     for (int k = 0; k <= 192; k++)
-        lev_draw_history_push(&h, k / 64.0, 0.001 * k, -k);
-    lev_draw_history_fill(&h, &f);
+        levr_history_push(&h, k / 64.0, 0.001 * k, -k);
+    levr_history_fill(&h, &f);
     assert_int_equal(f.n_history, 66);
     assert_true(f.history_window == 1.0);
     for (int i = 0; i < 66; i++) {
@@ -43,10 +43,10 @@ static void test_window_trimming(void **state)
         assert_true(f.hist_v[i] == -k);
     }
     /* all inside the window: no extra sample */
-    lev_draw_history_init(&h, 1.0);
+    levr_history_init(&h, 1.0);
     for (int k = 0; k <= 10; k++)
-        lev_draw_history_push(&h, k / 64.0, k, k);
-    lev_draw_history_fill(&h, &f);
+        levr_history_push(&h, k / 64.0, k, k);
+    levr_history_fill(&h, &f);
     assert_int_equal(f.n_history, 11);
     assert_true(f.hist_t[0] == 0 && f.hist_t[10] == 10 / 64.0);
 }
@@ -58,13 +58,13 @@ static void test_wrap_around(void **state)
 {
     (void)state;
     assert_int_equal(LEV_HISTORY_MAX, 1024);
-    lev_draw_history_init(&h, 100.0);   /* spacing 100 / 1022 s < 1/8 s: every sample kept */
+    levr_history_init(&h, 100.0);   /* spacing 100 / 1022 s < 1/8 s: every sample kept */
     int n = 3000;
     for (int k = 0; k < n; k++)
-        lev_draw_history_push(&h, k / 8.0, k, 2 * k);
+        levr_history_push(&h, k / 8.0, k, 2 * k);
     assert_int_equal(h.n, LEV_HISTORY_MAX);
     assert_int_equal(h.head, (n - 1) % LEV_HISTORY_MAX);
-    lev_draw_history_fill(&h, &f);
+    levr_history_fill(&h, &f);
     assert_int_equal(f.n_history, 802);
     for (int i = 0; i < f.n_history; i++) {
         int k = n - 802 + i;   /* 2198 .. 2999 */
@@ -81,11 +81,11 @@ static void test_wrap_around(void **state)
 static void test_thinning(void **state)
 {
     (void)state;
-    lev_draw_history_init(&h, 255.5);
+    levr_history_init(&h, 255.5);
     assert_true(h.spacing == 0.25);
     for (int k = 0; k <= 7; k++)
-        lev_draw_history_push(&h, 0.1 * k, k, 10 * k);
-    lev_draw_history_fill(&h, &f);
+        levr_history_push(&h, 0.1 * k, k, 10 * k);
+    levr_history_fill(&h, &f);
     const int kept[5] = {0, 2, 4, 6, 7};
     assert_int_equal(f.n_history, 5);
     for (int i = 0; i < 5; i++) {
@@ -100,11 +100,11 @@ static void test_thinning(void **state)
 static void test_time_back(void **state)
 {
     (void)state;
-    lev_draw_history_init(&h, 5.0);
-    lev_draw_history_push(&h, 0, 1, 1);
-    lev_draw_history_push(&h, 1, 2, 2);
-    lev_draw_history_push(&h, 0.5, 3, 3);
-    lev_draw_history_fill(&h, &f);
+    levr_history_init(&h, 5.0);
+    levr_history_push(&h, 0, 1, 1);
+    levr_history_push(&h, 1, 2, 2);
+    levr_history_push(&h, 0.5, 3, 3);
+    levr_history_fill(&h, &f);
     assert_int_equal(f.n_history, 3);
     assert_true(f.hist_t[2] == 0.5 && f.hist_y[2] == 3);
 }

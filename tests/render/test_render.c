@@ -14,20 +14,20 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-static LevRenderer *make_renderer(int w, int h)
+static LevrRenderer *make_renderer(int w, int h)
 {
     LevRenderSpec spec = {.width = w, .height = h, .fps = 30, .msaa = 4, .camera = "split"};
     char err[256] = "";
-    LevRenderer *r = levr_create(&spec, err, sizeof err);
+    LevrRenderer *r = levr_create(&spec, err, sizeof err);
     if (!r)
         print_error("levr_create: %s\n", err);
     assert_non_null(r);
     return r;
 }
 
-static void check_sphere(LevRenderer *r, const char *camera, int view, double y, double x)
+static void check_sphere(LevrRenderer *r, const char *camera, int view, double y, double x)
 {
-    static LevDrawFrame f;
+    static LevrFrame f;
     fixture_frame(&f, y, x, camera);
     assert_int_equal(levr_draw(r, &f), 0);
     int w, h;
@@ -38,14 +38,14 @@ static void check_sphere(LevRenderer *r, const char *camera, int view, double y,
 static void test_sphere_position_split(void **state)
 {
     (void)state;
-    LevRenderer *r = make_renderer(640, 480);
+    LevrRenderer *r = make_renderer(640, 480);
     double heights[3] = {0.0, 0.35, 0.82};
     for (int k = 0; k < 3; k++) {
         check_sphere(r, "split", LEVR_VIEW_CLOSEUP, heights[k], 0);
         check_sphere(r, "split", LEVR_VIEW_WHOLE, heights[k], 0);
     }
     /* a projected sphere further down in the image is lower in the tube */
-    LevDrawFrame *f = malloc(sizeof *f);
+    LevrFrame *f = malloc(sizeof *f);
     fixture_frame(f, 0.2, 0, "split");
     double lo[3] = {0, 0.2, 0}, hi[3] = {0, 0.7, 0}, x0, y0, x1, y1;
     assert_int_equal(levr_project(r, f, LEVR_VIEW_WHOLE, lo, &x0, &y0), 0);
@@ -58,13 +58,13 @@ static void test_sphere_position_split(void **state)
 static void test_sphere_position_track_wide(void **state)
 {
     (void)state;
-    LevRenderer *r = make_renderer(480, 360);
+    LevrRenderer *r = make_renderer(480, 360);
     check_sphere(r, "track", LEVR_VIEW_CLOSEUP, 0.5, 0);
     check_sphere(r, "track", LEVR_VIEW_CLOSEUP, 0.1, 0.003);   /* off axis, touching the wall */
     check_sphere(r, "wide", LEVR_VIEW_WHOLE, 0.6, 0);
     check_sphere(r, "wide", LEVR_VIEW_WHOLE, 0.2, 0);
     /* views the layout does not have */
-    LevDrawFrame *f = malloc(sizeof *f);
+    LevrFrame *f = malloc(sizeof *f);
     fixture_frame(f, 0.2, 0, "track");
     double p[3] = {0, 0.2, 0}, x, y;
     assert_int_equal(levr_project(r, f, LEVR_VIEW_WHOLE, p, &x, &y), -1);
@@ -75,8 +75,8 @@ static void test_sphere_position_track_wide(void **state)
 static void test_deterministic_twice(void **state)
 {
     (void)state;
-    LevRenderer *r = make_renderer(320, 240);
-    LevDrawFrame *f = malloc(sizeof *f);
+    LevrRenderer *r = make_renderer(320, 240);
+    LevrFrame *f = malloc(sizeof *f);
     fixture_frame(f, 0.4, 0, "split");
     assert_int_equal(levr_draw(r, f), 0);
     size_t n = 320 * 240 * 4;
@@ -100,8 +100,8 @@ static int child_main(const char *threads)
     setenv("LP_NUM_THREADS", threads, 1);
     LevRenderSpec spec = {.width = 320, .height = 240, .fps = 30, .msaa = 4, .camera = "split"};
     char err[256];
-    LevRenderer *r = levr_create(&spec, err, sizeof err);
-    static LevDrawFrame f;
+    LevrRenderer *r = levr_create(&spec, err, sizeof err);
+    static LevrFrame f;
     fixture_frame(&f, 0.3, 0.002, "split");
     if (!r || levr_draw(r, &f) != 0)
         return 3;
@@ -177,10 +177,10 @@ static void test_history_independent(void **state)
         {0.3, 0, 2.1, 0, NAN, "split"},
     };
     int n = (int)(sizeof seq / sizeof seq[0]);
-    LevRenderer *r = make_renderer(320, 240);
+    LevrRenderer *r = make_renderer(320, 240);
     size_t bytes = 320 * 240 * 4;
     uint8_t *a = malloc(bytes);
-    static LevDrawFrame f;
+    static LevrFrame f;
     for (int k = 0; k < n; k++) {
         fixture_frame(&f, seq[k].y, seq[k].x, seq[k].camera);
         f.fan_angle = seq[k].fan;
@@ -188,7 +188,7 @@ static void test_history_independent(void **state)
         f.setpoint = seq[k].setpoint;
         assert_int_equal(levr_draw(r, &f), 0);
         memcpy(a, levr_pixels(r, NULL, NULL), bytes);
-        LevRenderer *fresh = make_renderer(320, 240);
+        LevrRenderer *fresh = make_renderer(320, 240);
         assert_int_equal(levr_draw(fresh, &f), 0);
         const uint8_t *b = levr_pixels(fresh, NULL, NULL);
         size_t diff = 0;
@@ -210,12 +210,12 @@ static void test_backends_agree(void **state)
     (void)state;
     LevRenderSpec spec = {.width = 320, .height = 240, .fps = 30, .msaa = 4, .camera = "split"};
     char err[512] = "";
-    static LevDrawFrame f;
+    static LevrFrame f;
     fixture_frame(&f, 0.3, 0, "split");
-    LevRenderer *a = levr_create_gl(&spec, "osmesa", err, sizeof err);
+    LevrRenderer *a = levr_create_gl(&spec, "osmesa", err, sizeof err);
     assert_non_null(a);
     assert_string_equal(levr_gl_backend(a), "osmesa");
-    LevRenderer *b = levr_create_gl(&spec, "egl", err, sizeof err);
+    LevrRenderer *b = levr_create_gl(&spec, "egl", err, sizeof err);
     if (!b)
         fail_msg("EGL backend: %s", err);
     assert_string_equal(levr_gl_backend(b), "egl");

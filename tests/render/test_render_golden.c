@@ -33,11 +33,11 @@ static const Golden GOLDEN[] = {
 };
 #define N_GOLDEN (int)(sizeof GOLDEN / sizeof GOLDEN[0])
 
-static LevRenderer *renderer;
+static LevrRenderer *renderer;
 
 static const uint8_t *render_golden(const Golden *g)
 {
-    static LevDrawFrame f;
+    static LevrFrame f;
     fixture_frame(&f, g->y, g->x, g->camera);
     f.contacts = g->contacts;
     if (levr_draw(renderer, &f) != 0)

@@ -20,7 +20,7 @@
 #include <unistd.h>
 
 typedef struct Capture {
-    LevRecorder *rec;
+    LevrRecorder *rec;
     double t_snap, half_dt;   /* s */
     int have;
     LevSample s;              /* the sample the snapshot was taken of */
@@ -46,7 +46,7 @@ static void check_scene(const char *scene, double t, double y_lo, double y_hi)
     assert_int_equal(levs_scene_load(scene, sets, 1, &m, err, sizeof err), 0);
     snprintf(png, sizeof png, "/tmp/test_render_scene_%ld.png", (long)getpid());
     const char *paths[] = {png};
-    LevRecordOptions o = {.n_snapshots = 1, .snapshot_t = &t, .snapshot_path = paths, .quiet = true};
+    LevrRecordOptions o = {.n_snapshots = 1, .snapshot_t = &t, .snapshot_path = paths, .quiet = true};
     bool usage = false;
     Capture c = {.t_snap = t, .half_dt = 0.5 * m.dt};
     c.rec = levr_recorder_create(&m, &o, &usage, err, sizeof err);
@@ -68,10 +68,10 @@ static void check_scene(const char *scene, double t, double y_lo, double y_hi)
     unlink(png);
     assert_int_equal(w, m.render.width);
     assert_int_equal(h, m.render.height);
-    LevRenderer *r = levr_create(&m.render, err, sizeof err);   /* for levr_project */
+    LevrRenderer *r = levr_create(&m.render, err, sizeof err);   /* for levr_project */
     assert_non_null(r);
-    static LevDrawFrame f;
-    lev_draw_frame_fill(&m, &c.s, &f);
+    static LevrFrame f;
+    levr_frame_fill(&m, &c.s, &f);
     assert_sphere_at(r, &f, LEVR_VIEW_CLOSEUP, px, w, h);
     assert_sphere_at(r, &f, LEVR_VIEW_WHOLE, px, w, h);
     levr_destroy(r);

@@ -111,21 +111,21 @@ static void test_video_moving_sphere(void **state)
     snprintf(path, sizeof path, "%s/move.mp4", tmpdir);
     LevRenderSpec spec = {.width = 320, .height = 240, .fps = 30, .msaa = 4, .camera = "split"};
     char err[512] = "";
-    LevRenderer *r = levr_create(&spec, err, sizeof err);
+    LevrRenderer *r = levr_create(&spec, err, sizeof err);
     assert_non_null(r);
-    LevrVideo *v = levr_video_open(path, 320, 240, 30, err, sizeof err);
+    LevrVideo *v = levr_video_create(path, 320, 240, 30, err, sizeof err);
     assert_non_null(v);
-    static LevDrawFrame f;
+    static LevrFrame f;
     for (int k = 0; k < 30; k++) {
         fixture_frame(&f, 0.1 + 0.02 * k, 0, "split");
         f.t = k / 30.0;
         f.fan_angle = 0.3 * k;
         assert_int_equal(levr_draw(r, &f), 0);
-        assert_int_equal(levr_video_push(v, levr_pixels(r, NULL, NULL), err, sizeof err), 0);
+        assert_int_equal(levr_video_observe(v, levr_pixels(r, NULL, NULL), err, sizeof err), 0);
     }
     struct stat st;
     assert_int_not_equal(stat(path, &st), 0);   /* not in place before close */
-    assert_int_equal(levr_video_close(v, err, sizeof err), 0);
+    assert_int_equal(levr_video_finish(v, err, sizeof err), 0);
     levr_destroy(r);
     assert_int_equal(count_entries(tmpdir), 1);   /* no temp file left */
     int n, w = 0, h = 0, n_differ;
@@ -139,11 +139,11 @@ static void test_video_moving_sphere(void **state)
     unlink(path);
 }
 
-static void expect_usage_error(const LevModel *m, const LevRecordOptions *o, const char *what)
+static void expect_usage_error(const LevModel *m, const LevrRecordOptions *o, const char *what)
 {
     bool usage = false;
     char err[512] = "";
-    LevRecorder *rec = levr_recorder_create(m, o, &usage, err, sizeof err);
+    LevrRecorder *rec = levr_recorder_create(m, o, &usage, err, sizeof err);
     print_message("%s -> %s\n", what, err);
     assert_null(rec);
     assert_true(usage);
@@ -162,7 +162,7 @@ static void test_recorder_bad_settings(void **state)
     snprintf(frames, sizeof frames, "%s/frames", tmpdir);
     snprintf(snap, sizeof snap, "%s/s.png", tmpdir);
     snprintf(bad, sizeof bad, "%s/no/such/dir/v.mp4", tmpdir);
-    LevRecordOptions o = {.video_path = video, .quiet = true};
+    LevrRecordOptions o = {.video_path = video, .quiet = true};
 
     m.render.width = 321;
     expect_usage_error(&m, &o, "odd width");
@@ -209,11 +209,11 @@ static void test_recorder_run(void **state)
     snprintf(snap, sizeof snap, "%s/snap.png", tmpdir);
     double t_snap = 0.25;
     const char *paths[1] = {snap};
-    LevRecordOptions o = {.video_path = video, .frames_dir = frames, .n_snapshots = 1,
+    LevrRecordOptions o = {.video_path = video, .frames_dir = frames, .n_snapshots = 1,
                           .snapshot_t = &t_snap, .snapshot_path = paths, .quiet = true};
     bool usage = true;
     char err[512] = "";
-    LevRecorder *rec = levr_recorder_create(&m, &o, &usage, err, sizeof err);
+    LevrRecorder *rec = levr_recorder_create(&m, &o, &usage, err, sizeof err);
     assert_non_null(rec);
     LevSample s;
     memset(&s, 0, sizeof s);

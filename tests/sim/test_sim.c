@@ -466,7 +466,7 @@ static void time_in_contact_counts_steps(void **st)
     m.dt = 0.01;
     LevEventLog e;
     char err[256];
-    assert_int_equal(lev_events_begin(&e, &m, NULL, err, sizeof err), 0);
+    assert_int_equal(lev_events_create(&e, &m, NULL, err, sizeof err), 0);
     LevSample s;
     memset(&s, 0, sizeof s);
     s.contacts = LEV_CONTACT_GRILLE;
@@ -474,7 +474,7 @@ static void time_in_contact_counts_steps(void **st)
         s.t = k * 0.01;
         lev_events_observe(&e, &s);
     }
-    assert_int_equal(lev_events_end(&e, err, sizeof err), 0);
+    assert_int_equal(lev_events_finish(&e, err, sizeof err), 0);
     assert_true(fabs(e.time_in[LEV_EV_GRILLE] - 1.0) < 1e-12);
     assert_int_equal(e.count[LEV_EV_GRILLE], 1);
 }
