@@ -196,12 +196,15 @@ LevcMetrics *levc_metrics_create(const LevModel *m, char *err, size_t err_size)
         double y0 = k == 0 ? m->init.y : in->setpoints[k - 1].value;
         double y1 = in->setpoints[k].value;
         /* first and last grid samples of the window */
-        long j0 = (long)fmax(0.0, ceil((w->ta - WIN_EPS) / dt) - 1.0);
+        /* clamped to [0, N + 1] as doubles before the conversion: a setpoint
+         * time far past the run (1e16 s / dt overflows a long) would otherwise
+         * convert to a wrapped index and the loops below would not end */
+        long j0 = (long)fmin((double)N + 1.0, fmax(0.0, ceil((w->ta - WIN_EPS) / dt) - 1.0));
         while (j0 <= N && (double)j0 * dt < w->ta - WIN_EPS)
             j0++;
         long j1 = N;
         if (isfinite(w->tb)) {
-            j1 = (long)fmin((double)N, floor((w->tb - WIN_EPS) / dt) + 1.0);
+            j1 = (long)fmin((double)N, fmax(-1.0, floor((w->tb - WIN_EPS) / dt) + 1.0));
             while (j1 >= 0 && !((double)j1 * dt < w->tb - WIN_EPS))
                 j1--;
         }

@@ -57,7 +57,12 @@ int lev_fmt_fixed(char *p, double x, int decimals)
 int lev_csv_create(LevCsvWriter *w, const LevModel *m, const char *path, char *err, size_t n)
 {
     memset(w, 0, sizeof *w);
-    w->period = m->csv_period;
+    /* A period of at most one step writes every step (there is a grid time
+     * within dt/2 of each sample); stepping `next` by a period far below dt
+     * (1e-300) would never pass t, so it is not stepped at all.  Above dt,
+     * each step of `next` advances it by more than dt, so the loop of
+     * lev_csv_observe runs at most twice per sample. */
+    w->period = m->csv_period > m->dt ? m->csv_period : 0.0;
     w->half_dt = 0.5 * m->dt;
     w->closed_loop = lev_input_is_closed_loop(&m->input);
     if (lev_outfile_open(&w->out, path, err, n) != 0)

@@ -16,6 +16,14 @@
 /* A scene is text of a few kB; anything larger is the wrong file (or a
  * device such as /dev/zero) and is refused rather than read into memory. */
 #define LEVS_MAX_SCENE_BYTES (16 * 1024 * 1024)
+/* The deepest nesting of YAML collections (a scene nests 4: input, setpoints,
+ * a pair) and the most nodes of one document (scalars and collections; a
+ * pair is 3): see levs_load_doc. */
+#define LEVS_MAX_DEPTH 64
+#define LEVS_MAX_NODES 1000000
+/* The most rows of an input.type csv file (16 bytes each; a FIFO that never
+ * ends is refused at this count rather than filling memory). */
+#define LEVS_MAX_CSV_ROWS 10000000
 /* The longest line of an input.type csv file (the rows are "t,v"). */
 #define LEVS_MAX_CSV_LINE 4096
 /* Room for the key table in the loading context (checked in scene_keys.c). */

@@ -461,8 +461,91 @@ int levs_walk_mapping(Ctx *c, yaml_document_t *d, yaml_node_t *map, const char *
 /* Load one YAML document from text.  Returns 0 with *doc loaded (root may be
  * NULL: an empty text), or -1 after a message.  For a file (c->in_set false)
  * the message names the file and line; for an override, `--set KEY:`. */
+/* A message of the pre-scan at mark (a file) or about override set_key. */
+static int prescan_fail(Ctx *c, const char *set_key, const yaml_mark_t *mark, const char *fmt,
+                        const char *arg)
+{
+    if (set_key)
+        return levs_report(c, NULL, 0, set_key, fmt, arg);
+    return levs_report(c, c->name, (int)mark->line + 1, NULL, fmt, arg);
+}
+
+/* The events of the text, before libyaml builds its document: nesting deeper
+ * than LEVS_MAX_DEPTH (libyaml's scanner costs time quadratic in the depth of
+ * flow collections, and a scene nests four levels at most), more than
+ * LEVS_MAX_NODES nodes (a document node costs about 170 bytes: 16 MB of "1,"
+ * would take 1.2 GB), an explicit tag (`!!python/object:...`: a scene has
+ * no typed values, and a silently ignored tag would change nothing the user
+ * can see), and a scalar with a NUL character (C strings would end there:
+ * "duration\0evil" would read as duration).  The scan stops at the first
+ * problem, so that a deep or huge text costs no more than the limit.
+ * Returns 0, 1 (a YAML syntax error: the loader words it), or -1 after the
+ * message. */
+static int prescan(Ctx *c, const char *text, size_t len, const char *set_key)
+{
+    yaml_parser_t ps;
+    if (!yaml_parser_initialize(&ps))
+        return levs_report(c, c->name, 0, NULL, "out of memory");
+    yaml_parser_set_input_string(&ps, (const unsigned char *)text, len);
+    long depth = 0, nodes = 0;
+    int rc = 0;
+    char lim[64];
+    for (bool done = false; !done && rc == 0;) {
+        yaml_event_t ev;
+        if (!yaml_parser_parse(&ps, &ev)) {
+            rc = 1;
+            break;
+        }
+        const yaml_char_t *tag = NULL;
+        switch (ev.type) {
+        case YAML_STREAM_END_EVENT:
+            done = true;
+            break;
+        case YAML_SEQUENCE_START_EVENT:
+        case YAML_MAPPING_START_EVENT:
+            tag = ev.type == YAML_SEQUENCE_START_EVENT ? ev.data.sequence_start.tag
+                                                       : ev.data.mapping_start.tag;
+            nodes++;
+            if (++depth > LEVS_MAX_DEPTH) {
+                snprintf(lim, sizeof lim, "%d", LEVS_MAX_DEPTH);
+                rc = prescan_fail(c, set_key, &ev.start_mark,
+                                  "YAML nested deeper than %s levels; a scene nests 4", lim);
+            }
+            break;
+        case YAML_SEQUENCE_END_EVENT:
+        case YAML_MAPPING_END_EVENT:
+            depth--;
+            break;
+        case YAML_SCALAR_EVENT:
+            tag = ev.data.scalar.tag;
+            nodes++;
+            if (memchr(ev.data.scalar.value, '\0', ev.data.scalar.length))
+                rc = prescan_fail(c, set_key, &ev.start_mark,
+                                  "a string with a NUL character (\\0)%s is not allowed", "");
+            break;
+        default:
+            break;
+        }
+        if (rc == 0 && tag)
+            rc = prescan_fail(c, set_key, &ev.start_mark,
+                              "YAML tag '%s' is not allowed (a scene has no tagged values)",
+                              (const char *)tag);
+        if (rc == 0 && nodes > LEVS_MAX_NODES) {
+            snprintf(lim, sizeof lim, "%d", LEVS_MAX_NODES);
+            rc = prescan_fail(c, set_key, &ev.start_mark,
+                              "more than %s YAML values; put long inputs in input.file", lim);
+        }
+        yaml_event_delete(&ev);
+    }
+    yaml_parser_delete(&ps);
+    return rc;
+}
+
 int levs_load_doc(Ctx *c, const char *text, size_t len, const char *set_key, yaml_document_t *doc)
 {
+    int pre = prescan(c, text, len, set_key);
+    if (pre < 0)
+        return -1;
     yaml_parser_t ps;
     if (!yaml_parser_initialize(&ps))
         return levs_report(c, c->name, 0, NULL, "out of memory");

@@ -231,6 +231,10 @@ int lev_csvread_opt(const char *path, const LevCsvOptions *opt, LevCsvTable *t, 
                       t->header_line ? "header" : "first row", t->n_cols);
             break;
         }
+        if (o->max_rows > 0 && t->n_rows >= o->max_rows) {
+            rc = fail(e, lineno, "row", "more than %d rows", o->max_rows);
+            break;
+        }
         if (t->n_rows == cap_rows) {
             if (cap_rows >= INT_MAX / 4) {
                 rc = fail(e, lineno, "row", "too many rows");

@@ -41,6 +41,9 @@ typedef struct LevCsvOptions {
     bool ignore_extra;
     /* The longest line in characters (without the newline); 0: LEV_CSV_MAX_LINE. */
     int max_line;
+    /* The most rows (0: no limit but memory); more is an error at the first
+     * row past it, so that an endless FIFO is refused instead of filling memory. */
+    int max_rows;
 } LevCsvOptions;
 
 /* What went wrong, for a caller that words its own message (the scene loader
