@@ -77,7 +77,8 @@ LevaComplex leva_freqresp(const LevaTransfer *tf, double w);
 /* ---- ranks --------------------------------------------------------------- */
 
 /* Numerical rank of a row-major rows x cols matrix by SVD: columns scaled to unit
- * norm (rank is invariant), singular values above 1e-10 * sigma_max count. */
+ * norm (rank is invariant), singular values above 1e-10 * sigma_max count; -1
+ * when the SVD fails (entries that are not finite). */
 int leva_rank(const double *M, int rows, int cols);
 
 typedef struct LevaRanks {

@@ -2,6 +2,7 @@
  * margins, Bode and root-locus data, exact zero-order-hold discretisation.
  * Linear algebra, roots and the matrix exponential come from GSL. */
 #include "levitator/analysis.h"
+#include "core/core_gsl.h"
 #include "core/core_zoh.h"
 
 #include <assert.h>
@@ -239,10 +240,12 @@ int leva_rank(const double *M, int rows, int cols)
             scale_to_unit_max(&c.vector);
         }
     }
-    gsl_linalg_SV_decomp(X, V, S, work);
+    /* GSL's status, with its handler off: a matrix with entries that are not
+     * finite (a model at 1e308) has no rank, -1 */
+    lev_gsl_quiet();
+    int r = gsl_linalg_SV_decomp(X, V, S, work) == GSL_SUCCESS ? 0 : -1;
     const double smax = gsl_vector_get(S, 0);
-    int r = 0;
-    for (int j = 0; j < n; j++)
+    for (int j = 0; r >= 0 && j < n; j++)
         if (smax > 0.0 && gsl_vector_get(S, (size_t)j) > RANK_TOL * smax)
             r++;
     gsl_matrix_free(X);
@@ -387,9 +390,12 @@ static double refine(double (*f)(double, void *), MarginCtx *ctx, double lo, dou
     gsl_function F = {f, ctx};
     gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     assert(s);
-    gsl_root_fsolver_set(s, &F, lo, hi);
+    lev_gsl_quiet();
+    /* the bracket from the caller's sign change; a status other than success
+     * (not finite values at the ends) keeps the midpoint */
+    int st = gsl_root_fsolver_set(s, &F, lo, hi);
     double r = 0.5 * (lo + hi);
-    for (int it = 0; it < 200; it++) {
+    for (int it = 0; st == GSL_SUCCESS && it < 200; it++) {
         if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS)
             break;
         r = gsl_root_fsolver_root(s);

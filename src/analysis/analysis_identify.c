@@ -1,5 +1,6 @@
 /* Motor identification from steady-state measurements (paper Tables 3, 4). */
 #include "levitator/analysis.h"
+#include "core/core_gsl.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -10,6 +11,7 @@
 
 int leva_fit_line(const double *x, const double *y, int n, bool intercept, LevaFit *out)
 {
+    lev_gsl_quiet();   /* gsl_fit's status is checked below */
     memset(out, 0, sizeof *out);
     out->has_intercept = intercept;
     if (n < (intercept ? 3 : 2))

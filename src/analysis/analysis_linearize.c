@@ -1,5 +1,6 @@
 /* Linearization of the levitator at hover (correct Jacobian, and the paper's variant). */
 #include "levitator/analysis.h"
+#include "core/core_gsl.h"
 
 #include <string.h>
 
@@ -10,6 +11,7 @@
 
 void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear *out)
 {
+    lev_gsl_quiet();   /* the analysis that follows reports GSL's statuses */
     memset(out, 0, sizeof *out);
     out->variant = variant;
     out->eq = lev_equilibrium(p);

@@ -360,9 +360,12 @@ int lev_cli_analyze(int argc, char **argv)
     }
     Report rc, rp;
     if (report_make(&m.p, LEVA_CORRECT, &rc) != 0 || report_make(&m.p, LEVA_PAPER, &rp) != 0) {
-        fputs("analyze: root finding failed\n", stderr);
+        /* the scene's values, not the machine: a bad scene (exit 2), like a
+         * controller that cannot be designed */
+        fprintf(stderr, "%s: cannot analyze with these values (the poles and zeros "
+                        "of the linearization at hover are not finite)\n", scene);
         lev_model_free(&m);
-        return LEV_EXIT_RUNTIME;
+        return LEV_EXIT_USAGE;
     }
     const Report *sel = paper ? &rp : &rc;
     int rcode = LEV_EXIT_OK;

@@ -2,12 +2,14 @@
  * lev_cli_commands (src/cli/cli_usage.c). */
 #include "cli/cli.h"
 #include "levitator/version.h"
+#include "core/core_gsl.h"
 
 #include <stdio.h>
 #include <string.h>
 
 int main(int argc, char **argv)
 {
+    lev_gsl_quiet();   /* GSL reports a status instead of abort() (core/core_gsl.h) */
     if (argc < 2) {
         lev_cli_usage(stderr, NULL);
         return LEV_EXIT_USAGE;

@@ -2,6 +2,7 @@
  * model): ZOH of the reduced model, discrete LQR by Riccati iteration,
  * observer poles by placement (delay-aware) or a steady-state Kalman filter. */
 #include "control/control_internal.h"
+#include "core/core_gsl.h"
 #include "core/core_zoh.h"
 #include "levitator/analysis.h"
 
@@ -41,22 +42,31 @@ static void mat_mul(int n, const double *A, const double *B, double *C)
         }
 }
 
-/* Eigenvalues of the n x n row-major matrix A (n <= 4). 0 or -1. */
+/* Eigenvalues of the n x n row-major matrix A (n <= 4).  0, or -1 when A is
+ * not finite or GSL's QR iteration does not converge (weights near 1e308):
+ * GSL's status, with its handler off (core/core_gsl.h). */
 static int eigenvalues(int n, const double *A, double *re, double *im)
 {
     double a[16];
     memcpy(a, A, sizeof(double) * (size_t)(n * n));
+    for (int i = 0; i < n * n; i++)
+        if (!isfinite(a[i]))
+            return -1;
     gsl_matrix_view av = gsl_matrix_view_array(a, (size_t)n, (size_t)n);
     gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)n);
     gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc((size_t)n);
-    int rc = gsl_eigen_nonsymm(&av.matrix, ev, w);
-    for (int i = 0; i < n; i++) {
+    int rc = ev && w ? gsl_eigen_nonsymm(&av.matrix, ev, w) : -1;
+    for (int i = 0; rc == 0 && i < n; i++) {
         gsl_complex z = gsl_vector_complex_get(ev, (size_t)i);
         re[i] = GSL_REAL(z);
         im[i] = GSL_IMAG(z);
+        if (!isfinite(re[i]) || !isfinite(im[i]))
+            rc = -1;
     }
-    gsl_eigen_nonsymm_free(w);
-    gsl_vector_complex_free(ev);
+    if (w)
+        gsl_eigen_nonsymm_free(w);
+    if (ev)
+        gsl_vector_complex_free(ev);
     return rc == 0 ? 0 : -1;
 }
 
@@ -268,7 +278,8 @@ static int place_prediction(int n, const double *A, const double *C, const doubl
             for (int j = 0; j < n; j++)
                 gsl_matrix_set(Ph, (size_t)i, (size_t)j, gsl_matrix_get(Ph, (size_t)i, (size_t)j) +
                                creal(poly[k]) * gsl_matrix_get(Pw, (size_t)i, (size_t)j));
-        gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1.0, Pw, &Av.matrix, 0.0, T);
+        if (gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1.0, Pw, &Av.matrix, 0.0, T) != 0)
+            rc = -1;
         gsl_matrix_memcpy(Pw, T);
     }
     gsl_vector_set(en, (size_t)(n - 1), 1.0);
@@ -403,6 +414,7 @@ int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
     const LevParams *p = &m->p;
     const LevInputSpec *in = &m->input;
     memset(d, 0, sizeof *d);
+    lev_gsl_quiet();   /* every GSL status below is checked (core/core_gsl.h) */
 
     if (levc_sample_period(m, &d->T, err, err_size) != 0)
         return -1;
@@ -492,7 +504,8 @@ int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
         for (int j = 0; j < n; j++)
             Acl[i * n + j] = A[i * n + j] - B[i] * K[j];
     if (eigenvalues(n, Acl, d->ctrl_re, d->ctrl_im) != 0) {
-        levc_set_err(err, err_size, "%s: input.q: closed-loop eigenvalues failed", m->source);
+        levc_set_err(err, err_size, "%s: input.q: cannot design with these values (the "
+                     "closed-loop eigenvalues do not converge)", m->source);
         return -1;
     }
     for (int i = 0; i < n; i++)

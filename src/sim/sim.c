@@ -19,6 +19,7 @@
  * contacts see (the offset h/2 |V| vanishes at rest and as dt -> 0). */
 #include "levitator/sim.h"
 
+#include "core/core_gsl.h"
 #include "core/core_input.h"
 #include "core/core_motor.h"
 #include "sim/sim_tube.h"
@@ -146,6 +147,7 @@ LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *
                          size_t err_size)
 {
     LevSimController c = ctrl ? *ctrl : (LevSimController){0};
+    lev_gsl_quiet();   /* the motor's matrix exponential reports, never aborts */
     LevState *s = calloc(1, sizeof *s);
     if (!s) {
         snprintf(err, err_size, "sim: out of memory");
