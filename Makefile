@@ -176,7 +176,7 @@ FUZZ_LOGS    = $(abspath $(FUZZ_BUILD))/san-logs
 $(FUZZ_BUILD)/fuzz_scene: tests/fuzz/fuzz_scene.c tests/fuzz/fuzz_input.h $(LIB_SRC) $(HDRS)
 	$(MAKE) CC=$(FUZZ_CC) BUILD=$(FUZZ_BUILD) OPT='-O1 -g' SAN='$(FUZZ_SAN)' $(FUZZ_BUILD)/liblevitator.a
 	$(FUZZ_CC) $(WARN) -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-	    -Iinclude -Itests/fuzz $(DEFS) -o $@ tests/fuzz/fuzz_scene.c $(FUZZ_BUILD)/liblevitator.a $(LDLIBS_ALL)
+	    -Iinclude -Isrc -Itests/fuzz $(DEFS) -o $@ tests/fuzz/fuzz_scene.c $(FUZZ_BUILD)/liblevitator.a $(LDLIBS_ALL)
 
 fuzz: $(FUZZ_BUILD)/fuzz_scene
 	@mkdir -p $(FUZZ_BUILD)/corpus

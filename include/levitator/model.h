@@ -115,6 +115,13 @@ typedef struct LevRenderSpec {
 #define LEV_RENDER_MIN_PX 16            /* render.width, render.height */
 #define LEV_RENDER_MAX_PX 8192
 #define LEV_RENDER_MAX_FPS 1000.0
+/* One frame per 10 s at least: the video's time base is 1/fps, and at 1e-300
+ * frames per second the encoder cannot represent it. */
+#define LEV_RENDER_MIN_FPS 0.1
+/* The most samples of a frame, width x height x max(1, msaa): about 20 bytes
+ * each in the framebuffers (colour, depth, resolve, cache), 2^25 = 4K UHD at
+ * 4x MSAA, about 700 MB; 8192 x 8192 at 4x would take 5.4 GB. */
+#define LEV_RENDER_MAX_SAMPLES (1L << 25)
 
 /* The one check of render settings (the scene's key table enforces the same
  * ranges; this serves callers that fill a LevRenderSpec themselves): size

@@ -104,8 +104,16 @@ int lev_render_spec_check(const LevRenderSpec *rs, bool moving, bool video, char
         snprintf(err, err_size, "render.camera: '%s' is not split, track or wide", c);
         return -1;
     }
-    if (moving && !(rs->fps > 0 && rs->fps <= LEV_RENDER_MAX_FPS)) {
-        snprintf(err, err_size, "render.fps: %g must be in (0, %g]", rs->fps, LEV_RENDER_MAX_FPS);
+    long samples = (long)rs->width * rs->height * (rs->msaa > 1 ? rs->msaa : 1);
+    if (samples > LEV_RENDER_MAX_SAMPLES) {
+        snprintf(err, err_size, "render.width/height: %dx%d with render.msaa %d is %ld samples, "
+                 "more than %ld (width x height x msaa; about 20 bytes each)", rs->width,
+                 rs->height, rs->msaa, samples, LEV_RENDER_MAX_SAMPLES);
+        return -1;
+    }
+    if (moving && !(rs->fps >= LEV_RENDER_MIN_FPS && rs->fps <= LEV_RENDER_MAX_FPS)) {
+        snprintf(err, err_size, "render.fps: %g must be in [%g, %g]", rs->fps, LEV_RENDER_MIN_FPS,
+                 LEV_RENDER_MAX_FPS);
         return -1;
     }
     if (video && (rs->width % 2 || rs->height % 2)) {

@@ -25,7 +25,9 @@ static bool holds_dc_gain(const LevParams *p, double Phi[2][2], const double Gam
     double i_ss = (d * Gam[0] - bb * Gam[1]) / det;
     double w_ss = (a * Gam[1] - c * Gam[0]) / det;
     double den = p->R * p->b + p->k * p->k;
-    return fabs(i_ss - p->b / den) <= 1e-6 * fabs(p->b / den) + 1e-12 &&
+    /* the current's tolerance has a floor of 1e-9 of the stall gain 1/R (A/V):
+     * with no friction (b = 0) the DC current is 0 and only rounding is left */
+    return fabs(i_ss - p->b / den) <= 1e-6 * fabs(p->b / den) + 1e-9 / p->R &&
            fabs(w_ss - p->k / den) <= 1e-6 * fabs(p->k / den);
 }
 

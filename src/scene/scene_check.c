@@ -149,6 +149,12 @@ int levs_resolve_hover(Ctx *c)
             continue;
         if (!(m->p.C > 0))
             return levs_xfail(c, levs_row(hv[k].key), "hover needs fan.thrust_coeff > 0 (got %g)", m->p.C);
+        /* a thrust coefficient near 1e-320 passes > 0 but gives an infinite
+         * speed, and the run would blow up at its first step */
+        if (!isfinite(e.omega) || !isfinite(e.i_a) || !isfinite(e.v))
+            return levs_xfail(c, levs_row(hv[k].key), "hover is not finite with these values "
+                              "(w* = sqrt(g m / C) = %g rad/s, v* = %g V): check fan.thrust_coeff",
+                              e.omega, e.v);
         *hv[k].dst = hv[k].what == 0 ? e.omega : hv[k].what == 1 ? e.i_a : e.v;
     }
     return 0;
@@ -165,7 +171,8 @@ int levs_load_csv(Ctx *c)
     const char *key = "input.file";
     static const char *const cols[2] = { "t", "v" };
     const LevCsvOptions opt = { .header_optional = true, .names = cols, .n_names = 2,
-                                .ignore_extra = true, .max_line = LEVS_MAX_CSV_LINE };
+                                .ignore_extra = true, .max_line = LEVS_MAX_CSV_LINE,
+                                .max_rows = LEVS_MAX_CSV_ROWS };
     LevCsvTable t;
     LevCsvError e;
     if (lev_csvread_opt(path, &opt, &t, &e) != 0) {

@@ -70,7 +70,9 @@ const KeyRow levs_rows[] = {
     NUM("sphere.drag_coeff", p.B, GE0),
     NUM("sphere.restitution", p.restitution, 0.0, 1.0, 0u),
     NUM("sphere.friction", p.friction, GE0),
-    NUM("tube.length", p.tube_length, 0.0, 1e4, F_GT_MIN), /* m */
+    /* 100 m: far above any levitator; above ~1000 m the sphere's fall speed
+     * makes ODE's contact steps blow up */
+    NUM("tube.length", p.tube_length, 0.0, 100.0, F_GT_MIN), /* m */
     NUM("tube.inner_radius", p.tube_radius, 0.0, 100.0, F_GT_MIN), /* m */
     NUM("gravity", p.g, 0.0, 1000.0, 0u),
 
@@ -132,7 +134,7 @@ const KeyRow levs_rows[] = {
 
     INT("render.width", render.width, LEV_RENDER_MIN_PX, LEV_RENDER_MAX_PX, NULL),
     INT("render.height", render.height, LEV_RENDER_MIN_PX, LEV_RENDER_MAX_PX, NULL),
-    NUM("render.fps", render.fps, 0.0, LEV_RENDER_MAX_FPS, F_GT_MIN),
+    NUM("render.fps", render.fps, LEV_RENDER_MIN_FPS, LEV_RENDER_MAX_FPS, 0u),
     INT("render.msaa", render.msaa, 0.0, 4.0, "0|1|2|4"),
     CHOICE("render.camera", "split|track|wide", set_camera, 0u),
 };

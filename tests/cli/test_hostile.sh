@@ -86,3 +86,29 @@ expect_exit "NUL in --set: exit 2" 2 "$LEV" run scenes/default.yaml --quiet --se
 expect_grep "NUL in --set: message" "--set input.type: a string with a NUL character" "$TMP/err"
 expect_exit "NUL in a path: exit 2" 2 "$LEV" run scenes/default.yaml --quiet \
     --set input.type=csv --set 'input.file="/etc/passwd\0.csv"'
+
+# ---- 8. values accepted that could only fail later ----------------------------------
+expect_exit "render.fps 1e-300 refused" 2 "$LEV" run scenes/default.yaml --quiet --set render.fps=1e-300
+expect_grep "render.fps 1e-300: message" "render.fps: must be in \[0.1, 1000\]" "$TMP/err"
+expect_exit "tube.length 1000 refused" 2 "$LEV" run scenes/default.yaml --quiet --set tube.length=1000
+expect_grep "tube.length 1000: message" "tube.length: must be > 0 and <= 100" "$TMP/err"
+expect_exit "thrust 1e-320 with hover refused" 2 "$LEV" run scenes/hover.yaml --quiet \
+    --set fan.thrust_coeff=1e-320
+expect_grep "thrust 1e-320: message" "hover is not finite with these values" "$TMP/err"
+# 8192 x 8192 at 4x MSAA took 5.4 GB: refused before any pixel is allocated
+expect_exit "8192x8192 4x MSAA refused" 2 timeout -k 5 20 "$LEV" run scenes/default.yaml --quiet \
+    --set duration=0.01 --set render.width=8192 --set render.height=8192 --set render.msaa=4 \
+    --snapshot "0=$TMP/big.png"
+expect_grep "pixel limit: message" "more than 33554432" "$TMP/err"
+[ -e "$TMP/big.png" ] && fail "pixel limit: no snapshot" || pass "pixel limit: no snapshot"
+# motor.viscous_friction 0 is documented as valid: run and analyze agree
+expect_exit "viscous_friction 0: run" 0 timeout -k 5 20 "$LEV" run scenes/default.yaml --quiet \
+    --set duration=0.2 --set motor.viscous_friction=0
+expect_exit "viscous_friction 0: analyze" 0 timeout -k 5 20 "$LEV" analyze scenes/default.yaml \
+    --set motor.viscous_friction=0
+# an unknown YAML tag is refused, not ignored
+printf 'duration: !!python/object:os.system 0.1\n' >"$TMP/tag.yaml"
+expect_exit "YAML tag refused" 2 "$LEV" run "$TMP/tag.yaml" --quiet
+expect_grep "YAML tag: message" "tag.yaml:1: YAML tag 'tag:yaml.org,2002:python/object:os.system' is not allowed" "$TMP/err"
+printf 'duration: !!float 0.1\n' >"$TMP/tag2.yaml"
+expect_exit "standard YAML tag refused too" 2 "$LEV" run "$TMP/tag2.yaml" --quiet

@@ -7,11 +7,19 @@
  * file as `--set` would be; to YAML those lines are comments. A NUL byte ends
  * the YAML text (as in levs_scene_load_string) and everything after it is
  * taken as more overrides, one per NUL-separated piece, so overrides may hold
- * any byte, newlines included. */
+ * any byte, newlines included.
+ *
+ * A scene that loads is then taken one stage further, as `run` would: its
+ * plant is created (the controller designed, the motor discretized, GSL
+ * reached with the fuzzed values), the closed-loop metrics set up, and a few
+ * steps taken. Each stage may fail with a message; none may abort or hang. */
 #ifndef LEV_FUZZ_INPUT_H
 #define LEV_FUZZ_INPUT_H
 
 #include "levitator/scene.h"
+#include "levitator/control.h"
+#include "run/run.h"
+#include "core/core_input.h"
 
 #include <stdint.h>
 #include <stdlib.h>
@@ -53,8 +61,33 @@ static inline int lev_fuzz_load(const uint8_t *data, size_t size, char *err, siz
     LevModel m;
     err[0] = '\0';
     int rc = levs_scene_load_string("fuzz.yaml", buf, sets, n, &m, err, err_size);
-    if (rc == 0)
+    if (rc == 0) {
+        char perr[1024] = "";
+        LevPlant p;
+        if (lev_plant_create(&m, LEV_PLANT_NONLINEAR, &p, perr, sizeof perr) == 0) {
+            LevcMetrics *mm = lev_input_is_closed_loop(&m.input)
+                                  ? levc_metrics_create(&m, perr, sizeof perr) : NULL;
+            long steps = lev_run_steps(&m);
+            for (long k = 0; k < steps && k < 8; k++) {
+                if (p.step(&m, p.ctx, perr, sizeof perr) != 0)
+                    break;
+                LevSample s;
+                p.sample(&m, p.ctx, &s);
+                if (mm)
+                    levc_metrics_add(mm, s.t, s.y, false);
+            }
+            levc_metrics_destroy(mm);
+            lev_plant_destroy(&p);
+        } else if (perr[0] == '\0') {
+            /* a refusal must say why: the CLI prints it as the scene's error */
+            snprintf(err, err_size, "%s", "");
+            lev_model_free(&m);
+            free(lines);
+            free(buf);
+            return -1;
+        }
         lev_model_free(&m);
+    }
     free(lines);
     free(buf);
     return rc;

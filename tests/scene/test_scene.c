@@ -509,7 +509,7 @@ static void test_ranges(void **st)
     expect_msg("input: {sample_period: 0}\n", "t.yaml:1: input.sample_period: must be > 0 (got 0)");
     expect_msg("input: {frequency: -2}\n", "t.yaml:1: input.frequency: must be >= 0");
     expect_msg("disturbance: {interval: 0}\n", "t.yaml:1: disturbance.interval: must be > 0");
-    expect_msg("render: {fps: 0}\n", "t.yaml:1: render.fps: must be > 0 and <= 1000 (got 0)");
+    expect_msg("render: {fps: 0}\n", "t.yaml:1: render.fps: must be in [0.1, 1000] (got 0)");
 }
 
 static void test_lists(void **st)
