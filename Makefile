@@ -85,7 +85,7 @@ demo: $(BUILD)/levitator
 test: $(BUILD)/levitator $(TEST_BIN)
 	@sh tests/run.sh $(BUILD)
 
-# Figures of the paper, regenerated from the equations (issue 4).
+# Figures of the paper, regenerated from the equations (docs/design.md, "Analysis").
 FIG = renders/figures
 # The paper's linear model (eq. 28) needs 0.0346 omega > 24.34, omega > 703 rad/s,
 # v > 4.62 V to lift the sphere: at these pulses (3.0-3.55 V) it stays on the grille.

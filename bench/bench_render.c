@@ -1,4 +1,4 @@
-/* Renderer benchmark (issue 3): frames/s at 640x480 with 4x MSAA, split
+/* Renderer benchmark: frames/s at 640x480 with 4x MSAA, split
  * camera, with LP_NUM_THREADS = 1 and 2 (median of 3 runs of 200 frames of a
  * sphere sweeping the whole tube, grille to cap), and the wall time of
  * `levitator run scenes/default.yaml --set duration=10 --video x.mp4` end

@@ -1,6 +1,6 @@
 /* Memory benchmark: peak resident set size of `levitator run` for a short and
  * a long run, with CSV and with video, to show that memory stays flat however
- * long the run (issue 6). Runs the CLI as a child and reads its rusage.
+ * long the run. Runs the CLI as a child and reads its rusage.
  * Usage: bench_rss LEVITATOR_BINARY */
 #include <stdio.h>
 #include <stdlib.h>

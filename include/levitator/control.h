@@ -1,4 +1,4 @@
-/* levitator — closed-loop position control (issue 5).  Prefix: levc_
+/* levitator — closed-loop position control.  Prefix: levc_
  *
  * A LevcController is designed once from the model (levc_create) and then
  * called by the simulator at the start of every physics step.  It owns the

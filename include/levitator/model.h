@@ -57,8 +57,8 @@ typedef enum LevInputType {
     LEV_INPUT_RAMP,         /* input.{from, to, start, duration}: from V until start, linear to `to`, held */
     LEV_INPUT_SINE,         /* input.{offset, amplitude, frequency (Hz), phase (rad)}: offset + amplitude sin(2 pi f t + phase) */
     LEV_INPUT_CSV,          /* input.{file, interp: hold|linear}: t,v samples */
-    LEV_INPUT_PID,          /* closed loop, issue 5 */
-    LEV_INPUT_STATE_FEEDBACK /* closed loop, issue 5 */
+    LEV_INPUT_PID,          /* closed loop */
+    LEV_INPUT_STATE_FEEDBACK /* closed loop */
 } LevInputType;
 
 typedef enum LevAntiWindup {
@@ -82,7 +82,7 @@ typedef struct LevInputSpec {
     char *file;                         /* csv: path as resolved against the scene's folder */
     bool linear;                        /* csv: interpolate linearly (else hold) */
     LevPair *samples;  int n_samples;   /* csv: loaded (s, V) samples, sorted */
-    /* closed loop (issue 5) */
+    /* closed loop */
     double kp, ki, kd;                  /* V/m, V/(m s), V s/m */
     double d_filter;                    /* s, time constant of the derivative filter */
     double sample_period;               /* s, controller period (default 0.01) */

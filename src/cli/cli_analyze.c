@@ -1,7 +1,8 @@
 /* levitator analyze SCENE [--json] [--paper] [--bode FILE.png] [--rlocus FILE.png]
  *
  * Linearization at hover of the scene's model: the correct Jacobian and the
- * paper's eq. 28 variant side by side (text), or one of them as JSON (SPEC 6). */
+ * paper's eq. 28 variant side by side (text), or one of them as JSON (the keys:
+ * docs/design.md, "Interface contract"). */
 #include "cli/cli.h"
 #include "levitator/scene.h"
 #include "plot/plot.h"

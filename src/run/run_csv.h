@@ -1,4 +1,4 @@
-/* The run's CSV (SPEC section 6): header, then one row per output.csv_period
+/* The run's CSV (docs/design.md, "Interface contract"): header, then one row per output.csv_period
  * starting at t = 0. Columns:
  *   t,v,i_a,omega,y,vy            the contract (s, V applied, A, rad/s, m, m/s)
  *   v_cmd,x,z                     V commanded; m, horizontal centre position

@@ -91,7 +91,7 @@ static void test_correct_tf(void **state)
     assert_rel(pl[2].re, r_slow, 1e-9);
     assert_rel(pl[3].re, r_fast, 1e-9);
     assert_true(pl[2].im == 0.0 && pl[3].im == 0.0);
-    assert_true(fabs(r_fast + 5797) < 5);      /* SPEC: electrical pole near -5797 */
+    assert_true(fabs(r_fast + 5797) < 5);      /* the electrical pole, near -5797 1/s (R/L + ...) */
     assert_true(fabs(-1.0 / r_slow - 0.183) < 0.001);   /* slow time constant about 183 ms */
     LevaComplex z[4];
     assert_int_equal(leva_zeros(&tf, z), 0);

@@ -10,7 +10,7 @@ cp "$TMP/out" "$TMP/correct.json"
 expect_exit analyze_paper_json_ok 0 "$LEV" analyze "$SCENE" --json --paper
 cp "$TMP/out" "$TMP/paper.json"
 
-# every contract key (SPEC section 6), valid JSON, no NaN
+# every contract key (docs/design.md, "Interface contract"), valid JSON, no NaN
 check_keys='
 import json, sys, math
 d = json.load(open(sys.argv[1]), parse_constant=lambda c: sys.exit("non-JSON constant " + c))

@@ -1,4 +1,4 @@
-# Closed-loop runs from the command line (issue 5).
+# Closed-loop runs from the command line.
 . tests/cli/lib.sh
 
 expect_exit pid_runs 0 "$LEV" run scenes/pid_setpoints.yaml --csv "$TMP/pid.csv"
@@ -21,7 +21,7 @@ if [ ! -e "$TMP/bad.csv" ]; then pass lqr_bad_no_csv; else fail lqr_bad_no_csv; 
 "$LEV" run scenes/pid_disturbance.yaml --csv "$TMP/d2.csv" --quiet 2>/dev/null
 if cmp -s "$TMP/d1.csv" "$TMP/d2.csv"; then pass disturbance_deterministic; else fail disturbance_deterministic; fi
 
-# memory stays flat however long the run (issue 6): a 1-hour closed-loop run
+# memory stays flat however long the run: a 1-hour closed-loop run
 # (dt 10 ms, 360000 samples) peaks within 1 MB of a 1-minute run; a per-sample
 # history of t, y and saturation would add about 6 MB. Not under the sanitizers,
 # whose own bookkeeping (ASan's quarantine) grows with the number of frees.

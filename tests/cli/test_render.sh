@@ -1,4 +1,4 @@
-# CLI tests of rendering (issue 3): scene golden images, --frames, --video
+# CLI tests of rendering: scene golden images, --frames, --video
 # paths, bad render settings (exit 2, nothing written).  The MP4 itself is
 # decoded in tests/test_video.c (test_cli_video).
 . tests/cli/lib.sh

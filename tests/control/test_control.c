@@ -1,4 +1,4 @@
-/* Tests of the closed-loop controllers (issue 5): metrics on closed-form
+/* Tests of the closed-loop controllers: metrics on closed-form
  * signals, the LQR against the DARE, observer poles and convergence, PID
  * anti-windup on toy plants, the sensor model.  Plants here are the full
  * 4-state linearization (with the electrical pole), advanced exactly with

@@ -1,4 +1,4 @@
-/* Closed-loop scenes in the full 3D simulation (issue 5): PID and state
+/* Closed-loop scenes in the full 3D simulation: PID and state
  * feedback hold each setpoint within +-5 mm with sensor noise on and settle
  * within a stated time (the LQR, with its set-point weighting, overshoots
  * less than 8 %); anti-windup reduces the overshoot of pid_windup.yaml;

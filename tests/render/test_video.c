@@ -271,7 +271,7 @@ static void test_cli_video(void **state)
     assert_int_equal(count_entries(tmpdir), 1);   /* no temp file left */
 }
 
-/* SIGTERM in the middle of a long video run (issue 6): exit 143, the MP4 so far
+/* SIGTERM in the middle of a long video run: exit 143, the MP4 so far
  * finalized and decodable, the CSV flushed, no temporary file left. */
 static void test_cli_video_sigterm(void **state)
 {

@@ -361,7 +361,7 @@ static void test_hover_resolved_after_all_keys(void **st)
     assert_true(m.init.i_a_hover);
     lev_model_free(&m);
 
-    /* the paper's preset: 487.96 rad/s (SPEC) */
+    /* the paper's preset: sqrt(g m / C) = 487.96 rad/s */
     assert_int_equal(load("initial: {omega: hover}", NULL, 0, &m), 0);
     assert_near(m.init.omega, 487.96, 0.005);
     assert_false(m.init.i_a_hover);
@@ -397,7 +397,7 @@ static void test_hover_voltages(void **st)
     assert_near(m.input.offset, v, 1e-12 * v);
     assert_near(m.input.level, 9, 0);
     lev_model_free(&m);
-    /* the paper: v* = 3.2075 V (SPEC) */
+    /* the paper: v* = R b w*/k + k w* = 3.2075 V */
     assert_int_equal(load("input: {volts: hover}", NULL, 0, &m), 0);
     assert_near(m.input.volts, 3.2075, 5e-5);
     lev_model_free(&m);
@@ -812,7 +812,7 @@ static void test_initial_horizontal_velocity(void **st)
     lev_model_free(&m);
 }
 
-/* ---- the key table against the interface contract (SPEC section 6) ---- */
+/* ---- the key table against the interface contract (docs/design.md) ---- */
 
 static void test_contract_keys_exist(void **st)
 {

@@ -1,5 +1,5 @@
 /* OSMesa backend of gl_context.h: a core-profile 3.3 request gives GL 4.5
- * core on Mesa 22 (llvmpipe).  Link only -lOSMesa (PLATFORM.md: with -lGL
+ * core on Mesa 22 (llvmpipe).  Link only -lOSMesa (docs/design.md, "Platform facts": with -lGL
  * first, every GL call silently does nothing). */
 #include "render/gl/gl_context.h"
 
