@@ -397,7 +397,7 @@ static void test_hover_voltages(void **st)
     assert_near(m.input.offset, v, 1e-12 * v);
     assert_near(m.input.level, 9, 0);
     lev_model_free(&m);
-    /* the paper: v* = R b w*/k + k w* = 3.2075 V */
+    /* the paper: v* = R b omega* / k + k omega* = 3.2075 V */
     assert_int_equal(load("input: {volts: hover}", NULL, 0, &m), 0);
     assert_near(m.input.volts, 3.2075, 5e-5);
     lev_model_free(&m);
