@@ -16,7 +16,8 @@ APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri 
            libegl-dev libegl-mesa0 \
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
-           fonts-dejavu-core libcmocka-dev time python3
+           fonts-dejavu-core libcmocka-dev time python3 \
+           slurmctld slurmd slurm-client munge parallel
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \
           -Wvla -Werror
