@@ -27,6 +27,10 @@ state=${2:-${TMPDIR:-/tmp}/levitator-slurm}
 wait_s=${LEV_SLURM_WAIT:-30}
 port=${LEV_SLURM_PORT:-6817}
 conf=$state/slurm.conf
+# status and stop speak to the cluster as configured, whatever LEV_SLURM_PORT says now.
+if [ "$cmd" != start ] && [ -f "$conf" ]; then
+    port=$(sed -n 's/^SlurmctldPort=//p' "$conf")
+fi
 export SLURM_CONF="$conf"
 
 say() { echo "local-cluster: $*"; }
@@ -44,8 +48,15 @@ pid_alive() {
     [ -n "$p" ] && kill -0 "$p" 2>/dev/null
 }
 
-# node_state: the state of our node as sinfo tells it ("" when slurmctld does not answer).
+# answering_state: the StateSaveLocation of the slurmctld that answers on our
+# port ("" when none does): ours when it is $state/ctld.
+answering_state() {
+    scontrol show config 2>/dev/null | sed -n 's/^StateSaveLocation *= *//p'
+}
+
+# node_state: the state of our node as our slurmctld tells it ("" when it does not answer).
 node_state() {
+    [ "$(answering_state)" = "$state/ctld" ] || return 0
     sinfo -h -N -n "$node" -o '%T' 2>/dev/null | head -n 1
 }
 
@@ -145,7 +156,7 @@ node=$(hostname -s 2>/dev/null || hostname)
 do_status() {
     if [ ! -f "$conf" ]; then say "not configured ($conf missing)"; return 1; fi
     s=$(node_state)
-    if [ -z "$s" ]; then say "slurmctld does not answer"; return 1; fi
+    if [ -z "$s" ]; then say "slurmctld of $state does not answer on port $port"; return 1; fi
     say "node $node: $s"
     case $s in idle* | mixed* | allocated* | completing*) return 0 ;; *) return 1 ;; esac
 }
@@ -165,6 +176,10 @@ do_start() {
     do_stop_daemons
     start_munge
     write_conf
+    other=$(answering_state)
+    if [ -n "$other" ]; then
+        die "port $port answered by another slurmctld (state in $other): stop it, or set LEV_SLURM_PORT"
+    fi
     t0=$(date +%s)
     # -c / -c: a clean start, no jobs recovered from an earlier run.
     /usr/sbin/slurmctld -c -f "$conf" || die "slurmctld did not start (see $state/log/slurmctld.log)"
@@ -172,6 +187,16 @@ do_start() {
     while :; do
         s=$(node_state)
         case $s in idle*) break ;; esac
+        # A daemon that exited (a port in use, a bad config) will not come back.
+        if [ $(($(date +%s) - t0)) -ge 2 ]; then
+            for d in slurmctld slurmd; do
+                if ! pid_alive "$state/$d.pid"; then
+                    echo "local-cluster: $d exited: $(grep -i 'error\|fatal' "$state/log/$d.log" 2>/dev/null | tail -n 1)" >&2
+                    do_stop_daemons
+                    return 1
+                fi
+            done
+        fi
         if [ $(($(date +%s) - t0)) -ge "$wait_s" ]; then
             echo "local-cluster: node not idle after ${wait_s} s (state: ${s:-no answer})" >&2
             tail -n 5 "$state/log/slurmctld.log" "$state/log/slurmd.log" >&2 2>/dev/null
@@ -200,7 +225,9 @@ stop_pid() {
 
 do_stop_daemons() {
     # Jobs still running belong to slurmstepd children of slurmd: cancel them first.
-    if pid_alive "$state/slurmctld.pid"; then scancel --full -u root >/dev/null 2>&1; fi
+    if pid_alive "$state/slurmctld.pid" && [ "$(answering_state)" = "$state/ctld" ]; then
+        scancel --full -u root >/dev/null 2>&1
+    fi
     stop_pid slurmd "$state/slurmd.pid"
     stop_pid slurmctld "$state/slurmctld.pid"
 }
