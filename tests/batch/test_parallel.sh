@@ -5,7 +5,7 @@
 . "$(dirname "$0")/lib.sh"
 require_sweep
 command -v parallel >/dev/null 2>&1 || { echo "parallel: skipped: GNU Parallel not installed (make deps)"; exit 0; }
-export PATH="$(dirname "$LEV"):$PATH"   # the listed commands may name "levitator"
+PATH="$(dirname "$LEV"):$PATH"; export PATH   # the listed commands may name "levitator"
 write_sweep "$TMP"
 sw=$TMP/sweep.yaml
 N=6
