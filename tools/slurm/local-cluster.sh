@@ -41,16 +41,22 @@ usage() {
     exit 2
 }
 
-# pid_alive FILE: the pid in FILE names a running process.
+# pid_alive FILE: the pid in FILE names a running process.  A zombie is not
+# one: in sandboxes whose init reaps late, a killed daemon stays a zombie for a while.
 pid_alive() {
     [ -s "$1" ] || return 1
     p=$(cat "$1" 2>/dev/null) || return 1
-    [ -n "$p" ] && kill -0 "$p" 2>/dev/null
+    [ -n "$p" ] && kill -0 "$p" 2>/dev/null || return 1
+    st=$(sed 's/.*) //' "/proc/$p/stat" 2>/dev/null | cut -d ' ' -f 1)
+    [ "$st" != Z ] && [ "$st" != X ]
 }
 
 # answering_state: the StateSaveLocation of the slurmctld that answers on our
 # port ("" when none does): ours when it is $state/ctld.
 answering_state() {
+    # scontrol ping answers at once; the other commands retry for ~10 s when no
+    # slurmctld listens.
+    scontrol ping >/dev/null 2>&1 || return 0
     scontrol show config 2>/dev/null | sed -n 's/^StateSaveLocation *= *//p'
 }
 
@@ -214,7 +220,7 @@ stop_pid() {
     p=$(cat "$2")
     kill "$p" 2>/dev/null
     i=0
-    while kill -0 "$p" 2>/dev/null; do
+    while pid_alive "$2"; do
         i=$((i + 1))
         if [ "$i" -eq 100 ]; then say "$1 ($p) still running: KILL"; kill -9 "$p" 2>/dev/null; fi
         [ "$i" -gt 120 ] && break
