@@ -35,6 +35,9 @@
 # and 7 of a 10-task array failed:
 #   SHARDS=10 sbatch --array=3,7 tools/slurm/sweep.sbatch SWEEP.yaml DIR
 #
+# Without --array, the job runs the whole sweep on its --cpus-per-task cores
+# (levitator sweep --jobs K) and writes DIR/summary.csv: no collect needed.
+#
 # Arguments: [--collect] SWEEP DIR [more levitator sweep options], or set the
 # SWEEP and OUT environment variables instead of the first two (sbatch passes
 # the environment to the job).  Relative paths are taken from the folder
@@ -50,8 +53,8 @@ if [ "${1:-}" = "--collect" ]; then mode=collect; shift; fi
 if [ $# -ge 1 ]; then SWEEP=$1; shift; fi
 if [ $# -ge 1 ]; then OUT=$1; shift; fi
 if [ -z "${SWEEP:-}" ] || [ -z "${OUT:-}" ]; then
-    echo "usage: sbatch --array=0-(T-1) $0 SWEEP.yaml DIR [sweep options]" >&2
-    echo "       sbatch --dependency=afterok:JOBID $0 --collect SWEEP.yaml DIR" >&2
+    echo "usage: sbatch --array=0-(T-1) tools/slurm/sweep.sbatch SWEEP.yaml DIR [sweep options]" >&2
+    echo "       sbatch --dependency=afterok:JOBID tools/slurm/sweep.sbatch --collect SWEEP.yaml DIR" >&2
     echo "       (or SWEEP=... OUT=... in the environment)" >&2
     exit 2
 fi
@@ -75,9 +78,11 @@ elif [ -n "${SLURM_ARRAY_TASK_ID:-}" ]; then
         exit 2
     fi
 else
-    # Not an array job: one job runs the whole sweep.
-    index=0
-    count=1
+    # Not an array job: one job runs the whole sweep on the cores it was
+    # given (sbatch --cpus-per-task=K), and writes DIR/summary.csv itself.
+    jobs=${SLURM_CPUS_PER_TASK:-1}
+    echo "levitator-sweep: $SWEEP into $OUT on $(hostname), $jobs at once (job ${SLURM_JOB_ID:-none})"
+    exec "$LEVITATOR" sweep "$SWEEP" --out "$OUT" --jobs "$jobs" "$@"
 fi
 
 echo "levitator-sweep: shard $index/$count of $SWEEP into $OUT on $(hostname) (job ${SLURM_JOB_ID:-none})"
