@@ -19,11 +19,10 @@ sbatch_script="$ROOT/tools/slurm/sweep.sbatch"
 skip() { echo "slurm: skipped: $*"; exit 0; }
 command -v sbatch >/dev/null 2>&1 || skip "sbatch not installed (make deps)"
 at_exit 'sh "$cluster" stop "$state" >/dev/null 2>&1'
-t0=$(date +%s)
 if ! sh "$cluster" start "$state" >"$TMP/start.out" 2>"$TMP/start.err"; then
     skip "$(grep . "$TMP/start.err" | head -n 1)"
 fi
-echo "# local cluster up in $(($(date +%s) - t0)) s: $(tail -n 2 "$TMP/start.out" | head -n 1)"
+echo "# $(grep "up in" "$TMP/start.out")"
 pass "local cluster starts, node idle"
 
 write_sweep "$TMP"

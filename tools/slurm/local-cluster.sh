@@ -132,6 +132,9 @@ JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 JobCompType=jobcomp/none
 SchedulerType=sched/backfill
+# The next array task starts about 1 s after one ends, not 3 s.
+SchedulerParameters=batch_sched_delay=0,sched_min_interval=0
+MailProg=/bin/true
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 ReturnToService=2
