@@ -20,7 +20,8 @@ skip() { echo "slurm: skipped: $*"; exit 0; }
 command -v sbatch >/dev/null 2>&1 || skip "sbatch not installed (make deps)"
 at_exit 'sh "$cluster" stop "$state" >/dev/null 2>&1'
 if ! sh "$cluster" start "$state" >"$TMP/start.out" 2>"$TMP/start.err"; then
-    skip "$(grep . "$TMP/start.err" | head -n 1)"
+    why=$(cat "$TMP/start.err" "$TMP/start.out" | grep . | head -n 1)
+    skip "${why:-tools/slurm/local-cluster.sh start failed}"
 fi
 echo "# $(grep "up in" "$TMP/start.out")"
 pass "local cluster starts, node idle"
