@@ -3,7 +3,7 @@
 # tools/slurm/sweep.sbatch before using a real cluster.
 #
 #   tools/slurm/local-cluster.sh start  [STATE_DIR]   # munged + slurmctld + slurmd, waits for the node idle
-#   tools/slurm/local-cluster.sh status [STATE_DIR]   # exit 0 when the node answers (idle, mixed or allocated)
+#   tools/slurm/local-cluster.sh status [STATE_DIR]   # exit 0 when the node is up (idle, mixed, allocated)
 #   tools/slurm/local-cluster.sh stop   [STATE_DIR]   # stops what start started
 #
 # Then:  export SLURM_CONF=STATE_DIR/slurm.conf   (start prints it), and use
@@ -167,7 +167,7 @@ do_status() {
     s=$(node_state)
     if [ -z "$s" ]; then say "slurmctld of $state does not answer on port $port"; return 1; fi
     say "node $node: $s"
-    case $s in idle* | mixed* | allocated* | completing*) return 0 ;; *) return 1 ;; esac
+    case $s in idle | mixed | allocated | completing) return 0 ;; *) return 1 ;; esac
 }
 
 do_start() {
@@ -178,7 +178,7 @@ do_start() {
     done
     mkdir -p "$state"
     if [ -f "$conf" ] && pid_alive "$state/slurmctld.pid" && pid_alive "$state/slurmd.pid"; then
-        case $(node_state) in idle* | mixed* | allocated* | completing*)
+        case $(node_state) in idle | mixed | allocated | completing)
             say "already running"; echo "export SLURM_CONF=$conf"; return 0 ;;
         esac
     fi
@@ -190,12 +190,14 @@ do_start() {
         die "port $port answered by another slurmctld (state in $other): stop it, or set LEV_SLURM_PORT"
     fi
     t0=$(date +%s)
-    # -c / -c: a clean start, no jobs recovered from an earlier run.
+    # -c: a clean start (slurmctld recovers no jobs of an earlier run, slurmd
+    # clears its shared memory).
     /usr/sbin/slurmctld -c -f "$conf" || die "slurmctld did not start (see $state/log/slurmctld.log)"
     /usr/sbin/slurmd -c -f "$conf" -N "$node" || die "slurmd did not start (see $state/log/slurmd.log)"
     while :; do
         s=$(node_state)
-        case $s in idle*) break ;; esac
+        # Exactly "idle": "idle*" is a node that stopped answering.
+        case $s in idle) break ;; esac
         # A daemon that exited (a port in use, a bad config) will not come back.
         if [ $(($(date +%s) - t0)) -ge 2 ]; then
             for d in slurmctld slurmd; do
