@@ -17,7 +17,8 @@ at_exit_extra=:
 # at_exit CMD: run CMD (before TMP is removed) when the script exits.
 at_exit() { at_exit_extra=$1; }
 trap 'eval "$at_exit_extra"; rm -rf "$TMP"' EXIT
-trap 'exit 130' INT TERM
+trap 'exit 130' INT TERM HUP
+trap 'exit 141' PIPE   # output cut short (| head): still stop what was started
 pass() { echo "PASS: $1"; npass=$((npass + 1)); }
 fail() { echo "FAIL: $1"; nfail=$((nfail + 1)); shift; [ $# -gt 0 ] && printf '    %s\n' "$@"; }
 # check NAME CMD...: PASS when CMD exits 0 (its output in $TMP/out, $TMP/err).
