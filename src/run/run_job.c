@@ -1,0 +1,232 @@
+/* One job: a model run with its requested outputs (see run_job.h). */
+#include "run/run_job.h"
+
+#include "core/core_input.h"
+#include "levitator/control.h"
+#include "levitator/render.h"
+#include "run/run_csv.h"
+#include "run/run_events.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+volatile int lev_job_stop = 0;
+volatile sig_atomic_t lev_job_signal = 0;
+
+static void on_signal(int sig)
+{
+    lev_job_signal = sig;
+    lev_job_stop = 1;
+}
+
+void lev_job_catch_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+/* "levitator: MESSAGE" on stderr; the first message is kept in res->error. */
+static void say(LevJobResult *res, const char *msg)
+{
+    fprintf(stderr, "levitator: %s\n", msg);
+    if (res->error[0] == '\0')
+        snprintf(res->error, sizeof res->error, "%s", msg);
+}
+
+static int observe_csv(void *ctx, const LevSample *s, char *err, size_t n)
+{
+    LevCsvWriter *w = ctx;
+    if (lev_csv_observe(w, s) != 0) {
+        snprintf(err, n, "%s: write failed", w->out.path);
+        return -1;
+    }
+    return 0;
+}
+
+static int observe_events(void *ctx, const LevSample *s, char *err, size_t n)
+{
+    (void)err; (void)n;
+    return lev_events_observe(ctx, s);
+}
+
+/* The closed-loop step metrics, streaming: memory fixed at create by the
+ * setpoint schedule, flat however long the run. */
+static int observe_metrics(void *ctx, const LevSample *s, char *err, size_t n)
+{
+    (void)err; (void)n;
+    levc_metrics_add(ctx, s->t, s->y, s->sat_voltage || s->sat_current);
+    return 0;
+}
+
+static int observe_recorder(void *ctx, const LevSample *s, char *err, size_t n)
+{
+    return levr_recorder_observe(ctx, s, err, n);
+}
+
+/* Everything a job writes, and the simulation state it runs (created before
+ * any output, to refuse a bad model first), so that one path can commit or
+ * discard it all. */
+typedef struct JobOutputs {
+    LevPlant plant;      /* the 3-D model or a linear one */
+    LevCsvWriter csv;
+    bool csv_on;
+    LevEventLog ev;
+    bool ev_on;
+    LevrRecorder *rec;
+    LevcMetrics *metrics;
+} JobOutputs;
+
+static void outputs_discard(JobOutputs *o)
+{
+    if (o->csv_on)
+        lev_csv_abort(&o->csv);
+    if (o->ev_on)
+        lev_events_abort(&o->ev);
+    if (o->rec)
+        levr_recorder_destroy(o->rec);   /* removes its unfinished temporaries */
+    levc_metrics_destroy(o->metrics);
+    lev_plant_destroy(&o->plant);
+    memset(o, 0, sizeof *o);
+}
+
+/* Commit every output; returns 0, or -1 after reporting each failure. */
+static int outputs_commit(JobOutputs *o, LevJobResult *res)
+{
+    char err[1024];
+    int rc = 0;
+    if (o->rec && levr_recorder_finish(o->rec, err, sizeof err) != 0) {
+        say(res, err);
+        rc = -1;
+    }
+    if (o->csv_on && lev_csv_finish(&o->csv, err, sizeof err) != 0) {
+        say(res, err);
+        rc = -1;
+    }
+    o->csv_on = false;
+    if (o->ev_on && lev_events_finish(&o->ev, err, sizeof err) != 0) {
+        say(res, err);
+        rc = -1;
+    }
+    o->ev_on = false;
+    return rc;
+}
+
+/* Open the outputs of a valid model.  Returns 0, or an exit status after
+ * reporting the reason (nothing is left behind). */
+static int outputs_open(const LevModel *m, const LevJobSpec *sp, JobOutputs *o,
+                        LevJobResult *res)
+{
+    char err[1024];
+    memset(o, 0, sizeof *o);
+    /* What the simulator refuses (a controller that cannot be designed, a motor
+     * that cannot be discretized) is a bad scene too: exit 2, nothing written. */
+    if (lev_plant_create(m, sp->plant, &o->plant, err, sizeof err) != 0) {
+        say(res, err);
+        return LEV_EXIT_USAGE;
+    }
+    if (lev_input_is_closed_loop(&m->input)) {
+        o->metrics = levc_metrics_create(m, err, sizeof err);
+        if (!o->metrics)
+            goto runtime;
+    }
+    if (sp->video_path || sp->frames_dir || sp->n_snaps > 0) {
+        LevrRecordOptions ro = {sp->video_path, sp->frames_dir, sp->n_snaps, sp->snap_t,
+                               (const char **)sp->snap_path, sp->quiet, sp->gl};
+        bool usage = false;
+        o->rec = levr_recorder_create(m, &ro, &usage, err, sizeof err);
+        if (!o->rec) {
+            say(res, err);
+            outputs_discard(o);
+            return usage ? LEV_EXIT_USAGE : LEV_EXIT_RUNTIME;
+        }
+    }
+    if (sp->csv_path) {
+        if (lev_csv_create(&o->csv, m, sp->csv_path, err, sizeof err) != 0)
+            goto runtime;
+        o->csv_on = true;
+    }
+    if (lev_events_create(&o->ev, m, sp->events_path, err, sizeof err) != 0)
+        goto runtime;
+    o->ev_on = true;
+    return 0;
+runtime:
+    say(res, err);
+    outputs_discard(o);
+    return LEV_EXIT_RUNTIME;
+}
+
+/* The summary for people, on stderr. */
+static void print_summary(const LevModel *m, const LevJobSpec *sp, const LevRunResult *r,
+                          const JobOutputs *o)
+{
+    const LevEventLog *ev = &o->ev;
+    fprintf(stderr, "levitator: %s (preset %s): %.3f s simulated in %ld steps of %g ms\n",
+            m->source, m->preset, r->t_end, r->steps, m->dt * 1e3);
+    fprintf(stderr, "  wall time    %.3f s (%.0f steps/s)\n", r->wall_s,
+            r->wall_s > 0 ? (double)r->steps / r->wall_s : 0.0);
+    fprintf(stderr, "  height       min %.3f mm, max %.3f mm\n", ev->y_min * 1e3,
+            ev->y_max * 1e3);
+    fprintf(stderr, "  in contact   ");
+    for (int k = LEV_EV_GRILLE; k <= LEV_EV_CAP; k++)
+        fprintf(stderr, "%s%s %.3f s (%ld, peak %.4f mm)", k ? ", " : "",
+                lev_event_kind_name((LevEventKind)k), ev->time_in[k], ev->count[k],
+                ev->peak_all[k] * 1e3);
+    fprintf(stderr, "\n  saturated    voltage %.3f s (%ld), current %.3f s (%ld)\n",
+            ev->time_in[LEV_EV_VOLTAGE], ev->count[LEV_EV_VOLTAGE], ev->time_in[LEV_EV_CURRENT],
+            ev->count[LEV_EV_CURRENT]);
+    if (sp->csv_path && strcmp(sp->csv_path, "-") != 0)
+        fprintf(stderr, "  csv          %s (%ld rows)\n", sp->csv_path, o->csv.rows);
+    if (sp->events_path)
+        fprintf(stderr, "  events       %s\n", sp->events_path);
+    if (sp->video_path)
+        fprintf(stderr, "  video        %s\n", sp->video_path);
+    if (sp->frames_dir)
+        fprintf(stderr, "  frames       %s/\n", sp->frames_dir);
+    for (int k = 0; k < sp->n_snaps; k++)
+        fprintf(stderr, "  snapshot     %s (t = %g s)\n", sp->snap_path[k], sp->snap_t[k]);
+    if (o->metrics)
+        levc_metrics_write(o->metrics, stderr);
+}
+
+int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
+{
+    memset(res, 0, sizeof *res);
+    volatile int *stop = sp->stop ? sp->stop : &lev_job_stop;
+    JobOutputs out;
+    int rc = outputs_open(m, sp, &out, res);
+    if (rc != 0)
+        return res->exit = rc;
+    LevObserver obs[4];
+    int n_obs = 0;
+    if (out.csv_on)
+        obs[n_obs++] = (LevObserver){&out.csv, observe_csv};
+    obs[n_obs++] = (LevObserver){&out.ev, observe_events};
+    if (out.metrics)
+        obs[n_obs++] = (LevObserver){out.metrics, observe_metrics};
+    if (out.rec)
+        obs[n_obs++] = (LevObserver){out.rec, observe_recorder};
+
+    char err[1024] = "";
+    if (lev_run_plant(m, &out.plant, obs, n_obs, stop, &res->run, err, sizeof err) != 0) {
+        say(res, err);
+        outputs_discard(&out);
+        return res->exit = LEV_EXIT_RUNTIME;
+    }
+    /* an interrupted run still commits: the outputs hold the run up to there */
+    rc = outputs_commit(&out, res) == 0 ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
+    if (!sp->quiet)
+        print_summary(m, sp, &res->run, &out);
+    outputs_discard(&out);  /* everything committed: this only frees */
+    if (res->run.interrupted) {
+        int sig = (int)lev_job_signal ? (int)lev_job_signal : SIGINT;
+        fprintf(stderr, "levitator: interrupted by signal %d at t = %.4f s; the outputs hold "
+                        "the run up to there\n", sig, res->run.t_end);
+        rc = 128 + sig;
+    }
+    return res->exit = rc;
+}
