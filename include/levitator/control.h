@@ -151,6 +151,7 @@ typedef struct LevcStepMetrics {
     double sse;             /* m, mean of y1 - y over the last 10 % of the window */
     double rms;             /* m, RMS of y1 - y over the window */
     double sat_fraction;    /* 0..1, fraction of samples with sat set (0 if sat is NULL) */
+    double error_max;       /* m, max |y - y1| from the settling time on (NaN when not settled) */
 } LevcStepMetrics;
 
 /* Metrics of the response y(t) (n samples, t increasing, the window the
@@ -186,6 +187,7 @@ typedef struct LevcStepStream {
     bool was_out;               /* the previous sample was outside the band */
     bool ever_out;
     double t_entry;             /* s, the last entry into the band after leaving it */
+    double emax_in;             /* m, max |y - y1| since the last entry into the band */
 } LevcStepStream;
 
 void levc_stream_init(LevcStepStream *s, double t0, double y0, double y1, double t_first,

@@ -137,6 +137,14 @@ typedef struct LevInitial {
     bool omega_hover, i_a_hover;        /* the scene said "hover" */
 } LevInitial;
 
+/* A list of strings from the scene, each with its line in the file (0: set
+ * by --set). */
+typedef struct LevTextList {
+    char **text;
+    int *line;
+    int n;
+} LevTextList;
+
 typedef struct LevModel {
     char source[512];                   /* scene file path, or "<default>" */
     char preset[32];                    /* "paper" */
@@ -151,6 +159,7 @@ typedef struct LevModel {
     double dist_interval;               /* s, redraw period [disturbance.interval] */
     double csv_period;                  /* s, 0 = every step [output.csv_period] */
     LevRenderSpec render;
+    LevTextList expect;                 /* expectations [expect], grammar in run/run_expect.h */
 } LevModel;
 
 /* The paper's parameters (eq. 25), exact to double precision. */
@@ -162,6 +171,7 @@ void lev_model_default(LevModel *m);
 
 /* Free what a loaded model owns (lists, strings); the struct itself is the caller's. */
 void lev_model_free(LevModel *m);
+void lev_textlist_free(LevTextList *l);
 
 /* Steps of a run of m: the last sample is at the largest n dt <= duration
  * (with 1e-9 relative slack for rounding), the one count every plant uses. */

@@ -69,6 +69,11 @@ int levr_png_write(const char *path, const uint8_t *rgba, int w, int h,
 int levr_png_read(const char *path, uint8_t **rgba, int *w, int *h,
                   char *err, size_t err_size);
 
+/* PSNR (dB) of two RGBA8 images of n pixels over the R, G, B channels:
+ * 10 log10(255^2 / MSE), +inf when identical.  *n_diff (if not NULL): the
+ * pixels that differ in any channel. */
+double levr_psnr(const uint8_t *a, const uint8_t *b, size_t n, size_t *n_diff);
+
 /* ---- video ----------------------------------------------------------------- */
 
 /* H.264 MP4 writer (libx264, yuv420p, time base 1/fps).  Frames are encoded

@@ -69,25 +69,15 @@ int lev_cli_imgdiff(int argc, char **argv)
         return LEV_EXIT_RUNTIME;
     }
     size_t n = (size_t)aw * (size_t)ah, ndiff = 0;
-    double sse = 0;
+    double psnr = levr_psnr(a, b, n, &ndiff);   /* dB */
     uint8_t *d = diff_path ? malloc(n * 4) : NULL;
-    for (size_t i = 0; i < n; i++) {
-        int differs = 0;
+    for (size_t i = 0; d && i < n; i++) {
         for (int c = 0; c < 3; c++) {
-            int e = (int)a[4 * i + c] - (int)b[4 * i + c];
-            sse += (double)e * e;
-            differs |= e != 0;
-            if (d) {
-                int v = abs(e) * IMGDIFF_GAIN;
-                d[4 * i + c] = (uint8_t)(v > 255 ? 255 : v);
-            }
+            int v = abs((int)a[4 * i + c] - (int)b[4 * i + c]) * IMGDIFF_GAIN;
+            d[4 * i + c] = (uint8_t)(v > 255 ? 255 : v);
         }
-        if (d)
-            d[4 * i + 3] = 255;
-        ndiff += (size_t)differs;
+        d[4 * i + 3] = 255;
     }
-    double mse = sse / (3.0 * (double)n);
-    double psnr = mse > 0 ? 10 * log10(255.0 * 255.0 / mse) : INFINITY;   /* dB */
     if (isinf(psnr))
         printf("psnr: inf dB\n");
     else

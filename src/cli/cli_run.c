@@ -27,6 +27,7 @@ typedef struct RunArgs {
     const char *scene;
     const char *csv_path;
     const char *events_path;
+    const char *summary_path;   /* --summary FILE.json|- */
     const char *sets[MAX_SETS];
     int n_sets;
     const char *video_path;
@@ -68,6 +69,7 @@ static int parse_args(int argc, char **argv, RunArgs *a)
         const char *o = argv[k];
         const char *val = k + 1 < argc ? argv[k + 1] : NULL;
         bool takes = !strcmp(o, "--csv") || !strcmp(o, "--events") || !strcmp(o, "--set") ||
+                     !strcmp(o, "--summary") ||
                      !strcmp(o, "--model") || !strcmp(o, "--video") || !strcmp(o, "--frames") ||
                      !strcmp(o, "--snapshot") || !strcmp(o, "--gl");
         if (takes && !val) {
@@ -80,6 +82,9 @@ static int parse_args(int argc, char **argv, RunArgs *a)
             k++;
         } else if (!strcmp(o, "--events")) {
             a->events_path = val;
+            k++;
+        } else if (!strcmp(o, "--summary")) {
+            a->summary_path = val;
             k++;
         } else if (!strcmp(o, "--set")) {
             if (a->n_sets == MAX_SETS) {
@@ -154,6 +159,16 @@ static int parse_args(int argc, char **argv, RunArgs *a)
                 a->csv_path);
         return LEV_EXIT_USAGE;
     }
+    /* two outputs on one file: the later would replace the earlier */
+    const char *named[3] = {a->csv_path, a->events_path, a->summary_path};
+    const char *opt[3] = {"--csv", "--events", "--summary"};
+    for (int i = 0; i < 3; i++)
+        for (int j = i + 1; j < 3; j++)
+            if (named[i] && named[j] && !strcmp(named[i], named[j]) && (i > 0 || j > 1)) {
+                fprintf(stderr, "levitator: run: %s and %s name the same %s\n", opt[i], opt[j],
+                        strcmp(named[i], "-") ? named[i] : "stdout (-)");
+                return LEV_EXIT_USAGE;
+            }
     return 0;
 }
 
@@ -171,8 +186,12 @@ int lev_cli_run(int argc, char **argv)
         return LEV_EXIT_USAGE;
     }
     /* outputs: opened only now that the scene is valid */
-    LevJobSpec spec = {(LevPlantKind)a.model, a.csv_path, a.events_path, a.video_path,
-                       a.frames_dir, a.n_snaps, a.snap_t, a.snap_path, a.gl, a.quiet, NULL};
+    LevJobSpec spec = {
+        .plant = (LevPlantKind)a.model, .csv_path = a.csv_path, .events_path = a.events_path,
+        .video_path = a.video_path, .frames_dir = a.frames_dir, .n_snaps = a.n_snaps,
+        .snap_t = a.snap_t, .snap_path = a.snap_path, .gl = a.gl, .quiet = a.quiet,
+        .summary_path = a.summary_path,
+    };
     lev_job_catch_signals();
     LevJobResult res;
     rc = lev_job_run(&m, &spec, &res);

@@ -10,7 +10,8 @@
  * command's own --help only. */
 const LevCliCommand lev_cli_commands[] = {
     {"run", lev_cli_run,
-     "SCENE [--csv FILE|-] [--events FILE] [--video FILE.mp4] [--frames DIR]\n"
+     "SCENE [--csv FILE|-] [--events FILE] [--summary FILE.json|-]\n"
+     "[--video FILE.mp4] [--frames DIR]\n"
      "[--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
      "[--model nonlinear|linear|paper-linear] [--gl osmesa|egl|auto]",
      NULL},

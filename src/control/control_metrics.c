@@ -64,6 +64,14 @@ int levc_step_metrics(const double *t, const double *y, const bool *sat, int n, 
         out->settling_time = t[i] + f * (t[i + 1] - t[i]) - t0;
     }
 
+    /* the largest error once settled: from the first sample after last_out */
+    out->error_max = NAN;
+    if (last_out < n - 1) {
+        out->error_max = 0.0;
+        for (int i = last_out + 1; i < n; i++)
+            out->error_max = fmax(out->error_max, fabs(y[i] - y1));
+    }
+
     /* steady-state error over the last 10 % of the window's duration */
     double tstart = t[n - 1] - 0.1 * (t[n - 1] - t[0]);
     double se = 0.0;
@@ -125,6 +133,9 @@ void levc_stream_add(LevcStepStream *s, double t, double y, bool sat)
         s->sum_tail += d;
         s->n_tail++;
     }
+    /* the error once settled: reset at each exit from the band (the last
+     * entry is the settling time, so what is left at the end is its max) */
+    s->emax_in = out ? 0.0 : fmax(s->emax_in, ea);
     if (out)
         s->ever_out = true;
     s->was_out = out;
@@ -152,6 +163,7 @@ int levc_stream_result(const LevcStepStream *s, LevcStepMetrics *out)
     else
         out->settling_time = s->t_entry;
     out->sse = s->n_tail > 0 ? s->sum_tail / (double)s->n_tail : NAN;
+    out->error_max = s->was_out ? NAN : s->emax_in;
     return 0;
 }
 

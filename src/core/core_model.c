@@ -68,6 +68,18 @@ void lev_model_free(LevModel *m)
     m->input.steps = m->input.train = m->input.samples = m->input.setpoints = NULL;
     m->input.file = NULL;
     m->input.n_steps = m->input.n_train = m->input.n_samples = m->input.n_setpoints = 0;
+    lev_textlist_free(&m->expect);
+}
+
+void lev_textlist_free(LevTextList *l)
+{
+    for (int k = 0; k < l->n; k++)
+        free(l->text[k]);
+    free(l->text);
+    free(l->line);
+    l->text = NULL;
+    l->line = NULL;
+    l->n = 0;
 }
 
 LevEquilibrium lev_equilibrium(const LevParams *p)

@@ -6,6 +6,10 @@
 #include "levitator/render.h"
 #include "run/run_csv.h"
 #include "run/run_events.h"
+#include "run/run_expect.h"
+#include "util/util_json.h"
+
+#include <stdlib.h>
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -193,15 +197,131 @@ static void print_summary(const LevModel *m, const LevJobSpec *sp, const LevRunR
         levc_metrics_write(o->metrics, stderr);
 }
 
+/* The summary JSON to spec's path and text.  0, or -1 after a message. */
+static int emit_summary(const LevSummary *sum, const char *path, char **text, LevJobResult *res)
+{
+    char err[1024];
+    if (text) {
+        size_t len = 0;
+        FILE *f = open_memstream(text, &len);
+        if (!f) {
+            *text = NULL;
+        } else {
+            lev_summary_json(f, sum);
+            fclose(f);
+        }
+    }
+    if (path && lev_summary_write(path, sum, err, sizeof err) != 0) {
+        if (res)
+            say(res, err);
+        else
+            fprintf(stderr, "levitator: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+int lev_job_error_summary(const char *scene, const char *message, int exit,
+                          const LevSumCase *sweep_case, const char *path, char **text)
+{
+    LevSummary sum;
+    memset(&sum, 0, sizeof sum);
+    sum.scene = scene;
+    sum.verdict = "error";
+    sum.error = message;
+    sum.exit = exit;
+    if (sweep_case)
+        sum.c = *sweep_case;
+    return emit_summary(&sum, path, text, NULL);
+}
+
+static void job_expect_stderr(const LevModel *m, const LevExpectSet *ex, LevJobResult *res)
+{
+    size_t used = 0;
+    for (int i = 0; i < ex->n; i++) {
+        const LevExpect *x = &ex->e[i];
+        if (x->ok)
+            continue;
+        char v[40];
+        lev_fmt_shortest(v, sizeof v, x->value);
+        if (x->line > 0)
+            fprintf(stderr, "levitator: %s:%d: expectation failed: %s (value %s)\n", m->source,
+                    x->line, x->text, v);
+        else
+            fprintf(stderr, "levitator: --set expect: expectation failed: %s (value %s)\n",
+                    x->text, v);
+        int w = snprintf(res->failed + used, sizeof res->failed - used, "%s%s (value %s)",
+                         used ? "; " : "", x->text, v);
+        if (w > 0 && used + (size_t)w < sizeof res->failed)
+            used += (size_t)w;
+    }
+}
+
 int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
 {
     memset(res, 0, sizeof *res);
+    if (sp->summary_text)
+        *sp->summary_text = NULL;
     volatile int *stop = sp->stop ? sp->stop : &lev_job_stop;
+    char err[1024] = "";
+
+    /* expectations: checked before anything is opened (a bad one is a bad scene) */
+    LevExpectSet ex;
+    if (lev_expect_parse(m, &ex, err, sizeof err) != 0) {
+        say(res, err);
+        return res->exit = LEV_EXIT_USAGE;
+    }
+    res->n_expect = ex.n;
+    /* the snapshot expectations' frames join the requested snapshots */
+    int n_snaps = sp->n_snaps;
+    double *snap_t = NULL;
+    const char **snap_path = NULL;
+    if (ex.n_snapshots > 0) {
+        snap_t = calloc((size_t)(n_snaps + ex.n_snapshots), sizeof *snap_t);
+        snap_path = calloc((size_t)(n_snaps + ex.n_snapshots), sizeof *snap_path);
+        if (!snap_t || !snap_path || lev_expect_snapshot_files(&ex, err, sizeof err) != 0) {
+            say(res, err[0] ? err : "out of memory");
+            free(snap_t);
+            free(snap_path);
+            lev_expect_free(&ex);
+            return res->exit = LEV_EXIT_RUNTIME;
+        }
+        for (int k = 0; k < sp->n_snaps; k++) {
+            snap_t[k] = sp->snap_t[k];
+            snap_path[k] = sp->snap_path[k];
+        }
+        for (int i = 0; i < ex.n; i++)
+            if (ex.e[i].kind == LEV_EX_SNAPSHOT) {
+                snap_t[n_snaps] = ex.e[i].snap_t;
+                snap_path[n_snaps++] = ex.e[i].shot;
+            }
+    }
+    LevJobSpec spx = *sp;
+    if (snap_t) {
+        spx.n_snaps = n_snaps;
+        spx.snap_t = snap_t;
+        spx.snap_path = snap_path;
+    }
+
     JobOutputs out;
-    int rc = outputs_open(m, sp, &out, res);
-    if (rc != 0)
+    int rc = outputs_open(m, &spx, &out, res);
+    if (rc != 0) {
+        free(snap_t);
+        free(snap_path);
+        lev_expect_free(&ex);
         return res->exit = rc;
-    LevObserver obs[4];
+    }
+    LevSumStats *stats = malloc(sizeof *stats);
+    if (!stats) {
+        say(res, "out of memory");
+        outputs_discard(&out);
+        free(snap_t);
+        free(snap_path);
+        lev_expect_free(&ex);
+        return res->exit = LEV_EXIT_RUNTIME;
+    }
+    lev_sumstats_init(stats, m);
+    LevObserver obs[6];
     int n_obs = 0;
     if (out.csv_on)
         obs[n_obs++] = (LevObserver){&out.csv, observe_csv};
@@ -210,23 +330,71 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
         obs[n_obs++] = (LevObserver){out.metrics, observe_metrics};
     if (out.rec)
         obs[n_obs++] = (LevObserver){out.rec, observe_recorder};
+    obs[n_obs++] = (LevObserver){stats, lev_sumstats_observe};
+    if (ex.n_windows > 0)
+        obs[n_obs++] = (LevObserver){&ex, lev_expect_observe};
 
-    char err[1024] = "";
+    LevSummary sum;
+    memset(&sum, 0, sizeof sum);
+    sum.scene = m->source;
+    sum.m = m;
+    if (sp->sweep_case)
+        sum.c = *sp->sweep_case;
+
     if (lev_run_plant(m, &out.plant, obs, n_obs, stop, &res->run, err, sizeof err) != 0) {
         say(res, err);
         outputs_discard(&out);
-        return res->exit = LEV_EXIT_RUNTIME;
+        rc = LEV_EXIT_RUNTIME;
+        sum.verdict = "error";
+        sum.error = res->error;
+        sum.exit = rc;
+        emit_summary(&sum, spx.summary_path, spx.summary_text, NULL);
+        goto done;
+    }
+    if (res->run.interrupted && sp->discard_on_stop) {
+        outputs_discard(&out);
+        rc = 128 + (lev_job_signal ? (int)lev_job_signal : SIGINT);
+        goto done;
     }
     /* an interrupted run still commits: the outputs hold the run up to there */
     rc = outputs_commit(&out, res) == 0 ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
     if (!sp->quiet)
-        print_summary(m, sp, &res->run, &out);
-    outputs_discard(&out);  /* everything committed: this only frees */
+        print_summary(m, &spx, &res->run, &out);
+    sum.ran = true;
+    sum.steps = res->run.steps;
+    sum.simulated_time = res->run.t_end;
+    sum.wall_time = res->run.wall_s;
+    sum.stats = stats;
+    sum.ev = &out.ev;
+    sum.metrics = out.metrics;
+    res->n_failed = lev_expect_evaluate(&ex, &sum);
+    LevSumExpect *se = ex.n ? calloc((size_t)ex.n, sizeof *se) : NULL;
+    for (int i = 0; se && i < ex.n; i++)
+        se[i] = (LevSumExpect){ex.e[i].text, ex.e[i].ok, ex.e[i].value};
+    sum.expect = se;
+    sum.n_expect = se ? ex.n : 0;
+    job_expect_stderr(m, &ex, res);
+    if (rc == LEV_EXIT_OK && res->n_failed > 0)
+        rc = LEV_EXIT_EXPECT;
+    char why[128] = "";
     if (res->run.interrupted) {
-        int sig = (int)lev_job_signal ? (int)lev_job_signal : SIGINT;
+        int sig = lev_job_signal ? (int)lev_job_signal : SIGINT;
         fprintf(stderr, "levitator: interrupted by signal %d at t = %.4f s; the outputs hold "
                         "the run up to there\n", sig, res->run.t_end);
         rc = 128 + sig;
+        snprintf(why, sizeof why, "interrupted by signal %d at t = %g s", sig, res->run.t_end);
     }
+    sum.exit = rc;
+    sum.verdict = rc == LEV_EXIT_OK ? "pass" : rc == LEV_EXIT_EXPECT ? "fail" : "error";
+    sum.error = rc == LEV_EXIT_OK || rc == LEV_EXIT_EXPECT ? NULL : why[0] ? why : res->error;
+    if (emit_summary(&sum, spx.summary_path, spx.summary_text, res) != 0 && rc == LEV_EXIT_OK)
+        rc = LEV_EXIT_RUNTIME;
+    free(se);
+    outputs_discard(&out);  /* everything committed: this only frees */
+done:
+    free(stats);
+    free(snap_t);
+    free(snap_path);
+    lev_expect_free(&ex);
     return res->exit = rc;
 }

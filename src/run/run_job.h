@@ -11,6 +11,7 @@
 #define LEV_RUN_JOB_H
 
 #include "run/run.h"
+#include "run/run_summary.h"
 
 #include <signal.h>
 
@@ -32,12 +33,18 @@ typedef struct LevJobSpec {
     const char *gl;                /* --gl osmesa|egl|auto (NULL: auto) */
     bool quiet;                    /* no stderr summary, no recorder progress */
     volatile int *stop;            /* polled every step; NULL: lev_job_stop */
+    const char *summary_path;      /* the run summary JSON; NULL: none; "-": stdout */
+    char **summary_text;           /* not NULL: *summary_text = the JSON (malloc'd) */
+    const LevSumCase *sweep_case;  /* sweep-case fields of the summary, or NULL */
+    bool discard_on_stop;          /* interrupted: discard every output (a sweep case) */
 } LevJobSpec;
 
 typedef struct LevJobResult {
     int exit;                      /* LEV_EXIT_*, or 128 + signal */
     LevRunResult run;
     char error[1024];              /* the message when exit is 1 or 2 */
+    int n_expect, n_failed;        /* expectations, and those that failed */
+    char failed[2048];             /* the failing ones' texts, "; " between them */
 } LevJobResult;
 
 /* Set by the handler of lev_job_catch_signals. */
@@ -51,5 +58,10 @@ void lev_job_catch_signals(void);
 /* Run m with the outputs of spec.  Messages go to stderr as
  * "levitator: ..." (also kept in res->error).  Returns res->exit. */
 int lev_job_run(const LevModel *m, const LevJobSpec *spec, LevJobResult *res);
+
+/* The summary of a case that did not run (a scene that did not load): the
+ * head only, verdict "error".  To path and/or *text as in LevJobSpec. */
+int lev_job_error_summary(const char *scene, const char *message, int exit,
+                          const LevSumCase *sweep_case, const char *path, char **text);
 
 #endif

@@ -30,7 +30,8 @@ typedef enum KeyKind {
     K_CHOICE,   /* one of `choices` "a|b|c"; set_choice() stores it */
     K_PATH,     /* malloc'd char * at off; relative to the scene's folder */
     K_PAIRS,    /* LevPair * at off, int count at off2; `choices` shows an element, "[t, V]" */
-    K_NUMLIST   /* double[nmax] at off, int count at off2; nmin..nmax entries in [lo, hi] */
+    K_NUMLIST,  /* double[nmax] at off, int count at off2; nmin..nmax entries in [lo, hi] */
+    K_TEXTLIST  /* LevTextList at off: a list of strings, each with its line */
 } KeyKind;
 
 enum {

@@ -135,6 +135,9 @@ const KeyRow levs_rows[] = {
     NUM("render.fps", render.fps, 0.0, LEV_RENDER_MAX_FPS, F_GT_MIN),
     INT("render.msaa", render.msaa, 0.0, 4.0, "0|1|2|4"),
     CHOICE("render.camera", "split|track|wide", set_camera, 0u),
+
+    /* checked by the run layer (run/run_expect.h) before anything runs */
+    { .name = "expect", .kind = K_TEXTLIST, .off = OFF(expect) },
 };
 const size_t levs_n_rows = sizeof levs_rows / sizeof levs_rows[0];
 _Static_assert(sizeof levs_rows / sizeof levs_rows[0] <= LEVS_MAX_ROWS, "LEVS_MAX_ROWS too small");
@@ -180,6 +183,10 @@ void levs_keys_print(FILE *f)
         case K_NUMLIST:
             snprintf(what, sizeof what, "list of %d %s %d numbers >= %g", r->nmin,
                      r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
+            break;
+        case K_TEXTLIST:
+            snprintf(what, sizeof what, "list of strings: METRIC OP NUMBER, METRIC over [T0, T1] "
+                                        "OP NUMBER, snapshot T matches FILE.png psnr >= DB");
             break;
         }
         fprintf(f, "%-24s %s\n", r->name, what);

@@ -222,6 +222,48 @@ static int set_numlist(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t 
     return 0;
 }
 
+/* A list of strings (expect:), each kept with its line in the file. */
+static int set_textlist(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t *n)
+{
+    char b[80];
+    if (levs_is_null(n)) {
+        lev_textlist_free((LevTextList *)((char *)c->m + r->off));
+        return 0;
+    }
+    if (n->type != YAML_SEQUENCE_NODE)
+        return levs_vfail(c, n, r->name, "must be a list of strings (got %s)", got(n, b, sizeof b));
+    int count = (int)(n->data.sequence.items.top - n->data.sequence.items.start);
+    LevTextList l = {0};
+    if (count > 0) {
+        l.text = calloc((size_t)count, sizeof *l.text);
+        l.line = calloc((size_t)count, sizeof *l.line);
+        if (!l.text || !l.line) {
+            free(l.text);
+            free(l.line);
+            return levs_vfail(c, n, r->name, "out of memory");
+        }
+    }
+    for (int i = 0; i < count; i++) {
+        yaml_node_t *e = yaml_document_get_node(d, n->data.sequence.items.start[i]);
+        if (!e || e->type != YAML_SCALAR_NODE || levs_is_null(e)) {
+            lev_textlist_free(&l);
+            return levs_vfail(c, e ? e : n, r->name, "element %d must be a string (got %s)", i + 1,
+                              e ? got(e, b, sizeof b) : "nothing");
+        }
+        l.text[i] = strdup(levs_stext(e));
+        l.line[i] = c->in_set ? 0 : (int)e->start_mark.line + 1;
+        l.n = i + 1;
+        if (!l.text[i]) {
+            lev_textlist_free(&l);
+            return levs_vfail(c, n, r->name, "out of memory");
+        }
+    }
+    LevTextList *dst = (LevTextList *)((char *)c->m + r->off);
+    lev_textlist_free(dst);
+    *dst = l;
+    return 0;
+}
+
 /* Index of `s` in "a|b|c", or -1. */
 static int choice_index(const char *choices, const char *s)
 {
@@ -394,6 +436,10 @@ static int set_row(Ctx *c, size_t ri, yaml_document_t *d, yaml_node_t *n)
         break;
     case K_NUMLIST:
         if (set_numlist(c, r, d, n) < 0)
+            return -1;
+        break;
+    case K_TEXTLIST:
+        if (set_textlist(c, r, d, n) < 0)
             return -1;
         break;
     }

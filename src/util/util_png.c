@@ -4,6 +4,7 @@
 #include "util/util_outfile.h"
 
 #include <errno.h>
+#include <math.h>
 #include <png.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -69,4 +70,23 @@ int levr_png_read(const char *path, uint8_t **rgba, int *w, int *h,
     *w = (int)img.width;
     *h = (int)img.height;
     return 0;
+}
+
+double levr_psnr(const uint8_t *a, const uint8_t *b, size_t n, size_t *n_diff)
+{
+    size_t nd = 0;
+    double sse = 0;
+    for (size_t i = 0; i < n; i++) {
+        int differs = 0;
+        for (int c = 0; c < 3; c++) {
+            int e = (int)a[4 * i + c] - (int)b[4 * i + c];
+            sse += (double)e * e;
+            differs |= e != 0;
+        }
+        nd += (size_t)differs;
+    }
+    if (n_diff)
+        *n_diff = nd;
+    double mse = sse / (3.0 * (double)n);
+    return mse > 0 ? 10 * log10(255.0 * 255.0 / mse) : INFINITY;
 }

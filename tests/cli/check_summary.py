@@ -1,0 +1,117 @@
+#!/usr/bin/python3
+"""Recompute a run summary from the run's own CSV (every step) and events CSV,
+independently of the C code, and compare.  Usage:
+    check_summary.py SUMMARY.json RUN.csv EVENTS.csv DT [Y0]
+Y0: initial.y (closed loop: the first setpoint step starts there).
+Prints one line per mismatch; exits 1 on any."""
+import csv, json, math, sys
+
+summ, run_csv, ev_csv, dt = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
+y_init = float(sys.argv[5]) if len(sys.argv) > 5 else None
+s = json.load(open(summ))
+rows = list(csv.DictReader(open(run_csv)))
+events = list(csv.DictReader(open(ev_csv)))
+bad = []
+
+def close(name, got, want, tol):
+    if got is None or want is None:
+        if got is not want:
+            bad.append(f"{name}: summary {got}, recomputed {want}")
+        return
+    if not abs(got - want) <= tol:
+        bad.append(f"{name}: summary {got!r}, recomputed {want!r} (tol {tol})")
+
+t = [float(r["t"]) for r in rows]
+y = [float(r["y"]) for r in rows]
+# the CSV writes y with 9 decimals: half a unit of the last digit
+YT = 6e-10
+close("steps", s["steps"], len(rows) - 1, 0)
+close("simulated_time", s["simulated_time"], t[-1], 1e-7)
+close("y.min", s["y"]["min"], min(y), YT)
+close("y.max", s["y"]["max"], max(y), YT)
+close("y.final", s["y"]["final"], y[-1], YT)
+close("y.mean", s["y"]["mean"], sum(y) / len(y), YT)
+
+# contacts: a row's flag covers the step that ended at its time (none at t = 0)
+for k in ("grille", "wall", "cap"):
+    flag = [r[k] == "1" for r in rows]
+    time = dt * sum(1 for i in range(1, len(rows)) if flag[i])
+    count = sum(1 for i in range(len(rows)) if flag[i] and (i == 0 or not flag[i - 1]))
+    close(f"contact.{k}.time", s["contact"][k]["time"], time, 1e-9 * max(1, time))
+    close(f"contact.{k}.count", s["contact"][k]["count"], count, 0)
+    ev = [e for e in events if e["kind"] == k]
+    close(f"contact.{k}.count (events)", s["contact"][k]["count"], len(ev), 0)
+    peak = max([float(e["peak_penetration"]) for e in ev], default=0.0)
+    close(f"contact.{k}.peak_penetration", s["contact"][k]["peak_penetration"], peak, 6e-10)
+
+# saturation (not in the run CSV): from the events, an event from start to end
+# covers the steps that ended at start .. end - dt; one at t = 0 covers one fewer
+for k in ("voltage", "current"):
+    ev = [e for e in events if e["kind"] == k]
+    time = sum(float(e["end"]) - float(e["start"]) - (dt if float(e["start"]) == 0 else 0) for e in ev)
+    close(f"saturated.{k}.time", s["saturated"][k]["time"], time, 1e-6)
+    close(f"saturated.{k}.count", s["saturated"][k]["count"], len(ev), 0)
+
+# control: per setpoint segment, the step response metrics
+if s["control"] is not None:
+    sp = [float(r["setpoint"]) for r in rows]
+    # segments: where the setpoint column changes (and the first one from initial.y)
+    starts = [0] + [i for i in range(1, len(rows)) if sp[i] != sp[i - 1]]
+    # the schedule's entries sharing one setpoint value show no change in the CSV:
+    # compare the segments the CSV shows with the summary's entries by t0
+    segs = {}
+    for n, i0 in enumerate(starts):
+        i1 = starts[n + 1] if n + 1 < len(starts) else len(rows)
+        segs[round(t[i0], 6)] = (i0, i1)
+    prev = y_init
+    for c in s["control"]:
+        y1 = c["setpoint"]
+        y0 = prev
+        prev = y1
+        key = round(c["t0"], 6)
+        if key not in segs or y0 is None or y1 == y0:
+            continue
+        i0, i1 = segs[key]
+        tt, yy = t[i0:i1], y[i0:i1]
+        span = y1 - y0
+        prog = [(v - y0) / span for v in yy]
+        def cross(level):
+            if prog[0] >= level:
+                return tt[0]
+            for i in range(1, len(prog)):
+                if prog[i] >= level:
+                    return tt[i - 1] + (level - prog[i - 1]) / (prog[i] - prog[i - 1]) * (tt[i] - tt[i - 1])
+            return None
+        t10, t90 = cross(0.1), cross(0.9)
+        rise = None if t10 is None or t90 is None else t90 - t10
+        peak = max(prog)
+        over = 100 * (peak - 1) if peak > 1 else 0.0
+        band = 0.02 * abs(span)
+        out = [abs(v - y1) > band for v in yy]
+        if out[-1]:
+            settle, emax = None, None
+        elif not any(out):
+            settle, emax = tt[0] - c["t0"], max(abs(v - y1) for v in yy)
+        else:
+            last = max(i for i in range(len(out)) if out[i])
+            e0, e1 = abs(yy[last] - y1), abs(yy[last + 1] - y1)
+            settle = tt[last] + (e0 - band) / (e0 - e1) * (tt[last + 1] - tt[last]) - c["t0"]
+            emax = max(abs(v - y1) for v in yy[last + 1:])
+        tail = tt[-1] - 0.1 * (tt[-1] - tt[0])
+        tl = [y1 - v for v, ti in zip(yy, tt) if ti >= tail]
+        sse = sum(tl) / len(tl)
+        name = f"control t0={c['t0']}"
+        close(name + " rise_time", c["rise_time"], rise, 1e-5)
+        close(name + " overshoot", c["overshoot"], over, 1e-5)
+        close(name + " settling_time", c["settling_time"], settle, 1e-4)
+        close(name + " steady_state_error", c["steady_state_error"], sse, 1e-8)
+        close(name + " error_max", c["error_max"], emax, 1e-8)
+        if rise is None and settle is None:
+            bad.append(name + ": nothing to compare (the test needs a step that settles)")
+
+compared = sum(1 for c in (s["control"] or []) if c["rise_time"] is not None)
+if s["control"] is not None and compared == 0:
+    bad.append("control: no segment with a rise time to compare")
+for b in bad:
+    print(b)
+sys.exit(1 if bad else 0)
