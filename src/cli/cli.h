@@ -7,6 +7,7 @@
 #define LEV_EXIT_OK      0
 #define LEV_EXIT_RUNTIME 1
 #define LEV_EXIT_USAGE   2
+#define LEV_EXIT_EXPECT  3
 
 #include <stddef.h>
 #include <stdio.h>
@@ -18,7 +19,9 @@ int lev_cli_analyze(int argc, char **argv);   /* levitator analyze SCENE ...  (s
 int lev_cli_identify(int argc, char **argv);  /* levitator identify [CSV] ... (src/cli_identify.c) */
 int lev_cli_plot(int argc, char **argv);      /* levitator plot CSV... --out  (src/cli_plot.c) */
 
-int lev_cli_imgdiff(int argc, char **argv);   /* levitator imgdiff A B ...    (src/cli_imgdiff.c) */
+int lev_cli_imgdiff(int argc, char **argv);
+int lev_cli_test(int argc, char **argv);      /* levitator test SCENE...      (src/cli/cli_test.c) */
+int lev_cli_sweep(int argc, char **argv);     /* levitator sweep SWEEP.yaml   (src/cli/cli_sweep.c) */   /* levitator imgdiff A B ...    (src/cli_imgdiff.c) */
 
 /* The commands of the program, their synopses and entry points (one table:
  * src/cli/cli_usage.c), ended by a row of NULLs. */

@@ -27,6 +27,11 @@ const LevCliCommand lev_cli_commands[] = {
      LEV_DATA_DIR "/paper_motor.csv\n"},
     {"plot", lev_cli_plot, "CSV... --out FILE.png [--labels a,b,...] [--title TEXT]", NULL},
     {"imgdiff", lev_cli_imgdiff, "A.png B.png [--min-psnr DB] [--diff OUT.png]", NULL},
+    {"test", lev_cli_test,
+     "SCENE... [--jobs N] [--junit FILE.xml] [--summary FILE.json]\n"
+     "[--set KEY=VALUE]...",
+     "Each scene is a test case: it passes when it runs and its expect: list holds.\n"
+     "Exit 0 when every case passed, 1 otherwise, 2 for bad usage.\n"},
     {NULL, NULL, NULL, NULL},
 };
 
@@ -68,5 +73,6 @@ void lev_cli_usage(FILE *f, const char *name)
           "\n"
           "Simulates a pneumatic levitator (DC motor, fan, 2 g sphere in a tube) in 3D.\n"
           "Exit status: 0 success, 1 runtime failure, 2 bad usage or bad scene,\n"
+          "3 an expectation of the scene failed (run),\n"
           "128 + signal when run is interrupted (SIGINT 130, SIGTERM 143).\n", f);
 }

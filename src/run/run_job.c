@@ -269,6 +269,10 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
     LevExpectSet ex;
     if (lev_expect_parse(m, &ex, err, sizeof err) != 0) {
         say(res, err);
+        /* nothing written for a bad scene; the caller may want the verdict */
+        if (sp->summary_text)
+            lev_job_error_summary(m->source, res->error, LEV_EXIT_USAGE, sp->sweep_case, NULL,
+                                  sp->summary_text);
         return res->exit = LEV_EXIT_USAGE;
     }
     res->n_expect = ex.n;
@@ -309,6 +313,9 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
         free(snap_t);
         free(snap_path);
         lev_expect_free(&ex);
+        if (sp->summary_text)
+            lev_job_error_summary(m->source, res->error, rc, sp->sweep_case, NULL,
+                                  sp->summary_text);
         return res->exit = rc;
     }
     LevSumStats *stats = malloc(sizeof *stats);
