@@ -4,6 +4,7 @@
  * paper's eq. 28 variant side by side (text), or one of them as JSON (the keys:
  * docs/design.md, "Interface contract"). */
 #include "cli/cli.h"
+#include "util/util_pathid.h"
 #include "levitator/scene.h"
 #include "plot/plot.h"
 #include "levitator/analysis.h"
@@ -343,6 +344,15 @@ int lev_cli_analyze(int argc, char **argv)
     }
     LevModel m;
     char err[1024];
+    {
+        /* the plots must not replace the scene or each other, by any spelling */
+        LevPathRole outs[2] = {{bode, "--bode"}, {rlocus, "--rlocus"}};
+        LevPathRole ins[1] = {{scene, "the scene"}};
+        if (lev_paths_check(outs, 2, ins, 1, err, sizeof err) != 0) {
+            fprintf(stderr, "levitator: analyze: %s\n", err);
+            return LEV_EXIT_USAGE;
+        }
+    }
     if (levs_scene_load(scene, (const char *const *)sets, n_sets, &m, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return LEV_EXIT_USAGE;

@@ -4,6 +4,7 @@
  * Least-squares motor constants from steady-state measurements (default: the
  * paper's Tables 3 and 4 in data/paper_motor.csv). */
 #include "cli/cli.h"
+#include "util/util_pathid.h"
 #include "util/util_csvread.h"
 #include "plot/plot.h"
 #include "levitator/analysis.h"
@@ -214,6 +215,15 @@ int lev_cli_identify(int argc, char **argv)
     if (!file)
         file = LEV_DATA_DIR "/paper_motor.csv";
     char err[1024];
+    {
+        /* the plots must not replace the data or each other, by any spelling */
+        LevPathRole outs[2] = {{plot, "--plot"}, {spin, "--spinup"}};
+        LevPathRole ins[1] = {{file, "the data"}};
+        if (lev_paths_check(outs, 2, ins, 1, err, sizeof err) != 0) {
+            fprintf(stderr, "levitator: identify: %s\n", err);
+            return LEV_EXIT_USAGE;
+        }
+    }
     LevCsvTable t;
     if (lev_csvread(file, &t, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);

@@ -4,6 +4,7 @@
  * difference image.  Exit 0 within tolerance, 1 outside, 2 bad usage or an
  * unreadable file. */
 #include "cli/cli.h"
+#include "util/util_pathid.h"
 #include "levitator/render.h"
 
 #include <math.h>
@@ -52,7 +53,16 @@ int lev_cli_imgdiff(int argc, char **argv)
         lev_cli_usage(stderr, "imgdiff");
         return LEV_EXIT_USAGE;
     }
-    char err[512];
+    char err[1024];
+    {
+        /* --diff must not replace A or B, by any spelling */
+        LevPathRole outs[1] = {{diff_path, "--diff"}};
+        LevPathRole ins[2] = {{a_path, "image A"}, {b_path, "image B"}};
+        if (lev_paths_check(outs, 1, ins, 2, err, sizeof err) != 0) {
+            fprintf(stderr, "imgdiff: %s\n", err);
+            return LEV_EXIT_USAGE;
+        }
+    }
     uint8_t *a = NULL, *b = NULL;
     int aw, ah, bw, bh;
     if (levr_png_read(a_path, &a, &aw, &ah, err, sizeof err) != 0 ||

@@ -3,6 +3,7 @@
  * Overlays runs (the CSVs of `levitator run`): height y, voltage v and fan
  * speed omega against time, one panel each (the paper's Figs. 9 and 10). */
 #include "cli/cli.h"
+#include "util/util_pathid.h"
 #include "util/util_csvread.h"
 #include "plot/plot.h"
 
@@ -48,6 +49,17 @@ int lev_cli_plot(int argc, char **argv)
         fprintf(stderr, "levitator: plot: %s\n", n ? "no --out FILE.png" : "no CSV file");
         lev_cli_usage(stderr, "plot");
         return LEV_EXIT_USAGE;
+    }
+    {
+        /* --out must not replace one of the CSV files, by any spelling */
+        LevPathRole outs[1] = {{out, "--out"}}, ins[MAX_RUNS];
+        for (int i = 0; i < n; i++)
+            ins[i] = (LevPathRole){files[i], "an input CSV"};
+        char perr[1024];
+        if (lev_paths_check(outs, 1, ins, n, perr, sizeof perr) != 0) {
+            fprintf(stderr, "levitator: plot: %s\n", perr);
+            return LEV_EXIT_USAGE;
+        }
     }
     /* labels: comma-separated, else the file names */
     char *lab_buf = labels ? strdup(labels) : NULL;

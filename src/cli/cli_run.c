@@ -153,12 +153,8 @@ static int parse_args(int argc, char **argv, RunArgs *a)
         lev_cli_usage(stderr, "run");
         return LEV_EXIT_USAGE;
     }
-    if (a->csv_path && a->events_path && !strcmp(a->csv_path, a->events_path) &&
-        strcmp(a->csv_path, "-") != 0) {
-        fprintf(stderr, "levitator: run: --csv and --events name the same file '%s'\n",
-                a->csv_path);
-        return LEV_EXIT_USAGE;
-    }
+    /* outputs that name one file by any spelling, or an input: lev_job_run
+     * (util/util_pathid.h), which `test` and the sweep share */
     /* two outputs on one file: the later would replace the earlier */
     const char *named[3] = {a->csv_path, a->events_path, a->summary_path};
     const char *opt[3] = {"--csv", "--events", "--summary"};
