@@ -90,6 +90,13 @@ LevrVideo *levr_video_create(const char *path, int width, int height, double fps
 int levr_video_observe(LevrVideo *v, const uint8_t *rgba, char *err, size_t err_size);
 /* Flush, write the trailer, rename into place and free.  0 or -1. */
 int levr_video_finish(LevrVideo *v, char *err, size_t err_size);
+/* levr_video_finish in two halves, so that a run renames its outputs together
+ * only when every one closed well: levr_video_seal writes the trailer and
+ * closes the file (the temporary kept; on failure v is freed and the
+ * temporary removed), then levr_video_commit renames it and frees v, or
+ * levr_video_abort removes it. */
+int levr_video_seal(LevrVideo *v, char *err, size_t err_size);
+int levr_video_commit(LevrVideo *v, char *err, size_t err_size);
 /* Stop, remove the temp file and free (no output). */
 void levr_video_abort(LevrVideo *v);
 
@@ -120,6 +127,14 @@ LevrRecorder *levr_recorder_create(const LevModel *m, const LevrRecordOptions *o
 int levr_recorder_observe(LevrRecorder *rec, const LevSample *s, char *err, size_t err_size);
 /* Flush the video, rename outputs into place.  0 or -1. */
 int levr_recorder_finish(LevrRecorder *rec, char *err, size_t err_size);
+/* levr_recorder_finish in two halves, for a run that commits all its outputs
+ * together: _prepare ends the progress line, checks the snapshots (one not
+ * taken is an error, unless the run was interrupted: then it is skipped) and
+ * seals the video (a playable MP4 in its temporary file); _commit renames
+ * the snapshots, the frames and the video into place.  0, or -1 with err;
+ * levr_recorder_destroy after either removes what was not committed. */
+int levr_recorder_prepare(LevrRecorder *rec, bool interrupted, char *err, size_t err_size);
+int levr_recorder_commit(LevrRecorder *rec, char *err, size_t err_size);
 /* Free; removes unfinished temp outputs. */
 void levr_recorder_destroy(LevrRecorder *rec);
 

@@ -287,6 +287,20 @@ static void stop_worker(LevrVideo *v)
 
 int levr_video_finish(LevrVideo *v, char *err, size_t err_size)
 {
+    if (levr_video_seal(v, err, err_size) != 0)
+        return -1;
+    return levr_video_commit(v, err, err_size);
+}
+
+int levr_video_commit(LevrVideo *v, char *err, size_t err_size)
+{
+    int rc = lev_outpath_commit(&v->out, err, err_size);
+    video_free(v);
+    return rc;
+}
+
+int levr_video_seal(LevrVideo *v, char *err, size_t err_size)
+{
     stop_worker(v);
     int ok = !v->failed && encode(v, NULL) == 0;
     if (ok) {
@@ -300,13 +314,11 @@ int levr_video_finish(LevrVideo *v, char *err, size_t err_size)
         snprintf(v->err, sizeof v->err, "%.400s: error closing the file", v->path);
         ok = 0;
     }
-    if (ok && lev_outpath_commit(&v->out, v->err, sizeof v->err) != 0)
-        ok = 0;
     if (!ok) {
         snprintf(err, err_size, "%s", v->err);
         lev_outpath_abort(&v->out);
+        video_free(v);
     }
-    video_free(v);
     return ok ? 0 : -1;
 }
 

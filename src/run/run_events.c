@@ -79,15 +79,33 @@ int lev_events_observe(LevEventLog *e, const LevSample *s)
     return 0;
 }
 
-int lev_events_finish(LevEventLog *e, char *err, size_t n)
+int lev_events_close(LevEventLog *e, char *err, size_t n)
 {
     for (int k = 0; k < LEV_EV_KINDS; k++)
         if (e->active[k])
             close_event(e, k, e->t_last);
     if (!e->writing)
         return 0;
+    if (lev_outfile_close(&e->out, err, n) != 0) {
+        e->writing = false;   /* the temporary file is gone */
+        return -1;
+    }
+    return 0;
+}
+
+int lev_events_commit(LevEventLog *e, char *err, size_t n)
+{
+    if (!e->writing)
+        return 0;
     e->writing = false;
-    return lev_outfile_commit(&e->out, err, n);
+    return lev_outfile_rename(&e->out, err, n);
+}
+
+int lev_events_finish(LevEventLog *e, char *err, size_t n)
+{
+    if (lev_events_close(e, err, n) != 0)
+        return -1;
+    return lev_events_commit(e, err, n);
 }
 
 void lev_events_abort(LevEventLog *e)

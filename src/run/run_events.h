@@ -39,6 +39,11 @@ int  lev_events_create(LevEventLog *e, const LevModel *m, const char *path, char
 int  lev_events_observe(LevEventLog *e, const LevSample *s);
 /* Close open events at the last sample's time and commit the file. */
 int  lev_events_finish(LevEventLog *e, char *err, size_t n);
+/* lev_events_finish in two halves (util_outfile.h, lev_outfile_close): the
+ * open events ended and the file closed (its temporary kept), then renamed
+ * into place.  lev_events_abort after either removes the temporary. */
+int  lev_events_close(LevEventLog *e, char *err, size_t n);
+int  lev_events_commit(LevEventLog *e, char *err, size_t n);
 void lev_events_abort(LevEventLog *e);
 
 const char *lev_event_kind_name(LevEventKind k);

@@ -8,6 +8,10 @@
 #include "run/run_events.h"
 #include "run/run_expect.h"
 #include "util/util_json.h"
+#include "util/util_outfile.h"
+#include "util/util_pathid.h"
+
+#include <errno.h>
 
 #include <stdlib.h>
 
@@ -29,6 +33,10 @@ void lev_job_catch_signals(void)
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
+    /* SA_RESTART: a write blocked on a slow reader (--csv - | slow) goes on
+     * after the signal instead of failing with EINTR and losing rows; the
+     * run then stops at its next step and commits what it has */
+    sa.sa_flags = SA_RESTART;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
@@ -46,7 +54,10 @@ static int observe_csv(void *ctx, const LevSample *s, char *err, size_t n)
 {
     LevCsvWriter *w = ctx;
     if (lev_csv_observe(w, s) != 0) {
-        snprintf(err, n, "%s: write failed", w->out.path);
+        /* EPIPE (a reader that went away; SIGPIPE is ignored) or EFBIG (ulimit
+         * -f; SIGXFSZ is ignored): a runtime failure, the outputs discarded */
+        snprintf(err, n, "%s: write failed: %s", strcmp(w->out.path, "-") ? w->out.path : "stdout",
+                 strerror(errno));
         return -1;
     }
     return 0;
@@ -98,21 +109,39 @@ static void outputs_discard(JobOutputs *o)
     memset(o, 0, sizeof *o);
 }
 
-/* Commit every output; returns 0, or -1 after reporting each failure. */
-static int outputs_commit(JobOutputs *o, LevJobResult *res)
+/* Commit every output together (docs/design.md, Interface contract): first
+ * every one is closed into its temporary file (the video sealed, a playable
+ * MP4, also when the run was interrupted with a snapshot still pending), and
+ * only when all closed well are they renamed into place.  Returns 0, or -1
+ * after reporting the failure, every output discarded: a failed run leaves
+ * every existing file as it was. */
+static int outputs_commit(JobOutputs *o, bool interrupted, LevJobResult *res)
 {
     char err[1024];
+    if ((o->rec && levr_recorder_prepare(o->rec, interrupted, err, sizeof err) != 0) ||
+        (o->csv_on && lev_outfile_close(&o->csv.out, err, sizeof err) != 0) ||
+        (o->ev_on && lev_events_close(&o->ev, err, sizeof err) != 0)) {
+        say(res, err);
+        LevcMetrics *keep = o->metrics;   /* the caller still prints the metrics */
+        o->metrics = NULL;
+        LevPlant plant = o->plant;
+        o->plant = (LevPlant){0};
+        outputs_discard(o);
+        o->metrics = keep;
+        o->plant = plant;
+        return -1;
+    }
     int rc = 0;
-    if (o->rec && levr_recorder_finish(o->rec, err, sizeof err) != 0) {
+    if (o->rec && levr_recorder_commit(o->rec, err, sizeof err) != 0) {
         say(res, err);
         rc = -1;
     }
-    if (o->csv_on && lev_csv_finish(&o->csv, err, sizeof err) != 0) {
+    if (o->csv_on && lev_outfile_rename(&o->csv.out, err, sizeof err) != 0) {
         say(res, err);
         rc = -1;
     }
     o->csv_on = false;
-    if (o->ev_on && lev_events_finish(&o->ev, err, sizeof err) != 0) {
+    if (o->ev_on && lev_events_commit(&o->ev, err, sizeof err) != 0) {
         say(res, err);
         rc = -1;
     }
@@ -149,15 +178,22 @@ static int outputs_open(const LevModel *m, const LevJobSpec *sp, JobOutputs *o,
             return usage ? LEV_EXIT_USAGE : LEV_EXIT_RUNTIME;
         }
     }
+    /* a CSV or events file that cannot be created (a missing or read-only
+     * folder, a folder named as the file, an empty name) is a bad option, as
+     * for the render outputs: exit 2, before the run, nothing written */
     if (sp->csv_path) {
         if (lev_csv_create(&o->csv, m, sp->csv_path, err, sizeof err) != 0)
-            goto runtime;
+            goto usage;
         o->csv_on = true;
     }
     if (lev_events_create(&o->ev, m, sp->events_path, err, sizeof err) != 0)
-        goto runtime;
+        goto usage;
     o->ev_on = true;
     return 0;
+usage:
+    say(res, err);
+    outputs_discard(o);
+    return LEV_EXIT_USAGE;
 runtime:
     say(res, err);
     outputs_discard(o);
@@ -265,6 +301,41 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
     volatile int *stop = sp->stop ? sp->stop : &lev_job_stop;
     char err[1024] = "";
 
+    /* an output that is an input or another output, by any spelling: a bad
+     * option, exit 2, nothing written (util/util_pathid.h) */
+    enum { MAX_ROLES = 8 };
+    LevPathRole outs[MAX_ROLES + 1], ins[2];
+    int n_out = 0, n_in = 0;
+    outs[n_out++] = (LevPathRole){sp->csv_path, "--csv"};
+    outs[n_out++] = (LevPathRole){sp->events_path, "--events"};
+    outs[n_out++] = (LevPathRole){sp->video_path, "--video"};
+    outs[n_out++] = (LevPathRole){sp->frames_dir, "--frames"};
+    outs[n_out++] = (LevPathRole){sp->summary_path, "--summary"};
+    ins[n_in++] = (LevPathRole){m->source, "the scene"};
+    if (m->input.type == LEV_INPUT_CSV)
+        ins[n_in++] = (LevPathRole){m->input.file, "input.file"};
+    LevPathRole *all = malloc(sizeof *all * (size_t)(n_out + sp->n_snaps));
+    if (!all) {
+        say(res, "out of memory");
+        return res->exit = LEV_EXIT_RUNTIME;
+    }
+    memcpy(all, outs, sizeof outs[0] * (size_t)n_out);
+    for (int k = 0; k < sp->n_snaps; k++)
+        all[n_out + k] = (LevPathRole){sp->snap_path[k], "--snapshot"};
+    int clash = lev_paths_check(all, n_out + sp->n_snaps, ins, n_in, err, sizeof err);
+    free(all);
+    if (clash != 0) {
+        say(res, err);
+        return res->exit = LEV_EXIT_USAGE;
+    }
+    /* the summary is written after the run: its folder checked now, as for
+     * every other output (a usage error before the run) */
+    if (sp->summary_path && strcmp(sp->summary_path, "-") != 0 &&
+        lev_outpath_probe(sp->summary_path, true, err, sizeof err) != 0) {
+        say(res, err);
+        return res->exit = LEV_EXIT_USAGE;
+    }
+
     /* expectations: checked before anything is opened (a bad one is a bad scene) */
     LevExpectSet ex;
     if (lev_expect_parse(m, &ex, err, sizeof err) != 0) {
@@ -364,7 +435,7 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
         goto done;
     }
     /* an interrupted run still commits: the outputs hold the run up to there */
-    rc = outputs_commit(&out, res) == 0 ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
+    rc = outputs_commit(&out, res->run.interrupted, res) == 0 ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
     if (!sp->quiet)
         print_summary(m, &spx, &res->run, &out);
     sum.ran = true;

@@ -45,7 +45,16 @@ int lev_outpath_begin(LevOutPath *o, const char *path, bool allow_direct, char *
         snprintf(err, err_size, "%s: a symbolic link to nothing", path);
         return -1;
     }
-    if (snprintf(o->tmp, sizeof o->tmp, "%s.tmp-XXXXXX", o->final) >= (int)sizeof o->tmp) {
+    /* FINAL.tmp-XXXXXX, with the name part cut so that it fits NAME_MAX: a
+     * valid 250-character name must stay writable (the suffix is 11) */
+    const char *slash = strrchr(o->final, '/');
+    size_t dir_len = slash ? (size_t)(slash - o->final) + 1 : 0;
+    size_t base_len = strlen(o->final) - dir_len;
+    const size_t suffix = strlen(".tmp-XXXXXX");
+    if (base_len + suffix > NAME_MAX)
+        base_len = NAME_MAX - suffix;
+    if (snprintf(o->tmp, sizeof o->tmp, "%.*s.tmp-XXXXXX", (int)(dir_len + base_len), o->final) >=
+        (int)sizeof o->tmp) {
         snprintf(err, err_size, "%s: path too long", path);
         o->tmp[0] = '\0';
         return -1;
@@ -60,6 +69,15 @@ int lev_outpath_begin(LevOutPath *o, const char *path, bool allow_direct, char *
     umask(mask);
     if (fchmod(fd, 0666 & ~mask) != 0) { /* not fatal: the data is still right */ }
     close(fd);
+    return 0;
+}
+
+int lev_outpath_probe(const char *path, bool allow_direct, char *err, size_t err_size)
+{
+    LevOutPath o;
+    if (lev_outpath_begin(&o, path, allow_direct, err, err_size) != 0)
+        return -1;
+    lev_outpath_abort(&o);
     return 0;
 }
 
@@ -111,6 +129,18 @@ int lev_outfile_open(LevOutFile *f, const char *path, char *err, size_t err_size
 
 int lev_outfile_commit(LevOutFile *f, char *err, size_t err_size)
 {
+    if (lev_outfile_close(f, err, err_size) != 0)
+        return -1;
+    return lev_outfile_rename(f, err, err_size);
+}
+
+int lev_outfile_rename(LevOutFile *f, char *err, size_t err_size)
+{
+    return lev_outpath_commit(&f->where, err, err_size);
+}
+
+int lev_outfile_close(LevOutFile *f, char *err, size_t err_size)
+{
     if (!f->fp)
         return 0;
     if (f->fp == stdout) {
@@ -133,7 +163,7 @@ int lev_outfile_commit(LevOutFile *f, char *err, size_t err_size)
         lev_outpath_abort(&f->where);
         return -1;
     }
-    return lev_outpath_commit(&f->where, err, err_size);
+    return 0;
 }
 
 void lev_outfile_abort(LevOutFile *f)

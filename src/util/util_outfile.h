@@ -23,6 +23,10 @@ typedef struct LevOutPath {
  * Returns 0, or -1 with err filled ("PATH: what is wrong"). */
 int  lev_outpath_begin(LevOutPath *o, const char *path, bool allow_direct, char *err,
                        size_t err_size);
+/* Whether path could be written, checked before a run for an output written
+ * only at its end (the summary): lev_outpath_begin, then the temporary
+ * removed.  0, or -1 with err filled. */
+int  lev_outpath_probe(const char *path, bool allow_direct, char *err, size_t err_size);
 /* The file to write: the temporary one, or the target when direct. */
 const char *lev_outpath_file(const LevOutPath *o);
 /* Rename the temporary file over the target. Returns 0, or -1 with err filled
@@ -42,6 +46,14 @@ int  lev_outfile_open(LevOutFile *f, const char *path, char *err, size_t err_siz
 /* Flush, close and rename into place. Returns 0, or -1 with err filled (the
  * temporary file is removed). */
 int  lev_outfile_commit(LevOutFile *f, char *err, size_t err_size);
+/* The two halves of lev_outfile_commit, so that a run can close every output
+ * first and rename them only when all closed well (docs/design.md, Interface
+ * contract: a failed run leaves every existing output as it was).
+ * lev_outfile_close: flush and close, the temporary file kept; 0, or -1 with
+ * err filled (the temporary file removed).  lev_outfile_rename: the closed
+ * temporary file over the target. */
+int  lev_outfile_close(LevOutFile *f, char *err, size_t err_size);
+int  lev_outfile_rename(LevOutFile *f, char *err, size_t err_size);
 /* Close and remove the temporary file (no-op if not open). */
 void lev_outfile_abort(LevOutFile *f);
 

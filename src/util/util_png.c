@@ -2,6 +2,7 @@
  * same folder, then rename) and a reader for imgdiff and the tests. */
 #include "levitator/render.h"
 #include "util/util_outfile.h"
+#include "util/util_png.h"
 
 #include <errno.h>
 #include <math.h>
@@ -11,16 +12,12 @@
 #include <string.h>
 #include <unistd.h>
 
-int levr_png_write(const char *path, const uint8_t *rgba, int w, int h,
-                   char *err, size_t err_size)
+int lev_png_write_file(const char *file, const char *name, const uint8_t *rgba, int w, int h,
+                       char *err, size_t err_size)
 {
-    LevOutPath out;   /* atomic (outfile.h) */
-    if (lev_outpath_begin(&out, path, false, err, err_size) != 0)
-        return -1;
-    FILE *f = fopen(lev_outpath_file(&out), "wb");
+    FILE *f = fopen(file, "wb");
     if (!f) {
-        snprintf(err, err_size, "%s: cannot write: %s", path, strerror(errno));
-        lev_outpath_abort(&out);
+        snprintf(err, err_size, "%s: cannot write: %s", name, strerror(errno));
         return -1;
     }
     png_image img;
@@ -30,12 +27,27 @@ int levr_png_write(const char *path, const uint8_t *rgba, int w, int h,
     img.height = (png_uint_32)h;
     img.format = PNG_FORMAT_RGBA;
     int ok = png_image_write_to_stdio(&img, f, 0, rgba, (png_int_32)w * 4, NULL);
-    if (fclose(f) != 0)
+    int saved = errno;
+    if (fclose(f) != 0) {
         ok = 0;
+        saved = errno;
+    }
     if (!ok) {
-        snprintf(err, err_size, "%s: cannot write PNG: %s", path,
-                 img.message[0] ? img.message : "I/O error");
+        snprintf(err, err_size, "%s: cannot write PNG: %s", name,
+                 img.message[0] ? img.message : strerror(saved));
         png_image_free(&img);
+        return -1;
+    }
+    return 0;
+}
+
+int levr_png_write(const char *path, const uint8_t *rgba, int w, int h,
+                   char *err, size_t err_size)
+{
+    LevOutPath out;   /* atomic (outfile.h) */
+    if (lev_outpath_begin(&out, path, false, err, err_size) != 0)
+        return -1;
+    if (lev_png_write_file(lev_outpath_file(&out), path, rgba, w, h, err, err_size) != 0) {
         lev_outpath_abort(&out);
         return -1;
     }
