@@ -112,3 +112,133 @@ expect_exit "YAML tag refused" 2 "$LEV" run "$TMP/tag.yaml" --quiet
 expect_grep "YAML tag: message" "tag.yaml:1: YAML tag 'tag:yaml.org,2002:python/object:os.system' is not allowed" "$TMP/err"
 printf 'duration: !!float 0.1\n' >"$TMP/tag2.yaml"
 expect_exit "standard YAML tag refused too" 2 "$LEV" run "$TMP/tag2.yaml" --quiet
+
+# ---- 3. outputs that are inputs or each other ----------------------------------------
+D="$TMP/id"; mkdir -p "$D"
+cp scenes/default.yaml "$D/scene.yaml"; cp "$D/scene.yaml" "$D/scene.copy"
+printf 't,v\n0,3.8\n1,3.9\n' >"$D/in.csv"; cp "$D/in.csv" "$D/in.copy"
+printf 'input: {type: csv, file: in.csv}\nduration: 0.1\n' >"$D/csvscene.yaml"; cp "$D/csvscene.yaml" "$D/csvscene.copy"
+ln -s scene.yaml "$D/link.yaml"; ln "$D/scene.yaml" "$D/hard.yaml"
+# id_case NAME CMD...: exit 2, the message, the scene and the CSV keep their bytes, nothing new
+id_case() {
+    name=$1; shift
+    ls "$D" >"$TMP/before"
+    expect_exit "$name: exit 2" 2 timeout -k 5 20 "$@"
+    expect_grep "$name: message" "is also\|name the same file" "$TMP/err"
+    ls "$D" >"$TMP/after"
+    if cmp -s "$TMP/before" "$TMP/after" && cmp -s "$D/scene.yaml" "$D/scene.copy" &&
+       cmp -s "$D/in.csv" "$D/in.copy" && cmp -s "$D/csvscene.yaml" "$D/csvscene.copy"; then
+        pass "$name: nothing written"
+    else fail "$name: nothing written" "$(ls "$D")"; fi
+}
+id_case "--csv is the scene (./)"        "$LEV" run "$D/scene.yaml" --quiet --set duration=0.1 --csv "$D/./scene.yaml"
+id_case "--events is the scene (symlink)" "$LEV" run "$D/scene.yaml" --quiet --set duration=0.1 --events "$D/link.yaml"
+id_case "--csv is the scene (hard link)" "$LEV" run "$D/scene.yaml" --quiet --set duration=0.1 --csv "$D/hard.yaml"
+id_case "--csv is input.file"            "$LEV" run "$D/csvscene.yaml" --quiet --csv "$D/../id/in.csv"
+id_case "--snapshot is input.file"       "$LEV" run "$D/csvscene.yaml" --quiet --snapshot "0=$D/in.csv"
+id_case "--video is the scene"           "$LEV" run "$D/scene.yaml" --quiet --set duration=0.1 --video "$D/link.yaml"
+id_case "--summary is the scene"         "$LEV" run "$D/scene.yaml" --quiet --set duration=0.1 --summary "$D//scene.yaml"
+id_case "--csv and --events, new file"   "$LEV" run "$D/scene.yaml" --quiet --set duration=0.1 --csv "$D/new.csv" --events "$D/./new.csv"
+id_case "--csv and --snapshot"           "$LEV" run "$D/scene.yaml" --quiet --set duration=0.1 --csv "$D/o.png" --snapshot "0=$D/../id/o.png"
+id_case "two snapshots, one file"        "$LEV" run "$D/scene.yaml" --quiet --set duration=0.1 --snapshot "0=$D/s.png" --snapshot "0.05=$D/./s.png"
+id_case "--frames D --csv D"             "$LEV" run "$D/scene.yaml" --quiet --set duration=0.1 --frames "$D/F" --csv "$D/F"
+id_case "plot --out is an input"         "$LEV" plot "$D/in.csv" --out "$D/./in.csv"
+id_case "analyze --bode is the scene"    "$LEV" analyze "$D/scene.yaml" --bode "$D/link.yaml"
+id_case "analyze --bode and --rlocus"    "$LEV" analyze "$D/scene.yaml" --bode "$D/p.png" --rlocus "$D/./p.png"
+id_case "identify --plot is the data"    "$LEV" identify "$D/in.csv" --plot "$D/in.csv"
+id_case "identify --plot and --spinup"   "$LEV" identify --plot "$D/q.png" --spinup "$D/./q.png"
+printf 'x' >"$D/a.png"
+id_case "imgdiff --diff is an input"     "$LEV" imgdiff "$D/a.png" "$D/a.png" --diff "$D/./a.png"
+rm -f "$D/a.png"
+# devices are written in place and never clash
+expect_exit "--csv /dev/null --events /dev/null" 0 timeout -k 5 20 "$LEV" run scenes/default.yaml --quiet \
+    --set duration=0.1 --csv /dev/null --events /dev/null
+
+# ---- 4. a failed run leaves every existing output as it was ------------------------------
+W="$TMP/fail"; mkdir -p "$W"
+printf 'old csv\n' >"$W/c.csv"; printf 'old events\n' >"$W/e.csv"
+cp "$W/c.csv" "$TMP/c.copy"; cp "$W/e.csv" "$TMP/e.copy"
+# the file-size limit hit by the CSV at about 200 kB: EFBIG (SIGXFSZ ignored), exit 1
+( ulimit -f 200; timeout -k 5 30 "$LEV" run scenes/default.yaml --quiet --set duration=5 \
+    --csv "$W/c.csv" --events "$W/e.csv" >"$TMP/out" 2>"$TMP/err"; echo $? >"$TMP/rc" )
+rc=$(cat "$TMP/rc")
+[ "$rc" -eq 1 ] && pass "ulimit -f: exit 1" || fail "ulimit -f: exit 1" "got $rc" "$(cat "$TMP/err")"
+expect_grep "ulimit -f: message" "write failed: File too large" "$TMP/err"
+same_bytes "ulimit -f" "$W/c.csv" "$TMP/c.copy"
+same_bytes "ulimit -f" "$W/e.csv" "$TMP/e.copy"
+no_tmp "ulimit -f" "$W"
+# the events file is kept when the CSV fails at its last write (/dev/full)
+expect_exit "CSV on /dev/full: exit 1" 1 timeout -k 5 30 "$LEV" run scenes/default.yaml --quiet \
+    --set duration=0.3 --csv /dev/full --events "$W/e.csv"
+same_bytes "CSV on /dev/full" "$W/e.csv" "$TMP/e.copy"
+no_tmp "CSV on /dev/full" "$W"
+
+# ---- 5. standard streams and pipes ------------------------------------------------------
+P="$TMP/pipe"; mkdir -p "$P"
+# stdout closed: fd 1 is /dev/null, not the next output (rows once landed in the events file)
+timeout -k 5 20 "$LEV" run scenes/default.yaml --quiet --set duration=0.2 --csv - --events "$P/e.csv" >&-
+rc=$?
+[ "$rc" -eq 0 ] && pass "stdout closed: exit 0" || fail "stdout closed: exit 0" "got $rc"
+if head -n 1 "$P/e.csv" | grep -q '^start,end,kind' && ! grep -q '^t,v,i_a' "$P/e.csv"; then
+    pass "stdout closed: the events file holds events only"
+else fail "stdout closed: the events file holds events only" "$(head -c 300 "$P/e.csv")"; fi
+timeout -k 5 20 "$LEV" run scenes/default.yaml --quiet --set duration=0.2 --csv - --events "$P/e2.csv" <&- 2>&- >/dev/null
+[ $? -eq 0 ] && pass "stdin and stderr closed: exit 0" || fail "stdin and stderr closed: exit 0"
+# a reader that goes away: EPIPE is a runtime failure with a message, not a silent SIGPIPE
+rc=$(timeout -k 5 30 sh -c "\"$LEV\" run scenes/default.yaml --quiet --set duration=5 --csv - --events \"$P/e3.csv\" 2>\"$TMP/err\"; echo \$? >\"$TMP/rc\"" | head -n 1 >/dev/null; cat "$TMP/rc")
+[ "$rc" -eq 1 ] && pass "closed pipe: exit 1" || fail "closed pipe: exit 1" "got $rc"
+expect_grep "closed pipe: message" "stdout: write failed: Broken pipe" "$TMP/err"
+[ -e "$P/e3.csv" ] && fail "closed pipe: events not committed" || pass "closed pipe: events not committed"
+no_tmp "closed pipe" "$P"
+# SIGTERM while blocked on a slow reader: the write goes on (SA_RESTART), the run stops at
+# the next step and commits: exit 143, the events file whole, the CSV rows whole
+mkfifo "$P/slow"
+( exec 3<"$P/slow"; sleep 3; cat <&3 >"$P/slow.out" ) &
+reader=$!
+timeout -k 5 60 "$LEV" run scenes/default.yaml --quiet --set duration=600 --csv - --events "$P/e4.csv" \
+    >"$P/slow" 2>"$TMP/err" &
+lev=$!
+sleep 1.5
+kill -TERM "$lev"
+wait "$lev"; rc=$?
+wait "$reader"
+[ "$rc" -eq 143 ] && pass "SIGTERM on a slow reader: exit 143" || fail "SIGTERM on a slow reader: exit 143" "got $rc" "$(cat "$TMP/err")"
+if [ -s "$P/e4.csv" ] && head -n 1 "$P/e4.csv" | grep -q '^start,end,kind'; then pass "SIGTERM on a slow reader: events committed"
+else fail "SIGTERM on a slow reader: events committed"; fi
+if [ "$(tail -c 1 "$P/slow.out" | od -An -c | tr -d ' ')" = '\n' ] && [ "$(wc -l <"$P/slow.out")" -gt 100 ]; then
+    pass "SIGTERM on a slow reader: whole CSV rows"
+else fail "SIGTERM on a slow reader: whole CSV rows" "$(wc -l <"$P/slow.out") lines"; fi
+no_tmp "SIGTERM on a slow reader" "$P"
+
+# ---- 8. smaller ones -----------------------------------------------------------------------
+# a missing or read-only folder, an empty name, a folder or a device as a snapshot:
+# a usage error (exit 2) before the run, for every output kind
+for opt in --csv --events --video --summary; do
+    expect_exit "$opt in a missing folder: exit 2" 2 timeout -k 5 20 "$LEV" run scenes/default.yaml --quiet \
+        --set duration=0.1 "$opt" "$TMP/no/such/out"
+    expect_exit "$opt empty: exit 2" 2 timeout -k 5 20 "$LEV" run scenes/default.yaml --quiet \
+        --set duration=0.1 "$opt" ""
+done
+expect_exit "--snapshot in a missing folder: exit 2" 2 "$LEV" run scenes/default.yaml --quiet \
+    --set duration=0.1 --snapshot "0=$TMP/no/such/s.png"
+expect_exit "--snapshot is a folder: exit 2" 2 "$LEV" run scenes/default.yaml --quiet \
+    --set duration=0.1 --snapshot "0=$TMP"
+expect_exit "--snapshot is a device: exit 2" 2 "$LEV" run scenes/default.yaml --quiet \
+    --set duration=0.1 --snapshot "0=/dev/null"
+if [ "$(id -u)" -ne 0 ]; then
+    R="$TMP/ro"; mkdir -p "$R"; chmod 555 "$R"
+    expect_exit "--csv in a read-only folder: exit 2" 2 "$LEV" run scenes/default.yaml --quiet \
+        --set duration=0.1 --csv "$R/c.csv"
+    chmod 755 "$R"
+fi
+# a 250-character name is valid: the temporary's suffix must not overflow NAME_MAX
+long=$(/usr/bin/python3 -c "print('n' * 246)")
+L="$TMP/long"; mkdir -p "$L"
+expect_exit "250-character --csv name" 0 timeout -k 5 20 "$LEV" run scenes/default.yaml --quiet \
+    --set duration=0.1 --csv "$L/$long.csv" --snapshot "0=$L/$long.png"
+[ -s "$L/$long.csv" ] && [ -s "$L/$long.png" ] && pass "250-character names written" || fail "250-character names written"
+no_tmp "250-character names" "$L"
+# --frames D --csv D (both new): refused before anything, D not created
+expect_exit "--frames D --csv D" 2 "$LEV" run scenes/default.yaml --quiet --set duration=0.1 \
+    --frames "$TMP/FD" --csv "$TMP/FD"
+[ -e "$TMP/FD" ] && fail "--frames D --csv D: no D" || pass "--frames D --csv D: no D"
