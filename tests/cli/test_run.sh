@@ -112,5 +112,6 @@ mkfifo "$TMP/fifo"; cat "$TMP/fifo" >"$TMP/fifo.out" &
 "$LEV" run scenes/freefall.yaml --csv /dev/null -q && [ -c /dev/null ] && pass "csv to /dev/null leaves the device" ||
     fail "csv to /dev/null"
 mkdir "$TMP/folder"
-expect_exit "csv onto a folder is refused" 1 "$LEV" run scenes/freefall.yaml --csv "$TMP/folder"
+# a folder named as the CSV is a bad option (exit 2, before the run), as for every output kind
+expect_exit "csv onto a folder is refused" 2 "$LEV" run scenes/freefall.yaml --csv "$TMP/folder"
 expect_grep "folder message" "is a folder" "$TMP/err"

@@ -11,14 +11,17 @@
  *
  * A scene that loads is then taken one stage further, as `run` would: its
  * plant is created (the controller designed, the motor discretized, GSL
- * reached with the fuzzed values), the closed-loop metrics set up, and a few
- * steps taken. Each stage may fail with a message; none may abort or hang. */
+ * reached with the fuzzed values), the closed-loop metrics set up, a few
+ * steps taken, and the scene's `expect:` lines parsed (the expectation
+ * syntax of `run` and `test`). Each stage may fail with a message; none may
+ * abort or hang. */
 #ifndef LEV_FUZZ_INPUT_H
 #define LEV_FUZZ_INPUT_H
 
 #include "levitator/scene.h"
 #include "levitator/control.h"
 #include "run/run.h"
+#include "run/run_expect.h"
 #include "core/core_input.h"
 
 #include <stdint.h>
@@ -63,6 +66,16 @@ static inline int lev_fuzz_load(const uint8_t *data, size_t size, char *err, siz
     int rc = levs_scene_load_string("fuzz.yaml", buf, sets, n, &m, err, err_size);
     if (rc == 0) {
         char perr[1024] = "";
+        LevExpectSet ex;
+        if (lev_expect_parse(&m, &ex, perr, sizeof perr) == 0) {
+            lev_expect_free(&ex);
+        } else if (perr[0] == '\0') {
+            lev_model_free(&m);
+            free(lines);
+            free(buf);
+            return -1;   /* a refusal without a message */
+        }
+        perr[0] = '\0';
         LevPlant p;
         if (lev_plant_create(&m, LEV_PLANT_NONLINEAR, &p, perr, sizeof perr) == 0) {
             LevcMetrics *mm = lev_input_is_closed_loop(&m.input)
