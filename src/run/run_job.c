@@ -436,7 +436,7 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
     }
     /* an interrupted run still commits: the outputs hold the run up to there */
     rc = outputs_commit(&out, res->run.interrupted, res) == 0 ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
-    if (!sp->quiet)
+    if (!sp->quiet && rc == LEV_EXIT_OK)   /* a failed commit discarded the statistics */
         print_summary(m, &spx, &res->run, &out);
     sum.ran = true;
     sum.steps = res->run.steps;

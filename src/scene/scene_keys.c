@@ -109,7 +109,10 @@ const KeyRow levs_rows[] = {
     NUMA("input.ki", input.ki),
     NUMA("input.kd", input.kd),
     NUM("input.d_filter", input.d_filter, GE0),
-    NUM("input.sample_period", input.sample_period, GT0),
+    /* at most 1 s: the sphere's unstable pole (about 10 1/s at hover) grows
+     * e^10 per sample beyond it, no design is well conditioned, and the
+     * Riccati iteration only runs out its iterations (found by the fuzzer) */
+    NUM("input.sample_period", input.sample_period, 0.0, 1.0, F_GT_MIN),
     CHOICE("input.anti_windup", "clamp|back_calculation|off", set_anti_windup, F_BOOL_ALIAS),
     NUM("input.tracking_time", input.tracking_time, GT0),
     PAIRS("input.setpoints", input.setpoints, input.n_setpoints, "[t, height]", F_T_NONDECR),

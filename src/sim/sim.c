@@ -207,6 +207,11 @@ LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *
     dGeomSphereSetRadius(s->sphere, p->radius);
     s->dt = m->dt;
     s->rng = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!s->rng) {   /* GSL's handler is off: NULL, not abort() */
+        snprintf(err, err_size, "sim: out of memory");
+        lev_state_destroy(s);
+        return NULL;
+    }
     gsl_rng_set(s->rng, lev_seed32(m->seed, 0));
     s->next_redraw = 0.0;
     if (choose_voltage(m, s, err, err_size) != 0) {
@@ -225,7 +230,8 @@ void lev_state_destroy(LevState *s)
         dGeomDestroy(s->walls[k]);
     dGeomDestroy(s->sphere);
     dWorldDestroy(s->world); /* destroys the body */
-    gsl_rng_free(s->rng);
+    if (s->rng)
+        gsl_rng_free(s->rng);
     controller_destroy(&s->ctrl);
     free(s);
 }

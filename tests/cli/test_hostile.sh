@@ -67,9 +67,10 @@ expect_exit "LQR weights 1e308 (5): exit 2" 2 timeout -k 5 20 "$LEV" run scenes/
     --set duration=0.1 --set 'input.q=[1e308, 1e308, 1e308, 1e308, 1e308]'
 expect_exit "sample period 1e300: exit 2" 2 timeout -k 5 20 "$LEV" run scenes/lqr_setpoints.yaml --quiet \
     --set duration=0.1 --set input.sample_period=1e300
-expect_grep "sample period 1e300: message" "cannot discretize" "$TMP/err"
+expect_grep "sample period 1e300: message" "input.sample_period: must be > 0 and <= 1" "$TMP/err"
 expect_exit "friction 1e308: exit 2" 2 timeout -k 5 20 "$LEV" run scenes/lqr_setpoints.yaml --quiet \
     --set duration=0.1 --set motor.viscous_friction=1e308
+expect_grep "friction 1e308: message" "cannot discretize" "$TMP/err"
 for s in motor.viscous_friction=1e308 fan.thrust_coeff=1e308 motor.k=1e308 motor.resistance=1e308; do
     expect_exit "analyze $s: exit 2" 2 timeout -k 5 20 "$LEV" analyze scenes/default.yaml --set "$s"
     expect_grep "analyze $s: message" "cannot analyze with these values" "$TMP/err"

@@ -506,7 +506,7 @@ static void test_ranges(void **st)
     expect_msg("motor: {i_max: -1}\n", "t.yaml:1: motor.i_max: must be >= 0");
     expect_msg("sphere: {restitution: 1.5}\n", "t.yaml:1: sphere.restitution: must be in [0, 1] (got 1.5)");
     expect_msg("gravity: 1001\n", "t.yaml:1: gravity: must be in [0, 1000] (got 1001)");
-    expect_msg("input: {sample_period: 0}\n", "t.yaml:1: input.sample_period: must be > 0 (got 0)");
+    expect_msg("input: {sample_period: 0}\n", "t.yaml:1: input.sample_period: must be > 0 and <= 1 (got 0)");
     expect_msg("input: {frequency: -2}\n", "t.yaml:1: input.frequency: must be >= 0");
     expect_msg("disturbance: {interval: 0}\n", "t.yaml:1: disturbance.interval: must be > 0");
     expect_msg("render: {fps: 0}\n", "t.yaml:1: render.fps: must be in [0.1, 1000] (got 0)");
