@@ -70,7 +70,16 @@ expect_exit "sample period 1e300: exit 2" 2 timeout -k 5 20 "$LEV" run scenes/lq
 expect_grep "sample period 1e300: message" "input.sample_period: must be > 0 and <= 1" "$TMP/err"
 expect_exit "friction 1e308: exit 2" 2 timeout -k 5 20 "$LEV" run scenes/lqr_setpoints.yaml --quiet \
     --set duration=0.1 --set motor.viscous_friction=1e308
-expect_grep "friction 1e308: message" "cannot discretize" "$TMP/err"
+expect_grep "friction 1e308: message" "hover is not finite with these values" "$TMP/err"
+expect_exit "inductance 1e-300: exit 2" 2 timeout -k 5 20 "$LEV" run scenes/lqr_setpoints.yaml --quiet \
+    --set duration=0.1 --set motor.inductance=1e-300
+expect_grep "inductance 1e-300: message" "cannot be advanced exactly" "$TMP/err"
+# observer poles at 1e308 times the controller's: GSL's eigenvalue iteration
+# once aborted (exit 134); now a deadbeat observer, or a message
+timeout -k 5 20 "$LEV" run scenes/lqr_setpoints.yaml --quiet --set duration=0.1 \
+    --set input.observer_speed=1e308 >/dev/null 2>"$TMP/err"; rc=$?
+if [ "$rc" -eq 0 ] || { [ "$rc" -eq 2 ] && [ -s "$TMP/err" ]; }; then pass "observer_speed 1e308: no abort"
+else fail "observer_speed 1e308: no abort" "exit $rc" "$(head -c 300 "$TMP/err")"; fi
 for s in motor.viscous_friction=1e308 fan.thrust_coeff=1e308 motor.k=1e308 motor.resistance=1e308; do
     expect_exit "analyze $s: exit 2" 2 timeout -k 5 20 "$LEV" analyze scenes/default.yaml --set "$s"
     expect_grep "analyze $s: message" "cannot analyze with these values" "$TMP/err"
