@@ -8,7 +8,7 @@ PREFIX  ?= /usr/local
 BUILD   ?= build
 OPT     ?= -O2 -g
 SAN     ?=
-PKGS     = ode osmesa egl libavcodec libavformat libswscale libavutil libpng gsl yaml-0.1 plplot freetype2
+PKGS     = ode osmesa egl libavcodec libavformat libswscale libavutil libpng gsl yaml-0.1 plplot freetype2 json-c
 TESTPKGS = cmocka
 
 # Debian packages behind PKGS (and the tests, fonts and tools the project uses).
@@ -16,7 +16,8 @@ APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri 
            libegl-dev libegl-mesa0 \
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
-           fonts-dejavu-core libcmocka-dev time python3
+           fonts-dejavu-core libcmocka-dev time python3 \
+           libjson-c-dev chromium python3-websocket
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \
           -Wvla -Werror
@@ -29,12 +30,13 @@ CFLAGS_ALL = $(WARN) $(OPT) $(SAN) -ffp-contract=off -fno-fast-math -Iinclude -I
 LDLIBS_ALL = $(PKG_LIBS) -lpthread -lm $(LDLIBS)
 
 LIB_SRC  = $(filter-out src/main.c,$(wildcard src/*.c))
+LIB_SRC += $(wildcard src/report/*.c)
 SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
-GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
+GEN_OBJ  = $(BUILD)/obj/gen/shaders.o $(BUILD)/obj/gen/report_assets.o
 LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
-HDRS     = $(wildcard include/levitator/*.h src/*.h tests/*.h)
+HDRS     = $(wildcard include/levitator/*.h src/*.h src/report/*.h tests/*.h)
 DEPS_STAMP = $(BUILD)/.deps-ok
 
 all: $(BUILD)/levitator
@@ -55,7 +57,16 @@ $(BUILD)/gen/shaders.c: $(SHADERS) shaders/embed.sh
 	@mkdir -p $(dir $@)
 	sh shaders/embed.sh $@ $(SHADERS)
 
-$(GEN_OBJ): $(BUILD)/gen/shaders.c src/render_shaders.h
+$(BUILD)/obj/gen/shaders.o: $(BUILD)/gen/shaders.c src/render_shaders.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -c $< -o $@
+
+# The HTML report's CSS and JS, embedded the same way (src/report/embed.sh).
+$(BUILD)/gen/report_assets.c: src/report/report.css src/report/report.js src/report/embed.sh
+	@mkdir -p $(dir $@)
+	sh src/report/embed.sh $@ src/report/report.css src/report/report.js
+
+$(BUILD)/obj/gen/report_assets.o: $(BUILD)/gen/report_assets.c src/report/report_int.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 

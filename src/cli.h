@@ -22,5 +22,6 @@ int lev_cli_plot(int argc, char **argv);      /* levitator plot CSV... --out  (s
 int lev_cli_load_scene(const char *path, const char *const *sets, int n_sets, LevModel *m,
                        char *err, size_t err_size);
 int lev_cli_imgdiff(int argc, char **argv);   /* levitator imgdiff A B ...    (src/cli_imgdiff.c) */
+int lev_cli_report(int argc, char **argv);    /* levitator report DIR ...     (src/cli_report.c) */
 
 #endif

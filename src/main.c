@@ -15,6 +15,7 @@ static const char USAGE[] =
     "                          [--tm S] [--resistance OHM] [--inductance H] [--intercept]\n"
     "       levitator plot CSV... --out FILE.png [--labels a,b,...] [--title TEXT]\n"
     "       levitator imgdiff A.png B.png [--min-psnr DB] [--diff OUT.png]\n"
+    "       levitator report DIR [--out FILE.html]\n"
     "       levitator --help | --version\n"
     "\n"
     "Simulates a pneumatic levitator (DC motor, fan, 2 g sphere in a tube) in 3D.\n"
@@ -46,6 +47,8 @@ int main(int argc, char **argv)
         return lev_cli_plot(argc - 1, argv + 1);
     if (!strcmp(cmd, "imgdiff"))
         return lev_cli_imgdiff(argc - 1, argv + 1);
+    if (!strcmp(cmd, "report"))
+        return lev_cli_report(argc - 1, argv + 1);
     fprintf(stderr, "levitator: unknown command '%s'\n%s", cmd, USAGE);
     return LEV_EXIT_USAGE;
 }

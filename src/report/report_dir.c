@@ -1,0 +1,195 @@
+/* levrep_from_dir: the report of a sweep folder (CONTRACTS.md): DIR/sweep.json
+ * and DIR/cases/<k>/summary.json, in case order; a k without a summary (not
+ * run yet, or unreadable) is listed as missing. */
+#include "report/report_int.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <limits.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#define MAX_JSON (64L << 20)   /* a summary or sweep.json larger than this is refused */
+
+/* The whole of a file, NUL-terminated (NULL with errno set). */
+static char *slurp(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    char *s = NULL;
+    size_t n = 0, cap = 0;
+    for (;;) {
+        if (n + 65536 + 1 > cap) {
+            cap = cap ? 2 * cap : 65536 + 1;
+            char *t = (long)cap > MAX_JSON ? NULL : realloc(s, cap);
+            if (!t) {
+                free(s);
+                fclose(fp);
+                errno = EFBIG;
+                return NULL;
+            }
+            s = t;
+        }
+        size_t got = fread(s + n, 1, cap - n - 1, fp);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    int bad = ferror(fp);
+    fclose(fp);
+    if (bad) {
+        free(s);
+        errno = EIO;
+        return NULL;
+    }
+    s[n] = '\0';
+    return s;
+}
+
+static int cmp_int(const void *a, const void *b)
+{
+    int x = *(const int *)a, y = *(const int *)b;
+    return (x > y) - (x < y);
+}
+
+/* The case numbers: 0..N-1 from sweep.json, plus any decimal folder in cases/. */
+static int *case_numbers(const char *dir, int n_meta, int *n_out)
+{
+    int n = 0, cap = n_meta > 0 ? n_meta + 16 : 64;
+    int *v = malloc((size_t)cap * sizeof *v);
+    if (!v)
+        return NULL;
+    for (int k = 0; k < n_meta; k++)
+        v[n++] = k;
+    char p[4096];
+    snprintf(p, sizeof p, "%s/cases", dir);
+    DIR *d = opendir(p);
+    struct dirent *e;
+    while (d && (e = readdir(d))) {
+        char *end;
+        long k = strtol(e->d_name, &end, 10);
+        if (!e->d_name[0] || *end || e->d_name[0] == '-' || e->d_name[0] == '+' || k > INT_MAX ||
+            (k < n_meta && n_meta > 0))
+            continue;
+        if (n == cap) {
+            int *t = realloc(v, (size_t)(cap *= 2) * sizeof *v);
+            if (!t) {
+                free(v);
+                closedir(d);
+                return NULL;
+            }
+            v = t;
+        }
+        v[n++] = (int)k;
+    }
+    if (d)
+        closedir(d);
+    qsort(v, (size_t)n, sizeof *v, cmp_int);
+    int m = 0;   /* "007" and "7" name the same case: keep one */
+    for (int k = 0; k < n; k++)
+        if (!m || v[m - 1] != v[k])
+            v[m++] = v[k];
+    *n_out = m;
+    return v;
+}
+
+/* The path of `to` relative to the folder `from` (both absolute, normalized). */
+static void relative(char *out, size_t size, const char *from, const char *to)
+{
+    size_t common = 0, k = 0;
+    for (; from[k] && from[k] == to[k]; k++)
+        if (from[k] == '/')
+            common = k;
+    if (!from[k] && (to[k] == '/' || !to[k]))
+        common = k;
+    else if (!strcmp(from, "/"))
+        common = 0;
+    out[0] = '\0';
+    size_t n = 0;
+    for (const char *p = from + common; *p; p++)
+        if (*p == '/' && p[1])
+            n += (size_t)snprintf(out + n, n < size ? size - n : 0, "../");
+    const char *rest = to + common;
+    while (*rest == '/')
+        rest++;
+    snprintf(out + (n < size ? n : size - 1), n < size ? size - n : 1, "%s", *rest ? rest : ".");
+}
+
+int levrep_from_dir(const char *dir, const char *html_path, char *err, size_t err_size)
+{
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        snprintf(err, err_size, "%s: not a folder", dir);
+        return -1;
+    }
+    char def[4096], p[4096];
+    if (!html_path) {
+        snprintf(def, sizeof def, "%s/report.html", dir);
+        html_path = def;
+    }
+    /* where the cases are, seen from the HTML file's folder */
+    char dir_abs[PATH_MAX], html_dir_abs[PATH_MAX], html_dir[4096], rel[4096];
+    const char *slash = strrchr(html_path, '/');
+    snprintf(html_dir, sizeof html_dir, "%.*s", slash ? (int)(slash - html_path) : 1,
+             slash ? html_path : ".");
+    if (slash == html_path)
+        snprintf(html_dir, sizeof html_dir, "/");
+    if (!realpath(dir, dir_abs)) {
+        snprintf(err, err_size, "%s: %s", dir, strerror(errno));
+        return -1;
+    }
+    if (!realpath(html_dir, html_dir_abs)) {
+        snprintf(err, err_size, "%s: %s", html_path, strerror(errno));
+        return -1;
+    }
+    relative(rel, sizeof rel, html_dir_abs, dir_abs);
+
+    snprintf(p, sizeof p, "%s/sweep.json", dir);
+    char *meta = slurp(p);
+    if (!meta && errno != ENOENT) {
+        snprintf(err, err_size, "%s: %s", p, strerror(errno));
+        return -1;
+    }
+    char title[512];
+    const char *base = strrchr(dir_abs, '/');
+    snprintf(title, sizeof title, "levitator sweep: %.480s", base && base[1] ? base + 1 : dir_abs);
+    LevReport *r = levrep_create(title, meta, err, err_size);
+    free(meta);
+    if (!r)
+        return -1;
+    int n = 0, *ks = case_numbers(dir, r->n_cases_meta, &n);
+    if (!ks) {
+        snprintf(err, err_size, "report: out of memory");
+        levrep_destroy(r);
+        return -1;
+    }
+    int rc = 0;
+    for (int i = 0; i < n && rc == 0; i++) {
+        char case_rel[4096], why[600];
+        if (!strcmp(rel, ".")) snprintf(case_rel, sizeof case_rel, "cases/%d", ks[i]);
+        else snprintf(case_rel, sizeof case_rel, "%s/cases/%d", rel, ks[i]);
+        snprintf(p, sizeof p, "%s/cases/%d/summary.json", dir, ks[i]);
+        char *text = slurp(p);
+        if (!text) {
+            if (errno == ENOENT) rc = levrep_add_missing(r, ks[i], case_rel, NULL, err, err_size);
+            else {
+                snprintf(why, sizeof why, "summary.json: %s", strerror(errno));
+                rc = levrep_add_missing(r, ks[i], case_rel, why, err, err_size);
+            }
+            continue;
+        }
+        size_t before = (size_t)r->n_cases;
+        if (levrep_add_case(r, text, case_rel, why, sizeof why) != 0 && (size_t)r->n_cases == before)
+            rc = levrep_add_missing(r, ks[i], case_rel, why, err, err_size);
+        else if (r->cases[r->n_cases - 1].id != ks[i])
+            r->cases[r->n_cases - 1].id = ks[i];   /* the folder names the case */
+        free(text);
+    }
+    free(ks);
+    if (rc == 0)
+        rc = levrep_write(r, html_path, err, err_size);
+    levrep_destroy(r);
+    return rc;
+}

@@ -1,0 +1,173 @@
+/* Growing strings, JSON and HTML escapes of the report (see report_int.h). */
+#include "report/report_int.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+static bool grow(LevRepBuf *b, size_t more)
+{
+    if (b->oom)
+        return false;
+    if (b->n + more + 1 <= b->cap)
+        return true;
+    size_t cap = b->cap ? b->cap : 4096;
+    while (cap < b->n + more + 1)
+        cap *= 2;
+    char *s = realloc(b->s, cap);
+    if (!s) {
+        b->oom = true;
+        return false;
+    }
+    b->s = s;
+    b->cap = cap;
+    return true;
+}
+
+void levrep_buf_add(LevRepBuf *b, const char *s, size_t n)
+{
+    if (!grow(b, n))
+        return;
+    memcpy(b->s + b->n, s, n);
+    b->n += n;
+    b->s[b->n] = '\0';
+}
+
+void levrep_buf_puts(LevRepBuf *b, const char *s)
+{
+    levrep_buf_add(b, s, strlen(s));
+}
+
+void levrep_buf_printf(LevRepBuf *b, const char *fmt, ...)
+{
+    char small[256];
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(small, sizeof small, fmt, ap);
+    va_end(ap);
+    if (n < 0)
+        return;
+    if ((size_t)n < sizeof small) {
+        levrep_buf_add(b, small, (size_t)n);
+        return;
+    }
+    if (!grow(b, (size_t)n))
+        return;
+    va_start(ap, fmt);
+    vsnprintf(b->s + b->n, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    b->n += (size_t)n;
+}
+
+void levrep_buf_json_str(LevRepBuf *b, const char *s)
+{
+    if (!s) {
+        levrep_buf_puts(b, "null");
+        return;
+    }
+    levrep_buf_add(b, "\"", 1);
+    const unsigned char *p = (const unsigned char *)s, *run = p;
+    for (; *p; p++) {
+        const char *esc = NULL;
+        char u[8];
+        if (*p == '"') esc = "\\\"";
+        else if (*p == '\\') esc = "\\\\";
+        else if (*p == '\n') esc = "\\n";
+        else if (*p == '\t') esc = "\\t";
+        else if (*p < 0x20 || *p == '<' || *p == '>' || *p == '&') {
+            snprintf(u, sizeof u, "\\u%04x", *p);
+            esc = u;
+        } else if (p[0] == 0xe2 && p[1] == 0x80 && (p[2] == 0xa8 || p[2] == 0xa9)) {
+            esc = p[2] == 0xa8 ? "\\u2028" : "\\u2029";   /* line separators end a JS line */
+        }
+        if (!esc)
+            continue;
+        levrep_buf_add(b, (const char *)run, (size_t)(p - run));
+        levrep_buf_puts(b, esc);
+        if (esc[1] == 'u' && esc[2] == '2')
+            p += 2;
+        run = p + 1;
+    }
+    levrep_buf_add(b, (const char *)run, (size_t)(p - run));
+    levrep_buf_add(b, "\"", 1);
+}
+
+void levrep_buf_json_num(LevRepBuf *b, double x, int digits)
+{
+    if (!isfinite(x)) {
+        levrep_buf_puts(b, "null");
+        return;
+    }
+    if (x == 0) x = 0;   /* no -0 */
+    char s[40];
+    int n = snprintf(s, sizeof s, "%.*g", digits, x);
+    /* "1e-05" -> "1e-5": a few bytes per number over 10 000 cases */
+    char *e = strchr(s, 'e');
+    if (e) {
+        char *d = e + 1;
+        if (*d == '+') memmove(d, d + 1, strlen(d));
+        if (*d == '-') d++;
+        while (d[0] == '0' && d[1]) memmove(d, d + 1, strlen(d));
+        n = (int)strlen(s);
+    }
+    levrep_buf_add(b, s, (size_t)n);
+}
+
+void levrep_buf_html(LevRepBuf *b, const char *s)
+{
+    if (!s)
+        return;
+    const char *run = s, *p = s;
+    for (; *p; p++) {
+        const char *esc = NULL;
+        switch (*p) {
+        case '<': esc = "&lt;"; break;
+        case '>': esc = "&gt;"; break;
+        case '&': esc = "&amp;"; break;
+        case '"': esc = "&quot;"; break;
+        case '\'': esc = "&#39;"; break;
+        default: break;
+        }
+        if (!esc)
+            continue;
+        levrep_buf_add(b, run, (size_t)(p - run));
+        levrep_buf_puts(b, esc);
+        run = p + 1;
+    }
+    levrep_buf_add(b, run, (size_t)(p - run));
+}
+
+void levrep_buf_free(LevRepBuf *b)
+{
+    free(b->s);
+    memset(b, 0, sizeof *b);
+}
+
+char *levrep_strdup(const char *s)
+{
+    if (!s)
+        return NULL;
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d)
+        memcpy(d, s, n);
+    return d;
+}
+
+void levrep_buf_json_raw(LevRepBuf *b, const char *json)
+{
+    if (!json) {
+        levrep_buf_puts(b, "null");
+        return;
+    }
+    const char *run = json, *p = json;
+    for (; *p; p++) {
+        if (*p != '<' && *p != '>' && *p != '&')
+            continue;
+        levrep_buf_add(b, run, (size_t)(p - run));
+        levrep_buf_printf(b, "\\u%04x", (unsigned)*p);
+        run = p + 1;
+    }
+    levrep_buf_add(b, run, (size_t)(p - run));
+}
