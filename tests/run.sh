@@ -1,6 +1,6 @@
 #!/bin/sh
 # Run every test: the cmocka suites in BUILD/tests and the CLI scripts in
-# tests/cli. Prints one closing line "tests: N passed, N failed".
+# tests/cli and tests/report. Prints one closing line "tests: N passed, N failed".
 # Usage: tests/run.sh BUILD_DIR [FILTER]
 set -u
 build=${1:-build}
@@ -20,11 +20,11 @@ for t in "$build"/tests/test_*; do
     echo "$name: $p passed, $f failed"
     if [ "$f" -ne 0 ]; then failed="$failed $name"; sed 's/^/    /' "$log" | grep -v '^    \[ *\(RUN\|OK\) *\]' | head -n 60; fi
 done
-for t in tests/cli/test_*.sh; do
+for t in tests/cli/test_*.sh tests/report/test_*.sh; do
     [ -f "$t" ] || continue
     case "$t" in *"$filter"*) ;; *) continue ;; esac
     name=$(basename "$t" .sh)
-    LEV="$build/levitator" sh "$t" >"$log" 2>&1; rc=$?
+    LEV="$build/levitator" sh "$t" "$build" >"$log" 2>&1; rc=$?
     p=$(grep -c '^PASS: ' "$log"); f=$(grep -c '^FAIL: ' "$log")
     if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
     pass=$((pass + p)); fail=$((fail + f))

@@ -26,7 +26,8 @@ static void float_list(LevRepBuf *b, const float *v, int n)
 
 static void tail(LevRepBuf *b, const LevRepCase *c)
 {
-    levrep_buf_printf(b, ",\"k\":%d,\"v\":%d,\"exit\":%d,", c->id, c->verdict, c->exit_code);
+    levrep_buf_printf(b, ",\"case\":%d,\"verdict\":\"%s\",\"exit\":%d,", c->id,
+                      levrep_verdict_names[c->verdict], c->exit_code);
     levrep_buf_puts(b, c->extra_json ? c->extra_json : "\"expectations\":[],\"control\":null");
     levrep_buf_puts(b, ",\"sim_time\":");
     levrep_buf_json_num(b, c->sim_time, 6);
@@ -85,12 +86,60 @@ static int decimate(const LevCsvTable *t, int cy, int *keep)
     return m;
 }
 
-/* Traces from run.csv: t plus every series the page draws. 0, or -1 (err). */
+static const char *const SERIES[] = {"t", "y", "v", "vy", "omega", "i_a", "setpoint", "v_cmd"};
+#define N_SERIES (int)(sizeof SERIES / sizeof *SERIES)
+#define MAX_COLS 64
+
+/* The header of run.csv (its first line that is not blank or a comment),
+ * split into at most MAX_COLS trimmed names in line; returns the count. */
+static int csv_header(const char *path, char *line, size_t size, char **names)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return 0;
+    int n = 0;
+    while (fgets(line, (int)size, fp)) {
+        char *p = line + strspn(line, " \t");
+        if (*p == '#' || *p == '\n' || *p == '\r' || !*p)
+            continue;
+        p[strcspn(p, "#\r\n")] = '\0';
+        while (p && n < MAX_COLS) {
+            char *comma = strchr(p, ',');
+            if (comma) *comma = '\0';
+            p += strspn(p, " \t");
+            size_t len = strlen(p);
+            while (len && (p[len - 1] == ' ' || p[len - 1] == '\t')) p[--len] = '\0';
+            names[n++] = p;
+            p = comma ? comma + 1 : NULL;
+        }
+        break;
+    }
+    fclose(fp);
+    return n;
+}
+
+/* Traces from run.csv: t plus every series the page draws. The columns are
+ * read up to the last one drawn: those past it (the observer's state) are nan
+ * before the observer starts, which the numeric reader refuses. 0, or -1. */
 static int csv_traces(LevRepBuf *b, const char *path, const char *name, char *err, size_t err_size)
 {
-    LevCsvTable t;
-    if (lev_csvread(path, &t, err, err_size) != 0)
+    char header[LEV_CSV_MAX_LINE + 2], *names[MAX_COLS];
+    int n_names = csv_header(path, header, sizeof header, names), last = -1;
+    for (int k = 0; k < n_names; k++)
+        for (int s = 0; s < N_SERIES; s++)
+            if (!strcmp(names[k], SERIES[s]))
+                last = k;
+    if (last < 0) {
+        snprintf(err, err_size, "%s: no header naming t, y, ...", name);
         return -1;
+    }
+    LevCsvOptions opt = {.names = (const char *const *)names, .n_names = last + 1, .ignore_extra = true};
+    LevCsvTable t;
+    LevCsvError ce;
+    if (lev_csvread_opt(path, &opt, &t, &ce) != 0) {
+        snprintf(err, err_size, "%.100s:%d: %.100s%s%.300s", name, ce.line, ce.where, ce.where[0] ? ": " : "", ce.what);
+        return -1;
+    }
     int ct = lev_csvread_col(&t, "t"), cy = lev_csvread_col(&t, "y");
     if (ct < 0 || cy < 0 || t.n_rows == 0) {
         snprintf(err, err_size, "%s: no rows with columns t and y", name);
@@ -104,11 +153,10 @@ static int csv_traces(LevRepBuf *b, const char *path, const char *name, char *er
         return -1;
     }
     int m = decimate(&t, cy, keep);
-    static const char *const SERIES[] = {"t", "y", "v", "vy", "omega", "i_a", "setpoint", "v_cmd"};
     levrep_buf_puts(b, "\"src\":");
     levrep_buf_json_str(b, name);
     levrep_buf_printf(b, ",\"rows\":%d", t.n_rows);
-    for (size_t s = 0; s < sizeof SERIES / sizeof *SERIES; s++) {
+    for (int s = 0; s < N_SERIES; s++) {
         int col = lev_csvread_col(&t, SERIES[s]);
         if (col < 0)
             continue;

@@ -3,18 +3,21 @@
 
     DIR/sweep.json, DIR/cases/<k>/summary.json (+ run.csv, events.csv for a few)
 
-usage: make_fixture.py DIR N [--samples] [--files K] [--seed S]
+usage: make_fixture.py DIR N [--samples] [--files K] [--media DIR2] [--seed S]
 
 Cases: a grid over disturbance.force_std x motor.v_max with 3 seeds (or, with
 --samples, Monte Carlo samples of sphere.mass); about one in five fails its
 expectation "y.max < 0.3", one in thirteen is a runtime error, case N-2 has no
-summary (missing).  --files K: the first K finished cases also get run.csv and
-events.csv (default 3).  Prints the counts as JSON on stdout.
+summary (missing).  --files K: K finished cases (0, 7, 14, ...) also get
+run.csv and events.csv (default 3); --media DIR2: those also get DIR2's
+snapshot.png and video.mp4 (from a real run) when present.  Prints the counts
+as JSON on stdout.
 """
 import json
 import math
 import os
 import random
+import shutil
 import sys
 
 
@@ -52,7 +55,7 @@ def write_csv(path, t, y, v, sp):
             vi = v[j] + a * (v[j + 1] - v[j])
             vy = (y[j + 1] - y[j]) / (t[j + 1] - t[j])
             om = 300 + 40 * vi
-            f.write("%.4f,%.4f,%.4f,%.3f,%.6f,%.5f,%.4f,0,0,%d,0,0,%.3f,%.6f,%.4f,0,0,0,0\n"
+            f.write("%.4f,%.4f,%.4f,%.3f,%.6f,%.5f,%.4f,0,0,%d,0,0,%.3f,%.6f,%.4f,nan,nan,nan,nan\n"
                     % (ti, vi, 0.1 * vi, om, yi, vy, vi, 1 if yi < 0.001 else 0, sp[j], yi, vi))
 
 
@@ -71,6 +74,7 @@ def main():
     out, n = args[0], int(args[1])
     samples = "--samples" in args
     files = int(args[args.index("--files") + 1]) if "--files" in args else 3
+    media = args[args.index("--media") + 1] if "--media" in args else None
     rnd = random.Random(int(args[args.index("--seed") + 1]) if "--seed" in args else 1)
     fstd = [0.0, 0.002, 0.004, 0.006]
     vmax = [8.0, 9.0, 10.0, 11.0, 12.0]
@@ -131,10 +135,14 @@ def main():
             "trace": {"t": t, "y": y, "v": v, "setpoint": sp},
             "case": k, "params": params, "seed": seed, "outputs": {},
         }
-        if len(counts["files"]) < files and not error:
+        if len(counts["files"]) < files and not error and k % 7 == 0:
             write_csv(os.path.join(d, "run.csv"), t, y, v, sp)
             write_events(os.path.join(d, "events.csv"), k)
             s["outputs"] = {"csv": "run.csv", "events": "events.csv"}
+            for key, f in (("snapshot", "snapshot.png"), ("video", "video.mp4")):
+                if media and os.path.exists(os.path.join(media, f)):
+                    shutil.copy(os.path.join(media, f), os.path.join(d, f))
+                    s["outputs"][key] = f
             counts["files"].append(k)
         write_json(os.path.join(d, "summary.json"), s)
     json.dump(counts, sys.stdout)

@@ -1,0 +1,72 @@
+# The HTML report (issue 14): `levitator report DIR` on synthetic sweep
+# folders (tests/report/make_fixture.py: grid + seeds, and Monte Carlo
+# samples), its exit codes, then the pages checked in headless Chromium
+# (tests/report/check_report.py; skipped with a message when Chromium cannot
+# start).  Screenshots: renders/report/{sweep,montecarlo}-{overview,detail}.png
+# Usage: tests/report/test_report.sh BUILD_DIR   (or LEV=path/levitator)
+build=${1:-build}
+LEV=${LEV:-$build/levitator}
+. tests/cli/lib.sh
+PY=/usr/bin/python3
+SHOTS=renders/report
+mkdir -p "$SHOTS"
+
+# a real run's snapshot and video, shown in the case detail
+if "$LEV" run scenes/pid_setpoints.yaml --set duration=1 --quiet --video "$TMP/media/video.mp4" \
+        --snapshot 0.5="$TMP/media/snapshot.png" >"$TMP/run.out" 2>&1 ||
+   { mkdir -p "$TMP/media" && "$LEV" run scenes/pid_setpoints.yaml --set duration=1 --quiet \
+        --video "$TMP/media/video.mp4" --snapshot 0.5="$TMP/media/snapshot.png" >"$TMP/run.out" 2>&1; }; then
+    pass "a short run for the media"
+else
+    fail "a short run for the media" "$(head -c 400 "$TMP/run.out")"
+fi
+
+# grid x seeds: 30 cases, some failed, 2 errors, case 28 missing, 3 with files
+$PY tests/report/make_fixture.py "$TMP/sweep" 30 --files 3 --media "$TMP/media" >"$TMP/counts.json"
+expect_exit "report DIR" 0 "$LEV" report "$TMP/sweep"
+[ -s "$TMP/sweep/report.html" ] && pass "report DIR writes DIR/report.html" ||
+    fail "report DIR writes DIR/report.html"
+[ -s "$TMP/sweep/cases/0/detail.js" ] && [ ! -e "$TMP/sweep/cases/28/detail.js" ] &&
+    pass "a detail.js per finished case" || fail "a detail.js per finished case" "$(ls "$TMP/sweep/cases/0")"
+grep -q '"src":"run.csv"' "$TMP/sweep/cases/0/detail.js" && grep -q '"events":\[\["*0' "$TMP/sweep/cases/0/detail.js" &&
+    pass "detail.js from run.csv and events.csv" || fail "detail.js from run.csv and events.csv" \
+    "$(head -c 300 "$TMP/sweep/cases/0/detail.js")"
+grep -q '"src":"summary"' "$TMP/sweep/cases/3/detail.js" && pass "detail.js from the summary's trace otherwise" ||
+    fail "detail.js from the summary's trace otherwise"
+if ls "$TMP/sweep" "$TMP/sweep/cases/0" | grep -q 'tmp-'; then fail "no temporary file left"; else pass "no temporary file left"; fi
+grep -q 'src="http\|href="http' "$TMP/sweep/report.html" && fail "no network link in the page" || pass "no network link in the page"
+
+# --out elsewhere: the links climb back to the sweep folder
+mkdir -p "$TMP/elsewhere"
+expect_exit "report DIR --out FILE" 0 "$LEV" report "$TMP/sweep" --out "$TMP/elsewhere/r.html"
+expect_grep "--out FILE: case folders relative to FILE" '"d":"../sweep/cases/0"' "$TMP/elsewhere/r.html"
+
+# exit codes
+expect_exit "report --help" 0 "$LEV" report --help
+expect_grep "report --help prints the usage" "^usage: levitator report DIR" "$TMP/out"
+expect_exit "report without DIR" 2 "$LEV" report
+expect_exit "report of a missing folder" 2 "$LEV" report "$TMP/none"
+expect_exit "report with an unknown option" 2 "$LEV" report "$TMP/sweep" --frobnicate
+expect_exit "report to an unwritable place" 1 "$LEV" report "$TMP/sweep" --out "$TMP/no/such/dir/r.html"
+expect_grep "the I/O failure is named" "report: " "$TMP/err"
+# an unreadable summary is listed as missing, with why
+mkdir -p "$TMP/bad/cases/0" "$TMP/bad/cases/1"
+echo '{"verdict": "pass", "ok": true}' >"$TMP/bad/cases/0/summary.json"
+echo '{"verdict": ' >"$TMP/bad/cases/1/summary.json"
+expect_exit "report of a folder without sweep.json" 0 "$LEV" report "$TMP/bad"
+expect_grep "a broken summary is listed as missing" 'summary: ' "$TMP/bad/report.html"
+
+# Monte Carlo samples: histograms
+$PY tests/report/make_fixture.py "$TMP/mc" 60 --samples --files 2 >/dev/null
+expect_exit "report of Monte Carlo samples" 0 "$LEV" report "$TMP/mc"
+
+# in the browser
+check_page() {   # NAME HTML
+    $PY tests/report/check_report.py "$2" --shots "$SHOTS" --name "$1" >"$TMP/check.out" 2>&1
+    rc=$?
+    sed "s/^\(PASS\|FAIL\): /\1: $1: /" "$TMP/check.out"
+    if grep -q '^report: skipped' "$TMP/check.out"; then return 0; fi
+    [ $rc -eq 0 ] || grep -q '^FAIL' "$TMP/check.out" || fail "$1: check_report.py ran" "exit $rc"
+}
+check_page sweep "$TMP/sweep/report.html"
+check_page montecarlo "$TMP/mc/report.html"
