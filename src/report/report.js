@@ -70,11 +70,12 @@
              }});
   cols.forEach(function (m, i) {
     if (!m.show) return;
-    /* a column that is zero or empty everywhere says nothing (a test of one case keeps it) */
     var seen = cases.filter(function (c) { return c.m && c.m[i] !== null; });
-    var useful = cases.length < 3 || m.plot || /^y\./.test(m.path) || seen.some(function (c) {
-      return c.m[i] !== seen[0].m[i];   /* constant over a sweep: nothing to compare */
-    }) && seen.some(function (c) { return c.m[i] !== 0; });
+    /* a sweep: a column constant over every case says nothing; a test run of
+     * different scenes: one that is zero or empty everywhere */
+    var nonzero = seen.some(function (c) { return c.m[i] !== 0; });
+    var varies = seen.some(function (c) { return c.m[i] !== seen[0].m[i]; });
+    var useful = cases.length < 3 || m.plot || /^y\./.test(m.path) || nonzero && (varies || !D.meta);
     if (!useful) return;
     COLS.push({id: 'm' + i, label: m.label, title: m.path + (m.unit ? ' [' + m.unit + ']' : ''), num: true,
                get: function (c) { return c.m ? c.m[i] : null; },
@@ -209,14 +210,15 @@
       });
       s += '<path class="mean" d="' + mean + '"/>';
     }
-    [0, 1, 2].forEach(function (v) {   /* one path per verdict: fast for 10 000 points */
+    var dot = pts.length > 3000 ? 2.5 : pts.length > 600 ? 4 : 6;
+    [0, 2, 1].forEach(function (v) {   /* one path per verdict (fast for 10 000 points), failures on top */
       var d = '';
       pts.forEach(function (p) {
         if (p[2] !== v) return;
         var x = p[0] + (spread ? (hash(p[3]) - 0.5) * spread : 0);
         d += 'M' + f.x(x).toFixed(1) + ' ' + f.y(p[1]).toFixed(1) + 'h0';
       });
-      if (d) s += '<path class="dots v-' + VN[v] + '" d="' + d + '"/>';
+      if (d) s += '<path class="dots v-' + VN[v] + '" stroke-width="' + dot + '" d="' + d + '"/>';
     });
     return '<figure class="plot"><figcaption>' + esc(m.label) + ' vs ' + esc(params[pi].replace(/^.*\./, '')) +
       '</figcaption><svg viewBox="0 0 ' + W + ' ' + H + '" width="' + W + '" height="' + H + '">' + s + '</svg></figure>';

@@ -270,12 +270,19 @@ def main():
               len(got) == min(100, want["fail"]) and all(r[1] == "v-fail" for r in got), "%d rows" % len(got))
         c.js("(function(){var s=document.getElementById('f-verdict'); s.value='all';"
              "s.dispatchEvent(new Event('change'));})()")
-        c.click("#f-text")
-        c.send("Input.insertText", text="diverged")
-        c.pump(0.4)
-        got = rows(c)
-        check("the text filter matches the error messages", len(got) == min(100, want["error"]) and
-              all(r[1] == "v-error" for r in got), "%d rows, want %d" % (len(got), want["error"]))
+        # a word of the first error message: the rows shown are the cases whose message has it
+        probe = c.js("(function(){var D=JSON.parse(document.getElementById('levrep-data').textContent);"
+                     "var e=D.cases.filter(function(c){return c.v===2&&c.e;}); if(!e.length) return null;"
+                     "var w=e[0].e.split(/[^A-Za-z]+/).filter(function(x){return x.length>=5;})[0]||e[0].e;"
+                     "var has=function(c){return ((c.e||'')+' '+(c.f||[]).map(function(f){return f[0];}).join(' ')).toLowerCase().indexOf(w.toLowerCase())>=0;};"
+                     "return [w, D.cases.filter(has).length];})()")
+        if probe:
+            c.click("#f-text")
+            c.send("Input.insertText", text=probe[0])
+            c.pump(0.4)
+            got = rows(c)
+            check("the text filter matches the error messages ('%s')" % probe[0], len(got) == min(100, probe[1]) and
+                  any(r[1] == "v-error" for r in got), "%d rows, want %d" % (len(got), probe[1]))
         c.js("(function(){var s=document.getElementById('f-text'); s.value='';"
              "s.dispatchEvent(new Event('input'));})()")
         c.pump(0.4)

@@ -2,7 +2,7 @@
 # folders (tests/report/make_fixture.py: grid + seeds, and Monte Carlo
 # samples), its exit codes, then the pages checked in headless Chromium
 # (tests/report/check_report.py; skipped with a message when Chromium cannot
-# start).  Screenshots: renders/report/{sweep,montecarlo}-{overview,detail}.png
+# start).  Screenshots: renders/report/{sweep,montecarlo,testrun}-{overview,detail,detail-end}.png
 # Usage: tests/report/test_report.sh BUILD_DIR   (or LEV=path/levitator)
 build=${1:-build}
 LEV=${LEV:-$build/levitator}
@@ -61,12 +61,21 @@ $PY tests/report/make_fixture.py "$TMP/mc" 60 --samples --files 2 >/dev/null
 expect_exit "report of Monte Carlo samples" 0 "$LEV" report "$TMP/mc"
 
 # in the browser
-check_page() {   # NAME HTML
-    $PY tests/report/check_report.py "$2" --shots "$SHOTS" --name "$1" >"$TMP/check.out" 2>&1
+check_page() {   # NAME HTML [OPTIONS]
+    n=$1; h=$2; shift 2
+    $PY tests/report/check_report.py "$h" --shots "$SHOTS" --name "$n" "$@" >"$TMP/check.out" 2>&1
     rc=$?
-    sed "s/^\(PASS\|FAIL\): /\1: $1: /" "$TMP/check.out"
+    sed "s/^\(PASS\|FAIL\): /\1: $n: /" "$TMP/check.out"
     if grep -q '^report: skipped' "$TMP/check.out"; then return 0; fi
-    [ $rc -eq 0 ] || grep -q '^FAIL' "$TMP/check.out" || fail "$1: check_report.py ran" "exit $rc"
+    [ $rc -eq 0 ] || grep -q '^FAIL' "$TMP/check.out" || fail "$n: check_report.py ran" "exit $rc"
 }
 check_page sweep "$TMP/sweep/report.html"
 check_page montecarlo "$TMP/mc/report.html"
+# a test run's page (no sweep folder, the detail inline), from tests/test_report.c
+if [ -x "$build/tests/test_report" ]; then
+    mkdir -p "$TMP/testrun"
+    LEVREP_TEST_HTML="$TMP/testrun/tests.html" "$build/tests/test_report" >"$TMP/unit.out" 2>&1
+    echo '{"cases": 3, "pass": 1, "fail": 1, "error": 1, "missing": 0}' >"$TMP/testrun.json"
+    [ -s "$TMP/testrun/tests.html" ] && check_page testrun "$TMP/testrun/tests.html" --expect "$TMP/testrun.json" ||
+        fail "testrun: page written by tests/test_report" "$(tail -n 5 "$TMP/unit.out")"
+fi
