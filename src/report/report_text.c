@@ -1,5 +1,6 @@
 /* Growing strings, JSON and HTML escapes of the report (see report_int.h). */
 #include "report/report_int.h"
+#include "csv.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -101,6 +102,21 @@ void levrep_buf_json_num(LevRepBuf *b, double x, int digits)
     }
     if (x == 0) x = 0;   /* no -0 */
     char s[40];
+    double a = fabs(x);
+    if (a >= 1e-4 && a < 1e9 && digits <= 9) {
+        /* the fast path of lev_fmt_fixed (several times faster than printf:
+         * 10 000 detail.js files hold millions of numbers) */
+        int dec = digits - 1 - (int)floor(log10(a));
+        if (dec < 0) dec = 0;
+        int n = lev_fmt_fixed(s, x, dec);
+        if (dec > 0) {   /* no trailing zeros, no lone point */
+            while (s[n - 1] == '0') n--;
+            if (s[n - 1] == '.') n--;
+        }
+        if (n == 0 || (n == 1 && s[0] == '-')) s[n++] = '0';
+        levrep_buf_add(b, s, (size_t)n);
+        return;
+    }
     int n = snprintf(s, sizeof s, "%.*g", digits, x);
     /* "1e-05" -> "1e-5": a few bytes per number over 10 000 cases */
     char *e = strchr(s, 'e');
