@@ -59,6 +59,9 @@
                cell: function (c) { return esc((c.sc || '').replace(/^.*\//, '')); }});
   COLS.push({id: 'verdict', label: 'verdict', get: function (c) { return VRANK[c.v]; },
              cell: function (c) { return badge(c.v); }});
+  if (anyTrace)
+    COLS.push({id: 'trace', label: 'y(t)', title: 'height over the run (dashed: setpoint), one scale for every row', cls: 'trace', nosort: true, get: function () { return 0; },
+               cell: function (c) { return sparkline(c); }});
   COLS.push({id: 'why', label: 'failing expectations', cls: 'why',
              get: function (c) { return (c.f ? c.f.map(function (f) { return f[0]; }).join(' ') : '') + (c.e || ''); },
              cell: function (c) {
@@ -81,9 +84,6 @@
                get: function (c) { return c.m ? c.m[i] : null; },
                cell: function (c) { return c.m ? esc(fmt(c.m[i], 4)) : ''; }});
   });
-  if (anyTrace)
-    COLS.push({id: 'trace', label: 'y(t)', cls: 'trace', nosort: true, get: function () { return 0; },
-               cell: function (c) { return sparkline(c); }});
   COLS.push({id: 'files', label: 'files', cls: 'files', nosort: true, get: function () { return 0; },
              cell: function (c) {
                if (!c.o) return '';

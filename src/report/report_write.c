@@ -194,7 +194,8 @@ static void counts_html(LevRepBuf *b, const LevReport *r)
 static void noscript_table(LevRepBuf *b, const LevReport *r, const bool *show)
 {
     levrep_buf_puts(b, "<noscript><p class=\"note\">Without JavaScript: the plain table "
-                       "(no sorting, plots or case details).</p><table class=\"cases plain\"><thead><tr><th>case</th>");
+                       "(no sorting, plots or case details).</p><div class=\"table-scroll\"><table class=\"cases plain\">"
+                       "<thead><tr><th>case</th>");
     for (int k = 0; k < r->n_params; k++) {
         levrep_buf_puts(b, "<th>");
         levrep_buf_html(b, r->param_names[k]);
@@ -256,7 +257,7 @@ static void noscript_table(LevRepBuf *b, const LevReport *r, const bool *show)
         }
         levrep_buf_puts(b, "</td></tr>\n");
     }
-    levrep_buf_puts(b, "</tbody></table></noscript>\n");
+    levrep_buf_puts(b, "</tbody></table></div></noscript>\n");
 }
 
 static void meta_line(LevRepBuf *b, const char *label, const char *value)

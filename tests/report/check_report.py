@@ -320,7 +320,16 @@ def main():
             c.pump(0.1)
             check("Escape closes the detail", c.js("document.getElementById('detail').hidden"))
         c.pump(0.3)
-        return report_console(c, folder)
+        rc = report_console(c, folder)
+        # without JS: the plain table of every case
+        c.send("Emulation.setScriptExecutionDisabled", value=True)
+        c.send("Page.navigate", url="file://" + html)
+        c.wait("document.readyState === 'complete'", 20)
+        plain = c.js("document.querySelectorAll('table.plain tbody tr').length")
+        check("without JS: the plain table shows every case", plain == want["cases"], "%s rows" % plain)
+        if shots:
+            c.screenshot(os.path.join(shots, name + "-noscript.png"))
+        return 1 if FAILS else rc
     finally:
         c.close()
 
