@@ -68,6 +68,8 @@ class Chrome:
         try:
             self.proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=self.log)
         except OSError as e:
+            self.log.close()
+            shutil.rmtree(self.profile, ignore_errors=True)
             skip("cannot run %s: %s" % (exe, e))
         port_file = os.path.join(self.profile, "DevToolsActivePort")
         t0 = time.time()

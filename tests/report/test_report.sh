@@ -71,11 +71,11 @@ check_page() {   # NAME HTML [OPTIONS]
 }
 check_page sweep "$TMP/sweep/report.html"
 check_page montecarlo "$TMP/mc/report.html"
-# a test run's page (no sweep folder, the detail inline), from tests/test_report.c
-if [ -x "$build/tests/test_report" ]; then
+# a test run's page (no sweep folder, the detail inline), from tests/test_report_api.c
+if [ -x "$build/tests/test_report_api" ]; then
     mkdir -p "$TMP/testrun"
-    LEVREP_TEST_HTML="$TMP/testrun/tests.html" "$build/tests/test_report" >"$TMP/unit.out" 2>&1
+    LEVREP_TEST_HTML="$TMP/testrun/tests.html" "$build/tests/test_report_api" >"$TMP/unit.out" 2>&1
     echo '{"cases": 3, "pass": 1, "fail": 1, "error": 1, "missing": 0}' >"$TMP/testrun.json"
     [ -s "$TMP/testrun/tests.html" ] && check_page testrun "$TMP/testrun/tests.html" --expect "$TMP/testrun.json" ||
-        fail "testrun: page written by tests/test_report" "$(tail -n 5 "$TMP/unit.out")"
+        fail "testrun: page written by tests/test_report_api" "$(tail -n 5 "$TMP/unit.out")"
 fi
