@@ -1,6 +1,7 @@
 /* The HTML report: the cases read from their summaries (CONTRACTS.md) into
  * LevRepCase (report_int.h); the page is written by report_write.c. */
 #include "report/report_int.h"
+#include "levitator/version.h"
 
 #include <json-c/json.h>
 #include <math.h>
@@ -162,6 +163,7 @@ LevReport *levrep_create(const char *title, const char *meta_json, char *err, si
         r->sweep = levrep_strdup(get_str(meta, "sweep"));
         r->scene = levrep_strdup(get_str(meta, "scene"));
         r->version = levrep_strdup(get_str(meta, "version"));
+        r->test = levrep_strdup(get_str(meta, "test"));
         r->grid = string_list(get(meta, "grid"), &r->n_grid);
         r->samples = string_list(get(meta, "samples"), &r->n_samples);
         r->seeds = json_object_get_boolean(get(meta, "seeds"));
@@ -172,7 +174,9 @@ LevReport *levrep_create(const char *title, const char *meta_json, char *err, si
         if (metrics && !json_object_is_type(metrics, json_type_array))
             metrics = NULL;
     }
-    bool ok = r->title != NULL;
+    if (!r->version)   /* a test run: the version of the program writing the report */
+        r->version = levrep_strdup(LEV_VERSION);
+    bool ok = r->title != NULL && r->version != NULL;
     /* grid and sample parameters first, in the sweep's order */
     for (int k = 0; k < r->n_grid && ok; k++)
         ok = levrep_param_index(r, r->grid[k]) >= 0;
@@ -447,5 +451,6 @@ void levrep_destroy(LevReport *r)
     free(r->sweep);
     free(r->scene);
     free(r->version);
+    free(r->test);
     free(r);
 }

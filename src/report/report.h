@@ -14,8 +14,11 @@
 typedef struct LevReport LevReport;
 
 /* title: the page title (NULL: "levitator report"); meta_json: the contents of
- * DIR/sweep.json (NULL for a test run).  Returns NULL with err filled when
- * meta_json is not a JSON object or memory runs out. */
+ * DIR/sweep.json (CONTRACTS.md), or NULL for a test run (which may also pass
+ * {"test": "FILE or scenes", "scene": .., "version": ..}: the page's header
+ * shows sweep, test, scene and version; version defaults to this program's).
+ * Returns NULL with err filled when meta_json is not a JSON object or memory
+ * runs out. */
 LevReport *levrep_create(const char *title, const char *meta_json, char *err, size_t err_size);
 
 /* One case from its summary JSON text.  case_dir_rel: the case's folder

@@ -60,6 +60,7 @@ struct LevReport {
     char *title;
     char *meta_text;    /* sweep.json re-emitted (plain JSON), or NULL */
     char *sweep, *scene, *version;
+    char *test;         /* meta "test": the test file or list of a test run */
     char **grid, **samples;
     int n_grid, n_samples;
     bool seeds;

@@ -292,6 +292,7 @@ static void page(LevRepBuf *b, const LevReport *r, const char *html_dir)
     levrep_buf_html(b, r->title);
     levrep_buf_puts(b, "</h1><div class=\"meta\">");
     meta_line(b, "sweep", r->sweep);
+    meta_line(b, "test", r->test);
     meta_line(b, "scene", r->scene);
     meta_line(b, "version", r->version);
     char when[64];
