@@ -177,7 +177,7 @@
   }
 
   /* ---- plots above the table -------------------------------------------- */
-  var anyDiscrete = false;
+  var anyDiscrete = false, plotHits = [];
   function hash(k) { var x = (k + 1) * 2654435761 % 4294967296; return x / 4294967296; }
   function scatter(mi, pi, W, H) {
     var m = cols[mi], pts = [];
@@ -210,17 +210,20 @@
       });
       s += '<path class="mean" d="' + mean + '"/>';
     }
-    var dot = pts.length > 3000 ? 2.5 : pts.length > 600 ? 4 : 6;
+    var dot = pts.length > 3000 ? 2.5 : pts.length > 600 ? 4 : 6, hit = [];
     [0, 2, 1].forEach(function (v) {   /* one path per verdict (fast for 10 000 points), failures on top */
       var d = '';
       pts.forEach(function (p) {
         if (p[2] !== v) return;
-        var x = p[0] + (spread ? (hash(p[3]) - 0.5) * spread : 0);
-        d += 'M' + f.x(x).toFixed(1) + ' ' + f.y(p[1]).toFixed(1) + 'h0';
+        var x = p[0] + (spread ? (hash(p[3]) - 0.5) * spread : 0), X = f.x(x), Y = f.y(p[1]);
+        d += 'M' + X.toFixed(1) + ' ' + Y.toFixed(1) + 'h0';
+        hit.push(X, Y, p[3]);
       });
       if (d) s += '<path class="dots v-' + VN[v] + '" stroke-width="' + dot + '" d="' + d + '"/>';
     });
-    return '<figure class="plot"><figcaption>' + esc(m.label) + ' vs ' + esc(params[pi].replace(/^.*\./, '')) +
+    plotHits.push(hit);
+    return '<figure class="plot" data-hit="' + (plotHits.length - 1) + '" title="click a point: its case">' +
+      '<figcaption>' + esc(m.label) + ' vs ' + esc(params[pi].replace(/^.*\./, '')) +
       '</figcaption><svg viewBox="0 0 ' + W + ' ' + H + '" width="' + W + '" height="' + H + '">' + s + '</svg></figure>';
   }
   function histogram(mi, W, H) {
@@ -265,6 +268,19 @@
       '<span class="dot v-error"></span>error' + (anyDiscrete ? ' <span class="mmkey"></span>min–max and mean over the other parameters and seeds' : '') +
       '</span></h2>' +
       '<div class="plot-grid">' + html + '</div>';
+    /* a click on a point opens its case (the nearest point within 8 px) */
+    box.addEventListener('click', function (ev) {
+      var fig = ev.target.closest('figure[data-hit]'), svg = fig && fig.querySelector('svg');
+      if (!svg) return;
+      var r = svg.getBoundingClientRect(), vb = svg.viewBox.baseVal;
+      var x = (ev.clientX - r.left) * vb.width / r.width, y = (ev.clientY - r.top) * vb.height / r.height;
+      var hit = plotHits[fig.getAttribute('data-hit')], best = -1, bd = 64 * vb.width / r.width * vb.width / r.width;
+      for (var i = 0; i < hit.length; i += 3) {
+        var dd = (hit[i] - x) * (hit[i] - x) + (hit[i + 1] - y) * (hit[i + 1] - y);
+        if (dd < bd) { bd = dd; best = hit[i + 2]; }
+      }
+      if (best >= 0) openDetail(byId[best]);
+    });
   }
 
   /* ---- table ------------------------------------------------------------ */

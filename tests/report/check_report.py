@@ -321,6 +321,17 @@ def main():
             c.send("Input.dispatchKeyEvent", type="keyUp", key="Escape", code="Escape", windowsVirtualKeyCode=27)
             c.pump(0.1)
             check("Escape closes the detail", c.js("document.getElementById('detail').hidden"))
+        # a click on a plotted point opens a case
+        pt = c.js("(function(){var f=document.querySelector('#plots figure[data-hit] svg path.dots'); if(!f) return null;"
+                  "var m=/M([0-9.]+) ([0-9.]+)h0/.exec(f.getAttribute('d')); var s=f.ownerSVGElement, r=s.getBoundingClientRect(),"
+                  " vb=s.viewBox.baseVal; s.scrollIntoView({block:'center'}); r=s.getBoundingClientRect();"
+                  "return [r.left+Number(m[1])*r.width/vb.width, r.top+Number(m[2])*r.height/vb.height];})()")
+        if pt:
+            for kind in ("mouseMoved", "mousePressed", "mouseReleased"):
+                c.send("Input.dispatchMouseEvent", type=kind, x=pt[0], y=pt[1], button="left", clickCount=1)
+            check("a click on a plotted point opens its case", c.wait("!document.getElementById('detail').hidden &&"
+                  " !!document.querySelector('#detail h2')", 10))
+            c.js("document.querySelector('#detail .close') && document.querySelector('#detail .close').click()")
         c.pump(0.3)
         rc = report_console(c, folder)
         # without JS: the plain table of every case
