@@ -5,7 +5,10 @@
  * CASE_DIR/detail.js by a <script> tag (fetch() of file:// is blocked). */
 (function () {
   'use strict';
+  var mark = function (m) { if (window.performance && performance.mark) performance.mark('levrep-' + m); };
+  mark('start');
   var D = JSON.parse(document.getElementById('levrep-data').textContent);
+  mark('parsed');
   var VN = ['pass', 'fail', 'error', 'missing'];
   var VRANK = [3, 0, 1, 2];            /* failed first, then errors, missing, passed */
   var COLOR = ['#1a7f37', '#cf222e', '#bc4c00', '#8c959f'];
@@ -188,7 +191,7 @@
     });
     if (!pts.length) return '';
     var ux = {};
-    pts.forEach(function (p) { ux[p[0]] = (ux[p[0]] || []).concat([p[1]]); });
+    pts.forEach(function (p) { (ux[p[0]] || (ux[p[0]] = [])).push(p[1]); });
     var xs = Object.keys(ux).map(Number).sort(function (a, b) { return a - b; });
     var gap = Infinity;
     for (var i = 1; i < xs.length; i++) gap = Math.min(gap, xs[i] - xs[i - 1]);
@@ -203,8 +206,9 @@
       anyDiscrete = true;   /* seeds summarized: min-max bar and mean line per value */
       var mean = '';
       xs.forEach(function (x, j) {
-        var v = ux[x], lo = Math.min.apply(null, v), hi = Math.max.apply(null, v);
-        var mu = v.reduce(function (a, b) { return a + b; }, 0) / v.length, X = f.x(x).toFixed(1);
+        var v = ux[x], lo = Infinity, hi = -Infinity, sum = 0;
+        for (var i = 0; i < v.length; i++) { if (v[i] < lo) lo = v[i]; if (v[i] > hi) hi = v[i]; sum += v[i]; }
+        var mu = sum / v.length, X = f.x(x).toFixed(1);
         s += '<line class="mm" x1="' + X + '" x2="' + X + '" y1="' + f.y(lo).toFixed(1) + '" y2="' + f.y(hi).toFixed(1) + '"/>';
         mean += (j ? 'L' : 'M') + X + ' ' + f.y(mu).toFixed(1);
       });
@@ -212,13 +216,17 @@
     }
     var dot = pts.length > 3000 ? 2.5 : pts.length > 600 ? 4 : 6, hit = [];
     [0, 2, 1].forEach(function (v) {   /* one path per verdict (fast for 10 000 points), failures on top */
-      var d = '';
+      var d = [], seen = {};
       pts.forEach(function (p) {
         if (p[2] !== v) return;
         var x = p[0] + (spread ? (hash(p[3]) - 0.5) * spread : 0), X = f.x(x), Y = f.y(p[1]);
-        d += 'M' + X.toFixed(1) + ' ' + Y.toFixed(1) + 'h0';
         hit.push(X, Y, p[3]);
+        var key = Math.round(X * 2) * 4096 + Math.round(Y * 2);   /* one dot per half pixel */
+        if (seen[key]) return;
+        seen[key] = 1;
+        d.push('M' + X.toFixed(1) + ' ' + Y.toFixed(1) + 'h0');
       });
+      d = d.join('');
       if (d) s += '<path class="dots v-' + VN[v] + '" stroke-width="' + dot + '" d="' + d + '"/>';
     });
     plotHits.push(hit);
@@ -485,7 +493,9 @@
   }
 
   drawPlots();
+  mark('plots');
   refresh();
+  mark('table');
   document.documentElement.setAttribute('data-ready', '1');
   window.levReportReadyMs = performance.now();
 })();

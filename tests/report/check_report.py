@@ -220,6 +220,9 @@ def main():
         ready_ms = c.js("window.levReportReadyMs")
         print("report: opened in %.0f ms (script ready at %.0f ms after navigation start; %.0f ms wall)"
               % (ready_ms, ready_ms, wall_ms))
+        marks = c.js("performance.getEntriesByType('mark').filter(function(m){return m.name.indexOf('levrep-')===0;})"
+                     ".map(function(m){return m.name.slice(7)+' '+Math.round(m.startTime);}).join(', ')")
+        print("report: marks (ms since navigation): " + (marks or "none"))
         if "--time-only" in args:
             return 0
         n = want["cases"]
