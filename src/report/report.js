@@ -362,7 +362,7 @@
   function drawRows() {
     var rows = view.slice(state.page * state.size, (state.page + 1) * state.size), html = '';
     rows.forEach(function (c) {
-      html += '<tr data-case="' + c.k + '" class="v-' + VN[c.v] + '">';
+      html += '<tr data-case="' + c.k + '" class="v-' + VN[c.v] + '" tabindex="0">';
       COLS.forEach(function (col) {
         html += '<td class="' + (col.num ? 'num ' : '') + (col.cls || '') + '">' + col.cell(c) + '</td>';
       });
@@ -375,6 +375,10 @@
     if (ev.target.closest('a')) return;          /* a file link: follow it */
     var tr = ev.target.closest('tr[data-case]');
     if (tr) openDetail(byId[tr.getAttribute('data-case')]);
+  });
+  tbody.addEventListener('keydown', function (ev) {
+    var tr = ev.target.closest('tr[data-case]');
+    if (tr && (ev.key === 'Enter' || ev.key === ' ')) { ev.preventDefault(); openDetail(byId[tr.getAttribute('data-case')]); }
   });
   document.getElementById('f-verdict').addEventListener('change', function (ev) {
     state.verdict = ev.target.value; state.page = 0; refresh();
@@ -412,6 +416,7 @@
     panel.hidden = true;
     panel.innerHTML = '';
     pending = null;
+    if (/^#case-/.test(location.hash)) history.replaceState(null, '', location.pathname + location.search);
     document.body.classList.remove('has-detail');
   }
   document.addEventListener('keydown', function (ev) { if (ev.key === 'Escape' && !panel.hidden) closeDetail(); });
@@ -422,6 +427,7 @@
     if (!c) return;
     pending = c.k;
     panel.hidden = false;
+    history.replaceState(null, '', '#case-' + c.k);   /* a link to this case */
     document.body.classList.add('has-detail');
     if (c.x) return renderDetail(c, c.x);
     if (cache[c.k]) return renderDetail(c, cache[c.k]);
@@ -496,6 +502,8 @@
   mark('plots');
   refresh();
   mark('table');
+  var deep = /^#case-(\d+)$/.exec(location.hash);
+  if (deep && byId[deep[1]]) openDetail(byId[deep[1]]);
   document.documentElement.setAttribute('data-ready', '1');
   window.levReportReadyMs = performance.now();
 })();

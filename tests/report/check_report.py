@@ -335,6 +335,14 @@ def main():
             check("a click on a plotted point opens its case", c.wait("!document.getElementById('detail').hidden &&"
                   " !!document.querySelector('#detail h2')", 10))
             c.js("document.querySelector('#detail .close') && document.querySelector('#detail .close').click()")
+        # a link to a case: FILE#case-K opens it
+        if target is not None:
+            c.send("Page.navigate", url="about:blank")
+            c.wait("location.href === 'about:blank'", 10)
+            c.send("Page.navigate", url="file://" + html + "#case-%d" % target[0])
+            check("FILE#case-K opens case K", c.wait("document.documentElement.getAttribute('data-ready') === '1' &&"
+                  " !!document.querySelector('#detail h2') && document.querySelector('#detail h2').textContent.indexOf('case %d') === 0"
+                  % target[0], 20), c.js("location.href + ' | ' + (document.querySelector('#detail h2') || {}).textContent"))
         c.pump(0.3)
         rc = report_console(c, folder)
         # without JS: the plain table of every case
