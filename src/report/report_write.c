@@ -191,7 +191,7 @@ static void counts_html(LevRepBuf *b, const LevReport *r)
     levrep_buf_puts(b, "</section>\n");
 }
 
-static void noscript_table(LevRepBuf *b, const LevReport *r, const bool *show)
+static void noscript_table(LevRepBuf *b, const LevReport *r, const bool *show, const char *html_dir)
 {
     levrep_buf_puts(b, "<noscript><p class=\"note\">Without JavaScript: the plain table "
                        "(no sorting, plots or case details).</p><div class=\"table-scroll\"><table class=\"cases plain\">"
@@ -247,7 +247,7 @@ static void noscript_table(LevRepBuf *b, const LevReport *r, const bool *show)
             for (int k = 0; k < LEVREP_N_OUT; k++) names[k] = c->outputs[k];
             names[LEVREP_N_OUT] = c->verdict != LEVREP_MISSING ? "summary.json" : NULL;
             for (int k = 0; k <= LEVREP_N_OUT; k++)
-                if (names[k]) {
+                if (names[k] && file_exists(html_dir, c->dir, names[k])) {
                     levrep_buf_puts(b, "<a href=\"");
                     levrep_buf_html(b, c->dir);
                     levrep_buf_puts(b, "/");
@@ -304,7 +304,7 @@ static void page(LevRepBuf *b, const LevReport *r, const char *html_dir)
     counts_html(b, r);
     levrep_buf_puts(b, "<section id=\"plots\" class=\"plots\"></section>\n"
                        "<section id=\"cases\" class=\"cases-wrap\"></section>\n");
-    noscript_table(b, r, show);
+    noscript_table(b, r, show, html_dir);
     levrep_buf_puts(b, "</main>\n<div id=\"detail\" class=\"detail\" hidden></div>\n"
                        "<script id=\"levrep-data\" type=\"application/json\">{\"title\":");
     levrep_buf_json_str(b, r->title);
