@@ -26,6 +26,9 @@ const LevCliCommand lev_cli_commands[] = {
      LEV_DATA_DIR "/paper_motor.csv\n"},
     {"plot", lev_cli_plot, "CSV... --out FILE.png [--labels a,b,...] [--title TEXT]", NULL},
     {"imgdiff", lev_cli_imgdiff, "A.png B.png [--min-psnr DB] [--diff OUT.png]", NULL},
+    {"report", lev_cli_report, "DIR [--out FILE.html]",
+     "Builds the HTML report of a sweep folder (DIR/sweep.json, DIR/cases/*/summary.json);\n"
+     "default output DIR/report.html.\n"},
     {NULL, NULL, NULL, NULL},
 };
 
