@@ -8,7 +8,7 @@ PREFIX  ?= /usr/local
 BUILD   ?= build
 OPT     ?= -O2 -g
 SAN     ?=
-PKGS     = ode osmesa egl libavcodec libavformat libswscale libavutil libpng gsl yaml-0.1 plplot freetype2
+PKGS     = ode osmesa egl libavcodec libavformat libswscale libavutil libpng gsl yaml-0.1 plplot freetype2 json-c
 TESTPKGS = cmocka
 
 # Debian packages behind PKGS (and the tests, fonts and tools the project uses).
@@ -16,7 +16,8 @@ APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri 
            libegl-dev libegl-mesa0 \
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
-           fonts-dejavu-core libcmocka-dev time python3
+           fonts-dejavu-core libcmocka-dev time python3 \
+           libjson-c-dev
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \
           -Wvla -Werror

@@ -32,6 +32,11 @@ const LevCliCommand lev_cli_commands[] = {
      "[--set KEY=VALUE]...",
      "Each scene is a test case: it passes when it runs and its expect: list holds.\n"
      "Exit 0 when every case passed, 1 otherwise, 2 for bad usage.\n"},
+    {"sweep", lev_cli_sweep,
+     "SWEEP.yaml --out DIR [--jobs N] [--list | --case K | --shard I/N | --collect]\n"
+     "[--quiet]",
+     "Runs the cases of a sweep file (a scene and its grid, seeds and samples) into\n"
+     "DIR/cases/K/ and DIR/summary.csv; finished cases are not run again.\n"},
     {NULL, NULL, NULL, NULL},
 };
 

@@ -1,0 +1,328 @@
+/* levitator sweep SWEEP.yaml --out DIR [--jobs N] [--list] [--case K]
+ *                            [--shard I/N] [--collect] [--quiet]
+ *
+ * Runs the cases of a sweep file (batch/batch_sweep.h) into DIR (layout in
+ * batch/batch_collect.h), in the local pool (batch/batch_pool.h), or prints
+ * one command per case for GNU Parallel (--list), runs one case (--case K) or
+ * every N-th case from I (--shard I/N, a Slurm array task), or builds
+ * DIR/summary.csv from the finished cases (--collect).  Finished cases (their
+ * summary.json present) are never run again.  Exit 0 when every selected case
+ * finished, 1 when one could not run (a runtime failure) or --collect misses
+ * cases, 2 for a bad sweep file or bad usage, 128 + signal when interrupted
+ * (only finished cases are left behind). */
+#include "batch/batch_collect.h"
+#include "batch/batch_pool.h"
+#include "batch/batch_sweep.h"
+#include "cli/cli.h"
+#include "levitator/scene.h"
+#include "run/run_job.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+typedef struct SweepCtx {
+    const LevSweep *sw;
+    const char *dir;
+    long ran, errors, failed, passed;
+    long total;
+    bool progress;
+} SweepCtx;
+
+static int mkdir_p(const char *path)
+{
+    char b[4200];
+    snprintf(b, sizeof b, "%s", path);
+    for (char *p = b + 1; *p; p++)
+        if (*p == '/') {
+            *p = '\0';
+            if (mkdir(b, 0777) != 0 && errno != EEXIST)
+                return -1;
+            *p = '/';
+        }
+    return mkdir(b, 0777) != 0 && errno != EEXIST ? -1 : 0;
+}
+
+/* In a worker: case k of the sweep into DIR/cases/k. */
+static int sweep_work(void *vctx, long k, char **payload, size_t *len)
+{
+    SweepCtx *c = vctx;
+    const LevSweep *sw = c->sw;
+    *payload = NULL;
+    *len = 0;
+    char cdir[4200], sum_path[4300], csv[4300], ev[4300], snap[4300], video[4300];
+    lev_sweep_case_dir(c->dir, k, cdir, sizeof cdir);
+    if (mkdir_p(cdir) != 0) {
+        fprintf(stderr, "levitator: sweep: %s: %s\n", cdir, strerror(errno));
+        return LEV_EXIT_RUNTIME;
+    }
+    snprintf(sum_path, sizeof sum_path, "%s/summary.json", cdir);
+    snprintf(csv, sizeof csv, "%s/run.csv", cdir);
+    snprintf(ev, sizeof ev, "%s/events.csv", cdir);
+    snprintf(snap, sizeof snap, "%s/snapshot.png", cdir);
+    snprintf(video, sizeof video, "%s/video.mp4", cdir);
+
+    int nov = lev_sweep_n_overrides(sw);
+    char **ov = calloc((size_t)nov + 1, sizeof *ov);
+    int n = ov ? lev_sweep_overrides(sw, k, ov) : -1;
+    if (n < 0) {
+        free(ov);
+        return LEV_EXIT_RUNTIME;
+    }
+    const char *key[2 * LEV_SWEEP_MAX_KEYS], *txt[2 * LEV_SWEEP_MAX_KEYS];
+    char buf[40 * LEV_SWEEP_MAX_KEYS];
+    unsigned long long seed;
+    int np = lev_sweep_params(sw, k, key, txt, buf, sizeof buf, &seed);
+    LevSumCase sc = {
+        .is_case = true, .index = k, .n_params = np, .param_key = key, .param_text = txt,
+        .has_seed = true, .seed = seed,
+        .csv = sw->out_csv ? "run.csv" : NULL, .events = sw->out_events ? "events.csv" : NULL,
+        .snapshot = sw->out_snapshot ? "snapshot.png" : NULL,
+        .video = sw->out_video ? "video.mp4" : NULL,
+    };
+    LevModel m;
+    char err[1024];
+    int rc;
+    if (levs_scene_load(sw->scene, (const char *const *)ov, n, &m, err, sizeof err) != 0) {
+        /* checked at load for each value alone; a combination can still fail */
+        fprintf(stderr, "levitator: sweep: case %ld: %s\n", k, err);
+        rc = LEV_EXIT_USAGE;
+        lev_job_error_summary(sw->scene, err, rc, &sc, sum_path, NULL);
+    } else {
+        if (!sw->has_seeds)
+            sc.seed = m.seed;
+        const char *snap_paths[1] = {snap};
+        double snap_t[1] = {sw->snapshot_t};
+        LevJobSpec spec = {
+            .plant = LEV_PLANT_NONLINEAR,
+            .csv_path = sw->out_csv ? csv : NULL,
+            .events_path = sw->out_events ? ev : NULL,
+            .video_path = sw->out_video ? video : NULL,
+            .n_snaps = sw->out_snapshot ? 1 : 0, .snap_t = snap_t, .snap_path = snap_paths,
+            .quiet = true, .summary_path = sum_path, .sweep_case = &sc, .discard_on_stop = true,
+        };
+        LevJobResult res;
+        rc = lev_job_run(&m, &spec, &res);
+        if (rc == LEV_EXIT_USAGE)   /* refused before running: nothing written, the verdict kept */
+            lev_job_error_summary(sw->scene, res.error, rc, &sc, sum_path, NULL);
+        lev_model_free(&m);
+    }
+    if (rc >= 128)
+        rmdir(cdir);   /* interrupted: nothing of this case is left (the folder if empty) */
+    lev_sweep_free_overrides(ov, n);
+    free(ov);
+    return rc;
+}
+
+static void sweep_done(void *vctx, long k, int exit, const char *payload, size_t len)
+{
+    SweepCtx *c = vctx;
+    if (exit >= 128)
+        return;   /* interrupted: not finished */
+    c->ran++;
+    if (exit == LEV_EXIT_OK)
+        c->passed++;
+    else if (exit == LEV_EXIT_EXPECT)
+        c->failed++;
+    else {
+        c->errors++;
+        if (exit < 0)
+            fprintf(stderr, "levitator: sweep: case %ld: %.*s\n", k, (int)len, payload ? payload : "");
+    }
+    if (c->progress)
+        fprintf(stderr, "\r\033[K[%ld/%ld] case %ld", c->ran, c->total, k);
+}
+
+static int usage_error(const char *fmt, const char *arg)
+{
+    fprintf(stderr, "levitator: sweep: ");
+    fprintf(stderr, fmt, arg);
+    fputc('\n', stderr);
+    lev_cli_usage(stderr, "sweep");
+    return LEV_EXIT_USAGE;
+}
+
+/* A word for sh: quoted unless it is plainly safe. */
+static void shell_word(FILE *f, const char *s)
+{
+    if (*s && strspn(s, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+@%") ==
+              strlen(s)) {
+        fputs(s, f);
+        return;
+    }
+    fputc('\'', f);
+    for (; *s; s++)
+        if (*s == '\'')
+            fputs("'\\''", f);
+        else
+            fputc(*s, f);
+    fputc('\'', f);
+}
+
+int lev_cli_sweep(int argc, char **argv)
+{
+    const char *file = NULL, *dir = NULL;
+    int jobs = lev_pool_cpus();
+    bool list = false, collect = false, quiet = false;
+    long one = -1, shard_i = -1, shard_n = 0;
+    for (int k = 1; k < argc; k++) {
+        const char *o = argv[k];
+        bool takes = !strcmp(o, "--out") || !strcmp(o, "--jobs") || !strcmp(o, "-j") ||
+                     !strcmp(o, "--case") || !strcmp(o, "--shard");
+        if (takes && k + 1 >= argc)
+            return usage_error("%s needs a value", o);
+        char *end;
+        if (!strcmp(o, "--out")) {
+            dir = argv[++k];
+        } else if (!strcmp(o, "--jobs") || !strcmp(o, "-j")) {
+            long j = strtol(argv[++k], &end, 10);
+            if (*end || end == argv[k] || j < 1 || j > 1024)
+                return usage_error("--jobs: '%s' is not a number of workers in 1..1024", argv[k]);
+            jobs = (int)j;
+        } else if (!strcmp(o, "--case")) {
+            one = strtol(argv[++k], &end, 10);
+            if (*end || end == argv[k] || one < 0)
+                return usage_error("--case: '%s' is not a case number", argv[k]);
+        } else if (!strcmp(o, "--shard")) {
+            const char *s = argv[++k];
+            shard_i = strtol(s, &end, 10);
+            if (end == s || *end != '/' || shard_i < 0)
+                return usage_error("--shard: '%s' is not I/N with 0 <= I < N", s);
+            const char *q = end + 1;
+            shard_n = strtol(q, &end, 10);
+            if (end == q || *end || shard_n < 1 || shard_i >= shard_n)
+                return usage_error("--shard: '%s' is not I/N with 0 <= I < N", s);
+        } else if (!strcmp(o, "--list")) {
+            list = true;
+        } else if (!strcmp(o, "--collect")) {
+            collect = true;
+        } else if (!strcmp(o, "--quiet") || !strcmp(o, "-q")) {
+            quiet = true;
+        } else if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+            lev_cli_usage(stdout, "sweep");
+            return LEV_EXIT_OK;
+        } else if (o[0] == '-' && o[1]) {
+            return usage_error("unknown option '%s'", o);
+        } else if (!file) {
+            file = o;
+        } else {
+            return usage_error("unexpected argument '%s'", o);
+        }
+    }
+    if (!file)
+        return usage_error("%s", "no sweep file given");
+    if (!dir)
+        return usage_error("%s", "--out DIR is required");
+    if ((list + collect + (one >= 0) + (shard_n > 0)) > 1)
+        return usage_error("%s", "--list, --collect, --case and --shard exclude each other");
+
+    char err[2048];
+    LevSweep sw;
+    if (lev_sweep_load(file, &sw, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator: %s\n", err);
+        return LEV_EXIT_USAGE;
+    }
+    int rc = LEV_EXIT_OK;
+    if (one >= sw.n_cases) {
+        fprintf(stderr, "levitator: sweep: --case %ld: the sweep has cases 0..%ld\n", one,
+                sw.n_cases - 1);
+        lev_sweep_free(&sw);
+        return LEV_EXIT_USAGE;
+    }
+    if (list) {
+        for (long k = 0; k < sw.n_cases; k++) {
+            /* main passes argv + 1: argv[-1] is the program as it was invoked */
+            shell_word(stdout, argv[-1] ? argv[-1] : "levitator");
+            fputs(" sweep ", stdout);
+            shell_word(stdout, file);
+            printf(" --case %ld --out ", k);
+            shell_word(stdout, dir);
+            fputc('\n', stdout);
+        }
+        lev_sweep_free(&sw);
+        return fflush(stdout) == 0 ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
+    }
+    if (collect) {
+        long missing;
+        if (lev_sweep_collect(&sw, dir, &missing, err, sizeof err) != 0) {
+            fprintf(stderr, "levitator: %s\n", err);
+            rc = LEV_EXIT_RUNTIME;
+        } else if (missing > 0) {
+            rc = LEV_EXIT_RUNTIME;
+        } else if (!quiet) {
+            fprintf(stderr, "levitator: sweep: %s/summary.csv: %ld cases\n", dir, sw.n_cases);
+        }
+        lev_sweep_free(&sw);
+        return rc;
+    }
+
+    /* the cases to run: the selection, less the finished ones */
+    char cases_dir[4200];
+    snprintf(cases_dir, sizeof cases_dir, "%s/cases", dir);
+    if (mkdir_p(cases_dir) != 0) {
+        fprintf(stderr, "levitator: sweep: %s: %s\n", cases_dir, strerror(errno));
+        lev_sweep_free(&sw);
+        return LEV_EXIT_RUNTIME;
+    }
+    if (lev_sweep_write_meta(&sw, dir, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator: %s\n", err);
+        lev_sweep_free(&sw);
+        return LEV_EXIT_RUNTIME;
+    }
+    long *todo = calloc((size_t)sw.n_cases, sizeof *todo);
+    long n = 0, selected = 0;
+    for (long k = 0; todo && k < sw.n_cases; k++) {
+        if (one >= 0 && k != one)
+            continue;
+        if (shard_n > 0 && k % shard_n != shard_i)
+            continue;
+        selected++;
+        if (!lev_sweep_case_finished(dir, k))
+            todo[n++] = k;
+    }
+    if (!todo) {
+        lev_sweep_free(&sw);
+        return LEV_EXIT_RUNTIME;
+    }
+    SweepCtx c = {&sw, dir, 0, 0, 0, 0, n, !quiet && isatty(2)};
+    double t0 = lev_wall_seconds();
+    LevPoolSpec ps = {todo, n, jobs, false, sweep_work, sweep_done, &c};
+    fflush(stdout);
+    int prc = lev_pool_run(&ps);
+    double wall = lev_wall_seconds() - t0;
+    if (c.progress)
+        fputs("\r\033[K", stderr);
+    if (prc < 0) {
+        perror("levitator: sweep: cannot start the workers");
+        rc = LEV_EXIT_RUNTIME;
+    } else if (prc > 0) {
+        fprintf(stderr, "levitator: sweep: interrupted by signal %d: %ld of %ld cases finished "
+                        "in this run; run the same command again to resume\n",
+                prc - 128, c.ran, n);
+        rc = prc;
+    } else {
+        if (!quiet)
+            fprintf(stderr, "levitator: sweep: %ld cases run (%ld passed, %ld failed, %ld errors), "
+                            "%ld finished before, in %.3f s on %d jobs\n",
+                    c.ran, c.passed, c.failed, c.errors, selected - n, wall,
+                    jobs < n ? jobs : (int)(n > 0 ? n : 1));
+        if (c.errors > 0)
+            rc = LEV_EXIT_RUNTIME;
+        /* the whole sweep ran here: its table */
+        if (one < 0 && shard_n == 0) {
+            long missing;
+            if (lev_sweep_collect(&sw, dir, &missing, err, sizeof err) != 0) {
+                fprintf(stderr, "levitator: %s\n", err);
+                rc = LEV_EXIT_RUNTIME;
+            } else if (missing > 0) {
+                rc = LEV_EXIT_RUNTIME;
+            }
+        }
+    }
+    free(todo);
+    lev_sweep_free(&sw);
+    return rc;
+}
