@@ -17,7 +17,8 @@ APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri 
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
            fonts-dejavu-core libcmocka-dev time python3 \
-           libjson-c-dev
+           libjson-c-dev \
+           slurmctld slurmd slurm-client munge parallel
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \
           -Wvla -Werror
