@@ -1,6 +1,6 @@
 #!/bin/sh
-# Run every test: the cmocka suites in BUILD/tests and the CLI scripts in
-# tests/cli. Prints one closing line "tests: N passed, N failed".
+# Run every test: the cmocka suites in BUILD/tests, the CLI scripts in
+# tests/cli and the batch scripts in tests/batch. Prints one closing line "tests: N passed, N failed".
 # Usage: tests/run.sh BUILD_DIR [FILTER]
 set -u
 build=${1:-build}
@@ -29,6 +29,19 @@ for t in tests/cli/test_*.sh; do
     if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
     pass=$((pass + p)); fail=$((fail + f))
     echo "$name: $p passed, $f failed"
+    if [ "$f" -ne 0 ]; then failed="$failed $name"; grep -v '^PASS: ' "$log" | sed 's/^/    /' | head -n 60; fi
+done
+# the batch suites (levitator sweep through GNU Parallel and a local Slurm):
+# same PASS:/FAIL: lines, the build folder as their argument
+for t in tests/batch/test_*.sh; do
+    [ -f "$t" ] || continue
+    case "$t" in *"$filter"*) ;; *) continue ;; esac
+    name=$(basename "$t" .sh)
+    LEV="$build/levitator" sh "$t" "$build" >"$log" 2>&1; rc=$?
+    p=$(grep -c '^PASS: ' "$log"); f=$(grep -c '^FAIL: ' "$log")
+    if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
+    pass=$((pass + p)); fail=$((fail + f))
+    echo "$name: $p passed, $f failed$(grep -m1 'skipped:' "$log" | sed 's/^/ (/; s/$/)/')"
     if [ "$f" -ne 0 ]; then failed="$failed $name"; grep -v '^PASS: ' "$log" | sed 's/^/    /' | head -n 60; fi
 done
 [ -n "$failed" ] && echo "failing:$failed"

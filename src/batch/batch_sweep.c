@@ -182,7 +182,8 @@ static int parse_set(P *p, const yaml_node_t *v)
         return -1;
     int n = (int)(v->data.mapping.pairs.top - v->data.mapping.pairs.start);
     sw->set = calloc((size_t)n + 1, sizeof *sw->set);
-    if (!sw->set)
+    sw->set_line = calloc((size_t)n + 1, sizeof *sw->set_line);
+    if (!sw->set || !sw->set_line)
         return fail(p, v, "set", "out of memory");
     for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
         const char *k = text(node(p, q->key));
@@ -195,6 +196,7 @@ static int parse_set(P *p, const yaml_node_t *v)
         }
         snprintf(kv, len, "%s=%s", k, val);
         free(val);
+        sw->set_line[sw->n_set] = (int)node(p, q->key)->start_mark.line + 1;
         sw->set[sw->n_set++] = kv;
     }
     return 0;
@@ -395,6 +397,7 @@ static int parse_root(P *p, const yaml_node_t *root)
             if (!text(v) || !*text(v))
                 return fail(p, v, "scene", "must be a file name");
             scene = v;
+            sw->scene_line = (int)kn->start_mark.line + 1;
         } else if (!strcmp(k, "set")) {
             rc = parse_set(p, v);
         } else if (!strcmp(k, "grid")) {
@@ -522,14 +525,14 @@ oom:
 
 /* Load the scene with the fixed overrides and one more; the scene's message
  * is rephrased as the sweep file's. */
-static int try_scene(P *p, const char *extra, int line, const char *key)
+static int try_scene(P *p, int n_set, const char *extra, int line, const char *key)
 {
     LevSweep *sw = p->sw;
     const char **ov = calloc((size_t)sw->n_set + 1, sizeof *ov);
     if (!ov)
         return -1;
     int n = 0;
-    for (int i = 0; i < sw->n_set; i++)
+    for (int i = 0; i < n_set; i++)
         ov[n++] = sw->set[i];
     if (extra)
         ov[n++] = extra;
@@ -624,15 +627,21 @@ int lev_sweep_load(const char *path, LevSweep *sw, char *err, size_t err_size)
     /* every value against the scene: the scene itself, each grid value, each
      * sample key (at its first drawn value), the seeds */
     P q = {sw, NULL, err, err_size};
-    if (try_scene(&q, NULL, 0, "scene") != 0)
+    if (try_scene(&q, 0, NULL, sw->scene_line, "scene") != 0)
         goto bad;
+    for (int i = 0; i < sw->n_set; i++) {
+        char key[160];
+        snprintf(key, sizeof key, "set.%.*s", (int)strcspn(sw->set[i], "="), sw->set[i]);
+        if (try_scene(&q, i + 1, NULL, sw->set_line[i], key) != 0)
+            goto bad;
+    }
     for (int i = 0; i < sw->n_grid; i++)
         for (int v = 0; v < sw->grid[i].n; v++) {
             char kv[16384 + 160];
             snprintf(kv, sizeof kv, "%s=%s", sw->grid[i].key, sw->grid[i].values[v]);
             char key[160];
             snprintf(key, sizeof key, "grid.%s", sw->grid[i].key);
-            if (try_scene(&q, kv, sw->grid[i].line, key) != 0)
+            if (try_scene(&q, sw->n_set, kv, sw->grid[i].line, key) != 0)
                 goto bad;
         }
     for (int j = 0; j < sw->n_sample_keys; j++) {
@@ -640,7 +649,7 @@ int lev_sweep_load(const char *path, LevSweep *sw, char *err, size_t err_size)
         snprintf(kv, sizeof kv, "%s=%.17g", sw->sample[j].key, sw->sample_values[j]);
         char key[160];
         snprintf(key, sizeof key, "samples.keys.%s", sw->sample[j].key);
-        if (try_scene(&q, kv, sw->sample[j].line, key) != 0)
+        if (try_scene(&q, sw->n_set, kv, sw->sample[j].line, key) != 0)
             goto bad;
     }
     return 0;
@@ -654,6 +663,7 @@ void lev_sweep_free(LevSweep *sw)
     for (int i = 0; i < sw->n_set; i++)
         free(sw->set[i]);
     free(sw->set);
+    free(sw->set_line);
     for (int i = 0; i < sw->n_grid; i++) {
         for (int v = 0; v < sw->grid[i].n; v++)
             free(sw->grid[i].values[v]);

@@ -45,7 +45,9 @@ typedef struct LevSweep {
     char path[4096];            /* the sweep file as given */
     char scene[4096];           /* the scene, relative to the current directory */
     char **set;                 /* "KEY=VALUE" fixed overrides */
+    int *set_line;
     int n_set;
+    int scene_line;
     LevSweepAxis grid[LEV_SWEEP_MAX_KEYS];
     int n_grid;
     bool has_seeds;
