@@ -132,7 +132,7 @@ static int parse_one(const LevModel *m, LevExpect *x, char *err, size_t n)
             return fail(m, x, err, n, "T = %g s is outside the run [0, %g s]", x->snap_t,
                         m->duration);
         p = skip(p);
-        if (strncmp(p, "matches", 7) != 0 || !isspace((unsigned char)p[7]))
+        if (strncmp(p, "matches", 7) != 0 || (p[7] && !isspace((unsigned char)p[7])))
             return fail(m, x, err, n, "expected 'matches' after the time");
         p = skip(p + 7);
         size_t len = strcspn(p, " \t");
