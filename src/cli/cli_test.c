@@ -308,14 +308,18 @@ int lev_cli_test(int argc, char **argv)
         return LEV_EXIT_RUNTIME;
     }
 
-    /* the table, in the order given */
+    /* the table, in the order given: on stdout, or on stderr when stdout
+     * carries the JUnit XML or the summaries (- for either) */
+    FILE *tab = (junit && !strcmp(junit, "-")) || (summary && !strcmp(summary, "-")) ? stderr
+                                                                                       : stdout;
     int w = 4;
     for (int k = 0; k < t.n; k++)
         if ((int)strlen(t.scenes[k]) > w)
             w = (int)strlen(t.scenes[k]);
     if (w > 60)
         w = 60;
-    printf("%-*s  %-7s %9s  %s\n", w, "case", "verdict", "wall", "failing expectations / error");
+    fprintf(tab, "%-*s  %-7s %9s  %s\n", w, "case", "verdict", "wall",
+            "failing expectations / error");
     int np = 0, nf = 0, ne = 0;
     for (int k = 0; k < t.n; k++) {
         const TestCase *c = &t.c[k];
@@ -323,11 +327,11 @@ int lev_cli_test(int argc, char **argv)
         np += !strcmp(v, "pass");
         nf += !strcmp(v, "fail");
         ne += !strcmp(v, "error");
-        printf("%-*s  %-7s %7.3f s  %s\n", w, t.scenes[k], v, c->out.wall,
-               !strcmp(v, "fail") ? c->out.failed : !strcmp(v, "error") ? c->out.error : "");
+        fprintf(tab, "%-*s  %-7s %7.3f s  %s\n", w, t.scenes[k], v, c->out.wall,
+                !strcmp(v, "fail") ? c->out.failed : !strcmp(v, "error") ? c->out.error : "");
     }
-    printf("%d cases: %d passed, %d failed, %d errors (%.3f s, %d jobs)\n", t.n, np, nf, ne, wall,
-           jobs < t.n ? jobs : t.n);
+    fprintf(tab, "%d cases: %d passed, %d failed, %d errors (%.3f s, %d jobs)\n", t.n, np, nf, ne,
+            wall, jobs < t.n ? jobs : t.n);
     int rc = np == t.n ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
     if (junit && write_junit(&t, junit, wall) != 0)
         rc = LEV_EXIT_RUNTIME;

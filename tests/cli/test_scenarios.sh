@@ -81,6 +81,11 @@ a = json.load(open('$TMP/j4.json'))[1]; b = json.load(open('$TMP/one.json'))
 a.pop('wall_time'); b.pop('wall_time'); assert a == b
 " && pass test_case_equals_run || fail test_case_equals_run
 
+# --junit - : the XML alone on stdout (the table moves to stderr)
+"$LEV" test "$TMP/ok.yaml" --set duration=0.1 --junit - >"$TMP/j.xml" 2>"$TMP/err"
+$PY -c "import sys, xml.etree.ElementTree as ET; ET.parse(sys.argv[1])" "$TMP/j.xml" && grep -q '1 passed' "$TMP/err" &&
+    pass test_junit_stdout || fail test_junit_stdout "$(head -c 300 "$TMP/j.xml")"
+
 # ---- bad usage: exit 2 ----------------------------------------------------------
 expect_exit test_no_scene 2 "$LEV" test
 expect_exit test_unknown_option 2 "$LEV" test "$TMP/ok.yaml" --bogus
