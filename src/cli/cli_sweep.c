@@ -11,6 +11,7 @@
  * cases, 2 for a bad sweep file or bad usage, 128 + signal when interrupted
  * (only finished cases are left behind). */
 #include "batch/batch_collect.h"
+#include "report/report.h"
 #include "batch/batch_pool.h"
 #include "batch/batch_sweep.h"
 #include "cli/cli.h"
@@ -136,6 +137,18 @@ static void sweep_done(void *vctx, long k, int exit, const char *payload, size_t
         fprintf(stderr, "\r\033[K[%ld/%ld] case %ld", c->ran, c->total, k);
 }
 
+/* DIR/report.html from the case summaries (also after a partial collect: the
+ * missing cases are listed).  Returns rc, or LEV_EXIT_RUNTIME if it fails. */
+static int write_report(const char *dir, int rc)
+{
+    char err[1024];
+    if (levrep_from_dir(dir, NULL, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator: sweep: %s/report.html: %s\n", dir, err);
+        return LEV_EXIT_RUNTIME;
+    }
+    return rc;
+}
+
 static int usage_error(const char *fmt, const char *arg)
 {
     fprintf(stderr, "levitator: sweep: ");
@@ -255,6 +268,8 @@ int lev_cli_sweep(int argc, char **argv)
         } else if (!quiet) {
             fprintf(stderr, "levitator: sweep: %s/summary.csv: %ld cases\n", dir, sw.n_cases);
         }
+        if (rc == LEV_EXIT_OK || missing > 0)
+            rc = write_report(dir, rc);
         lev_sweep_free(&sw);
         return rc;
     }
@@ -320,6 +335,7 @@ int lev_cli_sweep(int argc, char **argv)
             } else if (missing > 0) {
                 rc = LEV_EXIT_RUNTIME;
             }
+            rc = write_report(dir, rc);
         }
     }
     free(todo);

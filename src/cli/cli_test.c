@@ -8,6 +8,7 @@
  * otherwise, 2 for bad usage only (a bad scene is a case in error). */
 #include "batch/batch_pool.h"
 #include "cli/cli.h"
+#include "report/report.h"
 #include "levitator/scene.h"
 #include "run/run_job.h"
 #include "util/util_outfile.h"
@@ -219,6 +220,31 @@ static int write_summaries(const TestCtx *t, const char *path)
     return 0;
 }
 
+/* The HTML report of the run (src/report): one case per scene, its detail
+ * drawn from the summary's trace (a test run has no case folders). */
+static int write_report(const TestCtx *t, const char *path)
+{
+    char err[1024];
+    char meta[256];
+    snprintf(meta, sizeof meta, "{\"test\": \"%d scene%s\"}", t->n, t->n == 1 ? "" : "s");
+    LevReport *r = levrep_create("levitator test", meta, err, sizeof err);
+    int rc = r ? 0 : -1;
+    for (int k = 0; rc == 0 && k < t->n; k++) {
+        const char *j = t->c[k].json;
+        if (j && *j)
+            rc = levrep_add_case(r, j, NULL, err, sizeof err);
+        else
+            rc = levrep_add_missing(r, k, NULL, t->c[k].out.error[0] ? t->c[k].out.error : NULL,
+                                    err, sizeof err);
+    }
+    if (rc == 0)
+        rc = levrep_write(r, path, err, sizeof err);
+    levrep_destroy(r);
+    if (rc != 0)
+        fprintf(stderr, "levitator: test: --report: %s\n", err);
+    return rc;
+}
+
 static int usage_error(const char *fmt, const char *arg)
 {
     fprintf(stderr, "levitator: test: ");
@@ -233,14 +259,14 @@ int lev_cli_test(int argc, char **argv)
     TestCtx t;
     memset(&t, 0, sizeof t);
     t.scenes = calloc((size_t)argc, sizeof *t.scenes);
-    const char *junit = NULL, *summary = NULL;
+    const char *junit = NULL, *summary = NULL, *report = NULL;
     int jobs = lev_pool_cpus();
     if (!t.scenes)
         return LEV_EXIT_RUNTIME;
     for (int k = 1; k < argc; k++) {
         const char *o = argv[k];
         bool takes = !strcmp(o, "--jobs") || !strcmp(o, "-j") || !strcmp(o, "--junit") ||
-                     !strcmp(o, "--summary") || !strcmp(o, "--set");
+                     !strcmp(o, "--summary") || !strcmp(o, "--report") || !strcmp(o, "--set");
         if (takes && k + 1 >= argc) {
             free(t.scenes);
             return usage_error("%s needs a value", o);
@@ -257,6 +283,8 @@ int lev_cli_test(int argc, char **argv)
             junit = argv[++k];
         } else if (!strcmp(o, "--summary")) {
             summary = argv[++k];
+        } else if (!strcmp(o, "--report")) {
+            report = argv[++k];
         } else if (!strcmp(o, "--set")) {
             if (t.n_sets == MAX_SETS) {
                 free(t.scenes);
@@ -278,9 +306,17 @@ int lev_cli_test(int argc, char **argv)
         free(t.scenes);
         return usage_error("%s", "no scene given");
     }
-    if (junit && summary && !strcmp(junit, summary)) {
+    const char *outs[3] = {junit, summary, report};
+    for (int i = 0; i < 3; i++)
+        for (int j = i + 1; j < 3; j++)
+            if (outs[i] && outs[j] && !strcmp(outs[i], outs[j])) {
+                free(t.scenes);
+                return usage_error("--junit, --summary and --report name the same file '%s'",
+                                   outs[i]);
+            }
+    if (report && !strcmp(report, "-")) {
         free(t.scenes);
-        return usage_error("--junit and --summary name the same file '%s'", junit);
+        return usage_error("--report needs a file name, not '%s'", report);
     }
     t.c = calloc((size_t)t.n, sizeof *t.c);
     long *cases = calloc((size_t)t.n, sizeof *cases);
@@ -336,6 +372,8 @@ int lev_cli_test(int argc, char **argv)
     if (junit && write_junit(&t, junit, wall) != 0)
         rc = LEV_EXIT_RUNTIME;
     if (summary && write_summaries(&t, summary) != 0)
+        rc = LEV_EXIT_RUNTIME;
+    if (report && write_report(&t, report) != 0)
         rc = LEV_EXIT_RUNTIME;
     if (prc > 0) {
         fprintf(stderr, "levitator: test: interrupted by signal %d\n", prc - 128);

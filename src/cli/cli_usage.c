@@ -29,14 +29,15 @@ const LevCliCommand lev_cli_commands[] = {
     {"imgdiff", lev_cli_imgdiff, "A.png B.png [--min-psnr DB] [--diff OUT.png]", NULL},
     {"test", lev_cli_test,
      "SCENE... [--jobs N] [--junit FILE.xml] [--summary FILE.json]\n"
-     "[--set KEY=VALUE]...",
+     "[--report FILE.html] [--set KEY=VALUE]...",
      "Each scene is a test case: it passes when it runs and its expect: list holds.\n"
      "Exit 0 when every case passed, 1 otherwise, 2 for bad usage.\n"},
     {"sweep", lev_cli_sweep,
      "SWEEP.yaml --out DIR [--jobs N] [--list | --case K | --shard I/N | --collect]\n"
      "[--quiet]",
      "Runs the cases of a sweep file (a scene and its grid, seeds and samples) into\n"
-     "DIR/cases/K/ and DIR/summary.csv; finished cases are not run again.\n"},
+     "DIR/cases/K/, DIR/summary.csv and DIR/report.html; finished cases are not run\n"
+     "again.\n"},
     {"report", lev_cli_report, "DIR [--out FILE.html]",
      "Builds the HTML report of a sweep folder (DIR/sweep.json, DIR/cases/*/summary.json);\n"
      "default output DIR/report.html.\n"},

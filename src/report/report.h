@@ -1,6 +1,6 @@
-/* The HTML report of a sweep or a test run (issue 14): one self-contained
+/* The HTML report of a sweep or a test run: one self-contained
  * page (CSS and JS inline, nothing fetched from the network) built from the
- * run summaries of CONTRACTS.md, plus one small cases/<k>/detail.js per case
+ * run summaries (docs/design.md, "Interface contract"), plus one small cases/<k>/detail.js per case
  * folder, loaded by a <script> tag when the case is opened (so 10 000 cases
  * stay a few MB; fetch() of file:// is blocked in Chromium, script tags are
  * not).  Readable without JS: a plain table of every case.
@@ -14,7 +14,7 @@
 typedef struct LevReport LevReport;
 
 /* title: the page title (NULL: "levitator report"); meta_json: the contents of
- * DIR/sweep.json (CONTRACTS.md), or NULL for a test run (which may also pass
+ * DIR/sweep.json, or NULL for a test run (which may also pass
  * {"test": "FILE or scenes", "scene": .., "version": ..}: the page's header
  * shows sweep, test, scene and version; version defaults to this program's).
  * Returns NULL with err filled when meta_json is not a JSON object or memory

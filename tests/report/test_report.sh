@@ -79,3 +79,39 @@ if [ -x "$build/tests/report/test_report_api" ]; then
     [ -s "$TMP/testrun/tests.html" ] && check_page testrun "$TMP/testrun/tests.html" --expect "$TMP/testrun.json" ||
         fail "testrun: page written by tests/report/test_report_api" "$(tail -n 5 "$TMP/unit.out")"
 fi
+
+# ---- the real thing: a sweep and a test run write their reports ------------
+# a sweep of hover.yaml: 2 heights x 2 seeds, one expectation that fails for
+# the lower height (the sphere hovers where it starts: y.max = initial.y; at
+# 0 it rests on the grille, a contact event)
+mkdir -p "$TMP/real"
+cat >"$TMP/real/sweep.yaml" <<EOS
+scene: $(pwd)/scenes/hover.yaml
+set: {duration: 0.5, 'expect': ['y.max > 0.1']}
+grid:
+  initial.y: [0.0, 0.4]
+seeds: [1, 2]
+outputs: [csv, events]
+EOS
+expect_exit "sweep with a failing expectation" 0 "$LEV" sweep "$TMP/real/sweep.yaml" --out "$TMP/real/out" --jobs 2 --quiet
+[ -s "$TMP/real/out/report.html" ] && pass "sweep writes DIR/report.html" ||
+    fail "sweep writes DIR/report.html" "$(ls "$TMP/real/out")"
+echo '{"cases": 4, "pass": 2, "fail": 2, "error": 0, "missing": 0}' >"$TMP/real.json"
+[ -s "$TMP/real/out/report.html" ] && check_page realsweep "$TMP/real/out/report.html" --expect "$TMP/real.json"
+# --collect rebuilds the same report (a sweep run through GNU Parallel or Slurm)
+rm -f "$TMP/real/out/report.html"
+expect_exit "sweep --collect" 0 "$LEV" sweep "$TMP/real/sweep.yaml" --out "$TMP/real/out" --collect --quiet
+[ -s "$TMP/real/out/report.html" ] && pass "sweep --collect writes DIR/report.html" ||
+    fail "sweep --collect writes DIR/report.html"
+# levitator test --report: 3 scenarios that pass, a scene whose expectation fails, a bad scene
+printf 'preset: paper\nduration: 0.3\ninitial: {y: 0.3, omega: hover, i_a: hover}\ninput: {type: constant, volts: hover}\nexpect: ["y.max > 0.5"]\n' >"$TMP/real/fails.yaml"
+BAD=$(mktemp -d)   # its own folder: the error's first word is its own
+printf 'preset: paper\nduration: -1\n' >"$BAD/bad.yaml"
+expect_exit "test --report with a failure and an error" 1 "$LEV" test tests/scenarios/hover_stays_put.yaml \
+    tests/scenarios/cap_pins_at_9v.yaml tests/scenarios/command_12v_saturates.yaml \
+    "$TMP/real/fails.yaml" "$BAD/bad.yaml" --jobs 2 --report "$TMP/real/tests.html"
+echo '{"cases": 5, "pass": 3, "fail": 1, "error": 1, "missing": 0}' >"$TMP/realtest.json"
+[ -s "$TMP/real/tests.html" ] && check_page realtest "$TMP/real/tests.html" --expect "$TMP/realtest.json" ||
+    fail "test --report writes the page"
+rm -rf "$BAD"
+expect_exit "test --report - is refused" 2 "$LEV" test tests/scenarios/hover_stays_put.yaml --report -
