@@ -89,7 +89,7 @@ cat >"$TMP/real/sweep.yaml" <<EOS
 scene: $(pwd)/scenes/hover.yaml
 set: {duration: 0.5, 'expect': ['y.max > 0.1']}
 grid:
-  initial.y: [0.0, 0.4]
+  initial.y: [0.4, 0.0]
 seeds: [1, 2]
 outputs: [csv, events]
 EOS
