@@ -82,6 +82,48 @@ void levc_report(const LevcController *c, LevSample *out);
  * time; m->init.y when the schedule is empty. */
 double levc_setpoint(const LevModel *m, double t);
 
+/* ---- the sampler: what every sampled controller shares ---------------------
+ *
+ * The sensor model (sensor.*: period, Gaussian noise, quantization, range
+ * clipping, delay, optional tachometer), the setpoint schedule
+ * (input.setpoints, held or ramped), the controller's sample clock (period T,
+ * the first sample at t = 0) and the zero-order hold of the command between
+ * samples.  The built-in PID and LQR, a C plugin (input.type plugin) and an
+ * external process (input.type external) are the "law" on top of it: called
+ * at every physics step,
+ *     if (levc_sampler_tick(s, m, t, truth, v_prev, &k))      // a sample is due
+ *         levc_sampler_hold(s, law(k.t, k.y, k.setpoint, k.v_avg));
+ *     v_cmd = levc_sampler_u(s);                              // held command
+ * and levc_sampler_report fills a sample's setpoint, y_meas and u. */
+typedef struct LevcSampler LevcSampler;
+
+typedef struct LevcTick {
+    double t;           /* s, sample time */
+    double y;           /* m, the height reading (sensor model applied, delayed) */
+    double w;           /* rad/s, the tachometer reading (true omega without one) */
+    double setpoint;    /* m */
+    double v_avg;       /* V, mean voltage applied since the last sample (the held one at t = 0) */
+    bool first;         /* the first sample of the run */
+} LevcTick;
+
+/* A sampler of period T (s, from levc_sample_period) whose held command is
+ * u0 (V) until the first sample.  NULL with "SOURCE: KEY: what is wrong" for
+ * a bad sensor or an unreachable setpoint. */
+LevcSampler *levc_sampler_create(const LevModel *m, double T, double u0, char *err,
+                                 size_t err_size);
+void levc_sampler_destroy(LevcSampler *s);
+double levc_sampler_period(const LevcSampler *s);
+/* At the start of every physics step (t, truth and v_applied_prev as for
+ * levc_command): true with *out filled when a controller sample is due. */
+bool levc_sampler_tick(LevcSampler *s, const LevModel *m, double t, const double truth[4],
+                       double v_applied_prev, LevcTick *out);
+/* The law's command u (V, before saturation) for the sample just taken. */
+void levc_sampler_hold(LevcSampler *s, double u);
+double levc_sampler_u(const LevcSampler *s);       /* V, the held command */
+double levc_sampler_u_sat(const LevcSampler *s);   /* V, clamped to [0, motor.v_max] */
+/* out->setpoint, y_meas and u of the last call. */
+void levc_sampler_report(const LevcSampler *s, LevSample *out);
+
 /* ---- the state-feedback design, for tests and `analyze` -------------------- */
 
 #define LEVC_NX 3   /* design states [omega - w_h (rad/s), y (m), vy (m/s)] */

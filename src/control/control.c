@@ -1,4 +1,5 @@
-/* The controller at run time: sensor model, setpoints, PID, LQR + observer.
+/* The built-in laws at run time: PID, LQR + observer, on the sampler
+ * (control_sensor.c: sensor model, setpoints, sample clock).
  * See include/levitator/control.h for the design model and the conventions. */
 #include "control/control_internal.h"
 #include "levitator/analysis.h"
@@ -10,32 +11,17 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gsl/gsl_randist.h>
-#include <gsl/gsl_rng.h>
 
 struct LevcController {
     LevInputType type;
     bool sf;                     /* state feedback (else PID) */
     LevcDesign d;
-    gsl_rng *rng;
+    LevcSampler *smp;            /* sensor, setpoints, sample clock, held command */
     double v_hover;              /* V */
     double v_max;                /* V */
     double R_ohm, k_v;           /* ohm, V s/rad: for the quasi-static current estimate */
     double T;                    /* s, controller period */
-    double Ts;                   /* s, sensor period */
-    long k_ctrl, k_sens;         /* next sample indices */
-    bool started;
-    /* sensor readings, a ring buffer of cap entries (newest at head - 1) */
-    int cap, head, count;
-    double *rb_t, *rb_y, *rb_w;  /* s, m, rad/s */
-    /* mean applied voltage over the current sample interval */
-    double v_acc;
-    int n_acc;
-    double u_sat_last;           /* V, the clamped command of the last sample */
-    /* held outputs */
-    double u;                    /* V, command before saturation */
-    double setpoint;             /* m, at the last call */
-    double y_meas, w_meas;       /* m, rad/s: readings used at the last sample */
+    bool started;                /* the law has run once */
     /* PID */
     double integ;                /* V, ki * integral of the error */
     double dfilt;                /* m/s, filtered -dy/dt */
@@ -86,17 +72,6 @@ double levc_setpoint(const LevModel *m, double t)
 LevcController *levc_create(const LevModel *m, char *err, size_t err_size)
 {
     assert(m->input.type == LEV_INPUT_PID || m->input.type == LEV_INPUT_STATE_FEEDBACK);
-    const LevSensorSpec *sn = &m->sensor;
-    if (sn->period < 0.0 || sn->noise_std < 0.0 || sn->quantization < 0.0 || sn->delay < 0.0 ||
-        sn->tach_noise_std < 0.0) {
-        levc_set_err(err, err_size, "%s: sensor: period, noise_std, quantization, delay and "
-                "tach_noise_std must be >= 0", m->source);
-        return NULL;
-    }
-    if (!(sn->range_max > sn->range_min)) {
-        levc_set_err(err, err_size, "%s: sensor.range_max: must be > sensor.range_min", m->source);
-        return NULL;
-    }
     if (m->input.type == LEV_INPUT_PID && m->input.anti_windup == LEV_AW_BACK_CALC &&
         !(m->input.tracking_time > 0.0)) {
         levc_set_err(err, err_size, "%s: input.tracking_time: must be > 0 for back-calculation", m->source);
@@ -104,13 +79,6 @@ LevcController *levc_create(const LevModel *m, char *err, size_t err_size)
     }
     if (m->input.d_filter < 0.0) {
         levc_set_err(err, err_size, "%s: input.d_filter: must be >= 0", m->source);
-        return NULL;
-    }
-    int bad = lev_setpoint_unreachable(m);
-    if (bad >= 0) {
-        levc_set_err(err, err_size, "%s: input.setpoints: height %g m is outside the tube's "
-                "travel [0, %g] m", m->source, m->input.setpoints[bad].value,
-                lev_travel_top(&m->p));
         return NULL;
     }
     double T;
@@ -137,30 +105,11 @@ LevcController *levc_create(const LevModel *m, char *err, size_t err_size)
     c->v_max = m->p.v_max;
     c->R_ohm = m->p.R;
     c->k_v = m->p.k;
-    c->Ts = sn->period > 0.0 ? sn->period : c->T;
-    /* readings that can be in flight during the delay, plus the one in use */
-    double cap = ceil(sn->delay / c->Ts) + 3.0;
-    if (cap > 1e6) {
-        levc_set_err(err, err_size, "%s: sensor.delay: too long for sensor.period", m->source);
+    c->smp = levc_sampler_create(m, c->T, c->v_hover, err, err_size);
+    if (!c->smp) {
         free(c);
         return NULL;
     }
-    c->cap = (int)cap;
-    c->rb_t = malloc(sizeof(double) * (size_t)c->cap * 3);
-    c->rng = gsl_rng_alloc(gsl_rng_mt19937);
-    if (!c->rb_t || !c->rng) {
-        levc_set_err(err, err_size, "%s: out of memory", m->source);
-        levc_destroy(c);
-        return NULL;
-    }
-    c->rb_y = c->rb_t + c->cap;
-    c->rb_w = c->rb_y + c->cap;
-    gsl_rng_set(c->rng, lev_seed32(m->seed, 1));   /* stream 1: the sensor */
-    c->setpoint = levc_setpoint(m, 0.0);
-    c->u = c->v_hover;
-    c->u_sat_last = levc_clamp(c->u, 0.0, c->v_max);
-    c->y_meas = NAN;
-    c->w_meas = NAN;
     return c;
 }
 
@@ -168,59 +117,13 @@ void levc_destroy(LevcController *c)
 {
     if (!c)
         return;
-    gsl_rng_free(c->rng);
-    free(c->rb_t);
+    levc_sampler_destroy(c->smp);
     free(c);
 }
 
 const LevcDesign *levc_get_design(const LevcController *c)
 {
     return c->sf ? &c->d : NULL;
-}
-
-/* True when time t has reached sample k of period P (tolerant to the
- * rounding of t = n dt). */
-static bool due(double t, long k, double P)
-{
-    return t + 1e-9 * P >= (double)k * P;
-}
-
-/* One sensor reading at t: noise, quantization, clipping (in that order). */
-static void sensor_read(LevcController *c, const LevModel *m, double t, const double truth[4])
-{
-    const LevSensorSpec *sn = &m->sensor;
-    double y = truth[2];
-    if (sn->noise_std > 0.0)
-        y += gsl_ran_gaussian_ziggurat(c->rng, sn->noise_std);
-    if (sn->quantization > 0.0)
-        y = sn->quantization * round(y / sn->quantization);
-    y = levc_clamp(y, sn->range_min, sn->range_max);
-    double w = truth[1];
-    if (sn->tachometer && sn->tach_noise_std > 0.0)
-        w += gsl_ran_gaussian_ziggurat(c->rng, sn->tach_noise_std);
-    c->rb_t[c->head] = t;
-    c->rb_y[c->head] = y;
-    c->rb_w[c->head] = w;
-    c->head = (c->head + 1) % c->cap;
-    if (c->count < c->cap)
-        c->count++;
-}
-
-/* The newest reading taken at or before t - delay (the oldest one held
- * before the first reading has come through the delay). */
-static void sensor_latest(const LevcController *c, const LevModel *m, double t, double *y, double *w)
-{
-    double tlim = t - m->sensor.delay + 1e-9 * c->Ts;
-    int best = -1;
-    for (int k = 1; k <= c->count; k++) {
-        int i = (c->head - k + c->cap) % c->cap;
-        best = i;
-        if (c->rb_t[i] <= tlim)
-            break;
-    }
-    assert(best >= 0);
-    *y = c->rb_y[best];
-    *w = c->rb_w[best];
 }
 
 static double pid_sample(LevcController *c, const LevModel *m, double sp, double ym)
@@ -334,45 +237,24 @@ static double sf_sample(LevcController *c, const LevModel *m, double sp, double 
 double levc_command(LevcController *c, const LevModel *m, double t, const double truth[4],
                     double v_applied_prev)
 {
-    if (c->started || c->n_acc > 0) {
-        c->v_acc += v_applied_prev;
-        c->n_acc++;
-    }
-    if (due(t, c->k_sens, c->Ts)) {
-        sensor_read(c, m, t, truth);
-        c->k_sens = (long)floor(t / c->Ts + 1e-9) + 1;
-    }
-    c->setpoint = levc_setpoint(m, t);
-    if (due(t, c->k_ctrl, c->T)) {
-        if (c->count == 0)                /* sensor slower than the controller: read now */
-            sensor_read(c, m, t, truth);
-        double ym, wm;
-        sensor_latest(c, m, t, &ym, &wm);
-        c->y_meas = ym;
-        c->w_meas = wm;
-        /* mean voltage actually applied since the last sample (ZOH input) */
-        double v_avg = c->n_acc > 0 ? c->v_acc / c->n_acc : c->u_sat_last;
-        c->v_acc = 0.0;
-        c->n_acc = 0;
-        c->u = c->sf ? sf_sample(c, m, c->setpoint, ym, wm, v_avg)
-                     : pid_sample(c, m, c->setpoint, ym);
-        c->u_sat_last = levc_clamp(c->u, 0.0, c->v_max);
+    LevcTick k;
+    if (levc_sampler_tick(c->smp, m, t, truth, v_applied_prev, &k)) {
+        double u = c->sf ? sf_sample(c, m, k.setpoint, k.y, k.w, k.v_avg)
+                         : pid_sample(c, m, k.setpoint, k.y);
         c->started = true;
-        c->k_ctrl = (long)floor(t / c->T + 1e-9) + 1;
+        levc_sampler_hold(c->smp, u);
     }
-    return c->u;
+    return levc_sampler_u(c->smp);
 }
 
 void levc_report(const LevcController *c, LevSample *out)
 {
-    out->setpoint = c->setpoint;
-    out->y_meas = c->y_meas;
-    out->u = c->u;
+    levc_sampler_report(c->smp, out);
     if (c->sf && c->started) {
         const LevcDesign *d = &c->d;
         double w = c->xhat[0] + d->omega_hover;
         /* quasi-static current of the design model: i = (v - k w) / R */
-        out->xhat[0] = (c->u_sat_last - c->k_v * w) / c->R_ohm;
+        out->xhat[0] = (levc_sampler_u_sat(c->smp) - c->k_v * w) / c->R_ohm;
         out->xhat[1] = w;
         out->xhat[2] = c->xhat[1];
         out->xhat[3] = c->xhat[2];

@@ -1,7 +1,8 @@
 /* levitator — closed-loop control, shared by the files of src/control/ (not
  * public).
  *   control_design.c   the state-feedback design: ZOH, DARE, observer poles, Kalman
- *   control.c          the controller at run time: sensor, setpoints, PID, LQR
+ *   control_sensor.c   the sampler: sensor model, setpoints, sample clock, hold
+ *   control.c          the built-in laws at run time: PID, LQR + observer
  *   control_metrics.c  step-response metrics */
 #ifndef LEV_CONTROL_INTERNAL_H
 #define LEV_CONTROL_INTERNAL_H
