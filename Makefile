@@ -74,6 +74,17 @@ $(BUILD)/tests/%: tests/%.c $(BUILD)/liblevitator.a $(HDRS)
 	$(CC) $(CFLAGS_ALL) -Itests -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL) \
 	    $(shell pkg-config --libs $(TESTPKGS) 2>/dev/null)
 
+# ---- examples: your own controller (examples/controllers/) --------------------
+EXAMPLES = $(BUILD)/examples/controllers/pid_plugin.so $(BUILD)/examples/controllers/echo_controller
+examples: $(EXAMPLES)
+# -ffp-contract=off as for the library: the plugin PID does the built-in's arithmetic
+$(BUILD)/examples/controllers/pid_plugin.so: examples/controllers/pid_plugin.c include/levitator/controller.h
+	@mkdir -p $(dir $@)
+	$(CC) $(WARN) $(OPT) $(SAN) -ffp-contract=off -fPIC -shared -Iinclude -o $@ $<
+$(BUILD)/examples/controllers/echo_controller: examples/controllers/echo_controller.c
+	@mkdir -p $(dir $@)
+	$(CC) $(WARN) $(OPT) $(SAN) -D_DEFAULT_SOURCE -o $@ $<
+
 # ---- use --------------------------------------------------------------------
 demo: $(BUILD)/levitator
 	@mkdir -p renders
@@ -82,7 +93,7 @@ demo: $(BUILD)/levitator
 	    --snapshot 1.5=renders/default.png
 	@echo "demo: wrote renders/default.csv, default-events.csv, default.mp4, default.png"
 
-test: $(BUILD)/levitator $(TEST_BIN)
+test: $(BUILD)/levitator $(TEST_BIN) $(EXAMPLES)
 	@sh tests/run.sh $(BUILD)
 
 # Figures of the paper, regenerated from the equations (issue 4).
@@ -229,4 +240,4 @@ uninstall:
 clean:
 	rm -rf $(BUILD)
 
-.PHONY: all deps demo test bench bench-render golden clean figures
+.PHONY: all deps demo test bench bench-render golden clean figures examples

@@ -97,6 +97,10 @@ double levc_setpoint(const LevModel *m, double t);
  * and levc_sampler_report fills a sample's setpoint, y_meas and u. */
 typedef struct LevcSampler LevcSampler;
 
+/* The controller's sample period T (s): input.sample_period rounded to a
+ * whole number (>= 1) of physics steps.  0, or -1 with err when it is not > 0. */
+int levc_sample_period(const LevModel *m, double *T, char *err, size_t err_size);
+
 typedef struct LevcTick {
     double t;           /* s, sample time */
     double y;           /* m, the height reading (sensor model applied, delayed) */

@@ -58,7 +58,9 @@ typedef enum LevInputType {
     LEV_INPUT_SINE,         /* input.{offset, amplitude, frequency (Hz), phase (rad)}: offset + amplitude sin(2 pi f t + phase) */
     LEV_INPUT_CSV,          /* input.{file, interp: hold|linear}: t,v samples */
     LEV_INPUT_PID,          /* closed loop, issue 5 */
-    LEV_INPUT_STATE_FEEDBACK /* closed loop, issue 5 */
+    LEV_INPUT_STATE_FEEDBACK,/* closed loop, issue 5 */
+    LEV_INPUT_PLUGIN,       /* closed loop: a C plugin (input.library, input.params; levitator/controller.h) */
+    LEV_INPUT_EXTERNAL      /* closed loop: a process over a pipe (input.command, input.timeout) */
 } LevInputType;
 
 typedef enum LevAntiWindup {
@@ -93,6 +95,11 @@ typedef struct LevInputSpec {
     double q[5];  int n_q;              /* LQR state weights: diag over [i, w, y, vy, integral] */
     double r;                           /* LQR input weight, 1/V^2 */
     double observer_speed;              /* observer poles this many times faster than the controller's */
+    /* your own controller (docs/design.md, "Inputs and controllers") */
+    char *library;                      /* plugin: shared object, resolved against the scene's folder */
+    char *params;                       /* plugin: "kp=1.5 ki=1" from the input.params mapping (or NULL) */
+    char **command;    int n_command;   /* external: argv (NULL-terminated, n_command >= 1) */
+    double timeout;                     /* external: s, the longest wait for one answer */
 } LevInputSpec;
 
 typedef struct LevSensorSpec {          /* height sensor (time-of-flight-like) */

@@ -59,8 +59,10 @@ LevState *lev_state_create(const LevModel *m, char *err, size_t err_size);
 void lev_state_destroy(LevState *s);
 
 /* Advance one step of m->dt.  Returns 0, or -1 with err filled ("t = ...:
- * state ...") when the state is no longer finite or runs away, or when the
- * controller fails. */
+ * state ...") when the state is no longer finite or runs away, or
+ * LEV_STEP_CONTROLLER_FAILED with the controller's message when it fails
+ * (the state is then whole at the step's end: outputs may keep it). */
+#define LEV_STEP_CONTROLLER_FAILED (-2)
 int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size);
 
 /* Describe the current state (after the last step, or t = 0). */

@@ -350,6 +350,16 @@ int lev_cli_run(int argc, char **argv)
 
     LevRunResult res;
     int run_rc = lev_run_plant(&m, &out.plant, obs, n_obs, &g_stop, &res, err, sizeof err);
+    if (run_rc != 0 && res.controller_failed) {
+        /* the samples up to the failure are whole: keep them (a failing
+         * controller is what the user debugs) */
+        fprintf(stderr, "levitator: %s\n", err);
+        outputs_commit(&out);
+        fprintf(stderr, "levitator: the outputs hold the run up to the failure\n");
+        outputs_discard(&out);
+        lev_model_free(&m);
+        return LEV_EXIT_RUNTIME;
+    }
     if (run_rc != 0) {
         fprintf(stderr, "levitator: %s\n", err);
         outputs_discard(&out);

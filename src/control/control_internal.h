@@ -15,8 +15,6 @@
 void levc_set_err(char *err, size_t err_size, const char *fmt, ...);
 double levc_clamp(double x, double lo, double hi);
 
-/* The controller's sample period T (s): input.sample_period rounded to a
- * whole number (>= 1) of physics steps.  0, or -1 with err when it is not > 0. */
-int levc_sample_period(const LevModel *m, double *T, char *err, size_t err_size);
+/* levc_sample_period: levitator/control.h (the run layer uses it too). */
 
 #endif

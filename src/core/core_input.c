@@ -5,7 +5,8 @@
 
 bool lev_input_is_closed_loop(const LevInputSpec *in)
 {
-    return in->type == LEV_INPUT_PID || in->type == LEV_INPUT_STATE_FEEDBACK;
+    return in->type == LEV_INPUT_PID || in->type == LEV_INPUT_STATE_FEEDBACK ||
+           in->type == LEV_INPUT_PLUGIN || in->type == LEV_INPUT_EXTERNAL;
 }
 
 /* Index of the last pair with pairs[k].t <= t, or -1 (pairs sorted by t). */
@@ -82,6 +83,8 @@ double lev_input_open_loop(const LevInputSpec *in, double t)
         return in->n_samples > 0 ? sampled(in, t) : 0.0;
     case LEV_INPUT_PID:
     case LEV_INPUT_STATE_FEEDBACK:
+    case LEV_INPUT_PLUGIN:
+    case LEV_INPUT_EXTERNAL:
         break;
     }
     return 0.0;

@@ -9,7 +9,7 @@
  * closed-loop types. */
 double lev_input_open_loop(const LevInputSpec *in, double t);
 
-/* True for input.type pid and state_feedback. */
+/* True for input.type pid, state_feedback, plugin and external. */
 bool lev_input_is_closed_loop(const LevInputSpec *in);
 
 #endif

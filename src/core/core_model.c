@@ -48,6 +48,7 @@ void lev_model_default(LevModel *m)
     m->input.d_filter = 0.02;
     m->input.r = 1.0;
     m->input.observer_speed = 3.0;
+    m->input.timeout = 1.0;
     m->sensor.range_min = 0.0;
     m->sensor.range_max = 2.0;
     m->dist_interval = 0.05;
@@ -65,6 +66,14 @@ void lev_model_free(LevModel *m)
     free(m->input.file);
     free(m->input.samples);
     free(m->input.setpoints);
+    free(m->input.library);
+    free(m->input.params);
+    for (int k = 0; k < m->input.n_command; k++)
+        free(m->input.command[k]);
+    free(m->input.command);
+    m->input.library = m->input.params = NULL;
+    m->input.command = NULL;
+    m->input.n_command = 0;
     m->input.steps = m->input.train = m->input.samples = m->input.setpoints = NULL;
     m->input.file = NULL;
     m->input.n_steps = m->input.n_train = m->input.n_samples = m->input.n_setpoints = 0;

@@ -25,6 +25,7 @@ int lev_run_plant(const LevModel *m, LevPlant *p, const LevObserver *obs, int n_
 {
     double t0 = lev_wall_seconds();
     res->interrupted = false;
+    res->controller_failed = false;
     long n_steps = lev_run_steps(m);
     LevSample smp;
     p->sample(m, p->ctx, &smp);
@@ -34,7 +35,9 @@ int lev_run_plant(const LevModel *m, LevPlant *p, const LevObserver *obs, int n_
             res->interrupted = true;
             break;
         }
-        if (p->step(m, p->ctx, err, err_size) != 0) {
+        int sr = p->step(m, p->ctx, err, err_size);
+        if (sr != 0) {
+            res->controller_failed = (sr == LEV_STEP_CONTROLLER_FAILED);
             rc = -1;
             break;
         }

@@ -22,6 +22,7 @@ typedef struct LevRunResult {
     long   steps;
     double wall_s;         /* s, wall-clock time of the loop */
     bool   interrupted;    /* stopped by *stop_flag */
+    bool   controller_failed; /* stopped by the controller (LEV_STEP_CONTROLLER_FAILED) */
 } LevRunResult;
 
 typedef enum LevPlantKind {

@@ -38,7 +38,8 @@ static size_t pick(const Ctx *c, const char *const *names)
 static const char *type_name(LevInputType t)
 {
     static const char *const names[] = { "constant", "steps", "pulse", "pulse_train", "ramp",
-                                         "sine", "csv", "pid", "state_feedback" };
+                                         "sine", "csv", "pid", "state_feedback", "plugin",
+                                         "external" };
     return (unsigned)t < sizeof names / sizeof names[0] ? names[t] : "?";
 }
 
@@ -110,6 +111,16 @@ int levs_cross_checks(Ctx *c)
         if (!in->file)
             return levs_xfail(c, PICK("input.type", "input.file"), "input.type %s needs input.file", tn);
         break;
+    case LEV_INPUT_PLUGIN:
+    case LEV_INPUT_EXTERNAL:
+        if (in->type == LEV_INPUT_PLUGIN && !in->library)
+            return levs_xfail(c, PICK("input.type", "input.library"),
+                              "input.type %s needs input.library (a shared object)", tn);
+        if (in->type == LEV_INPUT_EXTERNAL && in->n_command < 1)
+            return levs_xfail(c, PICK("input.type", "input.command"),
+                              "input.type %s needs input.command (a list: program and arguments)", tn);
+        /* setpoints as for the built-in controllers */
+        /* fall through */
     case LEV_INPUT_PID:
     case LEV_INPUT_STATE_FEEDBACK: {
         if (in->n_setpoints < 1)

@@ -30,7 +30,9 @@ typedef enum KeyKind {
     K_CHOICE,   /* one of `choices` "a|b|c"; set_choice() stores it */
     K_PATH,     /* malloc'd char * at off; relative to the scene's folder */
     K_PAIRS,    /* LevPair * at off, int count at off2; `choices` shows an element, "[t, V]" */
-    K_NUMLIST   /* double[nmax] at off, int count at off2; nmin..nmax entries in [lo, hi] */
+    K_NUMLIST,  /* double[nmax] at off, int count at off2; nmin..nmax entries in [lo, hi] */
+    K_PARAMS,   /* malloc'd char * at off: a mapping of names to numbers as "a=1.5 b=2" (%.17g) */
+    K_STRLIST   /* malloc'd NULL-terminated char ** at off, int count at off2: a non-empty list of strings */
 } KeyKind;
 
 enum {

@@ -83,7 +83,7 @@ const KeyRow levs_rows[] = {
     HOVER("initial.omega", init.omega, init.omega_hover),
     HOVER("initial.i_a", init.i_a, init.i_a_hover),
 
-    CHOICE("input.type", "constant|steps|pulse|pulse_train|ramp|sine|csv|pid|state_feedback",
+    CHOICE("input.type", "constant|steps|pulse|pulse_train|ramp|sine|csv|pid|state_feedback|plugin|external",
            set_input_type, 0u),
     HOVER("input.volts", input.volts, input.volts_hover),
     PAIRS("input.steps", input.steps, input.n_steps, "[t, V]", F_T_STRICT),
@@ -116,6 +116,10 @@ const KeyRow levs_rows[] = {
       .lo = 0.0, .hi = INFINITY, .nmin = 4, .nmax = 5 },
     NUM("input.r", input.r, GT0),
     NUM("input.observer_speed", input.observer_speed, GT0),
+    { .name = "input.library", .kind = K_PATH, .off = OFF(input.library) },
+    { .name = "input.params", .kind = K_PARAMS, .off = OFF(input.params) },
+    { .name = "input.command", .kind = K_STRLIST, .off = OFF(input.command), .off2 = OFF(input.n_command) },
+    NUM("input.timeout", input.timeout, 0.0, 1e6, F_GT_MIN),  /* s */
 
     NUM("sensor.period", sensor.period, GE0),
     NUM("sensor.noise_std", sensor.noise_std, GE0),
@@ -180,6 +184,12 @@ void levs_keys_print(FILE *f)
         case K_NUMLIST:
             snprintf(what, sizeof what, "list of %d %s %d numbers >= %g", r->nmin,
                      r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
+            break;
+        case K_PARAMS:
+            snprintf(what, sizeof what, "mapping of names to numbers");
+            break;
+        case K_STRLIST:
+            snprintf(what, sizeof what, "list of strings (program and arguments)");
             break;
         }
         fprintf(f, "%-24s %s\n", r->name, what);

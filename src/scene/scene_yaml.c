@@ -222,6 +222,109 @@ static int set_numlist(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t 
     return 0;
 }
 
+/* input.params: {kp: 1.5, ki: 1} -> "kp=1.5 ki=1" (file order, one space,
+ * %.17g so that the plugin reads back the very doubles of the scene). */
+static int set_params(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t *n)
+{
+    char b[80];
+    if (n->type != YAML_MAPPING_NODE && !levs_is_null(n))
+        return levs_vfail(c, n, r->name, "must be a mapping of names to numbers (got %s)",
+                          got(n, b, sizeof b));
+    size_t cap = 64, len = 0;
+    char *out = malloc(cap);
+    if (!out)
+        return levs_vfail(c, n, r->name, "out of memory");
+    out[0] = '\0';
+    if (n->type == YAML_MAPPING_NODE) {
+        for (yaml_node_pair_t *p = n->data.mapping.pairs.start; p < n->data.mapping.pairs.top; p++) {
+            yaml_node_t *k = yaml_document_get_node(d, p->key);
+            yaml_node_t *v = yaml_document_get_node(d, p->value);
+            const char *ks = k && k->type == YAML_SCALAR_NODE ? levs_stext(k) : "";
+            if (!*ks || strpbrk(ks, " \t\n=")) {
+                free(out);
+                return levs_vfail(c, k ? k : n, r->name, "parameter names must be words without "
+                                  "spaces or '=' (got %s)", k ? got(k, b, sizeof b) : "nothing");
+            }
+            for (yaml_node_pair_t *q = n->data.mapping.pairs.start; q < p; q++) {
+                yaml_node_t *k2 = yaml_document_get_node(d, q->key);
+                if (k2 && k2->type == YAML_SCALAR_NODE && !strcmp(levs_stext(k2), ks)) {
+                    free(out);
+                    return levs_vfail(c, k, r->name, "duplicate parameter %s", ks);
+                }
+            }
+            double x;
+            int e = v && v->type == YAML_SCALAR_NODE ? parse_num(v, &x) : 1;
+            if (e != 0) {
+                free(out);
+                return levs_vfail(c, v ? v : n, r->name, "%s: must be a finite number (got %s)", ks,
+                                  v ? got(v, b, sizeof b) : "nothing");
+            }
+            char item[320];
+            int w = snprintf(item, sizeof item, "%s%s=%.17g", len ? " " : "", ks, x);
+            if (w < 0 || (size_t)w >= sizeof item) {
+                free(out);
+                return levs_vfail(c, k, r->name, "parameter name too long");
+            }
+            if (len + (size_t)w + 1 > cap) {
+                cap = 2 * (len + (size_t)w + 1);
+                char *o2 = realloc(out, cap);
+                if (!o2) {
+                    free(out);
+                    return levs_vfail(c, n, r->name, "out of memory");
+                }
+                out = o2;
+            }
+            memcpy(out + len, item, (size_t)w + 1);
+            len += (size_t)w;
+        }
+    }
+    char **dst = (char **)((char *)c->m + r->off);
+    free(*dst);
+    *dst = out;
+    return 0;
+}
+
+/* input.command: [python3, ctrl.py] -> a NULL-terminated argv. */
+static int set_strlist(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t *n)
+{
+    char b[80];
+    if (n->type != YAML_SEQUENCE_NODE)
+        return levs_vfail(c, n, r->name, "must be a list of strings, the program and its arguments "
+                          "(got %s)", got(n, b, sizeof b));
+    int count = (int)(n->data.sequence.items.top - n->data.sequence.items.start);
+    if (count < 1)
+        return levs_vfail(c, n, r->name, "must name a program (got an empty list)");
+    char **argv = calloc((size_t)count + 1, sizeof *argv);
+    if (!argv)
+        return levs_vfail(c, n, r->name, "out of memory");
+    for (int i = 0; i < count; i++) {
+        yaml_node_t *e = yaml_document_get_node(d, n->data.sequence.items.start[i]);
+        if (!e || e->type != YAML_SCALAR_NODE || (i == 0 && !*levs_stext(e))) {
+            for (int j = 0; j < i; j++)
+                free(argv[j]);
+            free(argv);
+            return levs_vfail(c, e ? e : n, r->name, "element %d must be a %s (got %s)", i + 1,
+                              i == 0 ? "program name" : "string", e ? got(e, b, sizeof b) : "nothing");
+        }
+        argv[i] = strdup(levs_stext(e));
+        if (!argv[i]) {
+            for (int j = 0; j < i; j++)
+                free(argv[j]);
+            free(argv);
+            return levs_vfail(c, n, r->name, "out of memory");
+        }
+    }
+    char *base = (char *)c->m;
+    char ***dst = (char ***)(base + r->off);
+    int *nold = (int *)(base + r->off2);
+    for (int j = 0; j < *nold; j++)
+        free((*dst)[j]);
+    free(*dst);
+    *dst = argv;
+    *nold = count;
+    return 0;
+}
+
 /* Index of `s` in "a|b|c", or -1. */
 static int choice_index(const char *choices, const char *s)
 {
@@ -394,6 +497,14 @@ static int set_row(Ctx *c, size_t ri, yaml_document_t *d, yaml_node_t *n)
         break;
     case K_NUMLIST:
         if (set_numlist(c, r, d, n) < 0)
+            return -1;
+        break;
+    case K_PARAMS:
+        if (set_params(c, r, d, n) < 0)
+            return -1;
+        break;
+    case K_STRLIST:
+        if (set_strlist(c, r, d, n) < 0)
             return -1;
         break;
     }

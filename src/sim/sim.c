@@ -113,7 +113,7 @@ static double sat(double v, double lo, double hi, bool *hit)
 }
 
 /* Fix the voltage for the step that starts now (docs/design.md, "Time
- * stepping", first item).  Returns 0, or -1 when the controller fails. */
+ * stepping", first item).  Returns 0, or LEV_STEP_CONTROLLER_FAILED. */
 static int choose_voltage(const LevModel *m, LevState *s, char *err, size_t err_size)
 {
     double t = (double)s->n * m->dt;
@@ -124,7 +124,7 @@ static int choose_voltage(const LevModel *m, LevState *s, char *err, size_t err_
         double y = reported_centre(m, s, c);
         double truth[4] = {s->x[0], s->x[1], y, dBodyGetLinearVel(s->body)[1]};
         if (s->ctrl.command(s->ctrl.ctx, m, t, truth, s->v, &s->v_cmd, err, err_size) != 0)
-            return -1;
+            return LEV_STEP_CONTROLLER_FAILED;
     } else {
         /* Evaluate breakpoints a hair after t so that n*dt rounding never delays a
          * step that is due at this very time (signals are right-continuous). */
