@@ -24,7 +24,9 @@ DEFS    = -D_DEFAULT_SOURCE -DLEV_SHADER_DIR='"$(abspath shaders)"' \
           -DLEV_DATA_DIR='"$(abspath data)"'
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
-CFLAGS_ALL = $(WARN) $(OPT) $(SAN) -ffp-contract=off -fno-fast-math -Iinclude -Isrc \
+# TEMPORARY (branch ctrl, until the shared-library work lands): -fPIC and the
+# $(BUILD)/liblevitator.so rule below, for the Python bindings' tests.
+CFLAGS_ALL = $(WARN) $(OPT) $(SAN) -fPIC -ffp-contract=off -fno-fast-math -Iinclude -Isrc \
              $(DEFS) $(PKG_CFLAGS) $(CFLAGS)
 LDLIBS_ALL = $(PKG_LIBS) -lpthread -lm $(LDLIBS)
 
@@ -40,7 +42,7 @@ TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 HDRS     = $(wildcard include/levitator/*.h src/*/*.h src/*/*/*.h tests/*.h tests/fuzz/*.h)
 DEPS_STAMP = $(BUILD)/.deps-ok
 
-all: $(BUILD)/levitator
+all: $(BUILD)/levitator $(BUILD)/liblevitator.so
 
 # ---- dependencies -----------------------------------------------------------
 deps: $(DEPS_STAMP)
@@ -65,6 +67,10 @@ $(GEN_OBJ): $(BUILD)/gen/shaders.c src/render/render_shaders.h
 $(BUILD)/liblevitator.a: $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $(LIB_OBJ)
+
+# TEMPORARY (branch ctrl): a plain shared library from the PIC objects.
+$(BUILD)/liblevitator.so: $(LIB_OBJ)
+	$(CC) $(OPT) $(SAN) -shared -o $@ $(LIB_OBJ) $(LDLIBS_ALL)
 
 $(BUILD)/levitator: $(BUILD)/obj/cli/main.o $(BUILD)/liblevitator.a
 	$(CC) $(OPT) $(SAN) -o $@ $(BUILD)/obj/cli/main.o $(BUILD)/liblevitator.a $(LDLIBS_ALL)
@@ -93,7 +99,7 @@ demo: $(BUILD)/levitator
 	    --snapshot 1.5=renders/default.png
 	@echo "demo: wrote renders/default.csv, default-events.csv, default.mp4, default.png"
 
-test: $(BUILD)/levitator $(TEST_BIN) $(EXAMPLES)
+test: $(BUILD)/levitator $(BUILD)/liblevitator.so $(TEST_BIN) $(EXAMPLES)
 	@sh tests/run.sh $(BUILD)
 
 # Figures of the paper, regenerated from the equations (issue 4).

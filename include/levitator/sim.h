@@ -65,6 +65,12 @@ void lev_state_destroy(LevState *s);
 #define LEV_STEP_CONTROLLER_FAILED (-2)
 int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size);
 
+/* Ask the controller again for the voltage of the step that starts now
+ * (normally chosen when the last step ended): for a caller whose controller
+ * has changed its mind since, e.g. a binding that holds the voltage it was
+ * given (levitator/session.h).  0, or LEV_STEP_CONTROLLER_FAILED with err. */
+int lev_sim_recommand(const LevModel *m, LevState *s, char *err, size_t err_size);
+
 /* Describe the current state (after the last step, or t = 0). */
 void lev_sample(const LevModel *m, const LevState *s, LevSample *out);
 

@@ -465,6 +465,11 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
     return choose_voltage(m, s, err, err_size);
 }
 
+int lev_sim_recommand(const LevModel *m, LevState *s, char *err, size_t err_size)
+{
+    return choose_voltage(m, s, err, err_size);
+}
+
 void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
 {
     const dReal *V = dBodyGetLinearVel(s->body);

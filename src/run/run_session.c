@@ -1,0 +1,131 @@
+/* A simulation stepped by its caller (levitator/session.h): the model of a
+ * scene, a state, and a controller whose command is the caller's held
+ * voltage. */
+#include "levitator/session.h"
+
+#include "levitator/scene.h"
+#include "levitator/sim.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct LevSession {
+    LevModel m;
+    LevState *st;
+    double hold;        /* V, the caller's voltage for the step that starts now */
+    double v_applied;   /* V, what the simulator applied over the last step (0 at t = 0) */
+    long steps;         /* lev_run_steps(m) */
+};
+
+static int hold_command(void *ctx, const LevModel *m, double t, const double truth[4],
+                        double v_prev, double *v_cmd, char *err, size_t err_size)
+{
+    (void)m;
+    (void)t;
+    (void)truth;
+    (void)v_prev;
+    (void)err;
+    (void)err_size;
+    *v_cmd = *(const double *)ctx;
+    return 0;
+}
+
+static void observe(const LevSession *s, LevObs *o)
+{
+    LevSample smp;
+    lev_sample(&s->m, s->st, &smp);
+    *o = (LevObs){smp.t, smp.y, smp.vy, smp.omega, smp.i_a, s->v_applied, smp.contacts};
+}
+
+static int fresh_state(LevSession *s, char *err, size_t err_size)
+{
+    lev_state_destroy(s->st);
+    s->hold = 0.0;
+    s->v_applied = 0.0;
+    /* ctx points into the session; no destroy: the session owns it */
+    const LevSimController c = {&s->hold, hold_command, NULL, NULL};
+    s->st = lev_sim_create(&s->m, &c, err, err_size);
+    return s->st ? 0 : -1;
+}
+
+LevSession *lev_session_open(const char *scene, const char *const *sets, int n_sets, char *err,
+                             size_t err_size)
+{
+    if (err && err_size)
+        err[0] = '\0';
+    LevSession *s = calloc(1, sizeof *s);
+    if (!s) {
+        snprintf(err, err_size, "levitator: out of memory");
+        return NULL;
+    }
+    if (levs_scene_load(scene, sets, n_sets, &s->m, err, err_size) != 0) {
+        free(s);
+        return NULL;
+    }
+    s->steps = lev_run_steps(&s->m);
+    if (fresh_state(s, err, err_size) != 0) {
+        lev_model_free(&s->m);
+        free(s);
+        return NULL;
+    }
+    return s;
+}
+
+int lev_session_reset(LevSession *s, LevObs *out, char *err, size_t err_size)
+{
+    if (fresh_state(s, err, err_size) != 0)
+        return -1;
+    if (out)
+        observe(s, out);
+    return 0;
+}
+
+int lev_session_step(LevSession *s, double volts, LevObs *out, char *err, size_t err_size)
+{
+    if (!s->st) {
+        snprintf(err, err_size, "%s: the simulation failed; reset it first", s->m.source);
+        return -1;
+    }
+    long n = lev_step_count(s->st);
+    if (n >= s->steps) {
+        snprintf(err, err_size, "%s: step after the end of the run (t = %.6g s, duration %g s)",
+                 s->m.source, lev_time(s->st), s->m.duration);
+        return -1;
+    }
+    /* the voltage of the step that starts now was chosen when the last one
+     * ended, with the old hold: choose again with this one */
+    s->hold = volts;
+    int rc = lev_sim_recommand(&s->m, s->st, err, err_size);
+    if (rc == 0) {
+        LevSample smp;
+        lev_sample(&s->m, s->st, &smp);   /* smp.v: the voltage this step will apply */
+        s->v_applied = smp.v;
+        rc = lev_step(&s->m, s->st, err, err_size);
+    }
+    if (rc != 0) {
+        lev_state_destroy(s->st);
+        s->st = NULL;
+        return -1;
+    }
+    if (out)
+        observe(s, out);
+    return 0;
+}
+
+double lev_session_dt(const LevSession *s) { return s->m.dt; }
+double lev_session_duration(const LevSession *s) { return s->m.duration; }
+
+long lev_session_steps_left(const LevSession *s)
+{
+    return s->st ? s->steps - lev_step_count(s->st) : 0;
+}
+
+void lev_session_close(LevSession *s)
+{
+    if (!s)
+        return;
+    lev_state_destroy(s->st);
+    lev_model_free(&s->m);
+    free(s);
+}
