@@ -11,12 +11,13 @@ SAN     ?=
 PKGS     = ode osmesa egl libavcodec libavformat libswscale libavutil libpng gsl yaml-0.1 plplot freetype2
 TESTPKGS = cmocka
 
-# Debian packages behind PKGS (and the tests, fonts and tools the project uses).
+# Debian packages behind PKGS (and the tests, fonts and tools the project uses;
+# python3-numpy only for examples/python/identify_motor.py).
 APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri \
            libegl-dev libegl-mesa0 \
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
-           fonts-dejavu-core libcmocka-dev time python3
+           fonts-dejavu-core libcmocka-dev time python3 python3-numpy
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \
           -Wvla -Werror
@@ -219,6 +220,11 @@ $(INST_BUILD)/levitator.pc: tools/levitator.pc.in include/levitator/version.h
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(LEV_VERSION_STR)|' -e 's|@PKGS@|$(PKGS)|' $< >$@.tmp
 	mv $@.tmp $@
 
+# The Python package (python/levitator) where Debian's /usr/bin/python3 looks:
+# PREFIX/lib/python3.X/dist-packages (on sys.path for /usr/local and /usr).
+PYVER ?= $(shell /usr/bin/python3 -c 'import sys; print("%d.%d" % sys.version_info[:2])' 2>/dev/null || echo 3)
+PYDIR ?= $(PREFIX)/lib/python$(PYVER)/dist-packages
+
 install-build:
 	$(MAKE) BUILD=$(INST_BUILD) DEFS='-D_DEFAULT_SOURCE -DLEV_SHADER_DIR="\"$(INST_DATADIR)/shaders\"" -DLEV_DATA_DIR="\"$(INST_DATADIR)/data\""' \
 	    $(INST_BUILD)/levitator $(INST_BUILD)/liblevitator.a
@@ -235,11 +241,13 @@ install: install-build $(INST_BUILD)/levitator.pc
 	install -m 644 scenes/*.yaml $(DESTDIR)$(INST_DATADIR)/scenes/
 	cp -R data/. $(DESTDIR)$(INST_DATADIR)/data/
 	if [ -d shaders ]; then cp -R shaders/. $(DESTDIR)$(INST_DATADIR)/shaders/; fi
+	install -d $(DESTDIR)$(PYDIR)/levitator
+	install -m 644 python/levitator/*.py $(DESTDIR)$(PYDIR)/levitator/
 
 uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/levitator $(DESTDIR)$(PREFIX)/lib/liblevitator.a \
 	    $(DESTDIR)$(PREFIX)/lib/pkgconfig/levitator.pc $(DESTDIR)$(PREFIX)/share/man/man1/levitator.1
-	rm -rf $(DESTDIR)$(PREFIX)/include/levitator $(DESTDIR)$(INST_DATADIR)
+	rm -rf $(DESTDIR)$(PREFIX)/include/levitator $(DESTDIR)$(INST_DATADIR) $(DESTDIR)$(PYDIR)/levitator
 
 .PHONY: install install-build uninstall
 

@@ -15,8 +15,8 @@ the same scene with input.type csv (interp: hold) of the same voltages
 gives the same numbers bit for bit.
 
 The library is found as LEVITATOR_LIB (a path), else build/liblevitator.so
-of the source tree this package sits in, else the installed one (the
-dynamic loader's search: liblevitator.so.1, liblevitator.so).
+of the source tree this package sits in, else the installed one (PREFIX/lib
+beside PREFIX/lib/python3.X/dist-packages, then the dynamic loader's search).
 """
 import ctypes
 import os
@@ -71,6 +71,11 @@ def library_path():
     tree = os.path.join(here, "..", "..", "build", "liblevitator.so")
     if os.path.exists(tree):
         return os.path.normpath(tree)
+    # installed: PREFIX/lib/python3.X/dist-packages/levitator -> PREFIX/lib
+    libdir = os.path.normpath(os.path.join(here, "..", "..", ".."))
+    for name in ("liblevitator.so", "liblevitator.so.1"):
+        if os.path.exists(os.path.join(libdir, name)):
+            return os.path.join(libdir, name)
     for name in ("liblevitator.so.1", "liblevitator.so"):
         try:
             ctypes.CDLL(name)

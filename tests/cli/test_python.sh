@@ -12,3 +12,12 @@ if [ "$rc" -ne 0 ]; then fail python_suite "exit $rc" "$(tail -n 30 "$TMP/log")"
 # the package imports without LEVITATOR_LIB: build/liblevitator.so found beside it
 if PYTHONPATH=python /usr/bin/python3 -c 'import levitator, sys; sys.exit(0 if levitator.library_path().endswith("build/liblevitator.so") else 1)' 2>"$TMP/err"; then
     pass python_finds_tree_library; else fail python_finds_tree_library "$(cat "$TMP/err")"; fi
+# the examples: a Python PID holds 0.4 m within 5 mm; the motor identified
+# from a step within 1 % of K = k / (R b + k^2) and tau (needs numpy)
+expect_exit python_example_pid 0 timeout 120 /usr/bin/python3 examples/python/pid.py 0.4
+if /usr/bin/python3 -c 'import numpy' 2>/dev/null; then
+    expect_exit python_example_identify_motor 0 timeout 120 /usr/bin/python3 examples/python/identify_motor.py
+    expect_grep python_example_identify_prints 'DC gain K = 152.1' "$TMP/out"
+else
+    echo "skip: python_example_identify_motor (no numpy)"
+fi
