@@ -140,6 +140,7 @@ $(BUILD)/bench_%: bench/bench_%.c $(BUILD)/liblevitator.a $(HDRS)
 	$(CC) $(CFLAGS_ALL) -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL)
 
 BENCH_BIN = $(patsubst bench/%.c,$(BUILD)/%,$(wildcard bench/bench_*.c))
+bench: $(EXAMPLES) $(BUILD)/liblevitator.so
 bench: $(BUILD)/levitator $(BENCH_BIN)
 	@sh bench/run.sh $(BUILD)
 

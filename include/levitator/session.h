@@ -45,6 +45,12 @@ int lev_session_reset(LevSession *s, LevObs *out, char *err, size_t err_size);
  * err on a blow-up (the session must be reset) or when the run's duration
  * has been reached ("step after the end of the run"). */
 int lev_session_step(LevSession *s, double volts, LevObs *out, char *err, size_t err_size);
+/* The fast path for bindings (one call, two arguments): lev_session_step
+ * into the session's own observation (lev_session_obs, valid as long as the
+ * session), the message of a failure in lev_session_error. */
+int lev_session_step_fast(LevSession *s, double volts);
+const LevObs *lev_session_obs(const LevSession *s);
+const char *lev_session_error(const LevSession *s);
 double lev_session_dt(const LevSession *s);         /* s */
 double lev_session_duration(const LevSession *s);   /* s */
 long lev_session_steps_left(const LevSession *s);

@@ -20,6 +20,7 @@ beside PREFIX/lib/python3.X/dist-packages, then the dynamic loader's search).
 """
 import ctypes
 import os
+import struct
 
 __all__ = ["Simulation", "Observation", "Error", "SceneError", "SimulationError",
            "EndOfRun", "library_path"]
@@ -107,6 +108,12 @@ def _load():
     lib.lev_session_duration.argtypes = [P]
     lib.lev_session_steps_left.restype = ctypes.c_long
     lib.lev_session_steps_left.argtypes = [P]
+    lib.lev_session_step_fast.restype = ctypes.c_int
+    lib.lev_session_step_fast.argtypes = [P, D]
+    lib.lev_session_obs.restype = ctypes.POINTER(_Obs)
+    lib.lev_session_obs.argtypes = [P]
+    lib.lev_session_error.restype = C
+    lib.lev_session_error.argtypes = [P]
     lib.lev_session_close.restype = None
     lib.lev_session_close.argtypes = [P]
     _lib = lib
@@ -146,7 +153,13 @@ class Simulation:
         self._handle = ctypes.c_void_p(h)
         self._obs = _Obs()
         self._obs_ref = ctypes.byref(self._obs)
-        self._step = lib.lev_session_step
+        # the fast path: two arguments in, the session's own observation read
+        # as 6 doubles + 1 unsigned by one struct.unpack_from on its memory
+        self._step = lib.lev_session_step_fast
+        p = lib.lev_session_obs(self._handle)
+        self._obs_mem = (ctypes.c_char * ctypes.sizeof(_Obs)).from_address(
+            ctypes.addressof(p.contents))
+        self._unpack = struct.Struct("=6dI").unpack_from
         self.dt = lib.lev_session_dt(self._handle)
         self.duration = lib.lev_session_duration(self._handle)
 
@@ -163,13 +176,12 @@ class Simulation:
 
     def step(self, volts):
         """Hold `volts` (V) for one dt; returns the new observation."""
-        if self._step(self._handle, volts, self._obs_ref, self._err, 2048) != 0:
-            msg = self._err.value.decode(errors="replace")
+        if self._step(self._handle, volts):
+            msg = self._lib.lev_session_error(self._handle).decode(errors="replace")
             if "after the end of the run" in msg:
                 raise EndOfRun(msg)
             raise SimulationError(msg)
-        o = self._obs
-        return Observation(o.t, o.y, o.vy, o.omega, o.i_a, o.v, o.contacts)
+        return Observation(*self._unpack(self._obs_mem))
 
     @property
     def steps_left(self):

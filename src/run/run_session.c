@@ -16,6 +16,8 @@ struct LevSession {
     double hold;        /* V, the caller's voltage for the step that starts now */
     double v_applied;   /* V, what the simulator applied over the last step (0 at t = 0) */
     long steps;         /* lev_run_steps(m) */
+    LevObs obs;         /* the last observation (lev_session_step_fast) */
+    char err[1024];     /* its failure */
 };
 
 static int hold_command(void *ctx, const LevModel *m, double t, const double truth[4],
@@ -69,6 +71,7 @@ LevSession *lev_session_open(const char *scene, const char *const *sets, int n_s
         free(s);
         return NULL;
     }
+    observe(s, &s->obs);
     return s;
 }
 
@@ -76,8 +79,9 @@ int lev_session_reset(LevSession *s, LevObs *out, char *err, size_t err_size)
 {
     if (fresh_state(s, err, err_size) != 0)
         return -1;
+    observe(s, &s->obs);
     if (out)
-        observe(s, out);
+        *out = s->obs;
     return 0;
 }
 
@@ -112,6 +116,14 @@ int lev_session_step(LevSession *s, double volts, LevObs *out, char *err, size_t
         observe(s, out);
     return 0;
 }
+
+int lev_session_step_fast(LevSession *s, double volts)
+{
+    return lev_session_step(s, volts, &s->obs, s->err, sizeof s->err);
+}
+
+const LevObs *lev_session_obs(const LevSession *s) { return &s->obs; }
+const char *lev_session_error(const LevSession *s) { return s->err; }
 
 double lev_session_dt(const LevSession *s) { return s->m.dt; }
 double lev_session_duration(const LevSession *s) { return s->m.duration; }
