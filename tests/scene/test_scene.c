@@ -269,16 +269,18 @@ static void test_choices_and_bool_aliases(void **st)
         lev_model_free(&m);
     }
     static const char *const types[] = { "constant", "steps", "pulse", "pulse_train", "ramp",
-                                         "sine", "csv", "pid", "state_feedback" };
+                                         "sine", "csv", "pid", "state_feedback", "plugin",
+                                         "external" };
     static const LevInputType tv[] = { LEV_INPUT_CONSTANT, LEV_INPUT_STEPS, LEV_INPUT_PULSE,
                                        LEV_INPUT_PULSE_TRAIN, LEV_INPUT_RAMP, LEV_INPUT_SINE,
-                                       LEV_INPUT_CSV, LEV_INPUT_PID, LEV_INPUT_STATE_FEEDBACK };
-    for (size_t i = 0; i < 9; i++) {
+                                       LEV_INPUT_CSV, LEV_INPUT_PID, LEV_INPUT_STATE_FEEDBACK,
+                                       LEV_INPUT_PLUGIN, LEV_INPUT_EXTERNAL };
+    for (size_t i = 0; i < 11; i++) {
         char text[512];
         /* enough of each type's requirements to pass the cross-checks */
         snprintf(text, sizeof text,
                  "input:\n  type: %s\n  steps: [[0, 1]]\n  width: 0.1\n  train: [[0.1, 2]]\n"
-                 "  setpoints: [[0, 0.5]]\n", types[i]);
+                 "  setpoints: [[0, 0.5]]\n  library: x.so\n  command: [x]\n", types[i]);
         LevModel m;
         if (tv[i] == LEV_INPUT_CSV)
             continue;   /* needs a file: test_csv_* */
