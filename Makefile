@@ -8,7 +8,11 @@ PREFIX  ?= /usr/local
 BUILD   ?= build
 OPT     ?= -O2 -g
 SAN     ?=
-PKGS     = ode osmesa egl libavcodec libavformat libswscale libavutil libpng gsl yaml-0.1 plplot freetype2
+# The core (simulation, scenes, control, analysis, CSV, PNG) needs only these:
+CORE_PKGS   = ode gsl yaml-0.1 libpng
+# The render layer (levitator-render.so, loaded on first use) adds these:
+RENDER_PKGS = osmesa egl libavcodec libavformat libswscale libavutil plplot freetype2
+PKGS        = $(CORE_PKGS) $(RENDER_PKGS)
 TESTPKGS = cmocka
 
 # Debian packages behind PKGS (and the tests, fonts and tools the project uses).
@@ -24,23 +28,52 @@ DEFS    = -D_DEFAULT_SOURCE -DLEV_SHADER_DIR='"$(abspath shaders)"' \
           -DLEV_DATA_DIR='"$(abspath data)"'
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
-CFLAGS_ALL = $(WARN) $(OPT) $(SAN) -ffp-contract=off -fno-fast-math -Iinclude -Isrc \
+CORE_LIBS  = $(shell pkg-config --libs $(CORE_PKGS) 2>/dev/null) -ldl -lpthread -lm $(LDLIBS)
+# Every object is position independent: one object set makes the program, the
+# static archive (usable from a shared object), liblevitator.so and the module.
+PIC        = -fPIC -fno-semantic-interposition
+CFLAGS_ALL = $(WARN) $(OPT) $(SAN) $(PIC) -ffp-contract=off -fno-fast-math -Iinclude -Isrc \
              $(DEFS) $(PKG_CFLAGS) $(CFLAGS)
-LDLIBS_ALL = $(PKG_LIBS) -lpthread -lm $(LDLIBS)
+LDLIBS_ALL = $(PKG_LIBS) -ldl -lpthread -lm $(LDLIBS)
+# Where the program looks for levitator-render.so after its own folder
+# (docs/design.md, Layers and interfaces); install-build sets PREFIX/lib/levitator.
+MODULE_DIR ?= $(abspath $(BUILD))
 
 # Sources live in one folder per layer (src/LAYER/LAYER_*.c, src/render/gl/); the
-# program's entry point is src/cli/main.c.
-SRC_ALL  = $(wildcard src/*/*.c src/*/*/*.c)
-LIB_SRC  = $(filter-out src/cli/main.c,$(SRC_ALL))
+# program's entry point is src/cli/main.c. Three parts (docs/design.md, Layers
+# and interfaces):
+#   RENDER: src/render (but the pure-data frame fill render_draw.c), src/render/gl,
+#           src/plot and the embedded shaders: built into levitator-render.so;
+#   LOADER: src/run/run_render_load.c, the forwarders that dlopen that module on
+#           first use: in the program and liblevitator.so, not in the archive;
+#   CORE:   the rest.
+# liblevitator.a = CORE + RENDER (no module needed); liblevitator.so = CORE +
+# LOADER; the program = main + CORE + LOADER, linked with CORE_PKGS only.
+SRC_ALL    = $(wildcard src/*/*.c src/*/*/*.c)
+MODULE_SRC = src/render/render_module.c
+LOADER_SRC = src/run/run_render_load.c
+RENDER_SRC = $(filter-out src/render/render_draw.c $(MODULE_SRC),$(filter src/render/% src/plot/%,$(SRC_ALL)))
+CORE_SRC   = $(filter-out src/cli/main.c $(MODULE_SRC) $(LOADER_SRC) $(RENDER_SRC),$(SRC_ALL))
+LIB_SRC    = $(CORE_SRC) $(RENDER_SRC)
 SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
 GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
-LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
+CORE_OBJ   = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o)
+RENDER_OBJ = $(RENDER_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
+LOADER_OBJ = $(LOADER_SRC:src/%.c=$(BUILD)/obj/%.o)
+MODULE_OBJ = $(MODULE_SRC:src/%.c=$(BUILD)/obj/%.o)
+LIB_OBJ    = $(CORE_OBJ) $(RENDER_OBJ)
+MODULE     = $(BUILD)/levitator-render.so
+# liblevitator.so.MAJOR -> .so.MAJOR.MINOR.PATCH, from include/levitator/version.h
+LEV_VERSION_STR = $(shell sed -n 's/^\#define LEV_VERSION "\(.*\)"/\1/p' include/levitator/version.h)
+SO_MAJOR   = $(firstword $(subst ., ,$(LEV_VERSION_STR)))
+SO_REAL    = liblevitator.so.$(LEV_VERSION_STR)
+SO_NAME    = liblevitator.so.$(SO_MAJOR)
 TEST_SRC = $(wildcard tests/*/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 HDRS     = $(wildcard include/levitator/*.h src/*/*.h src/*/*/*.h tests/*.h tests/fuzz/*.h)
 DEPS_STAMP = $(BUILD)/.deps-ok
 
-all: $(BUILD)/levitator
+all: $(BUILD)/levitator $(MODULE) $(BUILD)/liblevitator.a $(BUILD)/liblevitator.so
 
 # ---- dependencies -----------------------------------------------------------
 deps: $(DEPS_STAMP)
@@ -49,7 +82,17 @@ $(DEPS_STAMP):
 	@mkdir -p $(BUILD) && touch $@
 
 # ---- build ------------------------------------------------------------------
-$(BUILD)/obj/%.o: src/%.c $(HDRS) | $(DEPS_STAMP)
+# Objects depend on the flags they are compiled with: a change of OPT, SAN,
+# DEFS, CFLAGS or MODULE_DIR (make install PREFIX=B after PREFIX=A) rewrites
+# BUILD/.config and so rebuilds them.
+CONFIG_STAMP = $(BUILD)/.config
+CONFIG_NOW   = $(CC) $(WARN) $(OPT) $(SAN) $(PIC) $(DEFS) $(CFLAGS) $(LDLIBS) $(MODULE_DIR)
+ifneq ($(CONFIG_NOW),$(file <$(CONFIG_STAMP)))
+$(shell mkdir -p $(BUILD))
+$(file >$(CONFIG_STAMP),$(CONFIG_NOW))
+endif
+
+$(BUILD)/obj/%.o: src/%.c $(HDRS) $(CONFIG_STAMP) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
@@ -58,7 +101,7 @@ $(BUILD)/gen/shaders.c: $(SHADERS) shaders/embed.sh
 	@mkdir -p $(dir $@)
 	sh shaders/embed.sh $@ $(SHADERS)
 
-$(GEN_OBJ): $(BUILD)/gen/shaders.c src/render/render_shaders.h
+$(GEN_OBJ): $(BUILD)/gen/shaders.c src/render/render_shaders.h $(CONFIG_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
@@ -66,8 +109,30 @@ $(BUILD)/liblevitator.a: $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $(LIB_OBJ)
 
-$(BUILD)/levitator: $(BUILD)/obj/cli/main.o $(BUILD)/liblevitator.a
-	$(CC) $(OPT) $(SAN) -o $@ $(BUILD)/obj/cli/main.o $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+# The module: the render objects and, from the archive, private copies of the
+# core code they call (outputs, PNG, render checks, transfer functions); the
+# version script exports levr_module only. -z defs: nothing left to resolve
+# from whoever loads it (the program, or liblevitator.so opened by ctypes).
+$(MODULE): $(RENDER_OBJ) $(MODULE_OBJ) $(BUILD)/liblevitator.a src/render/render_module.map
+	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,levitator-render.so -Wl,-z,defs \
+	    -Wl,--version-script=src/render/render_module.map -o $@.tmp \
+	    $(MODULE_OBJ) $(RENDER_OBJ) $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+	mv $@.tmp $@
+
+$(BUILD)/$(SO_REAL): $(CORE_OBJ) $(LOADER_OBJ)
+	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,$(SO_NAME) -Wl,-z,defs -o $@ \
+	    $(CORE_OBJ) $(LOADER_OBJ) $(CORE_LIBS)
+$(BUILD)/$(SO_NAME): $(BUILD)/$(SO_REAL)
+	ln -sf $(SO_REAL) $@
+$(BUILD)/liblevitator.so: $(BUILD)/$(SO_NAME)
+	ln -sf $(SO_NAME) $@
+
+# The program links the core only; the module is built beside it (it is found
+# next to the program first).
+$(BUILD)/levitator: $(BUILD)/obj/cli/main.o $(CORE_OBJ) $(LOADER_OBJ) | $(MODULE)
+	$(CC) $(OPT) $(SAN) -o $@ $(BUILD)/obj/cli/main.o $(CORE_OBJ) $(LOADER_OBJ) $(CORE_LIBS)
+
+$(LOADER_OBJ): CFLAGS_ALL += -DLEV_MODULE_DIR='"$(MODULE_DIR)"'
 
 $(BUILD)/tests/%: tests/%.c $(BUILD)/liblevitator.a $(HDRS)
 	@mkdir -p $(dir $@)
@@ -121,8 +186,16 @@ $(BUILD)/bench_%: bench/bench_%.c $(BUILD)/liblevitator.a $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL)
 
+# The start-up floor: ODE, GSL and libyaml only (bench/bench_startup.c runs it).
+$(BUILD)/bench_startup_min: bench/bench_startup_min.c
+	@mkdir -p $(dir $@)
+	$(CC) $(WARN) $(OPT) -o $@ $< $(shell pkg-config --cflags --libs ode gsl yaml-0.1 2>/dev/null)
+$(BUILD)/bench_startup: bench/bench_startup.c
+	@mkdir -p $(dir $@)
+	$(CC) $(WARN) $(OPT) -D_DEFAULT_SOURCE -o $@ $<
+
 BENCH_BIN = $(patsubst bench/%.c,$(BUILD)/%,$(wildcard bench/bench_*.c))
-bench: $(BUILD)/levitator $(BENCH_BIN)
+bench: $(BUILD)/levitator $(MODULE) $(BENCH_BIN)
 	@sh bench/run.sh $(BUILD)
 
 # Regenerate the golden images of tests/render/test_render_golden.c and the scene
@@ -189,30 +262,45 @@ fuzz: $(FUZZ_BUILD)/fuzz_scene
 .PHONY: fuzz
 
 # ---- packaging --------------------------------------------------------------
-# make install [PREFIX=/usr/local] [DESTDIR=]: the program, the static library,
-# the public headers, scenes, data, shaders, the man page and levitator.pc.
-# The installed program is built apart (BUILD/install-obj) with the installed
-# shader and data folders compiled in, so it runs from any folder.
+# make install [PREFIX=/usr/local] [DESTDIR=]: the program, the rendering module
+# (PREFIX/lib/levitator/levitator-render.so), the shared library (soname
+# liblevitator.so.MAJOR) and the static archive, the public headers, scenes,
+# data, shaders, the man page and levitator.pc. The installed program is built
+# apart (BUILD/install-tree) with the installed shader, data and module folders
+# compiled in, so it runs from any folder; the objects there are rebuilt when
+# PREFIX changes (BUILD/.config), and levitator.pc is written by each install,
+# for its PREFIX.
 INST_BUILD   = $(BUILD)/install-tree
 INST_DATADIR = $(PREFIX)/share/levitator
-LEV_VERSION_STR = $(shell sed -n 's/^\#define LEV_VERSION "\(.*\)"/\1/p' include/levitator/version.h)
-
-$(INST_BUILD)/levitator.pc: tools/levitator.pc.in include/levitator/version.h
-	@mkdir -p $(dir $@)
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(LEV_VERSION_STR)|' -e 's|@PKGS@|$(PKGS)|' $< >$@.tmp
-	mv $@.tmp $@
+INST_LIBDIR  = $(PREFIX)/lib
+INST_MODDIR  = $(INST_LIBDIR)/levitator
+# The static archive's link line is the one the program and the module are
+# linked with (pkg-config --libs of every dependency, as found on this
+# machine): it goes to Libs.private, after -Wl,-Bdynamic so that a link which
+# asks for the archive (-Wl,-Bstatic before the pkg-config output) still takes
+# the dependencies' shared libraries.
+PC_LIBS_PRIVATE = -Wl,-Bdynamic $(PKG_LIBS) -ldl -lpthread -lm
 
 install-build:
-	$(MAKE) BUILD=$(INST_BUILD) DEFS='-D_DEFAULT_SOURCE -DLEV_SHADER_DIR="\"$(INST_DATADIR)/shaders\"" -DLEV_DATA_DIR="\"$(INST_DATADIR)/data\""' \
-	    $(INST_BUILD)/levitator $(INST_BUILD)/liblevitator.a
+	$(MAKE) BUILD=$(INST_BUILD) MODULE_DIR='$(INST_MODDIR)' \
+	    DEFS='-D_DEFAULT_SOURCE -DLEV_SHADER_DIR="\"$(INST_DATADIR)/shaders\"" -DLEV_DATA_DIR="\"$(INST_DATADIR)/data\""' \
+	    $(INST_BUILD)/levitator $(INST_BUILD)/levitator-render.so $(INST_BUILD)/liblevitator.a \
+	    $(INST_BUILD)/$(SO_REAL)
 
-install: install-build $(INST_BUILD)/levitator.pc
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
+install: install-build
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(INST_LIBDIR)/pkgconfig $(DESTDIR)$(INST_MODDIR) \
 	    $(DESTDIR)$(PREFIX)/include/levitator $(DESTDIR)$(PREFIX)/share/man/man1 \
 	    $(DESTDIR)$(INST_DATADIR)/scenes $(DESTDIR)$(INST_DATADIR)/data $(DESTDIR)$(INST_DATADIR)/shaders
 	install -m 755 $(INST_BUILD)/levitator $(DESTDIR)$(PREFIX)/bin/levitator
-	install -m 644 $(INST_BUILD)/liblevitator.a $(DESTDIR)$(PREFIX)/lib/liblevitator.a
-	install -m 644 $(INST_BUILD)/levitator.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/levitator.pc
+	install -m 755 $(INST_BUILD)/levitator-render.so $(DESTDIR)$(INST_MODDIR)/levitator-render.so
+	install -m 755 $(INST_BUILD)/$(SO_REAL) $(DESTDIR)$(INST_LIBDIR)/$(SO_REAL)
+	ln -sf $(SO_REAL) $(DESTDIR)$(INST_LIBDIR)/$(SO_NAME)
+	ln -sf $(SO_NAME) $(DESTDIR)$(INST_LIBDIR)/liblevitator.so
+	install -m 644 $(INST_BUILD)/liblevitator.a $(DESTDIR)$(INST_LIBDIR)/liblevitator.a
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(LEV_VERSION_STR)|' \
+	    -e 's|@LIBS_PRIVATE@|$(PC_LIBS_PRIVATE)|' tools/levitator.pc.in \
+	    >$(DESTDIR)$(INST_LIBDIR)/pkgconfig/levitator.pc.tmp
+	mv $(DESTDIR)$(INST_LIBDIR)/pkgconfig/levitator.pc.tmp $(DESTDIR)$(INST_LIBDIR)/pkgconfig/levitator.pc
 	install -m 644 include/levitator/*.h $(DESTDIR)$(PREFIX)/include/levitator/
 	install -m 644 docs/levitator.1 $(DESTDIR)$(PREFIX)/share/man/man1/levitator.1
 	install -m 644 scenes/*.yaml $(DESTDIR)$(INST_DATADIR)/scenes/
@@ -220,8 +308,11 @@ install: install-build $(INST_BUILD)/levitator.pc
 	if [ -d shaders ]; then cp -R shaders/. $(DESTDIR)$(INST_DATADIR)/shaders/; fi
 
 uninstall:
-	rm -f $(DESTDIR)$(PREFIX)/bin/levitator $(DESTDIR)$(PREFIX)/lib/liblevitator.a \
-	    $(DESTDIR)$(PREFIX)/lib/pkgconfig/levitator.pc $(DESTDIR)$(PREFIX)/share/man/man1/levitator.1
+	rm -f $(DESTDIR)$(PREFIX)/bin/levitator $(DESTDIR)$(INST_LIBDIR)/liblevitator.a \
+	    $(DESTDIR)$(INST_LIBDIR)/$(SO_REAL) $(DESTDIR)$(INST_LIBDIR)/$(SO_NAME) \
+	    $(DESTDIR)$(INST_LIBDIR)/liblevitator.so $(DESTDIR)$(INST_MODDIR)/levitator-render.so \
+	    $(DESTDIR)$(INST_LIBDIR)/pkgconfig/levitator.pc $(DESTDIR)$(PREFIX)/share/man/man1/levitator.1
+	-rmdir $(DESTDIR)$(INST_MODDIR) 2>/dev/null
 	rm -rf $(DESTDIR)$(PREFIX)/include/levitator $(DESTDIR)$(INST_DATADIR)
 
 .PHONY: install install-build uninstall

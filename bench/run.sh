@@ -12,3 +12,4 @@ printf '|%s|%s|%s|\n' "------------------------------------------------" "------
 "$build/bench_analysis" scenes/paper_pulse.yaml 21
 "$build/bench_render" "$build/levitator"
 "$build/bench_rss" "$build/levitator"
+"$build/bench_startup" "$build/levitator" "$build/bench_startup_min" 21

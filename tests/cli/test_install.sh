@@ -1,6 +1,8 @@
 # make install: into a temporary DESTDIR, then the staged tree is moved to its
 # PREFIX (what a package does) and used from another folder: the program on an
-# installed scene, the man page, pkg-config and the library.
+# installed scene, the rendering module, the man page, pkg-config and both
+# libraries (a program linked against liblevitator.so and one against
+# liblevitator.a, each run), and a second install to another PREFIX.
 . tests/cli/lib.sh
 
 src=$(pwd)
@@ -16,7 +18,9 @@ fi
 
 s="$stage$prefix"
 missing=""
-for f in bin/levitator lib/liblevitator.a lib/pkgconfig/levitator.pc \
+so_real=liblevitator.so.$(sed -n 's/^#define LEV_VERSION "\(.*\)"/\1/p' "$src/include/levitator/version.h")
+so_name=liblevitator.so.$(echo "${so_real#liblevitator.so.}" | cut -d. -f1)
+for f in bin/levitator lib/liblevitator.a lib/pkgconfig/levitator.pc lib/$so_real lib/levitator/levitator-render.so \
          include/levitator/model.h include/levitator/scene.h include/levitator/sim.h \
          include/levitator/analysis.h include/levitator/draw.h include/levitator/version.h \
          share/man/man1/levitator.1 share/levitator/scenes/default.yaml \
@@ -29,6 +33,11 @@ n_scenes=$(ls "$src"/scenes/*.yaml | wc -l)
 [ "$(ls "$s"/share/levitator/scenes/*.yaml | wc -l)" -eq "$n_scenes" ] && pass "every scene installed" ||
     fail "every scene installed"
 [ -x "$s/bin/levitator" ] && pass "program is executable" || fail "program is executable"
+[ -L "$s/lib/$so_name" ] && [ "$(readlink "$s/lib/$so_name")" = "$so_real" ] &&
+    [ -L "$s/lib/liblevitator.so" ] && [ "$(readlink "$s/lib/liblevitator.so")" = "$so_name" ] &&
+    pass "liblevitator.so -> $so_name -> $so_real" || fail "shared library links" "$(ls -l "$s/lib")"
+readelf -d "$s/lib/$so_real" | grep SONAME | grep -qF "[$so_name]" && pass "soname $so_name" ||
+    fail "soname $so_name" "$(readelf -d "$s/lib/$so_real" | grep SONAME)"
 if [ -d "$src/shaders" ]; then
     [ "$(ls "$src/shaders" | wc -l)" -eq "$(ls "$s/share/levitator/shaders" | wc -l)" ] &&
         pass "shaders installed" || fail "shaders installed"
@@ -50,6 +59,29 @@ cd "$TMP/elsewhere"
 "$prefix/bin/levitator" identify --json >"$TMP/out" 2>"$TMP/err" && grep -q '{' "$TMP/out" &&
     pass "installed identify finds the installed paper tables" ||
     fail "installed identify finds the installed paper tables" "$(cat "$TMP/err")"
+
+# the rendering module, found in PREFIX/lib/levitator by the installed program
+"$prefix/bin/levitator" run "$prefix/share/levitator/scenes/hover.yaml" --set duration=0.2 \
+    --set render.width=160 --set render.height=120 --snapshot 0.1=snap.png --quiet 2>"$TMP/err" &&
+    [ -s snap.png ] && pass "installed program draws a snapshot (installed module)" ||
+    fail "installed program draws a snapshot (installed module)" "$(cat "$TMP/err")"
+mv "$prefix/lib/levitator/levitator-render.so" "$TMP/module.so"
+"$prefix/bin/levitator" run "$prefix/share/levitator/scenes/hover.yaml" --set duration=0.2 \
+    --csv nomod.csv --snapshot 0.1=nomod.png --quiet 2>"$TMP/err"; rc=$?
+[ "$rc" -eq 1 ] && grep -q 'levitator-render.so' "$TMP/err" && grep -qF "$prefix/lib/levitator/levitator-render.so" "$TMP/err" &&
+    [ ! -e nomod.png ] && [ ! -e nomod.csv ] &&
+    pass "module missing: exit 1 naming the paths tried, nothing written" ||
+    fail "module missing: exit 1 naming the paths tried, nothing written" "exit $rc" "$(cat "$TMP/err")"
+"$prefix/bin/levitator" run "$prefix/share/levitator/scenes/hover.yaml" --set duration=0.2 \
+    --csv nomod.csv --quiet 2>"$TMP/err" && [ -s nomod.csv ] &&
+    pass "module missing: a CSV run still works" || fail "module missing: a CSV run still works" "$(cat "$TMP/err")"
+printf 'const int *levr_module(void);\nconst int *levr_module(void) { static const int abi = 999; return &abi; }\n' >fake.c
+cc -shared -fPIC -o "$prefix/lib/levitator/levitator-render.so" fake.c
+"$prefix/bin/levitator" run "$prefix/share/levitator/scenes/hover.yaml" --set duration=0.2 \
+    --snapshot 0.1=fake.png --quiet 2>"$TMP/err"; rc=$?
+[ "$rc" -eq 1 ] && grep -q 'another build' "$TMP/err" && pass "a module of another build is refused (exit 1)" ||
+    fail "a module of another build is refused (exit 1)" "exit $rc" "$(cat "$TMP/err")"
+mv "$TMP/module.so" "$prefix/lib/levitator/levitator-render.so"
 
 # man page: renders without warnings, and names every subcommand and option
 man1="$prefix/share/man/man1/levitator.1"
@@ -79,34 +111,103 @@ if [ -s "$TMP/man.txt" ]; then
     [ -z "$miss" ] && pass "man page documents every command and option" || fail "man page documents" "missing:$miss"
 fi
 
-# pkg-config and the library
+# pkg-config and the libraries
 export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
 if flags=$(pkg-config --cflags --libs levitator 2>"$TMP/err"); then
     pass "pkg-config --cflags --libs levitator"
 else
     fail "pkg-config --cflags --libs levitator" "$(cat "$TMP/err")"
 fi
+[ "$(pkg-config --variable=prefix levitator)" = "$prefix" ] && pass "levitator.pc names the PREFIX" ||
+    fail "levitator.pc names the PREFIX" "$(pkg-config --variable=prefix levitator)"
 [ "$(pkg-config --modversion levitator)" = "$(sed -n 's/^#define LEV_VERSION "\(.*\)"/\1/p' "$src/include/levitator/version.h")" ] &&
     pass "pkg-config version is the program's" || fail "pkg-config version"
 cat >hover.c <<'C'
-/* hover speed of the default model against omega* = sqrt(g m / C) */
+/* hover speed of the default model against omega* = sqrt(g m / C), and one
+ * frame drawn: the renderer comes from levitator-render.so (shared library) or
+ * from the archive itself (static) */
+#include <levitator/draw.h>
 #include <levitator/model.h>
+#include <levitator/render.h>
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 int main(void)
 {
     LevModel m;
     lev_model_default(&m);
     LevEquilibrium e = lev_equilibrium(&m.p);
-    double want = sqrt(m.p.g * m.p.m / m.p.C);
-    printf("%.6f %.6f\n", e.omega, want);
+    double want = m.p.g * m.p.m / m.p.C;   /* omega*^2 (no libm of our own: nothing but pkg-config links) */
+    printf("%.6f %.6f\n", e.omega * e.omega, want);
+    int bad = fabs(e.omega * e.omega - want) < 1e-9 * want ? 0 : 1;
+
+    char err[4096];
+    LevRenderSpec spec = m.render;
+    spec.width = 64;
+    spec.height = 48;
+    spec.msaa = 0;
+    LevrRenderer *r = levr_create(&spec, err, sizeof err);
+    if (!r) {
+        fprintf(stderr, "levr_create: %s\n", err);
+        return 2;
+    }
+    LevSample s;
+    memset(&s, 0, sizeof s);
+    s.y = 0.2;
+    s.pos[1] = 0.2 + m.p.radius;
+    s.quat[0] = 1;
+    s.setpoint = NAN;
+    LevrFrame *f = calloc(1, sizeof *f);
+    levr_frame_fill(&m, &s, f);
+    int w = 0, h = 0;
+    const uint8_t *px = levr_draw(r, f) == 0 ? levr_pixels(r, &w, &h) : NULL;
+    long lit = 0;
+    for (int k = 0; px && k < w * h; k++)
+        lit += px[4 * k] || px[4 * k + 1] || px[4 * k + 2];
+    printf("frame %dx%d, %ld lit pixels, %s\n", w, h, lit, levr_gl_backend(r));
+    levr_destroy(r);
+    free(f);
     lev_model_free(&m);
-    return fabs(e.omega - want) < 1e-9 * want ? 0 : 1;
+    return bad || w != 64 || h != 48 || lit == 0 ? 1 : 0;
 }
 C
+sed -i 's/#include <string.h>/#include <stdlib.h>\n#include <string.h>/' hover.c
+# shared: nothing but pkg-config's output on the command line
 if cc -std=c11 -Wall -Werror -o hover hover.c $flags 2>"$TMP/err"; then
-    pass "a program using lev_model_default + lev_equilibrium compiles and links"
-    ./hover >"$TMP/out" 2>&1 && pass "it runs: hover omega = sqrt(g m / C)" || fail "it runs" "$(cat "$TMP/out")"
+    pass "shared: cc hover.c \$(pkg-config --cflags --libs levitator) links"
+    readelf -d hover | grep NEEDED | grep -qF "[$so_name]" && pass "shared: the program needs $so_name" ||
+        fail "shared: the program needs $so_name" "$(readelf -d hover | grep NEEDED)"
+    LD_LIBRARY_PATH="$prefix/lib" ./hover >"$TMP/out" 2>&1 &&
+        pass "shared: it runs: hover omega = sqrt(g m / C), a frame drawn through the installed module" ||
+        fail "shared: it runs" "$(cat "$TMP/out")"
 else
-    fail "a program using lev_model_default + lev_equilibrium compiles and links" "$(cat "$TMP/err")"
+    fail "shared: cc hover.c \$(pkg-config --cflags --libs levitator) links" "$(cat "$TMP/err")"
+fi
+# static: the archive, asked for with -Wl,-Bstatic; everything else from
+# pkg-config --static (its dependencies stay shared: -Wl,-Bdynamic in Libs.private)
+sflags=$(pkg-config --static --libs levitator)
+if cc -std=c11 -Wall -Werror -o hover-static hover.c $(pkg-config --cflags levitator) -Wl,-Bstatic $sflags 2>"$TMP/err"; then
+    pass "static: cc hover.c -Wl,-Bstatic \$(pkg-config --static --libs levitator) links"
+    readelf -d hover-static | grep NEEDED | grep -q liblevitator &&
+        fail "static: the program needs no liblevitator.so" "$(readelf -d hover-static | grep NEEDED)" ||
+        pass "static: the program needs no liblevitator.so"
+    env -u LD_LIBRARY_PATH ./hover-static >"$TMP/out" 2>&1 && pass "static: it runs (hover omega, a frame drawn)" ||
+        fail "static: it runs" "$(cat "$TMP/out")"
+else
+    fail "static: cc hover.c -Wl,-Bstatic \$(pkg-config --static --libs levitator) links" "$(cat "$TMP/err")"
+fi
+
+# a second install, same build folder, another PREFIX: the .pc and the
+# program's compiled-in folders follow it
+prefix2="$TMP/prefix2"
+if env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s -j2 -C "$src" install BUILD="$build" PREFIX="$prefix2" DESTDIR="$TMP/stage2" >"$TMP/log" 2>&1; then
+    pc2="$TMP/stage2$prefix2/lib/pkgconfig/levitator.pc"
+    grep -qx "prefix=$prefix2" "$pc2" && pass "install PREFIX=B after PREFIX=A: levitator.pc names B" ||
+        fail "install PREFIX=B after PREFIX=A: levitator.pc names B" "$(head -n 2 "$pc2")"
+    strings "$TMP/stage2$prefix2/bin/levitator" | grep -qF "$prefix2/share/levitator" &&
+        ! strings "$TMP/stage2$prefix2/bin/levitator" | grep -qF "$prefix/share/levitator" &&
+        pass "install PREFIX=B after PREFIX=A: the program's data folder is B's" ||
+        fail "install PREFIX=B after PREFIX=A: the program's data folder is B's"
+else
+    fail "make install PREFIX=B" "$(tail -n 20 "$TMP/log")"
 fi

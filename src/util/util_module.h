@@ -1,0 +1,25 @@
+/* Modules of our own opened with dlopen at first use (docs/design.md, Layers
+ * and interfaces): the rendering and plotting layer lives in
+ * levitator-render.so so that a command which draws nothing never maps
+ * OSMesa/EGL/LLVM, libav* or PLplot. This finds the file and opens it; the
+ * caller resolves its one entry symbol. */
+#ifndef LEV_UTIL_MODULE_H
+#define LEV_UTIL_MODULE_H
+
+#include <stddef.h>
+
+/* Open module `name` (a file name, no folder) from the first folder of the
+ * search list that holds it: the folder of the shared library holding this
+ * code and its levitator/ subfolder (when the caller is liblevitator.so), the
+ * folder of the running program, PROGRAM_DIR/../lib/levitator, then
+ * `compiled_dir` (the install tree's PREFIX/lib/levitator, or the build
+ * folder). RTLD_NOW | RTLD_LOCAL: nothing of the module leaks into the global
+ * scope. Returns the handle, or NULL with err naming every path tried and why
+ * each failed. */
+void *lev_module_open(const char *name, const char *compiled_dir, char *err, size_t err_size);
+
+/* The module's entry symbol `sym` in handle h, or NULL with err filled. */
+void *lev_module_symbol(void *h, const char *path_hint, const char *sym, char *err,
+                        size_t err_size);
+
+#endif
