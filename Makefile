@@ -141,14 +141,14 @@ $(BUILD)/tests/%: tests/%.c $(BUILD)/liblevitator.a $(HDRS)
 	    $(shell pkg-config --libs $(TESTPKGS) 2>/dev/null)
 
 # ---- use --------------------------------------------------------------------
-demo: $(BUILD)/levitator
+demo: $(BUILD)/levitator $(MODULE)
 	@mkdir -p renders
 	$(BUILD)/levitator run scenes/default.yaml --csv renders/default.csv \
 	    --events renders/default-events.csv --video renders/default.mp4 \
 	    --snapshot 1.5=renders/default.png
 	@echo "demo: wrote renders/default.csv, default-events.csv, default.mp4, default.png"
 
-test: $(BUILD)/levitator $(TEST_BIN)
+test: $(BUILD)/levitator $(MODULE) $(BUILD)/liblevitator.so $(TEST_BIN)
 	@sh tests/run.sh $(BUILD)
 
 # Figures of the paper, regenerated from the equations (docs/design.md, "Analysis").
