@@ -57,8 +57,8 @@ typedef enum LevInputType {
     LEV_INPUT_RAMP,         /* input.{from, to, start, duration}: from V until start, linear to `to`, held */
     LEV_INPUT_SINE,         /* input.{offset, amplitude, frequency (Hz), phase (rad)}: offset + amplitude sin(2 pi f t + phase) */
     LEV_INPUT_CSV,          /* input.{file, interp: hold|linear}: t,v samples */
-    LEV_INPUT_PID,          /* closed loop, issue 5 */
-    LEV_INPUT_STATE_FEEDBACK,/* closed loop, issue 5 */
+    LEV_INPUT_PID,          /* closed loop */
+    LEV_INPUT_STATE_FEEDBACK,/* closed loop */
     LEV_INPUT_PLUGIN,       /* closed loop: a C plugin (input.library, input.params; levitator/controller.h) */
     LEV_INPUT_EXTERNAL      /* closed loop: a process over a pipe (input.command, input.timeout) */
 } LevInputType;
@@ -84,7 +84,7 @@ typedef struct LevInputSpec {
     char *file;                         /* csv: path as resolved against the scene's folder */
     bool linear;                        /* csv: interpolate linearly (else hold) */
     LevPair *samples;  int n_samples;   /* csv: loaded (s, V) samples, sorted */
-    /* closed loop (issue 5) */
+    /* closed loop */
     double kp, ki, kd;                  /* V/m, V/(m s), V s/m */
     double d_filter;                    /* s, time constant of the derivative filter */
     double sample_period;               /* s, controller period (default 0.01) */
@@ -144,6 +144,14 @@ typedef struct LevInitial {
     bool omega_hover, i_a_hover;        /* the scene said "hover" */
 } LevInitial;
 
+/* A list of strings from the scene, each with its line in the file (0: set
+ * by --set). */
+typedef struct LevTextList {
+    char **text;
+    int *line;
+    int n;
+} LevTextList;
+
 typedef struct LevModel {
     char source[512];                   /* scene file path, or "<default>" */
     char preset[32];                    /* "paper" */
@@ -158,6 +166,7 @@ typedef struct LevModel {
     double dist_interval;               /* s, redraw period [disturbance.interval] */
     double csv_period;                  /* s, 0 = every step [output.csv_period] */
     LevRenderSpec render;
+    LevTextList expect;                 /* expectations [expect], grammar in run/run_expect.h */
 } LevModel;
 
 /* The paper's parameters (eq. 25), exact to double precision. */
@@ -169,6 +178,7 @@ void lev_model_default(LevModel *m);
 
 /* Free what a loaded model owns (lists, strings); the struct itself is the caller's. */
 void lev_model_free(LevModel *m);
+void lev_textlist_free(LevTextList *l);
 
 /* Steps of a run of m: the last sample is at the largest n dt <= duration
  * (with 1e-9 relative slack for rounding), the one count every plant uses. */

@@ -74,10 +74,10 @@ def library_path():
         return os.path.normpath(tree)
     # installed: PREFIX/lib/python3.X/dist-packages/levitator -> PREFIX/lib
     libdir = os.path.normpath(os.path.join(here, "..", "..", ".."))
-    for name in ("liblevitator.so", "liblevitator.so.1"):
+    for name in ("liblevitator.so", "liblevitator.so.0"):
         if os.path.exists(os.path.join(libdir, name)):
             return os.path.join(libdir, name)
-    for name in ("liblevitator.so.1", "liblevitator.so"):
+    for name in ("liblevitator.so.0", "liblevitator.so"):
         try:
             ctypes.CDLL(name)
             return name
