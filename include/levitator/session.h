@@ -54,6 +54,13 @@ const char *lev_session_error(const LevSession *s);
 double lev_session_dt(const LevSession *s);         /* s */
 double lev_session_duration(const LevSession *s);   /* s */
 long lev_session_steps_left(const LevSession *s);
+/* The run summary so far (the JSON object of `run --summary`, docs/design.md,
+ * "Run summary JSON": y statistics over every sample, contacts and
+ * saturation, a trace; "control" null, since the caller is the controller),
+ * as a malloc'd string for lev_session_free; NULL when out of memory.  After
+ * a failure: verdict "error" with the message. */
+char *lev_session_summary_json(const LevSession *s);
+void lev_session_free(void *p);
 void lev_session_close(LevSession *s);
 
 #endif

@@ -7,6 +7,7 @@ Standard library only: ctypes over liblevitator.so (levitator/session.h).
     obs = sim.reset()          # obs.t, obs.y, obs.vy, obs.omega, obs.i_a, obs.v, obs.contacts
     obs = sim.step(3.2)        # hold 3.2 V for one dt; the new observation
     sim.dt                     # s
+    sim.summary()              # the run summary so far, as `levitator run --summary`
 
 You are the controller: the scene's input is ignored.  The simulator clamps
 the voltage to [0, motor.v_max] and applies motor.i_max, as for any input;
@@ -19,6 +20,7 @@ of the source tree this package sits in, else the installed one (PREFIX/lib
 beside PREFIX/lib/python3.X/dist-packages, then the dynamic loader's search).
 """
 import ctypes
+import json
 import os
 import struct
 
@@ -114,6 +116,10 @@ def _load():
     lib.lev_session_obs.argtypes = [P]
     lib.lev_session_error.restype = C
     lib.lev_session_error.argtypes = [P]
+    lib.lev_session_summary_json.restype = P
+    lib.lev_session_summary_json.argtypes = [P]
+    lib.lev_session_free.restype = None
+    lib.lev_session_free.argtypes = [P]
     lib.lev_session_close.restype = None
     lib.lev_session_close.argtypes = [P]
     _lib = lib
@@ -182,6 +188,18 @@ class Simulation:
                 raise EndOfRun(msg)
             raise SimulationError(msg)
         return Observation(*self._unpack(self._obs_mem))
+
+    def summary(self):
+        """The run summary so far as a dict: the JSON object of
+        `levitator run --summary` (y statistics, contacts, saturation, a trace
+        of at most 200 points; "control" is None, you being the controller)."""
+        p = self._lib.lev_session_summary_json(self._handle)
+        if not p:
+            raise MemoryError("levitator: summary")
+        try:
+            return json.loads(ctypes.string_at(p).decode())
+        finally:
+            self._lib.lev_session_free(p)
 
     @property
     def steps_left(self):

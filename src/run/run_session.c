@@ -5,6 +5,9 @@
 
 #include "levitator/scene.h"
 #include "levitator/sim.h"
+#include "run/run.h"
+#include "run/run_events.h"
+#include "run/run_summary.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,6 +21,11 @@ struct LevSession {
     long steps;         /* lev_run_steps(m) */
     LevObs obs;         /* the last observation (lev_session_step_fast) */
     char err[1024];     /* its failure */
+    /* the run summary's observers, fed every sample but the current one (whose
+     * voltage the next step may still change: it is added at summary time) */
+    LevSumStats stats;
+    LevEventLog ev;
+    double wall0;       /* s, at the last reset */
 };
 
 static int hold_command(void *ctx, const LevModel *m, double t, const double truth[4],
@@ -45,6 +53,11 @@ static int fresh_state(LevSession *s, char *err, size_t err_size)
     lev_state_destroy(s->st);
     s->hold = 0.0;
     s->v_applied = 0.0;
+    lev_sumstats_init(&s->stats, &s->m);
+    s->stats.closed_loop = false;   /* the caller drives: the scene's setpoints do not apply */
+    if (lev_events_create(&s->ev, &s->m, NULL, err, err_size) != 0)
+        return -1;
+    s->wall0 = lev_wall_seconds();
     /* ctx points into the session; no destroy: the session owns it */
     const LevSimController c = {&s->hold, hold_command, NULL, NULL};
     s->st = lev_sim_create(&s->m, &c, err, err_size);
@@ -105,6 +118,8 @@ int lev_session_step(LevSession *s, double volts, LevObs *out, char *err, size_t
         LevSample smp;
         lev_sample(&s->m, s->st, &smp);   /* smp.v: the voltage this step will apply */
         s->v_applied = smp.v;
+        lev_sumstats_observe(&s->stats, &smp, NULL, 0);
+        lev_events_observe(&s->ev, &smp);
         rc = lev_step(&s->m, s->st, err, err_size);
     }
     if (rc != 0) {
@@ -132,6 +147,48 @@ long lev_session_steps_left(const LevSession *s)
 {
     return s->st ? s->steps - lev_step_count(s->st) : 0;
 }
+
+char *lev_session_summary_json(const LevSession *s)
+{
+    LevSummary sum;
+    memset(&sum, 0, sizeof sum);
+    sum.scene = s->m.source;
+    sum.m = &s->m;
+    LevSumStats *stats = malloc(sizeof *stats);
+    if (!stats)
+        return NULL;
+    LevEventLog ev = s->ev;           /* statistics only (no file): a plain copy */
+    *stats = s->stats;
+    if (s->st) {
+        LevSample smp;
+        lev_sample(&s->m, s->st, &smp);
+        lev_sumstats_observe(stats, &smp, NULL, 0);
+        lev_events_observe(&ev, &smp);
+        lev_events_finish(&ev, NULL, 0);
+        sum.verdict = "pass";
+        sum.ran = true;
+        sum.steps = lev_step_count(s->st);
+        sum.simulated_time = lev_time(s->st);
+        sum.wall_time = lev_wall_seconds() - s->wall0;
+        sum.stats = stats;
+        sum.ev = &ev;
+    } else {
+        sum.verdict = "error";
+        sum.error = s->err[0] ? s->err : "the simulation failed";
+        sum.exit = 1;
+    }
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    if (f) {
+        lev_summary_json(f, &sum);
+        fclose(f);
+    }
+    free(stats);
+    return text;
+}
+
+void lev_session_free(void *p) { free(p); }
 
 void lev_session_close(LevSession *s)
 {

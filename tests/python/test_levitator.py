@@ -1,6 +1,7 @@
 """The Python bindings (python/levitator): import, reset/step, equality with
 the command line's CSV, exception messages.  Run by tests/cli/test_python.sh
 as  PYTHONPATH=python /usr/bin/python3 tests/python/test_levitator.py LEV"""
+import json
 import math
 import os
 import subprocess
@@ -85,6 +86,34 @@ class TestBindings(unittest.TestCase):
             if k < n:   # row k's v: the voltage over [k dt, (k+1) dt), applied by step k
                 self.assertEqual(fmt_fixed(obs[k + 1].v, 6), r[1], "v of row %d" % k)
         self.assertEqual(max(o.v for o in obs), 9.0)   # 12 V clamped to motor.v_max
+
+    def test_summary_equals_cli(self):
+        # summary() of the session == `run --summary` of the same voltages
+        # (input.type csv, hold), every number but the wall time
+        n = 3000
+        volts = [volts_at(k) for k in range(n)]
+        with tempfile.TemporaryDirectory() as d:
+            vin = os.path.join(d, "v.csv")
+            with open(vin, "w") as f:
+                f.write("t,v\n" + "".join("%r,%r\n" % (k * 0.001, v) for k, v in enumerate(volts)))
+            sj = os.path.join(d, "s.json")
+            subprocess.run([LEV, "run", "scenes/hover.yaml", "--quiet", "--summary", sj,
+                            "--set", "duration=3", "--set", "initial.y=0.1",
+                            "--set", "input.type=csv", "--set", "input.file=" + vin,
+                            "--set", "input.interp=hold"], check=True)
+            with open(sj) as f:
+                cli = json.load(f)
+        sim = levitator.Simulation("scenes/hover.yaml", set={"duration": 3, "initial.y": 0.1})
+        sim.reset()
+        for v in volts:
+            sim.step(v)
+        mine = sim.summary()
+        for key in ("ok", "verdict", "exit", "steps", "simulated_time", "y", "contact",
+                    "saturated", "trace"):
+            self.assertEqual(mine[key], cli[key], key)
+        self.assertGreater(mine["saturated"]["voltage"]["count"], 0)   # 12 V and 0 V reached
+        self.assertGreater(mine["contact"]["grille"]["count"], 0)
+        self.assertIsNone(mine["control"])
 
     def test_scene_error_message(self):
         with tempfile.TemporaryDirectory() as d:
