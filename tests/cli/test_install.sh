@@ -83,6 +83,21 @@ cc -shared -fPIC -o "$prefix/lib/levitator/levitator-render.so" fake.c
     fail "a module of another build is refused (exit 1)" "exit $rc" "$(cat "$TMP/err")"
 mv "$TMP/module.so" "$prefix/lib/levitator/levitator-render.so"
 
+# the Python package, where Debian's python3 looks for PREFIX (here on
+# PYTHONPATH, the PREFIX being a temporary folder), loading the installed
+# library beside it (PREFIX/lib), not the source tree's
+pyver=$(/usr/bin/python3 -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+if env -u LEVITATOR_LIB PYTHONPATH="$prefix/lib/python$pyver/dist-packages" /usr/bin/python3 -c '
+import levitator, sys
+lib = levitator.library_path()
+assert lib.startswith(sys.argv[1]), lib
+sim = levitator.Simulation(sys.argv[1] + "/share/levitator/scenes/hover.yaml", set={"duration": 0.01})
+sim.reset()
+o = [sim.step(3.2) for _ in range(10)][-1]
+assert abs(o.t - 0.01) < 1e-12 and o.v == 3.2, o
+' "$prefix" >"$TMP/out" 2>&1; then pass "installed Python package steps with the installed library"
+else fail "installed Python package steps with the installed library" "$(cat "$TMP/out")"; fi
+
 # man page: renders without warnings, and names every subcommand and option
 man1="$prefix/share/man/man1/levitator.1"
 if command -v groff >/dev/null 2>&1; then
