@@ -113,16 +113,30 @@ static void external_destroy(void *ctx)
     free(x);
 }
 
-/* Write all of s with SIGPIPE blocked for this thread.  0, or an errno. */
-static int write_all(int fd, const char *s, size_t n)
+/* Write all of s with SIGPIPE blocked for this thread, waiting at most
+ * timeout s for room in the pipe (fd is non-blocking: a controller that
+ * answers without reading its stdin must not hang us once the pipe is
+ * full).  0, or an errno (ETIMEDOUT). */
+static int write_all(int fd, const char *s, size_t n, double timeout)
 {
     sigset_t pipe_set, old;
     sigemptyset(&pipe_set);
     sigaddset(&pipe_set, SIGPIPE);
     pthread_sigmask(SIG_BLOCK, &pipe_set, &old);
     int e = 0;
+    double deadline = now_s() + timeout;
     while (n > 0) {
         ssize_t w = write(fd, s, n);
+        if (w < 0 && errno == EAGAIN) {
+            double left = deadline - now_s();
+            if (left <= 0.0) {
+                e = ETIMEDOUT;
+                break;
+            }
+            struct pollfd pf = {fd, POLLOUT, 0};
+            poll(&pf, 1, (int)ceil(left * 1e3));
+            continue;
+        }
         if (w < 0) {
             if (errno == EINTR)
                 continue;
@@ -197,11 +211,14 @@ static int external_step(void *ctx, const LevCtrlSample *s, double *u, char *err
     char out[200];
     int n = snprintf(out, sizeof out, "%.17g %.17g %.17g %.17g\n", s->t, s->y, s->setpoint,
                      s->v_prev);
-    int e = write_all(x->to_child, out, (size_t)n);
+    int e = write_all(x->to_child, out, (size_t)n, x->timeout);
     if (e) {
         char how[80];
         if (e == EPIPE)
             describe_end(x, how, sizeof how);
+        else if (e == ETIMEDOUT)
+            snprintf(how, sizeof how, "did not read its stdin within input.timeout = %g s",
+                     x->timeout);
         else
             snprintf(how, sizeof how, "cannot be written to: %s", strerror(e));
         levc_set_err(err, err_size, "%s: input.command: %s %s at t = %.6f s", x->source, x->what,
@@ -339,6 +356,7 @@ int levc_external_open(const LevModel *m, double T, LevcLaw *out, char *err, siz
     }
     x->pid = pid;
     x->to_child = in_p[1];
+    fcntl(x->to_child, F_SETFL, fcntl(x->to_child, F_GETFL) | O_NONBLOCK);
     x->from_child = out_p[0];
     /* exec succeeded when the report pipe closes empty (O_CLOEXEC) */
     int ce = 0;
@@ -360,7 +378,7 @@ int levc_external_open(const LevModel *m, double T, LevcLaw *out, char *err, siz
     char hello[160];
     int n = snprintf(hello, sizeof hello,
                      "levitator-controller 1 sample_period=%.17g fields=t,y,setpoint,v_prev\n", T);
-    int e = write_all(x->to_child, hello, (size_t)n);
+    int e = write_all(x->to_child, hello, (size_t)n, x->timeout);
     if (e) {
         char how[80];
         if (e == EPIPE)

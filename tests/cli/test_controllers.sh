@@ -106,6 +106,12 @@ external_case() {   # NAME MODE MESSAGE
 external_case dies 20 'exited with status 3 at t = 0.200000 s'
 external_case garbage garbage "answered 'oops' at t = 0.100000 s, not a finite voltage"
 external_case silent silent 'did not answer within input.timeout = 0.5 s at t = 0.100000 s'
+# a controller that answers without reading its stdin: once the pipe is full
+# (64 KiB, about 940 sample lines) the write times out instead of hanging
+expect_exit external_never_reads 1 timeout 30 "$LEV" run "$TMP/ext.yaml" --set duration=100 --set 'input.command=[yes, "3.2"]' --csv "$TMP/runs/yes.csv"
+expect_grep external_never_reads_message "input.command: 'yes 3.2' did not read its stdin within input.timeout = 0.5 s" "$TMP/err"
+if rows_whole "$TMP/runs/yes.csv"; then pass external_never_reads_csv_whole; else fail external_never_reads_csv_whole; fi
+rm -f "$TMP/runs/yes.csv"
 sleep 0.2
 if ! pgrep -f "$ROOT/$ECHO" >/dev/null; then pass external_children_gone;
 else fail external_children_gone "$(pgrep -af "$ROOT/$ECHO")"; fi
