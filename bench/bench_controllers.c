@@ -6,6 +6,7 @@
  *   - an external process (examples/controllers/echo_controller, C): round
  *     trips per second (one line each way per sample);
  *   - Python's levitator.Simulation.step (ctypes): calls per second.
+ * Runs interleaved (built-in, plugin, external, again), 60 s simulated each.
  * Usage: bench_controllers BUILD_DIR [REPEATS] (default build, 3). */
 #include "levitator/scene.h"
 #include "run/run.h"
@@ -23,11 +24,10 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Median wall seconds of `reps` runs of the scene with the overrides; -1 on failure. */
-static double run_median(const char *const *sets, int n_sets, int reps, long *steps)
+/* Wall seconds of one run of the scene with the overrides; -1 on failure. */
+static double run_once(const char *const *sets, int n_sets, long *steps)
 {
-    double t[MAX_REPS];
-    for (int r = 0; r < reps; r++) {
+    {
         LevModel m;
         char err[1024];
         if (levs_scene_load("scenes/pid_setpoints.yaml", sets, n_sets, &m, err, sizeof err) != 0) {
@@ -40,12 +40,16 @@ static double run_median(const char *const *sets, int n_sets, int reps, long *st
             lev_model_free(&m);
             return -1;
         }
-        t[r] = res.wall_s;
         *steps = res.steps;
         lev_model_free(&m);
+        return res.wall_s;
     }
-    qsort(t, (size_t)reps, sizeof t[0], cmp_double);
-    return t[reps / 2];
+}
+
+static double median(double *t, int n)
+{
+    qsort(t, (size_t)n, sizeof t[0], cmp_double);
+    return t[n / 2];
 }
 
 int main(int argc, char **argv)
@@ -62,17 +66,22 @@ int main(int argc, char **argv)
     char lib[PATH_MAX + 64], cmd[PATH_MAX + 64];
     snprintf(lib, sizeof lib, "input.library=%s/examples/controllers/pid_plugin.so", bdir);
     snprintf(cmd, sizeof cmd, "input.command=[%s/examples/controllers/echo_controller]", bdir);
-    const char *base[] = {"input.sample_period=0.001", "duration=20"};
+    const char *base[] = {"input.sample_period=0.001", "duration=60"};
     const char *plug[] = {base[0], base[1], "input.type=plugin", lib,
                           "input.params={kp: 3.14, ki: 1.68, kd: 1.86, tf: 0.005, "
                           "u0: 3.207529380855116, v_max: 9}"};
     const char *ext[] = {base[0], base[1], "input.type=external", cmd, "input.timeout=5"};
     long steps = 0;
-    double t_pid = run_median(base, 2, reps, &steps);
-    double t_plug = run_median(plug, 5, reps, &steps);
-    double t_ext = run_median(ext, 4, reps, &steps);
-    if (t_pid < 0 || t_plug < 0 || t_ext < 0)
-        return 1;
+    /* interleaved, so that a change of the machine's load hits all three */
+    double tp[MAX_REPS], tq[MAX_REPS], te[MAX_REPS];
+    for (int r = 0; r < reps; r++) {
+        tp[r] = run_once(base, 2, &steps);
+        tq[r] = run_once(plug, 5, &steps);
+        te[r] = run_once(ext, 4, &steps);
+        if (tp[r] < 0 || tq[r] < 0 || te[r] < 0)
+            return 1;
+    }
+    double t_pid = median(tp, reps), t_plug = median(tq, reps), t_ext = median(te, reps);
     char title[80];
     snprintf(title, sizeof title, "controllers (a sample every 1 ms, median of %d)", reps);
     printf("| %-46s | %12s | %10s |\n", title, "steps/s", "vs built-in");

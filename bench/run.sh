@@ -13,4 +13,4 @@ printf '|%s|%s|%s|\n' "------------------------------------------------" "------
 "$build/bench_render" "$build/levitator"
 "$build/bench_rss" "$build/levitator"
 "$build/bench_startup" "$build/levitator" "$build/bench_startup_min" 21
-"$build/bench_controllers" "$build" 3
+"$build/bench_controllers" "$build" 5
