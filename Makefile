@@ -238,7 +238,7 @@ ASAN_ENV   = ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=0:exitco
 
 asan:
 	@rm -rf $(ASAN_LOGS) && mkdir -p $(ASAN_LOGS)
-	$(MAKE) BUILD=$(ASAN_BUILD) OPT='-O1 -g' SAN='$(ASAN_SAN)' all $(TEST_SRC:tests/%.c=$(ASAN_BUILD)/tests/%)
+	$(MAKE) BUILD=$(ASAN_BUILD) OPT='-O1 -g' SAN='$(ASAN_SAN)' all examples $(TEST_SRC:tests/%.c=$(ASAN_BUILD)/tests/%)
 	@$(ASAN_ENV) sh tests/run.sh $(ASAN_BUILD); rc=$$?; \
 	if ls $(ASAN_LOGS) | grep -q .; then \
 	    echo "asan: sanitizer reports:"; cat $(ASAN_LOGS)/*; rc=1; \

@@ -2,6 +2,10 @@
 # each unittest case of tests/python/test_levitator.py is one PASS/FAIL line.
 . tests/cli/lib.sh
 B=$(dirname "$LEV")
+if [ -n "${ASAN_OPTIONS:-}" ]; then
+    # an ASan-built liblevitator.so cannot be loaded into an uninstrumented python3
+    echo "skip: python bindings under ASan"; exit 0
+fi
 if [ ! -f "$B/liblevitator.so" ]; then fail python_library "$B/liblevitator.so missing: run make"; exit 0; fi
 LEVITATOR_LIB=$(cd "$B" && pwd)/liblevitator.so LEV="$LEV" PYTHONPATH=python \
     timeout 300 /usr/bin/python3 tests/python/test_levitator.py >"$TMP/log" 2>&1
