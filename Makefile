@@ -9,7 +9,7 @@ BUILD   ?= build
 OPT     ?= -O2 -g
 SAN     ?=
 # The core (simulation, scenes, control, analysis, CSV, PNG) needs only these:
-CORE_PKGS   = ode gsl yaml-0.1 libpng
+CORE_PKGS   = ode gsl yaml-0.1 libpng json-c
 # The render layer (levitator-render.so, loaded on first use) adds these:
 RENDER_PKGS = osmesa egl libavcodec libavformat libswscale libavutil plplot freetype2
 PKGS        = $(CORE_PKGS) $(RENDER_PKGS)
@@ -22,7 +22,8 @@ APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri 
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
            fonts-dejavu-core libcmocka-dev time python3 python3-numpy \
-           slurmctld slurmd slurm-client munge parallel
+           slurmctld slurmd slurm-client munge parallel \
+           libjson-c-dev chromium python3-websocket
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \
           -Wvla -Werror
@@ -59,7 +60,9 @@ CORE_SRC   = $(filter-out src/cli/main.c $(MODULE_SRC) $(LOADER_SRC) $(RENDER_SR
 LIB_SRC    = $(CORE_SRC) $(RENDER_SRC)
 SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
 GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
-CORE_OBJ   = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o)
+# the report's embedded CSS and JS belong to the core (src/report, json-c)
+REPORT_GEN = $(BUILD)/obj/gen/report_assets.o
+CORE_OBJ   = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o) $(REPORT_GEN)
 RENDER_OBJ = $(RENDER_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
 LOADER_OBJ = $(LOADER_SRC:src/%.c=$(BUILD)/obj/%.o)
 MODULE_OBJ = $(MODULE_SRC:src/%.c=$(BUILD)/obj/%.o)
@@ -104,6 +107,15 @@ $(BUILD)/gen/shaders.c: $(SHADERS) shaders/embed.sh
 	sh shaders/embed.sh $@ $(SHADERS)
 
 $(GEN_OBJ): $(BUILD)/gen/shaders.c src/render/render_shaders.h $(CONFIG_STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -c $< -o $@
+
+# The HTML report's CSS and JS, embedded the same way (src/report/embed.sh).
+$(BUILD)/gen/report_assets.c: src/report/report.css src/report/report.js src/report/embed.sh
+	@mkdir -p $(dir $@)
+	sh src/report/embed.sh $@ src/report/report.css src/report/report.js
+
+$(REPORT_GEN): $(BUILD)/gen/report_assets.c src/report/report_int.h $(CONFIG_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
