@@ -12,6 +12,24 @@
 #include <string.h>
 
 #define DETAIL_MAX_POINTS 2000   /* trace points per series in detail.js */
+
+/* True when the file at path holds exactly the n bytes of s. */
+static bool same_bytes(const char *path, const char *s, size_t n)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return false;
+    bool same = true;
+    char buf[8192];
+    size_t off = 0, got;
+    while (same && (got = fread(buf, 1, sizeof buf, f)) > 0) {
+        same = off + got <= n && memcmp(buf, s + off, got) == 0;
+        off += got;
+    }
+    same = same && !ferror(f) && off == n;
+    fclose(f);
+    return same;
+}
 #define DETAIL_MAX_EVENTS 1000   /* events listed (the count says how many in all) */
 
 static void float_list(LevRepBuf *b, const float *v, int n)
@@ -260,6 +278,12 @@ int levrep_write_detail(const LevRepCase *c, const char *dir_abs, char *err, siz
         levrep_buf_free(&b);
         snprintf(err, err_size, "%s/detail.js: out of memory or path too long", dir_abs);
         return -1;
+    }
+    /* a finished case's folder stays untouched when its detail did not change
+     * (a resumed sweep rebuilds the report without rewriting the cases) */
+    if (same_bytes(path, b.s, b.n)) {
+        levrep_buf_free(&b);
+        return 0;
     }
     LevOutFile f;
     if (lev_outfile_open(&f, path, err, err_size) != 0) {
