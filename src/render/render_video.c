@@ -1,4 +1,4 @@
-/* H.264 MP4 writer with an encoder thread (see render.h, PLATFORM.md for the
+/* H.264 MP4 writer with an encoder thread (see render.h, docs/design.md "Platform facts" for the
  * libav* call sequence).  The renderer pushes RGBA frames into a bounded
  * queue of LEVR_VIDEO_QUEUE slots; the worker converts them to yuv420p with
  * swscale, encodes with libx264 and muxes.  Output goes to a temporary file
