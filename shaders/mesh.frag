@@ -87,9 +87,9 @@ void main()
         if (g.x > 0.3 && g.y > 0.3)
             discard;
     }
-    if (MODE == 5) {                                 // sphere: a faint seam shows the spin
-        if (abs(v_obj.y) < 0.025)
-            albedo *= 0.86;
+    if (MODE == 5) {                                 // sphere: a soft painted stripe round
+        float e = v_obj.y / 0.045;                     // its equator shows the spin; a smooth
+        albedo *= 1.0 - 0.10 * exp(-e * e);            // profile, no hard edge to alias
     }
     vec3 c = shade(albedo, n, MODE != 5);
     float a = u_color.a;

@@ -18,6 +18,8 @@ static inline void fixture_frame(LevrFrame *f, double y, double x, const char *c
     memset(&s, 0, sizeof s);
     s.t = 2.5;
     s.v = 3.2075;
+    s.v_cmd = 3.2075;
+    s.i_a = 0.0525;
     s.omega = 487.96;
     s.y = y;
     s.pos[0] = x;

@@ -36,17 +36,36 @@ typedef struct LevrFrame {
     double history_window;            /* s shown by the strip chart */
     /* camera: "split", "track", "wide" (render.camera) */
     char camera[32];
+    /* ---- added with the saturation HUD and the configurable chart ---- */
+    double v_cmd;            /* V, commanded before saturation (NaN: unknown, = v) */
+    double i_a;              /* A, armature current (NaN: unknown) */
+    double i_max;            /* A, the driver's current limit (0: none) */
+    bool   sat_voltage;      /* v_cmd outside [0, v_max] */
+    bool   sat_current;      /* the current limit changed the voltage */
+    double hist_sp[LEV_HISTORY_MAX];   /* m, setpoint (NaN in open loop) */
+    double hist_vcmd[LEV_HISTORY_MAX]; /* V, commanded (NaN: unknown) */
+    double hist_i[LEV_HISTORY_MAX];    /* A (NaN: unknown) */
+    double hist_r[LEV_HISTORY_MAX];    /* m, radial offset of the centre from the axis */
+    LevChartSpec chart;      /* channels and ranges (render.chart.*) */
+    /* Names of the fan and motor models, shown in the HUD when not empty.
+     * levr_frame_fill leaves it empty: the model's names are filled here by
+     * whoever knows them (the scene's fan.model / motor.model). */
+    char model_label[64];
 } LevrFrame;
 
-/* Fill the geometry, HUD values and camera of *f from the model and one
- * sample (pure data, no GL).  Leaves the strip chart empty (n_history = 0,
- * history_window = LEV_HISTORY_WINDOW): see levr_history_fill. */
+/* Fill the geometry, HUD values, chart settings and camera of *f from the
+ * model and one sample (pure data, no GL).  Leaves the strip chart empty
+ * (n_history = 0, history_window = the model's render.chart.window): see
+ * levr_history_fill. */
 #define LEV_HISTORY_WINDOW 5.0   /* s */
 void levr_frame_fill(const LevModel *m, const LevSample *s, LevrFrame *f);
 
-/* A ring of recent (t, y, v) samples for the strip chart.  Push every sample;
- * it keeps at most one sample per window / (LEV_HISTORY_MAX - 2) seconds
- * (the newest one always), so LEV_HISTORY_MAX covers the whole window. */
+/* A ring of recent samples for the strip chart.  Push every sample; it keeps
+ * a new sample only once the newest kept one lies at least
+ * window / (LEV_HISTORY_MAX - 2) s after the one before it (the newest
+ * sample always replaces the newest slot until then), so kept samples are at
+ * least that far apart and LEV_HISTORY_MAX of them span the whole window at
+ * any dt. */
 typedef struct LevrHistory {
     double window;                 /* s */
     double spacing;                /* s, minimum time between kept samples */
@@ -55,12 +74,20 @@ typedef struct LevrHistory {
     double t[LEV_HISTORY_MAX];     /* s */
     double y[LEV_HISTORY_MAX];     /* m */
     double v[LEV_HISTORY_MAX];     /* V */
+    double sp[LEV_HISTORY_MAX];    /* m, setpoint (NaN: none) */
+    double vcmd[LEV_HISTORY_MAX];  /* V, commanded (NaN: unknown) */
+    double i[LEV_HISTORY_MAX];     /* A (NaN: unknown) */
+    double r[LEV_HISTORY_MAX];     /* m, radial offset */
 } LevrHistory;
 
 void levr_history_init(LevrHistory *h, double window_s);
+/* Push (t, y, v); the other channels NaN. */
 void levr_history_push(LevrHistory *h, double t, double y, double v);
+/* Push every channel of a sample (t, y, v, setpoint, v_cmd, i_a, radial). */
+void levr_history_push_sample(LevrHistory *h, const LevSample *s);
 /* Copy the samples within the window before the newest one into f (oldest
- * first) and set f->history_window. */
+ * first, plus the one sample before the window so the line reaches the left
+ * edge) and set f->history_window. */
 void levr_history_fill(const LevrHistory *h, LevrFrame *f);
 
 /* Names before the prefixes were made one per module (kept for one release). */

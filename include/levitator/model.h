@@ -105,11 +105,26 @@ typedef struct LevSensorSpec {          /* height sensor (time-of-flight-like) *
     double tach_noise_std;              /* rad/s */
 } LevSensorSpec;
 
+/* ---- render.chart.* and render.crf (the renderer's keys; one block) ---- */
+enum { LEV_CHART_HEIGHT = 0, LEV_CHART_RADIAL = 1 };                       /* render.chart.left */
+enum { LEV_CHART_VOLTAGE = 0, LEV_CHART_CURRENT = 1, LEV_CHART_NONE = 2 }; /* render.chart.right */
+typedef struct LevChartSpec {           /* the strip chart of the HUD column */
+    int left;                           /* LEV_CHART_HEIGHT (mm) or LEV_CHART_RADIAL (mm off the axis) */
+    int right;                          /* LEV_CHART_VOLTAGE (V), _CURRENT (A) or _NONE */
+    double left_range[2];  int n_left_range;   /* m; n = 0: auto (see docs/design.md, "Rendering pipeline") */
+    double right_range[2]; int n_right_range;  /* V or A; n = 0: 0 .. v_max or 0 .. i_max */
+    double window;                      /* s of history shown */
+} LevChartSpec;
+#define LEV_RENDER_CRF_DEFAULT 16       /* render.crf: H.264 constant rate factor, 0 (lossless) .. 51 */
+/* ---- end of the renderer's block ---------------------------------------- */
+
 typedef struct LevRenderSpec {
     int width, height;                  /* px */
     double fps;                         /* frames per simulated second */
     int msaa;                           /* samples: 0, 1, 2 or 4 */
     char camera[32];                    /* "split" (default), "track", "wide" */
+    int crf;                            /* H.264 quality: lower is better and larger [render.crf] */
+    LevChartSpec chart;                 /* [render.chart.*] */
 } LevRenderSpec;
 
 #define LEV_RENDER_MIN_PX 16            /* render.width, render.height */

@@ -77,9 +77,13 @@ int levr_png_read(const char *path, uint8_t **rgba, int *w, int *h,
  * and renames it at levr_video_finish. */
 typedef struct LevrVideo LevrVideo;
 
-/* Width and height must be even.  NULL with err filled on failure. */
+/* Width and height must be even.  NULL with err filled on failure.
+ * Quality: x264's constant rate factor LEV_RENDER_CRF_DEFAULT. */
 LevrVideo *levr_video_create(const char *path, int width, int height, double fps,
                            char *err, size_t err_size);
+/* The same with constant rate factor crf, 0 (lossless) .. 51 (render.crf). */
+LevrVideo *levr_video_create_crf(const char *path, int width, int height, double fps, int crf,
+                               char *err, size_t err_size);
 /* Queue one RGBA8 frame (top row first; copied, may block while the queue
  * is full).  0, or -1 with err filled if the encoder failed. */
 int levr_video_observe(LevrVideo *v, const uint8_t *rgba, char *err, size_t err_size);

@@ -56,6 +56,8 @@ void lev_model_default(LevModel *m)
     m->render.fps = 30.0;
     m->render.msaa = 4;
     snprintf(m->render.camera, sizeof m->render.camera, "split");
+    m->render.crf = LEV_RENDER_CRF_DEFAULT;
+    m->render.chart.window = 5.0;
 }
 
 void lev_model_free(LevModel *m)
@@ -106,6 +108,22 @@ int lev_render_spec_check(const LevRenderSpec *rs, bool moving, bool video, char
     }
     if (moving && !(rs->fps > 0 && rs->fps <= LEV_RENDER_MAX_FPS)) {
         snprintf(err, err_size, "render.fps: %g must be in (0, %g]", rs->fps, LEV_RENDER_MAX_FPS);
+        return -1;
+    }
+    const LevChartSpec *ch = &rs->chart;
+    if (ch->n_left_range == 2 && !(ch->left_range[0] < ch->left_range[1])) {
+        snprintf(err, err_size, "render.chart.left_range: [%g, %g] needs min < max",
+                 ch->left_range[0], ch->left_range[1]);
+        return -1;
+    }
+    if (ch->n_right_range == 2 && !(ch->right_range[0] < ch->right_range[1])) {
+        snprintf(err, err_size, "render.chart.right_range: [%g, %g] needs min < max",
+                 ch->right_range[0], ch->right_range[1]);
+        return -1;
+    }
+    if (ch->window < 0 || ch->window > 3600 || rs->crf < 0 || rs->crf > 51) {
+        snprintf(err, err_size, "render.chart.window/render.crf: %g s, %d outside 0..3600 s, 0..51",
+                 ch->window, rs->crf);
         return -1;
     }
     if (video && (rs->width % 2 || rs->height % 2)) {

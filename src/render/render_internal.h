@@ -39,6 +39,8 @@
 #define RIG_FAN_Y     -0.034    /* blade centre height */
 #define RIG_SCALE_GAP  0.008    /* scale spine distance from the tube's outer wall */
 
+#define LEVR_CAMERA_AZIMUTH 0.30 /* rad, every view's camera from +z toward +x (top view too) */
+
 #define UI_MAX_VERTS   60000    /* 2-D overlay vertices per layer per frame */
 #define UI_FLOATS      8        /* x, y, u, v, r, g, b, a */
 
@@ -136,6 +138,17 @@ typedef struct Rgba {
     float r, g, b, a;
 } Rgba;
 
+/* colours of the 2-D overlay */
+static const Rgba C_TEXT  = {0.93f, 0.94f, 0.96f, 1};
+static const Rgba C_DIM   = {0.62f, 0.66f, 0.72f, 1};
+static const Rgba C_TICK  = {1.00f, 0.80f, 0.38f, 1};
+static const Rgba C_Y     = {0.30f, 0.80f, 1.00f, 1};
+static const Rgba C_V     = {1.00f, 0.56f, 0.22f, 1};
+static const Rgba C_SETPT = {0.30f, 0.95f, 0.45f, 1};
+static const Rgba C_PANEL = {0.04f, 0.05f, 0.07f, 0.72f};
+static const Rgba C_GRID  = {1, 1, 1, 0.10f};
+static const Rgba C_WARN  = {1.00f, 0.30f, 0.20f, 1};
+
 /* ---- render_math.c: 4x4 matrices (column-major double[16]) ------------------ */
 void levr_m4_identity(double *m);
 void levr_m4_mul(double *out, const double *a, const double *b);   /* out = a b (out may alias) */
@@ -162,6 +175,8 @@ GLuint levr_program(const char *vs_name, const char *fs_name, const char *fs_def
                     char *err, size_t err_size);
 
 /* ---- render_layout.c: layout and cameras ------------------------------------ */
+double levr_hud_label_width(const LevrRenderer *r, int font);                /* px, label column */
+double levr_pill_row_width(const LevrRenderer *r);                           /* px, contact pills */
 double levr_hud_width(const LevrRenderer *r, int font);                      /* px */
 double levr_hud_height(const LevrRenderer *r, const LevrFrame *f, int font); /* px */
 void levr_make_layout(const LevrRenderer *r, const LevrFrame *f, Layout *L);
@@ -187,5 +202,20 @@ void levr_ui_gradient(LevrRenderer *r, double x, double y, double w, double h, R
 void levr_ui_flush(LevrRenderer *r);
 /* Scale labels, panel dividers, HUD and strip chart of frame f. */
 void levr_overlay(LevrRenderer *r, const Layout *L, const LevrFrame *f);
+void levr_ui_rect(LevrRenderer *r, double x, double y, double w, double h, Rgba c);
+/* A line of `width` px with analytic antialiasing. */
+void levr_ui_line(LevrRenderer *r, double x0, double y0, double x1, double y1, double width, Rgba c);
+void levr_ui_frame(LevrRenderer *r, double x, double y, double w, double h, double t, Rgba c);
+/* Text with its baseline at y; align 0 left, 1 centre, 2 right.  Returns the width. */
+double levr_ui_text(LevrRenderer *r, int font, double x, double y, int align, Rgba c, const char *s);
+double levr_ui_textf(LevrRenderer *r, int font, double x, double y, int align, Rgba c,
+                     const char *fmt, ...) __attribute__((format(printf, 7, 8)));
+/* snprintf of "%.*f" that never prints a negative zero ("-0.0" -> "0.0"). */
+void levr_fmt_fixed(char *buf, size_t n, int decimals, double x);
+
+/* ---- render_chart.c: the strip chart ---------------------------------------- */
+/* The plot area of the chart (image px: x, y top-left, w, h); w = 0: no chart. */
+void levr_chart_area(const LevrRenderer *r, const Layout *L, double area[4]);
+void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f);
 
 #endif

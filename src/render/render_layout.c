@@ -36,7 +36,7 @@ static void cam_whole(Camera *c, const LevrFrame *f, double x, double y, double 
     c->closeup = 0;
     double top = f->tube_length + 0.012, bottom = RIG_FLOOR_Y;
     double target[3] = {-0.02, 0.5 * (top + bottom), 0};
-    camera_frame(c, target, (top - bottom) * 1.10, 0.34, 0.30, 0.10, 24 * M_PI / 180);
+    camera_frame(c, target, (top - bottom) * 1.10, 0.34, LEVR_CAMERA_AZIMUTH, 0.10, 24 * M_PI / 180);
 }
 
 /* The close-up follows the sphere: view_h m shown vertically at least (more
@@ -66,7 +66,7 @@ static void cam_closeup(Camera *c, const LevrFrame *f, double x, double y, doubl
     if (ty > hi)
         ty = hi;
     double target[3] = {tx, ty, 0};
-    camera_frame(c, target, view_h, width, 0.30, 0.12, 30 * M_PI / 180);
+    camera_frame(c, target, view_h, width, LEVR_CAMERA_AZIMUTH, 0.12, 30 * M_PI / 180);
     if (canon) {
         /* rows seen, with a margin for perspective (the near and far sides of
          * the tube) and the elevation.  Checked: the steepest ray (elevation
@@ -78,23 +78,43 @@ static void cam_closeup(Camera *c, const LevrFrame *f, double x, double y, doubl
         *tube_only = lo_vis > 0.005 && hi_vis < f->tube_length - 0.005;
         *canon = *c;
         double t0[3] = {tx, 0, 0};
-        camera_frame(canon, t0, view_h, width, 0.30, 0.12, 30 * M_PI / 180);
+        camera_frame(canon, t0, view_h, width, LEVR_CAMERA_AZIMUTH, 0.12, 30 * M_PI / 180);
     }
 }
 
-/* Height (px) of the HUD box: rows of the large font and the contact pills. */
-double levr_hud_width(const LevrRenderer *r, int font)
+double levr_hud_label_width(const LevrRenderer *r, int font)
 {
     const LevrFont *big = &r->font[font];
-    return levr_font_width(big, "setpoint") + big->px * 0.6 + levr_font_width(big, "000.000 s") + 16;
+    double a = levr_font_width(big, "setpoint"), b = levr_font_width(big, "command");
+    return (a > b ? a : b) + big->px * 0.6;
+}
+
+double levr_pill_row_width(const LevrRenderer *r)
+{
+    const LevrFont *sm = &r->font[0];
+    return levr_font_width(sm, "grille") + levr_font_width(sm, "wall") + levr_font_width(sm, "cap") +
+           3 * 10 + 2 * 5;
+}
+
+/* Width and height (px) of the HUD box: rows of the large font, the two
+ * rows of pills and the top view at their right (render_overlay.c; the top
+ * view takes the room the rows leave, down to 32 px). */
+double levr_hud_width(const LevrRenderer *r, int font)
+{
+    double rows = levr_hud_label_width(r, font) + levr_font_width(&r->font[font], "000.000 s") + 16;
+    double below = 8 + levr_pill_row_width(r) + 10 + 32 + 6;
+    return rows > below ? rows : below;
 }
 
 double levr_hud_height(const LevrRenderer *r, const LevrFrame *f, int font)
 {
     const LevrFont *big = &r->font[font], *sm = &r->font[0];
     double line = big->ascent + big->descent + 3;
-    int rows = 4 + (isfinite(f->setpoint) ? 1 : 0);
-    return rows * line + sm->ascent + sm->descent + 14;
+    int rows = 4 + (isfinite(f->setpoint) ? 1 : 0) + (isfinite(f->v_cmd) ? 1 : 0) +
+               (isfinite(f->i_a) ? 1 : 0);
+    double ph = sm->ascent + sm->descent + 4;
+    double label = f->model_label[0] ? sm->ascent + sm->descent + 2 : 0;
+    return label + rows * line + 2 * ph + 5 + sm->ascent + sm->descent + 12;
 }
 
 void levr_make_layout(const LevrRenderer *r, const LevrFrame *f, Layout *L)

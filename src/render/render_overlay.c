@@ -9,16 +9,6 @@
 #include <string.h>
 
 
-static const Rgba C_TEXT  = {0.93f, 0.94f, 0.96f, 1};
-static const Rgba C_DIM   = {0.62f, 0.66f, 0.72f, 1};
-static const Rgba C_TICK  = {1.00f, 0.80f, 0.38f, 1};
-static const Rgba C_Y     = {0.30f, 0.80f, 1.00f, 1};
-static const Rgba C_V     = {1.00f, 0.56f, 0.22f, 1};
-static const Rgba C_SETPT = {0.30f, 0.95f, 0.45f, 1};
-static const Rgba C_PANEL = {0.04f, 0.05f, 0.07f, 0.72f};
-static const Rgba C_GRID  = {1, 1, 1, 0.10f};
-static const Rgba C_WARN  = {1.00f, 0.30f, 0.20f, 1};
-
 static void ui_vert(LevrRenderer *r, int layer, double x, double y, double u, double v, Rgba c)
 {
     if (r->n_ui[layer] >= UI_MAX_VERTS)
@@ -39,7 +29,7 @@ static void ui_quad(LevrRenderer *r, int layer, const double *xy, const double *
     }
 }
 
-static void ui_rect(LevrRenderer *r, double x, double y, double w, double h, Rgba c)
+void levr_ui_rect(LevrRenderer *r, double x, double y, double w, double h, Rgba c)
 {
     double xy[8] = {x, y, x + w, y, x + w, y + h, x, y + h};
     Rgba cs[4] = {c, c, c, c};
@@ -55,7 +45,7 @@ void levr_ui_gradient(LevrRenderer *r, double x, double y, double w, double h, R
 
 /* A line of `width` px with analytic antialiasing (ui.frag): the quad is one
  * px wider on each side than the line and carries the distance across it. */
-static void ui_line(LevrRenderer *r, double x0, double y0, double x1, double y1, double width, Rgba c)
+void levr_ui_line(LevrRenderer *r, double x0, double y0, double x1, double y1, double width, Rgba c)
 {
     double dx = x1 - x0, dy = y1 - y0, l = sqrt(dx * dx + dy * dy);
     if (!(l > 1e-9))
@@ -71,16 +61,16 @@ static void ui_line(LevrRenderer *r, double x0, double y0, double x1, double y1,
     ui_quad(r, 0, xy, uv, cs);
 }
 
-static void ui_frame(LevrRenderer *r, double x, double y, double w, double h, double t, Rgba c)
+void levr_ui_frame(LevrRenderer *r, double x, double y, double w, double h, double t, Rgba c)
 {
-    ui_rect(r, x, y, w, t, c);
-    ui_rect(r, x, y + h - t, w, t, c);
-    ui_rect(r, x, y + t, t, h - 2 * t, c);
-    ui_rect(r, x + w - t, y + t, t, h - 2 * t, c);
+    levr_ui_rect(r, x, y, w, t, c);
+    levr_ui_rect(r, x, y + h - t, w, t, c);
+    levr_ui_rect(r, x, y + t, t, h - 2 * t, c);
+    levr_ui_rect(r, x + w - t, y + t, t, h - 2 * t, c);
 }
 
 /* Text with its baseline at y; align 0 left, 1 centre, 2 right.  Returns the width. */
-static double ui_text(LevrRenderer *r, int font, double x, double y, int align, Rgba c, const char *s)
+double levr_ui_text(LevrRenderer *r, int font, double x, double y, int align, Rgba c, const char *s)
 {
     const LevrFont *fo = &r->font[font];
     double w = levr_font_width(fo, s);
@@ -103,14 +93,14 @@ static double ui_text(LevrRenderer *r, int font, double x, double y, int align, 
     return w;
 }
 
-static double ui_textf(LevrRenderer *r, int font, double x, double y, int align, Rgba c, const char *fmt, ...)
+double levr_ui_textf(LevrRenderer *r, int font, double x, double y, int align, Rgba c, const char *fmt, ...)
 {
     char buf[128];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
-    return ui_text(r, font, x, y, align, c, buf);
+    return levr_ui_text(r, font, x, y, align, c, buf);
 }
 
 void levr_ui_flush(LevrRenderer *r)
@@ -157,10 +147,90 @@ static void overlay_scale(LevrRenderer *r, const Camera *c, const LevrFrame *f)
         if (c->closeup && k % 10)
             col.a = 0.75f;
         if (c->closeup)
-            ui_textf(r, 0, gx - 3, y + fo->ascent * 0.38, 2, col, "%d mm", k * 10);
+            levr_ui_textf(r, 0, gx - 3, y + fo->ascent * 0.38, 2, col, "%d mm", k * 10);
         else
-            ui_textf(r, 0, gx - 3, y + fo->ascent * 0.38, 2, col, k == n ? "%.1f m" : "%.1f", 0.01 * k);
+            levr_ui_textf(r, 0, gx - 3, y + fo->ascent * 0.38, 2, col, k == n ? "%.1f m" : "%.1f", 0.01 * k);
     }
+}
+
+void levr_fmt_fixed(char *buf, size_t n, int decimals, double x)
+{
+    snprintf(buf, n, "%.*f", decimals, x);
+    /* "-0.0", "-0.000": a value that rounds to zero is printed without its sign */
+    if (buf[0] == '-' && strspn(buf + 1, "0.") == strlen(buf + 1))
+        memmove(buf, buf + 1, strlen(buf));
+}
+
+/* One HUD row: label, then the value formatted with `decimals` and its unit. */
+static void hud_row(LevrRenderer *r, int fb, double bx, double colw, double by, const char *label,
+                    Rgba col, int decimals, double value, const char *unit)
+{
+    char num[48], text[64];
+    levr_fmt_fixed(num, sizeof num, decimals, value);
+    snprintf(text, sizeof text, "%s %s", num, unit);
+    levr_ui_text(r, fb, bx, by, 0, C_DIM, label);
+    levr_ui_text(r, fb, bx + colw, by, 0, col, text);
+}
+
+/* A row of pills (contact or limit badges) from (x, y) top-left; returns its height. */
+static double pills(LevrRenderer *r, double x, double y, int n, const char *const *names,
+                    const int *on)
+{
+    const LevrFont *sm = &r->font[0];
+    double ph = sm->ascent + sm->descent + 4;
+    for (int k = 0; k < n; k++) {
+        double tw = levr_font_width(sm, names[k]) + 10;
+        Rgba bg = on[k] ? C_WARN : (Rgba){1, 1, 1, 0.08f};
+        levr_ui_rect(r, x, y, tw, ph, bg);
+        levr_ui_text(r, 0, x + 5, y + 2 + sm->ascent, 0, on[k] ? C_TEXT : C_DIM, names[k]);
+        x += tw + 5;
+    }
+    return ph;
+}
+
+/* Top view of the sphere's centre in the tube, seen from above with the
+ * camera at the bottom: the circle is where the centre touches the wall
+ * (tube radius - sphere radius off the axis), the dot the centre, the red arc
+ * the side it touches.  Drawn in a box of `size` px at (x, y) top-left. */
+static void top_view(LevrRenderer *r, const LevrFrame *f, double x, double y, double size)
+{
+    const LevrFont *sm = &r->font[0];
+    double play = f->tube_radius - f->sphere_radius;
+    double cap = sm->ascent + sm->descent;
+    double rad = (size - cap) / 2 - 3, cx = x + size / 2, cy = y + 2 + rad;
+    if (!(play > 0) || rad < 6)
+        return;
+    levr_ui_rect(r, x, y, size, size, (Rgba){1, 1, 1, 0.05f});
+    Rgba ring = {1, 1, 1, 0.35f};
+    const int N = 48;
+    for (int k = 0; k < N; k++) {
+        double a0 = 2 * M_PI * k / N, a1 = 2 * M_PI * (k + 1) / N;
+        levr_ui_line(r, cx + rad * cos(a0), cy + rad * sin(a0), cx + rad * cos(a1), cy + rad * sin(a1),
+                     1.0, ring);
+    }
+    levr_ui_rect(r, cx - 3, cy - 0.5, 6, 1, ring);   /* the axis */
+    levr_ui_rect(r, cx - 0.5, cy - 3, 1, 6, ring);
+    /* world (x, z) -> (right, toward the camera): the camera's azimuth */
+    double az = LEVR_CAMERA_AZIMUTH, px = f->sphere_pos[0], pz = f->sphere_pos[2];
+    double u = px * cos(az) - pz * sin(az), v = px * sin(az) + pz * cos(az);
+    double d = sqrt(u * u + v * v), k = rad / play;
+    int wall = (f->contacts & LEV_CONTACT_WALL) != 0;
+    if (wall && d > 1e-9) {
+        double a = atan2(v, u);
+        for (int j = -4; j < 4; j++)
+            levr_ui_line(r, cx + rad * cos(a + 0.08 * j), cy + rad * sin(a + 0.08 * j),
+                         cx + rad * cos(a + 0.08 * (j + 1)), cy + rad * sin(a + 0.08 * (j + 1)), 3.0,
+                         C_WARN);
+    }
+    if (d * k > rad) {   /* never drawn outside the wall */
+        u *= rad / (d * k);
+        v *= rad / (d * k);
+    }
+    double dot = 2.5;
+    levr_ui_rect(r, cx + u * k - dot, cy + v * k - dot, 2 * dot, 2 * dot, wall ? C_WARN : C_Y);
+    char buf[32];
+    snprintf(buf, sizeof buf, "%.1f mm", play * 1000);
+    levr_ui_text(r, 0, cx, y + size - sm->descent - 1, 1, C_DIM, buf);
 }
 
 static void overlay_hud(LevrRenderer *r, const Layout *L, const LevrFrame *f)
@@ -168,125 +238,56 @@ static void overlay_hud(LevrRenderer *r, const Layout *L, const LevrFrame *f)
     int fb = L->hud_font;
     const LevrFont *big = &r->font[fb], *sm = &r->font[0];
     double line = big->ascent + big->descent + 3;
-    int rows = 4 + (isfinite(f->setpoint) ? 1 : 0);
-    double colw = levr_font_width(big, "setpoint") + big->px * 0.6;
+    double colw = levr_hud_label_width(r, fb);
     double w = levr_hud_width(r, fb);
     if (L->hud[2] > w)
         w = L->hud[2];
     double x = L->hud[0] - w, y = L->hud[1];
-    double h = rows * line + sm->ascent + sm->descent + 14;
-    ui_rect(r, x, y, w, h, C_PANEL);
+    double h = levr_hud_height(r, f, fb);
+    levr_ui_rect(r, x, y, w, h, C_PANEL);
     double bx = x + 8, by = y + 6 + big->ascent;
+    if (f->model_label[0]) {   /* the fan and motor models, when the scene names them */
+        levr_ui_text(r, 0, bx, y + 4 + sm->ascent, 0, C_DIM, f->model_label);
+        by += sm->ascent + sm->descent + 2;
+    }
     double rpm = f->omega * 60 / (2 * M_PI);
-    ui_text(r, fb, bx, by, 0, C_DIM, "time");
-    ui_textf(r, fb, bx + colw, by, 0, C_TEXT, "%.3f s", f->t);
+    int sat = f->sat_voltage || f->sat_current;
+    hud_row(r, fb, bx, colw, by, "time", C_TEXT, 3, f->t, "s");
     by += line;
-    ui_text(r, fb, bx, by, 0, C_DIM, "voltage");
-    ui_textf(r, fb, bx + colw, by, 0, (f->v >= f->v_max - 1e-9 || f->v <= 0) ? C_WARN : C_V, "%.3f V", f->v);
+    hud_row(r, fb, bx, colw, by, "applied", sat ? C_WARN : C_V, 3, f->v, "V");
     by += line;
-    ui_text(r, fb, bx, by, 0, C_DIM, "fan");
-    ui_textf(r, fb, bx + colw, by, 0, C_TEXT, "%.0f rpm", rpm);
-    by += line;
-    ui_text(r, fb, bx, by, 0, C_DIM, "height");
-    ui_textf(r, fb, bx + colw, by, 0, C_Y, "%.1f mm", f->y * 1000);
-    by += line;
-    if (isfinite(f->setpoint)) {
-        ui_text(r, fb, bx, by, 0, C_DIM, "setpoint");
-        ui_textf(r, fb, bx + colw, by, 0, C_SETPT, "%.1f mm", f->setpoint * 1000);
+    if (isfinite(f->v_cmd)) {
+        hud_row(r, fb, bx, colw, by, "command", C_DIM, 3, f->v_cmd, "V");
         by += line;
     }
-    /* contact pills */
-    static const char *names[3] = {"grille", "wall", "cap"};
-    static const unsigned bits[3] = {LEV_CONTACT_GRILLE, LEV_CONTACT_WALL, LEV_CONTACT_CAP};
-    double cx = bx, cy = by - big->ascent + 2;
-    double ph = sm->ascent + sm->descent + 4;
-    for (int k = 0; k < 3; k++) {
-        double tw = levr_font_width(sm, names[k]) + 10;
-        int on = (f->contacts & bits[k]) != 0;
-        Rgba bg = on ? C_WARN : (Rgba){1, 1, 1, 0.08f};
-        ui_rect(r, cx, cy, tw, ph, bg);
-        ui_text(r, 0, cx + 5, cy + 2 + sm->ascent, 0, on ? C_TEXT : C_DIM, names[k]);
-        cx += tw + 5;
+    if (isfinite(f->i_a)) {
+        hud_row(r, fb, bx, colw, by, "current", f->sat_current ? C_WARN : C_TEXT, 3, f->i_a, "A");
+        by += line;
     }
-}
-
-static void overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
-{
-    if (L->chart[2] <= 0)
-        return;
-    const LevrFont *sm = &r->font[0];
-    double x = L->chart[0], y = L->chart[1], w = L->chart[2], h = L->chart[3];
-    ui_rect(r, x, y, w, h, C_PANEL);
-    ui_frame(r, x, y, w, h, 1, C_GRID);
-    double lm = levr_font_width(sm, "1000") + 10, rm = levr_font_width(sm, "10.0") + 10;
-    double tm = sm->ascent + sm->descent + 8, bm = sm->ascent + sm->descent + 6;
-    double px0 = x + lm, px1 = x + w - rm, py0 = y + tm, py1 = y + h - bm;
-    if (px1 - px0 < 20 || py1 - py0 < 10)
-        return;
-    double win = f->history_window > 0 ? f->history_window : LEV_HISTORY_WINDOW;
-    double t0 = f->t - win > 0 ? f->t - win : 0, t1 = t0 + win;
-    double ymax = f->tube_length > 0 ? f->tube_length : 1, vmax = f->v_max > 0 ? f->v_max : 1;
-    /* grid: quarters vertically, one line per second */
-    for (int k = 0; k <= 4; k++) {
-        double gy = py1 - (py1 - py0) * k / 4;
-        ui_rect(r, px0, floor(gy), px1 - px0, 1, C_GRID);
+    hud_row(r, fb, bx, colw, by, "fan", C_TEXT, 0, rpm, "rpm");
+    by += line;
+    hud_row(r, fb, bx, colw, by, "height", C_Y, 1, f->y * 1000, "mm");
+    by += line;
+    if (isfinite(f->setpoint)) {
+        hud_row(r, fb, bx, colw, by, "setpoint", C_SETPT, 1, f->setpoint * 1000, "mm");
+        by += line;
     }
-    for (double s = ceil(t0); s <= t1 + 1e-9; s += 1) {
-        double gx = px0 + (px1 - px0) * (s - t0) / win;
-        ui_rect(r, floor(gx), py0, 1, py1 - py0, C_GRID);
-        if (gx > px0 + 8 && gx < px1 - 8)
-            ui_textf(r, 0, gx, py1 + sm->ascent + 3, 1, C_DIM, "%.0f", s);
-    }
-    ui_text(r, 0, px1, py1 + sm->ascent + 3, 2, C_DIM, "s");
-    ui_textf(r, 0, px0 - 4, py0 + sm->ascent * 0.4, 2, C_Y, "%.0f", ymax * 1000);
-    ui_text(r, 0, px0 - 4, py1 + sm->ascent * 0.4, 2, C_Y, "0");
-    ui_textf(r, 0, px1 + 4, py0 + sm->ascent * 0.4, 0, C_V, "%.1f", vmax);
-    ui_text(r, 0, px1 + 4, py1 + sm->ascent * 0.4, 0, C_V, "0");
-    double ty = y + 4 + sm->ascent;
-    double tx = px0 + ui_text(r, 0, px0, ty, 0, C_Y, "height (mm)") + 14;
-    if (tx + levr_font_width(sm, "voltage (V)") < px1 + rm)
-        tx += ui_text(r, 0, tx, ty, 0, C_V, "voltage (V)") + 14;
-    else
-        tx = px1 + rm;
-    char last[32];
-    snprintf(last, sizeof last, "last %.0f s", win);
-    if (tx + levr_font_width(sm, last) < px1)
-        ui_text(r, 0, px1, ty, 2, C_DIM, last);
-    if (isfinite(f->setpoint) && f->setpoint >= 0 && f->setpoint <= ymax) {
-        double sy = py1 - (py1 - py0) * f->setpoint / ymax;
-        for (double dx = px0; dx < px1; dx += 8)
-            ui_rect(r, dx, sy - 0.5, 4 < px1 - dx ? 4 : px1 - dx, 1.2, C_SETPT);
-    }
-    /* the two traces, clipped to the window */
-    for (int pass = 0; pass < 2; pass++) {
-        const double *val = pass == 0 ? f->hist_v : f->hist_y;
-        double full = pass == 0 ? vmax : ymax;
-        Rgba col = pass == 0 ? C_V : C_Y;
-        double lx = 0, ly = 0;
-        int have = 0;
-        for (int k = 0; k < f->n_history; k++) {
-            double tt = f->hist_t[k];
-            double vv = val[k] / full;
-            if (vv < 0) vv = 0;
-            if (vv > 1) vv = 1;
-            double gx = px0 + (px1 - px0) * (tt - t0) / win;
-            double gy = py1 - (py1 - py0) * vv;
-            if (gx < px0) {
-                /* keep the last point before the window, clamped to its edge */
-                lx = px0;
-                ly = gy;
-                have = 1;
-                continue;
-            }
-            if (have && (fabs(gx - lx) >= 1.0 || k == f->n_history - 1))
-                ui_line(r, lx, ly, gx, gy, 2.0, col);
-            if (!have || fabs(gx - lx) >= 1.0) {
-                lx = gx;
-                ly = gy;
-            }
-            have = 1;
-        }
-    }
+    /* contact pills, then the limit badges, the top view at their right */
+    static const char *const contacts[3] = {"grille", "wall", "cap"};
+    static const char *const limits[2] = {"V limit", "I limit"};
+    int con[3] = {(f->contacts & LEV_CONTACT_GRILLE) != 0, (f->contacts & LEV_CONTACT_WALL) != 0,
+                  (f->contacts & LEV_CONTACT_CAP) != 0};
+    int lim[2] = {f->sat_voltage, f->sat_current};
+    double cy = by - big->ascent + 2;
+    double ph = pills(r, bx, cy, 3, contacts, con);
+    pills(r, bx, cy + ph + 5, 2, limits, lim);
+    /* the top view in the room right of the pills, at most its natural size */
+    double tv = 2 * ph + 5 + sm->ascent + sm->descent + 2;
+    double room = w - 8 - levr_pill_row_width(r) - 10 - 6;
+    if (room < tv)
+        tv = room;
+    if (tv >= 32)
+        top_view(r, f, x + w - tv - 6, cy - 2, tv);
 }
 
 void levr_overlay(LevrRenderer *r, const Layout *L, const LevrFrame *f)
@@ -304,14 +305,14 @@ void levr_overlay(LevrRenderer *r, const Layout *L, const LevrFrame *f)
         if (levr_cam_project(wh, a, &ax, &ay) == 0 && levr_cam_project(wh, b, &bx, &by) == 0) {
             double top = r->h - ay, bot = r->h - by;
             Rgba c = {0.45f, 0.75f, 1.0f, 0.7f};   /* not neutral: tests look for white */
-            ui_rect(r, ax, top, 1.5, bot - top, c);
-            ui_rect(r, ax - 4, top, 5.5, 1.5, c);
-            ui_rect(r, ax - 4, bot - 1.5, 5.5, 1.5, c);
+            levr_ui_rect(r, ax, top, 1.5, bot - top, c);
+            levr_ui_rect(r, ax - 4, top, 5.5, 1.5, c);
+            levr_ui_rect(r, ax - 4, bot - 1.5, 5.5, 1.5, c);
         }
-        ui_rect(r, cu->vp[0] - 1, 0, 2, r->h, (Rgba){0, 0, 0, 0.6f});
-        ui_rect(r, L->column_x - 1, 0, 2, r->h, (Rgba){0, 0, 0, 0.6f});
+        levr_ui_rect(r, cu->vp[0] - 1, 0, 2, r->h, (Rgba){0, 0, 0, 0.6f});
+        levr_ui_rect(r, L->column_x - 1, 0, 2, r->h, (Rgba){0, 0, 0, 0.6f});
     }
     overlay_hud(r, L, f);
-    overlay_chart(r, L, f);
+    levr_overlay_chart(r, L, f);
     levr_ui_flush(r);
 }

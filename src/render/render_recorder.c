@@ -106,7 +106,7 @@ LevrRecorder *levr_recorder_create(const LevModel *m, const LevrRecordOptions *o
     rec->o = *o;
     rec->last_t = NAN;
     rec->last_pct = -1;
-    levr_history_init(&rec->hist, LEV_HISTORY_WINDOW);
+    levr_history_init(&rec->hist, rs->chart.window > 0 ? rs->chart.window : LEV_HISTORY_WINDOW);
     rec->r = levr_create_gl(rs, o->gl, err, err_size);
     if (!rec->r) {
         levr_recorder_destroy(rec);
@@ -118,7 +118,8 @@ LevrRecorder *levr_recorder_create(const LevModel *m, const LevrRecordOptions *o
         return NULL;
     }
     if (o->video_path) {
-        rec->video = levr_video_create(o->video_path, rs->width, rs->height, rs->fps, err, err_size);
+        rec->video = levr_video_create_crf(o->video_path, rs->width, rs->height, rs->fps, rs->crf,
+                                           err, err_size);
         if (!rec->video) {
             levr_recorder_destroy(rec);
             return NULL;
@@ -164,7 +165,7 @@ static void progress(LevrRecorder *rec, double t)
 int levr_recorder_observe(LevrRecorder *rec, const LevSample *s, char *err, size_t err_size)
 {
     double half = 0.5 * rec->m->dt;
-    levr_history_push(&rec->hist, s->t, s->y, s->v);
+    levr_history_push_sample(&rec->hist, s);
     if (rec->video || rec->o.frames_dir) {
         double fps = rec->m->render.fps;
         /* every frame time k / fps reached by this sample (several when fps > 1 / dt) */

@@ -25,6 +25,8 @@ static const Material MAT_TICK   = {MODE_UNLIT, {1.00f, 0.80f, 0.38f, 1}, 1, 0};
 static const Material MAT_SETPT  = {MODE_UNLIT, {0.30f, 0.95f, 0.45f, 1}, 1, 0};
 static const Material MAT_GLASS  = {MODE_GLASS, {0.70f, 0.85f, 1.00f, 0.07f}, 1, 0};
 static const Material MAT_HILITE = {MODE_UNLIT, {1.00f, 0.30f, 0.20f, 0.55f}, 1, 0};
+/* the blob shader clips to |xz| <= specular m: 1 m keeps the whole spot */
+static const Material MAT_GLOW   = {MODE_BLOB, {1.00f, 0.22f, 0.12f, 0.95f}, 1, 1.0f};
 
 static void draw_mesh(LevrRenderer *r, const Mesh *m, const double *model, const Material *mat)
 {
@@ -238,8 +240,9 @@ static void draw_dynamic(LevrRenderer *r, const Camera *c, const LevrFrame *f)
         double th = 1.6 * px > 0.0008 ? 1.6 * px : 0.0008;
         double sx = -(ro + RIG_SCALE_GAP);
         double len = c->closeup ? 0.016 : 0.02 * (px * 80 > 1 ? px * 80 : 1);
-        draw_ts(r, &r->box, &MAT_SETPT, sx + len / 2, f->setpoint + f->sphere_radius, 0,
-                len, th * 2.5, th * 2);
+        /* at the setpoint itself: like the ruler and the HUD, the setpoint
+         * is the height of the sphere's lowest point */
+        draw_ts(r, &r->box, &MAT_SETPT, sx + len / 2, f->setpoint, 0, len, th * 2.5, th * 2);
     }
     {   /* the sphere */
         double m[16], t[16];
@@ -266,14 +269,32 @@ static void draw_dynamic(LevrRenderer *r, const Camera *c, const LevrFrame *f)
     double sy = f->sphere_pos[1], sr = f->sphere_radius;
     draw_ts(r, tube, &MAT_GLASS, 0, sy - sr - 0.002, 0, ro, 2 * sr + 0.012, ro);
     if (isfinite(f->setpoint))
-        draw_ts(r, tube, &MAT_GLASS, 0, f->setpoint + f->sphere_radius - 0.006, 0, ro, 0.016, ro);
+        draw_ts(r, tube, &MAT_GLASS, 0, f->setpoint - 0.006, 0, ro, 0.016, ro);
 
     glDisable(GL_CULL_FACE);
     glDisable(GL_STENCIL_TEST);
-    /* contacts: a red glow band on the tube where the sphere touches it */
-    if (f->contacts & LEV_CONTACT_WALL)
-        draw_ts(r, tube_lod(r, c, ro), &MAT_HILITE, 0, f->sphere_pos[1] - 0.006, 0,
-                ro + 0.0005, 0.012, ro + 0.0005);
+    /* contacts: a red glow on the wall where the sphere touches it (the
+     * side the centre is pushed to), on the cap or grille disk */
+    if (f->contacts & LEV_CONTACT_WALL) {
+        double dx = f->sphere_pos[0], dz = f->sphere_pos[2], d = sqrt(dx * dx + dz * dz);
+        if (d > 1e-9) {
+            /* a soft spot (MODE_BLOB: radial fall-off on a disk) on the wall,
+             * the disk turned upright (Rz 90 deg: its normal along x) and then
+             * about y so that its normal points along the centre's offset */
+            double m[16], t[16], cr = ri + 0.0003, sz = 0.6 * f->sphere_radius;
+            levr_m4_translate(m, cr * dx / d, f->sphere_pos[1], cr * dz / d);
+            levr_m4_rot(t, 1, atan2(-dz, dx));
+            levr_m4_mul(m, m, t);
+            levr_m4_rot(t, 2, M_PI / 2);
+            levr_m4_mul(m, m, t);
+            levr_m4_scale(t, sz, 1, sz);
+            levr_m4_mul(m, m, t);
+            draw_mesh(r, &r->disk, m, &MAT_GLOW);
+        } else {   /* no side to show: the ring */
+            draw_ts(r, tube_lod(r, c, ro), &MAT_HILITE, 0, f->sphere_pos[1] - 0.006, 0,
+                    ro + 0.0005, 0.012, ro + 0.0005);
+        }
+    }
     if (f->contacts & LEV_CONTACT_CAP)
         draw_ts(r, &r->disk, &MAT_HILITE, 0, L - 0.001, 0, ri, 1, ri);
     if (f->contacts & LEV_CONTACT_GRILLE)
@@ -413,7 +434,7 @@ void levr_dynamic_rect(const Camera *c, const LevrFrame *f, double *rect)
     if (isfinite(f->setpoint)) {   /* the marker (see draw_dynamic), generously */
         double px = 1.0 / c->px_per_m, th = 1.6 * px > 0.0008 ? 1.6 * px : 0.0008;
         double len = c->closeup ? 0.016 : 0.02 * (px * 80 > 1 ? px * 80 : 1);
-        double sx = -(ro + RIG_SCALE_GAP), y = f->setpoint + f->sphere_radius;
+        double sx = -(ro + RIG_SCALE_GAP), y = f->setpoint;
         double lo[3] = {sx - 0.001, y - 2 * th - 0.001, -th - 0.001};
         double hi[3] = {sx + len + 0.001, y + 2 * th + 0.001, th + 0.001};
         bad |= bbox_add(c, lo, hi, box);

@@ -143,6 +143,16 @@ static void video_free(LevrVideo *v)
 LevrVideo *levr_video_create(const char *path, int width, int height, double fps,
                            char *err, size_t err_size)
 {
+    return levr_video_create_crf(path, width, height, fps, LEV_RENDER_CRF_DEFAULT, err, err_size);
+}
+
+LevrVideo *levr_video_create_crf(const char *path, int width, int height, double fps, int crf,
+                               char *err, size_t err_size)
+{
+    if (crf < 0 || crf > 51) {
+        snprintf(err, err_size, "%s: render.crf %d is not in 0..51", path, crf);
+        return NULL;
+    }
     if (width <= 0 || height <= 0 || width % 2 || height % 2) {
         snprintf(err, err_size, "%s: H.264 needs an even width and height, not %dx%d", path, width, height);
         return NULL;
@@ -196,7 +206,11 @@ LevrVideo *levr_video_create(const char *path, int width, int height, double fps
     v->cc->gop_size = 2 * (int)(fps + 0.5);
     v->cc->thread_count = 2;
     av_opt_set(v->cc->priv_data, "preset", "veryfast", 0);
-    av_opt_set(v->cc->priv_data, "crf", "20", 0);
+    /* constant quality (render.crf): x264's rate control depends only on the
+     * frames, so the bytes stay the same run after run */
+    char crf_text[16];
+    snprintf(crf_text, sizeof crf_text, "%d", crf);
+    av_opt_set(v->cc->priv_data, "crf", crf_text, 0);
     if (v->oc->oformat->flags & AVFMT_GLOBALHEADER)
         v->cc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
     if ((rc = avcodec_open2(v->cc, codec, NULL)) < 0 ||

@@ -33,6 +33,16 @@ static void set_camera(LevModel *m, int i, const char *s)
     (void)i;
     snprintf(m->render.camera, sizeof m->render.camera, "%s", s);
 }
+static void set_chart_left(LevModel *m, int i, const char *s)
+{
+    (void)s;
+    m->render.chart.left = i;              /* height|radial: LEV_CHART_* order */
+}
+static void set_chart_right(LevModel *m, int i, const char *s)
+{
+    (void)s;
+    m->render.chart.right = i;             /* voltage|current|none: LEV_CHART_* order */
+}
 
 #define OFF(f) offsetof(LevModel, f)
 #define GT0 0.0, INFINITY, F_GT_MIN
@@ -135,6 +145,15 @@ const KeyRow levs_rows[] = {
     NUM("render.fps", render.fps, 0.0, LEV_RENDER_MAX_FPS, F_GT_MIN),
     INT("render.msaa", render.msaa, 0.0, 4.0, "0|1|2|4"),
     CHOICE("render.camera", "split|track|wide", set_camera, 0u),
+    /* the renderer's keys (render.crf, render.chart.*): one block */
+    INT("render.crf", render.crf, 0.0, 51.0, NULL),
+    CHOICE("render.chart.left", "height|radial", set_chart_left, 0u),
+    CHOICE("render.chart.right", "voltage|current|none", set_chart_right, 0u),
+    { .name = "render.chart.left_range", .kind = K_NUMLIST, .off = OFF(render.chart.left_range),
+      .off2 = OFF(render.chart.n_left_range), .lo = 0.0, .hi = 1e4, .nmin = 2, .nmax = 2 },     /* m */
+    { .name = "render.chart.right_range", .kind = K_NUMLIST, .off = OFF(render.chart.right_range),
+      .off2 = OFF(render.chart.n_right_range), .lo = -1e3, .hi = 1e3, .nmin = 2, .nmax = 2 },   /* V or A */
+    NUM("render.chart.window", render.chart.window, 0.0, 3600.0, F_GT_MIN),                     /* s */
 };
 const size_t levs_n_rows = sizeof levs_rows / sizeof levs_rows[0];
 _Static_assert(sizeof levs_rows / sizeof levs_rows[0] <= LEVS_MAX_ROWS, "LEVS_MAX_ROWS too small");

@@ -9,6 +9,9 @@
 
 #include "levitator/draw.h"
 
+#include <math.h>
+#include <string.h>
+
 static LevrHistory h;
 static LevrFrame f;
 
@@ -75,9 +78,11 @@ static void test_wrap_around(void **state)
 }
 
 /* Window 255.5 s: spacing = window / (1024 - 2) = 0.25 s.  Samples every
- * 0.1 s: a sample less than 0.25 s after the one before the newest replaces
- * the newest (the chart always ends at the current sample):
- *   0 | 0 .1 | 0 .2 | 0 .2 .3 | 0 .2 .4 | 0 .2 .4 .5 | 0 .2 .4 .6 | 0 .2 .4 .6 .7 */
+ * 0.1 s: the newest slot takes each new sample until it lies >= 0.25 s after
+ * the slot before it, then it is kept (the chart always ends at the current
+ * sample):
+ *   0 | 0 .1 | 0 .2 | 0 .3 | 0 .3 .4 | 0 .3 .5 | 0 .3 .6 | 0 .3 .6 .7
+ * kept samples 0.3 s = ceil(0.25 / 0.1) steps apart, never closer than 0.25. */
 static void test_thinning(void **state)
 {
     (void)state;
@@ -86,13 +91,55 @@ static void test_thinning(void **state)
     for (int k = 0; k <= 7; k++)
         levr_history_push(&h, 0.1 * k, k, 10 * k);
     levr_history_fill(&h, &f);
-    const int kept[5] = {0, 2, 4, 6, 7};
-    assert_int_equal(f.n_history, 5);
-    for (int i = 0; i < 5; i++) {
+    const int kept[4] = {0, 3, 6, 7};
+    assert_int_equal(f.n_history, 4);
+    for (int i = 0; i < 4; i++) {
         assert_true(f.hist_t[i] == 0.1 * kept[i]);
         assert_true(f.hist_y[i] == kept[i]);
         assert_true(f.hist_v[i] == 10 * kept[i]);
     }
+}
+
+/* The chart spans its whole window at every dt: after 20 s of samples at dt,
+ * the oldest sample handed to the chart is at or before t - window (5 s),
+ * the samples fit the frame, and none are closer than the spacing.  Before
+ * the fix, dt = 1 ms kept samples 4 ms apart and the chart began at
+ * t - 4.09 s. */
+static void check_window_covered(double dt)
+{
+    levr_history_init(&h, 5.0);
+    long n = lround(20.0 / dt);
+    LevSample s;
+    memset(&s, 0, sizeof s);
+    for (long k = 0; k <= n; k++) {
+        s.t = k * dt;
+        s.y = 0.2;
+        s.setpoint = k * dt < 10 ? 0.2 : 0.5;
+        s.v_cmd = 12;
+        s.i_a = 0.4;
+        s.radial = 0.001;
+        levr_history_push_sample(&h, &s);
+    }
+    levr_history_fill(&h, &f);
+    double t_end = n * dt;
+    print_message("dt %g: %d samples from t = %.4f (window starts %.4f)\n", dt, f.n_history,
+                  f.hist_t[0], t_end - 5.0);
+    assert_true(f.n_history <= LEV_HISTORY_MAX);
+    assert_true(f.hist_t[0] <= t_end - 5.0 + 1e-9);
+    assert_true(f.hist_t[f.n_history - 1] == t_end);
+    for (int i = 1; i < f.n_history - 1; i++)
+        assert_true(f.hist_t[i] - f.hist_t[i - 1] >= h.spacing - 1e-12);
+    /* the other channels ride along */
+    assert_true(f.hist_sp[f.n_history - 1] == 0.5 && f.hist_vcmd[0] == 12 && f.hist_i[0] == 0.4 &&
+                f.hist_r[0] == 0.001);
+}
+
+static void test_window_every_dt(void **state)
+{
+    (void)state;
+    const double dts[] = {1e-5, 1e-4, 1e-3, 2e-3, 3e-3, 4.9e-3, 5e-3, 7e-3, 1e-2};
+    for (size_t k = 0; k < sizeof dts / sizeof dts[0]; k++)
+        check_window_covered(dts[k]);
 }
 
 /* A time step back (a new run in the same ring) starts a new slot instead of
@@ -117,6 +164,7 @@ int main(void)
         cmocka_unit_test(test_wrap_around),
         cmocka_unit_test(test_thinning),
         cmocka_unit_test(test_time_back),
+        cmocka_unit_test(test_window_every_dt),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
