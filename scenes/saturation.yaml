@@ -11,3 +11,6 @@ input:
   steps:         # [t s, volts]
     - [0.0, 12.0]
     - [4.0, 0.0]
+render:
+  chart:
+    right_range: [0, 13]   # V: the 12 V command above the 9 V applied

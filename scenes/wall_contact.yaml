@@ -15,3 +15,6 @@ input:
 disturbance:
   force_std: 0.01   # N
   interval: 0.05    # s
+render:
+  chart:
+    left: radial   # the centre's offset from the axis: 3.5 mm of play to the wall

@@ -5,8 +5,8 @@
 in vec3 v_world;
 in vec3 v_normal;
 in vec3 v_obj;
-// MODE (0 lit, 1 glass, 2 grille, 3 floor, 4 unlit, 5 sphere, 6 blob shadow) is #defined by
-// the renderer: one program per material, so each runs only its own code.
+// MODE (0 lit, 1 glass, 2 grille, 3 floor, 4 unlit, 5 sphere, 6 blob) is #defined by the
+// renderer: one program per material.
 #ifndef MODE
 #define MODE 0
 #endif
@@ -74,7 +74,10 @@ void main()
         float d = length(v_obj.xz);                    // radial fall-off in the disk's frame,
         if (length(v_world.xz) > u_specular)           // clipped to u_specular m (the grille)
             discard;
-        o_color = vec4(u_color.rgb, u_color.a * (1.0 - smoothstep(0.15, 1.0, d)));
+        float a = 1.0 - smoothstep(0.15, 1.0, d);
+        if (u_shininess > 1.5)                         // shininess 2: a ring
+            a = smoothstep(0.35, 0.62, d) * (1.0 - smoothstep(0.72, 1.0, d));
+        o_color = vec4(u_color.rgb, u_color.a * a);
         return;
     }
     if (MODE == 4) {
@@ -87,9 +90,9 @@ void main()
         if (g.x > 0.3 && g.y > 0.3)
             discard;
     }
-    if (MODE == 5) {                                 // sphere: a soft painted stripe round
-        float e = v_obj.y / 0.045;                     // its equator shows the spin; a smooth
-        albedo *= 1.0 - 0.10 * exp(-e * e);            // profile, no hard edge to alias
+    if (MODE == 5) {                                 // sphere: a soft stripe shows the
+        float e = v_obj.y / 0.045;                     // spin (smooth: nothing to alias)
+        albedo *= 1.0 - 0.10 * exp(-e * e);
     }
     vec3 c = shade(albedo, n, MODE != 5);
     float a = u_color.a;

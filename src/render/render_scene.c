@@ -25,8 +25,9 @@ static const Material MAT_TICK   = {MODE_UNLIT, {1.00f, 0.80f, 0.38f, 1}, 1, 0};
 static const Material MAT_SETPT  = {MODE_UNLIT, {0.30f, 0.95f, 0.45f, 1}, 1, 0};
 static const Material MAT_GLASS  = {MODE_GLASS, {0.70f, 0.85f, 1.00f, 0.07f}, 1, 0};
 static const Material MAT_HILITE = {MODE_UNLIT, {1.00f, 0.30f, 0.20f, 0.55f}, 1, 0};
-/* the blob shader clips to |xz| <= specular m: 1 m keeps the whole spot */
-static const Material MAT_GLOW   = {MODE_BLOB, {1.00f, 0.22f, 0.12f, 0.95f}, 1, 1.0f};
+/* the blob shader as a soft ring (shininess 2); it clips to |xz| <= specular
+ * m: 1 m keeps the whole ring */
+static const Material MAT_GLOW   = {MODE_BLOB, {1.00f, 0.22f, 0.12f, 0.85f}, 2, 1.0f};
 
 static void draw_mesh(LevrRenderer *r, const Mesh *m, const double *model, const Material *mat)
 {
@@ -278,7 +279,7 @@ static void draw_dynamic(LevrRenderer *r, const Camera *c, const LevrFrame *f)
     if (f->contacts & LEV_CONTACT_WALL) {
         double dx = f->sphere_pos[0], dz = f->sphere_pos[2], d = sqrt(dx * dx + dz * dz);
         if (d > 1e-9) {
-            /* a soft spot (MODE_BLOB: radial fall-off on a disk) on the wall,
+            /* a soft red ring (MODE_BLOB on a disk) on the wall round the contact,
              * the disk turned upright (Rz 90 deg: its normal along x) and then
              * about y so that its normal points along the centre's offset */
             double m[16], t[16], cr = ri + 0.0003, sz = 0.6 * f->sphere_radius;
