@@ -44,3 +44,7 @@ bad "unwritable --video path" "not writable" --video /proc/levitator/v.mp4 --sna
 bad "zero fps with --frames" "render.fps" --set render.fps=0 --frames "$TMP/o/f"
 bad "snapshot after the end" "outside" --snapshot 5="$TMP/o/s.png"
 bad "unknown --gl" "--gl" --gl vulkan --snapshot 0.1="$TMP/o/s.png"
+bad "render.crf=52" "render.crf" --set render.crf=52 --video "$TMP/o/v.mp4"
+bad "chart range min >= max" "render.chart.left_range" --set "render.chart.left_range=[0.5, 0.2]" --snapshot 0.1="$TMP/o/s.png"
+bad "chart range of 3 numbers" "render.chart.right_range" --set "render.chart.right_range=[0, 1, 2]" --snapshot 0.1="$TMP/o/s.png"
+bad "unknown chart channel" "render.chart.left" --set render.chart.left=speed --snapshot 0.1="$TMP/o/s.png"

@@ -139,6 +139,73 @@ static void test_video_moving_sphere(void **state)
     unlink(path);
 }
 
+/* 20 frames of a moving sphere encoded at crf (render.crf) into path; returns its size. */
+static long encode_crf(const char *path, int crf)
+{
+    LevRenderSpec spec = {.width = 320, .height = 240, .fps = 30, .msaa = 4, .camera = "split"};
+    char err[512] = "";
+    LevrRenderer *r = levr_create(&spec, err, sizeof err);
+    assert_non_null(r);
+    LevrVideo *v = levr_video_create_crf(path, 320, 240, 30, crf, err, sizeof err);
+    assert_non_null(v);
+    static LevrFrame f;
+    for (int k = 0; k < 20; k++) {
+        fixture_frame(&f, 0.1 + 0.02 * k, 0, "split");
+        f.t = k / 30.0;
+        f.fan_angle = 0.3 * k;
+        assert_int_equal(levr_draw(r, &f), 0);
+        assert_int_equal(levr_video_observe(v, levr_pixels(r, NULL, NULL), err, sizeof err), 0);
+    }
+    assert_int_equal(levr_video_finish(v, err, sizeof err), 0);
+    levr_destroy(r);
+    struct stat st;
+    assert_int_equal(stat(path, &st), 0);
+    return (long)st.st_size;
+}
+
+static int same_bytes(const char *a, const char *b)
+{
+    FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+    assert_non_null(fa);
+    assert_non_null(fb);
+    int ca, cb, same = 1;
+    do {
+        ca = fgetc(fa);
+        cb = fgetc(fb);
+        if (ca != cb)
+            same = 0;
+    } while (same && ca != EOF);
+    fclose(fa);
+    fclose(fb);
+    return same;
+}
+
+/* render.crf: the same frames at the same crf give the same bytes (twice);
+ * a higher crf (lower quality) a smaller file that still decodes; a crf
+ * outside 0..51 is refused. */
+static void test_video_crf(void **state)
+{
+    (void)state;
+    char a[300], b[300], c[300], err[256];
+    snprintf(a, sizeof a, "%s/a.mp4", tmpdir);
+    snprintf(b, sizeof b, "%s/b.mp4", tmpdir);
+    snprintf(c, sizeof c, "%s/c.mp4", tmpdir);
+    long na = encode_crf(a, LEV_RENDER_CRF_DEFAULT), nb = encode_crf(b, LEV_RENDER_CRF_DEFAULT);
+    long nc = encode_crf(c, 32);
+    print_message("crf %d: %ld bytes (twice: %ld); crf 32: %ld bytes\n", LEV_RENDER_CRF_DEFAULT, na, nb, nc);
+    assert_true(na == nb && same_bytes(a, b));
+    assert_true(nc < na * 3 / 4);
+    int n, w = 0, h = 0, n_differ;
+    double dur;
+    decode(c, &n, &w, &h, &dur, &n_differ);
+    assert_int_equal(n, 20);
+    assert_null(levr_video_create_crf(a, 320, 240, 30, 52, err, sizeof err));
+    assert_non_null(strstr(err, "render.crf"));
+    unlink(a);
+    unlink(b);
+    unlink(c);
+}
+
 static void expect_usage_error(const LevModel *m, const LevrRecordOptions *o, const char *what)
 {
     bool usage = false;
@@ -338,6 +405,7 @@ int main(int argc, char **argv)
         cmocka_unit_test_setup_teardown(test_cli_video, setup, teardown),
         cmocka_unit_test_setup_teardown(test_cli_video_sigterm, setup, teardown),
         cmocka_unit_test_setup_teardown(test_video_moving_sphere, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_video_crf, setup, teardown),
         cmocka_unit_test_setup_teardown(test_recorder_bad_settings, setup, teardown),
         cmocka_unit_test_setup_teardown(test_recorder_run, setup, teardown),
     };
