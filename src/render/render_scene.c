@@ -282,7 +282,7 @@ static void draw_dynamic(LevrRenderer *r, const Camera *c, const LevrFrame *f)
             /* a soft red ring (MODE_BLOB on a disk) on the wall round the contact,
              * the disk turned upright (Rz 90 deg: its normal along x) and then
              * about y so that its normal points along the centre's offset */
-            double m[16], t[16], cr = ri + 0.0003, sz = 0.6 * f->sphere_radius;
+            double m[16], t[16], cr = ri + 0.0003, sz = 0.6 * f->sphere_radius;   /* see dynamic_rect */
             levr_m4_translate(m, cr * dx / d, f->sphere_pos[1], cr * dz / d);
             levr_m4_rot(t, 1, atan2(-dz, dx));
             levr_m4_mul(m, m, t);
@@ -429,7 +429,9 @@ void levr_dynamic_rect(const Camera *c, const LevrFrame *f, double *rect)
         bad |= bbox_add(c, lo, hi, box);
     }
     if (f->contacts & LEV_CONTACT_WALL) {
-        double o = ro + 0.001, lo[3] = {-o, p[1] - 0.007, -o}, hi[3] = {o, p[1] + 0.007, o};
+        /* the ring (0.6 sphere radius) or the 12 mm band, whichever is taller */
+        double o = ro + 0.001, hy = fmax(0.007, 0.6 * f->sphere_radius + 0.001);
+        double lo[3] = {-o, p[1] - hy, -o}, hi[3] = {o, p[1] + hy, o};
         bad |= bbox_add(c, lo, hi, box);
     }
     if (isfinite(f->setpoint)) {   /* the marker (see draw_dynamic), generously */

@@ -170,6 +170,9 @@ static void test_history_independent(void **state)
         {0.12, 0, 0.9, 0, 0.3, "split"},                     /* close-up camera moves, bottom in view */
         {0.35, 0, 1.2, 0, 0.3, "split"},                     /* endless-tube layer */
         {0.36, 0.0035, 1.5, LEV_CONTACT_WALL, NAN, "split"},
+        {0.90, 0.0035, 1.5, LEV_CONTACT_WALL, NAN, "track"},  /* camera stopped under the cap: */
+        {0.92, 0.0035, 1.5, LEV_CONTACT_WALL, NAN, "track"},  /* the wall ring moves (dirty rects) */
+        {0.93, 0.0, 1.5, 0, NAN, "track"},                    /* and is gone */
         {0.5, 0, 1.5, 0, NAN, "wide"},
         {0.5, 0, 1.5, 0, NAN, "split"},
         {0.95, 0, 1.8, LEV_CONTACT_CAP, NAN, "split"},
