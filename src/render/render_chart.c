@@ -49,8 +49,9 @@ static double nice_step(double span, int n)
 
 /* Automatic range of the height in closed loop: around the setpoints and
  * heights of the window, padded by 10 % of their span but at least 5 mm,
- * widened to whole steps of a 4-division grid (so it moves in steps, not
- * every frame), clipped to 0 .. tube length. */
+ * widened to four nice steps (1, 2, 5 x 10^k) of the grid from a multiple of
+ * the step (so it moves in steps, not every frame), clipped to 0 .. tube
+ * length. */
 static void auto_height(const LevrFrame *f, double t0, double *lo, double *hi)
 {
     double a = INFINITY, b = -INFINITY;
@@ -79,11 +80,15 @@ static void auto_height(const LevrFrame *f, double t0, double *lo, double *hi)
     double pad = fmax(0.1 * (b - a), 0.005);
     a -= pad;
     b += pad;
-    double step = nice_step(b - a, 4);
-    a = floor(a / step + 1e-9) * step;
-    b = ceil(b / step - 1e-9) * step;
-    if (a < 0)
-        a = 0;
+    /* four grid steps of a nice size from a multiple of the step: the
+     * labels at the bottom, middle and top are round numbers */
+    double step = nice_step(b - a, 4), lo_r = floor(a / step + 1e-9) * step;
+    for (int k = 0; k < 3 && lo_r + 4 * step < b - 1e-12; k++) {
+        step = nice_step(step * 1.01 * 4, 4);
+        lo_r = floor(a / step + 1e-9) * step;
+    }
+    a = lo_r < 0 ? 0 : lo_r;
+    b = a + 4 * step;
     if (b > top)
         b = top;
     if (b - a < 1e-4)
