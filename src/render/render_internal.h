@@ -16,8 +16,8 @@
  * The files: render.c (create/destroy, levr_draw: one frame), render_math.c
  * (matrices), render_mesh.c (meshes, shaders), render_layout.c (layout,
  * cameras, levr_project), render_scene.c (3-D drawing, static and dynamic
- * layers, the caches), render_overlay.c (2-D overlay: scale labels, HUD,
- * strip chart).  See docs/design.md, "Rendering pipeline".
+ * layers, the caches), render_overlay.c (2-D primitives, scale labels, HUD,
+ * top view), render_chart.c (the strip chart).  See docs/design.md, "Rendering pipeline".
  */
 #ifndef LEV_RENDER_INTERNAL_H
 #define LEV_RENDER_INTERNAL_H
