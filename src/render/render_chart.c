@@ -50,8 +50,8 @@ static double nice_step(double span, int n)
 /* Automatic range of the height in closed loop: around the setpoints and
  * heights of the window, padded by 10 % of their span but at least 5 mm,
  * widened to four nice steps (1, 2, 5 x 10^k) of the grid from a multiple of
- * the step (so it moves in steps, not every frame), clipped to 0 .. tube
- * length. */
+ * the step, or else of half a step (so it moves in steps, not every frame),
+ * clipped to 0 .. tube length. */
 static void auto_height(const LevrFrame *f, double t0, double *lo, double *hi)
 {
     double a = INFINITY, b = -INFINITY;
@@ -80,12 +80,16 @@ static void auto_height(const LevrFrame *f, double t0, double *lo, double *hi)
     double pad = fmax(0.1 * (b - a), 0.005);
     a -= pad;
     b += pad;
-    /* four grid steps of a nice size from a multiple of the step: the
+    /* four grid steps of a nice size from a multiple of half a step: the
      * labels at the bottom, middle and top are round numbers */
-    double step = nice_step(b - a, 4), lo_r = floor(a / step + 1e-9) * step;
-    for (int k = 0; k < 3 && lo_r + 4 * step < b - 1e-12; k++) {
-        step = nice_step(step * 1.01 * 4, 4);
-        lo_r = floor(a / step + 1e-9) * step;
+    double step = nice_step(b - a, 4), lo_r = a;
+    for (int k = 0; k < 4; k++, step = nice_step(step * 1.01 * 4, 4)) {
+        lo_r = floor(a / step + 1e-9) * step;               /* a whole step first */
+        if (lo_r + 4 * step >= b - 1e-12)
+            break;
+        lo_r = floor(a / (step / 2) + 1e-9) * (step / 2);   /* then half a step */
+        if (lo_r + 4 * step >= b - 1e-12)
+            break;
     }
     a = lo_r < 0 ? 0 : lo_r;
     b = a + 4 * step;
@@ -175,25 +179,11 @@ static void setpoint_trace(LevrRenderer *r, const LevrFrame *f, double t0, doubl
     }
 }
 
-void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
+void levr_chart_ranges(const LevrFrame *f, double left[2], double rng[2])
 {
-    if (L->chart[2] <= 0)
-        return;
-    const LevrFont *sm = &r->font[0];
-    double x = L->chart[0], y = L->chart[1], w = L->chart[2], h = L->chart[3];
-    levr_ui_rect(r, x, y, w, h, C_PANEL);
-    levr_ui_frame(r, x, y, w, h, 1, C_GRID);
-    double a[4];
-    levr_chart_area(r, L, a);
-    if (a[2] <= 0)
-        return;
-    double px0 = a[0], px1 = a[0] + a[2], py0 = a[1], py1 = a[1] + a[3];
-    double rm = x + w - px1;
     const LevChartSpec *cs = &f->chart;
     double win = f->history_window > 0 ? f->history_window : LEV_HISTORY_WINDOW;
-    double t0 = f->t - win > 0 ? f->t - win : 0, t1 = t0 + win;
-
-    /* ranges (SI units) */
+    double t0 = f->t - win > 0 ? f->t - win : 0;
     int radial = cs->left == LEV_CHART_RADIAL;
     double play = f->tube_radius - f->sphere_radius;
     double llo, lhi;
@@ -210,7 +200,6 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
         lhi = f->tube_length > 0 ? f->tube_length : 1;
     }
     int right = cs->right;
-    const double *rval = right == LEV_CHART_CURRENT ? f->hist_i : f->hist_v;
     double rlo = 0, rhi = f->v_max > 0 ? f->v_max : 1;
     if (cs->n_right_range == 2) {
         rlo = cs->right_range[0];
@@ -230,6 +219,37 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
         if (rhi <= rlo)
             rhi = rlo + step;
     }
+
+    left[0] = llo;
+    left[1] = lhi;
+    rng[0] = rlo;
+    rng[1] = rhi;
+}
+
+void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
+{
+    if (L->chart[2] <= 0)
+        return;
+    const LevrFont *sm = &r->font[0];
+    double x = L->chart[0], y = L->chart[1], w = L->chart[2], h = L->chart[3];
+    levr_ui_rect(r, x, y, w, h, C_PANEL);
+    levr_ui_frame(r, x, y, w, h, 1, C_GRID);
+    double a[4];
+    levr_chart_area(r, L, a);
+    if (a[2] <= 0)
+        return;
+    double px0 = a[0], px1 = a[0] + a[2], py0 = a[1], py1 = a[1] + a[3];
+    double rm = x + w - px1;
+    const LevChartSpec *cs = &f->chart;
+    double win = f->history_window > 0 ? f->history_window : LEV_HISTORY_WINDOW;
+    double t0 = f->t - win > 0 ? f->t - win : 0, t1 = t0 + win;
+
+    int radial = cs->left == LEV_CHART_RADIAL, right = cs->right;
+    double play = f->tube_radius - f->sphere_radius;
+    const double *rval = right == LEV_CHART_CURRENT ? f->hist_i : f->hist_v;
+    double lr[2], rr[2];
+    levr_chart_ranges(f, lr, rr);
+    double llo = lr[0], lhi = lr[1], rlo = rr[0], rhi = rr[1];
 
     /* grid: quarters vertically, one line per second (per 10 s past 20 s) */
     for (int k = 0; k <= 4; k++) {

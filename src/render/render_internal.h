@@ -17,7 +17,8 @@
  * (matrices), render_mesh.c (meshes, shaders), render_layout.c (layout,
  * cameras, levr_project), render_scene.c (3-D drawing, static and dynamic
  * layers, the caches), render_overlay.c (2-D primitives, scale labels, HUD,
- * top view), render_chart.c (the strip chart).  See docs/design.md, "Rendering pipeline".
+ * top view), render_chart.c (the strip chart).  See docs/design.md,
+ * "Rendering pipeline".
  */
 #ifndef LEV_RENDER_INTERNAL_H
 #define LEV_RENDER_INTERNAL_H
@@ -217,5 +218,7 @@ void levr_fmt_fixed(char *buf, size_t n, int decimals, double x);
 /* The plot area of the chart (image px: x, y top-left, w, h); w = 0: no chart. */
 void levr_chart_area(const LevrRenderer *r, const Layout *L, double area[4]);
 void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f);
+/* The chart's ranges in SI units (m; V or A): render.chart.*_range, else automatic. */
+void levr_chart_ranges(const LevrFrame *f, double left[2], double rng[2]);
 
 #endif

@@ -121,6 +121,78 @@ static void test_chart_window(void **state)
     levr_destroy(r);
 }
 
+/* ---- the chart's ranges ------------------------------------------------------- */
+
+/* A frame after 6 s of history: y(t) and setpoint(t) from the callbacks. */
+static void ranges_of(LevrFrame *f, double (*y)(double), double (*sp)(double), double out_l[2],
+                      double out_r[2])
+{
+    LevModel m;
+    lev_model_default(&m);
+    static LevrHistory h;
+    levr_history_init(&h, 5.0);
+    LevSample s;
+    memset(&s, 0, sizeof s);
+    s.quat[0] = 1;
+    for (int k = 0; k <= 600; k++) {
+        s.t = 0.01 * k;
+        s.y = y(s.t);
+        s.setpoint = sp ? sp(s.t) : NAN;
+        s.v = s.v_cmd = 3;
+        s.i_a = 0.2 + 0.1 * sin(s.t);
+        levr_history_push_sample(&h, &s);
+    }
+    levr_frame_fill(&m, &s, f);
+    f->chart = m.render.chart;
+    levr_history_fill(&h, f);
+    levr_chart_ranges(f, out_l, out_r);
+}
+
+static double y_hover(double t) { return 0.2 + 0.002 * sin(7 * t); }   /* 198 .. 202 mm */
+static double sp_200(double t) { (void)t; return 0.2; }
+static double y_step(double t) { return t < 3 ? 0.2 : 0.5; }
+static double sp_step(double t) { return t < 3 ? 0.2 : 0.5; }
+
+/* Closed loop at 200 +- 2 mm: the auto range is 190 .. 210 mm (pad 5 mm, four
+ * 5 mm steps), so millimetres show; a 200 -> 500 mm step in the window gets a
+ * range holding both with 5 mm to spare, four round steps from a multiple of
+ * half a step, less than 450 mm (150 .. 550 mm); open loop 0 .. tube length; given
+ * ranges are used as they are; radial 0 .. 1.2 x 3.5 mm; current around its
+ * values. */
+static void test_chart_ranges(void **state)
+{
+    (void)state;
+    static LevrFrame f;
+    double l[2], r[2];
+    ranges_of(&f, y_hover, sp_200, l, r);
+    print_message("hover: %.4f .. %.4f m, %.2f .. %.2f V\n", l[0], l[1], r[0], r[1]);
+    assert_true(fabs(l[0] - 0.19) < 1e-9 && fabs(l[1] - 0.21) < 1e-9);
+    assert_true(r[0] == 0 && r[1] == f.v_max);
+    ranges_of(&f, y_step, sp_step, l, r);
+    print_message("step: %.4f .. %.4f m\n", l[0], l[1]);
+    assert_true(l[0] <= 0.2 - 0.005 && l[1] >= 0.5 + 0.005 && l[1] - l[0] <= 0.45);
+    double step = (l[1] - l[0]) / 4, q = step / pow(10, floor(log10(step)));
+    assert_true(fabs(q - 1) < 1e-9 || fabs(q - 2) < 1e-9 || fabs(q - 5) < 1e-9);
+    assert_true(fabs(remainder(l[0], step / 2)) < 1e-9);
+    ranges_of(&f, y_hover, NULL, l, r);   /* open loop */
+    assert_true(l[0] == 0 && l[1] == f.tube_length);
+    f.chart.n_left_range = 2;
+    f.chart.left_range[0] = 0.15;
+    f.chart.left_range[1] = 0.35;
+    f.chart.n_right_range = 2;
+    f.chart.right_range[0] = 1;
+    f.chart.right_range[1] = 5;
+    levr_chart_ranges(&f, l, r);
+    assert_true(l[0] == 0.15 && l[1] == 0.35 && r[0] == 1 && r[1] == 5);
+    f.chart.n_left_range = f.chart.n_right_range = 0;
+    f.chart.left = LEV_CHART_RADIAL;
+    f.chart.right = LEV_CHART_CURRENT;
+    levr_chart_ranges(&f, l, r);
+    print_message("radial %.4f .. %.4f m, current %.2f .. %.2f A\n", l[0], l[1], r[0], r[1]);
+    assert_true(l[0] == 0 && fabs(l[1] - 1.2 * (f.tube_radius - f.sphere_radius)) < 1e-12);
+    assert_true(r[0] <= 0.1 && r[1] >= 0.3 && r[1] <= 0.6);
+}
+
 /* ---- the setpoint marker ----------------------------------------------------- */
 
 /* Setpoint 300 mm, sphere just above it, track camera: the green marker's
@@ -357,6 +429,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_chart_window),
+        cmocka_unit_test(test_chart_ranges),
         cmocka_unit_test(test_setpoint_marker),
         cmocka_unit_test(test_limit_badges),
         cmocka_unit_test(test_saturation_scene),
