@@ -47,6 +47,8 @@ static int count_entries(const char *dir)
     return n;
 }
 
+static uint8_t *last_luma;   /* the last decoded frame's luma (decode), w * h */
+
 /* Decode every frame: count, size, duration (s), and how many consecutive
  * pairs differ in luma. */
 static void decode(const char *path, int *n, int *w, int *h, double *duration, int *n_differ)
@@ -97,7 +99,8 @@ static void decode(const char *path, int *n, int *w, int *h, double *duration, i
         if (flushing && rc == AVERROR_EOF)
             break;
     }
-    free(prev);
+    free(last_luma);
+    last_luma = prev;
     av_frame_free(&fr);
     av_packet_free(&pkt);
     avcodec_free_context(&cc);
@@ -180,6 +183,22 @@ static int same_bytes(const char *a, const char *b)
     return same;
 }
 
+/* Luma PSNR (dB) of the last decoded frame against RGBA pixels, through
+ * BT.601 limited range (swscale's default): Y = 16 + (65.481 R + 128.553 G
+ * + 24.966 B) / 255. */
+static double luma_psnr(const uint8_t *rgba, int w, int h)
+{
+    double sse = 0;
+    for (int i = 0; i < w * h; i++) {
+        const uint8_t *p = rgba + 4 * i;
+        double y = 16 + (65.481 * p[0] + 128.553 * p[1] + 24.966 * p[2]) / 255;
+        double e = y - last_luma[i];
+        sse += e * e;
+    }
+    double mse = sse / (w * h);
+    return mse > 0 ? 10 * log10(255.0 * 255.0 / mse) : INFINITY;
+}
+
 /* render.crf: the same frames at the same crf give the same bytes (twice);
  * a higher crf (lower quality) a smaller file that still decodes; a crf
  * outside 0..51 is refused. */
@@ -195,10 +214,28 @@ static void test_video_crf(void **state)
     print_message("crf %d: %ld bytes (twice: %ld); crf 32: %ld bytes\n", LEV_RENDER_CRF_DEFAULT, na, nb, nc);
     assert_true(na == nb && same_bytes(a, b));
     assert_true(nc < na * 3 / 4);
+    /* the last frame's source pixels, for the quality of each */
+    LevRenderSpec spec = {.width = 320, .height = 240, .fps = 30, .msaa = 4, .camera = "split"};
+    LevrRenderer *r = levr_create(&spec, err, sizeof err);
+    assert_non_null(r);
+    static LevrFrame f;
+    fixture_frame(&f, 0.1 + 0.02 * 19, 0, "split");
+    f.t = 19 / 30.0;
+    f.fan_angle = 0.3 * 19;
+    assert_int_equal(levr_draw(r, &f), 0);
     int n, w = 0, h = 0, n_differ;
     double dur;
+    decode(a, &n, &w, &h, &dur, &n_differ);
+    double qa = luma_psnr(levr_pixels(r, NULL, NULL), w, h);
     decode(c, &n, &w, &h, &dur, &n_differ);
+    double qc = luma_psnr(levr_pixels(r, NULL, NULL), w, h);
+    levr_destroy(r);
+    print_message("last frame luma PSNR: crf %d %.2f dB, crf 32 %.2f dB\n", LEV_RENDER_CRF_DEFAULT, qa, qc);
     assert_int_equal(n, 20);
+    assert_true(qa >= 40.0);   /* crisp: text edges survive */
+    assert_true(qa > qc + 3);
+    free(last_luma);
+    last_luma = NULL;
     assert_null(levr_video_create_crf(a, 320, 240, 30, 52, err, sizeof err));
     assert_non_null(strstr(err, "render.crf"));
     unlink(a);
