@@ -157,7 +157,9 @@ static void setpoint_trace(LevrRenderer *r, const LevrFrame *f, double t0, doubl
         if (!isfinite(v))
             continue;
         double xa = px0 + (px1 - px0) * (f->hist_t[k] - t0) / win;
-        double xb = k + 1 < n ? px0 + (px1 - px0) * (f->hist_t[k + 1] - t0) / win : px1;
+        if (k + 1 >= n)
+            break;   /* the newest sample: the staircase ends at the current time */
+        double xb = px0 + (px1 - px0) * (f->hist_t[k + 1] - t0) / win;
         xa = fmax(xa, px0);
         xb = fmin(xb, px1);
         if (v < lo || v > hi || xb <= xa)
@@ -251,16 +253,18 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
     levr_chart_ranges(f, lr, rr);
     double llo = lr[0], lhi = lr[1], rlo = rr[0], rhi = rr[1];
 
-    /* grid: quarters vertically, one line per second (per 10 s past 20 s) */
+    /* grid: quarters vertically; a line per second (2 s past 6 s, a nice
+     * quarter of the window past 20 s) */
     for (int k = 0; k <= 4; k++) {
         double gy = py1 - (py1 - py0) * k / 4;
         levr_ui_rect(r, px0, floor(gy), px1 - px0, 1, C_GRID);
     }
-    double tstep = win > 20 ? 10 : win > 10 ? 2 : win > 2 ? 1 : nice_step(win, 4);
+    double tstep = win > 20 ? nice_step(win, 4) : win > 6 ? 2 : win > 2 ? 1 : nice_step(win, 4);
+    double s_w = levr_font_width(sm, "s");
     for (double s = ceil(t0 / tstep - 1e-9) * tstep; s <= t1 + 1e-9; s += tstep) {
         double gx = px0 + (px1 - px0) * (s - t0) / win;
         levr_ui_rect(r, floor(gx), py0, 1, py1 - py0, C_GRID);
-        if (gx > px0 + 8 && gx < px1 - 8)
+        if (gx > px0 + 8 && gx < px1 - s_w - 10)
             levr_ui_textf(r, 0, gx, py1 + sm->ascent + 3, 1, C_DIM, tstep < 1 ? "%.1f" : "%.0f", s);
     }
     levr_ui_text(r, 0, px1, py1 + sm->ascent + 3, 2, C_DIM, "s");
