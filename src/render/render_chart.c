@@ -300,6 +300,12 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
     rx -= 10;
     if (!radial && isfinite(f->setpoint) && tx + levr_font_width(sm, "setpoint") < rx)
         tx += levr_ui_text(r, 0, tx, ty, 0, C_SETPT, "setpoint") + 10;
+    int has_cmd = 0;   /* saturation changed the command somewhere in view */
+    for (int k = 0; k < f->n_history && right == LEV_CHART_VOLTAGE; k++)
+        if (isfinite(f->hist_vcmd[k]) && fabs(f->hist_vcmd[k] - f->hist_v[k]) >= 1e-6)
+            has_cmd = 1;
+    if (has_cmd && tx + levr_font_width(sm, "command") < rx)
+        tx += levr_ui_text(r, 0, tx, ty, 0, (Rgba){C_V.r, C_V.g, C_V.b, 0.75f}, "command") + 10;
     snprintf(buf, sizeof buf, "last %.0f s", win);
     if (tx + levr_font_width(sm, buf) < rx)
         levr_ui_text(r, 0, tx, ty, 0, C_DIM, buf);
