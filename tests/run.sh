@@ -1,6 +1,6 @@
 #!/bin/sh
-# Run every test: the cmocka suites in BUILD/tests and the CLI scripts in
-# tests/cli. Prints one closing line "tests: N passed, N failed".
+# Run every test: the cmocka suites in BUILD/tests, the CLI scripts in
+# tests/cli, tests/batch and tests/report. Prints one closing line "tests: N passed, N failed".
 # Usage: tests/run.sh BUILD_DIR [FILTER]
 set -u
 build=${1:-build}
@@ -20,15 +20,17 @@ for t in "$build"/tests/*/test_*; do
     echo "$name: $p passed, $f failed"
     if [ "$f" -ne 0 ]; then failed="$failed $name"; sed 's/^/    /' "$log" | grep -v '^    \[ *\(RUN\|OK\) *\]' | head -n 60; fi
 done
-for t in tests/cli/test_*.sh; do
+# the shell suites: PASS:/FAIL: lines, the build folder as their argument
+# (tests/batch: levitator sweep through GNU Parallel and a local Slurm)
+for t in tests/cli/test_*.sh tests/report/test_*.sh tests/batch/test_*.sh; do
     [ -f "$t" ] || continue
     case "$t" in *"$filter"*) ;; *) continue ;; esac
     name=$(basename "$t" .sh)
-    LEV="$build/levitator" sh "$t" >"$log" 2>&1; rc=$?
+    LEV="$build/levitator" sh "$t" "$build" >"$log" 2>&1; rc=$?
     p=$(grep -c '^PASS: ' "$log"); f=$(grep -c '^FAIL: ' "$log")
     if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
     pass=$((pass + p)); fail=$((fail + f))
-    echo "$name: $p passed, $f failed"
+    echo "$name: $p passed, $f failed$(grep -m1 'skipped:' "$log" | sed 's/^/ (/; s/$/)/')"
     if [ "$f" -ne 0 ]; then failed="$failed $name"; grep -v '^PASS: ' "$log" | sed 's/^/    /' | head -n 60; fi
 done
 [ -n "$failed" ] && echo "failing:$failed"

@@ -154,6 +154,9 @@ const KeyRow levs_rows[] = {
     { .name = "render.chart.right_range", .kind = K_NUMLIST, .off = OFF(render.chart.right_range),
       .off2 = OFF(render.chart.n_right_range), .lo = -1e3, .hi = 1e3, .nmin = 2, .nmax = 2 },   /* V or A */
     NUM("render.chart.window", render.chart.window, 0.0, 3600.0, F_GT_MIN),                     /* s */
+
+    /* checked by the run layer (run/run_expect.h) before anything runs */
+    { .name = "expect", .kind = K_TEXTLIST, .off = OFF(expect) },
 };
 const size_t levs_n_rows = sizeof levs_rows / sizeof levs_rows[0];
 _Static_assert(sizeof levs_rows / sizeof levs_rows[0] <= LEVS_MAX_ROWS, "LEVS_MAX_ROWS too small");
@@ -199,6 +202,10 @@ void levs_keys_print(FILE *f)
         case K_NUMLIST:
             snprintf(what, sizeof what, "list of %d %s %d numbers >= %g", r->nmin,
                      r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
+            break;
+        case K_TEXTLIST:
+            snprintf(what, sizeof what, "list of strings: METRIC OP NUMBER, METRIC over [T0, T1] "
+                                        "OP NUMBER, snapshot T matches FILE.png psnr >= DB");
             break;
         }
         fprintf(f, "%-24s %s\n", r->name, what);
