@@ -48,6 +48,7 @@ void lev_model_default(LevModel *m)
     m->input.d_filter = 0.02;
     m->input.r = 1.0;
     m->input.observer_speed = 3.0;
+    m->input.timeout = 1.0;
     m->sensor.range_min = 0.0;
     m->sensor.range_max = 2.0;
     m->dist_interval = 0.05;
@@ -56,6 +57,8 @@ void lev_model_default(LevModel *m)
     m->render.fps = 30.0;
     m->render.msaa = 4;
     snprintf(m->render.camera, sizeof m->render.camera, "split");
+    m->render.crf = LEV_RENDER_CRF_DEFAULT;
+    m->render.chart.window = 5.0;
 }
 
 void lev_model_free(LevModel *m)
@@ -65,6 +68,14 @@ void lev_model_free(LevModel *m)
     free(m->input.file);
     free(m->input.samples);
     free(m->input.setpoints);
+    free(m->input.library);
+    free(m->input.params);
+    for (int k = 0; k < m->input.n_command; k++)
+        free(m->input.command[k]);
+    free(m->input.command);
+    m->input.library = m->input.params = NULL;
+    m->input.command = NULL;
+    m->input.n_command = 0;
     m->input.steps = m->input.train = m->input.samples = m->input.setpoints = NULL;
     m->input.file = NULL;
     m->input.n_steps = m->input.n_train = m->input.n_samples = m->input.n_setpoints = 0;
@@ -126,6 +137,22 @@ int lev_render_spec_check(const LevRenderSpec *rs, bool moving, bool video, char
     if (moving && !(rs->fps >= LEV_RENDER_MIN_FPS && rs->fps <= LEV_RENDER_MAX_FPS)) {
         snprintf(err, err_size, "render.fps: %g must be in [%g, %g]", rs->fps, LEV_RENDER_MIN_FPS,
                  LEV_RENDER_MAX_FPS);
+        return -1;
+    }
+    const LevChartSpec *ch = &rs->chart;
+    if (ch->n_left_range == 2 && !(ch->left_range[0] < ch->left_range[1])) {
+        snprintf(err, err_size, "render.chart.left_range: [%g, %g] needs min < max",
+                 ch->left_range[0], ch->left_range[1]);
+        return -1;
+    }
+    if (ch->n_right_range == 2 && !(ch->right_range[0] < ch->right_range[1])) {
+        snprintf(err, err_size, "render.chart.right_range: [%g, %g] needs min < max",
+                 ch->right_range[0], ch->right_range[1]);
+        return -1;
+    }
+    if (ch->window < 0 || ch->window > 3600 || rs->crf < 0 || rs->crf > 51) {
+        snprintf(err, err_size, "render.chart.window/render.crf: %g s, %d outside 0..3600 s, 0..51",
+                 ch->window, rs->crf);
         return -1;
     }
     if (video && (rs->width % 2 || rs->height % 2)) {

@@ -421,6 +421,10 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
 
     if (lev_run_plant(m, &out.plant, obs, n_obs, stop, &res->run, err, sizeof err) != 0) {
         say(res, err);
+        /* a failing controller (docs/design.md, "Your own controller"): the
+         * samples up to the failure are whole and are what the user debugs */
+        if (res->run.controller_failed && outputs_commit(&out, true, res) == 0)
+            fprintf(stderr, "levitator: the outputs hold the run up to the failure\n");
         outputs_discard(&out);
         rc = LEV_EXIT_RUNTIME;
         sum.verdict = "error";
