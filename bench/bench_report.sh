@@ -1,5 +1,5 @@
 #!/bin/sh
-# The HTML report's build time and size (issue 14), for synthetic sweeps of
+# The HTML report's build time and size, for synthetic sweeps of
 # 100 and 10 000 cases (tests/report/make_fixture.py; 20 cases with run.csv and
 # events.csv), medians of 3 builds of `levitator report DIR` (which also
 # writes one detail.js per case); then the time the 10 000-case page takes to

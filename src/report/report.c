@@ -1,4 +1,4 @@
-/* The HTML report: the cases read from their summaries (CONTRACTS.md) into
+/* The HTML report: the cases read from their summaries (docs/design.md, "Interface contract") into
  * LevRepCase (report_int.h); the page is written by report_write.c. */
 #include "report/report_int.h"
 #include "levitator/version.h"

@@ -1,4 +1,4 @@
-/* levrep_from_dir: the report of a sweep folder (CONTRACTS.md): DIR/sweep.json
+/* levrep_from_dir: the report of a sweep folder (docs/design.md, "Interface contract"): DIR/sweep.json
  * and DIR/cases/<k>/summary.json, in case order; a k without a summary (not
  * run yet, or unreadable) is listed as missing. */
 #include "report/report_int.h"

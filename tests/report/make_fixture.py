@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Write a synthetic sweep folder for the report tests (CONTRACTS.md layout):
+"""Write a synthetic sweep folder for the report tests (the layout of docs/design.md, "Interface contract"):
 
     DIR/sweep.json, DIR/cases/<k>/summary.json (+ run.csv, events.csv for a few)
 

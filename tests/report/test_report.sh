@@ -1,4 +1,4 @@
-# The HTML report (issue 14): `levitator report DIR` on synthetic sweep
+# The HTML report: `levitator report DIR` on synthetic sweep
 # folders (tests/report/make_fixture.py: grid + seeds, and Monte Carlo
 # samples), its exit codes, then the pages checked in headless Chromium
 # (tests/report/check_report.py; skipped with a message when Chromium cannot
