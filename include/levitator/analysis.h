@@ -1,7 +1,8 @@
 /* levitator — linear analysis.  Prefix: leva_
  *
  * State x = [i_a (A), omega (rad/s), y (m), vy (m/s)], inputs u = [v (V), g (m/s^2)],
- * output y.  Deviation variables about the hover equilibrium, except for the
+ * output y; with motor.model pt2 the first state is omega' (rad/s^2) instead
+ * of i_a (its operating value 0).  Deviation variables about the hover equilibrium, except for the
  * paper's variant, which is the paper's eq. 28/29 as printed.
  *
  * Mapping to absolute values (leva_operating_point):
@@ -35,8 +36,14 @@ typedef struct LevaLinear {
      * scaled so that g_in = gravity gives the paper's constant -24.34. */
 } LevaLinear;
 
-/* Fill *out with the linearization of the model with parameters p. */
+/* Fill *out with the linearization of the model with parameters p: LEVA_CORRECT
+ * the Jacobian of the laws p names (fan.model, motor.model) at hover;
+ * LEVA_PAPER the paper's eq. 28, meaningful only when leva_paper_applies(p). */
 void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear *out);
+
+/* True for the paper's model (fan.model paper, motor.model dc), the only one
+ * the paper's variant describes. */
+bool leva_paper_applies(const LevParams *p);
 
 /* "correct" or "paper". */
 const char *leva_variant_name(LevaVariant v);

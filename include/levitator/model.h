@@ -18,8 +18,22 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* The fan's law (fan.model; docs/design.md, "The model"). */
+typedef enum LevFanModel {
+    LEV_FAN_PAPER = 0,   /* F = C w^2 (+ drag -B |vy| vy): the paper's eq. 6 and 1 */
+    LEV_FAN_GAP_FLOW     /* F = k_L s |s|, s = (k_V w - A_ball vy) / A_gap: air through the annular gap */
+} LevFanModel;
+
+/* The motor's model (motor.model). */
+typedef enum LevMotorModel {
+    LEV_MOTOR_DC = 0,    /* the DC motor of the paper (eq. 18): state [i_a, w] */
+    LEV_MOTOR_PT2        /* w'' = (k_s v - w) / T^2 - 2 d w' / T: state [w', w] */
+} LevMotorModel;
+
 /* Physical parameters (scene keys in brackets). */
 typedef struct LevParams {
+    LevFanModel fan_model;      /* [fan.model] */
+    LevMotorModel motor_model;  /* [motor.model] */
     /* DC motor: L di/dt = v - R i - k w ; J dw/dt = k i - b w   (paper eq. 18) */
     double R;            /* ohm        [motor.resistance] */
     double L;            /* H          [motor.inductance] */
@@ -28,8 +42,17 @@ typedef struct LevParams {
     double b;            /* N m s      [motor.viscous_friction] */
     double v_max;        /* V, applied voltage is clamped to [0, v_max]  [motor.v_max] */
     double i_max;        /* A, current limit of the driver; 0 = none  [motor.i_max] */
+    /* PT2 motor (motor.model pt2; v_max applies too):
+     *   w'' = (k_s v - w) / T^2 - 2 d w' / T                         (PyMoskito's ball in tube) */
+    double T_m;          /* s          [motor.time_constant] */
+    double d_m;          /* 1, damping [motor.damping] */
+    double k_s;          /* rad/s per V [motor.gain] */
     /* fan: thrust on the sphere F = C w^2 along +y                     (paper eq. 6) */
     double C;            /* N s^2      [fan.thrust_coeff] */
+    /* fan, fan.model gap_flow: F = k_L s |s|, s = (k_V w - A_ball vy) / A_gap m/s,
+     * A_ball = pi r^2, A_gap = pi (R_tube^2 - r^2); no drag term B */
+    double k_V;          /* m^3 per rad, volume flow per fan angle  [fan.flow_coeff] */
+    double k_L;          /* N s^2/m^2  [fan.force_coeff] */
     /* sphere: m dv/dt = C w^2 - B |v| v - m g                          (paper eq. 1, drag sign fixed) */
     double m;            /* kg         [sphere.mass] */
     double radius;       /* m          [sphere.radius] */
@@ -139,7 +162,7 @@ typedef struct LevInitial {
 
 typedef struct LevModel {
     char source[512];                   /* scene file path, or "<default>" */
-    char preset[32];                    /* "paper" */
+    char preset[32];                    /* "paper" or "balltube_tud" */
     LevParams p;
     double duration;                    /* s */
     double dt;                          /* s, 1e-5 .. 1e-2 */
@@ -155,6 +178,28 @@ typedef struct LevModel {
 
 /* The paper's parameters (eq. 25), exact to double precision. */
 void lev_params_paper(LevParams *p);
+
+/* The TU Dresden ball-in-tube rig (PyMoskito's values in SI units, w in
+ * rad/s): fan.model gap_flow, motor.model pt2, 64.4 mm x 1.5 m tube, 60 mm
+ * 2.8 g ball, 12 V supply.  The DC motor and paper fan fields keep the
+ * paper's values (unused). */
+void lev_params_balltube_tud(LevParams *p);
+
+/* Fill p with the named preset's parameters; -1 for an unknown name. */
+int lev_params_preset(const char *name, LevParams *p);
+
+/* m^2: the ball's cross-section pi r^2 and the annular gap pi (R^2 - r^2). */
+double lev_area_ball(const LevParams *p);
+double lev_area_gap(const LevParams *p);
+
+/* N, the fan's vertical force on the sphere at fan speed w (rad/s) and
+ * sphere vertical speed vy (m/s), without the paper's drag term: C w^2
+ * (paper) or k_L s |s| with s = (k_V w - A_ball vy) / A_gap (gap_flow). */
+double lev_fan_force(const LevParams *p, double w, double vy);
+
+/* "paper" / "gap_flow", "dc" / "pt2". */
+const char *lev_fan_model_name(LevFanModel f);
+const char *lev_motor_model_name(LevMotorModel mm);
 
 /* Fill a model with the `paper` preset and the defaults of every key.
  * Owns nothing; safe to pass to lev_model_free(). */
@@ -181,11 +226,14 @@ int lev_setpoint_unreachable(const LevModel *m);
  * gives its own run. */
 unsigned long lev_seed32(uint64_t seed, uint64_t stream);
 
-/* Hover equilibrium of the 1-D model: w* = sqrt(g m / C), i* = b w* / k,
- * v* = R i* + k w*. */
+/* Hover equilibrium of the 1-D model (vy = 0):
+ *   fan paper:    C w*^2 = m g             -> w* = sqrt(g m / C)
+ *   fan gap_flow: k_L (k_V w* / A_gap)^2 = m g -> w* = A_gap sqrt(m g / k_L) / k_V
+ *   motor dc:     i* = b w* / k, v* = R i* + k w*
+ *   motor pt2:    v* = w* / k_s, i* = 0 (the first motor state is w' = 0). */
 typedef struct LevEquilibrium {
     double omega;   /* rad/s */
-    double i_a;     /* A */
+    double i_a;     /* A (dc), 0 (pt2) */
     double v;       /* V */
 } LevEquilibrium;
 LevEquilibrium lev_equilibrium(const LevParams *p);

@@ -1,4 +1,5 @@
-/* Linearization of the levitator at hover (correct Jacobian, and the paper's variant). */
+/* Linearization of the levitator at hover (the Jacobian of the scene's laws,
+ * and the paper's variant). */
 #include "levitator/analysis.h"
 
 #include <string.h>
@@ -8,6 +9,11 @@
 #define PAPER_DAMPING  11.2295  /* 1/s */
 #define PAPER_CONSTANT (-24.34) /* m/s^2 */
 
+bool leva_paper_applies(const LevParams *p)
+{
+    return p->fan_model == LEV_FAN_PAPER && p->motor_model == LEV_MOTOR_DC;
+}
+
 void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear *out)
 {
     memset(out, 0, sizeof *out);
@@ -15,16 +21,36 @@ void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear *out)
     out->eq = lev_equilibrium(p);
     out->g = p->g;
 
-    /* Motor rows, exact (the motor is linear), paper eq. 18. */
-    out->A[0][0] = -p->R / p->L;
-    out->A[0][1] = -p->k / p->L;
-    out->A[1][0] = p->k / p->J;
-    out->A[1][1] = -p->b / p->J;
-    out->B[0][0] = 1.0 / p->L;
+    if (p->motor_model == LEV_MOTOR_PT2) {
+        /* Motor rows, exact (the motor is linear), state [w', w]:
+         *   w'' = -2d/T w' - 1/T^2 w + k_s/T^2 v,  w' = w' */
+        const double T = p->T_m;
+        out->A[0][0] = -2.0 * p->d_m / T;
+        out->A[0][1] = -1.0 / (T * T);
+        out->A[1][0] = 1.0;
+        out->B[0][0] = p->k_s / (T * T);
+    } else {
+        /* Motor rows, exact (the motor is linear), paper eq. 18. */
+        out->A[0][0] = -p->R / p->L;
+        out->A[0][1] = -p->k / p->L;
+        out->A[1][0] = p->k / p->J;
+        out->A[1][1] = -p->b / p->J;
+        out->B[0][0] = 1.0 / p->L;
+    }
     out->A[2][3] = 1.0;             /* y' = vy */
     out->C[2] = 1.0;
 
-    if (variant == LEVA_CORRECT) {
+    if (variant == LEVA_CORRECT && p->fan_model == LEV_FAN_GAP_FLOW) {
+        /* f(w, vy, g) = kappa z |z| / m - g,  z = k_V w - A_b vy,  kappa = k_L / A_gap^2;
+         * at hover z* = k_V w* > 0, d(z|z|)/dz = 2 |z*|:
+         *   df/dw = 2 kappa k_V^2 w* / m ; df/dvy = -2 kappa k_V w* A_b / m ; df/dg = -1 */
+        const double ag = lev_area_gap(p), ab = lev_area_ball(p);
+        const double kappa = p->k_L / (ag * ag);
+        const double z = p->k_V * out->eq.omega;
+        out->A[3][1] = 2.0 * kappa * z * p->k_V / p->m;
+        out->A[3][3] = -2.0 * kappa * z * ab / p->m;
+        out->B[3][1] = -1.0;
+    } else if (variant == LEVA_CORRECT) {
         /* f(w, vy, g) = C w^2 / m - B |vy| vy / m - g
          * df/dw = 2 C w* / m ; df/dvy = -2 B |vy*| / m = 0 at rest ; df/dg = -1 */
         out->A[3][1] = 2.0 * p->C * out->eq.omega / p->m;

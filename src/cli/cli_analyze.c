@@ -1,7 +1,9 @@
 /* levitator analyze SCENE [--json] [--paper] [--bode FILE.png] [--rlocus FILE.png]
  *
  * Linearization at hover of the scene's model: the correct Jacobian and the
- * paper's eq. 28 variant side by side (text), or one of them as JSON (SPEC 6). */
+ * paper's eq. 28 variant side by side (text), or one of them as JSON.  On
+ * another model (fan.model gap_flow, motor.model pt2) the Jacobian of its
+ * laws alone: the paper's variant describes the paper's model only. */
 #include "cli/cli.h"
 #include "levitator/scene.h"
 #include "plot/plot.h"
@@ -90,13 +92,16 @@ static void json_report(FILE *f, const LevModel *m, const Report *r)
             fputc(*c, f);
     }
     fputs("\",\n", f);
+    fprintf(f, "  \"fan_model\": \"%s\",\n  \"motor_model\": \"%s\",\n",
+            lev_fan_model_name(m->p.fan_model), lev_motor_model_name(m->p.motor_model));
     fputs("  \"equilibrium\": {\"omega\": ", f);
     jnum(f, L->eq.omega);
     fputs(", \"i_a\": ", f);
     jnum(f, L->eq.i_a);
     fputs(", \"v\": ", f);
     jnum(f, L->eq.v);
-    fputs("},\n  \"inputs\": [\"v\", \"g\"],\n  \"states\": [\"i_a\", \"omega\", \"y\", \"vy\"],\n", f);
+    fprintf(f, "},\n  \"inputs\": [\"v\", \"g\"],\n  \"states\": [\"%s\", \"omega\", \"y\", \"vy\"],\n",
+            m->p.motor_model == LEV_MOTOR_PT2 ? "omega_dot" : "i_a");
     fputs("  \"A\": [", f);
     for (int i = 0; i < 4; i++) {
         fputs(i ? ", " : "", f);
@@ -302,6 +307,74 @@ static void text_report(const LevModel *m, const Report *c, const Report *p)
            c->tf.num[c->tf.num_deg]);
 }
 
+/* The text report of a model the paper's variant does not describe: the
+ * Jacobian of its own laws, the same rows as the correct column above. */
+static void text_report_one(const LevModel *m, const Report *c)
+{
+    char a[160];
+    const LevParams *P = &m->p;
+    const LevEquilibrium *e = &c->lin.eq;
+    const bool pt2 = P->motor_model == LEV_MOTOR_PT2, gap = P->fan_model == LEV_FAN_GAP_FLOW;
+    printf("levitator analyze: %s (preset %s; fan.model %s, motor.model %s)\n\n", m->source,
+           m->preset, lev_fan_model_name(P->fan_model), lev_motor_model_name(P->motor_model));
+    printf("Equilibrium at hover (any height y; vy = 0):\n");
+    if (gap)
+        printf("  omega* = A_gap sqrt(m g / k_L) / k_V = %.6g rad/s   (A_gap = %.6g m^2)\n",
+               e->omega, lev_area_gap(P));
+    else
+        printf("  omega* = sqrt(g m / C) = %.6g rad/s\n", e->omega);
+    if (pt2) {
+        printf("  omega'* = 0\n");
+        printf("  v*     = omega* / k_s = %.6g V\n\n", e->v);
+    } else {
+        printf("  i_a*   = b omega* / k  = %.6g A\n", e->i_a);
+        printf("  v*     = R i_a* + k omega* = %.6g V\n\n", e->v);
+    }
+    printf("States x = [%s, omega, y, vy] (deviations from hover), inputs u = [v, g], output y.\n",
+           pt2 ? "omega'" : "i_a");
+    printf("(The paper's eq. 28 variant describes fan.model paper with motor.model dc only.)\n\n");
+    const LevaLinear *L = &c->lin;
+    if (gap)
+        printf("  dvy'/domega = 2 k_L k_V^2 omega* / (A_gap^2 m) = %.6g 1/(m s)\n"
+               "  dvy'/dvy    = -2 k_L k_V omega* A_ball / (A_gap^2 m) = %.6g 1/s "
+               "(the gap law's damping)\n\n", L->A[3][1], L->A[3][3]);
+    else
+        printf("  dvy'/domega = 2 C omega* / m = %.6g 1/(m s)\n  dvy'/dvy = %.6g 1/s\n\n",
+               L->A[3][1], L->A[3][3]);
+    for (int i = 0; i < 4; i++)
+        printf("  %s [%12.6g %12.6g %12.6g %12.6g]   %s [%10.6g %10.6g]\n",
+               i == 0 ? "A =" : "   ", L->A[i][0], L->A[i][1], L->A[i][2], L->A[i][3],
+               i == 0 ? "B =" : "   ", L->B[i][0], L->B[i][1]);
+    printf("  C = [%g %g %g %g]   D = [%g %g]\n\n", L->C[0], L->C[1], L->C[2], L->C[3], L->D[0],
+           L->D[1]);
+    fmt_poly(a, sizeof a, c->tf.num, c->tf.num_deg);
+    printf("  G(s) = Y/V  num   %s\n", a);
+    fmt_poly(a, sizeof a, c->tf.den, c->tf.den_deg);
+    printf("              den   %s\n", a);
+    fmt_poly(a, sizeof a, c->tf_g.num, c->tf_g.num_deg);
+    printf("  Y/G_in      num   %s\n", a);
+    for (int i = 0; i < c->np; i++) {
+        fmt_root(a, sizeof a, c->poles[i]);
+        printf("  %-17s %s\n", i == 0 ? "poles  1/s" : "", a);
+    }
+    if (c->nz)
+        fmt_root(a, sizeof a, c->zeros[0]);
+    printf("  zeros  1/s        %s\n", c->nz ? a : "none");
+    printf("  rank controllability %d (v alone), %d (v and g); observability %d; output ctrl. %d (of 1)\n",
+           c->rank.controllability, c->rank.controllability_vg, c->rank.observability,
+           c->rank.output_controllability);
+    if (isfinite(c->mg.gain))
+        printf("  gain margin        %.6g (%.4g dB) at %.6g rad/s\n", c->mg.gain,
+               20 * log10(c->mg.gain), c->mg.phase_crossover);
+    else
+        printf("  gain margin        none (phase never crosses -180)\n");
+    if (isfinite(c->mg.phase_deg))
+        printf("  phase margin       %.6g deg at %.6g rad/s\n", c->mg.phase_deg, c->mg.gain_crossover);
+    else
+        printf("  phase margin       none (|G| never 1)\n");
+    printf("  open loop          %s\n", leva_stability_name(c->stab));
+    printf("\nVerdict: %s.\n", c->verdict);
+}
 
 int lev_cli_analyze(int argc, char **argv)
 {
@@ -346,7 +419,16 @@ int lev_cli_analyze(int argc, char **argv)
         fprintf(stderr, "%s\n", err);
         return LEV_EXIT_USAGE;
     }
-    if (!(m.p.C > 0.0) || !(m.p.g >= 0.0)) {
+    const bool paper_model = leva_paper_applies(&m.p);
+    if (paper && !paper_model) {
+        fprintf(stderr, "%s: --paper: the paper's eq. 28 variant describes fan.model paper with "
+                "motor.model dc only (this scene: fan.model %s, motor.model %s); analyze "
+                "without --paper linearizes its own laws\n", scene,
+                lev_fan_model_name(m.p.fan_model), lev_motor_model_name(m.p.motor_model));
+        lev_model_free(&m);
+        return LEV_EXIT_USAGE;
+    }
+    if ((m.p.fan_model == LEV_FAN_PAPER && !(m.p.C > 0.0)) || !(m.p.g >= 0.0)) {
         /* no hover: omega* = sqrt(g m / C) needs C > 0 (the loader allows C = 0 for a
          * fan that does not lift, e.g. free fall) */
         if (!(m.p.C > 0.0))
@@ -359,7 +441,8 @@ int lev_cli_analyze(int argc, char **argv)
         return LEV_EXIT_USAGE;
     }
     Report rc, rp;
-    if (report_make(&m.p, LEVA_CORRECT, &rc) != 0 || report_make(&m.p, LEVA_PAPER, &rp) != 0) {
+    if (report_make(&m.p, LEVA_CORRECT, &rc) != 0 ||
+        (paper_model && report_make(&m.p, LEVA_PAPER, &rp) != 0)) {
         fputs("analyze: root finding failed\n", stderr);
         lev_model_free(&m);
         return LEV_EXIT_RUNTIME;
@@ -368,9 +451,11 @@ int lev_cli_analyze(int argc, char **argv)
     int rcode = LEV_EXIT_OK;
     if (json)
         json_report(stdout, &m, sel);
-    else
+    else if (paper_model)
         text_report(&m, &rc, &rp);
-    if (bode && leva_plot_bode(bode, &rc.tf, &rp.tf, err, sizeof err) != 0) {
+    else
+        text_report_one(&m, &rc);
+    if (bode && leva_plot_bode(bode, &rc.tf, paper_model ? &rp.tf : NULL, err, sizeof err) != 0) {
         fprintf(stderr, "analyze: %s\n", err);
         rcode = LEV_EXIT_RUNTIME;
     }

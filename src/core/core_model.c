@@ -1,4 +1,4 @@
-/* The `paper` preset and the defaults of every scene key. */
+/* The presets (`paper`, `balltube_tud`) and the defaults of every scene key. */
 #include "levitator/model.h"
 
 #include <math.h>
@@ -6,8 +6,26 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* PyMoskito's TU Dresden ball in tube counts the fan's angle in revolutions:
+ * one revolution = 2 pi rad. */
+#define REV (2.0 * M_PI)
+/* PyMoskito's T, d, k_s and k_V: the PT2 motor and the flow, used as the
+ * defaults of the gap_flow / pt2 keys in every preset. */
+#define TUD_T   0.24757155405            /* s */
+#define TUD_D   0.733277219979           /* 1 */
+#define TUD_KS  (10.0291812304 * REV)    /* (rev/s)/V x 2 pi rad/rev = 63.0148 (rad/s)/V */
+#define TUD_KV  (6.28192637773e-05 / REV) /* m^3/rev / (2 pi rad/rev) = 9.99806e-6 m^3/rad */
+#define TUD_KL  2.27269527471e-04        /* N s^2/m^2 (kg/m): F = k_L s^2, s in m/s */
+
+double lev_area_ball(const LevParams *p) { return M_PI * p->radius * p->radius; }
+double lev_area_gap(const LevParams *p)
+{
+    return M_PI * (p->tube_radius * p->tube_radius - p->radius * p->radius);
+}
+
 void lev_params_paper(LevParams *p)
 {
+    memset(p, 0, sizeof *p);
     /* Paper eq. 25:
      *   di/dt = 1000 v - 5800 i - 3.8 w      -> 1/L = 1000, R/L = 5800, k/L = 3.8
      *   dw/dt = 4810.12 i - 2.3 w            -> k/J = 4810.12, b/J = 2.3
@@ -30,6 +48,62 @@ void lev_params_paper(LevParams *p)
     p->tube_length = 1.0;
     p->tube_radius = 0.0285;
     p->g = 9.81;
+    /* The other laws' keys, unused until fan.model / motor.model choose them:
+     * PyMoskito's motor and flow coefficient, and the force coefficient that
+     * gives the paper's thrust for a ball at rest, C w^2 = k_L (k_V w / A_gap)^2
+     * for every w: k_L = C A_gap^2 / k_V^2 (about 2.85e-4 N s^2/m^2), so
+     * `fan.model: gap_flow` alone keeps the paper's hover point. */
+    p->T_m = TUD_T;
+    p->d_m = TUD_D;
+    p->k_s = TUD_KS;
+    p->k_V = TUD_KV;
+    double ag = lev_area_gap(p);
+    p->k_L = p->C * ag * ag / (p->k_V * p->k_V);
+}
+
+void lev_params_balltube_tud(LevParams *p)
+{
+    lev_params_paper(p);
+    p->fan_model = LEV_FAN_GAP_FLOW;
+    p->motor_model = LEV_MOTOR_PT2;
+    p->T_m = TUD_T;
+    p->d_m = TUD_D;
+    p->k_s = TUD_KS;
+    p->k_V = TUD_KV;
+    p->k_L = TUD_KL;
+    p->v_max = 12.0;               /* V, the rig's supply */
+    p->m = 0.0028;                 /* kg, 2.8 g */
+    p->radius = 0.5 * 0.060;       /* m, ball diameter 60 mm */
+    p->tube_radius = 0.5 * 0.0644; /* m, tube inner diameter 64.4 mm */
+    p->tube_length = 1.5;          /* m */
+    p->g = 9.81;
+    p->B = 0.0;                    /* no drag term under gap_flow */
+    /* the paper fan's coefficient with the same hover (for fan.model: paper) */
+    double ag = lev_area_gap(p);
+    p->C = p->k_L * p->k_V * p->k_V / (ag * ag);
+}
+
+int lev_params_preset(const char *name, LevParams *p)
+{
+    if (!strcmp(name, "paper"))
+        lev_params_paper(p);
+    else if (!strcmp(name, "balltube_tud"))
+        lev_params_balltube_tud(p);
+    else
+        return -1;
+    return 0;
+}
+
+const char *lev_fan_model_name(LevFanModel f) { return f == LEV_FAN_GAP_FLOW ? "gap_flow" : "paper"; }
+const char *lev_motor_model_name(LevMotorModel mm) { return mm == LEV_MOTOR_PT2 ? "pt2" : "dc"; }
+
+double lev_fan_force(const LevParams *p, double w, double vy)
+{
+    if (p->fan_model == LEV_FAN_GAP_FLOW) {
+        double s = (p->k_V * w - lev_area_ball(p) * vy) / lev_area_gap(p);  /* m/s in the gap */
+        return p->k_L * s * fabs(s);
+    }
+    return p->C * w * w;
 }
 
 void lev_model_default(LevModel *m)
@@ -73,9 +147,17 @@ void lev_model_free(LevModel *m)
 LevEquilibrium lev_equilibrium(const LevParams *p)
 {
     LevEquilibrium e;
-    e.omega = sqrt(p->g * p->m / p->C);   /* C w^2 = m g */
-    e.i_a = p->b * e.omega / p->k;        /* k i = b w */
-    e.v = p->R * e.i_a + p->k * e.omega;  /* v = R i + k w */
+    if (p->fan_model == LEV_FAN_GAP_FLOW)  /* k_L (k_V w / A_gap)^2 = m g */
+        e.omega = lev_area_gap(p) * sqrt(p->m * p->g / p->k_L) / p->k_V;
+    else
+        e.omega = sqrt(p->g * p->m / p->C);   /* C w^2 = m g */
+    if (p->motor_model == LEV_MOTOR_PT2) {
+        e.i_a = 0.0;                      /* w' = 0 */
+        e.v = e.omega / p->k_s;           /* w = k_s v at rest */
+    } else {
+        e.i_a = p->b * e.omega / p->k;        /* k i = b w */
+        e.v = p->R * e.i_a + p->k * e.omega;  /* v = R i + k w */
+    }
     return e;
 }
 

@@ -5,9 +5,19 @@
 #include <math.h>
 
 
-/* Phi, Gam of the motor over h (core_zoh.h). */
+/* Phi, Gam of the motor over h (core_zoh.h).  DC: x = [i_a, w], paper eq. 18.
+ * PT2: x = [w', w] (w in the second slot for both), from
+ *   w'' = (k_s v - w) / T^2 - 2 d w' / T,
+ * i.e. for [w, w']: A = [[0, 1], [-1/T^2, -2d/T]], B = [0, k_s/T^2], here
+ * with the two states swapped. */
 static int zoh(const LevParams *p, double h, double Phi[2][2], double Gam[2])
 {
+    if (p->motor_model == LEV_MOTOR_PT2) {
+        const double T = p->T_m;
+        const double A[4] = {-2.0 * p->d_m / T, -1.0 / (T * T), 1.0, 0.0};
+        const double B[2] = {p->k_s / (T * T), 0.0};
+        return lev_zoh(2, 1, A, B, h, &Phi[0][0], Gam);
+    }
     const double A[4] = {-p->R / p->L, -p->k / p->L, p->k / p->J, -p->b / p->J};
     const double B[2] = {1.0 / p->L, 0.0};
     return lev_zoh(2, 1, A, B, h, &Phi[0][0], Gam);
@@ -24,6 +34,8 @@ static bool holds_dc_gain(const LevParams *p, double Phi[2][2], const double Gam
         return false;
     double i_ss = (d * Gam[0] - bb * Gam[1]) / det;
     double w_ss = (a * Gam[1] - c * Gam[0]) / det;
+    if (p->motor_model == LEV_MOTOR_PT2)   /* at rest w' = 0, w = k_s v */
+        return fabs(i_ss) <= 1e-6 * p->k_s && fabs(w_ss - p->k_s) <= 1e-6 * p->k_s;
     double den = p->R * p->b + p->k * p->k;
     return fabs(i_ss - p->b / den) <= 1e-6 * fabs(p->b / den) + 1e-12 &&
            fabs(w_ss - p->k / den) <= 1e-6 * fabs(p->k / den);
@@ -32,6 +44,7 @@ static bool holds_dc_gain(const LevParams *p, double Phi[2][2], const double Gam
 int lev_motor_zoh(const LevParams *p, double h, LevMotorZoh *out)
 {
     out->h = h;
+    out->pt2 = p->motor_model == LEV_MOTOR_PT2;
     if (zoh(p, h, out->Phi, out->Gam) != 0 || zoh(p, 0.5 * h, out->Phi_half, out->Gam_half) != 0)
         return -1;
     if (!holds_dc_gain(p, out->Phi, out->Gam) || !holds_dc_gain(p, out->Phi_half, out->Gam_half))
@@ -54,7 +67,7 @@ double lev_motor_current_limit(const LevMotorZoh *z, double i_max, const double 
                                bool *limited)
 {
     *limited = false;
-    if (i_max <= 0.0)
+    if (i_max <= 0.0 || z->pt2)   /* a PT2 motor has no current (the scene refuses motor.i_max) */
         return v;
     /* i(t + h) = free_i + Gam_i v, linear in the held voltage */
     double free_i = z->Phi[0][0] * x[0] + z->Phi[0][1] * x[1]; /* current at v = 0 */

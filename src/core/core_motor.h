@@ -1,4 +1,6 @@
-/* DC motor advanced exactly over a step with the voltage held (zero-order hold).
+/* The motor advanced exactly over a step with the voltage held (zero-order hold).
+ * motor.model dc (below); motor.model pt2: x = [w' (rad/s^2), w (rad/s)],
+ *   w'' = (k_s v - w) / T^2 - 2 d w' / T, the same Phi, Gam construction.
  *
  *   x = [i_a (A), omega (rad/s)],  x' = A x + b v,
  *   A = [[-R/L, -k/L], [k/J, -b/J]],  b = [1/L, 0]          (paper eq. 18)
@@ -12,6 +14,7 @@
 
 typedef struct LevMotorZoh {
     double h;              /* s, the step */
+    bool pt2;              /* motor.model pt2: x = [w', w], no current limit */
     double Phi[2][2];      /* e^{A h} */
     double Gam[2];         /* V -> state over one step */
     double Phi_half[2][2]; /* the same over h / 2 (mid-step speed for the thrust average) */
@@ -19,7 +22,8 @@ typedef struct LevMotorZoh {
 } LevMotorZoh;
 
 /* Discretize the motor of p at step h (s). Returns 0, or -1 if GSL fails or
- * the result does not hold the motor's DC gain to 1e-6 (lost precision). */
+ * the result does not hold the motor's DC gain to 1e-6 (lost precision):
+ * dc [b, k] / (R b + k^2), pt2 [0, k_s] per volt. */
 int lev_motor_zoh(const LevParams *p, double h, LevMotorZoh *out);
 
 /* x_next = Phi x + Gam v over the full step, or over half of it when `half`

@@ -408,6 +408,11 @@ int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTran
                    char *err, size_t err_size)
 {
     enum { NW = 600 };
+    /* paper NULL (a model the paper's variant does not describe): the
+     * correct curve alone, the paper's series left empty */
+    const int np = paper ? NW : 0;
+    if (!paper)
+        paper = correct;
     double lo1, hi1, lo2, hi2;
     leva_freq_range(correct, &lo1, &hi1);
     leva_freq_range(paper, &lo2, &hi2);
@@ -441,18 +446,18 @@ int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTran
     LevaSeries sm[] = {
         {one_x, zero_db, 2, NULL, LEVA_GREY, LEVA_DASH, NULL},
         {w[0], mag[0], NW, lab[0], LEVA_BLUE, LEVA_LINE, NULL},
-        {w[1], mag[1], NW, lab[1], LEVA_RED, LEVA_LINE, NULL},
+        {w[1], mag[1], np, np ? lab[1] : NULL, LEVA_RED, LEVA_LINE, NULL},
         {gx[0], gy[0], 1, NULL, LEVA_BLUE, LEVA_POINTS, "●"},
-        {gx[1], gy[1], 1, NULL, LEVA_RED, LEVA_POINTS, "●"},
+        {gx[1], gy[1], np ? 1 : 0, NULL, LEVA_RED, LEVA_POINTS, "●"},
         {NULL, NULL, 0, "0 dB crossing: phase margin", LEVA_GREY, LEVA_POINTS,
          "●"},
     };
     LevaSeries sp[] = {
         {one_x, m180, 2, NULL, LEVA_GREY, LEVA_DASH, NULL},
         {w[0], ph[0], NW, "correct", LEVA_BLUE, LEVA_LINE, NULL},
-        {w[1], ph[1], NW, "paper", LEVA_RED, LEVA_LINE, NULL},
+        {w[1], ph[1], np, np ? "paper" : NULL, LEVA_RED, LEVA_LINE, NULL},
         {px[0], py[0], 1, NULL, LEVA_BLUE, LEVA_POINTS, "●"},
-        {px[1], py[1], 1, NULL, LEVA_RED, LEVA_POINTS, "●"},
+        {px[1], py[1], np ? 1 : 0, NULL, LEVA_RED, LEVA_POINTS, "●"},
         {NULL, NULL, 0, "−180° crossing: gain margin", LEVA_GREY, LEVA_POINTS,
          "●"},
     };

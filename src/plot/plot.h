@@ -53,7 +53,8 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
                      const char *title, const LevaPanel *p, int np, char *err, size_t err_size);
 
 /* Bode magnitude (dB) and phase (deg) of v -> y, correct and paper variants overlaid
- * (paper Fig. 12). */
+ * (paper Fig. 12); paper NULL: the correct one alone (models the paper does not describe). */
+
 int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTransfer *paper,
                    char *err, size_t err_size);
 

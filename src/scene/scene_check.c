@@ -58,10 +58,42 @@ static int setpoint_fail(Ctx *c, int k, const char *fmt, ...)
     return levs_xfail(c, ri, "%s", body);
 }
 
+/* A key of the other motor or fan model, set in the file or by --set, would
+ * be ignored silently: refuse it.  NULL-ended lists. */
+static const char *const DC_KEYS[] = { "motor.resistance", "motor.inductance", "motor.k",
+    "motor.inertia", "motor.viscous_friction", "motor.i_max", "initial.i_a", NULL };
+static const char *const PT2_KEYS[] = { "motor.time_constant", "motor.damping", "motor.gain", NULL };
+static const char *const PAPER_FAN_KEYS[] = { "fan.thrust_coeff", "sphere.drag_coeff", NULL };
+static const char *const GAP_KEYS[] = { "fan.flow_coeff", "fan.force_coeff", NULL };
+
+static int foreign_keys(Ctx *c, const char *const *keys, const char *model_key, const char *model)
+{
+    for (int i = 0; keys[i]; i++) {
+        size_t r = levs_row(keys[i]);
+        if (c->src[r].src != SRC_DEFAULT)
+            return levs_xfail(c, r, "is not used by %s %s (set %s to the model it belongs to, "
+                              "or remove it)", model_key, model, model_key);
+    }
+    return 0;
+}
+
+static int model_checks(Ctx *c)
+{
+    const LevParams *p = &c->m->p;
+    int rc = p->motor_model == LEV_MOTOR_PT2 ? foreign_keys(c, DC_KEYS, "motor.model", "pt2")
+                                             : foreign_keys(c, PT2_KEYS, "motor.model", "dc");
+    if (rc == 0)
+        rc = p->fan_model == LEV_FAN_GAP_FLOW ? foreign_keys(c, PAPER_FAN_KEYS, "fan.model", "gap_flow")
+                                              : foreign_keys(c, GAP_KEYS, "fan.model", "paper");
+    return rc;
+}
+
 int levs_cross_checks(Ctx *c)
 {
     const LevModel *m = c->m;
     const LevParams *p = &m->p;
+    if (model_checks(c) != 0)
+        return -1;
     if (!(p->radius < p->tube_radius))
         return levs_xfail(c, PICK("sphere.radius", "tube.inner_radius"),
                      "needs sphere.radius < tube.inner_radius (got %g >= %g)", p->radius, p->tube_radius);
@@ -143,12 +175,16 @@ int levs_resolve_hover(Ctx *c)
         {in->offset_hover, &in->offset, "input.offset", 2},
     };
     int n = (int)(sizeof hv / sizeof hv[0]);
-    LevEquilibrium e = lev_equilibrium(&m->p);  /* w* = sqrt(g m / C), i* = b w* / k, v* */
+    /* w* per fan law, i* (0 for pt2) and v* per motor (model.h, lev_equilibrium) */
+    LevEquilibrium e = lev_equilibrium(&m->p);
     for (int k = 0; k < n; k++) {
         if (!hv[k].flag)
             continue;
-        if (!(m->p.C > 0))
+        if (m->p.fan_model == LEV_FAN_PAPER && !(m->p.C > 0))
             return levs_xfail(c, levs_row(hv[k].key), "hover needs fan.thrust_coeff > 0 (got %g)", m->p.C);
+        if (!(isfinite(e.omega) && isfinite(e.v) && isfinite(e.i_a)))
+            return levs_xfail(c, levs_row(hv[k].key), "hover: the equilibrium is not finite "
+                              "(omega* = %g rad/s, v* = %g V)", e.omega, e.v);
         *hv[k].dst = hv[k].what == 0 ? e.omega : hv[k].what == 1 ? e.i_a : e.v;
     }
     return 0;

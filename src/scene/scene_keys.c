@@ -28,6 +28,16 @@ static void set_interp(LevModel *m, int i, const char *s)
     (void)s;
     m->input.linear = (i == 1);
 }
+static void set_fan_model(LevModel *m, int i, const char *s)
+{
+    (void)s;
+    m->p.fan_model = (LevFanModel)i;       /* paper, gap_flow: enum order */
+}
+static void set_motor_model(LevModel *m, int i, const char *s)
+{
+    (void)s;
+    m->p.motor_model = (LevMotorModel)i;   /* dc, pt2: enum order */
+}
 static void set_camera(LevModel *m, int i, const char *s)
 {
     (void)i;
@@ -50,11 +60,12 @@ static void set_camera(LevModel *m, int i, const char *s)
                                     .lo = -INFINITY, .hi = INFINITY, .choices = show, .flags = fl_ }
 
 const KeyRow levs_rows[] = {
-    { .name = "preset", .kind = K_PRESET, .choices = "paper" },
+    { .name = "preset", .kind = K_PRESET, .choices = "paper|balltube_tud" },
     NUM("duration", duration, 0.0, 1e6, F_GT_MIN),
     NUM("dt", dt, 1e-5, 1e-2, 0u),
     { .name = "seed", .kind = K_U64, .off = OFF(seed) },
 
+    CHOICE("motor.model", "dc|pt2", set_motor_model, 0u),
     NUM("motor.resistance", p.R, GT0),
     NUM("motor.inductance", p.L, GT0),
     NUM("motor.k", p.k, GT0),
@@ -62,7 +73,13 @@ const KeyRow levs_rows[] = {
     NUM("motor.viscous_friction", p.b, GE0),
     NUM("motor.v_max", p.v_max, 0.0, 1000.0, F_GT_MIN),
     NUM("motor.i_max", p.i_max, GE0),                     /* 0 = no limit */
+    NUM("motor.time_constant", p.T_m, GT0),               /* s, pt2 */
+    NUM("motor.damping", p.d_m, GT0),                     /* 1, pt2 */
+    NUM("motor.gain", p.k_s, GT0),                        /* rad/s per V, pt2 */
+    CHOICE("fan.model", "paper|gap_flow", set_fan_model, 0u),
     NUM("fan.thrust_coeff", p.C, GE0),
+    NUM("fan.flow_coeff", p.k_V, GT0),                    /* m^3 per rad, gap_flow */
+    NUM("fan.force_coeff", p.k_L, GT0),                   /* N s^2/m^2, gap_flow */
     /* Bounds far outside any levitator: ODE's mass and inertia (2/5 m r^2) and
      * the forces m g stay normal numbers, and ODE never sees an overflow. */
     NUM("sphere.mass", p.m, 1e-9, 1e3, 0u),                /* kg */

@@ -270,7 +270,7 @@ int levs_apply_preset(Ctx *c, const KeyRow *r, const yaml_node_t *n)
     if (n->type != YAML_SCALAR_NODE || levs_is_null(n) || choice_index(r->choices, levs_stext(n)) < 0)
         return levs_vfail(c, n, r->name, "unknown preset; known: %s (got %s)",
                      levs_choice_list(r->choices, cl, sizeof cl), got(n, b, sizeof b));
-    lev_params_paper(&c->m->p);      /* the only preset */
+    lev_params_preset(levs_stext(n), &c->m->p);   /* a known name (checked above) */
     snprintf(c->m->preset, sizeof c->m->preset, "%s", levs_stext(n));
     return 0;
 }
