@@ -115,6 +115,15 @@ figures: $(BUILD)/levitator
 	    --labels "$(FIG_LABELS)" \
 	    --title "Pulse train: nonlinear vs linear models (cf. paper Fig. 10)" \
 	    --out $(FIG)/fig10_pulse_train.png
+	@for f in paper gap_flow; do \
+	    $(BUILD)/levitator run scenes/paper_pulse.yaml --set fan.model=$$f --quiet \
+	        --set output.csv_period=0.01 --csv $(BUILD)/figures/mismatch_pulse-$$f.csv || exit 1; \
+	done
+	$(BUILD)/levitator plot $(BUILD)/figures/mismatch_pulse-paper.csv \
+	    $(BUILD)/figures/mismatch_pulse-gap_flow.csv \
+	    --labels "paper law: C w^2 and drag -B|vy|vy,gap-flow law: k_L s|s| (same hover)" \
+	    --title "The paper's pulse under the two laws of the air (same hover point)" \
+	    --out $(FIG)/fig_mismatch_pulse.png
 	@echo "figures: wrote $(FIG)/*.png"
 
 $(BUILD)/bench_%: bench/bench_%.c $(BUILD)/liblevitator.a $(HDRS)

@@ -18,8 +18,10 @@
  *     i   = (v - k w) / R                                   (L di/dt ~ 0)
  *     w'  = -a_m w + b_m v,  a_m = b/J + k^2/(J R), b_m = k/(J R)
  *     y'  = vy
- *     vy' = c_t w,           c_t = 2 C w_h / m
- * in deviations from hover (y is a free integrator, so absolute y is used).
+ *     vy' = c_t w + d_v vy,  c_t = dvy'/dw at hover (2 C w_h / m for the paper's
+ *                            law), d_v = dvy'/dvy (0 for the paper's law, the
+ *                            gap law's damping for fan.model gap_flow)
+ * in deviations from hover (motor.model dc only: a PT2 motor is refused) (y is a free integrator, so absolute y is used).
  * It keeps the motor's DC gain exactly and its slow pole to 0.04 %
  * (5.4514 against 5.4493 1/s for the paper).  The current is reported as the
  * quasi-static estimate (v - k w_hat) / R.

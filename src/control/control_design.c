@@ -407,6 +407,15 @@ int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
     if (levc_sample_period(m, &d->T, err, err_size) != 0)
         return -1;
 
+    /* The reduced design model below takes the DC motor's current as
+     * quasi-static (a first-order motor); a PT2 motor has a second-order
+     * speed response that this model does not hold. */
+    if (p->motor_model != LEV_MOTOR_DC) {
+        levc_set_err(err, err_size, "%s: input.type: state_feedback is designed on the DC motor "
+                "(motor.model dc); motor.model %s is not supported: use input.type pid",
+                m->source, lev_motor_model_name(p->motor_model));
+        return -1;
+    }
     LevaLinear lin;
     leva_linearize(p, LEVA_CORRECT, &lin);
     d->v_hover = lin.eq.v;
@@ -419,6 +428,7 @@ int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
     d->Ac[0][0] = -d->a_m;
     d->Ac[1][2] = 1.0;
     d->Ac[2][0] = d->c_t;
+    d->Ac[2][2] = lin.A[3][3];   /* dvy'/dvy: 0 for the paper's law, the gap law's damping */
     d->Bc[0] = d->b_m;
 
     double Ad3[LEVC_NX][LEVC_NX], Bd3[LEVC_NX];

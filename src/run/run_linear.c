@@ -42,7 +42,7 @@ static void sample(const LevModel *m, const LinRun *r, LevSample *out)
     out->t = (double)r->n * m->dt;
     out->v = r->v;
     out->v_cmd = r->v_cmd;
-    out->i_a = x[0];
+    out->i_a = m->p.motor_model == LEV_MOTOR_PT2 ? 0.0 : x[0];   /* pt2: x[0] is omega' */
     out->omega = x[1];
     out->y = x[2];
     out->vy = x[3];
@@ -100,6 +100,13 @@ int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, siz
                  m->source);
         return -1;
     }
+    if (paper && !leva_paper_applies(&m->p)) {
+        snprintf(err, err_size, "%s: --model paper-linear: the paper's eq. 28 describes fan.model "
+                 "paper with motor.model dc only (this scene: %s, %s); use --model linear",
+                 m->source, lev_fan_model_name(m->p.fan_model),
+                 lev_motor_model_name(m->p.motor_model));
+        return -1;
+    }
     LinRun *r = calloc(1, sizeof *r);
     if (!r) {
         snprintf(err, err_size, "sim: out of memory");
@@ -111,7 +118,9 @@ int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, siz
         free(r);
         return -1;
     }
-    const double x0[4] = {m->init.i_a, m->init.omega, m->init.y, m->init.vy};
+    /* the first state: i_a (dc), or omega' = 0 at the start (pt2) */
+    const double x0[4] = {m->p.motor_model == LEV_MOTOR_PT2 ? 0.0 : m->init.i_a, m->init.omega,
+                          m->init.y, m->init.vy};
     if (leva_linsim_init(&r->ls, &m->p, paper ? LEVA_PAPER : LEVA_CORRECT, m->dt, x0, true) != 0) {
         snprintf(err, err_size, "%s: cannot discretize the %s linear model at dt = %g s",
                  m->source, paper ? "paper's" : "correct", m->dt);

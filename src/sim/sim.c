@@ -201,7 +201,7 @@ LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *
     }
     dBodySetPosition(s->body, X0[0], X0[1], X0[2]);
     dBodySetLinearVel(s->body, vel[0], vel[1], vel[2]);
-    s->x[0] = m->init.i_a;
+    s->x[0] = m->p.motor_model == LEV_MOTOR_PT2 ? 0.0 : m->init.i_a;   /* pt2: omega'(0) = 0 */
     s->x[1] = m->init.omega;
 
     /* contacts at t = 0: the walls the sphere starts touching (within 1 nm) */
