@@ -13,7 +13,7 @@
  * defaults of the gap_flow / pt2 keys in every preset. */
 #define TUD_T   0.24757155405            /* s */
 #define TUD_D   0.733277219979           /* 1 */
-#define TUD_KS  (10.0291812304 * REV)    /* (rev/s)/V x 2 pi rad/rev = 63.0148 (rad/s)/V */
+#define TUD_KS  (10.0291812304 * REV)    /* (rev/s)/V x 2 pi rad/rev = 63.0152 (rad/s)/V */
 #define TUD_KV  (6.28192637773e-05 / REV) /* m^3/rev / (2 pi rad/rev) = 9.99806e-6 m^3/rad */
 #define TUD_KL  2.27269527471e-04        /* N s^2/m^2 (kg/m): F = k_L s^2, s in m/s */
 

@@ -1,0 +1,2 @@
+# expect: :2: preset: unknown preset; known: paper or balltube_tud (got balltube)
+preset: balltube
