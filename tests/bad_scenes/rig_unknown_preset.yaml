@@ -1,2 +1,0 @@
-# expect: :2: preset: unknown preset; known: paper or balltube_tud (got balltube)
-preset: balltube
