@@ -16,7 +16,8 @@ APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri 
            libegl-dev libegl-mesa0 \
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
-           fonts-dejavu-core libcmocka-dev time python3
+           fonts-dejavu-core libcmocka-dev time python3 \
+           slurmctld slurmd slurm-client munge parallel
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \
           -Wvla -Werror
@@ -85,7 +86,7 @@ demo: $(BUILD)/levitator
 test: $(BUILD)/levitator $(TEST_BIN)
 	@sh tests/run.sh $(BUILD)
 
-# Figures of the paper, regenerated from the equations (issue 4).
+# Figures of the paper, regenerated from the equations (docs/design.md, "Analysis").
 FIG = renders/figures
 # The paper's linear model (eq. 28) needs 0.0346 omega > 24.34, omega > 703 rad/s,
 # v > 4.62 V to lift the sphere: at these pulses (3.0-3.55 V) it stays on the grille.

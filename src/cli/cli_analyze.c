@@ -1,9 +1,10 @@
 /* levitator analyze SCENE [--json] [--paper] [--bode FILE.png] [--rlocus FILE.png]
  *
  * Linearization at hover of the scene's model: the correct Jacobian and the
- * paper's eq. 28 variant side by side (text), or one of them as JSON.  On
- * another model (fan.model gap_flow, motor.model pt2) the Jacobian of its
- * laws alone: the paper's variant describes the paper's model only. */
+ * paper's eq. 28 variant side by side (text), or one of them as JSON (the keys:
+ * docs/design.md, "Interface contract").  On another model (fan.model
+ * gap_flow, motor.model pt2) the Jacobian of its laws alone: the paper's
+ * variant describes the paper's model only. */
 #include "cli/cli.h"
 #include "levitator/scene.h"
 #include "plot/plot.h"
