@@ -1,5 +1,5 @@
 /* Motor: paper coefficients, exact ZOH against the analytic solution, DC gain,
- * current limit. */
+ * current limit; the PT2 motor against its under-damped step response. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -166,6 +166,45 @@ static void current_limit_both_ways(void **st)
     assert_true(i_min < -0.5);
 }
 
+/* PT2 motor (motor.model pt2), x = [w', w], from rest at v = V0: with
+ * wn = 1/T, r = sqrt(1 - d^2), wd = wn r (under-damped, d < 1),
+ *   w(t)  = k_s V0 [1 - e^{-d wn t} (cos wd t + d/r sin wd t)]
+ *   w'(t) = k_s V0 (wn / r) e^{-d wn t} sin wd t
+ * at dt = 0.1, 1 and 10 ms and over a whole 50 ms step; no current limit. */
+static void pt2_zoh_matches_underdamped_step(void **st)
+{
+    (void)st;
+    LevParams p;
+    lev_params_balltube_tud(&p);
+    assert_true(p.d_m < 1.0);
+    const double V0 = 6.0, K = p.k_s * V0, wn = 1.0 / p.T_m, d = p.d_m;
+    const double r = sqrt(1.0 - d * d), wd = wn * r;
+    const double dts[] = {1e-4, 1e-3, 1e-2, 5e-2};
+    for (int k = 0; k < 4; k++) {
+        LevMotorZoh z;
+        assert_int_equal(lev_motor_zoh(&p, dts[k], &z), 0);
+        double x[2] = {0, 0}, worst = 0.0;
+        long n = lround(2.0 / dts[k]);
+        for (long s = 1; s <= n; s++) {
+            lev_motor_advance(&z, false, x, V0, x);
+            double t = (double)s * dts[k], e = exp(-d * wn * t);
+            double w = K * (1.0 - e * (cos(wd * t) + d / r * sin(wd * t)));
+            double dw = K * wn / r * e * sin(wd * t);
+            worst = fmax(worst, fmax(fabs(x[1] - w) / K, fabs(x[0] - dw) / (K * wn)));
+        }
+        assert_true(worst < 1e-10);
+        bool limited;
+        assert_true(lev_motor_current_limit(&z, 0.1, x, V0, &limited) == V0 && !limited);
+    }
+    /* the under-damped overshoot: e^{-pi d / r} = 3.38 % above k_s V0 at t = pi / wd */
+    LevMotorZoh z;
+    double tp = M_PI / wd, x[2] = {0, 0};
+    assert_int_equal(lev_motor_zoh(&p, tp, &z), 0);
+    lev_motor_advance(&z, false, x, V0, x);
+    assert_true(fabs(x[1] / K - 1.0 - exp(-M_PI * d / r)) < 1e-12);
+    assert_true(fabs(exp(-M_PI * d / r) - 0.03377) < 1e-5);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -174,6 +213,7 @@ int main(void)
         cmocka_unit_test(steady_state_matches_dc_gain),
         cmocka_unit_test(current_limit_holds),
         cmocka_unit_test(current_limit_both_ways),
+        cmocka_unit_test(pt2_zoh_matches_underdamped_step),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
