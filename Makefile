@@ -123,7 +123,7 @@ figures: $(BUILD)/levitator
 	$(BUILD)/levitator plot $(BUILD)/figures/mismatch_pulse-paper.csv \
 	    $(BUILD)/figures/mismatch_pulse-gap_flow.csv \
 	    --labels "paper law: C w^2 and drag -B|vy|vy,gap-flow law: k_L s|s| (same hover)" \
-	    --title "The paper's pulse under the two laws of the air (same hover point)" \
+	    --title "The paper's pulse, two laws of the air (same hover)" \
 	    --out $(FIG)/fig_mismatch_pulse.png
 	@echo "figures: wrote $(FIG)/*.png"
 
