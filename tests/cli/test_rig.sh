@@ -54,3 +54,16 @@ expect_grep "state_feedback refusal names pid" "use input.type pid" "$TMP/err"
 expect_exit "state_feedback with the gap law on the DC motor exits 0" 0 $T "$LEV" run scenes/lqr_setpoints.yaml --set fan.model=gap_flow --quiet --csv "$TMP/lq.csv"
 expect_exit "a pt2 key with a dc motor exits 2" 2 "$LEV" run scenes/default.yaml --set motor.gain=60 --csv "$TMP/x.csv"
 expect_grep "--set pt2 key names the key" "motor.gain: is not used by motor.model dc" "$TMP/err"
+
+# --- sweeps/mismatch.yaml: every case of its grid is a valid run of its scene --------
+for fm in paper gap_flow; do
+    for kp in 2.0 3.14 5.0; do
+        expect_exit "sweeps/mismatch.yaml case fan.model=$fm input.kp=$kp" 0 $T "$LEV" run \
+            scenes/mismatch_paper.yaml --quiet --set duration=16 --set fan.model=$fm \
+            --set input.kp=$kp --set seed=3 --csv /dev/null
+    done
+done
+grep -q '^scene: ../scenes/mismatch_paper.yaml$' sweeps/mismatch.yaml &&
+    grep -q '^  fan.model: \[paper, gap_flow\]$' sweeps/mismatch.yaml &&
+    grep -q '^  input.kp: \[2.0, 3.14, 5.0\]$' sweeps/mismatch.yaml &&
+    pass "sweeps/mismatch.yaml names the cases run above" || fail "sweeps/mismatch.yaml names the cases run above"
