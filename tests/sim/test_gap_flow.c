@@ -229,6 +229,21 @@ static void tud_pulse_accuracy_against_odeiv2(void **st)
     assert_true(we1 < 1e-6 * 500.0);  /* the motor is exact (ZOH): rounding only */
 }
 
+static void tud_stable_and_convergent_at_every_dt(void **st)
+{
+    (void)st;
+    const double dts[] = {1e-2, 3e-3, 1e-3, 1e-4};
+    double prev = INFINITY;
+    for (int k = 0; k < 4; k++) {
+        double e = max_error(dts[k], NULL, NULL, NULL);
+        fprintf(stderr, "balltube_tud dt = %g s: max |dy| = %.3g m\n", dts[k], e);
+        assert_true(e < 1e-3);     /* 1 mm even at 10 ms */
+        assert_true(e < prev);
+        prev = e;
+    }
+    assert_true(prev < 1e-8);
+}
+
 /* ---- PT2 step response in the simulator ---------------------------------- */
 
 typedef struct { double worst_w, k_v; } StepCtx;
@@ -265,6 +280,7 @@ int main(void)
         cmocka_unit_test(hover_of_each_law_vs_closed_form),
         cmocka_unit_test(tud_hover_stays_put),
         cmocka_unit_test(tud_pulse_accuracy_against_odeiv2),
+        cmocka_unit_test(tud_stable_and_convergent_at_every_dt),
         cmocka_unit_test(pt2_step_response_analytic),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
