@@ -152,6 +152,12 @@ int levs_cross_checks(Ctx *c)
         if (bad >= 0)
             return setpoint_fail(c, bad, "height %g m is outside the tube's travel [0, %g] m",
                                  in->setpoints[bad].value, top);
+        /* the LQR design model is the DC motor's (the design refuses it again, without a line) */
+        if (in->type == LEV_INPUT_STATE_FEEDBACK && p->motor_model != LEV_MOTOR_DC)
+            return levs_xfail(c, PICK("input.type", "motor.model", "preset"),
+                              "state_feedback is designed on the DC motor (motor.model dc); "
+                              "motor.model %s is not supported: use input.type pid",
+                              lev_motor_model_name(p->motor_model));
         break;
     }
     default:
