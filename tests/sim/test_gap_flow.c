@@ -2,8 +2,9 @@
  * their closed forms (from PyMoskito's raw numbers, converted here on their
  * own), a pulse on balltube_tud (gap-flow law, PT2 motor) against GSL
  * odeiv2 on the 1-D equations, the PT2 motor's step response in the
- * simulator against its analytic under-damped solution, and the two laws
- * sharing a hover point (the mismatch pair). */
+ * simulator against its analytic under-damped solution, the two laws
+ * sharing a hover point, and the paper's rig under the gap law (the mismatch
+ * pair's model) against odeiv2. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -244,6 +245,77 @@ static void tud_stable_and_convergent_at_every_dt(void **st)
     assert_true(prev < 1e-8);
 }
 
+/* The mismatch model: the paper's rig and DC motor (eq. 18) under the gap
+ * law with the paper preset's gap coefficients, x = [i_a, w, y, vy]. */
+typedef struct { const LevParams *p; double v; } RefDc;
+static int ref_rhs_dc_gap(double t, const double x[4], double dx[4], void *params)
+{
+    (void)t;
+    const RefDc *rp = params;
+    const LevParams *p = rp->p;
+    dx[0] = (rp->v - p->R * x[0] - p->k * x[1]) / p->L;
+    dx[1] = (p->k * x[0] - p->b * x[1]) / p->J;
+    dx[2] = x[3];
+    double ag = M_PI * (p->tube_radius * p->tube_radius - p->radius * p->radius);
+    double s = (p->k_V * x[1] - M_PI * p->radius * p->radius * x[3]) / ag;
+    dx[3] = p->k_L * s * fabs(s) / p->m - p->g;
+    return GSL_SUCCESS;
+}
+typedef struct { gsl_odeiv2_driver *d; RefDc rp; double x[4], t, worst, lo, hi; } DcCtx;
+static void dc_fn(const LevSample *s, void *c)
+{
+    DcCtx *a = c;
+    if (s->t > 0)
+        assert_int_equal(gsl_odeiv2_driver_apply(a->d, &a->t, s->t, a->x), GSL_SUCCESS);
+    a->worst = fmax(a->worst, fabs(s->y - a->x[2]));
+    a->lo = fmin(a->lo, s->y);
+    a->hi = fmax(a->hi, s->y);
+    a->rp.v = s->v;
+}
+static double dc_gap_error(double dt, double *range)
+{
+    LevModel m;
+    lev_model_default(&m);
+    m.p.fan_model = LEV_FAN_GAP_FLOW;
+    LevEquilibrium e = lev_equilibrium(&m.p);
+    m.dt = dt;
+    m.duration = 4.0;
+    m.init.y = 0.3;
+    m.init.omega = e.omega;
+    m.init.i_a = e.i_a;
+    m.input.type = LEV_INPUT_PULSE;
+    m.input.base = e.v;
+    m.input.level = e.v + 0.3;
+    m.input.start = 0.5;
+    m.input.width = 1.0;
+    DcCtx a;
+    memset(&a, 0, sizeof a);
+    a.rp.p = &m.p;
+    gsl_odeiv2_system sys = {ref_rhs_dc_gap, NULL, 4, &a.rp};
+    a.d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-7, 1e-12, 1e-10);
+    a.x[0] = e.i_a;
+    a.x[1] = e.omega;
+    a.x[2] = 0.3;
+    a.lo = 1e9;
+    a.hi = -1e9;
+    run(&m, dc_fn, &a);
+    gsl_odeiv2_driver_free(a.d);
+    if (range)
+        *range = a.hi - a.lo;
+    return a.worst;
+}
+static void paper_rig_gap_law_against_odeiv2(void **st)
+{
+    (void)st;
+    double range;
+    double e1 = dc_gap_error(1e-3, &range), e2 = dc_gap_error(5e-4, NULL);
+    fprintf(stderr, "paper rig, gap law: moves %.3f m; max |dy| = %.3g m at 1 ms, %.3g m at 0.5 ms "
+                    "(ratio %.2f)\n", range, e1, e2, e1 / e2);
+    assert_true(range > 0.1);
+    assert_true(e1 <= 2e-4);
+    assert_true(e1 / e2 >= 1.8);
+}
+
 /* ---- PT2 step response in the simulator ---------------------------------- */
 
 typedef struct { double worst_w, k_v; } StepCtx;
@@ -281,6 +353,7 @@ int main(void)
         cmocka_unit_test(tud_hover_stays_put),
         cmocka_unit_test(tud_pulse_accuracy_against_odeiv2),
         cmocka_unit_test(tud_stable_and_convergent_at_every_dt),
+        cmocka_unit_test(paper_rig_gap_law_against_odeiv2),
         cmocka_unit_test(pt2_step_response_analytic),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
