@@ -1,8 +1,8 @@
 # PID height control on the TU Dresden ball in tube (preset balltube_tud:
 # gap-flow law, PT2 motor, 64.4 mm x 1.5 m tube, 60 mm 2.8 g ball, 12 V).
 # The ball climbs 0.3 -> 0.8 m and comes down to 0.5 m. Hover voltage as
-# feed-forward (v* = omega*/k_s = 7.50 V), derivative on the measurement. About 22 % overshoot,
-# 2 % settling in about 8 s.
+# feed-forward (v* = omega*/k_s = 7.50 V), derivative on the measurement.
+# About 22 % overshoot and 2 % settling in about 8 s for either step.
 # Gains from the linearization (levitator analyze): G(s) = 42.67 /
 # (s (s + 11.74) (s^2 + 5.92 s + 16.32)), a crossover near 1.3 rad/s.
 preset: balltube_tud
