@@ -8,7 +8,7 @@ PREFIX  ?= /usr/local
 BUILD   ?= build
 OPT     ?= -O2 -g
 SAN     ?=
-PKGS     = ode osmesa egl libavcodec libavformat libswscale libavutil libpng gsl yaml-0.1 plplot freetype2
+PKGS     = ode osmesa egl libavcodec libavformat libswscale libavutil libpng gsl yaml-0.1 plplot freetype2 json-c
 TESTPKGS = cmocka
 
 # Debian packages behind PKGS (and the tests, fonts and tools the project uses).
@@ -17,7 +17,8 @@ APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri 
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
            fonts-dejavu-core libcmocka-dev time python3 \
-           slurmctld slurmd slurm-client munge parallel
+           slurmctld slurmd slurm-client munge parallel \
+           libjson-c-dev chromium python3-websocket
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \
           -Wvla -Werror
@@ -34,7 +35,7 @@ LDLIBS_ALL = $(PKG_LIBS) -lpthread -lm $(LDLIBS)
 SRC_ALL  = $(wildcard src/*/*.c src/*/*/*.c)
 LIB_SRC  = $(filter-out src/cli/main.c,$(SRC_ALL))
 SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
-GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
+GEN_OBJ  = $(BUILD)/obj/gen/shaders.o $(BUILD)/obj/gen/report_assets.o
 LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
 TEST_SRC = $(wildcard tests/*/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
@@ -59,7 +60,16 @@ $(BUILD)/gen/shaders.c: $(SHADERS) shaders/embed.sh
 	@mkdir -p $(dir $@)
 	sh shaders/embed.sh $@ $(SHADERS)
 
-$(GEN_OBJ): $(BUILD)/gen/shaders.c src/render/render_shaders.h
+$(BUILD)/obj/gen/shaders.o: $(BUILD)/gen/shaders.c src/render/render_shaders.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -c $< -o $@
+
+# The HTML report's CSS and JS, embedded the same way (src/report/embed.sh).
+$(BUILD)/gen/report_assets.c: src/report/report.css src/report/report.js src/report/embed.sh
+	@mkdir -p $(dir $@)
+	sh src/report/embed.sh $@ src/report/report.css src/report/report.js
+
+$(BUILD)/obj/gen/report_assets.o: $(BUILD)/gen/report_assets.c src/report/report_int.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
