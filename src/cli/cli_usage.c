@@ -10,7 +10,8 @@
  * command's own --help only. */
 const LevCliCommand lev_cli_commands[] = {
     {"run", lev_cli_run,
-     "SCENE [--csv FILE|-] [--events FILE] [--video FILE.mp4] [--frames DIR]\n"
+     "SCENE [--csv FILE|-] [--events FILE] [--summary FILE.json|-]\n"
+     "[--video FILE.mp4] [--frames DIR]\n"
      "[--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
      "[--model nonlinear|linear|paper-linear] [--gl osmesa|egl|auto]",
      NULL},
@@ -26,6 +27,17 @@ const LevCliCommand lev_cli_commands[] = {
      LEV_DATA_DIR "/paper_motor.csv\n"},
     {"plot", lev_cli_plot, "CSV... --out FILE.png [--labels a,b,...] [--title TEXT]", NULL},
     {"imgdiff", lev_cli_imgdiff, "A.png B.png [--min-psnr DB] [--diff OUT.png]", NULL},
+    {"test", lev_cli_test,
+     "SCENE... [--jobs N] [--junit FILE.xml] [--summary FILE.json]\n"
+     "[--report FILE.html] [--set KEY=VALUE]...",
+     "Each scene is a test case: it passes when it runs and its expect: list holds.\n"
+     "Exit 0 when every case passed, 1 otherwise, 2 for bad usage.\n"},
+    {"sweep", lev_cli_sweep,
+     "SWEEP.yaml --out DIR [--jobs N] [--list | --case K | --shard I/N | --collect]\n"
+     "[--quiet]",
+     "Runs the cases of a sweep file (a scene and its grid, seeds and samples) into\n"
+     "DIR/cases/K/, DIR/summary.csv and DIR/report.html; finished cases are not run\n"
+     "again.\n"},
     {"report", lev_cli_report, "DIR [--out FILE.html]",
      "Builds the HTML report of a sweep folder (DIR/sweep.json, DIR/cases/*/summary.json);\n"
      "default output DIR/report.html.\n"},
@@ -70,5 +82,6 @@ void lev_cli_usage(FILE *f, const char *name)
           "\n"
           "Simulates a pneumatic levitator (DC motor, fan, 2 g sphere in a tube) in 3D.\n"
           "Exit status: 0 success, 1 runtime failure, 2 bad usage or bad scene,\n"
+          "3 an expectation of the scene failed (run),\n"
           "128 + signal when run is interrupted (SIGINT 130, SIGTERM 143).\n", f);
 }
