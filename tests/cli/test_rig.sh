@@ -67,3 +67,18 @@ grep -q '^scene: ../scenes/mismatch_paper.yaml$' sweeps/mismatch.yaml &&
     grep -q '^  fan.model: \[paper, gap_flow\]$' sweeps/mismatch.yaml &&
     grep -q '^  input.kp: \[2.0, 3.14, 5.0\]$' sweeps/mismatch.yaml &&
     pass "sweeps/mismatch.yaml names the cases run above" || fail "sweeps/mismatch.yaml names the cases run above"
+
+# --- the sweep itself (levitator sweep): 18 cases; at every gain and seed the PID tuned
+# on the paper's law overshoots more on the gap law -------------------------------------
+expect_exit "sweep sweeps/mismatch.yaml exits 0" 0 timeout 300 "$LEV" sweep sweeps/mismatch.yaml --jobs 2 --out "$TMP/sw" --quiet
+/usr/bin/python3 -c '
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 18, len(rows)
+ov = {(r["fan.model"], r["input.kp"], r["seed"]): float(r["control.1.overshoot"]) for r in rows}
+for (f, kp, seed), v in ov.items():
+    if f == "paper":
+        assert ov[("gap_flow", kp, seed)] > v, (kp, seed, v, ov[("gap_flow", kp, seed)])
+assert all(r["ok"] == "1" for r in rows)
+' "$TMP/sw/summary.csv" && pass "sweep: 18 cases, the gap law overshoots more at every gain and seed" ||
+    fail "sweep: 18 cases, the gap law overshoots more at every gain and seed"
