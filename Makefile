@@ -8,15 +8,20 @@ PREFIX  ?= /usr/local
 BUILD   ?= build
 OPT     ?= -O2 -g
 SAN     ?=
-PKGS     = ode osmesa egl libavcodec libavformat libswscale libavutil libpng gsl yaml-0.1 plplot freetype2 json-c
+# The core (simulation, scenes, control, analysis, CSV, PNG) needs only these:
+CORE_PKGS   = ode gsl yaml-0.1 libpng json-c
+# The render layer (levitator-render.so, loaded on first use) adds these:
+RENDER_PKGS = osmesa egl libavcodec libavformat libswscale libavutil plplot freetype2
+PKGS        = $(CORE_PKGS) $(RENDER_PKGS)
 TESTPKGS = cmocka
 
-# Debian packages behind PKGS (and the tests, fonts and tools the project uses).
+# Debian packages behind PKGS (and the tests, fonts and tools the project uses;
+# python3-numpy only for examples/python/identify_motor.py).
 APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri \
            libegl-dev libegl-mesa0 \
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
-           fonts-dejavu-core libcmocka-dev time python3 \
+           fonts-dejavu-core libcmocka-dev time python3 python3-numpy \
            slurmctld slurmd slurm-client munge parallel \
            libjson-c-dev chromium python3-websocket
 
@@ -26,23 +31,54 @@ DEFS    = -D_DEFAULT_SOURCE -DLEV_SHADER_DIR='"$(abspath shaders)"' \
           -DLEV_DATA_DIR='"$(abspath data)"'
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
-CFLAGS_ALL = $(WARN) $(OPT) $(SAN) -ffp-contract=off -fno-fast-math -Iinclude -Isrc \
+CORE_LIBS  = $(shell pkg-config --libs $(CORE_PKGS) 2>/dev/null) -ldl -lpthread -lm $(LDLIBS)
+# Every object is position independent: one object set makes the program, the
+# static archive (usable from a shared object), liblevitator.so and the module.
+PIC        = -fPIC -fno-semantic-interposition
+CFLAGS_ALL = $(WARN) $(OPT) $(SAN) $(PIC) -ffp-contract=off -fno-fast-math -Iinclude -Isrc \
              $(DEFS) $(PKG_CFLAGS) $(CFLAGS)
-LDLIBS_ALL = $(PKG_LIBS) -lpthread -lm $(LDLIBS)
+LDLIBS_ALL = $(PKG_LIBS) -ldl -lpthread -lm $(LDLIBS)
+# Where the program looks for levitator-render.so after its own folder
+# (docs/design.md, Layers and interfaces); install-build sets PREFIX/lib/levitator.
+MODULE_DIR ?= $(abspath $(BUILD))
 
 # Sources live in one folder per layer (src/LAYER/LAYER_*.c, src/render/gl/); the
-# program's entry point is src/cli/main.c.
-SRC_ALL  = $(wildcard src/*/*.c src/*/*/*.c)
-LIB_SRC  = $(filter-out src/cli/main.c,$(SRC_ALL))
+# program's entry point is src/cli/main.c. Three parts (docs/design.md, Layers
+# and interfaces):
+#   RENDER: src/render (but the pure-data frame fill render_draw.c), src/render/gl,
+#           src/plot and the embedded shaders: built into levitator-render.so;
+#   LOADER: src/run/run_render_load.c, the forwarders that dlopen that module on
+#           first use: in the program and liblevitator.so, not in the archive;
+#   CORE:   the rest.
+# liblevitator.a = CORE + RENDER (no module needed); liblevitator.so = CORE +
+# LOADER; the program = main + CORE + LOADER, linked with CORE_PKGS only.
+SRC_ALL    = $(wildcard src/*/*.c src/*/*/*.c)
+MODULE_SRC = src/render/render_module.c
+LOADER_SRC = src/run/run_render_load.c
+RENDER_SRC = $(filter-out src/render/render_draw.c $(MODULE_SRC),$(filter src/render/% src/plot/%,$(SRC_ALL)))
+CORE_SRC   = $(filter-out src/cli/main.c $(MODULE_SRC) $(LOADER_SRC) $(RENDER_SRC),$(SRC_ALL))
+LIB_SRC    = $(CORE_SRC) $(RENDER_SRC)
 SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
-GEN_OBJ  = $(BUILD)/obj/gen/shaders.o $(BUILD)/obj/gen/report_assets.o
-LIB_OBJ  = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
+GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
+# the report's embedded CSS and JS belong to the core (src/report, json-c)
+REPORT_GEN = $(BUILD)/obj/gen/report_assets.o
+CORE_OBJ   = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o) $(REPORT_GEN)
+RENDER_OBJ = $(RENDER_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
+LOADER_OBJ = $(LOADER_SRC:src/%.c=$(BUILD)/obj/%.o)
+MODULE_OBJ = $(MODULE_SRC:src/%.c=$(BUILD)/obj/%.o)
+LIB_OBJ    = $(CORE_OBJ) $(RENDER_OBJ)
+MODULE     = $(BUILD)/levitator-render.so
+# liblevitator.so.MAJOR -> .so.MAJOR.MINOR.PATCH, from include/levitator/version.h
+LEV_VERSION_STR = $(shell sed -n 's/^\#define LEV_VERSION "\(.*\)"/\1/p' include/levitator/version.h)
+SO_MAJOR   = $(firstword $(subst ., ,$(LEV_VERSION_STR)))
+SO_REAL    = liblevitator.so.$(LEV_VERSION_STR)
+SO_NAME    = liblevitator.so.$(SO_MAJOR)
 TEST_SRC = $(wildcard tests/*/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 HDRS     = $(wildcard include/levitator/*.h src/*/*.h src/*/*/*.h tests/*.h tests/fuzz/*.h)
 DEPS_STAMP = $(BUILD)/.deps-ok
 
-all: $(BUILD)/levitator
+all: $(BUILD)/levitator $(MODULE) $(BUILD)/liblevitator.a $(BUILD)/liblevitator.so
 
 # ---- dependencies -----------------------------------------------------------
 deps: $(DEPS_STAMP)
@@ -51,7 +87,17 @@ $(DEPS_STAMP):
 	@mkdir -p $(BUILD) && touch $@
 
 # ---- build ------------------------------------------------------------------
-$(BUILD)/obj/%.o: src/%.c $(HDRS) | $(DEPS_STAMP)
+# Objects depend on the flags they are compiled with: a change of OPT, SAN,
+# DEFS, CFLAGS or MODULE_DIR (make install PREFIX=B after PREFIX=A) rewrites
+# BUILD/.config and so rebuilds them.
+CONFIG_STAMP = $(BUILD)/.config
+CONFIG_NOW   = $(CC) $(WARN) $(OPT) $(SAN) $(PIC) $(DEFS) $(CFLAGS) $(LDLIBS) $(MODULE_DIR)
+ifneq ($(CONFIG_NOW),$(file <$(CONFIG_STAMP)))
+$(shell mkdir -p $(BUILD))
+$(file >$(CONFIG_STAMP),$(CONFIG_NOW))
+endif
+
+$(BUILD)/obj/%.o: src/%.c $(HDRS) $(CONFIG_STAMP) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
@@ -60,7 +106,7 @@ $(BUILD)/gen/shaders.c: $(SHADERS) shaders/embed.sh
 	@mkdir -p $(dir $@)
 	sh shaders/embed.sh $@ $(SHADERS)
 
-$(BUILD)/obj/gen/shaders.o: $(BUILD)/gen/shaders.c src/render/render_shaders.h
+$(GEN_OBJ): $(BUILD)/gen/shaders.c src/render/render_shaders.h $(CONFIG_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
@@ -69,7 +115,7 @@ $(BUILD)/gen/report_assets.c: src/report/report.css src/report/report.js src/rep
 	@mkdir -p $(dir $@)
 	sh src/report/embed.sh $@ src/report/report.css src/report/report.js
 
-$(BUILD)/obj/gen/report_assets.o: $(BUILD)/gen/report_assets.c src/report/report_int.h
+$(REPORT_GEN): $(BUILD)/gen/report_assets.c src/report/report_int.h $(CONFIG_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
@@ -77,23 +123,56 @@ $(BUILD)/liblevitator.a: $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $(LIB_OBJ)
 
-$(BUILD)/levitator: $(BUILD)/obj/cli/main.o $(BUILD)/liblevitator.a
-	$(CC) $(OPT) $(SAN) -o $@ $(BUILD)/obj/cli/main.o $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+# The module: the render objects and, from the archive, private copies of the
+# core code they call (outputs, PNG, render checks, transfer functions); the
+# version script exports levr_module only. -z defs: nothing left to resolve
+# from whoever loads it (the program, or liblevitator.so opened by ctypes).
+$(MODULE): $(RENDER_OBJ) $(MODULE_OBJ) $(BUILD)/liblevitator.a src/render/render_module.map
+	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,levitator-render.so -Wl,-z,defs \
+	    -Wl,--version-script=src/render/render_module.map -o $@.tmp \
+	    $(MODULE_OBJ) $(RENDER_OBJ) $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+	mv $@.tmp $@
+
+$(BUILD)/$(SO_REAL): $(CORE_OBJ) $(LOADER_OBJ)
+	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,$(SO_NAME) -Wl,-z,defs -o $@ \
+	    $(CORE_OBJ) $(LOADER_OBJ) $(CORE_LIBS)
+$(BUILD)/$(SO_NAME): $(BUILD)/$(SO_REAL)
+	ln -sf $(SO_REAL) $@
+$(BUILD)/liblevitator.so: $(BUILD)/$(SO_NAME)
+	ln -sf $(SO_NAME) $@
+
+# The program links the core only; the module is built beside it (it is found
+# next to the program first).
+$(BUILD)/levitator: $(BUILD)/obj/cli/main.o $(CORE_OBJ) $(LOADER_OBJ) | $(MODULE)
+	$(CC) $(OPT) $(SAN) -o $@ $(BUILD)/obj/cli/main.o $(CORE_OBJ) $(LOADER_OBJ) $(CORE_LIBS)
+
+$(LOADER_OBJ): CFLAGS_ALL += -DLEV_MODULE_DIR='"$(MODULE_DIR)"'
 
 $(BUILD)/tests/%: tests/%.c $(BUILD)/liblevitator.a $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -Itests -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL) \
 	    $(shell pkg-config --libs $(TESTPKGS) 2>/dev/null)
 
+# ---- examples: your own controller (examples/controllers/) --------------------
+EXAMPLES = $(BUILD)/examples/controllers/pid_plugin.so $(BUILD)/examples/controllers/echo_controller
+examples: $(EXAMPLES)
+# -ffp-contract=off as for the library: the plugin PID does the built-in's arithmetic
+$(BUILD)/examples/controllers/pid_plugin.so: examples/controllers/pid_plugin.c include/levitator/controller.h
+	@mkdir -p $(dir $@)
+	$(CC) $(WARN) $(OPT) $(SAN) -ffp-contract=off -fPIC -shared -Iinclude -o $@ $<
+$(BUILD)/examples/controllers/echo_controller: examples/controllers/echo_controller.c
+	@mkdir -p $(dir $@)
+	$(CC) $(WARN) $(OPT) $(SAN) -D_DEFAULT_SOURCE -o $@ $<
+
 # ---- use --------------------------------------------------------------------
-demo: $(BUILD)/levitator
+demo: $(BUILD)/levitator $(MODULE)
 	@mkdir -p renders
 	$(BUILD)/levitator run scenes/default.yaml --csv renders/default.csv \
 	    --events renders/default-events.csv --video renders/default.mp4 \
 	    --snapshot 1.5=renders/default.png
 	@echo "demo: wrote renders/default.csv, default-events.csv, default.mp4, default.png"
 
-test: $(BUILD)/levitator $(TEST_BIN)
+test: $(BUILD)/levitator $(MODULE) $(BUILD)/liblevitator.so $(TEST_BIN) $(EXAMPLES)
 	@sh tests/run.sh $(BUILD)
 
 # Figures of the paper, regenerated from the equations (docs/design.md, "Analysis").
@@ -141,8 +220,17 @@ $(BUILD)/bench_%: bench/bench_%.c $(BUILD)/liblevitator.a $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL)
 
+# The start-up floor: ODE, GSL and libyaml only (bench/bench_startup.c runs it).
+$(BUILD)/bench_startup_min: bench/bench_startup_min.c
+	@mkdir -p $(dir $@)
+	$(CC) $(WARN) $(OPT) -o $@ $< $(shell pkg-config --cflags --libs ode gsl yaml-0.1 2>/dev/null)
+$(BUILD)/bench_startup: bench/bench_startup.c
+	@mkdir -p $(dir $@)
+	$(CC) $(WARN) $(OPT) -D_DEFAULT_SOURCE -o $@ $<
+
 BENCH_BIN = $(patsubst bench/%.c,$(BUILD)/%,$(wildcard bench/bench_*.c))
-bench: $(BUILD)/levitator $(BENCH_BIN)
+bench: $(EXAMPLES) $(BUILD)/liblevitator.so
+bench: $(BUILD)/levitator $(MODULE) $(BENCH_BIN)
 	@sh bench/run.sh $(BUILD)
 
 # Regenerate the golden images of tests/render/test_render_golden.c and the scene
@@ -171,7 +259,7 @@ ASAN_ENV   = ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=0:exitco
 
 asan:
 	@rm -rf $(ASAN_LOGS) && mkdir -p $(ASAN_LOGS)
-	$(MAKE) BUILD=$(ASAN_BUILD) OPT='-O1 -g' SAN='$(ASAN_SAN)' all $(TEST_SRC:tests/%.c=$(ASAN_BUILD)/tests/%)
+	$(MAKE) BUILD=$(ASAN_BUILD) OPT='-O1 -g' SAN='$(ASAN_SAN)' all examples $(TEST_SRC:tests/%.c=$(ASAN_BUILD)/tests/%)
 	@$(ASAN_ENV) sh tests/run.sh $(ASAN_BUILD); rc=$$?; \
 	if ls $(ASAN_LOGS) | grep -q .; then \
 	    echo "asan: sanitizer reports:"; cat $(ASAN_LOGS)/*; rc=1; \
@@ -209,44 +297,69 @@ fuzz: $(FUZZ_BUILD)/fuzz_scene
 .PHONY: fuzz
 
 # ---- packaging --------------------------------------------------------------
-# make install [PREFIX=/usr/local] [DESTDIR=]: the program, the static library,
-# the public headers, scenes, data, shaders, the man page and levitator.pc.
-# The installed program is built apart (BUILD/install-obj) with the installed
-# shader and data folders compiled in, so it runs from any folder.
+# make install [PREFIX=/usr/local] [DESTDIR=]: the program, the rendering module
+# (PREFIX/lib/levitator/levitator-render.so), the shared library (soname
+# liblevitator.so.MAJOR) and the static archive, the public headers, scenes,
+# data, shaders, the man page and levitator.pc. The installed program is built
+# apart (BUILD/install-tree) with the installed shader, data and module folders
+# compiled in, so it runs from any folder; the objects there are rebuilt when
+# PREFIX changes (BUILD/.config), and levitator.pc is written by each install,
+# for its PREFIX.
 INST_BUILD   = $(BUILD)/install-tree
 INST_DATADIR = $(PREFIX)/share/levitator
-LEV_VERSION_STR = $(shell sed -n 's/^\#define LEV_VERSION "\(.*\)"/\1/p' include/levitator/version.h)
+INST_LIBDIR  = $(PREFIX)/lib
+INST_MODDIR  = $(INST_LIBDIR)/levitator
+# The static archive's link line is the one the program and the module are
+# linked with (pkg-config --libs of every dependency, as found on this
+# machine): it goes to Libs.private, after -Wl,-Bdynamic so that a link which
+# asks for the archive (-Wl,-Bstatic before the pkg-config output) still takes
+# the dependencies' shared libraries.
+PC_LIBS_PRIVATE = -Wl,-Bdynamic $(PKG_LIBS) -ldl -lpthread -lm
 
-$(INST_BUILD)/levitator.pc: tools/levitator.pc.in include/levitator/version.h
-	@mkdir -p $(dir $@)
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(LEV_VERSION_STR)|' -e 's|@PKGS@|$(PKGS)|' $< >$@.tmp
-	mv $@.tmp $@
+# The Python package (python/levitator) where Debian's /usr/bin/python3 looks:
+# PREFIX/lib/python3.X/dist-packages (on sys.path for /usr/local and /usr).
+PYVER ?= $(shell /usr/bin/python3 -c 'import sys; print("%d.%d" % sys.version_info[:2])' 2>/dev/null || echo 3)
+PYDIR ?= $(PREFIX)/lib/python$(PYVER)/dist-packages
 
 install-build:
-	$(MAKE) BUILD=$(INST_BUILD) DEFS='-D_DEFAULT_SOURCE -DLEV_SHADER_DIR="\"$(INST_DATADIR)/shaders\"" -DLEV_DATA_DIR="\"$(INST_DATADIR)/data\""' \
-	    $(INST_BUILD)/levitator $(INST_BUILD)/liblevitator.a
+	$(MAKE) BUILD=$(INST_BUILD) MODULE_DIR='$(INST_MODDIR)' \
+	    DEFS='-D_DEFAULT_SOURCE -DLEV_SHADER_DIR="\"$(INST_DATADIR)/shaders\"" -DLEV_DATA_DIR="\"$(INST_DATADIR)/data\""' \
+	    $(INST_BUILD)/levitator $(INST_BUILD)/levitator-render.so $(INST_BUILD)/liblevitator.a \
+	    $(INST_BUILD)/$(SO_REAL)
 
-install: install-build $(INST_BUILD)/levitator.pc
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
+install: install-build
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(INST_LIBDIR)/pkgconfig $(DESTDIR)$(INST_MODDIR) \
 	    $(DESTDIR)$(PREFIX)/include/levitator $(DESTDIR)$(PREFIX)/share/man/man1 \
 	    $(DESTDIR)$(INST_DATADIR)/scenes $(DESTDIR)$(INST_DATADIR)/data $(DESTDIR)$(INST_DATADIR)/shaders
 	install -m 755 $(INST_BUILD)/levitator $(DESTDIR)$(PREFIX)/bin/levitator
-	install -m 644 $(INST_BUILD)/liblevitator.a $(DESTDIR)$(PREFIX)/lib/liblevitator.a
-	install -m 644 $(INST_BUILD)/levitator.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/levitator.pc
+	install -m 755 $(INST_BUILD)/levitator-render.so $(DESTDIR)$(INST_MODDIR)/levitator-render.so
+	install -m 755 $(INST_BUILD)/$(SO_REAL) $(DESTDIR)$(INST_LIBDIR)/$(SO_REAL)
+	ln -sf $(SO_REAL) $(DESTDIR)$(INST_LIBDIR)/$(SO_NAME)
+	ln -sf $(SO_NAME) $(DESTDIR)$(INST_LIBDIR)/liblevitator.so
+	install -m 644 $(INST_BUILD)/liblevitator.a $(DESTDIR)$(INST_LIBDIR)/liblevitator.a
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(LEV_VERSION_STR)|' \
+	    -e 's|@LIBS_PRIVATE@|$(PC_LIBS_PRIVATE)|' tools/levitator.pc.in \
+	    >$(DESTDIR)$(INST_LIBDIR)/pkgconfig/levitator.pc.tmp
+	mv $(DESTDIR)$(INST_LIBDIR)/pkgconfig/levitator.pc.tmp $(DESTDIR)$(INST_LIBDIR)/pkgconfig/levitator.pc
 	install -m 644 include/levitator/*.h $(DESTDIR)$(PREFIX)/include/levitator/
 	install -m 644 docs/levitator.1 $(DESTDIR)$(PREFIX)/share/man/man1/levitator.1
 	install -m 644 scenes/*.yaml $(DESTDIR)$(INST_DATADIR)/scenes/
 	cp -R data/. $(DESTDIR)$(INST_DATADIR)/data/
 	if [ -d shaders ]; then cp -R shaders/. $(DESTDIR)$(INST_DATADIR)/shaders/; fi
+	install -d $(DESTDIR)$(PYDIR)/levitator
+	install -m 644 python/levitator/*.py $(DESTDIR)$(PYDIR)/levitator/
 
 uninstall:
-	rm -f $(DESTDIR)$(PREFIX)/bin/levitator $(DESTDIR)$(PREFIX)/lib/liblevitator.a \
-	    $(DESTDIR)$(PREFIX)/lib/pkgconfig/levitator.pc $(DESTDIR)$(PREFIX)/share/man/man1/levitator.1
-	rm -rf $(DESTDIR)$(PREFIX)/include/levitator $(DESTDIR)$(INST_DATADIR)
+	rm -f $(DESTDIR)$(PREFIX)/bin/levitator $(DESTDIR)$(INST_LIBDIR)/liblevitator.a \
+	    $(DESTDIR)$(INST_LIBDIR)/$(SO_REAL) $(DESTDIR)$(INST_LIBDIR)/$(SO_NAME) \
+	    $(DESTDIR)$(INST_LIBDIR)/liblevitator.so $(DESTDIR)$(INST_MODDIR)/levitator-render.so \
+	    $(DESTDIR)$(INST_LIBDIR)/pkgconfig/levitator.pc $(DESTDIR)$(PREFIX)/share/man/man1/levitator.1
+	-rmdir $(DESTDIR)$(INST_MODDIR) 2>/dev/null
+	rm -rf $(DESTDIR)$(PREFIX)/include/levitator $(DESTDIR)$(INST_DATADIR) $(DESTDIR)$(PYDIR)/levitator
 
 .PHONY: install install-build uninstall
 
 clean:
 	rm -rf $(BUILD)
 
-.PHONY: all deps demo test bench bench-render golden clean figures
+.PHONY: all deps demo test bench bench-render golden clean figures examples

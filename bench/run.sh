@@ -13,3 +13,6 @@ printf '|%s|%s|%s|\n' "------------------------------------------------" "------
 "$build/bench_render" "$build/levitator"
 "$build/bench_rss" "$build/levitator"
 sh bench/bench_sweep.sh "$build/levitator"
+"$build/bench_startup" "$build/levitator" "$build/bench_startup_min" 21
+"$build/bench_controllers" "$build" 5
+sh bench/bench_report.sh "$build"

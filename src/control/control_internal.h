@@ -1,7 +1,8 @@
 /* levitator — closed-loop control, shared by the files of src/control/ (not
  * public).
  *   control_design.c   the state-feedback design: ZOH, DARE, observer poles, Kalman
- *   control.c          the controller at run time: sensor, setpoints, PID, LQR
+ *   control_sensor.c   the sampler: sensor model, setpoints, sample clock, hold
+ *   control.c          the built-in laws at run time: PID, LQR + observer
  *   control_metrics.c  step-response metrics */
 #ifndef LEV_CONTROL_INTERNAL_H
 #define LEV_CONTROL_INTERNAL_H
@@ -14,8 +15,6 @@
 void levc_set_err(char *err, size_t err_size, const char *fmt, ...);
 double levc_clamp(double x, double lo, double hi);
 
-/* The controller's sample period T (s): input.sample_period rounded to a
- * whole number (>= 1) of physics steps.  0, or -1 with err when it is not > 0. */
-int levc_sample_period(const LevModel *m, double *T, char *err, size_t err_size);
+/* levc_sample_period: levitator/control.h (the run layer uses it too). */
 
 #endif

@@ -43,6 +43,16 @@ static void set_camera(LevModel *m, int i, const char *s)
     (void)i;
     snprintf(m->render.camera, sizeof m->render.camera, "%s", s);
 }
+static void set_chart_left(LevModel *m, int i, const char *s)
+{
+    (void)s;
+    m->render.chart.left = i;              /* height|radial: LEV_CHART_* order */
+}
+static void set_chart_right(LevModel *m, int i, const char *s)
+{
+    (void)s;
+    m->render.chart.right = i;             /* voltage|current|none: LEV_CHART_* order */
+}
 
 #define OFF(f) offsetof(LevModel, f)
 #define GT0 0.0, INFINITY, F_GT_MIN
@@ -100,7 +110,7 @@ const KeyRow levs_rows[] = {
     HOVER("initial.omega", init.omega, init.omega_hover),
     HOVER("initial.i_a", init.i_a, init.i_a_hover),
 
-    CHOICE("input.type", "constant|steps|pulse|pulse_train|ramp|sine|csv|pid|state_feedback",
+    CHOICE("input.type", "constant|steps|pulse|pulse_train|ramp|sine|csv|pid|state_feedback|plugin|external",
            set_input_type, 0u),
     HOVER("input.volts", input.volts, input.volts_hover),
     PAIRS("input.steps", input.steps, input.n_steps, "[t, V]", F_T_STRICT),
@@ -133,6 +143,10 @@ const KeyRow levs_rows[] = {
       .lo = 0.0, .hi = INFINITY, .nmin = 4, .nmax = 5 },
     NUM("input.r", input.r, GT0),
     NUM("input.observer_speed", input.observer_speed, GT0),
+    { .name = "input.library", .kind = K_PATH, .off = OFF(input.library) },
+    { .name = "input.params", .kind = K_PARAMS, .off = OFF(input.params) },
+    { .name = "input.command", .kind = K_STRLIST, .off = OFF(input.command), .off2 = OFF(input.n_command) },
+    NUM("input.timeout", input.timeout, 0.0, 1e6, F_GT_MIN),  /* s */
 
     NUM("sensor.period", sensor.period, GE0),
     NUM("sensor.noise_std", sensor.noise_std, GE0),
@@ -152,6 +166,15 @@ const KeyRow levs_rows[] = {
     NUM("render.fps", render.fps, 0.0, LEV_RENDER_MAX_FPS, F_GT_MIN),
     INT("render.msaa", render.msaa, 0.0, 4.0, "0|1|2|4"),
     CHOICE("render.camera", "split|track|wide", set_camera, 0u),
+    /* the renderer's keys (render.crf, render.chart.*): one block */
+    INT("render.crf", render.crf, 0.0, 51.0, NULL),
+    CHOICE("render.chart.left", "height|radial", set_chart_left, 0u),
+    CHOICE("render.chart.right", "voltage|current|none", set_chart_right, 0u),
+    { .name = "render.chart.left_range", .kind = K_NUMLIST, .off = OFF(render.chart.left_range),
+      .off2 = OFF(render.chart.n_left_range), .lo = 0.0, .hi = 1e4, .nmin = 2, .nmax = 2 },     /* m */
+    { .name = "render.chart.right_range", .kind = K_NUMLIST, .off = OFF(render.chart.right_range),
+      .off2 = OFF(render.chart.n_right_range), .lo = -1e3, .hi = 1e3, .nmin = 2, .nmax = 2 },   /* V or A */
+    NUM("render.chart.window", render.chart.window, 0.0, 3600.0, F_GT_MIN),                     /* s */
 
     /* checked by the run layer (run/run_expect.h) before anything runs */
     { .name = "expect", .kind = K_TEXTLIST, .off = OFF(expect) },
@@ -200,6 +223,12 @@ void levs_keys_print(FILE *f)
         case K_NUMLIST:
             snprintf(what, sizeof what, "list of %d %s %d numbers >= %g", r->nmin,
                      r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
+            break;
+        case K_PARAMS:
+            snprintf(what, sizeof what, "mapping of names to numbers");
+            break;
+        case K_STRLIST:
+            snprintf(what, sizeof what, "list of strings (program and arguments)");
             break;
         case K_TEXTLIST:
             snprintf(what, sizeof what, "list of strings: METRIC OP NUMBER, METRIC over [T0, T1] "
