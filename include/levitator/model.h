@@ -232,6 +232,10 @@ double lev_fan_force(const LevParams *p, double w, double vy);
 const char *lev_fan_model_name(LevFanModel f);
 const char *lev_motor_model_name(LevMotorModel mm);
 
+/* The HUD's model label: "" for the paper's laws (fan paper, motor dc), else
+ * "fan gap_flow, motor pt2" and the like. */
+const char *lev_model_label(const LevParams *p);
+
 /* Fill a model with the `paper` preset and the defaults of every key.
  * Owns nothing; safe to pass to lev_model_free(). */
 void lev_model_default(LevModel *m);

@@ -97,6 +97,13 @@ int lev_params_preset(const char *name, LevParams *p)
 const char *lev_fan_model_name(LevFanModel f) { return f == LEV_FAN_GAP_FLOW ? "gap_flow" : "paper"; }
 const char *lev_motor_model_name(LevMotorModel mm) { return mm == LEV_MOTOR_PT2 ? "pt2" : "dc"; }
 
+const char *lev_model_label(const LevParams *p)
+{
+    static const char *const labels[2][2] = {
+        {"", "fan paper, motor pt2"}, {"fan gap_flow, motor dc", "fan gap_flow, motor pt2"}};
+    return labels[p->fan_model == LEV_FAN_GAP_FLOW][p->motor_model == LEV_MOTOR_PT2];
+}
+
 double lev_fan_force(const LevParams *p, double w, double vy)
 {
     if (p->fan_model == LEV_FAN_GAP_FLOW) {

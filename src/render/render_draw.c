@@ -34,7 +34,7 @@ void levr_frame_fill(const LevModel *m, const LevSample *s, LevrFrame *f)
     f->chart = m->render.chart;
     if (!(f->chart.window > 0))
         f->chart.window = LEV_HISTORY_WINDOW;
-    f->model_label[0] = 0;   /* hook: the fan/motor model names, when the model has them */
+    snprintf(f->model_label, sizeof f->model_label, "%s", lev_model_label(&m->p));
 }
 
 void levr_history_init(LevrHistory *h, double window_s)
