@@ -70,7 +70,7 @@ expect_exit "sample period 1e300: exit 2" 2 timeout -k 5 20 "$LEV" run scenes/lq
 expect_grep "sample period 1e300: message" "input.sample_period: must be > 0 and <= 1" "$TMP/err"
 expect_exit "friction 1e308: exit 2" 2 timeout -k 5 20 "$LEV" run scenes/lqr_setpoints.yaml --quiet \
     --set duration=0.1 --set motor.viscous_friction=1e308
-expect_grep "friction 1e308: message" "hover is not finite with these values" "$TMP/err"
+expect_grep "friction 1e308: message" "hover: the equilibrium is not finite" "$TMP/err"
 expect_exit "inductance 1e-300: exit 2" 2 timeout -k 5 20 "$LEV" run scenes/lqr_setpoints.yaml --quiet \
     --set duration=0.1 --set motor.inductance=1e-300
 expect_grep "inductance 1e-300: message" "cannot be advanced exactly" "$TMP/err"
@@ -104,7 +104,7 @@ expect_exit "tube.length 1000 refused" 2 "$LEV" run scenes/default.yaml --quiet 
 expect_grep "tube.length 1000: message" "tube.length: must be > 0 and <= 100" "$TMP/err"
 expect_exit "thrust 1e-320 with hover refused" 2 "$LEV" run scenes/hover.yaml --quiet \
     --set fan.thrust_coeff=1e-320
-expect_grep "thrust 1e-320: message" "hover is not finite with these values" "$TMP/err"
+expect_grep "thrust 1e-320: message" "hover: the equilibrium is not finite" "$TMP/err"
 # 8192 x 8192 at 4x MSAA took 5.4 GB: refused before any pixel is allocated
 expect_exit "8192x8192 4x MSAA refused" 2 timeout -k 5 20 "$LEV" run scenes/default.yaml --quiet \
     --set duration=0.01 --set render.width=8192 --set render.height=8192 --set render.msaa=4 \
