@@ -145,8 +145,11 @@ const KeyRow levs_rows[] = {
     PAIRS("input.setpoints", input.setpoints, input.n_setpoints, "[t, height]", F_T_NONDECR),
     BOOL("input.setpoint_ramp", input.setpoint_ramp),
     { .name = "input.q", .kind = K_NUMLIST, .off = OFF(input.q), .off2 = OFF(input.n_q),
-      .lo = 0.0, .hi = INFINITY, .nmin = 4, .nmax = 5 },
-    NUM("input.r", input.r, GT0),
+      .lo = 0.0, .hi = 1e12, .nmin = 4, .nmax = 5 },
+    /* q <= 1e12 and r in [1e-12, 1e12]: beyond (q on omega 5.6e15, found by
+     * the fuzzer) the Riccati iteration loses its precision and only runs out
+     * its 200000 iterations; within, every design converges or fails fast */
+    NUM("input.r", input.r, 1e-12, 1e12, 0u),
     NUM("input.observer_speed", input.observer_speed, GT0),
     { .name = "input.library", .kind = K_PATH, .off = OFF(input.library) },
     { .name = "input.params", .kind = K_PARAMS, .off = OFF(input.params) },
@@ -226,8 +229,12 @@ void levs_keys_print(FILE *f)
             snprintf(what, sizeof what, "list of %s pairs", r->choices);
             break;
         case K_NUMLIST:
-            snprintf(what, sizeof what, "list of %d %s %d numbers >= %g", r->nmin,
-                     r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
+            if (isinf(r->hi))
+                snprintf(what, sizeof what, "list of %d %s %d numbers >= %g", r->nmin,
+                         r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
+            else
+                snprintf(what, sizeof what, "list of %d %s %d numbers in [%g, %g]", r->nmin,
+                         r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo, r->hi);
             break;
         case K_PARAMS:
             snprintf(what, sizeof what, "mapping of names to numbers");

@@ -1,4 +1,4 @@
-# expect: :4: input.q: element 3 must be >= 0 (got -1)
+# expect: :4: input.q: element 3 must be in [0, 1e+12] (got -1)
 input:
   type: state_feedback
   q: [1, 1, -1, 1]

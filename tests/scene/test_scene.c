@@ -531,7 +531,7 @@ static void test_lists(void **st)
                "t.yaml:2: input.setpoints: element 2: times must be non-decreasing (got 0.5 after 1)");
     expect_msg("input:\n  q: [1, 2, 3]\n", "t.yaml:2: input.q: must have 4 or 5 entries (got 3)");
     expect_msg("input:\n  q: [1, 2, 3, 4, 5, 6]\n", "t.yaml:2: input.q: must have 4 or 5 entries (got 6)");
-    expect_msg("input:\n  q: [1, 2, -3, 4]\n", "t.yaml:2: input.q: element 3 must be >= 0 (got -3)");
+    expect_msg("input:\n  q: [1, 2, -3, 4]\n", "t.yaml:2: input.q: element 3 must be in [0, 1e+12] (got -3)");
     expect_msg("input:\n  q: 1\n", "t.yaml:2: input.q: must be a list of 4 or 5 numbers");
 }
 
