@@ -62,7 +62,8 @@ expect_grep "endless FIFO: message" "more than 10000000 rows" "$TMP/err"
 # called abort() (exit 134); now a scene error, exit 2, with a message.
 expect_exit "LQR weights 1e308: exit 2" 2 timeout -k 5 20 "$LEV" run scenes/lqr_setpoints.yaml --quiet \
     --set duration=0.1 --set 'input.q=[1e308, 1e308, 1e308, 1e308]'
-expect_grep "LQR weights 1e308: message" "cannot design with these values" "$TMP/err"
+# (now out of the range that keeps every design well conditioned: q <= 1e12)
+expect_grep "LQR weights 1e308: message" "input.q: element 1 must be in \[0, 1e+12\]" "$TMP/err"
 expect_exit "LQR weights 1e308 (5): exit 2" 2 timeout -k 5 20 "$LEV" run scenes/lqr_setpoints.yaml --quiet \
     --set duration=0.1 --set 'input.q=[1e308, 1e308, 1e308, 1e308, 1e308]'
 expect_exit "sample period 1e300: exit 2" 2 timeout -k 5 20 "$LEV" run scenes/lqr_setpoints.yaml --quiet \
