@@ -3,6 +3,7 @@
 #include "util/util_module.h"
 
 #include <dlfcn.h>
+#include <link.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -119,4 +120,28 @@ void *lev_module_symbol(void *h, const char *path_hint, const char *sym, char *e
         snprintf(err, err_size, "%s: no symbol %s (%s)", path_hint, sym, why ? why : "not found");
     }
     return p;
+}
+
+typedef struct PinCtx {
+    const char *suffix;
+    int n;
+} PinCtx;
+
+static int pin_one(struct dl_phdr_info *info, size_t size, void *data)
+{
+    (void)size;
+    PinCtx *p = data;
+    const char *name = info->dlpi_name;
+    size_t ln = name ? strlen(name) : 0, ls = strlen(p->suffix);
+    if (ln >= ls && !strcmp(name + ln - ls, p->suffix) &&
+        dlopen(name, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE))   /* the handle is kept */
+        p->n++;
+    return 0;
+}
+
+int lev_module_pin(const char *suffix)
+{
+    PinCtx p = {suffix, 0};
+    dl_iterate_phdr(pin_one, &p);
+    return p.n;
 }

@@ -22,4 +22,12 @@ void *lev_module_open(const char *name, const char *compiled_dir, char *err, siz
 void *lev_module_symbol(void *h, const char *path_hint, const char *sym, char *err,
                         size_t err_size);
 
+/* Keep every loaded shared object whose file name ends in `suffix` mapped
+ * until exit (dlopen RTLD_NOLOAD | RTLD_NODELETE). Mesa's EGL unloads its DRI
+ * driver (and libdrm_*, libsensors, libelf with it) at eglTerminate, while
+ * blocks it allocated stay referenced only from its data: LeakSanitizer then
+ * reports them as leaks from an unknown module (docs/design.md, Platform
+ * facts). Returns how many objects it pinned. */
+int lev_module_pin(const char *suffix);
+
 #endif

@@ -6,6 +6,7 @@
  * exports, which dispatch through Mesa's shared libglapi to whichever Mesa
  * context is current, EGL's included (without OSMesa, link libOpenGL). */
 #include "render/gl/gl_context.h"
+#include "util/util_module.h"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -60,6 +61,7 @@ LevGlContext *levgl_egl_create(int width, int height, char *err, size_t err_size
         free(c);
         return NULL;
     }
+    lev_module_pin("_dri.so");   /* the DRI driver stays mapped after eglTerminate */
     const char *ext = eglQueryString(c->dpy, EGL_EXTENSIONS);
     if (!has_ext(ext, "EGL_KHR_no_config_context") || !has_ext(ext, "EGL_KHR_surfaceless_context") ||
         !eglBindAPI(EGL_OPENGL_API)) {
