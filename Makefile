@@ -8,8 +8,8 @@ PREFIX  ?= /usr/local
 BUILD   ?= build
 OPT     ?= -O2 -g
 SAN     ?=
-# The core (simulation, scenes, control, analysis, CSV, PNG) needs only these:
-CORE_PKGS   = ode gsl yaml-0.1 libpng
+# The core (simulation, scenes, control, analysis, batches, CSV, JSON, PNG) needs only these:
+CORE_PKGS   = ode gsl yaml-0.1 libpng json-c
 # The render layer (levitator-render.so, loaded on first use) adds these:
 RENDER_PKGS = osmesa egl libavcodec libavformat libswscale libavutil plplot freetype2
 PKGS        = $(CORE_PKGS) $(RENDER_PKGS)
@@ -21,6 +21,7 @@ APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri 
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
            fonts-dejavu-core libcmocka-dev time python3 \
+           libjson-c-dev \
            slurmctld slurmd slurm-client munge parallel
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \

@@ -13,3 +13,4 @@ printf '|%s|%s|%s|\n' "------------------------------------------------" "------
 "$build/bench_render" "$build/levitator"
 "$build/bench_rss" "$build/levitator"
 "$build/bench_startup" "$build/levitator" "$build/bench_startup_min" 21
+sh bench/bench_sweep.sh "$build/levitator"
