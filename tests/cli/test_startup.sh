@@ -1,9 +1,10 @@
 #!/bin/sh
 # Start-up: a command that draws nothing never maps the rendering stack
 # (docs/design.md, Layers and interfaces). The dynamic linker's own log
-# (LD_DEBUG=libs) names every library it loads; none of OSMesa, EGL, Mesa's
-# gallium/LLVM, libav*, PLplot, FreeType nor our levitator-render.so may be in
-# it for a CSV/events run, analyze or identify without plots, --version. A run
+# (LD_DEBUG=libs, also for forked workers) names every library it loads; none
+# of OSMesa, EGL, Mesa's gallium/LLVM, libav*, PLplot, FreeType nor our
+# levitator-render.so may be in it for a CSV/events run, analyze or identify
+# without plots, levitator test, a sweep without video, --version. A run
 # that draws does load the module (so the test would see a loader that never
 # loads anything), and the CSV run stays within the memory budget.
 . "$(dirname "$0")/lib.sh"
@@ -35,6 +36,11 @@ no_render "run --csv of a closed loop" "$LEV" run scenes/pid_setpoints.yaml --se
     --csv /dev/null --quiet
 no_render "analyze --json" "$LEV" analyze scenes/paper_pulse.yaml --json
 no_render "identify --json" "$LEV" identify --json
+no_render "test (a scenario, its expectations)" "$LEV" test tests/scenarios/cap_pins_at_9v.yaml --jobs 1
+mkdir -p "$TMP/sw"
+cp scenes/wall_contact.yaml "$TMP/sw/wall.yaml"
+printf 'scene: wall.yaml\nset: {duration: 0.2}\ngrid:\n  motor.v_max: [6.0, 9.0]\noutputs: [csv, events]\n' >"$TMP/sw/sweep.yaml"
+no_render "sweep without video (2 cases, 2 workers)" "$LEV" sweep "$TMP/sw/sweep.yaml" --out "$TMP/sw/out" --jobs 2
 no_render "imgdiff (PNG only)" "$LEV" imgdiff tests/golden/mid_tube.png tests/golden/mid_tube.png
 
 # drawing loads the module and a GL library
