@@ -21,8 +21,8 @@ APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri 
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
            fonts-dejavu-core libcmocka-dev time python3 \
-           libjson-c-dev \
-           slurmctld slurmd slurm-client munge parallel
+           slurmctld slurmd slurm-client munge parallel \
+           libjson-c-dev chromium python3-websocket
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \
           -Wvla -Werror
@@ -59,7 +59,9 @@ CORE_SRC   = $(filter-out src/cli/main.c $(MODULE_SRC) $(LOADER_SRC) $(RENDER_SR
 LIB_SRC    = $(CORE_SRC) $(RENDER_SRC)
 SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
 GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
-CORE_OBJ   = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o)
+# the HTML report's embedded CSS and JS belong to the core (src/report)
+REPORT_GEN_OBJ = $(BUILD)/obj/gen/report_assets.o
+CORE_OBJ   = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o) $(REPORT_GEN_OBJ)
 RENDER_OBJ = $(RENDER_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
 LOADER_OBJ = $(LOADER_SRC:src/%.c=$(BUILD)/obj/%.o)
 MODULE_OBJ = $(MODULE_SRC:src/%.c=$(BUILD)/obj/%.o)
@@ -103,7 +105,16 @@ $(BUILD)/gen/shaders.c: $(SHADERS) shaders/embed.sh
 	@mkdir -p $(dir $@)
 	sh shaders/embed.sh $@ $(SHADERS)
 
-$(GEN_OBJ): $(BUILD)/gen/shaders.c src/render/render_shaders.h $(CONFIG_STAMP)
+$(BUILD)/obj/gen/shaders.o: $(BUILD)/gen/shaders.c src/render/render_shaders.h $(CONFIG_STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -c $< -o $@
+
+# The HTML report's CSS and JS, embedded the same way (src/report/embed.sh).
+$(BUILD)/gen/report_assets.c: src/report/report.css src/report/report.js src/report/embed.sh
+	@mkdir -p $(dir $@)
+	sh src/report/embed.sh $@ src/report/report.css src/report/report.js
+
+$(BUILD)/obj/gen/report_assets.o: $(BUILD)/gen/report_assets.c src/report/report_int.h $(CONFIG_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 

@@ -37,6 +37,9 @@ const LevCliCommand lev_cli_commands[] = {
      "[--quiet]",
      "Runs the cases of a sweep file (a scene and its grid, seeds and samples) into\n"
      "DIR/cases/K/ and DIR/summary.csv; finished cases are not run again.\n"},
+    {"report", lev_cli_report, "DIR [--out FILE.html]",
+     "Builds the HTML report of a sweep folder (DIR/sweep.json, DIR/cases/*/summary.json);\n"
+     "default output DIR/report.html.\n"},
     {NULL, NULL, NULL, NULL},
 };
 
