@@ -169,7 +169,11 @@ int levrep_from_dir(const char *dir, const char *html_path, char *err, size_t er
     for (int i = 0; i < n && rc == 0; i++) {
         char case_rel[4096], why[600];
         if (!strcmp(rel, ".")) snprintf(case_rel, sizeof case_rel, "cases/%d", ks[i]);
-        else snprintf(case_rel, sizeof case_rel, "%s/cases/%d", rel, ks[i]);
+        else if (snprintf(case_rel, sizeof case_rel, "%s/cases/%d", rel, ks[i]) >= (int)sizeof case_rel) {
+            snprintf(err, err_size, "report: %s: path too long", rel);   /* (-O1 -Wformat-truncation) */
+            rc = -1;
+            break;
+        }
         snprintf(p, sizeof p, "%s/cases/%d/summary.json", dir, ks[i]);
         char *text = slurp(p);
         if (!text) {
