@@ -8,7 +8,7 @@ PREFIX  ?= /usr/local
 BUILD   ?= build
 OPT     ?= -O2 -g
 SAN     ?=
-# The core (simulation, scenes, control, analysis, CSV, PNG) needs only these:
+# The core (simulation, scenes, control, analysis, batches, CSV, JSON, PNG) needs only these:
 CORE_PKGS   = ode gsl yaml-0.1 libpng json-c
 # The render layer (levitator-render.so, loaded on first use) adds these:
 RENDER_PKGS = osmesa egl libavcodec libavformat libswscale libavutil plplot freetype2
@@ -60,9 +60,9 @@ CORE_SRC   = $(filter-out src/cli/main.c $(MODULE_SRC) $(LOADER_SRC) $(RENDER_SR
 LIB_SRC    = $(CORE_SRC) $(RENDER_SRC)
 SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
 GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
-# the report's embedded CSS and JS belong to the core (src/report, json-c)
-REPORT_GEN = $(BUILD)/obj/gen/report_assets.o
-CORE_OBJ   = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o) $(REPORT_GEN)
+# the HTML report's embedded CSS and JS belong to the core (src/report)
+REPORT_GEN_OBJ = $(BUILD)/obj/gen/report_assets.o
+CORE_OBJ   = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o) $(REPORT_GEN_OBJ)
 RENDER_OBJ = $(RENDER_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
 LOADER_OBJ = $(LOADER_SRC:src/%.c=$(BUILD)/obj/%.o)
 MODULE_OBJ = $(MODULE_SRC:src/%.c=$(BUILD)/obj/%.o)
@@ -106,7 +106,7 @@ $(BUILD)/gen/shaders.c: $(SHADERS) shaders/embed.sh
 	@mkdir -p $(dir $@)
 	sh shaders/embed.sh $@ $(SHADERS)
 
-$(GEN_OBJ): $(BUILD)/gen/shaders.c src/render/render_shaders.h $(CONFIG_STAMP)
+$(BUILD)/obj/gen/shaders.o: $(BUILD)/gen/shaders.c src/render/render_shaders.h $(CONFIG_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
@@ -115,7 +115,7 @@ $(BUILD)/gen/report_assets.c: src/report/report.css src/report/report.js src/rep
 	@mkdir -p $(dir $@)
 	sh src/report/embed.sh $@ src/report/report.css src/report/report.js
 
-$(REPORT_GEN): $(BUILD)/gen/report_assets.c src/report/report_int.h $(CONFIG_STAMP)
+$(BUILD)/obj/gen/report_assets.o: $(BUILD)/gen/report_assets.c src/report/report_int.h $(CONFIG_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 
