@@ -12,6 +12,7 @@
 #include "run/run.h"
 
 #include <limits.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -54,6 +55,7 @@ static double median(double *t, int n)
 
 int main(int argc, char **argv)
 {
+    signal(SIGPIPE, SIG_IGN);   /* as the program does (src/cli/main.c) */
     const char *build = argc > 1 ? argv[1] : "build";
     int reps = argc > 2 ? atoi(argv[2]) : 3;
     if (reps < 1 || reps > MAX_REPS)

@@ -44,6 +44,7 @@ typedef struct External {
     char buf[LINE_MAX_BYTES];
     size_t len;              /* bytes in buf */
     int status;              /* wait status once reaped */
+    bool pipe_ignored;       /* SIGPIPE was ignored when the controller started */
 } External;
 
 static double now_s(void)
@@ -113,16 +114,10 @@ static void external_destroy(void *ctx)
     free(x);
 }
 
-/* Write all of s with SIGPIPE blocked for this thread, waiting at most
- * timeout s for room in the pipe (fd is non-blocking: a controller that
- * answers without reading its stdin must not hang us once the pipe is
- * full).  0, or an errno (ETIMEDOUT). */
-static int write_all(int fd, const char *s, size_t n, double timeout)
+/* Write all of s to the non-blocking fd, waiting at most timeout s for room
+ * in the pipe.  0, or an errno (ETIMEDOUT, EPIPE, ...). */
+static int write_some(int fd, const char *s, size_t n, double timeout)
 {
-    sigset_t pipe_set, old;
-    sigemptyset(&pipe_set);
-    sigaddset(&pipe_set, SIGPIPE);
-    pthread_sigmask(SIG_BLOCK, &pipe_set, &old);
     int e = 0;
     double deadline = now_s() + timeout;
     while (n > 0) {
@@ -146,6 +141,27 @@ static int write_all(int fd, const char *s, size_t n, double timeout)
         s += w;
         n -= (size_t)w;
     }
+    return e;
+}
+
+/* Write all of s to the controller's stdin, waiting at most input.timeout
+ * for room in the pipe (the fd is non-blocking: a controller that answers
+ * without reading its stdin must not hang us once the pipe is full), with
+ * SIGPIPE blocked for this thread unless the process ignores it (the program
+ * does, src/cli/main.c: then a write to a dead controller fails with EPIPE by
+ * itself and the two mask calls per sample are saved; a library user's
+ * disposition is left alone).  0, or an errno (ETIMEDOUT, EPIPE). */
+static int write_all(const External *x, const char *s, size_t n)
+{
+    const int fd = x->to_child;
+    const double timeout = x->timeout;
+    if (x->pipe_ignored)
+        return write_some(fd, s, n, timeout);
+    sigset_t pipe_set, old;
+    sigemptyset(&pipe_set);
+    sigaddset(&pipe_set, SIGPIPE);
+    pthread_sigmask(SIG_BLOCK, &pipe_set, &old);
+    int e = write_some(fd, s, n, timeout);
     if (e == EPIPE) {
         /* consume the SIGPIPE raised for this write unless one was already pending */
         sigset_t pend;
@@ -211,7 +227,7 @@ static int external_step(void *ctx, const LevCtrlSample *s, double *u, char *err
     char out[200];
     int n = snprintf(out, sizeof out, "%.17g %.17g %.17g %.17g\n", s->t, s->y, s->setpoint,
                      s->v_prev);
-    int e = write_all(x->to_child, out, (size_t)n, x->timeout);
+    int e = write_all(x, out, (size_t)n);
     if (e) {
         char how[80];
         if (e == EPIPE)
@@ -378,7 +394,9 @@ int levc_external_open(const LevModel *m, double T, LevcLaw *out, char *err, siz
     char hello[160];
     int n = snprintf(hello, sizeof hello,
                      "levitator-controller 1 sample_period=%.17g fields=t,y,setpoint,v_prev\n", T);
-    int e = write_all(x->to_child, hello, (size_t)n, x->timeout);
+    struct sigaction cur;
+    x->pipe_ignored = sigaction(SIGPIPE, NULL, &cur) == 0 && cur.sa_handler == SIG_IGN;
+    int e = write_all(x, hello, (size_t)n);
     if (e) {
         char how[80];
         if (e == EPIPE)
