@@ -306,7 +306,7 @@ static void text_report(const LevModel *m, const Report *c, const Report *p)
 
 int lev_cli_analyze(int argc, char **argv)
 {
-    const char *scene = NULL, *bode = NULL, *rlocus = NULL;
+    const char *scene = NULL, *bode = NULL, *rlocus = NULL, *title = NULL;
     const char *sets[64];
     int n_sets = 0;
     int json = 0, paper = 0;
@@ -320,6 +320,8 @@ int lev_cli_analyze(int argc, char **argv)
             bode = argv[++i];
         else if (!strcmp(a, "--rlocus") && i + 1 < argc)
             rlocus = argv[++i];
+        else if (!strcmp(a, "--title") && i + 1 < argc)
+            title = argv[++i];
         else if (!strcmp(a, "--set") && i + 1 < argc && n_sets < 64)
             sets[n_sets++] = argv[++i];
         else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -343,6 +345,11 @@ int lev_cli_analyze(int argc, char **argv)
     }
     LevModel m;
     char err[1024];
+    if ((bode && leva_plot_check_path("--bode", bode, err, sizeof err) != 0) ||
+        (rlocus && leva_plot_check_path("--rlocus", rlocus, err, sizeof err) != 0)) {
+        fprintf(stderr, "levitator: analyze: %s\n", err);
+        return LEV_EXIT_USAGE;
+    }
     if (levs_scene_load(scene, (const char *const *)sets, n_sets, &m, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return LEV_EXIT_USAGE;
@@ -371,12 +378,12 @@ int lev_cli_analyze(int argc, char **argv)
         json_report(stdout, &m, sel);
     else
         text_report(&m, &rc, &rp);
-    if (bode && leva_plot_bode(bode, &rc.tf, &rp.tf, err, sizeof err) != 0) {
+    if (bode && leva_plot_bode(bode, &rc.tf, &rp.tf, title, err, sizeof err) != 0) {
         fprintf(stderr, "analyze: %s\n", err);
         rcode = LEV_EXIT_RUNTIME;
     }
     if (rlocus && leva_plot_rlocus(rlocus, &sel->tf, leva_variant_name(sel->lin.variant),
-                                   err, sizeof err) != 0) {
+                                   title, err, sizeof err) != 0) {
         fprintf(stderr, "analyze: %s\n", err);
         rcode = LEV_EXIT_RUNTIME;
     }

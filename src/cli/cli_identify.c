@@ -64,7 +64,8 @@ static void text_fit(const char *what, const char *unit, const LevaFit *q, const
 }
 
 /* Spin-up 0 -> 9 V of the motor rows (paper Fig. 5), by the exact ZOH. */
-static int plot_spinup(const char *path, const LevaMotorId *id, char *err, size_t n)
+static int plot_spinup(const char *path, const char *title, const LevaMotorId *id, char *err,
+                       size_t n)
 {
     enum { NT = 801 };
     static double t[NT], w_id[NT], w_pp[NT], w_63[2], t_63[2], tl[2];
@@ -97,25 +98,32 @@ static int plot_spinup(const char *path, const LevaMotorId *id, char *err, size_
     t_63[1] = T;
     double tmx[2] = {id->t_m, id->t_m}, tmy[2] = {0.0, wss};
     tl[0] = tl[1] = wss;
-    char l1[96], l2[96], l3[64];
-    snprintf(l1, sizeof l1, "identified (k %.4g, b %.3g, J %.3g)", id->k, id->b, id->J);
-    snprintf(l2, sizeof l2, "paper preset (eq. 25)");
-    snprintf(l3, sizeof l3, "t_m = %.3g s, 63.2%% of %.4g rad/s", id->t_m, wss);
+    char l1[160], l2[160], l3[96];
+    snprintf(l1, sizeof l1, "identified: k = %.4g V s/rad, b = %.3g N m s, J = %.3g kg m#u2#d",
+             id->k, id->b, id->J);
+    snprintf(l2, sizeof l2, "paper preset (eq. 25): k = %.4g V s/rad, b = %.3g N m s, "
+             "J = %.3g kg m#u2#d", p[1].k, p[1].b, p[1].J);
+    snprintf(l3, sizeof l3, "t#dm#u = %.3g s: 63.2%% of %.4g rad/s", id->t_m, wss);
+    char l4[96];
+    snprintf(l4, sizeof l4, "R = %.3g Ω, L = %.3g mH (given), step 0 → %.0f V", id->R,
+             1e3 * id->L, V);
     LevaSeries s[] = {
         {t, w_id, NT, l1, LEVA_BLUE, LEVA_LINE, NULL},
         {t, w_pp, NT, l2, LEVA_RED, LEVA_DASH, NULL},
         {t_63, w_63, 2, l3, LEVA_GREY, LEVA_DASH, NULL},
         {tmx, tmy, 2, NULL, LEVA_GREY, LEVA_DASH, NULL},
         {t_63, tl, 2, NULL, LEVA_GREY, LEVA_LINE, NULL},
+        {NULL, NULL, 0, l4, LEVA_BLACK, LEVA_NOTE, NULL},
     };
     LevaPanel pan = {.title = "Motor speed after a 0 → 9 V step", .xlabel = "t (s)",
-                     .ylabel = "ω (rad/s)", .series = s, .n_series = 5, .legend_bottom = true};
-    return leva_plot_panels(path, 1000, 600, 1, 1, "DC motor spin-up transient (cf. paper Fig. 5)",
+                     .ylabel = "ω (rad/s)", .series = s, .n_series = 6, .legend_bottom = true};
+    return leva_plot_panels(path, 1000, 600, 1, 1,
+                            title ? title : "DC motor spin-up transient (cf. paper Fig. 5)",
                             &pan, 1, err, n);
 }
 
-static int plot_fits(const char *path, const LevaMotorId *id, const double *w, const double *e,
-                     const double *tau, int n, char *err, size_t esz)
+static int plot_fits(const char *path, const char *title, const LevaMotorId *id, const double *w,
+                     const double *e, const double *tau, int n, char *err, size_t esz)
 {
     double wmax = 0.0;
     for (int k = 0; k < n; k++)
@@ -135,45 +143,53 @@ static int plot_fits(const char *path, const LevaMotorId *id, const double *w, c
     }
     for (int k = 0; k < n; k++)
         tmn[k] = 1e3 * tau[k];
-    char a0[80], a1[80], b0[80], b1[80];
-    snprintf(a0, sizeof a0, "E = %.4g ω (R² %.3f)", id->kv_origin.slope, id->kv_origin.r2);
-    snprintf(a1, sizeof a1, "E = %.4g ω %+.3g (R² %.3f)", id->kv_affine.slope,
-             id->kv_affine.intercept, id->kv_affine.r2);
-    snprintf(b0, sizeof b0, "τ = %.3g ω (R² %.3f)", id->b_origin.slope, id->b_origin.r2);
-    snprintf(b1, sizeof b1, "τ = %.3g ω %+.3g (R² %.3f)", id->b_affine.slope,
-             id->b_affine.intercept, id->b_affine.r2);
+    /* coefficients with their units; the torque axis is in mN m, so the
+     * torque fits are written in uN m s (slope) and mN m (intercept) */
+    char a0[120], a1[120], b0[120], b1[120];
+    snprintf(a0, sizeof a0, "E#da#u = %.4g mV s/rad·ω (R#u2#d %.3f)", 1e3 * id->kv_origin.slope,
+             id->kv_origin.r2);
+    snprintf(a1, sizeof a1, "E#da#u = %.4g mV s/rad·ω %s%.3g V (R#u2#d %.3f)",
+             1e3 * id->kv_affine.slope, id->kv_affine.intercept < 0 ? "−" : "+",
+             fabs(id->kv_affine.intercept), id->kv_affine.r2);
+    snprintf(b0, sizeof b0, "τ = %.3g μN m s·ω (R#u2#d %.3f)", 1e6 * id->b_origin.slope,
+             id->b_origin.r2);
+    snprintf(b1, sizeof b1, "τ = %.3g μN m s·ω %s%.3g mN m (R#u2#d %.2f)",
+             1e6 * id->b_affine.slope, id->b_affine.intercept < 0 ? "−" : "+",
+             1e3 * fabs(id->b_affine.intercept), id->b_affine.r2);
     LevaSeries s1[] = {
         {w, e, n, "measured (Table 3)", LEVA_RED, LEVA_POINTS, "✱"},
         {lx, e0, 2, a0, LEVA_BLUE, LEVA_LINE, NULL},
         {lx, e1, 2, a1, LEVA_GREEN, LEVA_DASH, NULL},
     };
     LevaSeries s2[] = {
-        {w, tmn, n, "k_T i_a (Table 4)", LEVA_RED, LEVA_POINTS, "✱"},
+        {w, tmn, n, "measured (Table 4)", LEVA_RED, LEVA_POINTS, "✱"},
         {lx, t0, 2, b0, LEVA_BLUE, LEVA_LINE, NULL},
         {lx, t1, 2, b1, LEVA_GREEN, LEVA_DASH, NULL},
     };
     LevaPanel pan[2] = {
         {.title = "Back-EMF vs speed (cf. paper Fig. 4)", .xlabel = "ω (rad/s)",
-         .ylabel = "E_a (V)", .series = s1, .n_series = 3, .legend_left = true},
+         .ylabel = "E#da#u (V)", .series = s1, .n_series = 3, .legend_left = true},
         {.title = "Torque vs speed (cf. paper Fig. 6)", .xlabel = "ω (rad/s)",
-         .ylabel = "τ = k_T i_a (mN m)", .series = s2, .n_series = 3, .legend_left = true},
+         .ylabel = "τ = k#dT#u i#da#u (mN m)", .series = s2, .n_series = 3, .legend_left = true},
     };
-    int rc = leva_plot_panels(path, 1200, 560, 2, 1, "Motor identification by least squares", pan,
-                              2, err, esz);
+    int rc = leva_plot_panels(path, 1500, 640, 2, 1,
+                              title ? title : "Motor identification by least squares", pan, 2,
+                              err, esz);
     free(tmn);
     return rc;
 }
 
 int lev_cli_identify(int argc, char **argv)
 {
-    const char *file = NULL, *plot = NULL, *spin = NULL;
+    const char *file = NULL, *plot = NULL, *spin = NULL, *title = NULL;
     int json = 0, icept = 0;
     double R = 5.8, L = 1e-3, t_m = 0.18;
     for (int k = 1; k < argc; k++) {
         const char *o = argv[k];
         const char *val = k + 1 < argc ? argv[k + 1] : NULL;
         int takes = !strcmp(o, "--plot") || !strcmp(o, "--spinup") || !strcmp(o, "--tm") ||
-                    !strcmp(o, "--resistance") || !strcmp(o, "--inductance");
+                    !strcmp(o, "--resistance") || !strcmp(o, "--inductance") ||
+                    !strcmp(o, "--title");
         if (takes && !val) {
             fprintf(stderr, "levitator: identify: %s needs a value\n", o);
             lev_cli_usage(stderr, "identify");
@@ -187,6 +203,8 @@ int lev_cli_identify(int argc, char **argv)
             plot = argv[++k];
         else if (!strcmp(o, "--spinup"))
             spin = argv[++k];
+        else if (!strcmp(o, "--title"))
+            title = argv[++k];
         else if (!strcmp(o, "--tm")) {
             if (parse_pos(o, argv[++k], &t_m))
                 return LEV_EXIT_USAGE;
@@ -214,6 +232,11 @@ int lev_cli_identify(int argc, char **argv)
     if (!file)
         file = LEV_DATA_DIR "/paper_motor.csv";
     char err[1024];
+    if ((plot && leva_plot_check_path("--plot", plot, err, sizeof err) != 0) ||
+        (spin && leva_plot_check_path("--spinup", spin, err, sizeof err) != 0)) {
+        fprintf(stderr, "levitator: identify: %s\n", err);
+        return LEV_EXIT_USAGE;
+    }
     LevCsvTable t;
     if (lev_csvread(file, &t, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
@@ -303,11 +326,11 @@ int lev_cli_identify(int argc, char **argv)
                "  viscous_friction: %.6g\n", R, L, id.k, id.J, id.b);
     }
     int rc = LEV_EXIT_OK;
-    if (plot && plot_fits(plot, &id, ww, ee, tau, n, err, sizeof err) != 0) {
+    if (plot && plot_fits(plot, title, &id, ww, ee, tau, n, err, sizeof err) != 0) {
         fprintf(stderr, "identify: %s\n", err);
         rc = LEV_EXIT_RUNTIME;
     }
-    if (spin && plot_spinup(spin, &id, err, sizeof err) != 0) {
+    if (spin && plot_spinup(spin, title, &id, err, sizeof err) != 0) {
         fprintf(stderr, "identify: %s\n", err);
         rc = LEV_EXIT_RUNTIME;
     }

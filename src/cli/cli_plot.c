@@ -1,125 +1,289 @@
-/* levitator plot CSV... --out FILE.png [--labels a,b,...] [--title TEXT]
+/* levitator plot CSV... --out FILE.png|.pdf|.svg [--columns a,b,...]
+ *                  [--labels a,b,...] [--title TEXT]
  *
- * Overlays runs (the CSVs of `levitator run`): height y, voltage v and fan
- * speed omega against time, one panel each (the paper's Figs. 9 and 10). */
+ * Overlays runs (the CSVs of `levitator run`) against time, one panel per
+ * column (default y, v, i_a, omega: the paper's Figs. 9 and 10 and the
+ * armature current).  A file with a `setpoint` column (closed loop) gets its
+ * setpoint history drawn dashed in the height panel.  `nan` cells (what `run`
+ * writes for values that do not exist, such as xhat_* without an observer)
+ * are missing values: the line breaks there. */
 #include "cli/cli.h"
 #include "util/util_csvread.h"
 #include "plot/plot.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define MAX_RUNS 8
+#define MAX_COLS 8
 
+/* Titles and axis labels (with units, PLplot escapes #d..#u for subscripts)
+ * of the columns `run` writes; any other column is labelled by its name. */
+static const struct {
+    const char *name, *title, *ylabel;
+} COLUMN_INFO[] = {
+    {"v", "Applied voltage", "v (V)"},
+    {"v_cmd", "Commanded voltage", "v#dcmd#u (V)"},
+    {"i_a", "Armature current", "i#da#u (A)"},
+    {"omega", "Fan speed", "ω (rad/s)"},
+    {"y", "Sphere height (lowest point above the grille)", "y (m)"},
+    {"vy", "Vertical velocity", "v#dy#u (m/s)"},
+    {"vx", "Horizontal velocity x", "v#dx#u (m/s)"},
+    {"vz", "Horizontal velocity z", "v#dz#u (m/s)"},
+    {"x", "Centre x", "x (m)"},
+    {"z", "Centre z", "z (m)"},
+    {"radial", "Distance from the tube axis", "r (m)"},
+    {"spin", "Sphere angular speed", "|ω#ds#u| (rad/s)"},
+    {"f_grille", "Grille normal force", "F#dgrille#u (N)"},
+    {"f_wall", "Wall normal force", "F#dwall#u (N)"},
+    {"f_cap", "Cap normal force", "F#dcap#u (N)"},
+    {"grille", "Grille contact", "contact (0/1)"},
+    {"wall", "Wall contact", "contact (0/1)"},
+    {"cap", "Cap contact", "contact (0/1)"},
+    {"setpoint", "Setpoint", "setpoint (m)"},
+    {"y_meas", "Measured height", "y#dmeas#u (m)"},
+    {"u", "Controller output", "u (V)"},
+    {"xhat_i_a", "Observer: armature current", "î#da#u (A)"},
+    {"xhat_omega", "Observer: fan speed", "ω̂ (rad/s)"},
+    {"xhat_y", "Observer: height", "ŷ (m)"},
+    {"xhat_vy", "Observer: vertical velocity", "v̂#dy#u (m/s)"},
+};
+
+static void column_info(const char *name, const char **title, const char **ylabel)
+{
+    for (size_t i = 0; i < sizeof COLUMN_INFO / sizeof COLUMN_INFO[0]; i++)
+        if (!strcmp(COLUMN_INFO[i].name, name)) {
+            *title = COLUMN_INFO[i].title;
+            *ylabel = COLUMN_INFO[i].ylabel;
+            return;
+        }
+    *title = name;
+    *ylabel = name;
+}
+
+/* Split s at commas into tok (at most max); returns the count, or -1 when
+ * there are more than max or a field is empty. */
+static int split(char *s, const char **tok, int max)
+{
+    int n = 0;
+    for (char *p = s;; ) {
+        char *c = strchr(p, ',');
+        if (c)
+            *c = '\0';
+        if (*p == '\0' || n == max)
+            return -1;
+        tok[n++] = p;
+        if (!c)
+            return n;
+        p = c + 1;
+    }
+}
+
+static int usage_error(const char *fmt, const char *a, int b)
+{
+    fputs("levitator: plot: ", stderr);
+    fprintf(stderr, fmt, a, b);
+    fputc('\n', stderr);
+    lev_cli_usage(stderr, "plot");
+    return LEV_EXIT_USAGE;
+}
+
+/* The column j of table t as an array (NaN when j < 0), or NULL (no memory). */
+static double *column(const LevCsvTable *t, int j)
+{
+    double *c = malloc(sizeof *c * (size_t)(t->n_rows ? t->n_rows : 1));
+    if (c)
+        for (int r = 0; r < t->n_rows; r++)
+            c[r] = j < 0 ? NAN : t->data[(size_t)r * (size_t)t->n_cols + (size_t)j];
+    return c;
+}
+
+static bool any_finite(const double *x, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (isfinite(x[i]))
+            return true;
+    return false;
+}
 
 int lev_cli_plot(int argc, char **argv)
 {
-    const char *files[MAX_RUNS], *out = NULL, *labels = NULL, *title = NULL;
+    const char *files[MAX_RUNS], *out = NULL, *labels = NULL, *title = NULL, *columns = NULL;
     int n = 0;
     for (int k = 1; k < argc; k++) {
         const char *o = argv[k];
-        int takes = !strcmp(o, "--out") || !strcmp(o, "--labels") || !strcmp(o, "--title");
-        if (takes && k + 1 >= argc) {
-            fprintf(stderr, "levitator: plot: %s needs a value\n", o);
-            lev_cli_usage(stderr, "plot");
-            return LEV_EXIT_USAGE;
-        }
+        int takes = !strcmp(o, "--out") || !strcmp(o, "--labels") || !strcmp(o, "--title") ||
+                    !strcmp(o, "--columns");
+        if (takes && k + 1 >= argc)
+            return usage_error("%s needs a value", o, 0);
         if (!strcmp(o, "--out"))
             out = argv[++k];
         else if (!strcmp(o, "--labels"))
             labels = argv[++k];
         else if (!strcmp(o, "--title"))
             title = argv[++k];
+        else if (!strcmp(o, "--columns"))
+            columns = argv[++k];
         else if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
             lev_cli_usage(stdout, "plot");
             return LEV_EXIT_OK;
-        } else if (o[0] == '-' && o[1] != '\0') {
-            fprintf(stderr, "levitator: plot: unknown option '%s'\n", o);
-            lev_cli_usage(stderr, "plot");
-            return LEV_EXIT_USAGE;
-        } else if (n == MAX_RUNS) {
-            fprintf(stderr, "levitator: plot: at most %d CSV files\n", MAX_RUNS);
-            return LEV_EXIT_USAGE;
-        } else
+        } else if (o[0] == '-' && o[1] != '\0')
+            return usage_error("unknown option '%s'", o, 0);
+        else if (n == MAX_RUNS)
+            return usage_error("%sat most %d CSV files", "", MAX_RUNS);
+        else
             files[n++] = o;
     }
-    if (n == 0 || !out) {
-        fprintf(stderr, "levitator: plot: %s\n", n ? "no --out FILE.png" : "no CSV file");
-        lev_cli_usage(stderr, "plot");
-        return LEV_EXIT_USAGE;
-    }
-    /* labels: comma-separated, else the file names */
+    if (n == 0)
+        return usage_error("%sno CSV file", "", 0);
+    if (!out)
+        return usage_error("%sno --out FILE (.png, .pdf or .svg)", "", 0);
+    char err[1024];
+    if (leva_plot_check_path("--out", out, err, sizeof err) != 0)
+        return usage_error("%s", err, 0);
+
+    /* labels: comma-separated, one per file; else the file names */
     char *lab_buf = labels ? strdup(labels) : NULL;
-    const char *lab[MAX_RUNS];
-    int nl = 0;
-    if (lab_buf) {
-        char *save = NULL;
-        for (char *tok = strtok_r(lab_buf, ",", &save); tok && nl < MAX_RUNS;
-             tok = strtok_r(NULL, ",", &save))
-            lab[nl++] = tok;
+    char *col_buf = strdup(columns ? columns : "y,v,i_a,omega");
+    const char *lab[MAX_RUNS], *cols[MAX_COLS];
+    int nl = n, nc = col_buf ? split(col_buf, cols, MAX_COLS) : -1;
+    if (lab_buf)
+        nl = split(lab_buf, lab, MAX_RUNS);
+    else
+        for (int i = 0; i < n; i++)
+            lab[i] = files[i];
+    if (nl != n || nc < 1) {
+        free(lab_buf);
+        free(col_buf);
+        if (nl != n)
+            return usage_error("--labels: %s for %d CSV files (one label each, no empty one)",
+                               nl < 0 ? "an empty or extra label" : nl < n ? "too few labels"
+                                                                           : "too many labels", n);
+        return usage_error("--columns: %sone to %d column names, comma-separated", "", MAX_COLS);
     }
-    for (int i = nl; i < n; i++)
-        lab[i] = files[i];
 
     LevCsvTable t[MAX_RUNS];
-    static double *col[MAX_RUNS][4];  /* t, y, v, omega */
-    static const char *const names[4] = {"t", "y", "v", "omega"};
-    char err[1024];
+    double *tc[MAX_RUNS] = {0}, *yc[MAX_RUNS][MAX_COLS] = {{0}}, *sp[MAX_RUNS] = {0};
+    const LevCsvOptions opt = {.nan_missing = true};
     int rc = LEV_EXIT_OK, loaded = 0;
     for (int i = 0; i < n && rc == LEV_EXIT_OK; i++) {
-        if (lev_csvread(files[i], &t[i], err, sizeof err) != 0) {
-            fprintf(stderr, "%s\n", err);
+        LevCsvError e;
+        if (lev_csvread_opt(files[i], &opt, &t[i], &e) != 0) {
+            if (e.sys_errno || e.line == 0)
+                fprintf(stderr, "%s: %s%s%s\n", files[i], e.where, e.where[0] ? ": " : "", e.what);
+            else
+                fprintf(stderr, "%s:%d: %s%s%s\n", files[i], e.line, e.where,
+                        e.where[0] ? ": " : "", e.what);
             rc = LEV_EXIT_USAGE;
             break;
         }
         loaded++;
-        for (int c = 0; c < 4; c++) {
-            int j = lev_csvread_col(&t[i], names[c]);
-            if (j < 0) {
-                fprintf(stderr, "%s:%d: %s: missing column (a run CSV starts t,v,i_a,omega,y,vy)\n",
-                        files[i], t[i].header_line, names[c]);
+        int jt = lev_csvread_col(&t[i], "t");
+        if (jt < 0) {
+            fprintf(stderr, "%s:%d: t: missing column (a run CSV starts t,v,i_a,omega,y,vy)\n",
+                    files[i], t[i].header_line);
+            rc = LEV_EXIT_USAGE;
+            break;
+        }
+        for (int c = 0; c < nc; c++) {
+            if (lev_csvread_col(&t[i], cols[c]) < 0) {
+                fprintf(stderr, "%s:%d: %s: no such column (the header has:", files[i],
+                        t[i].header_line, cols[c]);
+                for (int j = 0; j < t[i].n_cols; j++)
+                    fprintf(stderr, " %s", t[i].names[j]);
+                fputs(")\n", stderr);
                 rc = LEV_EXIT_USAGE;
                 break;
             }
-            col[i][c] = malloc(sizeof(double) * (size_t)(t[i].n_rows ? t[i].n_rows : 1));
-            if (!col[i][c]) {
-                rc = LEV_EXIT_RUNTIME;
-                break;
-            }
-            for (int r = 0; r < t[i].n_rows; r++)
-                col[i][c][r] = t[i].data[(size_t)r * (size_t)t[i].n_cols + (size_t)j];
+        }
+        if (rc != LEV_EXIT_OK)
+            break;
+        tc[i] = column(&t[i], jt);
+        sp[i] = column(&t[i], lev_csvread_col(&t[i], "setpoint"));
+        for (int c = 0; c < nc; c++)
+            yc[i][c] = column(&t[i], lev_csvread_col(&t[i], cols[c]));
+        bool ok = tc[i] && sp[i];
+        for (int c = 0; c < nc; c++)
+            ok = ok && yc[i][c];
+        if (!ok) {
+            fprintf(stderr, "levitator: plot: out of memory\n");
+            rc = LEV_EXIT_RUNTIME;
         }
     }
     if (rc == LEV_EXIT_OK) {
         static const int colors[MAX_RUNS] = {LEVA_BLACK, LEVA_BLUE, LEVA_RED, LEVA_GREEN,
                                              LEVA_ORANGE, LEVA_PURPLE, LEVA_CYAN, LEVA_GREY};
-        LevaSeries s[3][MAX_RUNS];
+        /* per panel: the runs, then the setpoints of the runs that have one */
+        static LevaSeries s[MAX_COLS][2 * MAX_RUNS];
+        static LevaSeries key[2 * MAX_RUNS];
+        static char sp_label[MAX_RUNS][160];
+        int ns[MAX_COLS] = {0}, nk = 0;
         for (int i = 0; i < n; i++)
-            for (int p = 0; p < 3; p++)
-                s[p][i] = (LevaSeries){col[i][0], col[i][p + 1], t[i].n_rows,
-                                       p == 0 ? lab[i] : NULL, colors[i],
-                                       i % 2 ? LEVA_DASH : LEVA_LINE, NULL};
-        /* the height (the panel that matters) gets the most room */
-        const double TOP = 1.0 - (title ? 62.0 : 12.0) / 1100.0;
-        LevaPanel pan[3] = {
-            {.title = "Sphere height", .ylabel = "y (m)", .series = s[0], .n_series = n,
-             .cell = {0.0, 0.99, 0.52, TOP}},
-            {.title = "Applied voltage", .ylabel = "v (V)", .series = s[1], .n_series = n,
-             .cell = {0.0, 0.99, 0.26, 0.52}},
-            {.title = "Fan speed", .xlabel = "t (s)", .ylabel = "ω (rad/s)", .series = s[2],
-             .n_series = n, .cell = {0.0, 0.99, 0.0, 0.26}},
-        };
-        if (leva_plot_panels(out, 1000, 1100, 1, 3, title, pan, 3, err, sizeof err) != 0) {
+            key[nk++] = (LevaSeries){NULL, NULL, 0, lab[i], colors[i],
+                                     i % 2 ? LEVA_DASH : LEVA_LINE, NULL};
+        for (int c = 0; c < nc; c++)
+            for (int i = 0; i < n; i++)
+                s[c][ns[c]++] = (LevaSeries){tc[i], yc[i][c], t[i].n_rows, NULL, colors[i],
+                                             i % 2 ? LEVA_DASH : LEVA_LINE, NULL};
+        /* the setpoint history goes with the height (and the measured and
+         * estimated heights, which it is compared with) */
+        for (int i = 0; i < n; i++) {
+            if (!any_finite(sp[i], t[i].n_rows))
+                continue;
+            bool drawn = false;
+            for (int c = 0; c < nc; c++)
+                if (!strcmp(cols[c], "y") || !strcmp(cols[c], "y_meas") ||
+                    !strcmp(cols[c], "xhat_y")) {
+                    s[c][ns[c]++] = (LevaSeries){tc[i], sp[i], t[i].n_rows, NULL,
+                                                 n == 1 ? LEVA_GREY : colors[i], LEVA_DOT, NULL};
+                    drawn = true;
+                }
+            if (drawn) {
+                snprintf(sp_label[i], sizeof sp_label[i], n == 1 ? "setpoint" : "setpoint (%s)",
+                         lab[i]);
+                key[nk++] = (LevaSeries){NULL, NULL, 0, sp_label[i], n == 1 ? LEVA_GREY : colors[i],
+                                         LEVA_DOT, NULL};
+            }
+        }
+        /* the key sits in a strip above the panels, so it never covers a curve;
+         * the first panel (the height, by default) gets the most room */
+        const double H = 300.0 + 260.0 * nc;
+        const int key_cols = nk <= 3 ? nk : (nk + 1) / 2;
+        const int key_rows = (nk + key_cols - 1) / key_cols;
+        const double top = 1.0 - (title ? 62.0 : 12.0) / H;
+        const double key_h = (66.0 + 30.0 * key_rows) / H;   /* 36 px: the viewport top margin */
+        const double body = top - key_h, foot = 24.0 / H;   /* room for the t (s) label */
+        const double first = nc == 1 ? body - foot : (body - foot) * 1.5 / (nc + 0.5);
+        const double rest = nc == 1 ? 0.0 : (body - foot - first) / (nc - 1);
+        LevaPanel pan[MAX_COLS + 1];
+        memset(pan, 0, sizeof pan);
+        for (int c = 0; c < nc; c++) {
+            const char *pt, *yl;
+            column_info(cols[c], &pt, &yl);
+            double y1 = c == 0 ? body : body - first - (c - 1) * rest;
+            double y0 = c == 0 ? body - first : y1 - rest;
+            pan[c] = (LevaPanel){.title = pt, .ylabel = yl, .series = s[c], .n_series = ns[c],
+                                 .xlabel = c == nc - 1 ? "t (s)" : NULL,
+                                 .cell = {0.0, 0.99, y0, y1}};
+        }
+        pan[nc] = (LevaPanel){.series = key, .n_series = nk, .text_only = true,
+                              .legend_cols = key_cols, .cell = {0.06, 0.99, body, top}};
+        if (leva_plot_panels(out, 1000, (int)H, 1, nc, title, pan, nc + 1, err,
+                             sizeof err) != 0) {
             fprintf(stderr, "plot: %s\n", err);
             rc = LEV_EXIT_RUNTIME;
         }
     }
     for (int i = 0; i < loaded; i++) {
-        for (int c = 0; c < 4; c++)
-            free(col[i][c]);
+        free(tc[i]);
+        free(sp[i]);
+        for (int c = 0; c < nc; c++)
+            free(yc[i][c]);
         lev_csvread_free(&t[i]);
     }
     free(lab_buf);
+    free(col_buf);
     return rc;
 }

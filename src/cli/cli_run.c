@@ -201,8 +201,8 @@ static void print_summary(const LevModel *m, const RunArgs *a, const LevRunResul
             m->source, m->preset, r->t_end, r->steps, m->dt * 1e3);
     fprintf(stderr, "  wall time    %.3f s (%.0f steps/s)\n", r->wall_s,
             r->wall_s > 0 ? (double)r->steps / r->wall_s : 0.0);
-    fprintf(stderr, "  height       min %.3f mm, max %.3f mm\n", ev->y_min * 1e3,
-            ev->y_max * 1e3);
+    fprintf(stderr, "  height       min %.3f mm, max %.3f mm\n", lev_no_negzero(ev->y_min * 1e3, 3),
+            lev_no_negzero(ev->y_max * 1e3, 3));
     fprintf(stderr, "  in contact   ");
     for (int k = LEV_EV_GRILLE; k <= LEV_EV_CAP; k++)
         fprintf(stderr, "%s%s %.3f s (%ld, peak %.4f mm)", k ? ", " : "",

@@ -24,7 +24,7 @@ const LevCliCommand lev_cli_commands[] = {
      "--intercept: take k and b from the fits with an intercept (as the paper did)\n"
      "FILE.csv: header voltage,current,speed,back_emf (V, A, rad/s, V); default "
      LEV_DATA_DIR "/paper_motor.csv\n"},
-    {"plot", lev_cli_plot, "CSV... --out FILE.png [--labels a,b,...] [--title TEXT]", NULL},
+    {"plot", lev_cli_plot, "CSV... --out FILE.png|.pdf|.svg [--columns a,b,...] [--labels a,b,...]\n[--title TEXT]", NULL},
     {"imgdiff", lev_cli_imgdiff, "A.png B.png [--min-psnr DB] [--diff OUT.png]", NULL},
     {NULL, NULL, NULL, NULL},
 };

@@ -248,8 +248,12 @@ static void put(FILE *f, const char *name, double v, double scale, const char *u
     fprintf(f, "%s ", name);
     if (isnan(v))
         fputs("-", f);
-    else
-        fprintf(f, fmt, v * scale);
+    else {
+        /* never a negative zero ("-0.00" when |v| rounds to 0) */
+        char b[64];
+        snprintf(b, sizeof b, fmt, v * scale);
+        fputs(b[0] == '-' && strspn(b + 1, "0.") == strlen(b + 1) ? b + 1 : b, f);
+    }
     fprintf(f, " %s", unit);
 }
 

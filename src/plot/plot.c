@@ -1,4 +1,4 @@
-/* Figures with PLplot's pngcairo device (see plot.h). */
+/* Figures with PLplot's cairo devices: PNG, PDF, SVG (see plot.h). */
 #include "plot/plot.h"
 #include "util/util_outfile.h"
 
@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include <plplot.h>
 
@@ -74,8 +75,8 @@ static void draw_series(const LevaPanel *p, const LevaSeries *s, double *bx, dou
             plstring(k, bx, by, s->glyph ? s->glyph : "•");
         return;
     }
-    pllsty(s->style == LEVA_DASH ? 3 : 1);
-    plwidth(2.0);
+    pllsty(s->style == LEVA_DASH ? 3 : s->style == LEVA_DOT ? 2 : 1);
+    plwidth(s->style == LEVA_DOT ? 1.5 : 2.0);
     int k = 0;
     for (int i = 0; i <= s->n; i++) {
         double x = i < s->n ? (p->logx ? log10(s->x[i]) : s->x[i]) : NAN;
@@ -120,7 +121,7 @@ static void legend_build(const LevaPanel *p, bool invisible, Legend *L)
         samples += q->style != LEVA_NOTE;
         L->tcol[k] = invisible ? 0 : LEVA_BLACK;
         L->lcol[k] = L->scol[k] = invisible ? 0 : q->color;
-        L->lsty[k] = q->style == LEVA_DASH ? 3 : 1;
+        L->lsty[k] = q->style == LEVA_DASH ? 3 : q->style == LEVA_DOT ? 2 : 1;
         L->lw[k] = 2.0;
         L->ssc[k] = 1.0;
         L->snum[k] = 1;
@@ -129,8 +130,8 @@ static void legend_build(const LevaPanel *p, bool invisible, Legend *L)
         k++;
     }
     L->n = k;
-    L->nrow = k;
-    L->ncol = 1;
+    L->ncol = p->text_only && p->legend_cols > 1 && k > 0 ? p->legend_cols : 1;
+    L->nrow = (k + L->ncol - 1) / L->ncol;
     L->plot_width = samples ? (p->text_only ? 0.05 : 0.08) : 0.0;
 }
 
@@ -290,9 +291,34 @@ static PLINT legend_place(const LevaPanel *p, Legend *L, double win[4])
     return legend_corner(p, order, true, w, h, win, &hits) | flags;
 }
 
+const char *leva_plot_device(const char *path)
+{
+    static const char *const EXT[][2] = {
+        {".png", "pngcairo"}, {".pdf", "pdfcairo"}, {".svg", "svgcairo"}};
+    size_t n = path ? strlen(path) : 0;
+    for (size_t i = 0; i < sizeof EXT / sizeof EXT[0]; i++)
+        if (n > 4 && !strcasecmp(path + n - 4, EXT[i][0]))
+            return EXT[i][1];
+    return NULL;
+}
+
+int leva_plot_check_path(const char *option, const char *path, char *err, size_t err_size)
+{
+    if (leva_plot_device(path))
+        return 0;
+    snprintf(err, err_size, "%s: %s: unsupported figure format (use .png, .pdf or .svg)", option,
+             path);
+    return -1;
+}
+
 int leva_plot_panels(const char *path, int width, int height, int cols, int rows,
                      const char *title, const LevaPanel *p, int np, char *err, size_t err_size)
 {
+    const char *dev = leva_plot_device(path);
+    if (!dev) {
+        snprintf(err, err_size, "%s: unsupported figure format (use .png, .pdf or .svg)", path);
+        return -1;
+    }
     LevOutPath out;   /* written atomically (outfile.h) */
     if (lev_outpath_begin(&out, path, false, err, err_size) != 0)
         return -1;
@@ -309,7 +335,7 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
         return -1;
     }
 
-    plsdev("pngcairo");
+    plsdev(dev);
     plsfnam(lev_outpath_file(&out));
     plspage(0.0, 0.0, width, height, 0, 0);
     plscmap0n(LEVA_N_COLORS);
@@ -322,7 +348,9 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
      * panel titles still need room at the top */
     const double top = 1.0 - (title ? 62.0 : 12.0) / height, left = 0.0, right = 0.99, bottom = 0.0;
     const double cw = (right - left) / cols, ch = (top - bottom) / rows;
-    const double ml = 112.0 / width, mb = 72.0 / height, mt = 36.0 / height;
+    /* PLplot scales text with the page width: so do the label margins */
+    const double ts = width > 1000 ? width / 1000.0 : 1.0;
+    const double ml = 112.0 / width, mb = 72.0 * ts / height, mt = 36.0 * ts / height;
     for (int i = 0; i < np; i++) {
         const LevaPanel *P = &p[i];
         int cx = i % cols, cy = i / cols;
@@ -375,6 +403,18 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
             for (int s = 0; s < P->n_series; s++)
                 if (P->series[s].style != LEVA_NOTE)
                     draw_series(P, &P->series[s], bx, by);
+            plschr(0.0, 0.7);
+            for (int k = 0; k < P->n_labels; k++) {
+                const LevaLabel *q = &P->labels[k];
+                double x = P->logx ? log10(q->x) : q->x;
+                if (isfinite(x) && isfinite(q->y) && x >= win[0] && x <= win[1] &&
+                    q->y >= win[2] && q->y <= win[3]) {
+                    plcol0(q->color ? q->color : LEVA_BLACK);
+                    /* a character's width to the right of the point */
+                    plptex(x + 0.012 * (win[1] - win[0]), q->y, 1.0, 0.0, 0.0, q->text);
+                }
+            }
+            plschr(0.0, 0.9);
         } else if (P->title) {
             plcol0(LEVA_BLACK);
             plmtex("t", 1.0, 0.0, 0.0, P->title);
@@ -404,14 +444,40 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
 
 /* ---- Bode ------------------------------------------------------------------ */
 
+/* The frequency range of a Bode plot: from a decade below the slowest
+ * non-zero pole or zero of either variant to the decade of the fastest (the
+ * electrical pole), where the magnitude is already far below 0 dB. */
+static void bode_range(const LevaTransfer *a, const LevaTransfer *b, double *lo, double *hi)
+{
+    double mn = INFINITY, mx = 0.0;
+    const LevaTransfer *tf[2] = {a, b};
+    for (int v = 0; v < 2; v++) {
+        LevaComplex r[8];
+        int n = leva_poles(tf[v], r);
+        int m = n >= 0 ? leva_zeros(tf[v], r + n) : -1;
+        n = (n > 0 ? n : 0) + (m > 0 ? m : 0);
+        for (int i = 0; i < n; i++) {
+            double w = hypot(r[i].re, r[i].im);
+            if (w > 0.0) {
+                mn = fmin(mn, w);
+                mx = fmax(mx, w);
+            }
+        }
+    }
+    if (!(mx > 0.0))
+        mn = mx = 1.0;
+    *lo = pow(10.0, floor(log10(mn)) - 1.0);
+    *hi = pow(10.0, ceil(log10(mx)));
+    if (*hi <= *lo * 10.0)
+        *hi = *lo * 1e3;
+}
+
 int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTransfer *paper,
-                   char *err, size_t err_size)
+                   const char *title, char *err, size_t err_size)
 {
     enum { NW = 600 };
-    double lo1, hi1, lo2, hi2;
-    leva_freq_range(correct, &lo1, &hi1);
-    leva_freq_range(paper, &lo2, &hi2);
-    double lo = fmin(lo1, lo2), hi = fmax(hi1, hi2);
+    double lo, hi;
+    bode_range(correct, paper, &lo, &hi);
     static double w[2][NW], mag[2][NW], ph[2][NW];
     leva_bode(correct, lo, hi, NW, w[0], mag[0], ph[0]);
     leva_bode(paper, lo, hi, NW, w[1], mag[1], ph[1]);
@@ -427,42 +493,51 @@ int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTran
         py[v][0] = isfinite(px[v][0]) ? -180.0 : NAN;
     }
     double one_x[2] = {lo, hi}, zero_db[2] = {0.0, 0.0}, m180[2] = {-180.0, -180.0};
-    char lab[2][128];
+    char lab[2][160];
     for (int v = 0; v < 2; v++) {
         const LevaMargins *q = &m[v];
-        char gm[40] = "GM none", pm[40] = "PM none";
+        char gm[48] = "GM none", pm[48] = "PM none";
         if (isfinite(q->gain))
-            snprintf(gm, sizeof gm, "GM %.1f dB", 20.0 * log10(q->gain));
+            snprintf(gm, sizeof gm, "GM %.1f dB at %.3g rad/s", 20.0 * log10(q->gain),
+                     q->phase_crossover);
         if (isfinite(q->phase_deg))
-            snprintf(pm, sizeof pm, "PM %.1f°", q->phase_deg);
-        snprintf(lab[v], sizeof lab[v], "%s (%s, %s)", v ? "paper eq. 30" : "correct Jacobian",
-                 gm, pm);
+            snprintf(pm, sizeof pm, "PM %.1f° at %.3g rad/s", q->phase_deg, q->gain_crossover);
+        snprintf(lab[v], sizeof lab[v], "%s: %s, %s",
+                 v ? "paper model (eq. 28)" : "correct Jacobian", gm, pm);
     }
     LevaSeries sm[] = {
         {one_x, zero_db, 2, NULL, LEVA_GREY, LEVA_DASH, NULL},
-        {w[0], mag[0], NW, lab[0], LEVA_BLUE, LEVA_LINE, NULL},
-        {w[1], mag[1], NW, lab[1], LEVA_RED, LEVA_LINE, NULL},
+        {w[0], mag[0], NW, NULL, LEVA_BLUE, LEVA_LINE, NULL},
+        {w[1], mag[1], NW, NULL, LEVA_RED, LEVA_LINE, NULL},
         {gx[0], gy[0], 1, NULL, LEVA_BLUE, LEVA_POINTS, "●"},
         {gx[1], gy[1], 1, NULL, LEVA_RED, LEVA_POINTS, "●"},
-        {NULL, NULL, 0, "0 dB crossing: phase margin", LEVA_GREY, LEVA_POINTS,
-         "●"},
     };
     LevaSeries sp[] = {
         {one_x, m180, 2, NULL, LEVA_GREY, LEVA_DASH, NULL},
-        {w[0], ph[0], NW, "correct", LEVA_BLUE, LEVA_LINE, NULL},
-        {w[1], ph[1], NW, "paper", LEVA_RED, LEVA_LINE, NULL},
+        {w[0], ph[0], NW, NULL, LEVA_BLUE, LEVA_LINE, NULL},
+        {w[1], ph[1], NW, NULL, LEVA_RED, LEVA_LINE, NULL},
         {px[0], py[0], 1, NULL, LEVA_BLUE, LEVA_POINTS, "●"},
         {px[1], py[1], 1, NULL, LEVA_RED, LEVA_POINTS, "●"},
-        {NULL, NULL, 0, "−180° crossing: gain margin", LEVA_GREY, LEVA_POINTS,
-         "●"},
     };
-    LevaPanel pan[2] = {
-        {.title = "Magnitude", .ylabel = "|G(jω)| (dB)", .logx = true, .series = sm, .n_series = 6},
+    /* the key above the panels: it covers no curve */
+    LevaSeries key[] = {
+        {NULL, NULL, 0, lab[0], LEVA_BLUE, LEVA_LINE, NULL},
+        {NULL, NULL, 0, lab[1], LEVA_RED, LEVA_LINE, NULL},
+        {NULL, NULL, 0, "● at 0 dB: phase margin; ● at −180°: gain margin", LEVA_GREY,
+         LEVA_NOTE, NULL},
+    };
+    const double H = 900.0, top = 1.0 - 62.0 / H, key_b = top - 150.0 / H;
+    const double mid = 0.5 * key_b + 12.0 / H;
+    LevaPanel pan[3] = {
+        {.series = key, .n_series = 3, .text_only = true, .cell = {0.08, 0.99, key_b, top}},
+        {.title = "Magnitude", .ylabel = "|G(jω)| (dB)", .logx = true, .series = sm,
+         .n_series = 5, .cell = {0.0, 0.99, mid, key_b}},
         {.title = "Phase", .xlabel = "ω (rad/s)", .ylabel = "arg G(jω) (deg)", .logx = true,
-         .series = sp, .n_series = 6},
+         .series = sp, .n_series = 5, .cell = {0.0, 0.99, 0.0, mid}},
     };
-    return leva_plot_panels(path, 1000, 800, 1, 2, "Bode plot of G(s) = Y(s)/V(s) (cf. paper Fig. 12)",
-                            pan, 2, err, err_size);
+    return leva_plot_panels(path, 1000, (int)H, 1, 2,
+                            title ? title : "Bode plot of G(s) = Y(s)/V(s) (cf. paper Fig. 12)",
+                            pan, 3, err, err_size);
 }
 
 /* ---- root locus -------------------------------------------------------------- */
@@ -477,7 +552,7 @@ static void fmt_pole(char *buf, size_t n, LevaComplex z)
 }
 
 int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
-                     char *err, size_t err_size)
+                     const char *title_in, char *err, size_t err_size)
 {
     enum { NK = 2000 };
     const int n = tf->den_deg;
@@ -551,12 +626,46 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
         snprintf(cross, sizeof cross, "K = %.3g (GM %.1f dB): s = ±%.3gj", mg.gain,
                  20.0 * log10(mg.gain), mg.phase_crossover);
     }
+    /* gains at whole decades along the branches (upper half plane and real
+     * axis, in the main panel's window only), as 10^j */
+    enum { NL = 64 };
+    static LevaLabel gl[NL];
+    static char gtext[NL][32];
+    static double gx[NL], gy[NL];
+    int ng = 0;
+    for (int j = (int)ceil(log10(K[0])); j <= (int)floor(log10(K[NK - 1])) && ng < NL - 4; j++) {
+        double Kj = pow(10.0, j);
+        LevaComplex r[4];
+        if (leva_rlocus(tf, &Kj, 1, r) != 0)
+            continue;
+        for (int i = 0; i < n && ng < NL; i++) {
+            if (r[i].im < 0.0 || r[i].re < -4.0 * E || r[i].re > 2.5 * E || r[i].im > 3.0 * E)
+                continue;
+            bool at_pole = false;   /* not yet moved off an open-loop pole: no label */
+            for (int q = 0; q < np; q++)
+                at_pole = at_pole || hypot(r[i].re - p[q].re, r[i].im - p[q].im) < 0.03 * E;
+            bool crowded = false;   /* a label already this close: skip (legible text) */
+            for (int q = 0; q < ng; q++)
+                crowded = crowded || hypot(r[i].re - gx[q], r[i].im - gy[q]) < 0.4 * E;
+            if (at_pole || crowded)
+                continue;
+            gx[ng] = r[i].re;
+            gy[ng] = r[i].im;
+            snprintf(gtext[ng], sizeof gtext[ng], "10#u%d#d", j);
+            /* on the real axis the text goes under the axis, else right of the point */
+            bool real = fabs(r[i].im) < 1e-6 * E;
+            gl[ng] = (LevaLabel){real ? r[i].re - 0.15 * E : r[i].re,
+                                 real ? -0.35 * E : r[i].im, gtext[ng], LEVA_BLACK};
+            ng++;
+        }
+    }
     double axis_x[2] = {-1e9, 1e9}, axis_y0[2] = {0.0, 0.0};
     double vx[2] = {0.0, 0.0}, vy[2] = {-1e9, 1e9};
     LevaSeries s[] = {
         {axis_x, axis_y0, 2, NULL, LEVA_GREY, LEVA_DASH, NULL},
         {vx, vy, 2, NULL, LEVA_GREY, LEVA_DASH, NULL},
         {re, im, NK * n, "closed loop, K: 0 → ∞", LEVA_BLUE, LEVA_POINTS, "•"},
+        {gx, gy, ng, NULL, LEVA_BLACK, LEVA_POINTS, "○"},
         {pr, pi, np, "open-loop poles", LEVA_RED, LEVA_POINTS, "×"},
         {zr, zi, nz, nz ? "zeros" : NULL, LEVA_GREEN, LEVA_POINTS, "○"},
         {cx, cy, 2, cross[0] ? cross : NULL, LEVA_ORANGE, LEVA_POINTS, "◆"},
@@ -568,7 +677,7 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
         {pr_k, pi_k, np, NULL, LEVA_RED, LEVA_POINTS, "×"},
         {zr_k, zi_k, nz, NULL, LEVA_GREEN, LEVA_POINTS, "○"},
     };
-    /* notes: the poles, where the fast one is, what proportional feedback does */
+    /* notes: the poles and what proportional feedback does */
     enum { NN = 7 };
     static char note[NN][128];
     int nn = 0;
@@ -581,22 +690,16 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
         }
         nn++;
     }
-    if (n_fast > 0) {
-        snprintf(note[nn++], sizeof note[0], "%.4g (electrical) is far to the left:", -fast);
-        snprintf(note[nn++], sizeof note[0], "see the whole plane above");
-    }
     if (n_origin >= 2) {
-        snprintf(note[nn++], sizeof note[0], "%d poles at s = 0: for every K > 0 two", n_origin);
-        snprintf(note[nn++], sizeof note[0], "branches are in the right half plane,");
-        snprintf(note[nn++], sizeof note[0], "so P control cannot stabilise the loop");
+        snprintf(note[nn++], sizeof note[0], "%d poles at s = 0: no K > 0 stabilises", n_origin);
     } else if (cross[0]) {
-        snprintf(note[nn++], sizeof note[0], "closed loop stable for 0 < K < %.3g;", mg.gain);
-        snprintf(note[nn++], sizeof note[0], "above, two poles in the right half plane");
+        snprintf(note[nn++], sizeof note[0], "stable for 0 < K < %.3g V/m", mg.gain);
     }
+    snprintf(note[nn++], sizeof note[0], "gain K (V/m) marked at decades 10#un#d");
     /* the key goes with the notes, beside the plot, so it never covers a branch */
     LevaSeries sn[NN + 4];
     int nk = 0;
-    for (int i = 2; i < 6; i++)
+    for (int i = 2; i < 7; i++)
         if (s[i].label && s[i].n > 0) {
             sn[nk] = s[i];
             sn[nk].n = 0;
@@ -607,12 +710,12 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
         sn[nk + i] = (LevaSeries){NULL, NULL, 0, note[i], LEVA_BLACK, LEVA_NOTE, NULL};
     char t1[96], t2[96];
     snprintf(t1, sizeof t1, "near the origin: slow poles, branches leaving s = 0");
-    snprintf(t2, sizeof t2, "whole plane");
+    snprintf(t2, sizeof t2, "whole plane%s", n_fast > 0 ? " (the electrical pole)" : "");
     const double W = 1300.0, H = 760.0, top = 1.0 - 62.0 / H;
     LevaPanel pan[3] = {
         {.title = t1, .xlabel = "Re s (1/s)", .ylabel = "Im s (1/s)", .fixed = true,
          .xmin = -4.0 * E, .xmax = 2.5 * E, .ymin = -3.0 * E, .ymax = 3.0 * E, .series = s,
-         .n_series = 6, .legend_left = true, .equal_aspect = true, .cell = {0.0, 0.585, 0.0, top}},
+         .n_series = 7, .labels = gl, .n_labels = ng, .legend_left = true, .equal_aspect = true, .cell = {0.0, 0.585, 0.0, top}},
         {.title = t2, .xlabel = "Re s (1000/s)", .ylabel = "Im s (1000/s)", .fixed = true,
          .xmin = -1.15e-3 * fast, .xmax = 0.25e-3 * fast, .ymin = -0.5e-3 * fast,
          .ymax = 0.5e-3 * fast,
@@ -620,7 +723,11 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
         {.title = "Key and notes", .series = sn, .n_series = nk + nn, .text_only = true,
          .cell = {0.595, 1.0, 0.0, 0.38}},
     };
-    char title[128];
-    snprintf(title, sizeof title, "Root locus of 1 + K G(s), %s model (cf. paper Fig. 11)", name);
+    char title[160];
+    if (title_in)
+        snprintf(title, sizeof title, "%s", title_in);
+    else
+        snprintf(title, sizeof title, "Root locus of 1 + K G(s), %s (cf. paper Fig. 11)",
+                 !strcmp(name, "paper") ? "paper model (eq. 28)" : "correct Jacobian");
     return leva_plot_panels(path, (int)W, (int)H, 1, 1, title, pan, 3, err, err_size);
 }

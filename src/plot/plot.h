@@ -1,4 +1,4 @@
-/* levitator — figures with PLplot (pngcairo).  Private to the library.
+/* levitator — figures with PLplot (cairo: PNG, PDF, SVG by extension).  Private to the library.
  *
  * A figure is a grid of panels; each panel has lines or point series, axes
  * with units and a legend.  Files are written to PATH.tmp and renamed, so a
@@ -11,8 +11,9 @@
 
 #include "levitator/analysis.h"
 
-/* LEVA_NOTE: a text line in the legend only (no data, n = 0, x = y = NULL). */
-enum { LEVA_LINE = 0, LEVA_DASH, LEVA_POINTS, LEVA_NOTE };
+/* LEVA_NOTE: a text line in the legend only (no data, n = 0, x = y = NULL).
+ * LEVA_DOT: a finely dashed line (setpoints, references). */
+enum { LEVA_LINE = 0, LEVA_DASH, LEVA_POINTS, LEVA_NOTE, LEVA_DOT };
 
 /* colours (PLplot cmap0 indices after leva_plot_panels sets the palette) */
 enum { LEVA_BLACK = 1, LEVA_BLUE, LEVA_RED, LEVA_GREEN, LEVA_ORANGE, LEVA_PURPLE, LEVA_GREY,
@@ -26,6 +27,13 @@ typedef struct LevaSeries {
     int style;              /* LEVA_LINE, LEVA_DASH, LEVA_POINTS, LEVA_NOTE */
     const char *glyph;      /* LEVA_POINTS: UTF-8 glyph, e.g. "×" */
 } LevaSeries;
+
+/* A text at a data point (x, y) of a panel, left-aligned just right of it. */
+typedef struct LevaLabel {
+    double x, y;
+    const char *text;
+    int color;
+} LevaLabel;
 
 typedef struct LevaPanel {
     const char *title, *xlabel, *ylabel;
@@ -42,26 +50,40 @@ typedef struct LevaPanel {
     bool legend_bottom;
     bool equal_aspect;      /* same units per pixel on both axes (root locus) */
     bool text_only;         /* no axes: only the legend's lines (notes), top-left */
+    int legend_cols;        /* text_only: the entries in this many columns (0: one) */
     double cell[4];         /* page fractions x0, x1, y0, y1 of the panel's cell;
                              * all 0: the grid position */
+    const LevaLabel *labels; /* texts at data points (gain values on a root locus) */
+    int n_labels;
 } LevaPanel;
 
+/* The PLplot device for a figure file, chosen by the extension of path
+ * (case-insensitive): ".png" pngcairo, ".pdf" pdfcairo, ".svg" svgcairo;
+ * NULL for any other name (the commands then exit 2 before computing). */
+const char *leva_plot_device(const char *path);
+/* 0 when path names a supported figure format; else -1 with err
+ * "OPTION: FILE: unsupported figure format (use .png, .pdf or .svg)". */
+int leva_plot_check_path(const char *option, const char *path, char *err, size_t err_size);
+
 /* Draw np panels in a cols x rows grid (row-major, or each panel's cell) into a
- * width x height PNG.
+ * width x height figure (pixels for PNG, points for PDF and SVG) in the format
+ * of path's extension (leva_plot_device).
  * Returns 0, or -1 with err filled. */
 int leva_plot_panels(const char *path, int width, int height, int cols, int rows,
                      const char *title, const LevaPanel *p, int np, char *err, size_t err_size);
 
 /* Bode magnitude (dB) and phase (deg) of v -> y, correct and paper variants overlaid
- * (paper Fig. 12). */
+ * (paper Fig. 12), from a decade below the slowest non-zero pole or zero to the
+ * decade of the fastest.  title NULL: the default title. */
 int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTransfer *paper,
-                   char *err, size_t err_size);
+                   const char *title, char *err, size_t err_size);
 
 /* Root locus of 1 + K G (paper Fig. 11): a large panel on the slow poles and the
  * branches leaving the origin (equal scales), a small one with the whole plane
  * (the fast electrical pole) and the zoom region boxed, and notes: the poles, the
- * imaginary-axis crossing (gain margin) or that no K > 0 stabilises. */
+ * imaginary-axis crossing (gain margin) or that no K > 0 stabilises.  Gains
+ * are marked along the branches at whole decades.  title NULL: the default. */
 int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
-                     char *err, size_t err_size);
+                     const char *title, char *err, size_t err_size);
 
 #endif

@@ -54,6 +54,12 @@ int lev_fmt_fixed(char *p, double x, int decimals)
     return (int)(p - start);
 }
 
+double lev_no_negzero(double x, int decimals)
+{
+    double scale = decimals >= 0 && decimals <= 12 ? POW10[decimals] : 1e12;
+    return x < 0.0 && -x * scale < 0.5 ? 0.0 : x;
+}
+
 int lev_csv_create(LevCsvWriter *w, const LevModel *m, const char *path, char *err, size_t n)
 {
     memset(w, 0, sizeof *w);

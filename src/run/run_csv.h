@@ -32,5 +32,9 @@ void lev_csv_abort(LevCsvWriter *w);
  * values too large for that (|x| 10^decimals >= 9e15), inf and nan are
  * written with %.17g. */
 int lev_fmt_fixed(char *p, double x, int decimals);
+/* x, or +0 when x printed with `decimals` decimals would read "-0.00..." (a
+ * sphere resting a few nm into the grille): for printf("%.*f") of summaries,
+ * which never show a negative zero. */
+double lev_no_negzero(double x, int decimals);
 
 #endif

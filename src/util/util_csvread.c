@@ -256,6 +256,11 @@ int lev_csvread_opt(const char *path, const LevCsvOptions *opt, LevCsvTable *t, 
         double *row = t->data + (size_t)t->n_rows * (size_t)t->n_cols;
         for (int c = 0; c < t->n_cols; c++) {
             int k = lev_csvread_number(fld[c], &row[c]);
+            if (k == 2 && o->nan_missing &&
+                (!strcmp(fld[c], "nan") || !strcmp(fld[c], "-nan"))) {
+                row[c] = NAN;
+                k = 0;
+            }
             if (k) {
                 rc = fail(e, lineno, t->names[c], "%s: '%s'",
                           k == 2 ? "not a finite number" : "not a number", fld[c]);

@@ -6,7 +6,7 @@
  * being read into memory.
  *
  * Used by `identify` and `plot` (the defaults: a header line names the
- * columns) and by the scene loader for the samples of input.type csv
+ * columns; `plot` with nan_missing, for the CSVs of `run`) and by the scene loader for the samples of input.type csv
  * (header optional, columns "t,v" by position, more fields ignored). */
 #ifndef LEV_UTIL_CSVREAD_H
 #define LEV_UTIL_CSVREAD_H
@@ -41,6 +41,10 @@ typedef struct LevCsvOptions {
     bool ignore_extra;
     /* The longest line in characters (without the newline); 0: LEV_CSV_MAX_LINE. */
     int max_line;
+    /* true: a field "nan" or "-nan" (what `levitator run` writes for a value
+     * that does not exist, e.g. xhat_* without an observer) is read as NaN, a
+     * missing value; inf and overflowing numbers stay errors. */
+    bool nan_missing;
 } LevCsvOptions;
 
 /* What went wrong, for a caller that words its own message (the scene loader

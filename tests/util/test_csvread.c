@@ -13,6 +13,7 @@
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <math.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -123,6 +124,26 @@ static void test_default_errors(void **st)
     expect_default_err("a,b,\n", ":1: header: empty column name");
     expect_default_err("", ": no header line");
     expect_default_err("# only\n\n  \n", ": no header line");
+}
+
+/* nan_missing: what `run` writes for absent values (xhat_* without an
+ * observer) reads as NaN; inf and 1e999 stay errors. */
+static void test_nan_missing(void **st)
+{
+    (void)st;
+    LevCsvOptions o = { .nan_missing = true };
+    LevCsvTable t;
+    LevCsvError e;
+    assert_int_equal(read_text("a,b\n1,nan\n-nan,2\n", &o, &t, &e), 0);
+    assert_int_equal(t.n_rows, 2);
+    assert_true(t.data[0] == 1.0);
+    assert_true(isnan(t.data[1]));
+    assert_true(isnan(t.data[2]));
+    assert_true(t.data[3] == 2.0);
+    lev_csvread_free(&t);
+    assert_int_equal(read_text("a,b\n1,inf\n", &o, &t, &e), -1);
+    assert_string_equal(e.what, "not a finite number: 'inf'");
+    assert_int_equal(read_text("a,b\n1,1e999\n", &o, &t, &e), -1);
 }
 
 static void test_nul_byte(void **st)
@@ -332,6 +353,7 @@ int main(void)
         cmocka_unit_test(test_default_header_only),
         cmocka_unit_test(test_default_errors),
         cmocka_unit_test(test_nul_byte),
+        cmocka_unit_test(test_nan_missing),
         cmocka_unit_test(test_open_and_read_errors),
         cmocka_unit_test(test_line_cap),
         cmocka_unit_test(test_optional_header_positional),
