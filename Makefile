@@ -88,9 +88,12 @@ test: $(BUILD)/levitator $(TEST_BIN)
 
 # Figures of the paper, regenerated from the equations (docs/design.md, "Analysis").
 FIG = renders/figures
-# The paper's linear model (eq. 28) needs 0.0346 omega > 24.34, omega > 703 rad/s,
+# The paper's model (eq. 28) as printed needs 0.0346 omega > 24.34, omega > 703 rad/s,
 # v > 4.62 V to lift the sphere: at these pulses (3.0-3.55 V) it stays on the grille.
-FIG_LABELS = nonlinear (3D),linear (Jacobian),paper eq. 28 (lifts > 4.62 V)
+# In deviations from the hover point (--model paper-deviation) it lifts, as in the
+# paper's Figs. 9-10.
+FIG_LABELS = nonlinear (3D),linear (Jacobian),paper model (eq. 28) as printed: lifts above 4.62 V,paper model (eq. 28) in deviations from hover
+FIG_MODELS = nonlinear linear paper-linear paper-deviation
 figures: $(BUILD)/levitator
 	@mkdir -p $(FIG) $(BUILD)/figures
 	$(BUILD)/levitator identify --intercept --plot $(FIG)/fig04_06_motor_fits.png \
@@ -100,21 +103,18 @@ figures: $(BUILD)/levitator
 	$(BUILD)/levitator analyze scenes/paper_pulse.yaml --paper \
 	    --rlocus $(FIG)/fig11_rlocus_paper.png >/dev/null
 	@for s in paper_pulse paper_pulse_train; do \
-	    for m in nonlinear linear paper-linear; do \
+	    for m in $(FIG_MODELS); do \
 	        $(BUILD)/levitator run scenes/$$s.yaml --model $$m --quiet --set output.csv_period=0.01 \
 	            --csv $(BUILD)/figures/$$s-$$m.csv || exit 1; \
 	    done; \
 	done
-	$(BUILD)/levitator plot $(BUILD)/figures/paper_pulse-nonlinear.csv \
-	    $(BUILD)/figures/paper_pulse-linear.csv $(BUILD)/figures/paper_pulse-paper-linear.csv \
+	$(BUILD)/levitator plot $(foreach m,$(FIG_MODELS),$(BUILD)/figures/paper_pulse-$(m).csv) \
 	    --labels "$(FIG_LABELS)" \
-	    --title "Single pulse: nonlinear vs linear models (cf. paper Fig. 9)" \
+	    --title "Single pulse, four models (cf. paper Fig. 9)" \
 	    --out $(FIG)/fig09_pulse.png
-	$(BUILD)/levitator plot $(BUILD)/figures/paper_pulse_train-nonlinear.csv \
-	    $(BUILD)/figures/paper_pulse_train-linear.csv \
-	    $(BUILD)/figures/paper_pulse_train-paper-linear.csv \
+	$(BUILD)/levitator plot $(foreach m,$(FIG_MODELS),$(BUILD)/figures/paper_pulse_train-$(m).csv) \
 	    --labels "$(FIG_LABELS)" \
-	    --title "Pulse train: nonlinear vs linear models (cf. paper Fig. 10)" \
+	    --title "Pulse train, four models (cf. paper Fig. 10)" \
 	    --out $(FIG)/fig10_pulse_train.png
 	@echo "figures: wrote $(FIG)/*.png"
 

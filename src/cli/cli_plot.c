@@ -250,10 +250,16 @@ int lev_cli_plot(int argc, char **argv)
         /* the key sits in a strip above the panels, so it never covers a curve;
          * the first panel (the height, by default) gets the most room */
         const double H = 300.0 + 260.0 * nc;
-        const int key_cols = nk <= 3 ? nk : (nk + 1) / 2;
+        /* as many key columns as the longest entry allows: about 95 characters
+         * fit across the figure, with the line sample and a gap per entry */
+        size_t longest = 1;
+        for (int k = 0; k < nk; k++)
+            longest = strlen(key[k].label) > longest ? strlen(key[k].label) : longest;
+        int key_cols = (int)(95 / (longest + 8));
+        key_cols = key_cols < 1 ? 1 : key_cols > nk ? nk : key_cols;
         const int key_rows = (nk + key_cols - 1) / key_cols;
         const double top = 1.0 - (title ? 62.0 : 12.0) / H;
-        const double key_h = (66.0 + 30.0 * key_rows) / H;   /* 36 px: the viewport top margin */
+        const double key_h = (74.0 + 34.0 * key_rows) / H;   /* 36 px: the viewport top margin */
         const double body = top - key_h, foot = 24.0 / H;   /* room for the t (s) label */
         const double first = nc == 1 ? body - foot : (body - foot) * 1.5 / (nc + 0.5);
         const double rest = nc == 1 ? 0.0 : (body - foot - first) / (nc - 1);

@@ -1,7 +1,7 @@
 /* levitator run SCENE [--csv FILE] [--events FILE] [--video FILE.mp4] [--frames DIR]
  *                     [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]
  *                     [--gl osmesa|egl|auto]
- *                     [--model nonlinear|linear|paper-linear]
+ *                     [--model nonlinear|linear|paper-linear|paper-deviation]
  *
  * Loads and validates everything before any output is opened, so a bad scene
  * or bad option exits 2 with no file created or touched. Outputs are written
@@ -48,7 +48,7 @@ typedef struct RunArgs {
     int n_snaps;
     bool quiet;
     const char *gl;         /* --gl osmesa|egl|auto (NULL: auto) */
-    int model;              /* 0 nonlinear (3D), 1 linear (correct Jacobian), 2 paper-linear */
+    int model;              /* LevPlantKind: nonlinear (3D), linear, paper-linear, paper-deviation */
 } RunArgs;
 
 
@@ -125,9 +125,11 @@ static int parse_args(int argc, char **argv, RunArgs *a)
                 a->model = 1;
             else if (!strcmp(val, "paper-linear"))
                 a->model = 2;
+            else if (!strcmp(val, "paper-deviation"))
+                a->model = 3;
             else {
                 fprintf(stderr, "levitator: run: --model: '%s' is not one of nonlinear, linear, "
-                                "paper-linear\n", val);
+                                "paper-linear, paper-deviation\n", val);
                 return LEV_EXIT_USAGE;
             }
             k++;

@@ -12,7 +12,7 @@ const LevCliCommand lev_cli_commands[] = {
     {"run", lev_cli_run,
      "SCENE [--csv FILE|-] [--events FILE] [--video FILE.mp4] [--frames DIR]\n"
      "[--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
-     "[--model nonlinear|linear|paper-linear] [--gl osmesa|egl|auto]",
+     "[--model nonlinear|linear|paper-linear|paper-deviation]\n[--gl osmesa|egl|auto]",
      NULL},
     {"analyze", lev_cli_analyze,
      "SCENE [--json] [--paper] [--bode FILE.png] [--rlocus FILE.png]\n"

@@ -70,7 +70,10 @@ int lev_plant_create(const LevModel *m, LevPlantKind kind, LevPlant *out, char *
 {
     memset(out, 0, sizeof *out);
     if (kind != LEV_PLANT_NONLINEAR)
-        return lev_plant_linear(m, kind == LEV_PLANT_PAPER_LINEAR, out, err, err_size);
+        return lev_plant_linear(m, kind == LEV_PLANT_PAPER_LINEAR     ? 1
+                                   : kind == LEV_PLANT_PAPER_DEVIATION ? 2
+                                                                       : 0,
+                                out, err, err_size);
     LevState *s = lev_state_create(m, err, err_size);
     if (!s)
         return -1;

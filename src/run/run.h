@@ -27,7 +27,10 @@ typedef struct LevRunResult {
 typedef enum LevPlantKind {
     LEV_PLANT_NONLINEAR = 0,   /* the 3-D ODE model */
     LEV_PLANT_LINEAR,          /* the correct Jacobian at hover */
-    LEV_PLANT_PAPER_LINEAR,    /* the paper's eq. 28 variant */
+    LEV_PLANT_PAPER_LINEAR,    /* the paper's model (eq. 28) as printed: affine, absolute states */
+    LEV_PLANT_PAPER_DEVIATION, /* the paper's model (eq. 28) in deviations from the correct hover
+                                * point (i*, omega*, v*), its constant dropped: as the paper's
+                                * Figs. 9-10 were evidently simulated */
 } LevPlantKind;
 
 typedef struct LevPlant {
@@ -73,7 +76,8 @@ int lev_run_linear(const LevModel *m, int paper, const LevObserver *obs, int n_o
  * ownership. */
 int lev_controller_for(const LevModel *m, LevSimController *out, char *err, size_t err_size);
 
-/* The linear plants (src/run/run_linear.c). */
+/* The linear plants (src/run/run_linear.c); paper: 0 the correct Jacobian, 1 the
+ * paper's model as printed, 2 the paper's model in deviations from hover. */
 int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, size_t err_size);
 
 double lev_wall_seconds(void);

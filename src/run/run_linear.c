@@ -1,4 +1,4 @@
-/* The linear plants (`levitator run --model linear|paper-linear`): the same
+/* The linear plants (`levitator run --model linear|paper-linear|paper-deviation`): the same
  * input, saturation and sample as the 3-D plant, with the state advanced
  * exactly by the zero-order-hold discretisation (leva_linsim_*), run by the
  * one loop of run.c. */
@@ -118,6 +118,20 @@ int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, siz
         free(r);
         return -1;
     }
+    if (paper == 2) {
+        /* The paper's A and B in deviations from the correct hover point: x_abs =
+         * x_op + x, v = v* + u, and the g input at its operating value, so the
+         * constant -24.34 m/s^2 drops out (it stands for gravity at hover). y
+         * and vy stay absolute as in the correct model. */
+        LevaLinear c;
+        leva_linearize(&m->p, LEVA_CORRECT, &c);
+        leva_operating_point(&c, r->ls.x_op, r->ls.u_op);
+        for (int i = 0; i < 4; i++)
+            r->ls.x[i] = x0[i] - r->ls.x_op[i];
+    }
+    /* the flags describe the state from t = 0 on, as the 3-D model's do */
+    r->contacts = (x0[2] <= r->ls.y_min ? LEV_CONTACT_GRILLE : 0u) |
+                  (x0[2] >= r->ls.y_max ? LEV_CONTACT_CAP : 0u);
     choose_voltage(m, r);
     *out = (LevPlant){r, linear_step, linear_sample, linear_steps, free};
     return 0;

@@ -60,3 +60,18 @@ if [ -s "$TMP/sp1.png" ] && [ -s "$TMP/sp0.png" ] && ! cmp -s "$TMP/sp1.png" "$T
 # a genuinely broken number is still refused
 printf 't,v,i_a,omega,y,vy\n0,1,2,3,4,inf\n' > "$TMP/inf.csv"
 expect_exit plot_inf_refused 2 "$LEV" plot "$TMP/inf.csv" --out "$TMP/inf.png"
+
+# 4. the linear plants flag the grille from t = 0 like the 3-D model; the paper's
+# model lifts the sphere at 3.5 V only in deviations from hover (v* = 3.2075 V)
+for m in nonlinear linear paper-linear paper-deviation; do
+    "$LEV" run scenes/paper_pulse.yaml --model $m --quiet --set duration=4 --set output.csv_period=0.01 --csv "$TMP/m-$m.csv" 2>/dev/null
+done
+g=$(for m in nonlinear linear paper-linear paper-deviation; do sed -n 2p "$TMP/m-$m.csv" | cut -d, -f10; done | tr -d '\n')
+if [ "$g" = "1111" ]; then pass linear_grille_flag_t0; else fail linear_grille_flag_t0 "grille at t=0 per model: $g"; fi
+ymax() { awk -F, 'NR > 1 && $5 > m { m = $5 } END { printf "%.4f", m + 0 }' "$1"; }
+if awk -v a="$(ymax "$TMP/m-paper-deviation.csv")" -v b="$(ymax "$TMP/m-paper-linear.csv")" 'BEGIN { exit !(a > 0.05 && b == 0) }'; then
+    pass paper_deviation_lifts
+else
+    fail paper_deviation_lifts "ymax deviation $(ymax "$TMP/m-paper-deviation.csv"), as printed $(ymax "$TMP/m-paper-linear.csv")"
+fi
+expect_exit model_unknown 2 "$LEV" run scenes/paper_pulse.yaml --model paper --quiet
