@@ -150,6 +150,7 @@ typedef struct LevModel {
     double dist_force_std;              /* N, lateral force std per horizontal axis [disturbance.force_std] */
     double dist_interval;               /* s, redraw period [disturbance.interval] */
     double csv_period;                  /* s, 0 = every step [output.csv_period] */
+    bool   csv_extra;                   /* vx,vz,radial,spin_*,f_* columns [output.extra_columns] */
     LevRenderSpec render;
 } LevModel;
 

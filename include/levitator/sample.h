@@ -29,6 +29,9 @@ typedef struct LevSample {
     unsigned contacts;   /* LEV_CONTACT_* bits during the last step */
     double depth[3];     /* m, penetration at grille, wall, cap in the last step (0 if none) */
     double normal_speed[3]; /* m/s, approach speed toward grille, wall, cap at the start of the last step */
+    double normal_force[3]; /* N, normal force of the grille, wall, cap contact over the last step (0 if
+                             * none; for the wall including the push that keeps the sphere on its curve) */
+    double angvel[3];    /* rad/s, the sphere's angular velocity in the world frame (spin) */
     bool sat_voltage;    /* v_cmd was outside [0, v_max] */
     bool sat_current;    /* the driver's current limit changed the voltage (lowered when driving, raised when braking) */
     /* closed loop (NaN in open loop) */

@@ -66,11 +66,14 @@ int lev_csv_create(LevCsvWriter *w, const LevModel *m, const char *path, char *e
     w->period = m->csv_period;
     w->half_dt = 0.5 * m->dt;
     w->closed_loop = lev_input_is_closed_loop(&m->input);
+    w->extra = m->csv_extra;
     if (lev_outfile_open(&w->out, path, err, n) != 0)
         return -1;
     fputs("t,v,i_a,omega,y,vy,v_cmd,x,z,grille,wall,cap", w->out.fp);
     if (w->closed_loop)
         fputs(",setpoint,y_meas,u,xhat_i_a,xhat_omega,xhat_y,xhat_vy", w->out.fp);
+    if (w->extra)
+        fputs(",vx,vz,radial,spin_x,spin_y,spin_z,f_grille,f_wall,f_cap", w->out.fp);
     fputc('\n', w->out.fp);
     return 0;
 }
@@ -83,7 +86,7 @@ int lev_csv_observe(LevCsvWriter *w, const LevSample *s)
         while (w->next <= s->t + w->half_dt)
             w->next += w->period;
     }
-    char line[512];
+    char line[1024];   /* 28 fields of at most 24 characters */
     char *p = line;
     /* decimals: t to 0.1 us, V to uV, A to 0.1 uA, rad/s to 1e-4, m to nm */
     p += lev_fmt_fixed(p, s->t, 7);       *p++ = ',';
@@ -106,6 +109,18 @@ int lev_csv_observe(LevCsvWriter *w, const LevSample *s)
         *p++ = ','; p += lev_fmt_fixed(p, s->xhat[1], 4);
         *p++ = ','; p += lev_fmt_fixed(p, s->xhat[2], 9);
         *p++ = ','; p += lev_fmt_fixed(p, s->xhat[3], 9);
+    }
+    if (w->extra) {
+        /* m/s and m to nm; rad/s to 1e-4; N to nN */
+        *p++ = ','; p += lev_fmt_fixed(p, s->vel[0], 9);
+        *p++ = ','; p += lev_fmt_fixed(p, s->vel[2], 9);
+        *p++ = ','; p += lev_fmt_fixed(p, s->radial, 9);
+        for (int k = 0; k < 3; k++) {
+            *p++ = ','; p += lev_fmt_fixed(p, s->angvel[k], 4);
+        }
+        for (int k = 0; k < 3; k++) {
+            *p++ = ','; p += lev_fmt_fixed(p, s->normal_force[k], 9);
+        }
     }
     *p++ = '\n';
     w->rows++;

@@ -16,6 +16,7 @@ typedef struct LevCsvWriter {
     double next;         /* s, time of the next row */
     double half_dt;      /* s */
     bool   closed_loop;
+    bool   extra;        /* output.extra_columns */
     long   rows;
 } LevCsvWriter;
 

@@ -3,8 +3,12 @@
  * An event is a maximal interval of samples in which one condition holds:
  * contact with the grille, the wall or the cap, or the voltage or current
  * saturated. It starts at the first sample that shows it and ends at the first
- * that does not (or at the end of the run). For contacts it records the
- * approach speed at the first contact (m/s) and the peak penetration (m). */
+ * that does not (or at the end of the run).  Contacts of one kind separated
+ * by less than LEV_EVENT_MERGE_GAP are one event (a sphere rolling along the
+ * wall touches and leaves it every few steps): it records the approach speed
+ * at its first contact (m/s), the peak penetration over all its contacts (m)
+ * and how many contacts it merged.  Rows are written sorted by start time
+ * (then by kind), so an event is held until no earlier one can still come. */
 #ifndef LEV_RUN_EVENTS_H
 #define LEV_RUN_EVENTS_H
 
@@ -15,19 +19,38 @@ typedef enum LevEventKind {
     LEV_EV_GRILLE = 0, LEV_EV_WALL, LEV_EV_CAP, LEV_EV_VOLTAGE, LEV_EV_CURRENT, LEV_EV_KINDS
 } LevEventKind;
 
+/* s: contacts closer than this in time are one event (docs/design.md, "Events CSV") */
+#define LEV_EVENT_MERGE_GAP 0.010
+
+/* A finished event waiting to be written in start order. */
+typedef struct LevEventRow {
+    double start, end;      /* s */
+    double impact, peak;    /* m/s, m (contacts) */
+    long contacts;          /* contacts merged (contacts; 1 for saturation) */
+    int kind;
+} LevEventRow;
+
 typedef struct LevEventLog {
     /* the events CSV (optional) */
     bool       writing;
     LevOutFile out;
-    /* open events */
+    /* open events: active = the condition holds now; open = an event not yet
+     * finished (active, or within the merge gap after its last contact) */
     bool   active[LEV_EV_KINDS];
+    bool   open[LEV_EV_KINDS];
     double start[LEV_EV_KINDS];       /* s */
+    double last_end[LEV_EV_KINDS];    /* s, end of the last contact of the open event */
     double impact[LEV_EV_KINDS];      /* m/s */
     double peak[LEV_EV_KINDS];        /* m */
+    long   merged[LEV_EV_KINDS];      /* contacts in the open event */
+    /* finished events not yet written (sorted by start when flushed) */
+    LevEventRow *rows;
+    size_t n_rows, cap_rows;
+    bool   failed;                    /* out of memory or a write failed */
     /* statistics */
     double dt;                        /* s */
     double t_last;                    /* s */
-    long   count[LEV_EV_KINDS];       /* events begun */
+    long   count[LEV_EV_KINDS];       /* events begun (merged contacts count once) */
     double time_in[LEV_EV_KINDS];     /* s, sum over samples of dt while active */
     double y_min, y_max;              /* m */
     double peak_all[LEV_EV_KINDS];    /* m, deepest penetration seen */

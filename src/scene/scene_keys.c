@@ -129,6 +129,7 @@ const KeyRow levs_rows[] = {
     NUM("disturbance.force_std", dist_force_std, GE0),
     NUM("disturbance.interval", dist_interval, GT0),
     NUM("output.csv_period", csv_period, GE0),
+    BOOL("output.extra_columns", csv_extra),
 
     INT("render.width", render.width, LEV_RENDER_MIN_PX, LEV_RENDER_MAX_PX, NULL),
     INT("render.height", render.height, LEV_RENDER_MIN_PX, LEV_RENDER_MAX_PX, NULL),

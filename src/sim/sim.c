@@ -68,6 +68,7 @@ struct LevState {
     bool   speculative[N_WALLS];
     double normal[N_WALLS][3];
     dJointFeedback feedback[N_WALLS];
+    double force[N_WALLS];            /* N, normal force of the contact joint in the last step */
     /* disturbance */
     gsl_rng *rng;
     double f_dist[2];      /* N, (x, z) */
@@ -330,6 +331,10 @@ static bool project_onto_tube(const LevModel *m, LevState *s, const double old_n
     double nx = X[0] / rho, nz = X[2] / rho;      /* new radial direction; tangent (-nz, nx) */
     double vr = V[0] * old_n[0] + V[2] * old_n[1];          /* m/s, outward, old frame */
     double vt = -V[0] * old_n[1] + V[2] * old_n[0];         /* m/s, tangential, old frame */
+    /* the wall's normal force this implies (reported only, N): the outward
+     * speed it removes over the step, m vr / h, and the centripetal push that
+     * carries the sphere round the curve, m vt^2 / lim */
+    s->force[WALL_TUBE] += m->p.m * ((vr > 0.0 ? vr / m->dt : 0.0) + vt * vt / lim);
     if (vr > 0.0)
         vr = 0.0;
     dBodySetLinearVel(s->body, vr * nx - vt * nz, V[1], vr * nz + vt * nx);
@@ -344,10 +349,12 @@ static void settle_contacts(LevState *s)
 {
     s->contact_bits = 0;
     for (int k = 0; k < N_WALLS; k++) {
+        s->force[k] = 0.0;
         if (!(s->joined & (1u << k)))
             continue;
         const dReal *f = s->feedback[k].f1;
         double fn = f[0] * s->normal[k][0] + f[1] * s->normal[k][1] + f[2] * s->normal[k][2];
+        s->force[k] = fn > 0.0 ? fn : 0.0;   /* a contact only pushes */
         if (s->speculative[k]) {
             if (fn <= 0.0)
                 continue;
@@ -487,7 +494,11 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
     for (int k = 0; k < N_WALLS; k++) {
         out->depth[k] = s->depth[k];
         out->normal_speed[k] = s->approach[k];
+        out->normal_force[k] = s->force[k];
     }
+    const dReal *W = dBodyGetAngularVel(s->body);
+    for (int k = 0; k < 3; k++)
+        out->angvel[k] = W[k];
     out->sat_voltage = s->sat_voltage;
     out->sat_current = s->sat_current;
     out->setpoint = out->y_meas = out->u = NAN;
