@@ -58,6 +58,89 @@ static int setpoint_fail(Ctx *c, int k, const char *fmt, ...)
     return levs_xfail(c, ri, "%s", body);
 }
 
+/* ---- keys the input type does not use, the CSV period ------------------- */
+
+/* The input.* keys each built-in input type reads ('|'-separated suffixes).
+ * A key set in the file or by --set that its type does not read is an error:
+ * a silent no-op would make a sweep over it do nothing.  Types past this
+ * table (added elsewhere) are not checked here. */
+static const char *const INPUT_USES[] = {
+    [LEV_INPUT_CONSTANT] = "volts",
+    [LEV_INPUT_STEPS] = "steps",
+    [LEV_INPUT_PULSE] = "base|level|start|width",
+    [LEV_INPUT_PULSE_TRAIN] = "train|start|base|repeat",
+    [LEV_INPUT_RAMP] = "from|to|start|duration",
+    [LEV_INPUT_SINE] = "offset|amplitude|frequency|phase",
+    [LEV_INPUT_CSV] = "file|interp",
+    [LEV_INPUT_PID] = "kp|ki|kd|d_filter|sample_period|anti_windup|tracking_time|setpoints|"
+                      "setpoint_ramp",
+    [LEV_INPUT_STATE_FEEDBACK] = "q|r|observer_speed|sample_period|anti_windup|tracking_time|"
+                                 "setpoints|setpoint_ramp",
+};
+
+static bool in_list(const char *list, const char *word)
+{
+    size_t n = strlen(word);
+    for (const char *p = list; p; p = strchr(p, '|'), p = p ? p + 1 : NULL)
+        if (strncmp(p, word, n) == 0 && (p[n] == '|' || p[n] == '\0'))
+            return true;
+    return false;
+}
+
+static int unused_input_keys(Ctx *c)
+{
+    unsigned t = (unsigned)c->m->input.type;
+    if (t >= sizeof INPUT_USES / sizeof INPUT_USES[0] || !INPUT_USES[t])
+        return 0;
+    /* --set input.type=... switches the type of a scene: the file's keys for
+     * its own type are then left behind on purpose; --set keys still count */
+    const bool type_overridden = c->src[levs_row("input.type")].src == SRC_SET;
+    for (size_t i = 0; i < levs_n_rows; i++) {
+        const char *name = levs_rows[i].name;
+        if (strncmp(name, "input.", 6) != 0 || !strcmp(name, "input.type") ||
+            (c->src[i].src != SRC_FILE && c->src[i].src != SRC_SET) ||
+            (c->src[i].src == SRC_FILE && type_overridden))
+            continue;
+        if (!in_list(INPUT_USES[t], name + 6)) {
+            char uses[256];
+            size_t w = 0;
+            uses[0] = '\0';
+            for (const char *p = INPUT_USES[t]; *p && w + 8 < sizeof uses; p++) {
+                if (p == INPUT_USES[t] || p[-1] == '|')
+                    w += (size_t)snprintf(uses + w, sizeof uses - w, "%sinput.",
+                                          p == INPUT_USES[t] ? "" : ", ");
+                if (*p != '|' && w + 1 < sizeof uses) {
+                    uses[w++] = *p;
+                    uses[w] = '\0';
+                }
+            }
+            return levs_xfail(c, i, "not used by input.type %s (it reads %s)",
+                              type_name((LevInputType)t), uses);
+        }
+    }
+    return 0;
+}
+
+/* Rows are written at whole steps: a period between two multiples of dt would
+ * give uneven rows (0.0015 s at dt = 1 ms: 1 ms and 2 ms apart). */
+static int csv_period_whole_steps(Ctx *c)
+{
+    const double P = c->m->csv_period, dt = c->m->dt;
+    if (!(P > 0.0))
+        return 0;
+    double k = P / dt, r = round(k);
+    if (r >= 1.0 && fabs(k - r) <= 1e-9 * r)
+        return 0;
+    double lo = floor(k) * dt, hi = ceil(k) * dt;
+    if (lo <= 0.0)
+        return levs_xfail(c, levs_row("output.csv_period"),
+                          "%g s is not a whole number of steps of dt = %g s (nearest valid: %g, "
+                          "or 0 for every step)", P, dt, hi);
+    return levs_xfail(c, levs_row("output.csv_period"),
+                      "%g s is not a whole number of steps of dt = %g s (nearest valid: %g or %g)",
+                      P, dt, lo, hi);
+}
+
 int levs_cross_checks(Ctx *c)
 {
     const LevModel *m = c->m;
@@ -125,6 +208,8 @@ int levs_cross_checks(Ctx *c)
     default:
         break;
     }
+    if (unused_input_keys(c) != 0 || csv_period_whole_steps(c) != 0)
+        return -1;
     return 0;
 }
 

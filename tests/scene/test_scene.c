@@ -163,7 +163,10 @@ static void test_every_family(void **st)
 {
     (void)st;
     LevModel m;
-    int rc = load(FAMILIES, NULL, 0, &m);
+    /* the file sets the keys of every input type: with the type switched by
+     * --set, the file's keys of other types are not an error (scene_check.c) */
+    const char *const sw[] = { "input.type=pid" };
+    int rc = load(FAMILIES, sw, 1, &m);
     if (rc)
         print_error("%s\n", err);
     assert_int_equal(rc, 0);
@@ -262,9 +265,10 @@ static void test_choices_and_bool_aliases(void **st)
         { "input: {anti_windup: false}", LEV_AW_OFF },
         { "input: {anti_windup: back_calculation}", LEV_AW_BACK_CALC },
     };
+    const char *const pid[] = { "input.type=pid", "input.setpoints=[[0, 0.5]]" };
     for (size_t i = 0; i < sizeof aw / sizeof aw[0]; i++) {
         LevModel m;
-        assert_int_equal(load(aw[i].text, NULL, 0, &m), 0);
+        assert_int_equal(load(aw[i].text, pid, 2, &m), 0);
         assert_int_equal(m.input.anti_windup, aw[i].aw);
         lev_model_free(&m);
     }
@@ -277,12 +281,15 @@ static void test_choices_and_bool_aliases(void **st)
         char text[512];
         /* enough of each type's requirements to pass the cross-checks */
         snprintf(text, sizeof text,
-                 "input:\n  type: %s\n  steps: [[0, 1]]\n  width: 0.1\n  train: [[0.1, 2]]\n"
-                 "  setpoints: [[0, 0.5]]\n", types[i]);
+                 "input:\n  steps: [[0, 1]]\n  width: 0.1\n  train: [[0.1, 2]]\n"
+                 "  setpoints: [[0, 0.5]]\n");
+        char ty[64];
+        snprintf(ty, sizeof ty, "input.type=%s", types[i]);
+        const char *const ov[] = { ty };
         LevModel m;
         if (tv[i] == LEV_INPUT_CSV)
             continue;   /* needs a file: test_csv_* */
-        int rc = load(text, NULL, 0, &m);
+        int rc = load(text, ov, 1, &m);
         if (rc)
             print_error("%s\n", err);
         assert_int_equal(rc, 0);
@@ -290,10 +297,49 @@ static void test_choices_and_bool_aliases(void **st)
         lev_model_free(&m);
     }
     LevModel m;
-    assert_int_equal(load("input: {interp: hold}\nrender: {camera: track}", NULL, 0, &m), 0);
+    assert_int_equal(load("input: {type: csv, interp: hold}\nrender: {camera: track}",
+                          (const char *const[]){ "input.type=constant" }, 1, &m), 0);
     assert_false(m.input.linear);
     assert_string_equal(m.render.camera, "track");
     lev_model_free(&m);
+}
+
+/* A key the input type does not read is an error naming the key and the type
+ * (file or --set); a CSV period between two multiples of dt names them. */
+static void test_unused_keys_and_csv_period(void **st)
+{
+    (void)st;
+    expect_msg("input: {type: constant, setpoints: [[0, 2.0]]}\n",
+               "t.yaml:1: input.setpoints: not used by input.type constant (it reads input.volts)");
+    expect_msg("input:\n  type: pulse\n  width: 1\n  kp: 3\n",
+               "t.yaml:4: input.kp: not used by input.type pulse");
+    const char *const volts[] = { "input.volts=9" };
+    expect_fail("input: {type: pulse, width: 1}\n", volts, 1,
+                "--set input.volts: not used by input.type pulse (it reads input.base, input.level, "
+                "input.start, input.width)");
+    const char *const kp[] = { "input.kp=9" };
+    expect_fail("", kp, 1, "--set input.kp: not used by input.type constant");
+    /* switching the type by --set leaves the file's keys behind, but not --set's */
+    const char *const sw[] = { "input.type=constant", "input.width=2" };
+    expect_fail("input: {type: pulse, width: 1}\n", sw, 2, "--set input.width: not used by input.type constant");
+    LevModel m;
+    assert_int_equal(load("input: {type: pulse, width: 1}\n", sw, 1, &m), 0);
+    lev_model_free(&m);
+    expect_msg("output: {csv_period: 0.0015}\n",
+               "t.yaml:1: output.csv_period: 0.0015 s is not a whole number of steps of dt = 0.001 s "
+               "(nearest valid: 0.001 or 0.002)");
+    expect_msg("dt: 0.002\noutput: {csv_period: 0.001}\n",
+               "(nearest valid: 0.002, or 0 for every step)");
+    static const char *const ok[] = { "output: {csv_period: 0.003}\n",
+                                      "dt: 0.0001\noutput: {csv_period: 0.0107}\n",
+                                      "output: {csv_period: 0}\n" };
+    for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
+        int rc = load(ok[i], NULL, 0, &m);
+        if (rc)
+            print_error("%s: %s\n", ok[i], err);
+        assert_int_equal(rc, 0);
+        lev_model_free(&m);
+    }
 }
 
 static void test_overrides_win_over_file(void **st)
@@ -307,7 +353,7 @@ static void test_overrides_win_over_file(void **st)
         "motor={k: 0.005, inertia: 2e-6}", /* a section as a flow mapping */
         "motor.resistance=8",             /* later overrides win */
         "render.camera='track'",
-        "input.anti_windup=off",
+        "sensor.delay=0.004",
     };
     LevModel m;
     int rc = load(text, ov, 7, &m);
@@ -322,7 +368,7 @@ static void test_overrides_win_over_file(void **st)
     assert_near(m.input.steps[1].t, 1.5, 0);
     assert_near(m.input.steps[1].value, 4, 0);
     assert_string_equal(m.render.camera, "track");
-    assert_int_equal(m.input.anti_windup, LEV_AW_OFF);
+    assert_near(m.sensor.delay, 0.004, 0);
     lev_model_free(&m);
 }
 
@@ -384,7 +430,7 @@ static void test_hover_voltages(void **st)
                        "sphere: {mass: 0.003}\nfan: {thrust_coeff: 1.0e-7}\ngravity: 9.5\n"
                        "input: {volts: hover, base: hover, level: 9, from: hover, to: hover, offset: hover}\n";
     LevModel m;
-    int rc = load(text, NULL, 0, &m);
+    int rc = load(text, (const char *const[]){ "input.type=constant" }, 1, &m);
     if (rc)
         print_error("%s\n", err);
     assert_int_equal(rc, 0);
@@ -586,11 +632,10 @@ static void test_cross_checks(void **st)
     expect_fail("input:\n  type: pid\n  setpoints:\n    - [0, 0.2]\n", ovsp, 1,
                 "--set input.setpoints: height 1.2 m is outside the tube's travel [0, 0.95] m");
     {
-        /* the ends of the travel are reachable; open-loop inputs ignore setpoints */
+        /* the ends of the travel are reachable */
         static const char *const good[] = {
             "input: {type: pid, setpoints: [[0, 0], [1, 0.95]]}\n",
             "input: {type: state_feedback, setpoints: [[0, 0.95]]}\n",
-            "input: {type: constant, setpoints: [[0, 2.0]]}\n",
         };
         for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
             LevModel m;
@@ -921,6 +966,7 @@ int main(void)
         cmocka_unit_test(test_every_family),
         cmocka_unit_test(test_choices_and_bool_aliases),
         cmocka_unit_test(test_overrides_win_over_file),
+        cmocka_unit_test(test_unused_keys_and_csv_period),
         cmocka_unit_test(test_preset_applied_first),
         cmocka_unit_test(test_hover_resolved_after_all_keys),
         cmocka_unit_test(test_hover_voltages),
