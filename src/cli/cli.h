@@ -19,6 +19,7 @@ int lev_cli_identify(int argc, char **argv);  /* levitator identify [CSV] ... (s
 int lev_cli_plot(int argc, char **argv);      /* levitator plot CSV... --out  (src/cli_plot.c) */
 
 int lev_cli_imgdiff(int argc, char **argv);   /* levitator imgdiff A B ...    (src/cli_imgdiff.c) */
+int lev_cli_keys(int argc, char **argv);      /* levitator keys               (src/cli_keys.c) */
 
 /* The commands of the program, their synopses and entry points (one table:
  * src/cli/cli_usage.c), ended by a row of NULLs. */

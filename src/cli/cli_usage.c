@@ -10,22 +10,75 @@
  * command's own --help only. */
 const LevCliCommand lev_cli_commands[] = {
     {"run", lev_cli_run,
-     "SCENE [--csv FILE|-] [--events FILE] [--video FILE.mp4] [--frames DIR]\n"
+     "SCENE [--csv FILE|-] [--events FILE] [--video FILE.mp4|.mkv] [--frames DIR]\n"
      "[--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
      "[--model nonlinear|linear|paper-linear|paper-deviation]\n[--gl osmesa|egl|auto]",
-     NULL},
+     "\nSimulates SCENE (YAML, see `levitator keys`) and writes what is asked; a summary\n"
+     "goes to stderr. Everything is checked before any output is opened.\n"
+     "  --csv FILE|-        the run as CSV (t,v,i_a,omega,y,vy,v_cmd,x,z,grille,wall,cap;\n"
+     "                      closed loop adds setpoint,y_meas,u,xhat_*, with nan where no\n"
+     "                      observer; output.extra_columns adds vx,vz,radial,spin_*,f_*)\n"
+     "  --events FILE       contact and saturation events as CSV, one row each, sorted\n"
+     "                      by start; contacts closer than 10 ms are one event\n"
+     "  --video FILE        H.264 video of the run (.mp4 or .mkv, by extension)\n"
+     "  --frames DIR        every video frame as DIR/frame_NNNNN.png\n"
+     "  --snapshot T=FILE   the frame at time T (s) as PNG; repeatable\n"
+     "  --set KEY=VALUE     override a scene key (YAML value); repeatable, later wins\n"
+     "  --quiet             no summary on stderr\n"
+     "  --model M           nonlinear: the 3-D ODE model (default); linear: the correct\n"
+     "                      Jacobian at hover; paper-linear: the paper's model (eq. 28)\n"
+     "                      as printed; paper-deviation: the same in deviations from hover\n"
+     "  --gl B              OpenGL backend for rendering (default auto: EGL, else OSMesa)\n"},
     {"analyze", lev_cli_analyze,
-     "SCENE [--json] [--paper] [--bode FILE.png] [--rlocus FILE.png]\n"
+     "SCENE [--json] [--paper] [--bode FILE] [--rlocus FILE] [--title TEXT]\n"
      "[--set KEY=VALUE]...",
-     NULL},
+     "\nLinearizes SCENE's model at hover; prints the matrices, G(s) = Y(s)/V(s), poles,\n"
+     "zeros, ranks and margins of the correct Jacobian and of the paper's model (eq. 28).\n"
+     "  --json              one JSON object instead (the correct model, or --paper)\n"
+     "  --paper             JSON and --rlocus for the paper's model\n"
+     "  --bode FILE         Bode plot of both models (.png, .pdf or .svg)\n"
+     "  --rlocus FILE       root locus of 1 + K G(s), gains marked (.png, .pdf, .svg)\n"
+     "  --title TEXT        the figures' title instead of the default\n"
+     "  --set KEY=VALUE     override a scene key; repeatable\n"},
     {"identify", lev_cli_identify,
-     "[FILE.csv] [--json] [--plot FILE.png] [--spinup FILE.png]\n"
+     "[FILE.csv] [--json] [--plot FILE] [--spinup FILE] [--title TEXT]\n"
      "[--tm S] [--resistance OHM] [--inductance H] [--intercept]",
-     "--intercept: take k and b from the fits with an intercept (as the paper did)\n"
-     "FILE.csv: header voltage,current,speed,back_emf (V, A, rad/s, V); default "
-     LEV_DATA_DIR "/paper_motor.csv\n"},
-    {"plot", lev_cli_plot, "CSV... --out FILE.png|.pdf|.svg [--columns a,b,...] [--labels a,b,...]\n[--title TEXT]", NULL},
-    {"imgdiff", lev_cli_imgdiff, "A.png B.png [--min-psnr DB] [--diff OUT.png]", NULL},
+     "\nIdentifies the motor by least squares (paper Tables 3-4, eqs. 16-25).\n"
+     "  FILE.csv            header voltage,current,speed,back_emf (V, A, rad/s, V); default\n"
+     "                      " LEV_DATA_DIR "/paper_motor.csv\n"
+     "  --json              the fits and coefficients as JSON\n"
+     "  --plot FILE         back-EMF and torque fits (paper Figs. 4, 6; .png, .pdf, .svg)\n"
+     "  --spinup FILE       0 -> 9 V spin-up of the identified motor (paper Fig. 5)\n"
+     "  --title TEXT        the figures' title instead of the default\n"
+     "  --tm S              mechanical time constant t_m (s), default 0.18\n"
+     "  --resistance OHM    armature resistance R, default 5.8\n"
+     "  --inductance H      armature inductance L, default 1e-3\n"
+     "  --intercept         take k and b from the fits with an intercept (as the paper did)\n"},
+    {"plot", lev_cli_plot,
+     "CSV... --out FILE.png|.pdf|.svg [--columns a,b,...] [--labels a,b,...]\n"
+     "[--title TEXT]",
+     "\nOverlays up to 8 run CSVs against time, one panel per column.\n"
+     "  --out FILE          the figure; the format follows the extension\n"
+     "  --columns a,b,...   the columns to plot (default y,v,i_a,omega); a file with a\n"
+     "                      setpoint column gets its setpoint history in the y panel\n"
+     "  --labels a,b,...    one label per CSV, in order (default the file names)\n"
+     "  --title TEXT        the figure's title\n"
+     "nan cells (written by run for values that do not exist) are gaps in the lines.\n"},
+    {"imgdiff", lev_cli_imgdiff,
+     "A B [--min-psnr DB] [--max-diff PERCENT] [--mask MASK.png] [--diff OUT]\n"
+     "[--update]",
+     "\nCompares two PNG images, or two folders of PNG images paired by name (A the\n"
+     "goldens, B the new renders); prints PSNR and the share of differing pixels.\n"
+     "Exit 0 within tolerance, 1 outside (or a file missing on one side), 2 bad usage.\n"
+     "  --min-psnr DB       the lowest PSNR that passes (default 40 dB)\n"
+     "  --max-diff PERCENT  the largest share of differing pixels that passes\n"
+     "  --mask MASK.png     ignore the pixels that are white in MASK (same size)\n"
+     "  --diff OUT          the difference, amplified 8x (a folder in folder mode)\n"
+     "  --update            accept B: write it over (or into) A where it fails\n"},
+    {"keys", lev_cli_keys, "",
+     "\nPrints every scene key: its unit, its default (without a preset) and what it\n"
+     "takes (kind, range or choices). A key the scene's input.type does not read is\n"
+     "an error.\n"},
     {NULL, NULL, NULL, NULL},
 };
 

@@ -141,8 +141,112 @@ const size_t levs_n_rows = sizeof levs_rows / sizeof levs_rows[0];
 _Static_assert(sizeof levs_rows / sizeof levs_rows[0] <= LEVS_MAX_ROWS, "LEVS_MAX_ROWS too small");
 
 
+/* ---- units and defaults for `levitator keys` ------------------------------ */
+
+/* The unit of each key's value (SI; "1" for a pure number, "-" for words and
+ * flags); keys not listed here print "-". */
+static const struct { const char *name, *unit; } UNITS[] = {
+    {"duration", "s"}, {"dt", "s"},
+    {"motor.resistance", "ohm"}, {"motor.inductance", "H"}, {"motor.k", "V s/rad"},
+    {"motor.inertia", "kg m^2"}, {"motor.viscous_friction", "N m s/rad"}, {"motor.v_max", "V"},
+    {"motor.i_max", "A"}, {"fan.thrust_coeff", "N s^2/rad^2"},
+    {"sphere.mass", "kg"}, {"sphere.radius", "m"}, {"sphere.drag_coeff", "kg/m"},
+    {"sphere.restitution", "1"}, {"sphere.friction", "1"},
+    {"tube.length", "m"}, {"tube.inner_radius", "m"}, {"gravity", "m/s^2"},
+    {"initial.y", "m"}, {"initial.vy", "m/s"}, {"initial.x", "m"}, {"initial.z", "m"},
+    {"initial.vx", "m/s"}, {"initial.vz", "m/s"}, {"initial.omega", "rad/s"}, {"initial.i_a", "A"},
+    {"input.volts", "V"}, {"input.steps", "s, V"}, {"input.base", "V"}, {"input.level", "V"},
+    {"input.start", "s"}, {"input.width", "s"}, {"input.train", "s, V"}, {"input.from", "V"},
+    {"input.to", "V"}, {"input.duration", "s"}, {"input.offset", "V"}, {"input.amplitude", "V"},
+    {"input.frequency", "Hz"}, {"input.phase", "rad"},
+    {"input.kp", "V/m"}, {"input.ki", "V/(m s)"}, {"input.kd", "V s/m"}, {"input.d_filter", "s"},
+    {"input.sample_period", "s"}, {"input.tracking_time", "s"}, {"input.setpoints", "s, m"},
+    {"input.q", "1/state^2"}, {"input.r", "1/V^2"}, {"input.observer_speed", "1"},
+    {"sensor.period", "s"}, {"sensor.noise_std", "m"}, {"sensor.quantization", "m"},
+    {"sensor.delay", "s"}, {"sensor.range_min", "m"}, {"sensor.range_max", "m"},
+    {"sensor.tach_noise_std", "rad/s"},
+    {"disturbance.force_std", "N"}, {"disturbance.interval", "s"}, {"output.csv_period", "s"},
+    {"render.width", "px"}, {"render.height", "px"}, {"render.fps", "1/s"},
+    {"render.msaa", "samples"},
+};
+
+static const char *key_unit(const char *name)
+{
+    for (size_t i = 0; i < sizeof UNITS / sizeof UNITS[0]; i++)
+        if (!strcmp(UNITS[i].name, name))
+            return UNITS[i].unit;
+    return "-";
+}
+
+/* The n-th '|'-separated word of list into buf. */
+static const char *nth_choice(const char *list, int n, char *buf, size_t size)
+{
+    const char *p = list;
+    for (int k = 0; k < n && p; k++) {
+        p = strchr(p, '|');
+        p = p ? p + 1 : NULL;
+    }
+    if (!p)
+        return "?";
+    size_t len = strcspn(p, "|");
+    snprintf(buf, size, "%.*s", (int)(len < size ? len : size - 1), p);
+    return buf;
+}
+
+/* The value of row r in the default model d (lev_model_default), as text. */
+static const char *key_default(const KeyRow *r, const LevModel *d, char *buf, size_t size)
+{
+    const char *base = (const char *)d;
+    switch (r->kind) {
+    case K_PRESET:
+        return "none";
+    case K_NUM:
+        if ((r->flags & F_HOVER) && *(const bool *)(base + r->off2))
+            return "hover";
+        snprintf(buf, size, "%g", *(const double *)(base + r->off));
+        return buf;
+    case K_INT:
+        snprintf(buf, size, "%d", *(const int *)(base + r->off));
+        return buf;
+    case K_U64:
+        snprintf(buf, size, "%" PRIu64, *(const uint64_t *)(base + r->off));
+        return buf;
+    case K_BOOL:
+        return *(const bool *)(base + r->off) ? "true" : "false";
+    case K_CHOICE:
+        /* the stored value of each choice key (set_choice has no getter) */
+        if (!strcmp(r->name, "input.type"))
+            return nth_choice(r->choices, (int)d->input.type, buf, size);
+        if (!strcmp(r->name, "input.anti_windup"))
+            return nth_choice(r->choices, (int)d->input.anti_windup, buf, size);
+        if (!strcmp(r->name, "input.interp"))
+            return d->input.linear ? "linear" : "hold";
+        if (!strcmp(r->name, "render.camera"))
+            return d->render.camera;
+        return "-";
+    case K_PATH:
+        return *(char *const *)(base + r->off) ? *(char *const *)(base + r->off) : "none";
+    case K_PAIRS:
+        return *(const int *)(base + r->off2) ? "(set)" : "[]";
+    case K_NUMLIST: {
+        int n = *(const int *)(base + r->off2);
+        const double *v = (const double *)(base + r->off);
+        size_t w = (size_t)snprintf(buf, size, "[");
+        for (int i = 0; i < n && w < size; i++)
+            w += (size_t)snprintf(buf + w, size - w, "%s%g", i ? ", " : "", v[i]);
+        if (w < size)
+            snprintf(buf + w, size - w, "]");
+        return buf;
+    }
+    }
+    return "-";
+}
+
 void levs_keys_print(FILE *f)
 {
+    LevModel d;
+    lev_model_default(&d);
+    fprintf(f, "%-24s %-12s %-18s %s\n", "KEY", "UNIT", "DEFAULT", "VALUES");
     for (size_t i = 0; i < levs_n_rows; i++) {
         const KeyRow *r = &levs_rows[i];
         char what[200], cl[200];
@@ -183,6 +287,9 @@ void levs_keys_print(FILE *f)
                      r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
             break;
         }
-        fprintf(f, "%-24s %s\n", r->name, what);
+        char db[160];
+        fprintf(f, "%-24s %-12s %-18s %s\n", r->name, key_unit(r->name),
+                key_default(r, &d, db, sizeof db), what);
     }
+    lev_model_free(&d);
 }

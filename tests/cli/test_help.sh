@@ -2,7 +2,7 @@
 # `levitator --help` lists every option that a command's own --help lists.
 . tests/cli/lib.sh
 "$LEV" --help >"$TMP/main" 2>/dev/null
-for c in run analyze identify plot imgdiff; do
+for c in run analyze identify plot imgdiff keys; do
     for h in --help -h; do
         expect_exit "$c $h" 0 "$LEV" $c $h
         if head -n 1 "$TMP/out" | grep -q "^usage: levitator $c " && [ ! -s "$TMP/err" ]; then
@@ -25,3 +25,31 @@ for c in run analyze identify plot imgdiff; do
 done
 grep -q "128 + signal" "$TMP/main" && pass "--help names the exit status 128 + signal" ||
     fail "--help names the exit status 128 + signal"
+
+# each command's --help explains every option of its synopsis (a line "  --OPT ...")
+for c in run analyze identify plot imgdiff; do
+    "$LEV" $c --help >"$TMP/h_$c" 2>/dev/null
+    miss=""
+    for o in $(grep '^usage:\|^   ' "$TMP/h_$c" | grep -o -- '--[a-z-]*' | sort -u); do
+        grep -q -- "^  $o\b" "$TMP/h_$c" || miss="$miss $o"
+    done
+    [ -z "$miss" ] && pass "$c --help explains every option" || fail "$c --help explains every option" "unexplained:$miss"
+done
+
+# levitator keys: a header, then every key with its unit and default
+expect_exit keys_ok 0 "$LEV" keys
+head -n 1 "$TMP/out" | grep -q '^KEY  *UNIT  *DEFAULT  *VALUES' && pass keys_header || fail keys_header "$(head -n 1 "$TMP/out")"
+bad=""
+for kv in "motor.resistance ohm" "motor.inductance H" "input.frequency Hz" "initial.omega rad/s" \
+          "sphere.mass kg" "disturbance.force_std N" "output.csv_period s" "input.type -"; do
+    set -- $kv
+    awk -v k="$1" -v u="$2" '$1 == k && $2 == u { f = 1 } END { exit !f }' "$TMP/out" || bad="$bad $1"
+done
+[ -z "$bad" ] && pass keys_units || fail keys_units "wrong unit for:$bad"
+# the defaults are the model's: dt 1 ms, input.type constant, the paper's 2 g sphere
+awk '$1 == "dt" && $3 == "0.001" { a = 1 } $1 == "input.type" && $3 == "constant" { b = 1 }
+     $1 == "sphere.mass" && $3 == "0.002" { c = 1 } END { exit !(a && b && c) }' "$TMP/out" &&
+    pass keys_defaults || fail keys_defaults
+n_keys=$(tail -n +2 "$TMP/out" | wc -l)
+[ "$n_keys" -ge 70 ] && pass "keys lists $n_keys keys" || fail keys_count "$n_keys"
+expect_exit keys_extra_arg 2 "$LEV" keys extra
