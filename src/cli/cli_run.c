@@ -1,4 +1,4 @@
-/* levitator run SCENE [--csv FILE] [--events FILE] [--video FILE.mp4] [--frames DIR]
+/* levitator run SCENE [--csv FILE] [--events FILE] [--video FILE.mp4|.mkv] [--frames DIR]
  *                     [--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]
  *                     [--gl osmesa|egl|auto]
  *                     [--model nonlinear|linear|paper-linear|paper-deviation]
@@ -10,6 +10,7 @@
 #include "cli/cli.h"
 #include "run/run_csv.h"
 #include "run/run_events.h"
+#include "util/util_ext.h"
 #include "core/core_input.h"
 #include "levitator/control.h"
 #include "levitator/render.h"
@@ -160,6 +161,11 @@ static int parse_args(int argc, char **argv, RunArgs *a)
     if (!a->scene) {
         fprintf(stderr, "levitator: run: no scene file given\n");
         lev_cli_usage(stderr, "run");
+        return LEV_EXIT_USAGE;
+    }
+    if (a->video_path && !lev_video_path_ok(a->video_path)) {
+        fprintf(stderr, "levitator: run: --video: %s: unsupported video format (use .mp4 or .mkv)\n",
+                a->video_path);
         return LEV_EXIT_USAGE;
     }
     if (a->csv_path && a->events_path && !strcmp(a->csv_path, a->events_path) &&

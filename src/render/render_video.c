@@ -5,6 +5,7 @@
  * beside PATH (outfile.h), renamed to PATH by levr_video_finish. */
 #include "levitator/render.h"
 #include "util/util_outfile.h"
+#include "util/util_ext.h"
 
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -172,7 +173,7 @@ LevrVideo *levr_video_create(const char *path, int width, int height, double fps
         return NULL;
     }
     av_log_set_level(AV_LOG_ERROR);
-    int rc = avformat_alloc_output_context2(&v->oc, NULL, "mp4", v->path);
+    int rc = avformat_alloc_output_context2(&v->oc, NULL, lev_path_has_ext(v->path, ".mkv") ? "matroska" : "mp4", v->path);
     if (rc < 0 || !v->oc) {
         averr(err, err_size, "video: mp4 muxer", rc);
         video_free(v);

@@ -75,3 +75,34 @@ else
     fail paper_deviation_lifts "ymax deviation $(ymax "$TMP/m-paper-deviation.csv"), as printed $(ymax "$TMP/m-paper-linear.csv")"
 fi
 expect_exit model_unknown 2 "$LEV" run scenes/paper_pulse.yaml --model paper --quiet
+
+# 5. --video by extension: MP4 (ftyp box), MKV (EBML magic 1a 45 df a3), else exit 2 and no file
+expect_exit video_mkv 0 timeout 120 "$LEV" run scenes/hover.yaml --set duration=0.2 --quiet --video "$TMP/v.mkv"
+if [ "$(head -c 4 "$TMP/v.mkv" | od -An -tx1 | tr -d ' \n')" = "1a45dfa3" ]; then pass video_mkv_magic; else fail video_mkv_magic; fi
+expect_exit video_mp4 0 timeout 120 "$LEV" run scenes/hover.yaml --set duration=0.2 --quiet --video "$TMP/v.MP4"
+if [ "$(head -c 8 "$TMP/v.MP4" | tail -c 4)" = "ftyp" ]; then pass video_mp4_magic; else fail video_mp4_magic; fi
+expect_exit video_avi_refused 2 "$LEV" run scenes/hover.yaml --set duration=0.2 --quiet --video "$TMP/v.avi"
+expect_grep video_avi_message "unsupported video format" "$TMP/err"
+if [ ! -e "$TMP/v.avi" ]; then pass video_avi_no_file; else fail video_avi_no_file; fi
+
+# 6. output.extra_columns: the physics of the added columns.  At rest on the grille
+# with the fan off the grille carries the weight m g = 0.002 kg x 9.81 m/s^2.
+expect_exit extra_columns 0 "$LEV" run scenes/hover.yaml --quiet --set duration=1.5 --set input.volts=0 \
+    --set initial.y=0 --set initial.omega=0 --set initial.i_a=0 --set output.extra_columns=true --csv "$TMP/x.csv"
+head -n 1 "$TMP/x.csv" | grep -q ',cap,vx,vz,radial,spin_x,spin_y,spin_z,f_grille,f_wall,f_cap$' && pass extra_columns_header || fail extra_columns_header "$(head -n 1 "$TMP/x.csv")"
+f=$(tail -n 1 "$TMP/x.csv" | cut -d, -f19)
+awk -v f="$f" 'BEGIN { exit !(f > 0.0196 * 0.99 && f < 0.0196 * 1.01) }' && pass "grille force = m g ($f N)" || fail "grille force = m g" "got $f N, want 0.01962"
+# default stays narrow
+"$LEV" run scenes/hover.yaml --quiet --set duration=0.1 --csv "$TMP/n.csv"
+[ "$(head -n 1 "$TMP/n.csv")" = "t,v,i_a,omega,y,vy,v_cmd,x,z,grille,wall,cap" ] && pass csv_default_columns || fail csv_default_columns
+# wall contact: the wall pushes while the flag is set (a sphere pressed to it)
+"$LEV" run scenes/wall_contact.yaml --quiet --set duration=3 --set output.extra_columns=true --csv "$TMP/w.csv"
+awk -F, 'NR > 1 && $11 == 1 { n++; if ($20 > 0) p++ } NR > 1 && $11 == 0 && $20 != 0 { bad++ }
+         END { exit !(n > 0 && p > 0.9 * n && bad == 0) }' "$TMP/w.csv" && pass wall_force_with_flag || fail wall_force_with_flag
+
+# 7. events of wall_contact.yaml: sorted, merged (no two wall events closer than 10 ms)
+"$LEV" run scenes/wall_contact.yaml --quiet --set duration=10 --events "$TMP/ev.csv"
+awk -F, 'NR > 1 { if ($1 + 0 < prev) unsorted++; prev = $1 + 0
+                  if ($3 == "wall") { if (we != "" && $1 - we < 0.010 - 1e-9) close_++; we = $2 + 0; n++ } }
+         END { exit !(n > 0 && !unsorted && !close_) }' "$TMP/ev.csv" && pass events_sorted_merged || fail events_sorted_merged "$(head -5 "$TMP/ev.csv")"
+head -n 1 "$TMP/ev.csv" | grep -q '^start,end,kind,impact_speed,peak_penetration,duration,peak_penetration_um,contacts$' && pass events_header || fail events_header
