@@ -350,7 +350,7 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
     const double cw = (right - left) / cols, ch = (top - bottom) / rows;
     /* PLplot scales text with the page width: so do the label margins */
     const double ts = width > 1000 ? width / 1000.0 : 1.0;
-    const double ml = 112.0 / width, mb = 72.0 * ts / height, mt = 36.0 * ts / height;
+    const double ml = 124.0 * ts / width, mb = 72.0 * ts / height, mt = 36.0 * ts / height;
     for (int i = 0; i < np; i++) {
         const LevaPanel *P = &p[i];
         int cx = i % cols, cy = i / cols;
@@ -392,12 +392,19 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
         }
         plwind(win[0], win[1], win[2], win[3]);
         if (!P->text_only) {
+            /* y ticks at least ~32 px apart: a 1-2-5 step (PLplot's own choice
+             * crowds the labels of short panels) */
+            double ypx = (vp[3] - vp[2]) * height, raw = (win[3] - win[2]) / fmax(2.0, floor(ypx / (32.0 * ts)));
+            double mag = pow(10.0, floor(log10(raw))), nrm = raw / mag;
+            double ytick = (nrm <= 1.001 ? 1.0 : nrm <= 2.001 ? 2.0 : nrm <= 5.001 ? 5.0 : 10.0) * mag;
+            if (!isfinite(ytick) || !(ytick > 0.0))
+                ytick = 0.0;
             plcol0(LEVA_GREY);
             pllsty(2);
-            plbox(P->logx ? "glh" : "g", 0.0, 0, "g", 0.0, 0);
+            plbox(P->logx ? "glh" : "g", 0.0, 0, "g", ytick, 0);
             pllsty(1);
             plcol0(LEVA_BLACK);
-            plbox(P->logx ? "bclnst" : "bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+            plbox(P->logx ? "bclnst" : "bcnst", 0.0, 0, "bcnstv", ytick, 0);
             pllab(P->xlabel ? P->xlabel : "", P->ylabel ? P->ylabel : "",
                   P->title ? P->title : "");
             for (int s = 0; s < P->n_series; s++)
@@ -643,7 +650,7 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
                 continue;
             bool at_pole = false;   /* not yet moved off an open-loop pole: no label */
             for (int q = 0; q < np; q++)
-                at_pole = at_pole || hypot(r[i].re - p[q].re, r[i].im - p[q].im) < 0.03 * E;
+                at_pole = at_pole || hypot(r[i].re - p[q].re, r[i].im - p[q].im) < 0.08 * E;
             bool crowded = false;   /* a label already this close: skip (legible text) */
             for (int q = 0; q < ng; q++)
                 crowded = crowded || hypot(r[i].re - gx[q], r[i].im - gy[q]) < 0.4 * E;
