@@ -63,6 +63,18 @@ static void text_fit(const char *what, const char *unit, const LevaFit *q, const
     printf("\n");
 }
 
+/* x with `digits` significant digits for a figure: "1.89·10^-6" with PLplot's
+ * superscript escapes when the exponent is beyond +-2, else plain. */
+static const char *sci(char *buf, size_t n, double x, int digits)
+{
+    int e = x != 0.0 && isfinite(x) ? (int)floor(log10(fabs(x))) : 0;
+    if (e >= -2 && e <= 3)
+        snprintf(buf, n, "%.*g", digits, x);
+    else
+        snprintf(buf, n, "%.*g·10#u%d#d", digits, x / pow(10.0, e), e);
+    return buf;
+}
+
 /* Spin-up 0 -> 9 V of the motor rows (paper Fig. 5), by the exact ZOH. */
 static int plot_spinup(const char *path, const char *title, const LevaMotorId *id, char *err,
                        size_t n)
@@ -99,10 +111,13 @@ static int plot_spinup(const char *path, const char *title, const LevaMotorId *i
     double tmx[2] = {id->t_m, id->t_m}, tmy[2] = {0.0, wss};
     tl[0] = tl[1] = wss;
     char l1[160], l2[160], l3[96];
-    snprintf(l1, sizeof l1, "identified: k = %.4g V s/rad, b = %.3g N m s, J = %.3g kg m#u2#d",
-             id->k, id->b, id->J);
-    snprintf(l2, sizeof l2, "paper preset (eq. 25): k = %.4g V s/rad, b = %.3g N m s, "
-             "J = %.3g kg m#u2#d", p[1].k, p[1].b, p[1].J);
+    char n1[40], n2[40], n3[40];
+    snprintf(l1, sizeof l1, "identified: k = %s V s/rad, b = %s N m s, J = %s kg m#u2#d",
+             sci(n1, sizeof n1, id->k, 4), sci(n2, sizeof n2, id->b, 3),
+             sci(n3, sizeof n3, id->J, 3));
+    snprintf(l2, sizeof l2, "paper preset (eq. 25): k = %s V s/rad, b = %s N m s, "
+             "J = %s kg m#u2#d", sci(n1, sizeof n1, p[1].k, 4), sci(n2, sizeof n2, p[1].b, 3),
+             sci(n3, sizeof n3, p[1].J, 3));
     snprintf(l3, sizeof l3, "t#dm#u = %.3g s: 63.2%% of %.4g rad/s", id->t_m, wss);
     char l4[96];
     snprintf(l4, sizeof l4, "R = %.3g Ω, L = %.3g mH (given), step 0 → %.0f V", id->R,
