@@ -10,7 +10,8 @@
  * command's own --help only. */
 const LevCliCommand lev_cli_commands[] = {
     {"run", lev_cli_run,
-     "SCENE [--csv FILE|-] [--events FILE] [--video FILE.mp4|.mkv] [--frames DIR]\n"
+     "SCENE [--csv FILE|-] [--events FILE] [--summary FILE.json|-]\n"
+     "[--video FILE.mp4|.mkv] [--frames DIR]\n"
      "[--snapshot T=FILE.png]... [--set KEY=VALUE]... [--quiet]\n"
      "[--model nonlinear|linear|paper-linear|paper-deviation]\n[--gl osmesa|egl|auto]",
      "\nSimulates SCENE (YAML, see `levitator keys`) and writes what is asked; a summary\n"
@@ -20,6 +21,8 @@ const LevCliCommand lev_cli_commands[] = {
      "                      observer; output.extra_columns adds vx,vz,radial,spin_*,f_*)\n"
      "  --events FILE       contact and saturation events as CSV, one row each, sorted\n"
      "                      by start; contacts closer than 10 ms are one event\n"
+     "  --summary FILE|-    the run summary as JSON (y, contacts, saturation, control\n"
+     "                      metrics per setpoint, expectations, a 200-point trace)\n"
      "  --video FILE        H.264 video of the run (.mp4 or .mkv, by extension)\n"
      "  --frames DIR        every video frame as DIR/frame_NNNNN.png\n"
      "  --snapshot T=FILE   the frame at time T (s) as PNG; repeatable\n"
@@ -75,6 +78,30 @@ const LevCliCommand lev_cli_commands[] = {
      "  --mask MASK.png     ignore the pixels that are white in MASK (same size)\n"
      "  --diff OUT          the difference, amplified 8x (a folder in folder mode)\n"
      "  --update            accept B: write it over (or into) A where it fails\n"},
+    {"test", lev_cli_test,
+     "SCENE... [--jobs N] [--junit FILE.xml] [--summary FILE.json]\n"
+     "[--set KEY=VALUE]...",
+     "\nEach scene is a test case: it passes when it runs and its expect: list holds.\n"
+     "Exit 0 when every case passed, 1 otherwise, 2 for bad usage.\n"
+     "  --jobs N            run N cases at a time (worker processes)\n"
+     "  --junit FILE.xml    a JUnit XML report of the cases\n"
+     "  --summary FILE.json the run summaries of every case as JSON\n"
+     "  --set KEY=VALUE     override a scene key in every case; repeatable\n"},
+    {"sweep", lev_cli_sweep,
+     "SWEEP.yaml --out DIR [--jobs N] [--list | --case K | --shard I/N | --collect]\n"
+     "[--quiet]",
+     "\nRuns the cases of a sweep file (a scene and its grid, seeds and samples) into\n"
+     "DIR/cases/K/ and DIR/summary.csv; finished cases are not run again.\n"
+     "  --out DIR           the sweep folder (required)\n"
+     "  --jobs N            run N cases at a time (worker processes)\n"
+     "  --list              print one command per case (for GNU Parallel), run nothing\n"
+     "  --case K            run case K only\n"
+     "  --shard I/N         run every N-th case from I (a Slurm array task)\n"
+     "  --collect           build DIR/summary.csv from the finished cases\n"
+     "  --quiet             no progress on stderr\n"},
+    {"report", lev_cli_report, "DIR [--out FILE.html]",
+     "\nBuilds the HTML report of a sweep folder (DIR/sweep.json, DIR/cases/*/summary.json).\n"
+     "  --out FILE.html     where to write it (default DIR/report.html)\n"},
     {"keys", lev_cli_keys, "",
      "\nPrints every scene key: its unit, its default (without a preset) and what it\n"
      "takes (kind, range or choices). A key the scene's input.type does not read is\n"
@@ -120,5 +147,6 @@ void lev_cli_usage(FILE *f, const char *name)
           "\n"
           "Simulates a pneumatic levitator (DC motor, fan, 2 g sphere in a tube) in 3D.\n"
           "Exit status: 0 success, 1 runtime failure, 2 bad usage or bad scene,\n"
+          "3 an expectation of the scene failed (run),\n"
           "128 + signal when run is interrupted (SIGINT 130, SIGTERM 143).\n", f);
 }

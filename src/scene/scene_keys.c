@@ -136,6 +136,9 @@ const KeyRow levs_rows[] = {
     NUM("render.fps", render.fps, 0.0, LEV_RENDER_MAX_FPS, F_GT_MIN),
     INT("render.msaa", render.msaa, 0.0, 4.0, "0|1|2|4"),
     CHOICE("render.camera", "split|track|wide", set_camera, 0u),
+
+    /* checked by the run layer (run/run_expect.h) before anything runs */
+    { .name = "expect", .kind = K_TEXTLIST, .off = OFF(expect) },
 };
 const size_t levs_n_rows = sizeof levs_rows / sizeof levs_rows[0];
 _Static_assert(sizeof levs_rows / sizeof levs_rows[0] <= LEVS_MAX_ROWS, "LEVS_MAX_ROWS too small");
@@ -168,6 +171,7 @@ static const struct { const char *name, *unit; } UNITS[] = {
     {"disturbance.force_std", "N"}, {"disturbance.interval", "s"}, {"output.csv_period", "s"},
     {"render.width", "px"}, {"render.height", "px"}, {"render.fps", "1/s"},
     {"render.msaa", "samples"},
+    {"expect", "-"},
 };
 
 static const char *key_unit(const char *name)
@@ -228,6 +232,8 @@ static const char *key_default(const KeyRow *r, const LevModel *d, char *buf, si
         return *(char *const *)(base + r->off) ? *(char *const *)(base + r->off) : "none";
     case K_PAIRS:
         return *(const int *)(base + r->off2) ? "(set)" : "[]";
+    case K_TEXTLIST:
+        return "[]";
     case K_NUMLIST: {
         int n = *(const int *)(base + r->off2);
         const double *v = (const double *)(base + r->off);
@@ -285,6 +291,10 @@ void levs_keys_print(FILE *f)
         case K_NUMLIST:
             snprintf(what, sizeof what, "list of %d %s %d numbers >= %g", r->nmin,
                      r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
+            break;
+        case K_TEXTLIST:
+            snprintf(what, sizeof what, "list of strings: METRIC OP NUMBER, METRIC over [T0, T1] "
+                                        "OP NUMBER, snapshot T matches FILE.png psnr >= DB");
             break;
         }
         char db[160];

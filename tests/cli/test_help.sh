@@ -2,7 +2,7 @@
 # `levitator --help` lists every option that a command's own --help lists.
 . tests/cli/lib.sh
 "$LEV" --help >"$TMP/main" 2>/dev/null
-for c in run analyze identify plot imgdiff keys; do
+for c in run analyze identify plot imgdiff test sweep report keys; do
     for h in --help -h; do
         expect_exit "$c $h" 0 "$LEV" $c $h
         if head -n 1 "$TMP/out" | grep -q "^usage: levitator $c " && [ ! -s "$TMP/err" ]; then
@@ -27,7 +27,7 @@ grep -q "128 + signal" "$TMP/main" && pass "--help names the exit status 128 + s
     fail "--help names the exit status 128 + signal"
 
 # each command's --help explains every option of its synopsis (a line "  --OPT ...")
-for c in run analyze identify plot imgdiff; do
+for c in run analyze identify plot imgdiff test sweep report; do
     "$LEV" $c --help >"$TMP/h_$c" 2>/dev/null
     miss=""
     for o in $(grep '^usage:\|^   ' "$TMP/h_$c" | grep -o -- '--[a-z-]*' | sort -u); do
