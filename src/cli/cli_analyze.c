@@ -6,6 +6,7 @@
 #include "cli/cli.h"
 #include "levitator/scene.h"
 #include "plot/plot.h"
+#include "util/util_ext.h"
 #include "levitator/analysis.h"
 #include "levitator/model.h"
 
@@ -345,8 +346,8 @@ int lev_cli_analyze(int argc, char **argv)
     }
     LevModel m;
     char err[1024];
-    if ((bode && leva_plot_check_path("--bode", bode, err, sizeof err) != 0) ||
-        (rlocus && leva_plot_check_path("--rlocus", rlocus, err, sizeof err) != 0)) {
+    if ((bode && lev_figure_check("--bode", bode, err, sizeof err) != 0) ||
+        (rlocus && lev_figure_check("--rlocus", rlocus, err, sizeof err) != 0)) {
         fprintf(stderr, "levitator: analyze: %s\n", err);
         return LEV_EXIT_USAGE;
     }

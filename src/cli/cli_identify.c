@@ -6,6 +6,7 @@
 #include "cli/cli.h"
 #include "util/util_csvread.h"
 #include "plot/plot.h"
+#include "util/util_ext.h"
 #include "levitator/analysis.h"
 
 #include <math.h>
@@ -247,8 +248,8 @@ int lev_cli_identify(int argc, char **argv)
     if (!file)
         file = LEV_DATA_DIR "/paper_motor.csv";
     char err[1024];
-    if ((plot && leva_plot_check_path("--plot", plot, err, sizeof err) != 0) ||
-        (spin && leva_plot_check_path("--spinup", spin, err, sizeof err) != 0)) {
+    if ((plot && lev_figure_check("--plot", plot, err, sizeof err) != 0) ||
+        (spin && lev_figure_check("--spinup", spin, err, sizeof err) != 0)) {
         fprintf(stderr, "levitator: identify: %s\n", err);
         return LEV_EXIT_USAGE;
     }

@@ -10,6 +10,7 @@
 #include "cli/cli.h"
 #include "util/util_csvread.h"
 #include "plot/plot.h"
+#include "util/util_ext.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -141,7 +142,7 @@ int lev_cli_plot(int argc, char **argv)
     if (!out)
         return usage_error("%sno --out FILE (.png, .pdf or .svg)", "", 0);
     char err[1024];
-    if (leva_plot_check_path("--out", out, err, sizeof err) != 0)
+    if (lev_figure_check("--out", out, err, sizeof err) != 0)
         return usage_error("%s", err, 0);
 
     /* labels: comma-separated, one per file; else the file names */

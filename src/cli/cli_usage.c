@@ -80,24 +80,26 @@ const LevCliCommand lev_cli_commands[] = {
      "  --update            accept B: write it over (or into) A where it fails\n"},
     {"test", lev_cli_test,
      "SCENE... [--jobs N] [--junit FILE.xml] [--summary FILE.json]\n"
-     "[--set KEY=VALUE]...",
+     "[--report FILE.html] [--set KEY=VALUE]...",
      "\nEach scene is a test case: it passes when it runs and its expect: list holds.\n"
      "Exit 0 when every case passed, 1 otherwise, 2 for bad usage.\n"
      "  --jobs N            run N cases at a time (worker processes)\n"
      "  --junit FILE.xml    a JUnit XML report of the cases\n"
      "  --summary FILE.json the run summaries of every case as JSON\n"
+     "  --report FILE.html  an HTML report of the cases\n"
      "  --set KEY=VALUE     override a scene key in every case; repeatable\n"},
     {"sweep", lev_cli_sweep,
      "SWEEP.yaml --out DIR [--jobs N] [--list | --case K | --shard I/N | --collect]\n"
      "[--quiet]",
      "\nRuns the cases of a sweep file (a scene and its grid, seeds and samples) into\n"
-     "DIR/cases/K/ and DIR/summary.csv; finished cases are not run again.\n"
+     "DIR/cases/K/, DIR/summary.csv and DIR/report.html; finished cases are not run\n"
+     "again.\n"
      "  --out DIR           the sweep folder (required)\n"
      "  --jobs N            run N cases at a time (worker processes)\n"
      "  --list              print one command per case (for GNU Parallel), run nothing\n"
      "  --case K            run case K only\n"
      "  --shard I/N         run every N-th case from I (a Slurm array task)\n"
-     "  --collect           build DIR/summary.csv from the finished cases\n"
+     "  --collect           build DIR/summary.csv (and the report) from the finished cases\n"
      "  --quiet             no progress on stderr\n"},
     {"report", lev_cli_report, "DIR [--out FILE.html]",
      "\nBuilds the HTML report of a sweep folder (DIR/sweep.json, DIR/cases/*/summary.json).\n"

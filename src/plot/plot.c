@@ -1,12 +1,12 @@
 /* Figures with PLplot's cairo devices: PNG, PDF, SVG (see plot.h). */
 #include "plot/plot.h"
 #include "util/util_outfile.h"
+#include "util/util_ext.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
 #include <plplot.h>
 
@@ -291,30 +291,10 @@ static PLINT legend_place(const LevaPanel *p, Legend *L, double win[4])
     return legend_corner(p, order, true, w, h, win, &hits) | flags;
 }
 
-const char *leva_plot_device(const char *path)
-{
-    static const char *const EXT[][2] = {
-        {".png", "pngcairo"}, {".pdf", "pdfcairo"}, {".svg", "svgcairo"}};
-    size_t n = path ? strlen(path) : 0;
-    for (size_t i = 0; i < sizeof EXT / sizeof EXT[0]; i++)
-        if (n > 4 && !strcasecmp(path + n - 4, EXT[i][0]))
-            return EXT[i][1];
-    return NULL;
-}
-
-int leva_plot_check_path(const char *option, const char *path, char *err, size_t err_size)
-{
-    if (leva_plot_device(path))
-        return 0;
-    snprintf(err, err_size, "%s: %s: unsupported figure format (use .png, .pdf or .svg)", option,
-             path);
-    return -1;
-}
-
 int leva_plot_panels(const char *path, int width, int height, int cols, int rows,
                      const char *title, const LevaPanel *p, int np, char *err, size_t err_size)
 {
-    const char *dev = leva_plot_device(path);
+    const char *dev = lev_figure_device(path);
     if (!dev) {
         snprintf(err, err_size, "%s: unsupported figure format (use .png, .pdf or .svg)", path);
         return -1;

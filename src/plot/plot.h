@@ -57,17 +57,9 @@ typedef struct LevaPanel {
     int n_labels;
 } LevaPanel;
 
-/* The PLplot device for a figure file, chosen by the extension of path
- * (case-insensitive): ".png" pngcairo, ".pdf" pdfcairo, ".svg" svgcairo;
- * NULL for any other name (the commands then exit 2 before computing). */
-const char *leva_plot_device(const char *path);
-/* 0 when path names a supported figure format; else -1 with err
- * "OPTION: FILE: unsupported figure format (use .png, .pdf or .svg)". */
-int leva_plot_check_path(const char *option, const char *path, char *err, size_t err_size);
-
 /* Draw np panels in a cols x rows grid (row-major, or each panel's cell) into a
  * width x height figure (pixels for PNG, points for PDF and SVG) in the format
- * of path's extension (leva_plot_device).
+ * of path's extension (lev_figure_device, util/util_ext.h).
  * Returns 0, or -1 with err filled. */
 int leva_plot_panels(const char *path, int width, int height, int cols, int rows,
                      const char *title, const LevaPanel *p, int np, char *err, size_t err_size);
