@@ -463,6 +463,11 @@ int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTran
                    const char *title, char *err, size_t err_size)
 {
     enum { NW = 600 };
+    /* paper NULL (a model the paper's variant does not describe): the
+     * correct curve alone, the paper's series left empty */
+    const int np = paper ? NW : 0;
+    if (!paper)
+        paper = correct;
     double lo, hi;
     bode_range(correct, paper, &lo, &hi);
     static double w[2][NW], mag[2][NW], ph[2][NW];
@@ -495,21 +500,21 @@ int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTran
     LevaSeries sm[] = {
         {one_x, zero_db, 2, NULL, LEVA_GREY, LEVA_DASH, NULL},
         {w[0], mag[0], NW, NULL, LEVA_BLUE, LEVA_LINE, NULL},
-        {w[1], mag[1], NW, NULL, LEVA_RED, LEVA_LINE, NULL},
+        {w[1], mag[1], np, NULL, LEVA_RED, LEVA_LINE, NULL},
         {gx[0], gy[0], 1, NULL, LEVA_BLUE, LEVA_POINTS, "●"},
-        {gx[1], gy[1], 1, NULL, LEVA_RED, LEVA_POINTS, "●"},
+        {gx[1], gy[1], np ? 1 : 0, NULL, LEVA_RED, LEVA_POINTS, "●"},
     };
     LevaSeries sp[] = {
         {one_x, m180, 2, NULL, LEVA_GREY, LEVA_DASH, NULL},
         {w[0], ph[0], NW, NULL, LEVA_BLUE, LEVA_LINE, NULL},
-        {w[1], ph[1], NW, NULL, LEVA_RED, LEVA_LINE, NULL},
+        {w[1], ph[1], np, NULL, LEVA_RED, LEVA_LINE, NULL},
         {px[0], py[0], 1, NULL, LEVA_BLUE, LEVA_POINTS, "●"},
-        {px[1], py[1], 1, NULL, LEVA_RED, LEVA_POINTS, "●"},
+        {px[1], py[1], np ? 1 : 0, NULL, LEVA_RED, LEVA_POINTS, "●"},
     };
     /* the key above the panels: it covers no curve */
     LevaSeries key[] = {
         {NULL, NULL, 0, lab[0], LEVA_BLUE, LEVA_LINE, NULL},
-        {NULL, NULL, 0, lab[1], LEVA_RED, LEVA_LINE, NULL},
+        {NULL, NULL, 0, np ? lab[1] : NULL, LEVA_RED, LEVA_LINE, NULL},
         {NULL, NULL, 0, "● at 0 dB: phase margin; ● at −180°: gain margin", LEVA_GREY,
          LEVA_NOTE, NULL},
     };

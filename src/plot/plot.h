@@ -66,7 +66,8 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
 
 /* Bode magnitude (dB) and phase (deg) of v -> y, correct and paper variants overlaid
  * (paper Fig. 12), from a decade below the slowest non-zero pole or zero to the
- * decade of the fastest.  title NULL: the default title. */
+ * decade of the fastest; paper NULL: the correct one alone (models the paper
+ * does not describe).  title NULL: the default title. */
 int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTransfer *paper,
                    const char *title, char *err, size_t err_size);
 
