@@ -1,6 +1,7 @@
 /* Linearization of the levitator at hover (the Jacobian of the scene's laws,
  * and the paper's variant). */
 #include "levitator/analysis.h"
+#include "core/core_gsl.h"
 
 #include <string.h>
 
@@ -16,6 +17,7 @@ bool leva_paper_applies(const LevParams *p)
 
 void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear *out)
 {
+    lev_gsl_quiet();   /* the analysis that follows reports GSL's statuses */
     memset(out, 0, sizeof *out);
     out->variant = variant;
     out->eq = lev_equilibrium(p);

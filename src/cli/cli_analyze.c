@@ -6,6 +6,7 @@
  * gap_flow, motor.model pt2) the Jacobian of its laws alone: the paper's
  * variant describes the paper's model only. */
 #include "cli/cli.h"
+#include "util/util_pathid.h"
 #include "levitator/scene.h"
 #include "plot/plot.h"
 #include "util/util_ext.h"
@@ -424,6 +425,15 @@ int lev_cli_analyze(int argc, char **argv)
         fprintf(stderr, "levitator: analyze: %s\n", err);
         return LEV_EXIT_USAGE;
     }
+    {
+        /* the plots must not replace the scene or each other, by any spelling */
+        LevPathRole outs[2] = {{bode, "--bode"}, {rlocus, "--rlocus"}};
+        LevPathRole ins[1] = {{scene, "the scene"}};
+        if (lev_paths_check(outs, 2, ins, 1, err, sizeof err) != 0) {
+            fprintf(stderr, "levitator: analyze: %s\n", err);
+            return LEV_EXIT_USAGE;
+        }
+    }
     if (levs_scene_load(scene, (const char *const *)sets, n_sets, &m, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return LEV_EXIT_USAGE;
@@ -452,9 +462,12 @@ int lev_cli_analyze(int argc, char **argv)
     Report rc, rp;
     if (report_make(&m.p, LEVA_CORRECT, &rc) != 0 ||
         (paper_model && report_make(&m.p, LEVA_PAPER, &rp) != 0)) {
-        fputs("analyze: root finding failed\n", stderr);
+        /* the scene's values, not the machine: a bad scene (exit 2), like a
+         * controller that cannot be designed */
+        fprintf(stderr, "%s: cannot analyze with these values (the poles and zeros "
+                        "of the linearization at hover are not finite)\n", scene);
         lev_model_free(&m);
-        return LEV_EXIT_RUNTIME;
+        return LEV_EXIT_USAGE;
     }
     const Report *sel = paper ? &rp : &rc;
     int rcode = LEV_EXIT_OK;

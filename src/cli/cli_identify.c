@@ -4,6 +4,7 @@
  * Least-squares motor constants from steady-state measurements (default: the
  * paper's Tables 3 and 4 in data/paper_motor.csv). */
 #include "cli/cli.h"
+#include "util/util_pathid.h"
 #include "util/util_csvread.h"
 #include "plot/plot.h"
 #include "util/util_ext.h"
@@ -252,6 +253,15 @@ int lev_cli_identify(int argc, char **argv)
         (spin && lev_figure_check("--spinup", spin, err, sizeof err) != 0)) {
         fprintf(stderr, "levitator: identify: %s\n", err);
         return LEV_EXIT_USAGE;
+    }
+    {
+        /* the plots must not replace the data or each other, by any spelling */
+        LevPathRole outs[2] = {{plot, "--plot"}, {spin, "--spinup"}};
+        LevPathRole ins[1] = {{file, "the data"}};
+        if (lev_paths_check(outs, 2, ins, 1, err, sizeof err) != 0) {
+            fprintf(stderr, "levitator: identify: %s\n", err);
+            return LEV_EXIT_USAGE;
+        }
     }
     LevCsvTable t;
     if (lev_csvread(file, &t, err, sizeof err) != 0) {

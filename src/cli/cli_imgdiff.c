@@ -11,6 +11,7 @@
  * Exit 0 within tolerance (or updated), 1 outside, 2 bad usage or an
  * unreadable file. */
 #include "cli/cli.h"
+#include "util/util_pathid.h"
 #include "levitator/render.h"
 
 #include <dirent.h>
@@ -290,6 +291,17 @@ int lev_cli_imgdiff(int argc, char **argv)
             return LEV_EXIT_USAGE;
         }
         o.mask = mask;
+    }
+    if (!da && diff_path) {
+        /* --diff must not replace A or B, by any spelling */
+        char err[1024];
+        LevPathRole outs[1] = {{diff_path, "--diff"}};
+        LevPathRole ins[2] = {{a_path, "image A"}, {b_path, "image B"}};
+        if (lev_paths_check(outs, 1, ins, 2, err, sizeof err) != 0) {
+            fprintf(stderr, "imgdiff: %s\n", err);
+            free(mask);
+            return LEV_EXIT_USAGE;
+        }
     }
     int rc;
     if (da)

@@ -8,6 +8,7 @@
  * writes for values that do not exist, such as xhat_* without an observer)
  * are missing values: the line breaks there. */
 #include "cli/cli.h"
+#include "util/util_pathid.h"
 #include "util/util_csvread.h"
 #include "plot/plot.h"
 #include "util/util_ext.h"
@@ -145,6 +146,18 @@ int lev_cli_plot(int argc, char **argv)
     if (lev_figure_check("--out", out, err, sizeof err) != 0)
         return usage_error("%s", err, 0);
 
+    /* labels: comma-separated, one per file; else the file names */
+    {
+        /* --out must not replace one of the CSV files, by any spelling */
+        LevPathRole outs[1] = {{out, "--out"}}, ins[MAX_RUNS];
+        for (int i = 0; i < n; i++)
+            ins[i] = (LevPathRole){files[i], "an input CSV"};
+        char perr[1024];
+        if (lev_paths_check(outs, 1, ins, n, perr, sizeof perr) != 0) {
+            fprintf(stderr, "levitator: plot: %s\n", perr);
+            return LEV_EXIT_USAGE;
+        }
+    }
     /* labels: comma-separated, one per file; else the file names */
     char *lab_buf = labels ? strdup(labels) : NULL;
     char *col_buf = strdup(columns ? columns : "y,v,i_a,omega");

@@ -28,6 +28,8 @@ const LevrModule *levr_module(void)
         .plot_panels = leva_plot_panels,
         .plot_bode = leva_plot_bode,
         .plot_rlocus = leva_plot_rlocus,
+        .recorder_prepare = levr_recorder_prepare,
+        .recorder_commit = levr_recorder_commit,
     };
     return &m;
 }

@@ -18,7 +18,7 @@
 #include "levitator/render.h"
 #include "plot/plot.h"
 
-#define LEVR_MODULE_ABI    2   /* 2: titles for plot_bode and plot_rlocus */
+#define LEVR_MODULE_ABI    3   /* 2: recorder_prepare, recorder_commit; 3: titles for plot_bode, plot_rlocus */
 #define LEVR_MODULE_FILE   "levitator-render.so"
 #define LEVR_MODULE_SYMBOL "levr_module"
 
@@ -61,6 +61,10 @@ typedef struct LevrModule {
                      const char *title, char *err, size_t n);
     int (*plot_rlocus)(const char *path, const LevaTransfer *tf, const char *name,
                        const char *title, char *err, size_t n);
+
+    /* the run's outputs committed together (levr_recorder_prepare, _commit) */
+    int (*recorder_prepare)(LevrRecorder *rec, bool interrupted, char *err, size_t n);
+    int (*recorder_commit)(LevrRecorder *rec, char *err, size_t n);
 } LevrModule;
 
 /* The one symbol the module exports (LEVR_MODULE_SYMBOL). */

@@ -164,7 +164,7 @@ int lev_events_observe(LevEventLog *e, const LevSample *s)
     return 0;   /* a failure is reported by lev_events_finish */
 }
 
-int lev_events_finish(LevEventLog *e, char *err, size_t n)
+int lev_events_close(LevEventLog *e, char *err, size_t n)
 {
     for (int k = 0; k < LEV_EV_KINDS; k++)
         if (e->open[k])
@@ -174,13 +174,32 @@ int lev_events_finish(LevEventLog *e, char *err, size_t n)
     flush_rows(e, INFINITY);
     free(e->rows);
     e->rows = NULL;
-    e->writing = false;
     if (e->failed) {
         lev_outfile_abort(&e->out);
+        e->writing = false;
         snprintf(err, n, "%s: out of memory or write failed", e->out.path);
         return -1;
     }
-    return lev_outfile_commit(&e->out, err, n);
+    if (lev_outfile_close(&e->out, err, n) != 0) {
+        e->writing = false;   /* the temporary file is gone */
+        return -1;
+    }
+    return 0;
+}
+
+int lev_events_commit(LevEventLog *e, char *err, size_t n)
+{
+    if (!e->writing)
+        return 0;
+    e->writing = false;
+    return lev_outfile_rename(&e->out, err, n);
+}
+
+int lev_events_finish(LevEventLog *e, char *err, size_t n)
+{
+    if (lev_events_close(e, err, n) != 0)
+        return -1;
+    return lev_events_commit(e, err, n);
 }
 
 void lev_events_abort(LevEventLog *e)

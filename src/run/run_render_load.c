@@ -182,6 +182,18 @@ int levr_recorder_finish(LevrRecorder *rec, char *err, size_t err_size)
     return m ? m->recorder_finish(rec, err, err_size) : -1;
 }
 
+int levr_recorder_prepare(LevrRecorder *rec, bool interrupted, char *err, size_t err_size)
+{
+    const LevrModule *m = mod(err, err_size);
+    return m ? m->recorder_prepare(rec, interrupted, err, err_size) : -1;
+}
+
+int levr_recorder_commit(LevrRecorder *rec, char *err, size_t err_size)
+{
+    const LevrModule *m = mod(err, err_size);
+    return m ? m->recorder_commit(rec, err, err_size) : -1;
+}
+
 void levr_recorder_destroy(LevrRecorder *rec)
 {
     if (rec && g_mod)

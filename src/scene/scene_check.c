@@ -287,6 +287,8 @@ int levs_resolve_hover(Ctx *c)
             continue;
         if (m->p.fan_model == LEV_FAN_PAPER && !(m->p.C > 0))
             return levs_xfail(c, levs_row(hv[k].key), "hover needs fan.thrust_coeff > 0 (got %g)", m->p.C);
+        /* a thrust coefficient near 1e-320 passes > 0 but gives an infinite
+         * speed, and the run would blow up at its first step */
         if (!(isfinite(e.omega) && isfinite(e.v) && isfinite(e.i_a)))
             return levs_xfail(c, levs_row(hv[k].key), "hover: the equilibrium is not finite "
                               "(omega* = %g rad/s, v* = %g V)", e.omega, e.v);
@@ -306,7 +308,8 @@ int levs_load_csv(Ctx *c)
     const char *key = "input.file";
     static const char *const cols[2] = { "t", "v" };
     const LevCsvOptions opt = { .header_optional = true, .names = cols, .n_names = 2,
-                                .ignore_extra = true, .max_line = LEVS_MAX_CSV_LINE };
+                                .ignore_extra = true, .max_line = LEVS_MAX_CSV_LINE,
+                                .max_rows = LEVS_MAX_CSV_ROWS };
     LevCsvTable t;
     LevCsvError e;
     if (lev_csvread_opt(path, &opt, &t, &e) != 0) {

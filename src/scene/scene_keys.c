@@ -97,7 +97,9 @@ const KeyRow levs_rows[] = {
     NUM("sphere.drag_coeff", p.B, GE0),
     NUM("sphere.restitution", p.restitution, 0.0, 1.0, 0u),
     NUM("sphere.friction", p.friction, GE0),
-    NUM("tube.length", p.tube_length, 0.0, 1e4, F_GT_MIN), /* m */
+    /* 100 m: far above any levitator; above ~1000 m the sphere's fall speed
+     * makes ODE's contact steps blow up */
+    NUM("tube.length", p.tube_length, 0.0, 100.0, F_GT_MIN), /* m */
     NUM("tube.inner_radius", p.tube_radius, 0.0, 100.0, F_GT_MIN), /* m */
     NUM("gravity", p.g, 0.0, 1000.0, 0u),
 
@@ -134,14 +136,20 @@ const KeyRow levs_rows[] = {
     NUMA("input.ki", input.ki),
     NUMA("input.kd", input.kd),
     NUM("input.d_filter", input.d_filter, GE0),
-    NUM("input.sample_period", input.sample_period, GT0),
+    /* at most 1 s: the sphere's unstable pole (about 10 1/s at hover) grows
+     * e^10 per sample beyond it, no design is well conditioned, and the
+     * Riccati iteration only runs out its iterations (found by the fuzzer) */
+    NUM("input.sample_period", input.sample_period, 0.0, 1.0, F_GT_MIN),
     CHOICE("input.anti_windup", "clamp|back_calculation|off", set_anti_windup, F_BOOL_ALIAS),
     NUM("input.tracking_time", input.tracking_time, GT0),
     PAIRS("input.setpoints", input.setpoints, input.n_setpoints, "[t, height]", F_T_NONDECR),
     BOOL("input.setpoint_ramp", input.setpoint_ramp),
     { .name = "input.q", .kind = K_NUMLIST, .off = OFF(input.q), .off2 = OFF(input.n_q),
-      .lo = 0.0, .hi = INFINITY, .nmin = 4, .nmax = 5 },
-    NUM("input.r", input.r, GT0),
+      .lo = 0.0, .hi = 1e12, .nmin = 4, .nmax = 5 },
+    /* q <= 1e12 and r in [1e-12, 1e12]: beyond (q on omega 5.6e15, found by
+     * the fuzzer) the Riccati iteration loses its precision and only runs out
+     * its 200000 iterations; within, every design converges or fails fast */
+    NUM("input.r", input.r, 1e-12, 1e12, 0u),
     NUM("input.observer_speed", input.observer_speed, GT0),
     { .name = "input.library", .kind = K_PATH, .off = OFF(input.library) },
     { .name = "input.params", .kind = K_PARAMS, .off = OFF(input.params) },
@@ -164,7 +172,7 @@ const KeyRow levs_rows[] = {
 
     INT("render.width", render.width, LEV_RENDER_MIN_PX, LEV_RENDER_MAX_PX, NULL),
     INT("render.height", render.height, LEV_RENDER_MIN_PX, LEV_RENDER_MAX_PX, NULL),
-    NUM("render.fps", render.fps, 0.0, LEV_RENDER_MAX_FPS, F_GT_MIN),
+    NUM("render.fps", render.fps, LEV_RENDER_MIN_FPS, LEV_RENDER_MAX_FPS, 0u),
     INT("render.msaa", render.msaa, 0.0, 4.0, "0|1|2|4"),
     CHOICE("render.camera", "split|track|wide", set_camera, 0u),
     /* the renderer's keys (render.crf, render.chart.*): one block */
@@ -338,8 +346,12 @@ void levs_keys_print(FILE *f)
             snprintf(what, sizeof what, "list of %s pairs", r->choices);
             break;
         case K_NUMLIST:
-            snprintf(what, sizeof what, "list of %d %s %d numbers >= %g", r->nmin,
-                     r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
+            if (isinf(r->hi))
+                snprintf(what, sizeof what, "list of %d %s %d numbers >= %g", r->nmin,
+                         r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
+            else
+                snprintf(what, sizeof what, "list of %d %s %d numbers in [%g, %g]", r->nmin,
+                         r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo, r->hi);
             break;
         case K_PARAMS:
             snprintf(what, sizeof what, "mapping of names to numbers");

@@ -21,6 +21,7 @@
  * contacts see (the offset h/2 |V| vanishes at rest and as dt -> 0). */
 #include "levitator/sim.h"
 
+#include "core/core_gsl.h"
 #include "core/core_input.h"
 #include "core/core_motor.h"
 #include "sim/sim_tube.h"
@@ -156,6 +157,7 @@ LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *
                          size_t err_size)
 {
     LevSimController c = ctrl ? *ctrl : (LevSimController){0};
+    lev_gsl_quiet();   /* the motor's matrix exponential reports, never aborts */
     LevState *s = calloc(1, sizeof *s);
     if (!s) {
         snprintf(err, err_size, "sim: out of memory");
@@ -215,6 +217,11 @@ LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *
     dGeomSphereSetRadius(s->sphere, p->radius);
     s->dt = m->dt;
     s->rng = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!s->rng) {   /* GSL's handler is off: NULL, not abort() */
+        snprintf(err, err_size, "sim: out of memory");
+        lev_state_destroy(s);
+        return NULL;
+    }
     gsl_rng_set(s->rng, lev_seed32(m->seed, 0));
     s->next_redraw = 0.0;
     if (choose_voltage(m, s, err, err_size) != 0) {
@@ -233,7 +240,8 @@ void lev_state_destroy(LevState *s)
         dGeomDestroy(s->walls[k]);
     dGeomDestroy(s->sphere);
     dWorldDestroy(s->world); /* destroys the body */
-    gsl_rng_free(s->rng);
+    if (s->rng)
+        gsl_rng_free(s->rng);
     controller_destroy(&s->ctrl);
     free(s);
 }

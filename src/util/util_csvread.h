@@ -45,6 +45,9 @@ typedef struct LevCsvOptions {
      * that does not exist, e.g. xhat_* without an observer) is read as NaN, a
      * missing value; inf and overflowing numbers stay errors. */
     bool nan_missing;
+    /* The most rows (0: no limit but memory); more is an error at the first
+     * row past it, so that an endless FIFO is refused instead of filling memory. */
+    int max_rows;
 } LevCsvOptions;
 
 /* What went wrong, for a caller that words its own message (the scene loader
