@@ -420,11 +420,6 @@ int lev_cli_analyze(int argc, char **argv)
     }
     LevModel m;
     char err[1024];
-    if ((bode && lev_figure_check("--bode", bode, err, sizeof err) != 0) ||
-        (rlocus && lev_figure_check("--rlocus", rlocus, err, sizeof err) != 0)) {
-        fprintf(stderr, "levitator: analyze: %s\n", err);
-        return LEV_EXIT_USAGE;
-    }
     {
         /* the plots must not replace the scene or each other, by any spelling */
         LevPathRole outs[2] = {{bode, "--bode"}, {rlocus, "--rlocus"}};
@@ -433,6 +428,11 @@ int lev_cli_analyze(int argc, char **argv)
             fprintf(stderr, "levitator: analyze: %s\n", err);
             return LEV_EXIT_USAGE;
         }
+    }
+    if ((bode && lev_figure_check("--bode", bode, err, sizeof err) != 0) ||
+        (rlocus && lev_figure_check("--rlocus", rlocus, err, sizeof err) != 0)) {
+        fprintf(stderr, "levitator: analyze: %s\n", err);
+        return LEV_EXIT_USAGE;
     }
     if (levs_scene_load(scene, (const char *const *)sets, n_sets, &m, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);

@@ -249,11 +249,6 @@ int lev_cli_identify(int argc, char **argv)
     if (!file)
         file = LEV_DATA_DIR "/paper_motor.csv";
     char err[1024];
-    if ((plot && lev_figure_check("--plot", plot, err, sizeof err) != 0) ||
-        (spin && lev_figure_check("--spinup", spin, err, sizeof err) != 0)) {
-        fprintf(stderr, "levitator: identify: %s\n", err);
-        return LEV_EXIT_USAGE;
-    }
     {
         /* the plots must not replace the data or each other, by any spelling */
         LevPathRole outs[2] = {{plot, "--plot"}, {spin, "--spinup"}};
@@ -262,6 +257,11 @@ int lev_cli_identify(int argc, char **argv)
             fprintf(stderr, "levitator: identify: %s\n", err);
             return LEV_EXIT_USAGE;
         }
+    }
+    if ((plot && lev_figure_check("--plot", plot, err, sizeof err) != 0) ||
+        (spin && lev_figure_check("--spinup", spin, err, sizeof err) != 0)) {
+        fprintf(stderr, "levitator: identify: %s\n", err);
+        return LEV_EXIT_USAGE;
     }
     LevCsvTable t;
     if (lev_csvread(file, &t, err, sizeof err) != 0) {

@@ -142,9 +142,6 @@ int lev_cli_plot(int argc, char **argv)
         return usage_error("%sno CSV file", "", 0);
     if (!out)
         return usage_error("%sno --out FILE (.png, .pdf or .svg)", "", 0);
-    char err[1024];
-    if (lev_figure_check("--out", out, err, sizeof err) != 0)
-        return usage_error("%s", err, 0);
 
     /* labels: comma-separated, one per file; else the file names */
     {
@@ -158,6 +155,9 @@ int lev_cli_plot(int argc, char **argv)
             return LEV_EXIT_USAGE;
         }
     }
+    char err[1024];
+    if (lev_figure_check("--out", out, err, sizeof err) != 0)
+        return usage_error("%s", err, 0);
     /* labels: comma-separated, one per file; else the file names */
     char *lab_buf = labels ? strdup(labels) : NULL;
     char *col_buf = strdup(columns ? columns : "y,v,i_a,omega");

@@ -156,11 +156,6 @@ static int parse_args(int argc, char **argv, RunArgs *a)
         lev_cli_usage(stderr, "run");
         return LEV_EXIT_USAGE;
     }
-    if (a->video_path && !lev_video_path_ok(a->video_path)) {
-        fprintf(stderr, "levitator: run: --video: %s: unsupported video format (use .mp4 or .mkv)\n",
-                a->video_path);
-        return LEV_EXIT_USAGE;
-    }
     /* outputs that name one file by any spelling, or an input: lev_job_run
      * (util/util_pathid.h), which `test` and the sweep share */
     /* two outputs on one file: the later would replace the earlier */

@@ -8,6 +8,7 @@
 #include "run/run_events.h"
 #include "run/run_expect.h"
 #include "util/util_json.h"
+#include "util/util_ext.h"
 #include "util/util_outfile.h"
 #include "util/util_pathid.h"
 
@@ -325,6 +326,12 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
     int clash = lev_paths_check(all, n_out + sp->n_snaps, ins, n_in, err, sizeof err);
     free(all);
     if (clash != 0) {
+        say(res, err);
+        return res->exit = LEV_EXIT_USAGE;
+    }
+    if (sp->video_path && !lev_video_path_ok(sp->video_path)) {
+        snprintf(err, sizeof err, "--video: %s: unsupported video format (use .mp4 or .mkv)",
+                 sp->video_path);
         say(res, err);
         return res->exit = LEV_EXIT_USAGE;
     }

@@ -160,8 +160,8 @@ static int unused_input_keys(Ctx *c)
 static int csv_period_whole_steps(Ctx *c)
 {
     const double P = c->m->csv_period, dt = c->m->dt;
-    if (!(P > 0.0))
-        return 0;
+    if (!(P > 0.0) || P < dt)
+        return 0;   /* 0, or under one step: a row every step */
     double k = P / dt, r = round(k);
     if (r >= 1.0 && fabs(k - r) <= 1e-9 * r)
         return 0;

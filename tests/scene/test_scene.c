@@ -330,9 +330,10 @@ static void test_unused_keys_and_csv_period(void **st)
     expect_msg("output: {csv_period: 0.0015}\n",
                "t.yaml:1: output.csv_period: 0.0015 s is not a whole number of steps of dt = 0.001 s "
                "(nearest valid: 0.001 or 0.002)");
-    expect_msg("dt: 0.002\noutput: {csv_period: 0.001}\n",
-               "(nearest valid: 0.002, or 0 for every step)");
+    expect_msg("dt: 0.002\noutput: {csv_period: 0.005}\n",
+               "(nearest valid: 0.004 or 0.006)");
     static const char *const ok[] = { "output: {csv_period: 0.003}\n",
+                                      "dt: 0.002\noutput: {csv_period: 0.001}\n",
                                       "dt: 0.0001\noutput: {csv_period: 0.0107}\n",
                                       "output: {csv_period: 0}\n" };
     for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
