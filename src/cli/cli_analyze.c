@@ -9,6 +9,7 @@
 #include "util/util_pathid.h"
 #include "levitator/scene.h"
 #include "plot/plot.h"
+#include "util/util_ext.h"
 #include "levitator/analysis.h"
 #include "levitator/model.h"
 
@@ -380,7 +381,7 @@ static void text_report_one(const LevModel *m, const Report *c)
 
 int lev_cli_analyze(int argc, char **argv)
 {
-    const char *scene = NULL, *bode = NULL, *rlocus = NULL;
+    const char *scene = NULL, *bode = NULL, *rlocus = NULL, *title = NULL;
     const char *sets[64];
     int n_sets = 0;
     int json = 0, paper = 0;
@@ -394,6 +395,8 @@ int lev_cli_analyze(int argc, char **argv)
             bode = argv[++i];
         else if (!strcmp(a, "--rlocus") && i + 1 < argc)
             rlocus = argv[++i];
+        else if (!strcmp(a, "--title") && i + 1 < argc)
+            title = argv[++i];
         else if (!strcmp(a, "--set") && i + 1 < argc && n_sets < 64)
             sets[n_sets++] = argv[++i];
         else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -425,6 +428,11 @@ int lev_cli_analyze(int argc, char **argv)
             fprintf(stderr, "levitator: analyze: %s\n", err);
             return LEV_EXIT_USAGE;
         }
+    }
+    if ((bode && lev_figure_check("--bode", bode, err, sizeof err) != 0) ||
+        (rlocus && lev_figure_check("--rlocus", rlocus, err, sizeof err) != 0)) {
+        fprintf(stderr, "levitator: analyze: %s\n", err);
+        return LEV_EXIT_USAGE;
     }
     if (levs_scene_load(scene, (const char *const *)sets, n_sets, &m, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
@@ -469,12 +477,12 @@ int lev_cli_analyze(int argc, char **argv)
         text_report(&m, &rc, &rp);
     else
         text_report_one(&m, &rc);
-    if (bode && leva_plot_bode(bode, &rc.tf, paper_model ? &rp.tf : NULL, err, sizeof err) != 0) {
+    if (bode && leva_plot_bode(bode, &rc.tf, paper_model ? &rp.tf : NULL, title, err, sizeof err) != 0) {
         fprintf(stderr, "analyze: %s\n", err);
         rcode = LEV_EXIT_RUNTIME;
     }
     if (rlocus && leva_plot_rlocus(rlocus, &sel->tf, leva_variant_name(sel->lin.variant),
-                                   err, sizeof err) != 0) {
+                                   title, err, sizeof err) != 0) {
         fprintf(stderr, "analyze: %s\n", err);
         rcode = LEV_EXIT_RUNTIME;
     }

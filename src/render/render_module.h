@@ -18,7 +18,7 @@
 #include "levitator/render.h"
 #include "plot/plot.h"
 
-#define LEVR_MODULE_ABI    2   /* 2: recorder_prepare, recorder_commit */
+#define LEVR_MODULE_ABI    3   /* 2: recorder_prepare, recorder_commit; 3: titles for plot_bode, plot_rlocus */
 #define LEVR_MODULE_FILE   "levitator-render.so"
 #define LEVR_MODULE_SYMBOL "levr_module"
 
@@ -58,9 +58,9 @@ typedef struct LevrModule {
     int (*plot_panels)(const char *path, int width, int height, int cols, int rows,
                        const char *title, const LevaPanel *p, int np, char *err, size_t n);
     int (*plot_bode)(const char *path, const LevaTransfer *correct, const LevaTransfer *paper,
-                     char *err, size_t n);
-    int (*plot_rlocus)(const char *path, const LevaTransfer *tf, const char *name, char *err,
-                       size_t n);
+                     const char *title, char *err, size_t n);
+    int (*plot_rlocus)(const char *path, const LevaTransfer *tf, const char *name,
+                       const char *title, char *err, size_t n);
 
     /* the run's outputs committed together (levr_recorder_prepare, _commit) */
     int (*recorder_prepare)(LevrRecorder *rec, bool interrupted, char *err, size_t n);

@@ -8,6 +8,7 @@
 #include "run/run_events.h"
 #include "run/run_expect.h"
 #include "util/util_json.h"
+#include "util/util_ext.h"
 #include "util/util_outfile.h"
 #include "util/util_pathid.h"
 
@@ -209,8 +210,8 @@ static void print_summary(const LevModel *m, const LevJobSpec *sp, const LevRunR
             m->source, m->preset, r->t_end, r->steps, m->dt * 1e3);
     fprintf(stderr, "  wall time    %.3f s (%.0f steps/s)\n", r->wall_s,
             r->wall_s > 0 ? (double)r->steps / r->wall_s : 0.0);
-    fprintf(stderr, "  height       min %.3f mm, max %.3f mm\n", ev->y_min * 1e3,
-            ev->y_max * 1e3);
+    fprintf(stderr, "  height       min %.3f mm, max %.3f mm\n", lev_no_negzero(ev->y_min * 1e3, 3),
+            lev_no_negzero(ev->y_max * 1e3, 3));
     fprintf(stderr, "  in contact   ");
     for (int k = LEV_EV_GRILLE; k <= LEV_EV_CAP; k++)
         fprintf(stderr, "%s%s %.3f s (%ld, peak %.4f mm)", k ? ", " : "",
@@ -325,6 +326,12 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
     int clash = lev_paths_check(all, n_out + sp->n_snaps, ins, n_in, err, sizeof err);
     free(all);
     if (clash != 0) {
+        say(res, err);
+        return res->exit = LEV_EXIT_USAGE;
+    }
+    if (sp->video_path && !lev_video_path_ok(sp->video_path)) {
+        snprintf(err, sizeof err, "--video: %s: unsupported video format (use .mp4 or .mkv)",
+                 sp->video_path);
         say(res, err);
         return res->exit = LEV_EXIT_USAGE;
     }

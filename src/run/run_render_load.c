@@ -210,15 +210,15 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
 }
 
 int leva_plot_bode(const char *path, const LevaTransfer *correct, const LevaTransfer *paper,
-                   char *err, size_t err_size)
+                   const char *title, char *err, size_t err_size)
 {
     const LevrModule *m = mod(err, err_size);
-    return m ? m->plot_bode(path, correct, paper, err, err_size) : -1;
+    return m ? m->plot_bode(path, correct, paper, title, err, err_size) : -1;
 }
 
-int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name, char *err,
-                     size_t err_size)
+int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
+                     const char *title, char *err, size_t err_size)
 {
     const LevrModule *m = mod(err, err_size);
-    return m ? m->plot_rlocus(path, tf, name, err, err_size) : -1;
+    return m ? m->plot_rlocus(path, tf, name, title, err, err_size) : -1;
 }

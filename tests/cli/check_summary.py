@@ -36,7 +36,15 @@ close("y.mean", s["y"]["mean"], sum(y) / len(y), YT)
 for k in ("grille", "wall", "cap"):
     flag = [r[k] == "1" for r in rows]
     time = dt * sum(1 for i in range(1, len(rows)) if flag[i])
-    count = sum(1 for i in range(len(rows)) if flag[i] and (i == 0 or not flag[i - 1]))
+    # events: contacts closer than 10 ms (end of one to the start of the next)
+    # are one (docs/design.md, "Events CSV")
+    count, last_end = 0, None
+    for i in range(len(rows)):
+        if flag[i] and (i == 0 or not flag[i - 1]):
+            if last_end is None or t[i] - last_end >= 0.010 - 1e-9:
+                count += 1
+        if i > 0 and flag[i - 1] and not flag[i]:
+            last_end = t[i]
     close(f"contact.{k}.time", s["contact"][k]["time"], time, 1e-9 * max(1, time))
     close(f"contact.{k}.count", s["contact"][k]["count"], count, 0)
     ev = [e for e in events if e["kind"] == k]
