@@ -41,4 +41,8 @@ const LevCliCommand *lev_cli_find(const char *name);
  * every command and the exit statuses when name is NULL. */
 void lev_cli_usage(FILE *f, const char *name);
 
+/* "levitator NAME: <message>" and NAME's usage on stderr; returns LEV_EXIT_USAGE. */
+int lev_cli_usage_error(const char *name, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+
 #endif

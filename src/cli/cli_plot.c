@@ -83,14 +83,6 @@ static int split(char *s, const char **tok, int max)
     }
 }
 
-static int usage_error(const char *fmt, const char *a, int b)
-{
-    fputs("levitator: plot: ", stderr);
-    fprintf(stderr, fmt, a, b);
-    fputc('\n', stderr);
-    lev_cli_usage(stderr, "plot");
-    return LEV_EXIT_USAGE;
-}
 
 /* The column j of table t as an array (NaN when j < 0), or NULL (no memory). */
 static double *column(const LevCsvTable *t, int j)
@@ -119,7 +111,7 @@ int lev_cli_plot(int argc, char **argv)
         int takes = !strcmp(o, "--out") || !strcmp(o, "--labels") || !strcmp(o, "--title") ||
                     !strcmp(o, "--columns");
         if (takes && k + 1 >= argc)
-            return usage_error("%s needs a value", o, 0);
+            return lev_cli_usage_error("plot", "%s needs a value", o);
         if (!strcmp(o, "--out"))
             out = argv[++k];
         else if (!strcmp(o, "--labels"))
@@ -132,16 +124,16 @@ int lev_cli_plot(int argc, char **argv)
             lev_cli_usage(stdout, "plot");
             return LEV_EXIT_OK;
         } else if (o[0] == '-' && o[1] != '\0')
-            return usage_error("unknown option '%s'", o, 0);
+            return lev_cli_usage_error("plot", "unknown option '%s'", o);
         else if (n == MAX_RUNS)
-            return usage_error("%sat most %d CSV files", "", MAX_RUNS);
+            return lev_cli_usage_error("plot", "at most %d CSV files", MAX_RUNS);
         else
             files[n++] = o;
     }
     if (n == 0)
-        return usage_error("%sno CSV file", "", 0);
+        return lev_cli_usage_error("plot", "no CSV file");
     if (!out)
-        return usage_error("%sno --out FILE (.png, .pdf or .svg)", "", 0);
+        return lev_cli_usage_error("plot", "no --out FILE (.png, .pdf or .svg)");
 
     /* labels: comma-separated, one per file; else the file names */
     {
@@ -157,7 +149,7 @@ int lev_cli_plot(int argc, char **argv)
     }
     char err[1024];
     if (lev_figure_check("--out", out, err, sizeof err) != 0)
-        return usage_error("%s", err, 0);
+        return lev_cli_usage_error("plot", "%s", err);
     /* labels: comma-separated, one per file; else the file names */
     char *lab_buf = labels ? strdup(labels) : NULL;
     char *col_buf = strdup(columns ? columns : "y,v,i_a,omega");
@@ -172,10 +164,10 @@ int lev_cli_plot(int argc, char **argv)
         free(lab_buf);
         free(col_buf);
         if (nl != n)
-            return usage_error("--labels: %s for %d CSV files (one label each, no empty one)",
+            return lev_cli_usage_error("plot", "--labels: %s for %d CSV files (one label each, no empty one)",
                                nl < 0 ? "an empty or extra label" : nl < n ? "too few labels"
                                                                            : "too many labels", n);
-        return usage_error("--columns: %sone to %d column names, comma-separated", "", MAX_COLS);
+        return lev_cli_usage_error("plot", "--columns: one to %d column names, comma-separated", MAX_COLS);
     }
 
     LevCsvTable t[MAX_RUNS];

@@ -137,11 +137,21 @@ static void sweep_done(void *vctx, long k, int exit, const char *payload, size_t
         fprintf(stderr, "\r\033[K[%ld/%ld] case %ld", c->ran, c->total, k);
 }
 
-/* DIR/report.html from the case summaries (also after a partial collect: the
- * missing cases are listed).  Returns rc, or LEV_EXIT_RUNTIME if it fails. */
-static int write_report(const char *dir, int rc)
+/* DIR/summary.csv and DIR/report.html from the finished cases (the report
+ * also after a partial collect: the missing cases are listed in it).
+ * Returns rc, or LEV_EXIT_RUNTIME when a case is missing or a file fails. */
+static int collect_and_report(const LevSweep *sw, const char *dir, bool quiet, int rc)
 {
     char err[1024];
+    long missing = 0;
+    if (lev_sweep_collect(sw, dir, &missing, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator: %s\n", err);
+        return LEV_EXIT_RUNTIME;
+    }
+    if (missing > 0)
+        rc = LEV_EXIT_RUNTIME;
+    else if (!quiet)
+        fprintf(stderr, "levitator: sweep: %s/summary.csv: %ld cases\n", dir, sw->n_cases);
     if (levrep_from_dir(dir, NULL, err, sizeof err) != 0) {
         fprintf(stderr, "levitator: sweep: %s/report.html: %s\n", dir, err);
         return LEV_EXIT_RUNTIME;
@@ -149,14 +159,6 @@ static int write_report(const char *dir, int rc)
     return rc;
 }
 
-static int usage_error(const char *fmt, const char *arg)
-{
-    fprintf(stderr, "levitator: sweep: ");
-    fprintf(stderr, fmt, arg);
-    fputc('\n', stderr);
-    lev_cli_usage(stderr, "sweep");
-    return LEV_EXIT_USAGE;
-}
 
 /* A word for sh: quoted unless it is plainly safe. */
 static void shell_word(FILE *f, const char *s)
@@ -186,28 +188,28 @@ int lev_cli_sweep(int argc, char **argv)
         bool takes = !strcmp(o, "--out") || !strcmp(o, "--jobs") || !strcmp(o, "-j") ||
                      !strcmp(o, "--case") || !strcmp(o, "--shard");
         if (takes && k + 1 >= argc)
-            return usage_error("%s needs a value", o);
+            return lev_cli_usage_error("sweep", "%s needs a value", o);
         char *end;
         if (!strcmp(o, "--out")) {
             dir = argv[++k];
         } else if (!strcmp(o, "--jobs") || !strcmp(o, "-j")) {
             long j = strtol(argv[++k], &end, 10);
             if (*end || end == argv[k] || j < 1 || j > 1024)
-                return usage_error("--jobs: '%s' is not a number of workers in 1..1024", argv[k]);
+                return lev_cli_usage_error("sweep", "--jobs: '%s' is not a number of workers in 1..1024", argv[k]);
             jobs = (int)j;
         } else if (!strcmp(o, "--case")) {
             one = strtol(argv[++k], &end, 10);
             if (*end || end == argv[k] || one < 0)
-                return usage_error("--case: '%s' is not a case number", argv[k]);
+                return lev_cli_usage_error("sweep", "--case: '%s' is not a case number", argv[k]);
         } else if (!strcmp(o, "--shard")) {
             const char *s = argv[++k];
             shard_i = strtol(s, &end, 10);
             if (end == s || *end != '/' || shard_i < 0)
-                return usage_error("--shard: '%s' is not I/N with 0 <= I < N", s);
+                return lev_cli_usage_error("sweep", "--shard: '%s' is not I/N with 0 <= I < N", s);
             const char *q = end + 1;
             shard_n = strtol(q, &end, 10);
             if (end == q || *end || shard_n < 1 || shard_i >= shard_n)
-                return usage_error("--shard: '%s' is not I/N with 0 <= I < N", s);
+                return lev_cli_usage_error("sweep", "--shard: '%s' is not I/N with 0 <= I < N", s);
         } else if (!strcmp(o, "--list")) {
             list = true;
         } else if (!strcmp(o, "--collect")) {
@@ -218,19 +220,19 @@ int lev_cli_sweep(int argc, char **argv)
             lev_cli_usage(stdout, "sweep");
             return LEV_EXIT_OK;
         } else if (o[0] == '-' && o[1]) {
-            return usage_error("unknown option '%s'", o);
+            return lev_cli_usage_error("sweep", "unknown option '%s'", o);
         } else if (!file) {
             file = o;
         } else {
-            return usage_error("unexpected argument '%s'", o);
+            return lev_cli_usage_error("sweep", "unexpected argument '%s'", o);
         }
     }
     if (!file)
-        return usage_error("%s", "no sweep file given");
+        return lev_cli_usage_error("sweep", "%s", "no sweep file given");
     if (!dir)
-        return usage_error("%s", "--out DIR is required");
+        return lev_cli_usage_error("sweep", "%s", "--out DIR is required");
     if ((list + collect + (one >= 0) + (shard_n > 0)) > 1)
-        return usage_error("%s", "--list, --collect, --case and --shard exclude each other");
+        return lev_cli_usage_error("sweep", "%s", "--list, --collect, --case and --shard exclude each other");
 
     char err[2048];
     LevSweep sw;
@@ -259,17 +261,7 @@ int lev_cli_sweep(int argc, char **argv)
         return fflush(stdout) == 0 ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
     }
     if (collect) {
-        long missing;
-        if (lev_sweep_collect(&sw, dir, &missing, err, sizeof err) != 0) {
-            fprintf(stderr, "levitator: %s\n", err);
-            rc = LEV_EXIT_RUNTIME;
-        } else if (missing > 0) {
-            rc = LEV_EXIT_RUNTIME;
-        } else if (!quiet) {
-            fprintf(stderr, "levitator: sweep: %s/summary.csv: %ld cases\n", dir, sw.n_cases);
-        }
-        if (rc == LEV_EXIT_OK || missing > 0)
-            rc = write_report(dir, rc);
+        rc = collect_and_report(&sw, dir, quiet, rc);
         lev_sweep_free(&sw);
         return rc;
     }
@@ -327,16 +319,8 @@ int lev_cli_sweep(int argc, char **argv)
         if (c.errors > 0)
             rc = LEV_EXIT_RUNTIME;
         /* the whole sweep ran here: its table */
-        if (one < 0 && shard_n == 0) {
-            long missing;
-            if (lev_sweep_collect(&sw, dir, &missing, err, sizeof err) != 0) {
-                fprintf(stderr, "levitator: %s\n", err);
-                rc = LEV_EXIT_RUNTIME;
-            } else if (missing > 0) {
-                rc = LEV_EXIT_RUNTIME;
-            }
-            rc = write_report(dir, rc);
-        }
+        if (one < 0 && shard_n == 0)
+            rc = collect_and_report(&sw, dir, true, rc);
     }
     free(todo);
     lev_sweep_free(&sw);

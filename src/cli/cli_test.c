@@ -245,14 +245,6 @@ static int write_report(const TestCtx *t, const char *path)
     return rc;
 }
 
-static int usage_error(const char *fmt, const char *arg)
-{
-    fprintf(stderr, "levitator: test: ");
-    fprintf(stderr, fmt, arg);
-    fputc('\n', stderr);
-    lev_cli_usage(stderr, "test");
-    return LEV_EXIT_USAGE;
-}
 
 int lev_cli_test(int argc, char **argv)
 {
@@ -269,14 +261,14 @@ int lev_cli_test(int argc, char **argv)
                      !strcmp(o, "--summary") || !strcmp(o, "--report") || !strcmp(o, "--set");
         if (takes && k + 1 >= argc) {
             free(t.scenes);
-            return usage_error("%s needs a value", o);
+            return lev_cli_usage_error("test", "%s needs a value", o);
         }
         if (!strcmp(o, "--jobs") || !strcmp(o, "-j")) {
             char *end;
             long j = strtol(argv[++k], &end, 10);
             if (*end || end == argv[k] || j < 1 || j > 1024) {
                 free(t.scenes);
-                return usage_error("--jobs: '%s' is not a number of workers in 1..1024", argv[k]);
+                return lev_cli_usage_error("test", "--jobs: '%s' is not a number of workers in 1..1024", argv[k]);
             }
             jobs = (int)j;
         } else if (!strcmp(o, "--junit")) {
@@ -288,7 +280,7 @@ int lev_cli_test(int argc, char **argv)
         } else if (!strcmp(o, "--set")) {
             if (t.n_sets == MAX_SETS) {
                 free(t.scenes);
-                return usage_error("more than %s --set options", "256");
+                return lev_cli_usage_error("test", "more than %s --set options", "256");
             }
             t.sets[t.n_sets++] = argv[++k];
         } else if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
@@ -297,26 +289,26 @@ int lev_cli_test(int argc, char **argv)
             return LEV_EXIT_OK;
         } else if (o[0] == '-' && o[1]) {
             free(t.scenes);
-            return usage_error("unknown option '%s'", o);
+            return lev_cli_usage_error("test", "unknown option '%s'", o);
         } else {
             t.scenes[t.n++] = argv[k];
         }
     }
     if (t.n == 0) {
         free(t.scenes);
-        return usage_error("%s", "no scene given");
+        return lev_cli_usage_error("test", "%s", "no scene given");
     }
     const char *outs[3] = {junit, summary, report};
     for (int i = 0; i < 3; i++)
         for (int j = i + 1; j < 3; j++)
             if (outs[i] && outs[j] && !strcmp(outs[i], outs[j])) {
                 free(t.scenes);
-                return usage_error("--junit, --summary and --report name the same file '%s'",
+                return lev_cli_usage_error("test", "--junit, --summary and --report name the same file '%s'",
                                    outs[i]);
             }
     if (report && !strcmp(report, "-")) {
         free(t.scenes);
-        return usage_error("--report needs a file name, not '%s'", report);
+        return lev_cli_usage_error("test", "--report needs a file name, not '%s'", report);
     }
     t.c = calloc((size_t)t.n, sizeof *t.c);
     long *cases = calloc((size_t)t.n, sizeof *cases);

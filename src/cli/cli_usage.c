@@ -2,6 +2,7 @@
  * once, and both `levitator --help` and `levitator CMD --help` print it. */
 #include "cli/cli.h"
 
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -151,4 +152,16 @@ void lev_cli_usage(FILE *f, const char *name)
           "Exit status: 0 success, 1 runtime failure, 2 bad usage or bad scene,\n"
           "3 an expectation of the scene failed (run),\n"
           "128 + signal when run is interrupted (SIGINT 130, SIGTERM 143).\n", f);
+}
+
+int lev_cli_usage_error(const char *name, const char *fmt, ...)
+{
+    fprintf(stderr, "levitator: %s: ", name);
+    va_list ap;
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+    lev_cli_usage(stderr, name);
+    return LEV_EXIT_USAGE;
 }
