@@ -211,7 +211,7 @@ figures: $(BUILD)/levitator
 	done
 	$(BUILD)/levitator plot $(BUILD)/figures/mismatch_pulse-paper.csv \
 	    $(BUILD)/figures/mismatch_pulse-gap_flow.csv \
-	    --labels "paper law: C w^2 and drag -B|vy|vy,gap-flow law: k_L s|s| (same hover)" \
+	    --labels "paper law: C #gw#u2#d and drag -B|v|v,gap flow: k#dL#u s|s| (same hover)" \
 	    --title "The paper's pulse, two laws of the air (same hover)" \
 	    --out $(FIG)/fig_mismatch_pulse.png
 	@echo "figures: wrote $(FIG)/*.png"
