@@ -22,6 +22,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "video_check.h"
+
 static char tmpdir[256];
 static char cli[600] = "build/levitator";
 
@@ -40,73 +42,9 @@ static int teardown(void **state)
     return system(cmd) == 0 ? 0 : -1;
 }
 
-static int count_entries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    int n = 0;
-    for (struct dirent *e; d && (e = readdir(d));)
-        if (e->d_name[0] != '.')
-            n++;
-    if (d)
-        closedir(d);
-    return n;
-}
-
-/* Decode every frame: count, size, duration (s), and how many consecutive
- * pairs differ in luma. */
 static void decode(const char *path, int *n, int *w, int *h, double *duration, int *n_differ)
 {
-    AVFormatContext *fc = NULL;
-    assert_int_equal(avformat_open_input(&fc, path, NULL, NULL), 0);
-    assert_true(avformat_find_stream_info(fc, NULL) >= 0);
-    int si = av_find_best_stream(fc, AVMEDIA_TYPE_VIDEO, -1, -1, NULL, 0);
-    assert_true(si >= 0);
-    AVStream *st = fc->streams[si];
-    assert_int_equal(st->codecpar->codec_id, AV_CODEC_ID_H264);
-    assert_int_equal(st->codecpar->format, AV_PIX_FMT_YUV420P);
-    const AVCodec *dec = avcodec_find_decoder(st->codecpar->codec_id);
-    AVCodecContext *cc = avcodec_alloc_context3(dec);
-    avcodec_parameters_to_context(cc, st->codecpar);
-    assert_int_equal(avcodec_open2(cc, dec, NULL), 0);
-    *duration = fc->duration / (double)AV_TIME_BASE;
-    AVPacket *pkt = av_packet_alloc();
-    AVFrame *fr = av_frame_alloc();
-    uint8_t *prev = NULL;
-    *n = 0;
-    *n_differ = 0;
-    for (int flushing = 0;;) {
-        if (!flushing) {
-            if (av_read_frame(fc, pkt) < 0) {
-                flushing = 1;
-                avcodec_send_packet(cc, NULL);
-            } else {
-                if (pkt->stream_index == si)
-                    avcodec_send_packet(cc, pkt);
-                av_packet_unref(pkt);
-            }
-        }
-        int rc;
-        while ((rc = avcodec_receive_frame(cc, fr)) == 0) {
-            *w = fr->width;
-            *h = fr->height;
-            size_t sz = (size_t)fr->width * (size_t)fr->height;
-            uint8_t *luma = malloc(sz);
-            for (int y = 0; y < fr->height; y++)
-                memcpy(luma + (size_t)y * (size_t)fr->width, fr->data[0] + (size_t)y * (size_t)fr->linesize[0], (size_t)fr->width);
-            if (prev && memcmp(prev, luma, sz) != 0)
-                (*n_differ)++;
-            free(prev);
-            prev = luma;
-            (*n)++;
-        }
-        if (flushing && rc == AVERROR_EOF)
-            break;
-    }
-    free(prev);
-    av_frame_free(&fr);
-    av_packet_free(&pkt);
-    avcodec_free_context(&cc);
-    avformat_close_input(&fc);
+    decode_video(path, n, w, h, duration, n_differ, NULL);
 }
 
 
