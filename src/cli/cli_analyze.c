@@ -6,6 +6,7 @@
  * gap_flow, motor.model pt2) the Jacobian of its laws alone: the paper's
  * variant describes the paper's model only. */
 #include "cli/cli.h"
+#include "util/util_json.h"
 #include "util/util_pathid.h"
 #include "levitator/scene.h"
 #include "plot/plot.h"
@@ -49,33 +50,14 @@ static int report_make(const LevParams *p, LevaVariant v, Report *r)
 
 /* ---- JSON ------------------------------------------------------------------- */
 
-static void jnum(FILE *f, double x)
-{
-    if (isfinite(x))
-        fprintf(f, "%.17g", x);
-    else
-        fputs("null", f);
-}
-
-static void jarr(FILE *f, const double *x, int n)
-{
-    fputc('[', f);
-    for (int i = 0; i < n; i++) {
-        if (i)
-            fputs(", ", f);
-        jnum(f, x[i]);
-    }
-    fputc(']', f);
-}
-
 static void jroots(FILE *f, const LevaComplex *z, int n)
 {
     fputc('[', f);
     for (int i = 0; i < n; i++) {
         fputs(i ? ", {\"re\": " : "{\"re\": ", f);
-        jnum(f, z[i].re);
+        lev_json_num(f, z[i].re);
         fputs(", \"im\": ", f);
-        jnum(f, z[i].im);
+        lev_json_num(f, z[i].im);
         fputc('}', f);
     }
     fputc(']', f);
@@ -98,35 +80,35 @@ static void json_report(FILE *f, const LevModel *m, const Report *r)
     fprintf(f, "  \"fan_model\": \"%s\",\n  \"motor_model\": \"%s\",\n",
             lev_fan_model_name(m->p.fan_model), lev_motor_model_name(m->p.motor_model));
     fputs("  \"equilibrium\": {\"omega\": ", f);
-    jnum(f, L->eq.omega);
+    lev_json_num(f, L->eq.omega);
     fputs(", \"i_a\": ", f);
-    jnum(f, L->eq.i_a);
+    lev_json_num(f, L->eq.i_a);
     fputs(", \"v\": ", f);
-    jnum(f, L->eq.v);
+    lev_json_num(f, L->eq.v);
     fprintf(f, "},\n  \"inputs\": [\"v\", \"g\"],\n  \"states\": [\"%s\", \"omega\", \"y\", \"vy\"],\n",
             m->p.motor_model == LEV_MOTOR_PT2 ? "omega_dot" : "i_a");
     fputs("  \"A\": [", f);
     for (int i = 0; i < 4; i++) {
         fputs(i ? ", " : "", f);
-        jarr(f, L->A[i], 4);
+        lev_json_num_list(f, L->A[i], 4);
     }
     fputs("],\n  \"B\": [", f);
     for (int i = 0; i < 4; i++) {
         fputs(i ? ", " : "", f);
-        jarr(f, L->B[i], 2);
+        lev_json_num_list(f, L->B[i], 2);
     }
     fputs("],\n  \"C\": [", f);
-    jarr(f, L->C, 4);
+    lev_json_num_list(f, L->C, 4);
     fputs("],\n  \"D\": [", f);
-    jarr(f, L->D, 2);
+    lev_json_num_list(f, L->D, 2);
     fputs("],\n  \"tf\": {\"input\": \"v\", \"num\": ", f);
-    jarr(f, r->tf.num, r->tf.num_deg + 1);
+    lev_json_num_list(f, r->tf.num, r->tf.num_deg + 1);
     fputs(", \"den\": ", f);
-    jarr(f, r->tf.den, r->tf.den_deg + 1);
+    lev_json_num_list(f, r->tf.den, r->tf.den_deg + 1);
     fputs("},\n  \"tf_g\": {\"input\": \"g\", \"num\": ", f);
-    jarr(f, r->tf_g.num, r->tf_g.num_deg + 1);
+    lev_json_num_list(f, r->tf_g.num, r->tf_g.num_deg + 1);
     fputs(", \"den\": ", f);
-    jarr(f, r->tf_g.den, r->tf_g.den_deg + 1);
+    lev_json_num_list(f, r->tf_g.den, r->tf_g.den_deg + 1);
     fputs("},\n  \"poles\": ", f);
     jroots(f, r->poles, r->np);
     fputs(",\n  \"zeros\": ", f);
@@ -137,15 +119,15 @@ static void json_report(FILE *f, const LevModel *m, const Report *r)
             r->rank.controllability, r->rank.controllability_vg, r->rank.observability,
             r->rank.output_controllability, r->rank.output_controllability_v);
     fputs("  \"margins\": {\"gain\": ", f);
-    jnum(f, r->mg.gain);
+    lev_json_num(f, r->mg.gain);
     fputs(", \"gain_db\": ", f);
-    jnum(f, isfinite(r->mg.gain) ? 20.0 * log10(r->mg.gain) : NAN);
+    lev_json_num(f, isfinite(r->mg.gain) ? 20.0 * log10(r->mg.gain) : NAN);
     fputs(", \"gain_crossover\": ", f);
-    jnum(f, r->mg.gain_crossover);
+    lev_json_num(f, r->mg.gain_crossover);
     fputs(", \"phase_deg\": ", f);
-    jnum(f, r->mg.phase_deg);
+    lev_json_num(f, r->mg.phase_deg);
     fputs(", \"phase_crossover\": ", f);
-    jnum(f, r->mg.phase_crossover);
+    lev_json_num(f, r->mg.phase_crossover);
     fprintf(f, "},\n  \"stability\": \"%s\",\n  \"verdict\": \"%s\"\n}\n",
             leva_stability_name(r->stab), r->verdict);
 }

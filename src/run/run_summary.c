@@ -172,17 +172,6 @@ static void key(FILE *f, const char *k)
     fputs(": ", f);
 }
 
-static void num_list(FILE *f, const double *x, int n)
-{
-    fputc('[', f);
-    for (int i = 0; i < n; i++) {
-        if (i)
-            fputs(", ", f);
-        lev_json_num(f, x[i]);
-    }
-    fputc(']', f);
-}
-
 /* A YAML scalar of a sweep parameter: a number when it reads as one. */
 static void scalar(FILE *f, const char *text)
 {
@@ -262,14 +251,14 @@ void lev_summary_json(FILE *f, const LevSummary *s)
     if (s->ran) {
         const LevSumStats *st = s->stats;
         fputs(",\n  \"trace\": {\"t\": ", f);
-        num_list(f, st->t, st->n_trace);
+        lev_json_num_list(f, st->t, st->n_trace);
         fputs(",\n            \"y\": ", f);
-        num_list(f, st->y, st->n_trace);
+        lev_json_num_list(f, st->y, st->n_trace);
         fputs(",\n            \"v\": ", f);
-        num_list(f, st->v, st->n_trace);
+        lev_json_num_list(f, st->v, st->n_trace);
         fputs(",\n            \"setpoint\": ", f);
         if (st->closed_loop)
-            num_list(f, st->sp, st->n_trace);
+            lev_json_num_list(f, st->sp, st->n_trace);
         else
             fputs("null", f);
         fputc('}', f);

@@ -51,3 +51,14 @@ void lev_json_str(FILE *f, const char *s)
     }
     fputc('"', f);
 }
+
+void lev_json_num_list(FILE *f, const double *x, int n)
+{
+    fputc('[', f);
+    for (int i = 0; i < n; i++) {
+        if (i)
+            fputs(", ", f);
+        lev_json_num(f, x[i]);
+    }
+    fputc(']', f);
+}

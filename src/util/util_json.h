@@ -14,5 +14,7 @@ void lev_json_num(FILE *f, double x);
 /* s quoted and escaped; NULL writes null.  Bytes >= 0x80 are copied (the
  * text is UTF-8 as the scene was). */
 void lev_json_str(FILE *f, const char *s);
+/* [x0, x1, ...] with lev_json_num, ", " between. */
+void lev_json_num_list(FILE *f, const double *x, int n);
 
 #endif
