@@ -17,6 +17,7 @@
 #define _GNU_SOURCE 1   /* pipe2 */
 #include "control/control_law.h"
 #include "control/control_internal.h"
+#include "util/util_clock.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -47,13 +48,6 @@ typedef struct External {
     bool pipe_ignored;       /* SIGPIPE was ignored when the controller started */
 } External;
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* Reap the child without blocking: true once it is gone (status kept). */
 static bool reaped(External *x)
 {
@@ -69,9 +63,9 @@ static bool reaped(External *x)
 
 static bool wait_gone(External *x, double seconds)
 {
-    double end = now_s() + seconds;
+    double end = lev_wall_seconds() + seconds;
     while (!reaped(x)) {
-        if (now_s() >= end)
+        if (lev_wall_seconds() >= end)
             return false;
         struct timespec ts = {0, 2000000};   /* 2 ms */
         nanosleep(&ts, NULL);
@@ -119,11 +113,11 @@ static void external_destroy(void *ctx)
 static int write_some(int fd, const char *s, size_t n, double timeout)
 {
     int e = 0;
-    double deadline = now_s() + timeout;
+    double deadline = lev_wall_seconds() + timeout;
     while (n > 0) {
         ssize_t w = write(fd, s, n);
         if (w < 0 && errno == EAGAIN) {
-            double left = deadline - now_s();
+            double left = deadline - lev_wall_seconds();
             if (left <= 0.0) {
                 e = ETIMEDOUT;
                 break;
@@ -180,7 +174,7 @@ static int write_all(const External *x, const char *s, size_t n)
  * too long, -4 on a read error (errno in *e). */
 static int read_line(External *x, char *line, size_t size, int *e)
 {
-    double deadline = now_s() + x->timeout;
+    double deadline = lev_wall_seconds() + x->timeout;
     for (;;) {
         char *nl = memchr(x->buf, '\n', x->len);
         if (nl) {
@@ -194,7 +188,7 @@ static int read_line(External *x, char *line, size_t size, int *e)
         }
         if (x->len >= sizeof x->buf)
             return -3;
-        double left = deadline - now_s();
+        double left = deadline - lev_wall_seconds();
         if (left <= 0.0)
             return -2;
         struct pollfd pf = {x->from_child, POLLIN, 0};

@@ -9,6 +9,7 @@
  * glFinish and flipped to top-row-first.
  */
 #include "render/render_internal.h"
+#include "util/util_clock.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -201,19 +202,12 @@ const char *levr_last_error(const LevrRenderer *r)
 
 /* LEVR_TIMING=1: glFinish after each pass and print the mean times to
  * stderr every 100 frames (a debug aid; the pixels do not change). */
-static double tm_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 static void tm_mark(LevrRenderer *r, int k)
 {
     if (!r->timing)
         return;
     glFinish();
-    double t = tm_now();
+    double t = lev_wall_seconds();
     if (k > 0)
         r->tm_acc[k] += t - r->tm_t0;
     r->tm_t0 = t;

@@ -1,6 +1,7 @@
 /* The recorder: an observer of a run that renders frames at render.fps (for
  * the video and the PNG sequence) and at snapshot times (see render.h). */
 #include "levitator/render.h"
+#include "util/util_clock.h"
 #include "util/util_outfile.h"
 #include "util/util_png.h"
 
@@ -177,9 +178,7 @@ LevrRecorder *levr_recorder_create(const LevModel *m, const LevrRecordOptions *o
         }
     }
     rec->progress = o->video_path && !o->quiet && isatty(2);
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    rec->wall0 = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    rec->wall0 = lev_wall_seconds();
     return rec;
 }
 
@@ -214,9 +213,7 @@ static void progress(LevrRecorder *rec, double t)
     bar[40] = 0;
     /* the time left at the rate so far: a run of days (dt 1e-5 s, duration
      * 1e6 s) says so, and SIGINT stops it with the outputs so far */
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    double wall = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec - rec->wall0;
+    double wall = lev_wall_seconds() - rec->wall0;
     double frac = t / (rec->m->duration > 0 ? rec->m->duration : 1);
     char eta[32] = "";
     if (frac > 0 && frac < 1) {

@@ -5,13 +5,6 @@
 #include <string.h>
 #include <time.h>
 
-double lev_wall_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static int notify(const LevObserver *obs, int n_obs, const LevSample *s, char *err, size_t n)
 {
     for (int k = 0; k < n_obs; k++)

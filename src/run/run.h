@@ -10,6 +10,7 @@
 #define LEV_RUN_H
 
 #include "levitator/sim.h"
+#include "util/util_clock.h"
 
 typedef struct LevObserver {
     void *ctx;
@@ -81,6 +82,5 @@ int lev_controller_for(const LevModel *m, LevSimController *out, char *err, size
  * paper's model as printed, 2 the paper's model in deviations from hover. */
 int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, size_t err_size);
 
-double lev_wall_seconds(void);
 
 #endif
