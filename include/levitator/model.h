@@ -18,16 +18,20 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "levitator/export.h"
+
 /* The fan's law (fan.model; docs/design.md, "The model"). */
 typedef enum LevFanModel {
     LEV_FAN_PAPER = 0,   /* F = C w^2 (+ drag -B |vy| vy): the paper's eq. 6 and 1 */
-    LEV_FAN_GAP_FLOW     /* F = k_L s |s|, s = (k_V w - A_ball vy) / A_gap: air through the annular gap */
+    LEV_FAN_GAP_FLOW,    /* F = k_L s |s|, s = (k_V w - A_ball vy) / A_gap: air through the annular gap */
+    LEV_FAN_AIRSPEED     /* F = B z |z|, z = a - k_h y - vy: FloatShield's law (a: the lag actuator's air speed) */
 } LevFanModel;
 
 /* The motor's model (motor.model). */
 typedef enum LevMotorModel {
     LEV_MOTOR_DC = 0,    /* the DC motor of the paper (eq. 18): state [i_a, w] */
-    LEV_MOTOR_PT2        /* w'' = (k_s v - w) / T^2 - 2 d w' / T: state [w', w] */
+    LEV_MOTOR_PT2,       /* w'' = (k_s v - w) / T^2 - 2 d w' / T: state [w', w] */
+    LEV_MOTOR_LAG        /* a' = (k_s (u - u_0) - a) / T: state [0, a], a the air speed (m/s) */
 } LevMotorModel;
 
 /* Physical parameters (scene keys in brackets). */
@@ -46,13 +50,18 @@ typedef struct LevParams {
      *   w'' = (k_s v - w) / T^2 - 2 d w' / T                         (PyMoskito's ball in tube) */
     double T_m;          /* s          [motor.time_constant] */
     double d_m;          /* 1, damping [motor.damping] */
-    double k_s;          /* rad/s per V [motor.gain] */
+    double k_s;          /* rad/s per V [motor.gain]; motor.model lag: m/s per input unit */
+    /* lag actuator (motor.model lag; T_m and k_s above): a' = (k_s (u - u_0) - a) / T_m,
+     * u in the input's unit (percent for FloatShield, v_max = 100) */
+    double u_0;          /* input unit  [motor.u_offset] */
     /* fan: thrust on the sphere F = C w^2 along +y                     (paper eq. 6) */
     double C;            /* N s^2      [fan.thrust_coeff] */
     /* fan, fan.model gap_flow: F = k_L s |s|, s = (k_V w - A_ball vy) / A_gap m/s,
      * A_ball = pi r^2, A_gap = pi (R_tube^2 - r^2); no drag term B */
     double k_V;          /* m^3 per rad, volume flow per fan angle  [fan.flow_coeff] */
     double k_L;          /* N s^2/m^2  [fan.force_coeff] */
+    /* fan, fan.model airspeed: F = B z |z|, z = a - k_h y - vy (B: sphere.drag_coeff) */
+    double k_h;          /* 1/s, air speed lost per metre of height [fan.height_decay] */
     /* sphere: m dv/dt = C w^2 - B |v| v - m g                          (paper eq. 1, drag sign fixed) */
     double m;            /* kg         [sphere.mass] */
     double radius;       /* m          [sphere.radius] */
@@ -233,8 +242,12 @@ double lev_area_gap(const LevParams *p);
 
 /* N, the fan's vertical force on the sphere at fan speed w (rad/s) and
  * sphere vertical speed vy (m/s), without the paper's drag term: C w^2
- * (paper) or k_L s |s| with s = (k_V w - A_ball vy) / A_gap (gap_flow). */
+ * (paper) or k_L s |s| with s = (k_V w - A_ball vy) / A_gap (gap_flow);
+ * airspeed: w is the air speed a (m/s), B z |z| with z = a - vy at y = 0
+ * (lev_fan_force_at for a height). */
 double lev_fan_force(const LevParams *p, double w, double vy);
+/* The same at height y (m; only fan.model airspeed depends on it). */
+LEV_API double lev_fan_force_at(const LevParams *p, double w, double y, double vy);
 
 /* "paper" / "gap_flow", "dc" / "pt2". */
 const char *lev_fan_model_name(LevFanModel f);

@@ -1,6 +1,8 @@
 /* The presets (`paper`, `balltube_tud`) and the defaults of every scene key. */
 #include "levitator/model.h"
 
+#include "core/core_air.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -106,11 +108,12 @@ const char *lev_model_label(const LevParams *p)
 
 double lev_fan_force(const LevParams *p, double w, double vy)
 {
-    if (p->fan_model == LEV_FAN_GAP_FLOW) {
-        double s = (p->k_V * w - lev_area_ball(p) * vy) / lev_area_gap(p);  /* m/s in the gap */
-        return p->k_L * s * fabs(s);
-    }
-    return p->C * w * w;
+    return lev_air_force_at(p, w, 0.0, vy);
+}
+
+double lev_fan_force_at(const LevParams *p, double w, double y, double vy)
+{
+    return lev_air_force_at(p, w, y, vy);
 }
 
 void lev_model_default(LevModel *m)

@@ -5,11 +5,15 @@
  *   1. the voltage for [t, t + h) was fixed at the end of the previous step
  *      (input at t, saturated to [0, v_max], current limit) -- s->v;
  *   2. the motor is advanced exactly: omega at t, t + h/2 and t + h;
- *   3. forces on the body: fan.model paper: thrust C omega^2 averaged over the
- *      step (Simpson), drag -B |v| v at the mid-step velocity (implicit
- *      midpoint, closed form); fan.model gap_flow: k_L s |s| with the gap
- *      speed s at the mid-step velocity (implicit midpoint, closed form);
- *      the lateral disturbance; gravity is the world's;
+ *   3. forces on the body: the air law of fan.model at the mid-step
+ *      velocity (implicit midpoint, closed form; src/core/core_air.h:
+ *      paper thrust C omega^2 averaged over the step (Simpson) and drag
+ *      -B |v| v; gap_flow k_L s |s|; airspeed B z |z|), the lateral
+ *      disturbance; gravity is the world's. Contacts are not in the
+ *      midpoint: at rest against a wall the drag vanishes anyway; on an
+ *      impact step it is that of free flight, an error of one step's drag
+ *      in the bounce speed (h B v^2 / m, 0.01 m/s at 0.93 m/s and
+ *      dt = 1 ms), which vanishes with dt;
  *   4. collisions (grille, wall, cap) -> contact joints; dWorldStep; joints emptied;
  *   5. the voltage for the next step is computed at t + h.
  *
@@ -21,6 +25,7 @@
  * contacts see (the offset h/2 |V| vanishes at rest and as dt -> 0). */
 #include "levitator/sim.h"
 
+#include "core/core_air.h"
 #include "core/core_gsl.h"
 #include "core/core_input.h"
 #include "core/core_motor.h"
@@ -407,65 +412,6 @@ static int blowup(const LevModel *m, const LevState *s, double t, const dReal *X
     return -1;
 }
 
-/* The paper's forces (fan.model paper) over [t, t + h), N, into F.
- * Thrust: the step average of C w^2 (Simpson; paper eq. 6).
- * Drag -B |u| u at the mid-step velocity u, implicit midpoint rule:
- *   u = W - (h / 2m) B |u| u,   W = V + (h/2) (f / m + g_vec)
- * so u is parallel to W and |u| (1 + c |u|) = |W| with c = h B / (2 m):
- *   |u| = 2 |W| / (1 + sqrt(1 + 4 c |W|))
- * Second order, and stable for any B and dt. Contacts are not in W: at
- * rest against a wall the drag vanishes anyway; on an impact step it is
- * that of free flight, an error of one step's drag in the bounce speed
- * (h B v^2 / m, 0.01 m/s at 0.93 m/s and dt = 1 ms), which vanishes with dt. */
-static void paper_force(const LevModel *m, const LevState *s, const dReal *V, double w0,
-                        double wm, double w1, double F[3])
-{
-    const LevParams *p = &m->p;
-    const double h = m->dt;
-    double thrust = p->C * (w0 * w0 + 4.0 * wm * wm + w1 * w1) / 6.0;
-    double f[3] = {s->f_dist[0], thrust, s->f_dist[1]};         /* N, without drag */
-    double W[3] = {V[0] + 0.5 * h * f[0] / p->m, V[1] + 0.5 * h * (f[1] / p->m - p->g),
-                   V[2] + 0.5 * h * f[2] / p->m};
-    double wn = sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]);
-    double cdr = h * p->B / (2.0 * p->m);
-    double un = wn > 0.0 ? 2.0 * wn / (1.0 + sqrt(1.0 + 4.0 * cdr * wn)) : 0.0;
-    double scale = wn > 0.0 ? un / wn : 0.0;                   /* u = scale W */
-    for (int k = 0; k < 3; k++)
-        F[k] = f[k] - p->B * un * scale * W[k];
-}
-
-/* The gap-flow force (fan.model gap_flow) over [t, t + h), N, into F: the
- * volume flow Q = k_V w passes the ball through the gap A_gap, and the
- * force depends on the air's speed relative to the ball,
- *   F = kappa z |z|,  z = q - A_b u,  q = k_V w,  kappa = k_L / A_gap^2,
- * (z / A_gap is the gap speed s; A_b the ball's cross-section). No drag
- * term: the law depends on vy already. Implicit midpoint in the vertical
- * velocity, as for the paper's drag: u = (V + V') / 2 solves
- *   u = W + (h / 2m) kappa z |z|,  W = V + (h/2) (f_y / m - g),
- * with w at mid-step (the motor's exact w(t + h/2)). In z = q - A_b u:
- *   z + alpha z |z| = r,  r = q - A_b W,  alpha = A_b h kappa / (2 m),
- * monotone in z, so z has the sign of r and |z| (1 + alpha |z|) = |r|:
- *   |z| = 2 |r| / (1 + sqrt(1 + 4 alpha |r|))          (closed form)
- * Second order (the midpoint rule), and stable for any dt: the law's
- * damping dF/dvy = -2 kappa A_b |z| is taken implicitly. */
-static void gap_flow_force(const LevModel *m, const LevState *s, const dReal *V, double wm,
-                           double F[3])
-{
-    const LevParams *p = &m->p;
-    const double h = m->dt;
-    const double ab = lev_area_ball(p), ag = lev_area_gap(p);
-    const double kappa = p->k_L / (ag * ag);                   /* N s^2 / m^6 */
-    const double q = p->k_V * wm;                              /* m^3/s */
-    const double W = V[1] - 0.5 * h * p->g;                     /* m/s (the disturbance is lateral) */
-    const double r = q - ab * W;                               /* m^3/s */
-    const double alpha = ab * h * kappa / (2.0 * p->m);        /* s/m^3 */
-    double za = 2.0 * fabs(r) / (1.0 + sqrt(1.0 + 4.0 * alpha * fabs(r)));
-    double z = r < 0.0 ? -za : za;
-    F[0] = s->f_dist[0];
-    F[1] = kappa * z * fabs(z);
-    F[2] = s->f_dist[1];
-}
-
 int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
 {
     const LevParams *p = &m->p;
@@ -481,11 +427,12 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
     /* 3. forces (fan.model; docs/design.md, "The model") */
     update_disturbance(m, s, t);
     const dReal *V = dBodyGetLinearVel(s->body);
-    double F[3];
-    if (p->fan_model == LEV_FAN_GAP_FLOW)
-        gap_flow_force(m, s, V, wm, F);
-    else
-        paper_force(m, s, V, w0, wm, w1, F);
+    double c_now[3];
+    LevAirStep air = {.act = {w0, wm, w1}, .y = reported_centre(m, s, c_now),
+                      .v = {V[0], V[1], V[2]}, .f_ext = {s->f_dist[0], 0.0, s->f_dist[1]}};
+    LevAirForce out;
+    lev_air_step(p, h, &air, &out);   /* src/core/core_air.h: the laws and their midpoint rule */
+    const double *F = out.F;
     dBodyAddForce(s->body, F[0], F[1], F[2]);
     const double speed0 = sqrt(V[0] * V[0] + V[1] * V[1] + V[2] * V[2]);
     const double a_free[3] = {F[0] / p->m, F[1] / p->m - p->g, F[2] / p->m};
