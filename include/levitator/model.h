@@ -196,6 +196,9 @@ typedef struct LevInitial {
     double vx, vz;                      /* m/s, horizontal velocity */
     double omega, i_a;                  /* rad/s, A (resolved: "hover" already replaced) */
     bool omega_hover, i_a_hover;        /* the scene said "hover" */
+    double omega_rate;                  /* rad/s^2, motor.model pt2: the fan's acceleration w'(0) */
+    double airspeed;                    /* m/s, motor.model lag: the air speed a(0) */
+    bool airspeed_hover;
 } LevInitial;
 
 /* A list of strings from the scene, each with its line in the file (0: set
@@ -233,6 +236,14 @@ void lev_params_paper(LevParams *p);
  * paper's values (unused). */
 void lev_params_balltube_tud(LevParams *p);
 
+/* FloatShield (AutomationShield): fan.model airspeed, motor.model lag,
+ * input in percent (v_max 100), 3.84 g 30 mm ball, 254 mm of travel. */
+LEV_API void lev_params_floatshield(LevParams *p);
+
+/* The sensor a preset brings (floatshield: its time-of-flight sensor);
+ * other presets leave s as it is. */
+LEV_API void lev_sensor_preset(const char *name, LevSensorSpec *s);
+
 /* Fill p with the named preset's parameters; -1 for an unknown name. */
 int lev_params_preset(const char *name, LevParams *p);
 
@@ -249,12 +260,12 @@ double lev_fan_force(const LevParams *p, double w, double vy);
 /* The same at height y (m; only fan.model airspeed depends on it). */
 LEV_API double lev_fan_force_at(const LevParams *p, double w, double y, double vy);
 
-/* "paper" / "gap_flow", "dc" / "pt2". */
+/* "paper" / "gap_flow" / "airspeed", "dc" / "pt2" / "lag". */
 const char *lev_fan_model_name(LevFanModel f);
 const char *lev_motor_model_name(LevMotorModel mm);
 
 /* The HUD's model label: "" for the paper's laws (fan paper, motor dc), else
- * "fan gap_flow, motor pt2" and the like. */
+ * "fan gap_flow, motor pt2", "fan airspeed, motor lag" and the like. */
 const char *lev_model_label(const LevParams *p);
 
 /* Fill a model with the `paper` preset and the defaults of every key.
@@ -294,5 +305,16 @@ typedef struct LevEquilibrium {
     double v;       /* V */
 } LevEquilibrium;
 LevEquilibrium lev_equilibrium(const LevParams *p);
+/* The same at height y (m): fan.model airspeed with fan.height_decay > 0
+ * hovers at one height per input,
+ *   motor lag, fan airspeed: B (a* - k_h y)^2 = m g -> a* = sqrt(m g / B) + k_h y,
+ *                            v* = u_0 + a* / k_s (input unit), i* = 0;
+ * every other law hovers anywhere (y is ignored).  lev_equilibrium is y = 0. */
+LEV_API LevEquilibrium lev_equilibrium_at(const LevParams *p, double y);
+
+/* The motor's state at t = 0 from the scene's initial.*: dc [i_a, omega],
+ * pt2 [omega_rate, omega], lag [0, airspeed] (the second slot is what the
+ * air law reads: w in rad/s, or a in m/s). */
+LEV_API void lev_initial_motor(const LevModel *m, double x[2]);
 
 #endif

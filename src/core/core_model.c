@@ -85,25 +85,84 @@ void lev_params_balltube_tud(LevParams *p)
     p->C = p->k_L * p->k_V * p->k_V / (ag * ag);
 }
 
+/* FloatShield (AutomationShield's Arduino air levitation shield; its model
+ * after Chaos et al. 2019, ISA Transactions): the a-priori values of the
+ * AutomationShield sources (docs/design.md, "The model", cites the files).
+ * The ball's law m y'' = 1/2 c_d rho A (a - y') |a - y'| - m g is fan.model
+ * airspeed with B = c_d rho A / 2 and k_h = 0; the fan is the lag actuator
+ * a' = (k u - a) / tau, u in percent. */
+#define FS_MASS    0.00384      /* kg, "Weight of the ball" */
+#define FS_RADIUS  0.015        /* m, "Radius of the ball" */
+#define FS_CD      0.47         /* 1, drag coefficient of a sphere */
+#define FS_RHO     1.23         /* kg/m^3, air */
+#define FS_TRAVEL  (0.271 - 0.017) /* m, the sensor's uncalibrated bottom and top distances */
+#define FS_HOVER_U 45.0         /* %, hover input (measured 38.5 .. 52 %, issue 19) */
+
+void lev_params_floatshield(LevParams *p)
+{
+    lev_params_paper(p);
+    p->fan_model = LEV_FAN_AIRSPEED;
+    p->motor_model = LEV_MOTOR_LAG;
+    p->m = FS_MASS;
+    p->radius = FS_RADIUS;
+    /* the sources' exposed area: half the sphere's surface, A = 2 pi r^2 */
+    p->B = 0.5 * FS_CD * FS_RHO * 2.0 * M_PI * FS_RADIUS * FS_RADIUS;   /* 4.086e-4 kg/m */
+    p->k_h = 0.0;                  /* the published law */
+    p->g = 9.81;
+    const double a_eq = sqrt(p->m * p->g / p->B);   /* m/s, the hover air speed, 9.60 */
+    p->T_m = a_eq / (2.0 * p->g);  /* s, the sources' a-priori fan time constant, 0.489 */
+    p->u_0 = 0.0;                  /* %, no dead zone a priori */
+    p->k_s = a_eq / FS_HOVER_U;    /* m/s per %, hover at FS_HOVER_U */
+    p->v_max = 100.0;              /* %, the input's range */
+    p->tube_length = FS_TRAVEL + 2.0 * FS_RADIUS;   /* m, 0.284 */
+    p->tube_radius = 0.016;        /* m, not in the sources: 1 mm of play round the ball */
+    p->restitution = 0.3;
+    p->friction = 0.2;
+}
+
+void lev_sensor_preset(const char *name, LevSensorSpec *s)
+{
+    if (strcmp(name, "floatshield") != 0)
+        return;
+    /* VL53L0X time of flight in continuous mode, 20 ms timing budget, read
+     * every 25 ms sample: whole millimetres, within the travel */
+    s->period = 0.025;
+    s->quantization = 0.001;
+    s->noise_std = 0.0015;   /* m, assumed (not in the sources) */
+    s->range_min = 0.0;
+    s->range_max = FS_TRAVEL;
+}
+
 int lev_params_preset(const char *name, LevParams *p)
 {
     if (!strcmp(name, "paper"))
         lev_params_paper(p);
     else if (!strcmp(name, "balltube_tud"))
         lev_params_balltube_tud(p);
+    else if (!strcmp(name, "floatshield"))
+        lev_params_floatshield(p);
     else
         return -1;
     return 0;
 }
 
-const char *lev_fan_model_name(LevFanModel f) { return f == LEV_FAN_GAP_FLOW ? "gap_flow" : "paper"; }
-const char *lev_motor_model_name(LevMotorModel mm) { return mm == LEV_MOTOR_PT2 ? "pt2" : "dc"; }
+const char *lev_fan_model_name(LevFanModel f)
+{
+    return f == LEV_FAN_GAP_FLOW ? "gap_flow" : f == LEV_FAN_AIRSPEED ? "airspeed" : "paper";
+}
+const char *lev_motor_model_name(LevMotorModel mm)
+{
+    return mm == LEV_MOTOR_PT2 ? "pt2" : mm == LEV_MOTOR_LAG ? "lag" : "dc";
+}
 
 const char *lev_model_label(const LevParams *p)
 {
-    static const char *const labels[2][2] = {
-        {"", "fan paper, motor pt2"}, {"fan gap_flow, motor dc", "fan gap_flow, motor pt2"}};
-    return labels[p->fan_model == LEV_FAN_GAP_FLOW][p->motor_model == LEV_MOTOR_PT2];
+    static const char *const labels[3][3] = {
+        {"", "fan paper, motor pt2", "fan paper, motor lag"},
+        {"fan gap_flow, motor dc", "fan gap_flow, motor pt2", "fan gap_flow, motor lag"},
+        {"fan airspeed, motor dc", "fan airspeed, motor pt2", "fan airspeed, motor lag"}};
+    unsigned f = (unsigned)p->fan_model, mm = (unsigned)p->motor_model;
+    return labels[f < 3 ? f : 0][mm < 3 ? mm : 0];
 }
 
 double lev_fan_force(const LevParams *p, double w, double vy)
@@ -177,14 +236,21 @@ void lev_textlist_free(LevTextList *l)
     l->n = 0;
 }
 
-LevEquilibrium lev_equilibrium(const LevParams *p)
+LevEquilibrium lev_equilibrium(const LevParams *p) { return lev_equilibrium_at(p, 0.0); }
+
+LevEquilibrium lev_equilibrium_at(const LevParams *p, double y)
 {
     LevEquilibrium e;
     if (p->fan_model == LEV_FAN_GAP_FLOW)  /* k_L (k_V w / A_gap)^2 = m g */
         e.omega = lev_area_gap(p) * sqrt(p->m * p->g / p->k_L) / p->k_V;
+    else if (p->fan_model == LEV_FAN_AIRSPEED)   /* B (a - k_h y)^2 = m g */
+        e.omega = sqrt(p->m * p->g / p->B) + p->k_h * y;
     else
         e.omega = sqrt(p->g * p->m / p->C);   /* C w^2 = m g */
-    if (p->motor_model == LEV_MOTOR_PT2) {
+    if (p->motor_model == LEV_MOTOR_LAG) {
+        e.i_a = 0.0;                      /* no current */
+        e.v = p->u_0 + e.omega / p->k_s;  /* a = k_s (u - u_0) at rest */
+    } else if (p->motor_model == LEV_MOTOR_PT2) {
         e.i_a = 0.0;                      /* w' = 0 */
         e.v = e.omega / p->k_s;           /* w = k_s v at rest */
     } else {
@@ -192,6 +258,24 @@ LevEquilibrium lev_equilibrium(const LevParams *p)
         e.v = p->R * e.i_a + p->k * e.omega;  /* v = R i + k w */
     }
     return e;
+}
+
+void lev_initial_motor(const LevModel *m, double x[2])
+{
+    switch (m->p.motor_model) {
+    case LEV_MOTOR_PT2:
+        x[0] = m->init.omega_rate;
+        x[1] = m->init.omega;
+        break;
+    case LEV_MOTOR_LAG:
+        x[0] = 0.0;
+        x[1] = m->init.airspeed;
+        break;
+    default:
+        x[0] = m->init.i_a;
+        x[1] = m->init.omega;
+        break;
+    }
 }
 
 long lev_run_steps(const LevModel *m)

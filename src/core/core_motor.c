@@ -43,10 +43,28 @@ static bool holds_dc_gain(const LevParams *p, double Phi[2][2], const double Gam
            fabs(w_ss - p->k / den) <= 1e-6 * fabs(p->k / den);
 }
 
+/* The lag actuator over h: exact first order (core_motor.h). */
+static void lag_zoh(const LevParams *p, double h, double Phi[2][2], double Gam[2])
+{
+    double e = exp(-h / p->T_m);
+    Phi[0][0] = 1.0;
+    Phi[0][1] = Phi[1][0] = 0.0;
+    Phi[1][1] = e;
+    Gam[0] = 0.0;
+    Gam[1] = -p->k_s * expm1(-h / p->T_m);   /* k_s (1 - e) */
+}
+
 int lev_motor_zoh(const LevParams *p, double h, LevMotorZoh *out)
 {
     out->h = h;
     out->pt2 = p->motor_model == LEV_MOTOR_PT2;
+    out->lag = p->motor_model == LEV_MOTOR_LAG;
+    out->u_0 = out->lag ? p->u_0 : 0.0;
+    if (out->lag) {
+        lag_zoh(p, h, out->Phi, out->Gam);
+        lag_zoh(p, 0.5 * h, out->Phi_half, out->Gam_half);
+        return isfinite(out->Gam[1]) && isfinite(out->Phi[1][1]) ? 0 : -1;
+    }
     if (zoh(p, h, out->Phi, out->Gam) != 0 || zoh(p, 0.5 * h, out->Phi_half, out->Gam_half) != 0)
         return -1;
     if (!holds_dc_gain(p, out->Phi, out->Gam) || !holds_dc_gain(p, out->Phi_half, out->Gam_half))
@@ -59,6 +77,8 @@ void lev_motor_advance(const LevMotorZoh *z, bool half, const double x[2], doubl
 {
     const double(*Phi)[2] = half ? z->Phi_half : z->Phi;
     const double *Gam = half ? z->Gam_half : z->Gam;
+    if (z->lag)
+        v -= z->u_0;   /* a' = (k_s (v - u_0) - a) / T */
     double i = Phi[0][0] * x[0] + Phi[0][1] * x[1] + Gam[0] * v;
     double w = Phi[1][0] * x[0] + Phi[1][1] * x[1] + Gam[1] * v;
     x_next[0] = i;
@@ -69,7 +89,7 @@ double lev_motor_current_limit(const LevMotorZoh *z, double i_max, const double 
                                bool *limited)
 {
     *limited = false;
-    if (i_max <= 0.0 || z->pt2)   /* a PT2 motor has no current (the scene refuses motor.i_max) */
+    if (i_max <= 0.0 || z->pt2 || z->lag)   /* PT2 and lag have no current (the scene refuses motor.i_max) */
         return v;
     /* i(t + h) = free_i + Gam_i v, linear in the held voltage */
     double free_i = z->Phi[0][0] * x[0] + z->Phi[0][1] * x[1]; /* current at v = 0 */

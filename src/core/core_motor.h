@@ -6,7 +6,11 @@
  *   A = [[-R/L, -k/L], [k/J, -b/J]],  b = [1/L, 0]          (paper eq. 18)
  *   x(t + h) = Phi x(t) + Gam v,  Phi = e^{A h},  Gam = (integral_0^h e^{A s} ds) b
  *
- * Exact for any h, so stable with the electrical pole near -5800 1/s at any dt. */
+ * Exact for any h, so stable with the electrical pole near -5800 1/s at any dt.
+ *
+ * motor.model lag: x = [0, a (m/s)], a' = (k_s (v - u_0) - a) / T, in closed
+ * form: Phi = [[1, 0], [0, e]], e = exp(-h/T), Gam = [0, k_s (1 - e)]
+ * (1 - e as -expm1(-h/T)), applied to v - u_0. */
 #ifndef LEV_CORE_MOTOR_H
 #define LEV_CORE_MOTOR_H
 
@@ -15,6 +19,8 @@
 typedef struct LevMotorZoh {
     double h;              /* s, the step */
     bool pt2;              /* motor.model pt2: x = [w', w], no current limit */
+    bool lag;              /* motor.model lag: x = [0, a], no current limit */
+    double u_0;            /* lag: input offset, subtracted from v (input unit) */
     double Phi[2][2];      /* e^{A h} */
     double Gam[2];         /* V -> state over one step */
     double Phi_half[2][2]; /* the same over h / 2 (mid-step speed for the thrust average) */
@@ -26,7 +32,7 @@ typedef struct LevMotorZoh {
  * dc [b, k] / (R b + k^2), pt2 [0, k_s] per volt. */
 int lev_motor_zoh(const LevParams *p, double h, LevMotorZoh *out);
 
-/* x_next = Phi x + Gam v over the full step, or over half of it when `half`
+/* x_next = Phi x + Gam v (lag: Gam (v - u_0)) over the full step, or over half of it when `half`
  * (x and x_next may alias). */
 void lev_motor_advance(const LevMotorZoh *z, bool half, const double x[2], double v,
                        double x_next[2]);

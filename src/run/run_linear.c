@@ -42,7 +42,7 @@ static void sample(const LevModel *m, const LinRun *r, LevSample *out)
     out->t = (double)r->n * m->dt;
     out->v = r->v;
     out->v_cmd = r->v_cmd;
-    out->i_a = m->p.motor_model == LEV_MOTOR_PT2 ? 0.0 : x[0];   /* pt2: x[0] is omega' */
+    out->i_a = m->p.motor_model == LEV_MOTOR_DC ? x[0] : 0.0;   /* pt2: x[0] is omega', lag: unused */
     out->omega = x[1];
     out->y = x[2];
     out->vy = x[3];
@@ -119,9 +119,10 @@ int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, siz
         free(r);
         return -1;
     }
-    /* the first state: i_a (dc), or omega' = 0 at the start (pt2) */
-    const double x0[4] = {m->p.motor_model == LEV_MOTOR_PT2 ? 0.0 : m->init.i_a, m->init.omega,
-                          m->init.y, m->init.vy};
+    /* the motor: [i_a, w] (dc), [w', w] (pt2), [0, a] (lag) */
+    double xm[2];
+    lev_initial_motor(m, xm);
+    const double x0[4] = {xm[0], xm[1], m->init.y, m->init.vy};
     if (leva_linsim_init(&r->ls, &m->p, paper ? LEVA_PAPER : LEVA_CORRECT, m->dt, x0, true) != 0) {
         snprintf(err, err_size, "%s: cannot discretize the %s linear model at dt = %g s",
                  m->source, paper ? "paper's" : "correct", m->dt);

@@ -63,13 +63,31 @@ static int setpoint_fail(Ctx *c, int k, const char *fmt, ...)
  * be ignored silently: refuse it.  NULL-ended lists. */
 static const char *const DC_KEYS[] = { "motor.resistance", "motor.inductance", "motor.k",
     "motor.inertia", "motor.viscous_friction", "motor.i_max", "initial.i_a", NULL };
-static const char *const PT2_KEYS[] = { "motor.time_constant", "motor.damping", "motor.gain", NULL };
+static const char *const PT2_KEYS[] = { "motor.time_constant", "motor.damping", "motor.gain",
+    "initial.omega_rate", NULL };
+static const char *const LAG_KEYS[] = { "motor.time_constant", "motor.gain", "motor.u_offset",
+    "initial.airspeed", NULL };
 static const char *const PAPER_FAN_KEYS[] = { "fan.thrust_coeff", "sphere.drag_coeff", NULL };
 static const char *const GAP_KEYS[] = { "fan.flow_coeff", "fan.force_coeff", NULL };
+static const char *const AIRSPEED_KEYS[] = { "sphere.drag_coeff", "fan.height_decay", NULL };
+/* what a fan-speed motor (dc, pt2) has that the lag actuator has not */
+static const char *const OMEGA_KEYS[] = { "initial.omega", NULL };
 
-static int foreign_keys(Ctx *c, const char *const *keys, const char *model_key, const char *model)
+static bool in_null_list(const char *const *list, const char *key)
+{
+    for (int i = 0; list && list[i]; i++)
+        if (!strcmp(list[i], key))
+            return true;
+    return false;
+}
+
+/* keys[] not in own[] (the model's own keys, or NULL) must be defaults */
+static int foreign_keys_but(Ctx *c, const char *const *keys, const char *const *own,
+                            const char *model_key, const char *model)
 {
     for (int i = 0; keys[i]; i++) {
+        if (in_null_list(own, keys[i]))
+            continue;
         size_t r = levs_row(keys[i]);
         if (c->src[r].src != SRC_DEFAULT)
             return levs_xfail(c, r, "is not used by %s %s (set %s to the model it belongs to, "
@@ -81,12 +99,31 @@ static int foreign_keys(Ctx *c, const char *const *keys, const char *model_key, 
 static int model_checks(Ctx *c)
 {
     const LevParams *p = &c->m->p;
-    int rc = p->motor_model == LEV_MOTOR_PT2 ? foreign_keys(c, DC_KEYS, "motor.model", "pt2")
-                                             : foreign_keys(c, PT2_KEYS, "motor.model", "dc");
-    if (rc == 0)
-        rc = p->fan_model == LEV_FAN_GAP_FLOW ? foreign_keys(c, PAPER_FAN_KEYS, "fan.model", "gap_flow")
-                                              : foreign_keys(c, GAP_KEYS, "fan.model", "paper");
-    return rc;
+    static const char *const *const MOTOR_KEYS[] = { DC_KEYS, PT2_KEYS, LAG_KEYS };
+    static const char *const *const FAN_KEYS[] = { PAPER_FAN_KEYS, GAP_KEYS, AIRSPEED_KEYS };
+    const unsigned mm = (unsigned)p->motor_model, fm = (unsigned)p->fan_model;
+    const char *mn = lev_motor_model_name(p->motor_model), *fn = lev_fan_model_name(p->fan_model);
+    /* the keys of the other motors and fans, but those this one shares */
+    for (unsigned k = 0; k < 3; k++) {
+        if (k != mm && foreign_keys_but(c, MOTOR_KEYS[k], MOTOR_KEYS[mm], "motor.model", mn) != 0)
+            return -1;
+        if (k != fm && foreign_keys_but(c, FAN_KEYS[k], FAN_KEYS[fm], "fan.model", fn) != 0)
+            return -1;
+    }
+    if (mm == LEV_MOTOR_LAG && foreign_keys_but(c, OMEGA_KEYS, NULL, "motor.model", mn) != 0)
+        return -1;
+    /* the lag actuator drives the air speed, which only the airspeed law reads
+     * (and that law needs an air speed, not a fan speed) */
+    if ((mm == LEV_MOTOR_LAG) != (fm == LEV_FAN_AIRSPEED))
+        return levs_xfail(c, PICK("fan.model", "motor.model", "preset"),
+                          "fan.model %s with motor.model %s: the lag actuator's state is an air "
+                          "speed (m/s), read only by fan.model airspeed, and that law needs it: "
+                          "use fan.model airspeed with motor.model lag, or neither", fn, mn);
+    if (fm == LEV_FAN_AIRSPEED && !(p->B > 0.0))
+        return levs_xfail(c, PICK("sphere.drag_coeff", "fan.model", "preset"),
+                          "fan.model airspeed needs sphere.drag_coeff > 0 (got %g kg/m): it is "
+                          "the law's force coefficient", p->B);
+    return 0;
 }
 
 /* ---- keys the input type does not use, the CSV period ------------------- */
@@ -272,6 +309,7 @@ int levs_resolve_hover(Ctx *c)
     struct { bool flag; double *dst; const char *key; int what; } hv[] = {
         {m->init.omega_hover, &m->init.omega, "initial.omega", 0},
         {m->init.i_a_hover, &m->init.i_a, "initial.i_a", 1},
+        {m->init.airspeed_hover, &m->init.airspeed, "initial.airspeed", 0},
         {in->volts_hover, &in->volts, "input.volts", 2},
         {in->base_hover, &in->base, "input.base", 2},
         {in->level_hover, &in->level, "input.level", 2},
@@ -280,13 +318,17 @@ int levs_resolve_hover(Ctx *c)
         {in->offset_hover, &in->offset, "input.offset", 2},
     };
     int n = (int)(sizeof hv / sizeof hv[0]);
-    /* w* per fan law, i* (0 for pt2) and v* per motor (model.h, lev_equilibrium) */
-    LevEquilibrium e = lev_equilibrium(&m->p);
+    /* w* (a* for airspeed) per fan law, i* (0 for pt2, lag) and v* per motor
+     * (model.h, lev_equilibrium_at): at the initial height, where the
+     * airspeed law with fan.height_decay > 0 hovers for this input */
+    LevEquilibrium e = lev_equilibrium_at(&m->p, m->init.y);
     for (int k = 0; k < n; k++) {
         if (!hv[k].flag)
             continue;
         if (m->p.fan_model == LEV_FAN_PAPER && !(m->p.C > 0))
             return levs_xfail(c, levs_row(hv[k].key), "hover needs fan.thrust_coeff > 0 (got %g)", m->p.C);
+        if (m->p.fan_model == LEV_FAN_AIRSPEED && !(m->p.B > 0))
+            return levs_xfail(c, levs_row(hv[k].key), "hover needs sphere.drag_coeff > 0 (got %g)", m->p.B);
         /* a thrust coefficient near 1e-320 passes > 0 but gives an infinite
          * speed, and the run would blow up at its first step */
         if (!(isfinite(e.omega) && isfinite(e.v) && isfinite(e.i_a)))

@@ -31,12 +31,12 @@ static void set_interp(LevModel *m, int i, const char *s)
 static void set_fan_model(LevModel *m, int i, const char *s)
 {
     (void)s;
-    m->p.fan_model = (LevFanModel)i;       /* paper, gap_flow: enum order */
+    m->p.fan_model = (LevFanModel)i;       /* paper, gap_flow, airspeed: enum order */
 }
 static void set_motor_model(LevModel *m, int i, const char *s)
 {
     (void)s;
-    m->p.motor_model = (LevMotorModel)i;   /* dc, pt2: enum order */
+    m->p.motor_model = (LevMotorModel)i;   /* dc, pt2, lag: enum order */
 }
 static void set_camera(LevModel *m, int i, const char *s)
 {
@@ -70,12 +70,12 @@ static void set_chart_right(LevModel *m, int i, const char *s)
                                     .lo = -INFINITY, .hi = INFINITY, .choices = show, .flags = fl_ }
 
 const KeyRow levs_rows[] = {
-    { .name = "preset", .kind = K_PRESET, .choices = "paper|balltube_tud" },
+    { .name = "preset", .kind = K_PRESET, .choices = "paper|balltube_tud|floatshield" },
     NUM("duration", duration, 0.0, 1e6, F_GT_MIN),
     NUM("dt", dt, 1e-5, 1e-2, 0u),
     { .name = "seed", .kind = K_U64, .off = OFF(seed) },
 
-    CHOICE("motor.model", "dc|pt2", set_motor_model, 0u),
+    CHOICE("motor.model", "dc|pt2|lag", set_motor_model, 0u),
     NUM("motor.resistance", p.R, GT0),
     NUM("motor.inductance", p.L, GT0),
     NUM("motor.k", p.k, GT0),
@@ -83,13 +83,15 @@ const KeyRow levs_rows[] = {
     NUM("motor.viscous_friction", p.b, GE0),
     NUM("motor.v_max", p.v_max, 0.0, 1000.0, F_GT_MIN),
     NUM("motor.i_max", p.i_max, GE0),                     /* 0 = no limit */
-    NUM("motor.time_constant", p.T_m, GT0),               /* s, pt2 */
+    NUM("motor.time_constant", p.T_m, GT0),               /* s, pt2 and lag */
     NUM("motor.damping", p.d_m, GT0),                     /* 1, pt2 */
-    NUM("motor.gain", p.k_s, GT0),                        /* rad/s per V, pt2 */
-    CHOICE("fan.model", "paper|gap_flow", set_fan_model, 0u),
+    NUM("motor.gain", p.k_s, GT0),                        /* rad/s per V (pt2), m/s per input unit (lag) */
+    NUMA("motor.u_offset", p.u_0),                        /* input unit, lag */
+    CHOICE("fan.model", "paper|gap_flow|airspeed", set_fan_model, 0u),
     NUM("fan.thrust_coeff", p.C, GE0),
     NUM("fan.flow_coeff", p.k_V, GT0),                    /* m^3 per rad, gap_flow */
     NUM("fan.force_coeff", p.k_L, GT0),                   /* N s^2/m^2, gap_flow */
+    NUM("fan.height_decay", p.k_h, 0.0, 1e3, 0u),         /* 1/s, airspeed */
     /* Bounds far outside any levitator: ODE's mass and inertia (2/5 m r^2) and
      * the forces m g stay normal numbers, and ODE never sees an overflow. */
     NUM("sphere.mass", p.m, 1e-9, 1e3, 0u),                /* kg */
@@ -111,6 +113,8 @@ const KeyRow levs_rows[] = {
     NUMA("initial.vz", init.vz),
     HOVER("initial.omega", init.omega, init.omega_hover),
     HOVER("initial.i_a", init.i_a, init.i_a_hover),
+    NUMA("initial.omega_rate", init.omega_rate),           /* rad/s^2, pt2 */
+    HOVER("initial.airspeed", init.airspeed, init.airspeed_hover), /* m/s, lag */
 
     CHOICE("input.type", "constant|steps|pulse|pulse_train|ramp|sine|csv|pid|state_feedback|plugin|external",
            set_input_type, 0u),
@@ -201,6 +205,10 @@ static const struct { const char *name, *unit; } UNITS[] = {
     {"motor.resistance", "ohm"}, {"motor.inductance", "H"}, {"motor.k", "V s/rad"},
     {"motor.inertia", "kg m^2"}, {"motor.viscous_friction", "N m s/rad"}, {"motor.v_max", "V"},
     {"motor.i_max", "A"}, {"fan.thrust_coeff", "N s^2/rad^2"},
+    {"motor.time_constant", "s"}, {"motor.damping", "1"},
+    {"motor.gain", "(rad|m)/s/u"}, {"motor.u_offset", "input unit"},
+    {"fan.flow_coeff", "m^3/rad"}, {"fan.force_coeff", "N s^2/m^2"}, {"fan.height_decay", "1/s"},
+    {"initial.omega_rate", "rad/s^2"}, {"initial.airspeed", "m/s"},
     {"sphere.mass", "kg"}, {"sphere.radius", "m"}, {"sphere.drag_coeff", "kg/m"},
     {"sphere.restitution", "1"}, {"sphere.friction", "1"},
     {"tube.length", "m"}, {"tube.inner_radius", "m"}, {"gravity", "m/s^2"},

@@ -416,6 +416,7 @@ int levs_apply_preset(Ctx *c, const KeyRow *r, const yaml_node_t *n)
         return levs_vfail(c, n, r->name, "unknown preset; known: %s (got %s)",
                      levs_choice_list(r->choices, cl, sizeof cl), got(n, b, sizeof b));
     lev_params_preset(levs_stext(n), &c->m->p);   /* a known name (checked above) */
+    lev_sensor_preset(levs_stext(n), &c->m->sensor);
     snprintf(c->m->preset, sizeof c->m->preset, "%s", levs_stext(n));
     return 0;
 }

@@ -105,11 +105,11 @@ static double reported_centre(const LevModel *m, const LevState *s, double c[3])
     return c[1] - m->p.radius;
 }
 
-/* A: the armature current of a DC motor; a PT2 motor has none and reports 0
- * (its first state is w'; docs/design.md, "The model"). */
+/* A: the armature current of a DC motor; a PT2 or lag motor has none and
+ * reports 0 (the first state is w', or unused; docs/design.md, "The model"). */
 static double sample_i_a(const LevModel *m, const LevState *s)
 {
-    return m->p.motor_model == LEV_MOTOR_PT2 ? 0.0 : s->x[0];
+    return m->p.motor_model == LEV_MOTOR_DC ? s->x[0] : 0.0;
 }
 
 static void ode_init_once(void)
@@ -209,8 +209,7 @@ LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *
     }
     dBodySetPosition(s->body, X0[0], X0[1], X0[2]);
     dBodySetLinearVel(s->body, vel[0], vel[1], vel[2]);
-    s->x[0] = m->p.motor_model == LEV_MOTOR_PT2 ? 0.0 : m->init.i_a;   /* pt2: omega'(0) = 0 */
-    s->x[1] = m->init.omega;
+    lev_initial_motor(m, s->x);   /* dc [i_a, w], pt2 [w', w], lag [0, a] */
 
     /* contacts at t = 0: the walls the sphere starts touching (within 1 nm) */
     dGeomSphereSetRadius(s->sphere, p->radius + 1e-9);

@@ -1,2 +1,2 @@
-# expect: :2: preset: unknown preset; known: paper or balltube_tud (got a sequence)
+# expect: :2: preset: unknown preset; known: paper, balltube_tud or floatshield (got a sequence)
 preset: [paper]

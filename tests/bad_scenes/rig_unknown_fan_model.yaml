@@ -1,3 +1,3 @@
-# expect: :3: fan.model: must be paper or gap_flow (got venturi)
+# expect: :3: fan.model: must be paper, gap_flow or airspeed (got venturi)
 fan:
   model: venturi
