@@ -2,12 +2,17 @@
  *
  * State x = [i_a (A), omega (rad/s), y (m), vy (m/s)], inputs u = [v (V), g (m/s^2)],
  * output y; with motor.model pt2 the first state is omega' (rad/s^2) instead
- * of i_a (its operating value 0).  Deviation variables about the hover equilibrium, except for the
+ * of i_a (its operating value 0); with motor.model lag (fan.model airspeed)
+ * the second state is the air speed a (m/s), the input u is in the input's
+ * unit (percent for FloatShield) and the first state is unused: a decoupled
+ * zero row and column, left out of the transfer function and its poles
+ * (LevaLinear.order = 3).  Deviation variables about the hover equilibrium, except for the
  * paper's variant, which is the paper's eq. 28/29 as printed.
  *
  * Mapping to absolute values (leva_operating_point):
- *   LEVA_CORRECT: x_abs = x_op + x with x_op = [i*, w*, 0, 0] (any height is an
- *                 equilibrium, so y and vy are absolute already), u = u_abs - u_op
+ *   LEVA_CORRECT: x_abs = x_op + x with x_op = [i*, w*, y_op, 0] (any height is an
+ *                 equilibrium, y_op = 0, so y and vy are absolute already, but for
+ *                 the airspeed law with a height decay), u = u_abs - u_op
  *                 with u_op = [v*, g]: at the model's gravity the g input is 0.
  *   LEVA_PAPER:   x_op = 0, u_op = 0: the states are absolute and the second input
  *                 is gravity itself (B_g g = -24.34 m/s^2 at g = 9.81).
@@ -34,12 +39,19 @@ typedef struct LevaLinear {
     double g;           /* m/s^2, the model's gravity (operating value of the g input) */
     /* For LEVA_PAPER the model is affine, not in deviations: the g input is
      * scaled so that g_in = gravity gives the paper's constant -24.34. */
+    double y_op;        /* m, the operating height: 0, but for fan.model airspeed
+                         * with fan.height_decay > 0 (one hover height per input) */
+    int order;          /* states that are states: 4, or 3 (motor.model lag) */
 } LevaLinear;
 
 /* Fill *out with the linearization of the model with parameters p: LEVA_CORRECT
  * the Jacobian of the laws p names (fan.model, motor.model) at hover;
  * LEVA_PAPER the paper's eq. 28, meaningful only when leva_paper_applies(p). */
 void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear *out);
+/* The same at height y (m): only fan.model airspeed with fan.height_decay
+ * k_h > 0 depends on it (its hover air speed a* = sqrt(m g / B) + k_h y);
+ * then x_op = [0, a*, y, 0]. leva_linearize is y = 0. */
+LEV_API void leva_linearize_at(const LevParams *p, LevaVariant variant, double y, LevaLinear *out);
 
 /* True for the paper's model (fan.model paper, motor.model dc), the only one
  * the paper's variant describes. */

@@ -36,6 +36,7 @@ void leva_operating_point(const LevaLinear *lin, double x_op[4], double u_op[2])
         /* deviations from hover at the model's gravity */
         x_op[0] = lin->eq.i_a;
         x_op[1] = lin->eq.omega;
+        x_op[2] = lin->y_op;
         u_op[0] = lin->eq.v;
         u_op[1] = lin->g;
     }
@@ -123,6 +124,16 @@ void leva_transfer(const LevaLinear *lin, int input, LevaTransfer *tf)
     tf->num_deg = N - lead;
     for (int k = 0; k <= tf->num_deg; k++)
         tf->num[k] = num[lead + k];
+    if (lin->order == N - 1) {
+        /* the first state is decoupled (motor.model lag: a zero row and column,
+         * no input, not in C): den = s den_3 and num = s num_3 exactly; the
+         * constant terms are zero (to rounding) and the common s is dropped */
+        tf->den_deg = N - 1;
+        if (tf->num_deg > 0)
+            tf->num_deg--;
+        else
+            tf->num[0] = 0.0;
+    }
 }
 
 /* ---- roots ---------------------------------------------------------------- */
@@ -559,7 +570,7 @@ int leva_linsim_init(LevaLinSim *s, const LevParams *p, LevaVariant variant, dou
                       const double x_abs[4], bool clamp)
 {
     memset(s, 0, sizeof *s);
-    leva_linearize(p, variant, &s->lin);
+    leva_linearize_at(p, variant, x_abs[2], &s->lin);
     s->dt = dt;
     int rc = leva_zoh(&s->lin, dt, s->Phi, s->Gam);
     leva_operating_point(&s->lin, s->x_op, s->u_op);

@@ -17,13 +17,27 @@ bool leva_paper_applies(const LevParams *p)
 
 void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear *out)
 {
+    leva_linearize_at(p, variant, 0.0, out);
+}
+
+void leva_linearize_at(const LevParams *p, LevaVariant variant, double y, LevaLinear *out)
+{
     lev_gsl_quiet();   /* the analysis that follows reports GSL's statuses */
     memset(out, 0, sizeof *out);
     out->variant = variant;
-    out->eq = lev_equilibrium(p);
+    const bool decay = p->fan_model == LEV_FAN_AIRSPEED && p->k_h != 0.0;
+    out->y_op = decay ? y : 0.0;
+    out->eq = lev_equilibrium_at(p, out->y_op);
     out->g = p->g;
+    out->order = 4;
 
-    if (p->motor_model == LEV_MOTOR_PT2) {
+    if (p->motor_model == LEV_MOTOR_LAG) {
+        /* the lag actuator, exact (linear), state [-, a]:
+         *   a' = (k_s (u - u_0) - a) / T; the first state unused (decoupled) */
+        out->A[1][1] = -1.0 / p->T_m;
+        out->B[1][0] = p->k_s / p->T_m;
+        out->order = 3;
+    } else if (p->motor_model == LEV_MOTOR_PT2) {
         /* Motor rows, exact (the motor is linear), state [w', w]:
          *   w'' = -2d/T w' - 1/T^2 w + k_s/T^2 v,  w' = w' */
         const double T = p->T_m;
@@ -42,7 +56,17 @@ void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear *out)
     out->A[2][3] = 1.0;             /* y' = vy */
     out->C[2] = 1.0;
 
-    if (variant == LEVA_CORRECT && p->fan_model == LEV_FAN_GAP_FLOW) {
+    if (variant == LEVA_CORRECT && p->fan_model == LEV_FAN_AIRSPEED) {
+        /* f(a, y, vy, g) = B z |z| / m - g,  z = a - k_h y - vy; at hover
+         * z* = a* - k_h y* = sqrt(m g / B) > 0, d(z|z|)/dz = 2 |z*|:
+         *   df/da = 2 B z* / m ; df/dy = -k_h df/da ; df/dvy = -df/da ; df/dg = -1 */
+        const double z = out->eq.omega - p->k_h * out->y_op;
+        const double dfa = 2.0 * p->B * z / p->m;
+        out->A[3][1] = dfa;
+        out->A[3][2] = p->k_h == 0.0 ? 0.0 : -p->k_h * dfa;   /* (no -0 printed) */
+        out->A[3][3] = -dfa;
+        out->B[3][1] = -1.0;
+    } else if (variant == LEVA_CORRECT && p->fan_model == LEV_FAN_GAP_FLOW) {
         /* f(w, vy, g) = kappa z |z| / m - g,  z = k_V w - A_b vy,  kappa = k_L / A_gap^2;
          * at hover z* = k_V w* > 0, d(z|z|)/dz = 2 |z*|:
          *   df/dw = 2 kappa k_V^2 w* / m ; df/dvy = -2 kappa k_V w* A_b / m ; df/dg = -1 */

@@ -31,10 +31,12 @@ typedef struct Report {
     char verdict[256];
 } Report;
 
-static int report_make(const LevParams *p, LevaVariant v, Report *r)
+/* At height y (m): the operating height of the airspeed law with a height
+ * decay (the scene's initial.y, where its `hover` is resolved too). */
+static int report_make(const LevParams *p, LevaVariant v, double y, Report *r)
 {
     memset(r, 0, sizeof *r);
-    leva_linearize(p, v, &r->lin);
+    leva_linearize_at(p, v, y, &r->lin);
     leva_transfer(&r->lin, 0, &r->tf);
     leva_transfer(&r->lin, 1, &r->tf_g);
     r->np = leva_poles(&r->tf, r->poles);
@@ -63,7 +65,29 @@ static void jroots(FILE *f, const LevaComplex *z, int n)
     fputc(']', f);
 }
 
-static void json_report(FILE *f, const LevModel *m, const Report *r)
+static void json_matrix(FILE *f, const double *a, int rows, int cols)
+{
+    fputc('[', f);
+    for (int i = 0; i < rows; i++) {
+        fputs(i ? ", " : "", f);
+        lev_json_num_list(f, a + i * cols, cols);
+    }
+    fputc(']', f);
+}
+
+/* The names of the input columns of B, their units, and of the states. */
+static const char *input0_name(const LevParams *p)
+{
+    return p->motor_model == LEV_MOTOR_LAG ? "input" : "voltage";
+}
+static const char *state0_name(const LevParams *p)
+{
+    return p->motor_model == LEV_MOTOR_PT2 ? "omega_dot"
+           : p->motor_model == LEV_MOTOR_LAG ? "unused" : "i_a";
+}
+
+/* sample_period > 0: the zero-order-hold discrete model over it (Ad, Bd). */
+static void json_report(FILE *f, const LevModel *m, const Report *r, double sample_period)
 {
     const LevaLinear *L = &r->lin;
     fputs("{\n", f);
@@ -85,8 +109,14 @@ static void json_report(FILE *f, const LevModel *m, const Report *r)
     lev_json_num(f, L->eq.i_a);
     fputs(", \"v\": ", f);
     lev_json_num(f, L->eq.v);
-    fprintf(f, "},\n  \"inputs\": [\"v\", \"g\"],\n  \"states\": [\"%s\", \"omega\", \"y\", \"vy\"],\n",
-            m->p.motor_model == LEV_MOTOR_PT2 ? "omega_dot" : "i_a");
+    fputs(", \"y\": ", f);
+    lev_json_num(f, L->y_op);
+    /* B's columns: the actuator's input (V; lag: the input's unit, percent
+     * for FloatShield) and gravity (m/s^2) */
+    fprintf(f, "},\n  \"inputs\": [\"%s\", \"gravity\"],\n  \"input_units\": [\"%s\", \"m/s^2\"],\n"
+               "  \"states\": [\"%s\", \"%s\", \"y\", \"vy\"],\n",
+            input0_name(&m->p), m->p.motor_model == LEV_MOTOR_LAG ? "input unit" : "V",
+            state0_name(&m->p), m->p.motor_model == LEV_MOTOR_LAG ? "airspeed" : "omega");
     fputs("  \"A\": [", f);
     for (int i = 0; i < 4; i++) {
         fputs(i ? ", " : "", f);
@@ -115,9 +145,9 @@ static void json_report(FILE *f, const LevModel *m, const Report *r)
     jroots(f, r->zeros, r->nz);
     fprintf(f, ",\n  \"rank\": {\"controllability\": %d, \"controllability_vg\": %d, "
                "\"observability\": %d, \"output_controllability\": %d, "
-               "\"output_controllability_v\": %d, \"order\": 4},\n",
+               "\"output_controllability_v\": %d, \"order\": %d},\n",
             r->rank.controllability, r->rank.controllability_vg, r->rank.observability,
-            r->rank.output_controllability, r->rank.output_controllability_v);
+            r->rank.output_controllability, r->rank.output_controllability_v, L->order);
     fputs("  \"margins\": {\"gain\": ", f);
     lev_json_num(f, r->mg.gain);
     fputs(", \"gain_db\": ", f);
@@ -128,7 +158,36 @@ static void json_report(FILE *f, const LevModel *m, const Report *r)
     lev_json_num(f, r->mg.phase_deg);
     fputs(", \"phase_crossover\": ", f);
     lev_json_num(f, r->mg.phase_crossover);
-    fprintf(f, "},\n  \"stability\": \"%s\",\n  \"verdict\": \"%s\"\n}\n",
+    /* python-control's stability_margins names: wgc (|L| = 1, where the phase
+     * margin is read) = gain_crossover, wpc (arg L = -180, where the gain
+     * margin is read) = phase_crossover; spelled out as well */
+    fputs(", \"wgc\": ", f);
+    lev_json_num(f, r->mg.gain_crossover);
+    fputs(", \"wpc\": ", f);
+    lev_json_num(f, r->mg.phase_crossover);
+    fputs(", \"phase_margin_frequency\": ", f);
+    lev_json_num(f, r->mg.gain_crossover);
+    fputs(", \"gain_margin_frequency\": ", f);
+    lev_json_num(f, r->mg.phase_crossover);
+    fputs("},\n", f);
+    if (sample_period > 0.0) {
+        /* x[k+1] = Ad x[k] + Bd u[k], u held over each period (zero-order hold):
+         * Ad = e^{A T}, Bd = int_0^T e^{A s} ds B (leva_zoh) */
+        double Ad[4][4], Bd[4][2];
+        leva_zoh(L, sample_period, Ad, Bd);   /* checked by the caller */
+        fputs("  \"discrete\": {\"method\": \"zoh\", \"sample_period\": ", f);
+        lev_json_num(f, sample_period);
+        fputs(", \"Ad\": ", f);
+        json_matrix(f, &Ad[0][0], 4, 4);
+        fputs(", \"Bd\": ", f);
+        json_matrix(f, &Bd[0][0], 4, 2);
+        fputs(", \"C\": [", f);
+        lev_json_num_list(f, L->C, 4);
+        fputs("], \"D\": [", f);
+        lev_json_num_list(f, L->D, 2);
+        fputs("]},\n", f);
+    }
+    fprintf(f, "  \"stability\": \"%s\",\n  \"verdict\": \"%s\"\n}\n",
             leva_stability_name(r->stab), r->verdict);
 }
 
@@ -300,26 +359,45 @@ static void text_report_one(const LevModel *m, const Report *c)
     const LevParams *P = &m->p;
     const LevEquilibrium *e = &c->lin.eq;
     const bool pt2 = P->motor_model == LEV_MOTOR_PT2, gap = P->fan_model == LEV_FAN_GAP_FLOW;
+    const bool lag = P->motor_model == LEV_MOTOR_LAG, air = P->fan_model == LEV_FAN_AIRSPEED;
     printf("levitator analyze: %s (preset %s; fan.model %s, motor.model %s)\n\n", m->source,
            m->preset, lev_fan_model_name(P->fan_model), lev_motor_model_name(P->motor_model));
-    printf("Equilibrium at hover (any height y; vy = 0):\n");
-    if (gap)
+    if (air && P->k_h != 0.0)
+        printf("Equilibrium at hover at y = %.6g m (initial.y; vy = 0):\n", c->lin.y_op);
+    else
+        printf("Equilibrium at hover (any height y; vy = 0):\n");
+    if (air)
+        printf("  a*     = sqrt(m g / B) + k_h y = %.6g m/s   (B = %.6g kg/m, k_h = %.6g 1/s)\n",
+               e->omega, P->B, P->k_h);
+    else if (gap)
         printf("  omega* = A_gap sqrt(m g / k_L) / k_V = %.6g rad/s   (A_gap = %.6g m^2)\n",
                e->omega, lev_area_gap(P));
     else
         printf("  omega* = sqrt(g m / C) = %.6g rad/s\n", e->omega);
-    if (pt2) {
+    if (lag) {
+        printf("  u*     = u_0 + a* / k = %.6g (input unit; k = %.6g m/s per unit)\n\n", e->v,
+               P->k_s);
+    } else if (pt2) {
         printf("  omega'* = 0\n");
         printf("  v*     = omega* / k_s = %.6g V\n\n", e->v);
     } else {
         printf("  i_a*   = b omega* / k  = %.6g A\n", e->i_a);
         printf("  v*     = R i_a* + k omega* = %.6g V\n\n", e->v);
     }
-    printf("States x = [%s, omega, y, vy] (deviations from hover), inputs u = [v, g], output y.\n",
-           pt2 ? "omega'" : "i_a");
+    if (lag)
+        printf("States x = [-, a, y, vy] (deviations from hover; the first is unused), inputs\n"
+               "u = [u, g] (u in the input's unit), output y.\n");
+    else
+        printf("States x = [%s, omega, y, vy] (deviations from hover), inputs u = [v, g], output y.\n",
+               pt2 ? "omega'" : "i_a");
     printf("(The paper's eq. 28 variant describes fan.model paper with motor.model dc only.)\n\n");
     const LevaLinear *L = &c->lin;
-    if (gap)
+    if (air)
+        printf("  dvy'/da = 2 B z* / m = %.6g 1/s (z* = a* - k_h y* = sqrt(m g / B))\n"
+               "  dvy'/dy = -k_h dvy'/da = %.6g 1/s^2\n"
+               "  dvy'/dvy = -dvy'/da = %.6g 1/s (the air law's damping)\n\n", L->A[3][1],
+               L->A[3][2], L->A[3][3]);
+    else if (gap)
         printf("  dvy'/domega = 2 k_L k_V^2 omega* / (A_gap^2 m) = %.6g 1/(m s)\n"
                "  dvy'/dvy    = -2 k_L k_V omega* A_ball / (A_gap^2 m) = %.6g 1/s "
                "(the gap law's damping)\n\n", L->A[3][1], L->A[3][3]);
@@ -363,7 +441,7 @@ static void text_report_one(const LevModel *m, const Report *c)
 
 int lev_cli_analyze(int argc, char **argv)
 {
-    const char *scene = NULL, *bode = NULL, *rlocus = NULL, *title = NULL;
+    const char *scene = NULL, *bode = NULL, *rlocus = NULL, *title = NULL, *period = NULL;
     const char *sets[64];
     int n_sets = 0;
     int json = 0, paper = 0;
@@ -379,6 +457,8 @@ int lev_cli_analyze(int argc, char **argv)
             rlocus = argv[++i];
         else if (!strcmp(a, "--title") && i + 1 < argc)
             title = argv[++i];
+        else if (!strcmp(a, "--sample-period") && i + 1 < argc)
+            period = argv[++i];
         else if (!strcmp(a, "--set") && i + 1 < argc && n_sets < 64)
             sets[n_sets++] = argv[++i];
         else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -399,6 +479,16 @@ int lev_cli_analyze(int argc, char **argv)
     if (!scene) {
         lev_cli_usage(stderr, "analyze");
         return LEV_EXIT_USAGE;
+    }
+    double T = 0.0;   /* s, --sample-period: the ZOH discrete model */
+    if (period) {
+        char *end = NULL;
+        T = strtod(period, &end);
+        if (end == period || *end != '\0' || !(T > 0.0) || !(T <= 1e3)) {
+            fprintf(stderr, "levitator: analyze: --sample-period: '%s' is not a period in "
+                    "(0, 1000] s\n", period);
+            return LEV_EXIT_USAGE;
+        }
     }
     LevModel m;
     char err[1024];
@@ -442,8 +532,8 @@ int lev_cli_analyze(int argc, char **argv)
         return LEV_EXIT_USAGE;
     }
     Report rc, rp;
-    if (report_make(&m.p, LEVA_CORRECT, &rc) != 0 ||
-        (paper_model && report_make(&m.p, LEVA_PAPER, &rp) != 0)) {
+    if (report_make(&m.p, LEVA_CORRECT, m.init.y, &rc) != 0 ||
+        (paper_model && report_make(&m.p, LEVA_PAPER, m.init.y, &rp) != 0)) {
         /* the scene's values, not the machine: a bad scene (exit 2), like a
          * controller that cannot be designed */
         fprintf(stderr, "%s: cannot analyze with these values (the poles and zeros "
@@ -452,13 +542,29 @@ int lev_cli_analyze(int argc, char **argv)
         return LEV_EXIT_USAGE;
     }
     const Report *sel = paper ? &rp : &rc;
+    double Ad[4][4], Bd[4][2];
+    if (T > 0.0 && leva_zoh(&sel->lin, T, Ad, Bd) != 0) {
+        fprintf(stderr, "%s: --sample-period %g s: the matrix exponential e^{A T} of this "
+                "model is not finite (choose a shorter period)\n", scene, T);
+        lev_model_free(&m);
+        return LEV_EXIT_USAGE;
+    }
     int rcode = LEV_EXIT_OK;
     if (json)
-        json_report(stdout, &m, sel);
+        json_report(stdout, &m, sel, T);
     else if (paper_model)
         text_report(&m, &rc, &rp);
     else
         text_report_one(&m, &rc);
+    if (!json && T > 0.0) {
+        printf("\nZero-order-hold discrete model (%s), sample period %g s:\n"
+               "  x[k+1] = Ad x[k] + Bd u[k],  Ad = e^{A T},  Bd = int_0^T e^{A s} ds B\n",
+               leva_variant_name(sel->lin.variant), T);
+        for (int i = 0; i < 4; i++)
+            printf("  %s [%12.6g %12.6g %12.6g %12.6g]   %s [%10.6g %10.6g]\n",
+                   i == 0 ? "Ad =" : "    ", Ad[i][0], Ad[i][1], Ad[i][2], Ad[i][3],
+                   i == 0 ? "Bd =" : "    ", Bd[i][0], Bd[i][1]);
+    }
     if (bode && leva_plot_bode(bode, &rc.tf, paper_model ? &rp.tf : NULL, title, err, sizeof err) != 0) {
         fprintf(stderr, "analyze: %s\n", err);
         rcode = LEV_EXIT_RUNTIME;

@@ -35,7 +35,7 @@ const LevCliCommand lev_cli_commands[] = {
      "  --gl B              OpenGL backend for rendering (default auto: EGL, else OSMesa)\n"},
     {"analyze", lev_cli_analyze,
      "SCENE [--json] [--paper] [--bode FILE] [--rlocus FILE] [--title TEXT]\n"
-     "[--set KEY=VALUE]...",
+     "[--sample-period T] [--set KEY=VALUE]...",
      "\nLinearizes SCENE's model at hover; prints the matrices, G(s) = Y(s)/V(s), poles,\n"
      "zeros, ranks and margins of the correct Jacobian and of the paper's model (eq. 28).\n"
      "  --json              one JSON object instead (the correct model, or --paper)\n"
@@ -43,6 +43,7 @@ const LevCliCommand lev_cli_commands[] = {
      "  --bode FILE         Bode plot of both models (.png, .pdf or .svg)\n"
      "  --rlocus FILE       root locus of 1 + K G(s), gains marked (.png, .pdf, .svg)\n"
      "  --title TEXT        the figures' title instead of the default\n"
+     "  --sample-period T   also the zero-order-hold discrete model over T s (Ad, Bd)\n"
      "  --set KEY=VALUE     override a scene key; repeatable\n"},
     {"identify", lev_cli_identify,
      "[FILE.csv] [--json] [--plot FILE] [--spinup FILE] [--title TEXT]\n"

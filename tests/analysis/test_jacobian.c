@@ -1,7 +1,8 @@
 /* The linearization of every combination of laws (fan.model paper |
- * gap_flow, motor.model dc | pt2) against central finite differences of the
- * nonlinear 1-D equations, written here from the physics; the hover point
- * is an equilibrium of each. */
+ * gap_flow, motor.model dc | pt2, and FloatShield's fan.model airspeed with
+ * motor.model lag, with and without a height decay) against central finite
+ * differences of the nonlinear 1-D equations, written here from the physics;
+ * the hover point is an equilibrium of each. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -14,10 +15,14 @@
 #include <math.h>
 #include <stdio.h>
 
-/* x = [i_a or w', w, y, vy], u = [v, g] */
+/* x = [i_a or w' or -, w or a, y, vy], u = [v, g] */
 static void rhs(const LevParams *p, const double x[4], const double u[2], double dx[4])
 {
-    if (p->motor_model == LEV_MOTOR_PT2) {
+    if (p->motor_model == LEV_MOTOR_LAG) {
+        /* the air speed follows k (u - u_0) with time constant T */
+        dx[0] = 0.0;
+        dx[1] = (p->k_s * (u[0] - p->u_0) - x[1]) / p->T_m;
+    } else if (p->motor_model == LEV_MOTOR_PT2) {
         dx[0] = (p->k_s * u[0] - x[1]) / (p->T_m * p->T_m) - 2.0 * p->d_m * x[0] / p->T_m;
         dx[1] = x[0];
     } else {
@@ -25,7 +30,11 @@ static void rhs(const LevParams *p, const double x[4], const double u[2], double
         dx[1] = (p->k * x[0] - p->b * x[1]) / p->J;
     }
     dx[2] = x[3];
-    if (p->fan_model == LEV_FAN_GAP_FLOW) {
+    if (p->fan_model == LEV_FAN_AIRSPEED) {
+        /* drag of the air relative to the ball, whose speed decays with height */
+        double z = x[1] - p->k_h * x[2] - x[3];
+        dx[3] = p->B * z * fabs(z) / p->m - u[1];
+    } else if (p->fan_model == LEV_FAN_GAP_FLOW) {
         double ab = M_PI * p->radius * p->radius;
         double ag = M_PI * (p->tube_radius * p->tube_radius - p->radius * p->radius);
         double s = (p->k_V * x[1] - ab * x[3]) / ag;
@@ -38,7 +47,7 @@ static void rhs(const LevParams *p, const double x[4], const double u[2], double
 static void check(const LevParams *p, const char *name)
 {
     LevaLinear lin;
-    leva_linearize(p, LEVA_CORRECT, &lin);
+    leva_linearize_at(p, LEVA_CORRECT, 0.3, &lin);
     const double x0[4] = {lin.eq.i_a, lin.eq.omega, 0.3, 0.0}, u0[2] = {lin.eq.v, p->g};
     double f0[4];
     rhs(p, x0, u0, f0);
@@ -89,6 +98,34 @@ static void jacobians_vs_finite_differences(void **st)
                          lev_fan_model_name(p.fan_model), lev_motor_model_name(p.motor_model));
                 check(&p, name);
             }
+    /* FloatShield's law, as published (k_h = 0) and with a height decay, an
+     * input offset and the lag's own time constant */
+    for (int k = 0; k < 3; k++) {
+        LevParams p;
+        lev_params_floatshield(&p);
+        p.k_h = k == 0 ? 0.0 : k == 1 ? 4.0 : 25.0;
+        p.u_0 = k == 2 ? 12.5 : 0.0;
+        char name[96];
+        snprintf(name, sizeof name, "floatshield, fan airspeed, motor lag, k_h %g", p.k_h);
+        check(&p, name);
+        LevaLinear lin;
+        leva_linearize_at(&p, LEVA_CORRECT, 0.3, &lin);
+        assert_int_equal(lin.order, 3);
+        assert_true(lin.y_op == (k == 0 ? 0.0 : 0.3));
+        /* the transfer function leaves the unused state out: third order */
+        LevaTransfer tf;
+        leva_transfer(&lin, 0, &tf);
+        assert_int_equal(tf.den_deg, 3);
+        /* with d = 2 B z_h / m (z_h the hover's relative air speed), from the
+         * block structure: G(s) = (k/T) d / ((s + 1/T) (s^2 + d s + k_h d)),
+         * an independent check of num and den */
+        double d = lin.A[3][1], g0 = p.k_s / p.T_m * d, a = 1.0 / p.T_m;
+        double den[4] = {1.0, a + d, a * d + p.k_h * d, a * p.k_h * d};
+        assert_int_equal(tf.num_deg, 0);
+        assert_true(fabs(tf.num[0] - g0) < 1e-12 * g0);
+        for (int i = 0; i < 4; i++)
+            assert_true(fabs(tf.den[i] - den[i]) < 1e-12 * (1.0 + fabs(den[i])));
+    }
 }
 
 /* The gap law damps the ball (dvy'/dvy < 0 at hover), the paper's drag does

@@ -97,3 +97,49 @@ if [ -s "$TMP/runs.png" ]; then pass plot_png; else fail plot_png; fi
 expect_exit plot_no_out 2 "$LEV" plot "$TMP/lin.csv"
 expect_exit plot_bad_csv 2 "$LEV" plot "$TMP/bad.csv" --out "$TMP/x.png"
 if [ ! -e "$TMP/x.png" ]; then pass plot_bad_csv_no_file; else fail plot_bad_csv_no_file; fi
+
+# analyze --json: the input columns named, the margins' frequencies checked
+# against |G| = 1 and arg G = -180 deg computed here, the ZOH discrete model
+# for --sample-period (Ad = e^{AT} checked by a Taylor series here), FloatShield's law
+expect_exit analyze_tud_json 0 "$LEV" analyze scenes/balltube_tud_hover.yaml --json --sample-period 0.02
+cp "$TMP/out" "$TMP/tud.json"
+expect_exit analyze_floatshield_json 0 "$LEV" analyze scenes/floatshield_hover.yaml --json --set fan.height_decay=5
+cp "$TMP/out" "$TMP/fs.json"
+if $PY - "$TMP/tud.json" "$TMP/fs.json" <<'PYEOF' 2>"$TMP/pyerr"
+import json, sys, cmath, math
+d = json.load(open(sys.argv[1])); fs = json.load(open(sys.argv[2]))
+assert d["inputs"] == ["voltage", "gravity"] and d["input_units"] == ["V", "m/s^2"], d["inputs"]
+def G(tf, w):
+    s = 1j * w
+    ev = lambda c: sum(a * s ** (len(c) - 1 - i) for i, a in enumerate(c))
+    return ev(tf["num"]) / ev(tf["den"])
+m = d["margins"]
+g = G(d["tf"], m["gain_crossover"]); assert abs(abs(g) - 1) < 1e-9, abs(g)
+g = G(d["tf"], m["phase_crossover"]); assert abs(abs(cmath.phase(g)) - math.pi) < 1e-9
+assert abs(1 / abs(g) - m["gain"]) < 1e-9 * m["gain"]
+assert m["wgc"] == m["gain_crossover"] == m["phase_margin_frequency"]
+assert m["wpc"] == m["phase_crossover"] == m["gain_margin_frequency"]
+# e^{A T} and int_0^T e^{A s} ds B by their Taylor series (sum (A T)^k / k!)
+A = d["A"]; B = d["B"]; T = d["discrete"]["sample_period"]; assert T == 0.02
+n = 4
+Ad = [[float(i == j) for j in range(n)] for i in range(n)]; S = [[T * float(i == j) for j in range(n)] for i in range(n)]
+P = [[float(i == j) for j in range(n)] for i in range(n)]
+for k in range(1, 60):
+    P = [[sum(P[i][l] * A[l][j] for l in range(n)) * T / k for j in range(n)] for i in range(n)]
+    for i in range(n):
+        for j in range(n):
+            Ad[i][j] += P[i][j]; S[i][j] += P[i][j] * T / (k + 1)
+Bd = [[sum(S[i][l] * B[l][u] for l in range(n)) for u in range(2)] for i in range(n)]
+for i in range(n):
+    for j in range(n): assert abs(Ad[i][j] - d["discrete"]["Ad"][i][j]) < 1e-10 * (1 + abs(Ad[i][j])), (i, j)
+    for u in range(2): assert abs(Bd[i][u] - d["discrete"]["Bd"][i][u]) < 1e-10 * (1 + abs(Bd[i][u])), (i, u)
+assert "discrete" not in fs
+assert fs["inputs"] == ["input", "gravity"] and fs["states"] == ["unused", "airspeed", "y", "vy"]
+assert fs["rank"]["order"] == 3 and len(fs["tf"]["den"]) == 4 and len(fs["poles"]) == 3
+assert fs["equilibrium"]["y"] == 0.127 and all(p["re"] < 0 for p in fs["poles"])
+PYEOF
+then pass analyze_json_inputs_margins_discrete; else fail analyze_json_inputs_margins_discrete "$(cat "$TMP/pyerr")"; fi
+expect_exit analyze_bad_sample_period 2 "$LEV" analyze "$SCENE" --sample-period -1
+expect_grep analyze_bad_sample_period_message 'sample-period' "$TMP/err"
+expect_exit analyze_text_discrete 0 "$LEV" analyze scenes/floatshield_hover.yaml --sample-period 0.025
+expect_grep analyze_text_discrete_rows 'Zero-order-hold discrete model' "$TMP/out"
