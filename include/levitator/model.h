@@ -142,6 +142,9 @@ typedef struct LevSensorSpec {          /* height sensor (time-of-flight-like) *
     double range_min, range_max;        /* m, readings clipped into this range */
     bool   tachometer;                  /* the controller also reads omega */
     double tach_noise_std;              /* rad/s */
+    bool   active;                      /* a sensor.* key was set (or the preset has a
+                                         * sensor): open-loop runs read it too (CSV
+                                         * column y_measured) */
 } LevSensorSpec;
 
 /* ---- render.chart.* and render.crf (the renderer's keys; one block) ---- */

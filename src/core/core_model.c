@@ -131,6 +131,7 @@ void lev_sensor_preset(const char *name, LevSensorSpec *s)
     s->noise_std = 0.0015;   /* m, assumed (not in the sources) */
     s->range_min = 0.0;
     s->range_max = FS_TRAVEL;
+    s->active = true;
 }
 
 int lev_params_preset(const char *name, LevParams *p)

@@ -1,6 +1,9 @@
 /* The run loop (see run/run.h): one loop, one step count, for every plant. */
 #include "run/run.h"
 
+#include "core/core_input.h"
+#include "levitator/control.h"
+
 #include <math.h>
 #include <string.h>
 #include <time.h>
@@ -13,6 +16,39 @@ static int notify(const LevObserver *obs, int n_obs, const LevSample *s, char *e
     return 0;
 }
 
+/* The open-loop sensor (sensor.* in an open-loop scene): the closed loop's
+ * sensor model (noise, quantisation, range, delay, period; control_sensor.c)
+ * read at every sample instant before the input of the step is applied, the
+ * latest reading held in y_meas (CSV column y_measured), so that synthetic
+ * logs look like real ones. NULL when the scene has no sensor or is closed
+ * loop (its controller reads the sensor). */
+typedef struct OpenSensor {
+    LevcSampler *s;
+    double y;            /* m, the held reading */
+} OpenSensor;
+
+static int open_sensor_create(const LevModel *m, OpenSensor *os, char *err, size_t n)
+{
+    os->s = NULL;
+    os->y = NAN;
+    if (!m->sensor.active || lev_input_is_closed_loop(&m->input))
+        return 0;
+    double Ts = m->sensor.period > 0.0 ? m->sensor.period : m->dt;   /* s */
+    os->s = levc_sampler_create(m, Ts, 0.0, err, n);
+    return os->s ? 0 : -1;
+}
+
+static void open_sensor_read(const LevModel *m, OpenSensor *os, LevSample *smp)
+{
+    if (!os->s)
+        return;
+    const double truth[4] = {smp->i_a, smp->omega, smp->y, smp->vy};
+    LevcTick k;
+    if (levc_sampler_tick(os->s, m, smp->t, truth, smp->v, &k))
+        os->y = k.y;
+    smp->y_meas = os->y;
+}
+
 int lev_run_plant(const LevModel *m, LevPlant *p, const LevObserver *obs, int n_obs,
                   volatile int *stop_flag, LevRunResult *res, char *err, size_t err_size)
 {
@@ -20,8 +56,12 @@ int lev_run_plant(const LevModel *m, LevPlant *p, const LevObserver *obs, int n_
     res->interrupted = false;
     res->controller_failed = false;
     long n_steps = lev_run_steps(m);
+    OpenSensor os;
+    if (open_sensor_create(m, &os, err, err_size) != 0)
+        return -1;
     LevSample smp;
     p->sample(m, p->ctx, &smp);
+    open_sensor_read(m, &os, &smp);
     int rc = notify(obs, n_obs, &smp, err, err_size);
     for (long k = p->steps_done(p->ctx); rc == 0 && k < n_steps; k++) {
         if (stop_flag && *stop_flag) {
@@ -35,8 +75,10 @@ int lev_run_plant(const LevModel *m, LevPlant *p, const LevObserver *obs, int n_
             break;
         }
         p->sample(m, p->ctx, &smp);
+        open_sensor_read(m, &os, &smp);
         rc = notify(obs, n_obs, &smp, err, err_size);
     }
+    levc_sampler_destroy(os.s);
     res->steps = p->steps_done(p->ctx);
     res->t_end = (double)res->steps * m->dt;
     res->wall_s = lev_wall_seconds() - t0;

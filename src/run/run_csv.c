@@ -71,12 +71,15 @@ int lev_csv_create(LevCsvWriter *w, const LevModel *m, const char *path, char *e
     w->period = m->csv_period > m->dt ? m->csv_period : 0.0;
     w->half_dt = 0.5 * m->dt;
     w->closed_loop = lev_input_is_closed_loop(&m->input);
+    w->y_measured = !w->closed_loop && m->sensor.active;
     w->extra = m->csv_extra;
     if (lev_outfile_open(&w->out, path, err, n) != 0)
         return -1;
     fputs("t,v,i_a,omega,y,vy,v_cmd,x,z,grille,wall,cap", w->out.fp);
     if (w->closed_loop)
         fputs(",setpoint,y_meas,u,xhat_i_a,xhat_omega,xhat_y,xhat_vy", w->out.fp);
+    if (w->y_measured)
+        fputs(",y_measured", w->out.fp);
     if (w->extra)
         fputs(",vx,vz,radial,spin_x,spin_y,spin_z,f_grille,f_wall,f_cap", w->out.fp);
     fputc('\n', w->out.fp);
@@ -114,6 +117,9 @@ int lev_csv_observe(LevCsvWriter *w, const LevSample *s)
         *p++ = ','; p += lev_fmt_fixed(p, s->xhat[1], 4);
         *p++ = ','; p += lev_fmt_fixed(p, s->xhat[2], 9);
         *p++ = ','; p += lev_fmt_fixed(p, s->xhat[3], 9);
+    }
+    if (w->y_measured) {
+        *p++ = ','; p += lev_fmt_fixed(p, s->y_meas, 9);
     }
     if (w->extra) {
         /* m/s and m to nm; rad/s to 1e-4; N to nN */

@@ -3,7 +3,8 @@
  *   t,v,i_a,omega,y,vy            the contract (s, V applied, A, rad/s, m, m/s)
  *   v_cmd,x,z                     V commanded; m, horizontal centre position
  *   grille,wall,cap               1 when in contact during the last step
- *   setpoint,y_meas,u,xhat_i_a,xhat_omega,xhat_y,xhat_vy   closed loop only   */
+ *   setpoint,y_meas,u,xhat_i_a,xhat_omega,xhat_y,xhat_vy   closed loop only
+ *   y_measured                    open loop with a sensor (sensor.*): m, the reading */
 #ifndef LEV_RUN_CSV_H
 #define LEV_RUN_CSV_H
 
@@ -16,6 +17,7 @@ typedef struct LevCsvWriter {
     double next;         /* s, time of the next row */
     double half_dt;      /* s */
     bool   closed_loop;
+    bool   y_measured;   /* open loop with a sensor: the y_measured column */
     bool   extra;        /* output.extra_columns */
     long   rows;
 } LevCsvWriter;

@@ -299,6 +299,10 @@ int levs_cross_checks(Ctx *c)
     }
     if (unused_input_keys(c) != 0 || csv_period_whole_steps(c) != 0)
         return -1;
+    /* a sensor.* key set: open-loop runs read the sensor too (y_measured) */
+    for (size_t i = 0; i < levs_n_rows; i++)
+        if (!strncmp(levs_rows[i].name, "sensor.", 7) && c->src[i].src != SRC_DEFAULT)
+            c->m->sensor.active = true;
     return 0;
 }
 
