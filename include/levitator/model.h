@@ -18,16 +18,20 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "levitator/export.h"
+
 /* The fan's law (fan.model; docs/design.md, "The model"). */
 typedef enum LevFanModel {
     LEV_FAN_PAPER = 0,   /* F = C w^2 (+ drag -B |vy| vy): the paper's eq. 6 and 1 */
-    LEV_FAN_GAP_FLOW     /* F = k_L s |s|, s = (k_V w - A_ball vy) / A_gap: air through the annular gap */
+    LEV_FAN_GAP_FLOW,    /* F = k_L s |s|, s = (k_V w - A_ball vy) / A_gap: air through the annular gap */
+    LEV_FAN_AIRSPEED     /* F = B z |z|, z = a - k_h y - vy: FloatShield's law (a: the lag actuator's air speed) */
 } LevFanModel;
 
 /* The motor's model (motor.model). */
 typedef enum LevMotorModel {
     LEV_MOTOR_DC = 0,    /* the DC motor of the paper (eq. 18): state [i_a, w] */
-    LEV_MOTOR_PT2        /* w'' = (k_s v - w) / T^2 - 2 d w' / T: state [w', w] */
+    LEV_MOTOR_PT2,       /* w'' = (k_s v - w) / T^2 - 2 d w' / T: state [w', w] */
+    LEV_MOTOR_LAG        /* a' = (k_s (u - u_0) - a) / T: state [0, a], a the air speed (m/s) */
 } LevMotorModel;
 
 /* Physical parameters (scene keys in brackets). */
@@ -46,13 +50,18 @@ typedef struct LevParams {
      *   w'' = (k_s v - w) / T^2 - 2 d w' / T                         (PyMoskito's ball in tube) */
     double T_m;          /* s          [motor.time_constant] */
     double d_m;          /* 1, damping [motor.damping] */
-    double k_s;          /* rad/s per V [motor.gain] */
+    double k_s;          /* rad/s per V [motor.gain]; motor.model lag: m/s per input unit */
+    /* lag actuator (motor.model lag; T_m and k_s above): a' = (k_s (u - u_0) - a) / T_m,
+     * u in the input's unit (percent for FloatShield, v_max = 100) */
+    double u_0;          /* input unit  [motor.u_offset] */
     /* fan: thrust on the sphere F = C w^2 along +y                     (paper eq. 6) */
     double C;            /* N s^2      [fan.thrust_coeff] */
     /* fan, fan.model gap_flow: F = k_L s |s|, s = (k_V w - A_ball vy) / A_gap m/s,
      * A_ball = pi r^2, A_gap = pi (R_tube^2 - r^2); no drag term B */
     double k_V;          /* m^3 per rad, volume flow per fan angle  [fan.flow_coeff] */
     double k_L;          /* N s^2/m^2  [fan.force_coeff] */
+    /* fan, fan.model airspeed: F = B z |z|, z = a - k_h y - vy (B: sphere.drag_coeff) */
+    double k_h;          /* 1/s, air speed lost per metre of height [fan.height_decay] */
     /* sphere: m dv/dt = C w^2 - B |v| v - m g                          (paper eq. 1, drag sign fixed) */
     double m;            /* kg         [sphere.mass] */
     double radius;       /* m          [sphere.radius] */
@@ -133,6 +142,9 @@ typedef struct LevSensorSpec {          /* height sensor (time-of-flight-like) *
     double range_min, range_max;        /* m, readings clipped into this range */
     bool   tachometer;                  /* the controller also reads omega */
     double tach_noise_std;              /* rad/s */
+    bool   active;                      /* a sensor.* key was set (or the preset has a
+                                         * sensor): open-loop runs read it too (CSV
+                                         * column y_measured) */
 } LevSensorSpec;
 
 /* ---- render.chart.* and render.crf (the renderer's keys; one block) ---- */
@@ -187,6 +199,9 @@ typedef struct LevInitial {
     double vx, vz;                      /* m/s, horizontal velocity */
     double omega, i_a;                  /* rad/s, A (resolved: "hover" already replaced) */
     bool omega_hover, i_a_hover;        /* the scene said "hover" */
+    double omega_rate;                  /* rad/s^2, motor.model pt2: the fan's acceleration w'(0) */
+    double airspeed;                    /* m/s, motor.model lag: the air speed a(0) */
+    bool airspeed_hover;
 } LevInitial;
 
 /* A list of strings from the scene, each with its line in the file (0: set
@@ -224,6 +239,14 @@ void lev_params_paper(LevParams *p);
  * paper's values (unused). */
 void lev_params_balltube_tud(LevParams *p);
 
+/* FloatShield (AutomationShield): fan.model airspeed, motor.model lag,
+ * input in percent (v_max 100), 3.84 g 30 mm ball, 254 mm of travel. */
+LEV_API void lev_params_floatshield(LevParams *p);
+
+/* The sensor a preset brings (floatshield: its time-of-flight sensor);
+ * other presets leave s as it is. */
+LEV_API void lev_sensor_preset(const char *name, LevSensorSpec *s);
+
 /* Fill p with the named preset's parameters; -1 for an unknown name. */
 int lev_params_preset(const char *name, LevParams *p);
 
@@ -233,15 +256,19 @@ double lev_area_gap(const LevParams *p);
 
 /* N, the fan's vertical force on the sphere at fan speed w (rad/s) and
  * sphere vertical speed vy (m/s), without the paper's drag term: C w^2
- * (paper) or k_L s |s| with s = (k_V w - A_ball vy) / A_gap (gap_flow). */
+ * (paper) or k_L s |s| with s = (k_V w - A_ball vy) / A_gap (gap_flow);
+ * airspeed: w is the air speed a (m/s), B z |z| with z = a - vy at y = 0
+ * (lev_fan_force_at for a height). */
 double lev_fan_force(const LevParams *p, double w, double vy);
+/* The same at height y (m; only fan.model airspeed depends on it). */
+LEV_API double lev_fan_force_at(const LevParams *p, double w, double y, double vy);
 
-/* "paper" / "gap_flow", "dc" / "pt2". */
+/* "paper" / "gap_flow" / "airspeed", "dc" / "pt2" / "lag". */
 const char *lev_fan_model_name(LevFanModel f);
 const char *lev_motor_model_name(LevMotorModel mm);
 
 /* The HUD's model label: "" for the paper's laws (fan paper, motor dc), else
- * "fan gap_flow, motor pt2" and the like. */
+ * "fan gap_flow, motor pt2", "fan airspeed, motor lag" and the like. */
 const char *lev_model_label(const LevParams *p);
 
 /* Fill a model with the `paper` preset and the defaults of every key.
@@ -281,5 +308,16 @@ typedef struct LevEquilibrium {
     double v;       /* V */
 } LevEquilibrium;
 LevEquilibrium lev_equilibrium(const LevParams *p);
+/* The same at height y (m): fan.model airspeed with fan.height_decay > 0
+ * hovers at one height per input,
+ *   motor lag, fan airspeed: B (a* - k_h y)^2 = m g -> a* = sqrt(m g / B) + k_h y,
+ *                            v* = u_0 + a* / k_s (input unit), i* = 0;
+ * every other law hovers anywhere (y is ignored).  lev_equilibrium is y = 0. */
+LEV_API LevEquilibrium lev_equilibrium_at(const LevParams *p, double y);
+
+/* The motor's state at t = 0 from the scene's initial.*: dc [i_a, omega],
+ * pt2 [omega_rate, omega], lag [0, airspeed] (the second slot is what the
+ * air law reads: w in rad/s, or a in m/s). */
+LEV_API void lev_initial_motor(const LevModel *m, double x[2]);
 
 #endif
