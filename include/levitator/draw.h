@@ -7,6 +7,7 @@
 
 #include <stdbool.h>
 
+#include "levitator/export.h"
 #include "levitator/model.h"
 #include "levitator/sim.h"
 
@@ -51,7 +52,43 @@ typedef struct LevrFrame {
      * levr_frame_fill leaves it empty: the model's names are filled here by
      * whoever knows them (the scene's fan.model / motor.model). */
     char model_label[64];
+    /* ---- events between frames (issue 21) ----
+     * contacts, sat_voltage and sat_current above hold the state at t only
+     * as levr_frame_fill leaves them; levr_span_apply ORs in every event of
+     * the frame's interval (a 2 ms bounce between two frames at 30 fps). */
+    double contact_pos[3];   /* m, centre at the latest wall contact of the interval
+                              * when the sphere is off the wall at t (NaN: use sphere_pos) */
+    unsigned hist_ev[LEV_HISTORY_MAX]; /* LEVR_EV_* bits held within each chart sample's
+                                        * interval (since the sample kept before it) */
 } LevrFrame;
+
+/* Events a frame or a chart sample can carry: the contact bits of sample.h,
+ * then the driver's limits. */
+enum {
+    LEVR_EV_GRILLE = LEV_CONTACT_GRILLE,
+    LEVR_EV_WALL = LEV_CONTACT_WALL,
+    LEVR_EV_CAP = LEV_CONTACT_CAP,
+    LEVR_EV_VLIMIT = 1u << 3,
+    LEVR_EV_ILIMIT = 1u << 4,
+    LEVR_EV_CONTACTS = LEV_CONTACT_GRILLE | LEV_CONTACT_WALL | LEV_CONTACT_CAP
+};
+
+/* The events of one sample as LEVR_EV_* bits. */
+LEV_API unsigned levr_sample_events(const LevSample *s);
+
+/* When each event was last seen: pushed every step, so a frame drawn at
+ * 1/fps can show what happened between two frames. */
+typedef struct LevrSpan {
+    double t_last[5];        /* s, latest sample time of each LEVR_EV_* bit (-inf: never) */
+    double wall_pos[3];      /* m, centre at the latest wall contact */
+} LevrSpan;
+
+LEV_API void levr_span_init(LevrSpan *sp);
+LEV_API void levr_span_push(LevrSpan *sp, const LevSample *s);
+/* Light in f every event seen at a sample time in (t_from, f->t] (contacts,
+ * sat_voltage, sat_current) and move contact_pos to the latest wall contact
+ * among them.  t_from: the time of the previous frame (-INFINITY: none). */
+LEV_API void levr_span_apply(const LevrSpan *sp, double t_from, LevrFrame *f);
 
 /* Fill the geometry, HUD values, chart settings and camera of *f from the
  * model and one sample (pure data, no GL).  Leaves the strip chart empty
@@ -78,6 +115,7 @@ typedef struct LevrHistory {
     double vcmd[LEV_HISTORY_MAX];  /* V, commanded (NaN: unknown) */
     double i[LEV_HISTORY_MAX];     /* A (NaN: unknown) */
     double r[LEV_HISTORY_MAX];     /* m, radial offset */
+    unsigned ev[LEV_HISTORY_MAX];  /* LEVR_EV_* bits of every sample folded into the slot */
 } LevrHistory;
 
 void levr_history_init(LevrHistory *h, double window_s);

@@ -181,6 +181,28 @@ static void setpoint_trace(LevrRenderer *r, const LevrFrame *f, double t0, doubl
     }
 }
 
+/* Events as ticks: where a contact (top edge, red, pointing down) or a
+ * driver limit (bottom edge, orange, pointing up) begins in the window.  A
+ * chart sample holds the events of every step folded into it (hist_ev), so
+ * a 2 ms bounce gets its tick at 5 ms spacing. */
+static void event_ticks(LevrRenderer *r, const LevrFrame *f, double t0, double win, const double *a)
+{
+    double px0 = a[0], px1 = a[0] + a[2], py0 = a[1], py1 = a[1] + a[3];
+    double len = fmin(8, 0.25 * (py1 - py0));
+    for (int k = 1; k < f->n_history; k++) {
+        unsigned on = f->hist_ev[k] & ~f->hist_ev[k - 1];   /* begins in this sample */
+        if (!on)
+            continue;
+        double gx = px0 + (px1 - px0) * (f->hist_t[k] - t0) / win;
+        if (gx < px0 || gx > px1)
+            continue;
+        if (on & LEVR_EV_CONTACTS)
+            levr_ui_rect(r, floor(gx) - 0.5, py0, 2, len, C_WARN);
+        if (on & (LEVR_EV_VLIMIT | LEVR_EV_ILIMIT))
+            levr_ui_rect(r, floor(gx) - 0.5, py1 - len, 2, len, C_V);
+    }
+}
+
 void levr_chart_ranges(const LevrFrame *f, double left[2], double rng[2])
 {
     const LevChartSpec *cs = &f->chart;
@@ -325,4 +347,5 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
     if (right != LEV_CHART_NONE)
         trace(r, f, rval, NULL, t0, win, a, rlo, rhi, 2.0, right == LEV_CHART_CURRENT ? C_I : C_V);
     trace(r, f, radial ? f->hist_r : f->hist_y, NULL, t0, win, a, llo, lhi, 2.0, C_Y);
+    event_ticks(r, f, t0, win, a);
 }

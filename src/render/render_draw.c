@@ -35,6 +35,51 @@ void levr_frame_fill(const LevModel *m, const LevSample *s, LevrFrame *f)
     if (!(f->chart.window > 0))
         f->chart.window = LEV_HISTORY_WINDOW;
     snprintf(f->model_label, sizeof f->model_label, "%s", lev_model_label(&m->p));
+    for (int k = 0; k < 3; k++)
+        f->contact_pos[k] = NAN;
+}
+
+unsigned levr_sample_events(const LevSample *s)
+{
+    return (s->contacts & LEVR_EV_CONTACTS) | (s->sat_voltage ? LEVR_EV_VLIMIT : 0u) |
+           (s->sat_current ? LEVR_EV_ILIMIT : 0u);
+}
+
+void levr_span_init(LevrSpan *sp)
+{
+    for (int k = 0; k < 5; k++)
+        sp->t_last[k] = -INFINITY;
+    for (int k = 0; k < 3; k++)
+        sp->wall_pos[k] = NAN;
+}
+
+void levr_span_push(LevrSpan *sp, const LevSample *s)
+{
+    unsigned ev = levr_sample_events(s);
+    for (int k = 0; k < 5; k++)
+        if (ev & (1u << k))
+            sp->t_last[k] = s->t;
+    if (ev & LEVR_EV_WALL)
+        for (int k = 0; k < 3; k++)
+            sp->wall_pos[k] = s->pos[k];
+}
+
+void levr_span_apply(const LevrSpan *sp, double t_from, LevrFrame *f)
+{
+    /* an event of a sample in (t_from, t]: the frame's interval (the sample
+     * at t_from belongs to the previous frame) */
+    unsigned ev = 0;
+    for (int k = 0; k < 5; k++)
+        if (sp->t_last[k] > t_from && sp->t_last[k] <= f->t)
+            ev |= 1u << k;
+    unsigned now = f->contacts;
+    f->contacts |= ev & LEVR_EV_CONTACTS;
+    f->sat_voltage = f->sat_voltage || (ev & LEVR_EV_VLIMIT);
+    f->sat_current = f->sat_current || (ev & LEVR_EV_ILIMIT);
+    /* the wall glow where the wall was touched (when not touching it now) */
+    if ((ev & LEVR_EV_WALL) && !(now & LEVR_EV_WALL) && isfinite(sp->wall_pos[0]))
+        for (int k = 0; k < 3; k++)
+            f->contact_pos[k] = sp->wall_pos[k];
 }
 
 void levr_history_init(LevrHistory *h, double window_s)
@@ -46,7 +91,7 @@ void levr_history_init(LevrHistory *h, double window_s)
 }
 
 static void push(LevrHistory *h, double t, double y, double v, double sp, double vcmd, double i,
-                 double r)
+                 double r, unsigned ev)
 {
     /* The newest slot holds the latest sample until it lies `spacing` after
      * the one before it; then it is kept and the next sample opens a new
@@ -72,7 +117,11 @@ static void push(LevrHistory *h, double t, double y, double v, double sp, double
         h->head = (h->head + 1) % LEV_HISTORY_MAX;
         if (h->n < LEV_HISTORY_MAX)
             h->n++;
+        h->ev[h->head] = 0;
     }
+    /* the slot's events: every sample folded into it, so a 2 ms bounce
+     * survives the thinning to 5 ms */
+    h->ev[h->head] |= ev;
     h->t[h->head] = t;
     h->y[h->head] = y;
     h->v[h->head] = v;
@@ -84,12 +133,12 @@ static void push(LevrHistory *h, double t, double y, double v, double sp, double
 
 void levr_history_push(LevrHistory *h, double t, double y, double v)
 {
-    push(h, t, y, v, NAN, NAN, NAN, NAN);
+    push(h, t, y, v, NAN, NAN, NAN, NAN, 0);
 }
 
 void levr_history_push_sample(LevrHistory *h, const LevSample *s)
 {
-    push(h, s->t, s->y, s->v, s->setpoint, s->v_cmd, s->i_a, s->radial);
+    push(h, s->t, s->y, s->v, s->setpoint, s->v_cmd, s->i_a, s->radial, levr_sample_events(s));
 }
 
 void levr_history_fill(const LevrHistory *h, LevrFrame *f)
@@ -117,6 +166,7 @@ void levr_history_fill(const LevrHistory *h, LevrFrame *f)
         f->hist_vcmd[k] = h->vcmd[i];
         f->hist_i[k] = h->i[i];
         f->hist_r[k] = h->r[i];
+        f->hist_ev[k] = h->ev[i];
     }
     f->n_history = count;
 }

@@ -94,6 +94,7 @@ typedef struct FrameKey {
     ViewKey view;
     double sphere_pos[3], sphere_quat[4], sphere_radius, fan_angle, setpoint;
     unsigned contacts;
+    double contact_pos[3];     /* where the wall was touched in the frame's interval */
     int tube_only;
 } FrameKey;
 

@@ -23,6 +23,8 @@ struct LevrRecorder {
     LevrRenderer *r;
     LevrVideo *video;
     LevrHistory hist;
+    LevrSpan span;          /* when each event was last seen (every step) */
+    double prev_frame_t;    /* s, time of the last video frame (-inf: none yet) */
     LevrFrame frame;
     long next_frame;        /* index k of the next frame time k / fps */
     long frames_written;
@@ -140,6 +142,8 @@ LevrRecorder *levr_recorder_create(const LevModel *m, const LevrRecordOptions *o
     rec->m = m;
     rec->o = *o;
     rec->last_t = NAN;
+    rec->prev_frame_t = -INFINITY;
+    levr_span_init(&rec->span);
     rec->last_pct = -1;
     levr_history_init(&rec->hist, rs->chart.window > 0 ? rs->chart.window : LEV_HISTORY_WINDOW);
     rec->r = levr_create_gl(rs, o->gl, err, err_size);
@@ -182,11 +186,14 @@ LevrRecorder *levr_recorder_create(const LevModel *m, const LevrRecordOptions *o
     return rec;
 }
 
-static int render_sample(LevrRecorder *rec, const LevSample *s, char *err, size_t err_size)
+/* Draw the picture of sample s, with every event since t_from lit (s). */
+static int render_sample(LevrRecorder *rec, const LevSample *s, double t_from, char *err,
+                         size_t err_size)
 {
     if (rec->last_t == s->t)
         return 0;   /* the renderer already holds this sample's picture */
     levr_frame_fill(rec->m, s, &rec->frame);
+    levr_span_apply(&rec->span, t_from, &rec->frame);
     levr_history_fill(&rec->hist, &rec->frame);
     if (levr_draw(rec->r, &rec->frame) != 0) {
         snprintf(err, err_size, "%s", levr_last_error(rec->r));
@@ -233,13 +240,16 @@ static void progress(LevrRecorder *rec, double t)
 int levr_recorder_observe(LevrRecorder *rec, const LevSample *s, char *err, size_t err_size)
 {
     double half = 0.5 * rec->m->dt;
+    double fps = rec->m->render.fps > 0 ? rec->m->render.fps : 30;
     levr_history_push_sample(&rec->hist, s);
+    levr_span_push(&rec->span, s);
     if (rec->video || rec->o.frames_dir) {
-        double fps = rec->m->render.fps;
-        /* every frame time k / fps reached by this sample (several when fps > 1 / dt) */
+        /* every frame time k / fps reached by this sample (several when fps > 1 / dt);
+         * a frame shows the events of every step since the frame before it */
         while (s->t >= rec->next_frame / fps - half) {
-            if (render_sample(rec, s, err, err_size) != 0)
+            if (render_sample(rec, s, rec->prev_frame_t, err, err_size) != 0)
                 return -1;
+            rec->prev_frame_t = s->t;
             int w, h;
             const uint8_t *px = levr_pixels(rec->r, &w, &h);
             if (rec->video && levr_video_observe(rec->video, px, err, err_size) != 0)
@@ -259,7 +269,9 @@ int levr_recorder_observe(LevrRecorder *rec, const LevSample *s, char *err, size
     for (int k = 0; k < rec->o.n_snapshots; k++) {
         if (rec->snap_done[k] || s->t < rec->o.snapshot_t[k] - half)
             continue;
-        if (render_sample(rec, s, err, err_size) != 0)
+        /* a snapshot shows what a video frame at its time would: the events
+         * of the 1 / fps before it */
+        if (render_sample(rec, s, s->t - 1.0 / fps + half, err, err_size) != 0)
             return -1;
         int w, h;
         const uint8_t *px = levr_pixels(rec->r, &w, &h);

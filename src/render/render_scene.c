@@ -277,13 +277,15 @@ static void draw_dynamic(LevrRenderer *r, const Camera *c, const LevrFrame *f)
     /* contacts: a red glow on the wall where the sphere touches it (the
      * side the centre is pushed to), on the cap or grille disk */
     if (f->contacts & LEV_CONTACT_WALL) {
-        double dx = f->sphere_pos[0], dz = f->sphere_pos[2], d = sqrt(dx * dx + dz * dz);
+        /* where it touched: now, or earlier in the frame's interval (contact_pos) */
+        const double *cp = isfinite(f->contact_pos[0]) ? f->contact_pos : f->sphere_pos;
+        double dx = cp[0], dz = cp[2], d = sqrt(dx * dx + dz * dz);
         if (d > 1e-9) {
             /* a soft red ring (MODE_BLOB on a disk) on the wall round the contact,
              * the disk turned upright (Rz 90 deg: its normal along x) and then
              * about y so that its normal points along the centre's offset */
             double m[16], t[16], cr = ri + 0.0003, sz = 0.6 * f->sphere_radius;   /* see dynamic_rect */
-            levr_m4_translate(m, cr * dx / d, f->sphere_pos[1], cr * dz / d);
+            levr_m4_translate(m, cr * dx / d, cp[1], cr * dz / d);
             levr_m4_rot(t, 1, atan2(-dz, dx));
             levr_m4_mul(m, m, t);
             levr_m4_rot(t, 2, M_PI / 2);
@@ -292,7 +294,7 @@ static void draw_dynamic(LevrRenderer *r, const Camera *c, const LevrFrame *f)
             levr_m4_mul(m, m, t);
             draw_mesh(r, &r->disk, m, &MAT_GLOW);
         } else {   /* no side to show: the ring */
-            draw_ts(r, tube_lod(r, c, ro), &MAT_HILITE, 0, f->sphere_pos[1] - 0.006, 0,
+            draw_ts(r, tube_lod(r, c, ro), &MAT_HILITE, 0, cp[1] - 0.006, 0,
                     ro + 0.0005, 0.012, ro + 0.0005);
         }
     }
@@ -384,6 +386,7 @@ void levr_frame_key(FrameKey *k, const Camera *c, const LevrFrame *f, int tube_o
     k->fan_angle = f->fan_angle;
     k->setpoint = f->setpoint;
     k->contacts = f->contacts;
+    memcpy(k->contact_pos, f->contact_pos, sizeof k->contact_pos);
     k->tube_only = tube_only;
 }
 
@@ -431,7 +434,8 @@ void levr_dynamic_rect(const Camera *c, const LevrFrame *f, double *rect)
     if (f->contacts & LEV_CONTACT_WALL) {
         /* the ring (0.6 sphere radius) or the 12 mm band, whichever is taller */
         double o = ro + 0.001, hy = fmax(0.007, 0.6 * f->sphere_radius + 0.001);
-        double lo[3] = {-o, p[1] - hy, -o}, hi[3] = {o, p[1] + hy, o};
+        double cy = isfinite(f->contact_pos[1]) ? f->contact_pos[1] : p[1];
+        double lo[3] = {-o, cy - hy, -o}, hi[3] = {o, cy + hy, o};
         bad |= bbox_add(c, lo, hi, box);
     }
     if (isfinite(f->setpoint)) {   /* the marker (see draw_dynamic), generously */
