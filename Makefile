@@ -23,7 +23,8 @@ APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri 
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
            fonts-dejavu-core libcmocka-dev time python3 python3-numpy \
            slurmctld slurmd slurm-client munge parallel \
-           libjson-c-dev chromium python3-websocket
+           libjson-c-dev chromium python3-websocket \
+           poppler-utils librsvg2-bin
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \
           -Wvla -Werror

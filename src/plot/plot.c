@@ -103,6 +103,7 @@ typedef struct Legend {
     PLFLT lw[16], ssc[16];
     const char *text[16], *sym[16];
     PLFLT plot_width;       /* room for the line or symbol samples */
+    PLFLT scale;            /* text size, of the panel's character height */
     int nrow, ncol;         /* layout, row-major */
 } Legend;
 
@@ -133,9 +134,11 @@ static void legend_build(const LevaPanel *p, bool invisible, Legend *L)
     L->ncol = p->text_only && p->legend_cols > 1 && k > 0 ? p->legend_cols : 1;
     L->nrow = (k + L->ncol - 1) / L->ncol;
     L->plot_width = samples ? (p->text_only ? 0.05 : 0.08) : 0.0;
+    L->scale = p->text_only ? 0.75 : 0.8;
 }
 
-static const PLFLT LEG_DX = 0.02, LEG_DY = 0.03;   /* offsets from the corner, viewport units */
+static const PLFLT LEG_DX = 0.02, LEG_DY = 0.03;
+static const PLFLT TITLE_DISP = 1.0;   /* panel title's baseline above the frame, character heights */   /* offsets from the corner, viewport units */
 
 /* Draw the legend at corner pos; returns its width and height in viewport units. */
 static void legend_draw(const LevaPanel *p, const Legend *L, PLINT pos, bool invisible,
@@ -144,7 +147,7 @@ static void legend_draw(const LevaPanel *p, const Legend *L, PLINT pos, bool inv
     PLINT opt = p->text_only || invisible ? 0 : PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX;
     if (L->ncol > 1)
         opt |= PL_LEGEND_ROW_MAJOR;
-    PLFLT offset = L->plot_width > 0.0 ? 0.8 : 0.2, scale = p->text_only ? 0.75 : 0.8;
+    PLFLT offset = L->plot_width > 0.0 ? 0.8 : 0.2, scale = L->scale;
     pllegend(w, h, opt, pos, LEG_DX, LEG_DY, L->plot_width, 0, LEVA_GREY, 1, L->nrow, L->ncol, L->n,
              L->opt, offset, scale, 1.6, 0.0, L->tcol, (const char *const *)L->text, NULL, NULL,
              NULL, NULL, L->lcol, L->lsty, L->lw, L->scol, L->ssc, L->snum,
@@ -234,6 +237,18 @@ static void legend_measure(const LevaPanel *p, Legend *L, int ncol, PLFLT *w, PL
                 PL_POSITION_VIEWPORT, true, w, h);
 }
 
+/* Shrink the legend's text until it fits the viewport's width with its
+ * corner offsets (a long fit formula cut at the image edge otherwise); not
+ * below 0.55 of the panel's character height. */
+static void legend_fit(const LevaPanel *p, Legend *L, int ncol, PLFLT *w, PLFLT *h)
+{
+    legend_measure(p, L, ncol, w, h);
+    while (*w > 1.0 - 2.0 * LEG_DX && L->scale > 0.55) {
+        L->scale *= 0.94;
+        legend_measure(p, L, ncol, w, h);
+    }
+}
+
 /* The least covered corner of the four, in the order of preference. */
 static PLINT legend_corner(const LevaPanel *p, const PLINT order[4], bool top_only, PLFLT w,
                            PLFLT h, const double win[4], long *hits_out)
@@ -268,7 +283,7 @@ static PLINT legend_place(const LevaPanel *p, Legend *L, double win[4])
                             other_y | other_x};
     const PLINT flags = PL_POSITION_INSIDE | PL_POSITION_VIEWPORT;
     PLFLT w, h;
-    legend_measure(p, L, 1, &w, &h);
+    legend_fit(p, L, 1, &w, &h);
     long hits;
     PLINT best = legend_corner(p, order, false, w, h, win, &hits);
     if (hits == 0 || p->fixed)
@@ -283,7 +298,7 @@ static PLINT legend_place(const LevaPanel *p, Legend *L, double win[4])
             best_ncol = ncol;
         }
     }
-    legend_measure(p, L, best_ncol, &w, &h);
+    legend_fit(p, L, best_ncol, &w, &h);
     if (h >= 0.6)
         return best | flags;
     /* room at the top: the data's top at 1 - LEG_DY - h - 0.06 of the height */
@@ -330,7 +345,26 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
     const double cw = (right - left) / cols, ch = (top - bottom) / rows;
     /* PLplot scales text with the page width: so do the label margins */
     const double ts = width > 1000 ? width / 1000.0 : 1.0;
-    const double ml = 124.0 * ts / width, mb = 72.0 * ts / height, mt = 36.0 * ts / height;
+    const double ml = 124.0 * ts / width;
+    /* Vertical margins from the measured character height (plgchr, mm, over
+     * the page's height plgspa, mm), in PLplot's units of text displacement
+     * (plmtex: character heights from the viewport's edge):
+     *   below: tick labels (baseline ~1.5 ch below, descenders to ~2.2 ch),
+     *          the x label (pllab: baseline 3.2 ch, to ~3.9 ch);
+     *   above: the panel's title, its baseline TITLE_DISP ch above the frame
+     *          (to ~TITLE_DISP + 1.1 ch).
+     * The gap from the panel above's tick labels to a title is then
+     * mb_plain + mt - 2.2 - (TITLE_DISP + 1.1) = 1.6 ch, more than the title's
+     * ~1 ch from its own frame: a title reads as its own panel's, never as
+     * the x label of the one above (issue 21). */
+    PLFLT chr_def, chr_mm, sx0, sx1, sy0, sy1;
+    plgchr(&chr_def, &chr_mm);
+    plgspa(&sx0, &sx1, &sy0, &sy1);
+    const double chy = sy1 > sy0 ? chr_mm / (sy1 - sy0) : 36.0 / height;   /* page fraction */
+    const double mb_plain = 3.4 * chy, mb_xlabel = 4.4 * chy, mt = TITLE_DISP * chy + 1.5 * chy;
+    /* right: half the widest x tick label ("10^4", "1400") sticks out past the frame */
+    const double chx = sx1 > sx0 ? chr_mm / (sx1 - sx0) : 0.01;
+    const double mr = fmax(0.01, 1.5 * chx);
     for (int i = 0; i < np; i++) {
         const LevaPanel *P = &p[i];
         int cx = i % cols, cy = i / cols;
@@ -342,7 +376,8 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
             c3 = fmin(P->cell[3], top);
         }
         /* room for labels: left and bottom margins inside the cell */
-        double vp[4] = {c0 + ml, c1 - 0.01, c2 + mb, c3 - mt};
+        double mb = P->xlabel && P->xlabel[0] ? mb_xlabel : mb_plain;
+        double vp[4] = {c0 + ml, c1 - mr, c2 + mb, c3 - (P->title ? mt : 0.8 * chy)};
         if (P->text_only)
             vp[0] = c0 + 0.01, vp[2] = c2 + 0.01;
         plvpor(vp[0], vp[1], vp[2], vp[3]);
@@ -385,8 +420,9 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
             pllsty(1);
             plcol0(LEVA_BLACK);
             plbox(P->logx ? "bclnst" : "bcnst", 0.0, 0, "bcnstv", ytick, 0);
-            pllab(P->xlabel ? P->xlabel : "", P->ylabel ? P->ylabel : "",
-                  P->title ? P->title : "");
+            pllab(P->xlabel ? P->xlabel : "", P->ylabel ? P->ylabel : "", "");
+            if (P->title)   /* left-aligned, close above its own frame */
+                plmtex("t", TITLE_DISP, 0.0, 0.0, P->title);
             for (int s = 0; s < P->n_series; s++)
                 if (P->series[s].style != LEVA_NOTE)
                     draw_series(P, &P->series[s], bx, by);
@@ -410,9 +446,11 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
         if (L.n > 0) {
             PLFLT lw, lh;
             int nrow = L.nrow, ncol = L.ncol;
+            PLFLT scale = L.scale;
             legend_build(P, false, &L);
             L.nrow = nrow;
             L.ncol = ncol;
+            L.scale = scale;
             legend_draw(P, &L, pos, false, &lw, &lh);
         }
     }
@@ -702,7 +740,7 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
         sn[nk + i] = (LevaSeries){NULL, NULL, 0, note[i], LEVA_BLACK, LEVA_NOTE, NULL};
     char t1[96], t2[96];
     snprintf(t1, sizeof t1, "near the origin: slow poles, branches leaving s = 0");
-    snprintf(t2, sizeof t2, "whole plane%s", n_fast > 0 ? " (the electrical pole)" : "");
+    snprintf(t2, sizeof t2, "whole plane%s", n_fast > 0 ? ": electrical pole" : "");
     const double W = 1300.0, H = 760.0, top = 1.0 - 62.0 / H;
     LevaPanel pan[3] = {
         {.title = t1, .xlabel = "Re s (1/s)", .ylabel = "Im s (1/s)", .fixed = true,
