@@ -43,7 +43,7 @@ static void write_row(LevEventLog *e, const LevEventRow *r)
         *p++ = ',';
         *p++ = ',';
     }
-    p += lev_fmt_fixed(p, r->end - r->start, 7); *p++ = ',';
+    p += lev_fmt_fixed(p, r->held, 7); *p++ = ',';
     if (r->kind <= LEV_EV_CAP)
         p += lev_fmt_fixed(p, r->peak * 1e6, 3);
     *p++ = ',';
@@ -75,9 +75,10 @@ static void flush_rows(LevEventLog *e, double before)
     e->n_rows -= k;
 }
 
-/* The open event of kind k ends at t_end: queue its row. */
-static void finish_event(LevEventLog *e, int k, double t_end)
+/* The open event of kind k is over (its end: end_at[k]): queue its row. */
+static void finish_event(LevEventLog *e, int k)
 {
+    double t_end = e->end_at[k];
     e->open[k] = false;
     e->active[k] = false;
     if (!e->writing)
@@ -93,7 +94,7 @@ static void finish_event(LevEventLog *e, int k, double t_end)
         e->cap_rows = nc;
     }
     e->rows[e->n_rows++] = (LevEventRow){e->start[k], t_end, e->impact[k], e->peak[k],
-                                         e->merged[k], k};
+                                         e->held[k], e->merged[k], k};
 }
 
 /* The earliest start of an open event, or infinity when none is open. */
@@ -115,6 +116,9 @@ int lev_events_observe(LevEventLog *e, const LevSample *s)
         s->sat_voltage,
         s->sat_current,
     };
+    /* the time of the sample before: a run of samples from this one covers
+     * the steps from it on (run_events.h) */
+    double t_prev = e->samples > 0 ? e->t_last : s->t;
     e->samples++;
     e->t_last = s->t;
     if (s->y < e->y_min) e->y_min = s->y;
@@ -127,7 +131,7 @@ int lev_events_observe(LevEventLog *e, const LevSample *s)
          * steps from depending on rounding.) */
         if (e->open[k] && !e->active[k] &&
             (!contact || s->t - e->last_end[k] >= LEV_EVENT_MERGE_GAP - 1e-9)) {
-            finish_event(e, k, e->last_end[k]);
+            finish_event(e, k);
             finished = true;
         }
         if (on[k] && !e->active[k]) {
@@ -136,7 +140,8 @@ int lev_events_observe(LevEventLog *e, const LevSample *s)
                 e->merged[k]++;          /* back within the gap: the same event */
             } else {
                 e->open[k] = true;
-                e->start[k] = s->t;
+                e->start[k] = t_prev;
+                e->held[k] = 0.0;
                 e->count[k]++;
                 e->impact[k] = contact ? s->normal_speed[k] : 0.0;
                 e->peak[k] = 0.0;
@@ -146,13 +151,16 @@ int lev_events_observe(LevEventLog *e, const LevSample *s)
             e->active[k] = false;
             e->last_end[k] = s->t;
             if (!contact) {
-                finish_event(e, k, s->t);
+                finish_event(e, k);
                 finished = true;
             }
         }
         if (on[k]) {
-            if (e->samples > 1)   /* the sample describes the step that ended at s->t */
+            e->end_at[k] = s->t;
+            if (e->samples > 1) {   /* the sample describes the step that ended at s->t */
                 e->time_in[k] += e->dt;
+                e->held[k] += e->dt;
+            }
             if (contact) {
                 if (s->depth[k] > e->peak[k]) e->peak[k] = s->depth[k];
                 if (s->depth[k] > e->peak_all[k]) e->peak_all[k] = s->depth[k];
@@ -168,7 +176,7 @@ int lev_events_close(LevEventLog *e, char *err, size_t n)
 {
     for (int k = 0; k < LEV_EV_KINDS; k++)
         if (e->open[k])
-            finish_event(e, k, e->active[k] ? e->t_last : e->last_end[k]);
+            finish_event(e, k);
     if (!e->writing)
         return 0;
     flush_rows(e, INFINITY);

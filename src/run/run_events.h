@@ -1,9 +1,14 @@
 /* Contact and saturation events of a run, and the end-of-run statistics.
  *
- * An event is a maximal interval of samples in which one condition holds:
+ * An event is a maximal run of samples in which one condition holds:
  * contact with the grille, the wall or the cap, or the voltage or current
- * saturated. It starts at the first sample that shows it and ends at the first
- * that does not (or at the end of the run).  Contacts of one kind separated
+ * saturated.  One definition of its interval serves the events CSV and the
+ * summary (docs/design.md, "Events CSV"): a sample stands for the step that
+ * ended at its time (the sample at t = 0 for none), so a run of samples
+ * k0..k1 covers (t[k0 - 1], t[k1]]: start = t[k0 - 1] (t[0] when k0 = 0),
+ * end = t[k1], the last sample that shows it; duration = the steps in it
+ * that show it, dt each (= end - start unless contacts were merged), and
+ * the summary's time is the sum of the durations.  Contacts of one kind separated
  * by less than LEV_EVENT_MERGE_GAP are one event (a sphere rolling along the
  * wall touches and leaves it every few steps): it records the approach speed
  * at its first contact (m/s), the peak penetration over all its contacts (m)
@@ -26,6 +31,7 @@ typedef enum LevEventKind {
 typedef struct LevEventRow {
     double start, end;      /* s */
     double impact, peak;    /* m/s, m (contacts) */
+    double held;            /* s, time the condition held within start..end */
     long contacts;          /* contacts merged (contacts; 1 for saturation) */
     int kind;
 } LevEventRow;
@@ -39,7 +45,10 @@ typedef struct LevEventLog {
     bool   active[LEV_EV_KINDS];
     bool   open[LEV_EV_KINDS];
     double start[LEV_EV_KINDS];       /* s */
-    double last_end[LEV_EV_KINDS];    /* s, end of the last contact of the open event */
+    double last_end[LEV_EV_KINDS];    /* s, first sample after the last contact of the open event
+                                       * (the merge gap is counted from it) */
+    double end_at[LEV_EV_KINDS];      /* s, last sample that showed the open event */
+    double held[LEV_EV_KINDS];        /* s, steps of the open event that showed it */
     double impact[LEV_EV_KINDS];      /* m/s */
     double peak[LEV_EV_KINDS];        /* m */
     long   merged[LEV_EV_KINDS];      /* contacts in the open event */

@@ -213,10 +213,15 @@ static void print_summary(const LevModel *m, const LevJobSpec *sp, const LevRunR
     fprintf(stderr, "  height       min %.3f mm, max %.3f mm\n", lev_no_negzero(ev->y_min * 1e3, 3),
             lev_no_negzero(ev->y_max * 1e3, 3));
     fprintf(stderr, "  in contact   ");
-    for (int k = LEV_EV_GRILLE; k <= LEV_EV_CAP; k++)
-        fprintf(stderr, "%s%s %.3f s (%ld, peak %.4f mm)", k ? ", " : "",
-                lev_event_kind_name((LevEventKind)k), ev->time_in[k], ev->count[k],
-                ev->peak_all[k] * 1e3);
+    /* the penetration in um (ODE's soft contact: nanometres to micrometres,
+     * "0.0000 mm" in every run before), left out when it rounds to zero */
+    for (int k = LEV_EV_GRILLE; k <= LEV_EV_CAP; k++) {
+        fprintf(stderr, "%s%s %.3f s (%ld", k ? ", " : "", lev_event_kind_name((LevEventKind)k),
+                ev->time_in[k], ev->count[k]);
+        if (ev->peak_all[k] * 1e6 >= 0.0005)
+            fprintf(stderr, ", peak %.3f um", ev->peak_all[k] * 1e6);
+        fputc(')', stderr);
+    }
     fprintf(stderr, "\n  saturated    voltage %.3f s (%ld), current %.3f s (%ld)\n",
             ev->time_in[LEV_EV_VOLTAGE], ev->count[LEV_EV_VOLTAGE], ev->time_in[LEV_EV_CURRENT],
             ev->count[LEV_EV_CURRENT]);

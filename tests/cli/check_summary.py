@@ -51,13 +51,48 @@ for k in ("grille", "wall", "cap"):
     close(f"contact.{k}.count (events)", s["contact"][k]["count"], len(ev), 0)
     peak = max([float(e["peak_penetration"]) for e in ev], default=0.0)
     close(f"contact.{k}.peak_penetration", s["contact"][k]["peak_penetration"], peak, 6e-10)
+    # one definition of an interval (run_events.h): a run of flagged rows
+    # i0..i1 covers (t[i0 - 1], t[i1]]; runs closer than 10 ms (from the row
+    # after one to the first row of the next) merge; duration = the steps
+    # flagged in it.  The events' rows from the flags, and the summary's time
+    # from the events' durations.
+    want, i = [], 0
+    while i < len(rows):
+        if not flag[i]:
+            i += 1
+            continue
+        i0 = i
+        while i < len(rows) and flag[i]:
+            i += 1
+        i1 = i - 1
+        start = t[i0 - 1] if i0 > 0 else t[0]
+        held = dt * sum(1 for j in range(max(i0, 1), i1 + 1))
+        after = t[i] if i < len(rows) else None   # the first row without it
+        if want and want[-1][3] is not None and t[i0] - want[-1][3] < 0.010 - 1e-9:
+            want[-1] = (want[-1][0], t[i1], want[-1][2] + held, after)
+        else:
+            want.append((start, t[i1], held, after))
+    if len(want) != len(ev):
+        bad.append(f"{k}: {len(ev)} events, {len(want)} recomputed from the run CSV")
+    for (w0, w1, wd, _), e in zip(want, ev):
+        if abs(float(e["start"]) - w0) > 1e-7 or abs(float(e["end"]) - w1) > 1e-7 or \
+                abs(float(e["duration"]) - wd) > 1e-7 * max(1, len(rows)):
+            bad.append(f"{k} event {e['start']}..{e['end']} ({e['duration']} s): "
+                       f"recomputed {w0:.7f}..{w1:.7f} ({wd:.7f} s)")
+            break
+    close(f"contact.{k}.time (sum of event durations)", s["contact"][k]["time"],
+          sum(float(e["duration"]) for e in ev), 1e-7 * max(1, len(ev)))
 
-# saturation (not in the run CSV): from the events, an event from start to end
-# covers the steps that ended at start .. end - dt; one at t = 0 covers one fewer
+# saturation (not in the run CSV, never merged): an event covers (start, end],
+# its duration end - start; the summary's time their sum
 for k in ("voltage", "current"):
     ev = [e for e in events if e["kind"] == k]
-    time = sum(float(e["end"]) - float(e["start"]) - (dt if float(e["start"]) == 0 else 0) for e in ev)
-    close(f"saturated.{k}.time", s["saturated"][k]["time"], time, 1e-6)
+    time = sum(float(e["end"]) - float(e["start"]) for e in ev)
+    for e in ev:
+        if abs(float(e["duration"]) - (float(e["end"]) - float(e["start"]))) > 2e-7:
+            bad.append(f"{k} event {e['start']}..{e['end']}: duration {e['duration']}")
+            break
+    close(f"saturated.{k}.time", s["saturated"][k]["time"], time, 1e-7 * max(1, len(ev)))
     close(f"saturated.{k}.count", s["saturated"][k]["count"], len(ev), 0)
 
 # control: per setpoint segment, the step response metrics

@@ -79,11 +79,15 @@ static void scripted_merge_and_sort(void **st)
     assert_non_null(fgets(line, sizeof line, f));
     assert_string_equal(line,
         "start,end,kind,impact_speed,peak_penetration,duration,peak_penetration_um,contacts\n");
+    /* one interval definition (run_events.h): samples k0..k1 cover the steps
+     * (t[k0 - 1], t[k1]]: start = (k0 - 1) DT, end = k1 DT; duration = the
+     * steps that show it (wall: 3 + 2 + 1 = 6 of the 11 from 99 to 110 ms;
+     * their sum 6 + 1 = 7 DT is time_in above) */
     const char *want[] = {
-        "0.1000000,0.1110000,wall,0.200000,0.000003500,0.0110000,3.500,3\n",
-        "0.1040000,0.3000000,voltage,,,0.1960000,,1\n",
-        "0.1500000,0.1610000,grille,0.500000,0.000002000,0.0110000,2.000,1\n",
-        "0.2000000,0.2010000,wall,0.000000,0.000001000,0.0010000,1.000,1\n",
+        "0.0990000,0.1100000,wall,0.200000,0.000003500,0.0060000,3.500,3\n",
+        "0.1030000,0.2990000,voltage,,,0.1960000,,1\n",
+        "0.1490000,0.1600000,grille,0.500000,0.000002000,0.0110000,2.000,1\n",
+        "0.1990000,0.2000000,wall,0.000000,0.000001000,0.0010000,1.000,1\n",
     };
     for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) {
         assert_non_null(fgets(line, sizeof line, f));
