@@ -194,10 +194,19 @@ _Static_assert(sizeof levs_rows / sizeof levs_rows[0] <= LEVS_MAX_ROWS, "LEVS_MA
 
 /* ---- units and defaults for `levitator keys` ------------------------------ */
 
-/* The unit of each key's value (SI; "1" for a pure number, "-" for words and
- * flags); keys not listed here print "-". */
+/* The unit of each key's value (SI; "1" for a pure number, "-" for words,
+ * flags, files and lists of strings); keys not listed here print "-".
+ * Every number has a unit (tests/cli/test_keys.sh); "1" only for the truly
+ * dimensionless ones: seed, motor.damping (d of the PT2 law), sphere.restitution,
+ * sphere.friction (Coulomb coefficient), input.observer_speed (a multiple of
+ * the closed-loop poles), render.crf (x264's quality scale). */
 static const struct { const char *name, *unit; } UNITS[] = {
-    {"duration", "s"}, {"dt", "s"},
+    {"duration", "s"}, {"dt", "s"}, {"seed", "1"},
+    /* the PT2 motor: omega'' = (k_s v - omega) / T^2 - 2 d omega' / T;
+     * the gap-flow fan: s = (k_V omega - A_ball vy) / A_gap, F = k_L s |s|
+     * (docs/design.md, "Model") */
+    {"motor.time_constant", "s"}, {"motor.damping", "1"}, {"motor.gain", "rad/(V s)"},
+    {"fan.flow_coeff", "m^3/rad"}, {"fan.force_coeff", "N s^2/m^2"},
     {"motor.resistance", "ohm"}, {"motor.inductance", "H"}, {"motor.k", "V s/rad"},
     {"motor.inertia", "kg m^2"}, {"motor.viscous_friction", "N m s/rad"}, {"motor.v_max", "V"},
     {"motor.i_max", "A"}, {"fan.thrust_coeff", "N s^2/rad^2"},
@@ -221,7 +230,7 @@ static const struct { const char *name, *unit; } UNITS[] = {
     {"render.msaa", "samples"},
     {"input.timeout", "s"}, {"render.crf", "1"}, {"render.chart.left_range", "m"},
     {"render.chart.right_range", "V or A"}, {"render.chart.window", "s"},
-    {"expect", "-"},
+    {"input.params", "plugin's"}, {"expect", "-"},
 };
 
 static const char *key_unit(const char *name)
@@ -281,6 +290,10 @@ static const char *key_default(const KeyRow *r, const LevModel *d, char *buf, si
             return nth_choice(r->choices, (int)d->render.chart.left, buf, size);
         if (!strcmp(r->name, "render.chart.right"))
             return nth_choice(r->choices, (int)d->render.chart.right, buf, size);
+        if (!strcmp(r->name, "motor.model"))
+            return nth_choice(r->choices, (int)d->p.motor_model, buf, size);
+        if (!strcmp(r->name, "fan.model"))
+            return nth_choice(r->choices, (int)d->p.fan_model, buf, size);
         return "-";
     case K_PATH:
         return *(char *const *)(base + r->off) ? *(char *const *)(base + r->off) : "none";
@@ -343,16 +356,25 @@ void levs_keys_print(FILE *f)
             snprintf(what, sizeof what, "file name, relative to the scene's folder");
             break;
         case K_PAIRS:
-            snprintf(what, sizeof what, "list of %s pairs", r->choices);
+            snprintf(what, sizeof what, "list of %s pairs", r->choices);   /* "list of [t, V] pairs" */
             break;
-        case K_NUMLIST:
-            if (isinf(r->hi))
-                snprintf(what, sizeof what, "list of %d %s %d numbers >= %g", r->nmin,
-                         r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo);
+        case K_NUMLIST: {
+            /* "two numbers [lo, hi]", "4 or 5 numbers", "2 to 6 numbers" */
+            static const char *const WORDS[] = {"no", "one", "two", "three", "four", "five"};
+            char count[64];
+            if (r->nmin == r->nmax)
+                snprintf(count, sizeof count, "%s numbers%s",
+                         r->nmin >= 0 && r->nmin <= 5 ? WORDS[r->nmin] : "?",
+                         r->nmin == 2 ? " [low, high]" : "");
             else
-                snprintf(what, sizeof what, "list of %d %s %d numbers in [%g, %g]", r->nmin,
-                         r->nmax == r->nmin + 1 ? "or" : "to", r->nmax, r->lo, r->hi);
+                snprintf(count, sizeof count, "%d %s %d numbers", r->nmin,
+                         r->nmax == r->nmin + 1 ? "or" : "to", r->nmax);
+            if (isinf(r->hi))
+                snprintf(what, sizeof what, "%s, each >= %g", count, r->lo);
+            else
+                snprintf(what, sizeof what, "%s, each in [%g, %g]", count, r->lo, r->hi);
             break;
+        }
         case K_PARAMS:
             snprintf(what, sizeof what, "mapping of names to numbers");
             break;

@@ -53,3 +53,30 @@ awk '$1 == "dt" && $3 == "0.001" { a = 1 } $1 == "input.type" && $3 == "constant
 n_keys=$(tail -n +2 "$TMP/out" | wc -l)
 [ "$n_keys" -ge 70 ] && pass "keys lists $n_keys keys" || fail keys_count "$n_keys"
 expect_exit keys_extra_arg 2 "$LEV" keys extra
+
+# every numeric key has a unit (issue 21): a number, an integer, a list of
+# numbers or pairs never shows "-"; "1" (a pure number) only for the keys
+# that are truly dimensionless, listed here and in src/scene/scene_keys.c
+"$LEV" keys >"$TMP/keys" 2>/dev/null
+DIMLESS=" seed motor.damping sphere.restitution sphere.friction input.observer_speed render.crf "
+awk -v dl="$DIMLESS" 'NR > 1 {
+        what = substr($0, index($0, $4))
+        numeric = what ~ /^(number|integer)/ || what ~ /numbers/ || what ~ /pairs$/
+        if (numeric && $2 == "-") print "no unit: " $1
+        if ($2 == "1" && index(dl, " " $1 " ") == 0) print "\"1\" but not listed as dimensionless: " $1
+        if (numeric && index(dl, " " $1 " ") && $2 != "1") print "dimensionless but unit " $2 ": " $1
+    }' "$TMP/keys" >"$TMP/units_bad"
+[ ! -s "$TMP/units_bad" ] && pass keys_every_number_has_a_unit || fail keys_every_number_has_a_unit "$(cat "$TMP/units_bad")"
+bad=""
+for kv in "motor.time_constant s" "motor.gain rad/(V_s)" "fan.flow_coeff m^3/rad" "fan.force_coeff N_s^2/m^2" "motor.damping 1"; do
+    set -- $kv
+    want=$(printf '%s' "$2" | tr '_' ' ')
+    awk -v k="$1" -v u="$want" '$1 == k && index($0, " " u " ") { f = 1 } END { exit !f }' "$TMP/keys" || bad="$bad $1"
+done
+[ -z "$bad" ] && pass keys_units_of_the_pt2_and_gap_flow_laws || fail keys_units_of_the_pt2_and_gap_flow_laws "wrong unit for:$bad"
+# the type text reads as English: no "2 to 2", no "list of 4 or 5 numbers >= "
+if grep -E '([0-9]+) to \1 numbers|list of [0-9]' "$TMP/keys" >"$TMP/eng"; then
+    fail keys_type_text_english "$(cat "$TMP/eng")"
+else
+    pass keys_type_text_english
+fi
