@@ -271,12 +271,19 @@ int lev_cli_identify(int argc, char **argv)
     static const char *const cols[4] = {"voltage", "current", "speed", "back_emf"};
     int ci[4];
     for (int c = 0; c < 4; c++)
-        if ((ci[c] = lev_csvread_col(&t, cols[c])) < 0) {
-            fprintf(stderr, "%s:%d: %s: missing column (the header needs %s,%s,%s,%s)\n", file,
-                    t.header_line, cols[c], cols[0], cols[1], cols[2], cols[3]);
+        if ((ci[c] = lev_csvread_col(&t, cols[c])) < 0 && c < 3) {
+            fprintf(stderr, "%s:%d: %s: missing column (the header needs %s,%s,%s and "
+                    "optionally %s)\n", file, t.header_line, cols[c], cols[0], cols[1], cols[2],
+                    cols[3]);
             lev_csvread_free(&t);
             return LEV_EXIT_USAGE;
         }
+    /* no back_emf column: the steady armature equation (di/dt = 0 in
+     * L di/dt = v - R i - E_a, paper eq. 16) gives E_a = v - R i, R from
+     * --resistance (default 5.8 ohm) */
+    if (ci[3] < 0 && !json)
+        fprintf(stderr, "identify: %s has no back_emf column: E_a = voltage - R current with "
+                        "R = %g ohm\n", file, R);
     const int n = t.n_rows;
     double *buf = malloc(sizeof *buf * (size_t)(5 * (n > 0 ? n : 1)));
     if (!buf) {
@@ -290,7 +297,7 @@ int lev_cli_identify(int argc, char **argv)
         vv[r] = row[ci[0]];
         ii[r] = row[ci[1]];
         ww[r] = row[ci[2]];
-        ee[r] = row[ci[3]];
+        ee[r] = ci[3] >= 0 ? row[ci[3]] : vv[r] - R * ii[r];   /* V */
         const char *bad = ww[r] <= 0.0 ? cols[2] : ii[r] < 0.0 ? cols[1] : NULL;
         if (bad) {
             fprintf(stderr, "%s:%d: %s: must be %s, got %g\n", file, t.line[r], bad,

@@ -49,7 +49,8 @@ const LevCliCommand lev_cli_commands[] = {
      "[--tm S] [--resistance OHM] [--inductance H] [--intercept]",
      "\nIdentifies the motor by least squares (paper Tables 3-4, eqs. 16-25).\n"
      "  FILE.csv            header voltage,current,speed,back_emf (V, A, rad/s, V); default\n"
-     "                      " LEV_DATA_DIR "/paper_motor.csv\n"
+     "                      " LEV_DATA_DIR "/paper_motor.csv; without back_emf,\n"
+     "                      E_a = voltage - R current (R: --resistance)\n"
      "  --json              the fits and coefficients as JSON\n"
      "  --plot FILE         back-EMF and torque fits (paper Figs. 4, 6; .png, .pdf, .svg)\n"
      "  --spinup FILE       0 -> 9 V spin-up of the identified motor (paper Fig. 5)\n"

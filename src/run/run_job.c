@@ -95,7 +95,79 @@ typedef struct JobOutputs {
     bool ev_on;
     LevrRecorder *rec;
     LevcMetrics *metrics;
+    bool first_failed;   /* the controller failed on its first sample (no plant) */
 } JobOutputs;
+
+/* The scene's controller, watched for a failure of its first answer: that
+ * one comes inside lev_sim_create (the voltage for the step from t = 0), and
+ * is a runtime failure of the run like a failure at any later sample (exit 1,
+ * the outputs kept), not a bad scene (docs/design.md, "Your own controller"). */
+typedef struct FirstWatch {
+    LevSimController inner;
+    bool *failed;        /* the caller's flag: lev_sim_create frees the watch when it fails */
+} FirstWatch;
+
+static int watch_command(void *ctx, const LevModel *m, double t, const double truth[4],
+                         double v_prev, double *v_cmd, char *err, size_t err_size)
+{
+    FirstWatch *w = ctx;
+    int rc = w->inner.command(w->inner.ctx, m, t, truth, v_prev, v_cmd, err, err_size);
+    if (rc != 0 && w->failed)
+        *w->failed = true;
+    return rc;
+}
+
+static void watch_report(const void *ctx, LevSample *out)
+{
+    const FirstWatch *w = ctx;
+    if (w->inner.report)
+        w->inner.report(w->inner.ctx, out);
+}
+
+static void watch_destroy(void *ctx)
+{
+    FirstWatch *w = ctx;
+    if (w->inner.destroy)
+        w->inner.destroy(w->inner.ctx);
+    free(w);
+}
+
+/* lev_plant_create, with *first_failed set when the 3-D model could not be
+ * made because its controller failed on the first sample. */
+static int plant_create(const LevModel *m, LevPlantKind kind, LevPlant *out, bool *first_failed,
+                        char *err, size_t err_size)
+{
+    *first_failed = false;
+    if (kind != LEV_PLANT_NONLINEAR)
+        return lev_plant_create(m, kind, out, err, err_size);
+    memset(out, 0, sizeof *out);
+    LevSimController c;
+    if (lev_controller_for(m, &c, err, err_size) != 0)
+        return -1;   /* cannot be designed, loaded or started: a bad scene */
+    LevState *st;
+    if (!c.command) {
+        st = lev_sim_create(m, NULL, err, err_size);
+    } else {
+        FirstWatch *w = malloc(sizeof *w);
+        if (!w) {
+            if (c.destroy)
+                c.destroy(c.ctx);
+            snprintf(err, err_size, "out of memory");
+            return -1;
+        }
+        bool failed = false;
+        *w = (FirstWatch){c, &failed};
+        LevSimController wc = {w, watch_command, watch_report, watch_destroy};
+        st = lev_sim_create(m, &wc, err, err_size);   /* frees w when it fails */
+        if (st)
+            w->failed = NULL;   /* later failures are the run loop's */
+        *first_failed = !st && failed;
+    }
+    if (!st)
+        return -1;
+    lev_plant_from_state(st, out);
+    return 0;
+}
 
 static void outputs_discard(JobOutputs *o)
 {
@@ -159,9 +231,15 @@ static int outputs_open(const LevModel *m, const LevJobSpec *sp, JobOutputs *o,
     memset(o, 0, sizeof *o);
     /* What the simulator refuses (a controller that cannot be designed, a motor
      * that cannot be discretized) is a bad scene too: exit 2, nothing written. */
-    if (lev_plant_create(m, sp->plant, &o->plant, err, sizeof err) != 0) {
+    bool first_failed;
+    if (plant_create(m, sp->plant, &o->plant, &first_failed, err, sizeof err) != 0) {
         say(res, err);
-        return LEV_EXIT_USAGE;
+        if (!first_failed)
+            return LEV_EXIT_USAGE;
+        /* the CSV and events are opened (and kept, with no sample) as for a
+         * failure later in the run; no video or snapshot has a frame to show */
+        o->first_failed = true;
+        goto files;
     }
     if (lev_input_is_closed_loop(&m->input)) {
         o->metrics = levc_metrics_create(m, err, sizeof err);
@@ -182,6 +260,7 @@ static int outputs_open(const LevModel *m, const LevJobSpec *sp, JobOutputs *o,
     /* a CSV or events file that cannot be created (a missing or read-only
      * folder, a folder named as the file, an empty name) is a bad option, as
      * for the render outputs: exit 2, before the run, nothing written */
+files:
     if (sp->csv_path) {
         if (lev_csv_create(&o->csv, m, sp->csv_path, err, sizeof err) != 0)
             goto usage;
@@ -392,6 +471,29 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
 
     JobOutputs out;
     int rc = outputs_open(m, &spx, &out, res);
+    if (rc == 0 && out.first_failed) {
+        /* one rule for a failing controller, at its first sample as later:
+         * exit 1, the outputs up to the failure (here the CSV and events
+         * files with their headers) kept */
+        if (outputs_commit(&out, true, res) == 0)
+            fprintf(stderr, "levitator: the outputs hold the run up to the failure (none: it "
+                            "failed on the first sample)\n");
+        outputs_discard(&out);
+        free(snap_t);
+        free(snap_path);
+        lev_expect_free(&ex);
+        LevSummary fs;
+        memset(&fs, 0, sizeof fs);
+        fs.scene = m->source;
+        fs.m = m;
+        if (sp->sweep_case)
+            fs.c = *sp->sweep_case;
+        fs.verdict = "error";
+        fs.error = res->error;
+        fs.exit = LEV_EXIT_RUNTIME;
+        emit_summary(&fs, spx.summary_path, spx.summary_text, NULL);
+        return res->exit = LEV_EXIT_RUNTIME;
+    }
     if (rc != 0) {
         free(snap_t);
         free(snap_path);

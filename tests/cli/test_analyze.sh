@@ -86,6 +86,22 @@ expect_grep identify_bad_csv_message "bad.csv:3: speed:" "$TMP/err"
 printf 'voltage,current,back_emf\n1,0.1,0.3\n' >"$TMP/nocol.csv"
 expect_exit identify_missing_column 2 "$LEV" identify "$TMP/nocol.csv"
 expect_exit identify_plots 0 "$LEV" identify --plot "$TMP/fit.png" --spinup "$TMP/spin.png"
+# no back_emf column: E_a = v - R i (the steady armature equation) with the
+# R given; the fit through the origin is then sum(w (v - R i)) / sum(w^2)
+grep -v '^#' data/paper_motor.csv | cut -d, -f1-3 >"$TMP/nobemf.csv"
+expect_exit identify_no_back_emf 0 "$LEV" identify "$TMP/nobemf.csv" --resistance 7.5 --json
+if $PY - "$TMP/out" "$TMP/nobemf.csv" <<'PYEOF' 2>"$TMP/pyerr"
+import json, sys, csv
+d = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+R = 7.5
+w = [float(r["speed"]) for r in rows]
+e = [float(r["voltage"]) - R * float(r["current"]) for r in rows]
+kv = sum(a * b for a, b in zip(w, e)) / sum(a * a for a in w)
+assert "back_emf" not in rows[0]
+assert abs(d["k"] - kv) < 1e-12 * abs(kv) and d["resistance"] == R, (d["k"], kv)
+PYEOF
+then pass identify_no_back_emf_from_v_minus_Ri; else fail identify_no_back_emf_from_v_minus_Ri "$(cat "$TMP/pyerr")"; fi
 
 # run --model linear|paper-linear: same CSV columns; plot overlays them
 expect_exit run_linear_ok 0 "$LEV" run "$SCENE" --model linear --csv "$TMP/lin.csv" --quiet

@@ -106,6 +106,17 @@ external_case() {   # NAME MODE MESSAGE
 external_case dies 20 'exited with status 3 at t = 0.200000 s'
 external_case garbage garbage "answered 'oops' at t = 0.100000 s, not a finite voltage"
 external_case silent silent 'did not answer within input.timeout = 0.5 s at t = 0.100000 s'
+# one rule for a failing controller (issue 21): on its first sample (t = 0)
+# as later, exit 1 naming it, the CSV and events kept (their headers: no
+# sample was made); one that cannot start is a bad scene (exit 2, nothing)
+rm -f "$TMP/runs/first.csv" "$TMP/runs/first.ev"
+expect_exit external_first_sample 1 timeout 30 "$LEV" run "$TMP/ext.yaml" --set 'input.command=[sh, -c, "read h; read s; exit 3"]' --csv "$TMP/runs/first.csv" --events "$TMP/runs/first.ev"
+expect_grep external_first_sample_message "exited with status 3 at t = 0.000000 s" "$TMP/err"
+if head -n 1 "$TMP/runs/first.csv" 2>/dev/null | grep -q '^t,v,' && head -n 1 "$TMP/runs/first.ev" | grep -q '^start,end,'; then
+    pass external_first_sample_outputs_kept; else fail external_first_sample_outputs_kept "$(ls -A "$TMP/runs")"; fi
+rm -f "$TMP/runs/first.csv" "$TMP/runs/first.ev"
+expect_exit external_cannot_start 2 timeout 30 "$LEV" run "$TMP/ext.yaml" --set 'input.command=[no-such-controller-xyz]' --csv "$TMP/runs/nostart.csv"
+[ ! -e "$TMP/runs/nostart.csv" ] && pass external_cannot_start_nothing_written || fail external_cannot_start_nothing_written
 # a controller that answers without reading its stdin: once the pipe is full
 # (64 KiB, about 940 sample lines) the write times out instead of hanging
 expect_exit external_never_reads 1 timeout 30 "$LEV" run "$TMP/ext.yaml" --set duration=100 --set 'input.command=[yes, "3.2"]' --csv "$TMP/runs/yes.csv"

@@ -80,3 +80,17 @@ if grep -E '([0-9]+) to \1 numbers|list of [0-9]' "$TMP/keys" >"$TMP/eng"; then
 else
     pass keys_type_text_english
 fi
+
+# every command and option of --help is in the README's usage block and the
+# man page (SYNOPSIS and OPTIONS), and nothing more (issue 21; driven by the
+# help output, so a new command is checked as soon as --help has it)
+"$LEV" --help >"$TMP/help" 2>/dev/null
+if python3 tests/cli/helpdocs.py "$TMP/help" README.md docs/levitator.1 >"$TMP/hd"; then
+    pass help_readme_man_agree
+else
+    fail help_readme_man_agree "$(head -n 12 "$TMP/hd")"
+fi
+# ... and the check can fail: a README without --report in test's line
+sed 's/\[--report FILE.html\] //' README.md >"$TMP/README.md"
+python3 tests/cli/helpdocs.py "$TMP/help" "$TMP/README.md" docs/levitator.1 >/dev/null &&
+    fail help_readme_man_check_can_fail || pass help_readme_man_check_can_fail
