@@ -5,7 +5,10 @@
 #include "levitator/render.h"
 
 #include <ctype.h>
+#include <errno.h>
 #include <math.h>
+#include <stdio.h>
+#include <sys/stat.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -355,6 +358,64 @@ static double snapshot_psnr(const LevExpect *x)
     return psnr;
 }
 
+/* A snapshot expectation failed: keep the rendered frame and its difference
+ * from the golden (|a - b| x 8, as imgdiff --diff) where the user looks for
+ * them, beside the golden as jest-image-snapshot does:
+ * GOLDEN_DIR/__diff_output__/NAME-actual.png and NAME-diff.png (the folder
+ * made when missing).  Their names go into the message and the JUnit entry;
+ * a frame that cannot be kept is said on stderr and the run's verdict stays. */
+static void keep_failed_snapshot(LevExpect *x)
+{
+    x->kept_frame[0] = x->kept_diff[0] = '\0';
+    char e[512], dir[4200], name[1024];
+    uint8_t *a = NULL, *b = NULL;
+    int aw, ah, bw = -1, bh = -1;
+    if (levr_png_read(x->shot, &a, &aw, &ah, e, sizeof e) != 0) {
+        fprintf(stderr, "levitator: the failed snapshot's frame is lost: %s\n", e);
+        return;
+    }
+    if (levr_png_read(x->golden, &b, &bw, &bh, e, sizeof e) != 0)
+        b = NULL;   /* a missing golden: the frame alone */
+    const char *slash = strrchr(x->golden, '/');
+    const char *base = slash ? slash + 1 : x->golden;
+    size_t bl = strlen(base);
+    if (bl > 4 && !strcmp(base + bl - 4, ".png"))
+        bl -= 4;
+    snprintf(name, sizeof name, "%.*s", (int)(bl < 1000 ? bl : 1000), base);
+    snprintf(dir, sizeof dir, "%.*s__diff_output__", slash ? (int)(slash - x->golden + 1) : 0,
+             x->golden);
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "levitator: %s: cannot keep the failed snapshot: %s\n", dir, strerror(errno));
+        free(a);
+        free(b);
+        return;
+    }
+    snprintf(x->kept_frame, sizeof x->kept_frame, "%s/%s-actual.png", dir, name);
+    if (levr_png_write(x->kept_frame, a, aw, ah, e, sizeof e) != 0) {
+        fprintf(stderr, "levitator: %s\n", e);
+        x->kept_frame[0] = '\0';
+    }
+    if (b && aw == bw && ah == bh) {
+        size_t n = (size_t)aw * (size_t)ah;
+        uint8_t *d = malloc(n * 4);
+        for (size_t i = 0; d && i < n; i++) {
+            for (int c = 0; c < 3; c++) {
+                int v = abs((int)a[4 * i + c] - (int)b[4 * i + c]) * 8;
+                d[4 * i + c] = (uint8_t)(v > 255 ? 255 : v);
+            }
+            d[4 * i + 3] = 255;
+        }
+        snprintf(x->kept_diff, sizeof x->kept_diff, "%s/%s-diff.png", dir, name);
+        if (!d || levr_png_write(x->kept_diff, d, aw, ah, e, sizeof e) != 0) {
+            fprintf(stderr, "levitator: %s\n", d ? e : "out of memory");
+            x->kept_diff[0] = '\0';
+        }
+        free(d);
+    }
+    free(a);
+    free(b);
+}
+
 int lev_expect_evaluate(LevExpectSet *set, const LevSummary *s)
 {
     int failed = 0;
@@ -368,6 +429,8 @@ int lev_expect_evaluate(LevExpectSet *set, const LevSummary *s)
         }
         x->ok = compare(x->value, x->op, x->rhs);
         failed += !x->ok;
+        if (!x->ok && x->kind == LEV_EX_SNAPSHOT && x->shot[0])
+            keep_failed_snapshot(x);
     }
     lev_expect_cleanup(set);
     return failed;

@@ -40,6 +40,9 @@ typedef struct LevExpect {
     double snap_t;                 /* s */
     char golden[4096];
     char shot[4096];               /* the rendered frame, a temporary file */
+    /* a failed snapshot: the frame and the difference (x8) kept beside the
+     * golden, GOLDEN_DIR/__diff_output__/NAME-actual.png, -diff.png ("" none) */
+    char kept_frame[5300], kept_diff[5300];
     /* outcome */
     bool ok;
     double value;

@@ -363,16 +363,20 @@ static void job_expect_stderr(const LevModel *m, const LevExpectSet *ex, LevJobR
         const LevExpect *x = &ex->e[i];
         if (x->ok)
             continue;
-        char v[40];
+        char v[40], kept[10700] = "";
         lev_fmt_shortest(v, sizeof v, x->value);
+        /* a failed snapshot: where its frame and difference were kept */
+        if (x->kind == LEV_EX_SNAPSHOT && x->kept_frame[0])
+            snprintf(kept, sizeof kept, ", frame %s%s%s", x->kept_frame,
+                     x->kept_diff[0] ? ", difference " : "", x->kept_diff);
         if (x->line > 0)
-            fprintf(stderr, "levitator: %s:%d: expectation failed: %s (value %s)\n", m->source,
-                    x->line, x->text, v);
+            fprintf(stderr, "levitator: %s:%d: expectation failed: %s (value %s%s)\n", m->source,
+                    x->line, x->text, v, kept);
         else
-            fprintf(stderr, "levitator: --set expect: expectation failed: %s (value %s)\n",
-                    x->text, v);
-        int w = snprintf(res->failed + used, sizeof res->failed - used, "%s%s (value %s)",
-                         used ? "; " : "", x->text, v);
+            fprintf(stderr, "levitator: --set expect: expectation failed: %s (value %s%s)\n",
+                    x->text, v, kept);
+        int w = snprintf(res->failed + used, sizeof res->failed - used, "%s%s (value %s%s)",
+                         used ? "; " : "", x->text, v, kept);
         if (w > 0 && used + (size_t)w < sizeof res->failed)
             used += (size_t)w;
     }

@@ -112,6 +112,8 @@ expect_exit expect_not_a_list 2 "$LEV" run scenes/hover.yaml --set 'expect=y.max
 expect_grep expect_not_a_list_message 'expect: must be a list of strings' "$TMP/err"
 
 # ---- snapshot expectation: the frame at 3 s of top_cap against its golden image ---
+# (the frames' temporaries in a folder of this test's own: other tests run beside it)
+mkdir -p "$TMP/td"; TMPDIR="$TMP/td"; export TMPDIR
 mkdir -p "$TMP/sc/golden"
 cp scenes/top_cap.yaml "$TMP/sc/top.yaml"
 cp tests/golden/scene_top_cap.png "$TMP/sc/golden/top.png"
@@ -124,4 +126,26 @@ sed -i 's#golden/top.png#golden/other.png#' "$TMP/sc/top.yaml"
 # shellcheck disable=SC2086
 expect_exit expect_snapshot_differs 3 timeout 120 "$LEV" run "$TMP/sc/top.yaml" $small --quiet
 expect_grep expect_snapshot_value 'snapshot 3.0 matches golden/other.png psnr >= 40 (value ' "$TMP/err"
+# a passing snapshot keeps nothing; a failing one keeps its frame and the
+# difference beside the golden (golden/__diff_output__/other-actual.png,
+# other-diff.png), names both in the message, and the frame kept is the frame
+# rendered (the same pixels as a --snapshot of the same time)
+D="$TMP/sc/golden/__diff_output__"
+expect_grep expect_snapshot_names_frame "frame [^ ]*golden/__diff_output__/other-actual.png, difference [^ ]*golden/__diff_output__/other-diff.png" "$TMP/err"
+# shellcheck disable=SC2086
+timeout 120 "$LEV" run "$TMP/sc/top.yaml" $small --set 'expect=[]' --snapshot "3.0=$TMP/direct.png" --quiet 2>/dev/null
+if [ -s "$D/other-diff.png" ] && "$LEV" imgdiff "$D/other-actual.png" "$TMP/direct.png" --max-diff 0 >/dev/null 2>&1; then
+    pass expect_snapshot_keeps_frame_and_diff
+else
+    fail expect_snapshot_keeps_frame_and_diff "$(ls -A "$TMP/sc/golden" "$D" 2>&1)"
+fi
+# shellcheck disable=SC2086
+timeout 120 "$LEV" test "$TMP/sc/top.yaml" $small --junit "$TMP/snap.xml" >/dev/null 2>&1
+expect_grep expect_snapshot_junit_names_frame "frame [^ ]*golden/__diff_output__/other-actual.png, difference [^ ]*golden/__diff_output__/other-diff.png" "$TMP/snap.xml"
+rm -rf "$D"
+sed -i 's#golden/other.png#golden/top.png#' "$TMP/sc/top.yaml"
+# shellcheck disable=SC2086
+timeout 120 "$LEV" run "$TMP/sc/top.yaml" $small --quiet 2>/dev/null
+[ ! -e "$D" ] && pass expect_snapshot_pass_keeps_nothing || fail expect_snapshot_pass_keeps_nothing
+sed -i 's#golden/top.png#golden/other.png#' "$TMP/sc/top.yaml"
 ls "${TMPDIR:-/tmp}"/levitator-expect-* >/dev/null 2>&1 && fail expect_snapshot_no_temporaries || pass expect_snapshot_no_temporaries
