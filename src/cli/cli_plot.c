@@ -265,7 +265,7 @@ int lev_cli_plot(int argc, char **argv)
         key_cols = key_cols < 1 ? 1 : key_cols > nk ? nk : key_cols;
         const int key_rows = (nk + key_cols - 1) / key_cols;
         const double top = 1.0 - (title ? 62.0 : 12.0) / H;
-        const double key_h = (74.0 + 34.0 * key_rows) / H;   /* 36 px: the viewport top margin */
+        const double key_h = (44.0 + 34.0 * key_rows) / H;   /* the key's rows and a gap above the first panel's title */
         const double body = top - key_h, foot = 24.0 / H;   /* room for the t (s) label */
         const double first = nc == 1 ? body - foot : (body - foot) * 1.5 / (nc + 0.5);
         const double rest = nc == 1 ? 0.0 : (body - foot - first) / (nc - 1);
