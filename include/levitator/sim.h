@@ -20,6 +20,7 @@
 
 #include <stddef.h>
 
+#include "levitator/export.h"
 #include "levitator/model.h"
 #include "levitator/sample.h"
 
@@ -65,6 +66,18 @@ void lev_state_destroy(LevState *s);
 #define LEV_STEP_CONTROLLER_FAILED (-2)
 int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size);
 
+/* Advance one step of h (s), 0 < h <= m->dt: a full step (h = dt) is
+ * lev_step's; a shortened one takes the same physics at h (the motor advanced
+ * exactly over h, forces and contacts at h) and leaves the state ready for
+ * full steps again (for an importer that shortens a communication step, the
+ * FMU: src/fmu).  The voltage held over it is the one chosen when the last
+ * step ended.  Returns as lev_step. */
+LEV_API int lev_step_h(const LevModel *m, LevState *s, double h, char *err, size_t err_size);
+
+/* Hold an external vertical force f_y (N, + up) on the sphere from the next
+ * step on, until set again (0 at creation). */
+LEV_API void lev_sim_set_force(LevState *s, double f_y);
+
 /* Ask the controller again for the voltage of the step that starts now
  * (normally chosen when the last step ended): for a caller whose controller
  * has changed its mind since, e.g. a binding that holds the voltage it was
@@ -74,7 +87,7 @@ int lev_sim_recommand(const LevModel *m, LevState *s, char *err, size_t err_size
 /* Describe the current state (after the last step, or t = 0). */
 void lev_sample(const LevModel *m, const LevState *s, LevSample *out);
 
-double lev_time(const LevState *s);   /* s */
-long   lev_step_count(const LevState *s);
+double lev_time(const LevState *s);   /* s: full steps times dt, plus the shortened steps */
+long   lev_step_count(const LevState *s);   /* full steps */
 
 #endif

@@ -30,6 +30,7 @@
 #include <gsl/gsl_rng.h>
 #include <math.h>
 #include <ode/ode.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -47,8 +48,11 @@ enum { WALL_GRILLE = 0, WALL_TUBE = 1, WALL_CAP = 2, N_WALLS = 3 };
 
 struct LevState {
     /* time */
-    long   n;              /* steps taken; t = n * dt */
+    long   n;              /* full steps taken; t = n * dt + t_short */
     double dt;             /* s, copy of the model's */
+    double t_short;        /* s, time of the shortened steps (lev_step_h); 0 without */
+    LevMotorZoh zoh_short; /* the motor over the last shortened step's h (0: none yet) */
+    double f_ext;          /* N, external vertical force (lev_sim_set_force), held */
     /* motor [i_a, omega] at t and the voltage held over [t, t + dt) */
     double x[2];
     double v, v_cmd;       /* V */
@@ -107,15 +111,31 @@ static double sample_i_a(const LevModel *m, const LevState *s)
     return m->p.motor_model == LEV_MOTOR_PT2 ? 0.0 : s->x[0];
 }
 
-static void ode_init_once(void)
+/* ODE is initialised while a state lives: reference-counted, so that a
+ * shared object holding this code (the FMU) can be unloaded without shutting
+ * ODE down for the process (no atexit(dCloseODE)); ODE counts its own
+ * dInitODE2/dCloseODE pairs, so each copy of this code can pair its own. */
+static pthread_mutex_t ode_lock = PTHREAD_MUTEX_INITIALIZER;
+static long ode_users;
+
+static void ode_acquire(void)
 {
-    static bool done = false;
-    if (!done) {
+    pthread_mutex_lock(&ode_lock);
+    if (ode_users++ == 0)
         dInitODE2(0);
-        atexit(dCloseODE);
-        done = true;
-    }
+    pthread_mutex_unlock(&ode_lock);
 }
+
+static void ode_release(void)
+{
+    pthread_mutex_lock(&ode_lock);
+    if (--ode_users == 0)
+        dCloseODE();
+    pthread_mutex_unlock(&ode_lock);
+}
+
+/* s, the state's time: n full steps and the shortened ones */
+static double sim_time(const LevState *s) { return (double)s->n * s->dt + s->t_short; }
 
 static double sat(double v, double lo, double hi, bool *hit)
 {
@@ -127,7 +147,7 @@ static double sat(double v, double lo, double hi, bool *hit)
  * stepping", first item).  Returns 0, or LEV_STEP_CONTROLLER_FAILED. */
 static int choose_voltage(const LevModel *m, LevState *s, char *err, size_t err_size)
 {
-    double t = (double)s->n * m->dt;
+    double t = sim_time(s);
     if (s->ctrl.command) {
         /* the controller sees the true state (its sensor model adds the rest)
          * and the voltage applied over the step that just ended */
@@ -175,7 +195,7 @@ LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *
         free(s);
         return NULL;
     }
-    ode_init_once();
+    ode_acquire();
     const LevParams *p = &m->p;
     s->world = dWorldCreate();
     dWorldSetGravity(s->world, 0.0, -p->g, 0.0);
@@ -235,11 +255,14 @@ void lev_state_destroy(LevState *s)
 {
     if (!s)
         return;
-    dJointGroupDestroy(s->contacts);
-    for (int k = 0; k < N_WALLS; k++)
-        dGeomDestroy(s->walls[k]);
-    dGeomDestroy(s->sphere);
-    dWorldDestroy(s->world); /* destroys the body */
+    if (s->world) {
+        dJointGroupDestroy(s->contacts);
+        for (int k = 0; k < N_WALLS; k++)
+            dGeomDestroy(s->walls[k]);
+        dGeomDestroy(s->sphere);
+        dWorldDestroy(s->world); /* destroys the body */
+        ode_release();
+    }
     if (s->rng)
         gsl_rng_free(s->rng);
     controller_destroy(&s->ctrl);
@@ -466,11 +489,14 @@ static void gap_flow_force(const LevModel *m, const LevState *s, const dReal *V,
     F[2] = s->f_dist[1];
 }
 
-int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
+/* One step of h = m->dt, up to the choice of the next voltage (lev_step,
+ * lev_step_h: a shortened step calls it with a copy of the model whose dt is
+ * the short h and the motor's discretisation for it in s->zoh). */
+static int step_physics(const LevModel *m, LevState *s, char *err, size_t err_size)
 {
     const LevParams *p = &m->p;
     const double h = m->dt;
-    const double t = (double)s->n * h;
+    const double t = sim_time(s);
 
     /* 2. motor over [t, t + h) at the held voltage: omega at t, t + h/2, t + h */
     double xm[2], x1[2];
@@ -486,6 +512,7 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
         gap_flow_force(m, s, V, wm, F);
     else
         paper_force(m, s, V, w0, wm, w1, F);
+    F[1] += s->f_ext;   /* the external vertical force (lev_sim_set_force), held over the step */
     dBodyAddForce(s->body, F[0], F[1], F[2]);
     const double speed0 = sqrt(V[0] * V[0] + V[1] * V[1] + V[2] * V[2]);
     const double a_free[3] = {F[0] / p->m, F[1] / p->m - p->g, F[2] / p->m};
@@ -524,15 +551,59 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
     s->fan_angle = fmod(s->fan_angle + h * (w0 + 4.0 * wm + w1) / 6.0, 2.0 * M_PI);
     if (s->fan_angle < 0.0)
         s->fan_angle += 2.0 * M_PI;
-    s->n++;
+    if (h == s->dt)
+        s->n++;
+    else
+        s->t_short += h;
 
     const dReal *X = dBodyGetPosition(s->body);
     V = dBodyGetLinearVel(s->body);
     if (!finite_state(m, s, X, V))
-        return blowup(m, s, (double)s->n * h, X, V, err, err_size);
+        return blowup(m, s, sim_time(s), X, V, err, err_size);
+    return 0;
+}
+
+int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
+{
+    int rc = step_physics(m, s, err, err_size);
     /* 5. voltage for the next step */
+    return rc != 0 ? rc : choose_voltage(m, s, err, err_size);
+}
+
+/* A step of h < dt: the same physics with every dt-dependent quantity at h
+ * (the model copied with dt = h, the motor discretised at h). ODE's position
+ * runs half a step ahead of the reported one, X = x + (dt/2) V (header
+ * comment): it is moved to x + (h/2) V for this step and back to
+ * x' + (dt/2) V' after it, so the steps that follow see the usual offset. */
+int lev_step_h(const LevModel *m, LevState *s, double h, char *err, size_t err_size)
+{
+    if (!(h > 0.0) || h >= m->dt)
+        return lev_step(m, s, err, err_size);
+    if (s->zoh_short.h != h && lev_motor_zoh(&m->p, h, &s->zoh_short) != 0) {
+        s->zoh_short.h = 0.0;
+        snprintf(err, err_size, "%s: motor: cannot be advanced exactly over a shortened step "
+                 "of %g s (t = %.9g s)", m->source, h, sim_time(s));
+        return -1;
+    }
+    LevModel mh = *m;   /* shallow: read only, for this step */
+    mh.dt = h;
+    const LevMotorZoh zoh = s->zoh;
+    s->zoh = s->zoh_short;
+    const dReal *X = dBodyGetPosition(s->body);
+    const dReal *V = dBodyGetLinearVel(s->body);
+    double shift = 0.5 * (h - m->dt);   /* s */
+    dBodySetPosition(s->body, X[0] + shift * V[0], X[1] + shift * V[1], X[2] + shift * V[2]);
+    int rc = step_physics(&mh, s, err, err_size);
+    s->zoh = zoh;
+    if (rc != 0)
+        return rc;
+    X = dBodyGetPosition(s->body);
+    V = dBodyGetLinearVel(s->body);
+    dBodySetPosition(s->body, X[0] - shift * V[0], X[1] - shift * V[1], X[2] - shift * V[2]);
     return choose_voltage(m, s, err, err_size);
 }
+
+void lev_sim_set_force(LevState *s, double f_y) { s->f_ext = f_y; }
 
 int lev_sim_recommand(const LevModel *m, LevState *s, char *err, size_t err_size)
 {
@@ -544,7 +615,7 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
     const dReal *V = dBodyGetLinearVel(s->body);
     const dReal *q = dBodyGetQuaternion(s->body);
     memset(out, 0, sizeof *out);
-    out->t = (double)s->n * m->dt;
+    out->t = sim_time(s);
     out->v = s->v;
     out->v_cmd = s->v_cmd;
     out->i_a = sample_i_a(m, s);
@@ -575,5 +646,5 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
         s->ctrl.report(s->ctrl.ctx, out);
 }
 
-double lev_time(const LevState *s) { return (double)s->n * s->dt; }
+double lev_time(const LevState *s) { return sim_time(s); }
 long lev_step_count(const LevState *s) { return s->n; }
