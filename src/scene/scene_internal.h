@@ -102,6 +102,9 @@ int levs_walk_mapping(Ctx *c, yaml_document_t *d, yaml_node_t *map, const char *
 int levs_load_doc(Ctx *c, const char *text, size_t len, const char *set_key, yaml_document_t *doc);
 int levs_apply_override(Ctx *c, const char *ov, bool only_preset);
 size_t levs_row(const char *name);
+/* The unit of a key's value (as `levitator keys` prints it: SI, "1" for a
+ * pure number, "-" for words, flags and keys without one). */
+const char *levs_key_unit(const char *name);
 int levs_cross_checks(Ctx *c);
 int levs_resolve_hover(Ctx *c);
 int levs_load_csv(Ctx *c);

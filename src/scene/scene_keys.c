@@ -222,6 +222,8 @@ static const struct { const char *name, *unit; } UNITS[] = {
     {"input.timeout", "s"}, {"render.crf", "1"}, {"render.chart.left_range", "m"},
     {"render.chart.right_range", "V or A"}, {"render.chart.window", "s"},
     {"expect", "-"},
+    {"fan.flow_coeff", "m^3/rad"}, {"fan.force_coeff", "N s^2/m^2"}, {"motor.time_constant", "s"},
+    {"motor.damping", "1"}, {"motor.gain", "rad/(V s)"},
 };
 
 static const char *key_unit(const char *name)
@@ -231,6 +233,8 @@ static const char *key_unit(const char *name)
             return UNITS[i].unit;
     return "-";
 }
+
+const char *levs_key_unit(const char *name) { return key_unit(name); }
 
 /* The n-th '|'-separated word of list into buf. */
 static const char *nth_choice(const char *list, int n, char *buf, size_t size)
