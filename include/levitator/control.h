@@ -129,6 +129,17 @@ double levc_sampler_u(const LevcSampler *s);       /* V, the held command */
 double levc_sampler_u_sat(const LevcSampler *s);   /* V, clamped to [0, motor.v_max] */
 /* out->setpoint, y_meas and u of the last call. */
 void levc_sampler_report(const LevcSampler *s, LevSample *out);
+/* The mutable state of a sampler / a built-in controller as bytes (for
+ * lev_state_save: levitator/sim.h): counters, held outputs, the sensor's
+ * readings in flight and its random generator; the controller adds its
+ * integrator, filter and estimate.  load returns -1 when the bytes are not
+ * of this sampler (another size). */
+size_t levc_sampler_state_size(const LevcSampler *s);
+void levc_sampler_state_save(const LevcSampler *s, void *buf);
+int levc_sampler_state_load(LevcSampler *s, const void *buf, size_t size);
+size_t levc_state_size(const LevcController *c);
+void levc_state_save(const LevcController *c, void *buf);
+int levc_state_load(LevcController *c, const void *buf, size_t size);
 
 /* ---- the state-feedback design, for tests and `analyze` -------------------- */
 

@@ -20,6 +20,7 @@
 
 #include <stddef.h>
 
+#include "levitator/export.h"
 #include "levitator/model.h"
 #include "levitator/sample.h"
 
@@ -73,6 +74,43 @@ int lev_sim_recommand(const LevModel *m, LevState *s, char *err, size_t err_size
 
 /* Describe the current state (after the last step, or t = 0). */
 void lev_sample(const LevModel *m, const LevState *s, LevSample *out);
+
+/* Saving and restoring a state (rollback, copies; an FMU's
+ * fmi2GetFMUstate, Python's copy.deepcopy and pickle):
+ *     size_t n = lev_state_size(s);
+ *     void *buf = malloc(n);
+ *     lev_state_save(s, buf, n, err, sizeof err);     // now
+ *     ... steps ...
+ *     lev_state_load(s, buf, n, err, sizeof err);     // back to then
+ * The blob holds everything that changes while a run goes on: time, the
+ * motor [i_a, omega] and the held voltage, the saturation flags, ODE's body
+ * (position, velocity, quaternion, angular velocity), the contacts carried
+ * into the next step (pending bounces, speculative arrivals), the
+ * disturbance and its random generator, and the controller's state.  Native
+ * layout, for the same build of the library; it must be loaded into a state
+ * of the same model (dt and controller are checked).  Stepping on from a
+ * loaded state gives the same numbers as stepping on from the saved one,
+ * bit for bit (tests/sim/test_state_save.c).  The controller's state is
+ * saved when it says how (LevSimControllerState; the built-in PID and LQR do,
+ * lev_state_create sets it); a state driven by a controller that does not
+ * (a plugin, an external process) refuses to save. */
+typedef struct LevSimControllerState {
+    size_t (*size)(const void *ctx);                        /* bytes; 0: stateless */
+    void (*save)(const void *ctx, void *buf);               /* size() bytes into buf */
+    int (*load)(void *ctx, const void *buf, size_t size);   /* 0, or -1: not its state */
+} LevSimControllerState;
+/* How to save the context of the state's controller (ops copied; NULL: none). */
+LEV_API void lev_sim_set_controller_state(LevState *s, const LevSimControllerState *ops);
+/* Bytes of a saved state. */
+LEV_API size_t lev_state_size(const LevState *s);
+/* Write the state into buf (size >= lev_state_size).  0, or -1 with err. */
+LEV_API int lev_state_save(const LevState *s, void *buf, size_t size, char *err,
+                           size_t err_size);
+/* Restore a state saved from a state of the same model.  0, or -1 with err
+ * (not a saved state, another scene or controller); the state is unchanged
+ * on failure. */
+LEV_API int lev_state_load(LevState *s, const void *buf, size_t size, char *err,
+                           size_t err_size);
 
 double lev_time(const LevState *s);   /* s */
 long   lev_step_count(const LevState *s);

@@ -263,3 +263,38 @@ void levc_report(const LevcController *c, LevSample *out)
             out->xhat[i] = NAN;
     }
 }
+
+/* ---- saved state (lev_state_save) ------------------------------------------ */
+
+size_t levc_state_size(const LevcController *c)
+{
+    return sizeof *c + levc_sampler_state_size(c->smp);
+}
+
+void levc_state_save(const LevcController *c, void *buf)
+{
+    unsigned char *p = buf;
+    memcpy(p, c, sizeof *c);
+    levc_sampler_state_save(c->smp, p + sizeof *c);
+}
+
+int levc_state_load(LevcController *c, const void *buf, size_t size)
+{
+    if (size < sizeof *c)
+        return -1;
+    const unsigned char *p = buf;
+    LevcController saved;
+    memcpy(&saved, p, sizeof saved);
+    if (saved.type != c->type ||
+        levc_sampler_state_load(c->smp, p + sizeof saved, size - sizeof saved) != 0)
+        return -1;
+    c->started = saved.started;
+    c->integ = saved.integ;
+    c->dfilt = saved.dfilt;
+    c->y_prev = saved.y_prev;
+    memcpy(c->xhat, saved.xhat, sizeof c->xhat);
+    memcpy(c->chain, saved.chain, sizeof c->chain);
+    c->z = saved.z;
+    c->sp_prev = saved.sp_prev;
+    return 0;
+}

@@ -8,6 +8,7 @@
 #include <assert.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
@@ -186,4 +187,48 @@ void levc_sampler_report(const LevcSampler *s, LevSample *out)
     out->setpoint = s->setpoint;
     out->y_meas = s->y_meas;
     out->u = s->u;
+}
+
+/* The saved sampler: the struct itself (its pointers and constants are
+ * kept from the live one on load), the ring buffer, the generator. */
+size_t levc_sampler_state_size(const LevcSampler *s)
+{
+    return sizeof *s + sizeof(double) * 3 * (size_t)s->cap + gsl_rng_size(s->rng);
+}
+
+void levc_sampler_state_save(const LevcSampler *s, void *buf)
+{
+    unsigned char *p = buf;
+    memcpy(p, s, sizeof *s);
+    p += sizeof *s;
+    memcpy(p, s->rb_t, sizeof(double) * 3 * (size_t)s->cap);
+    p += sizeof(double) * 3 * (size_t)s->cap;
+    memcpy(p, gsl_rng_state(s->rng), gsl_rng_size(s->rng));
+}
+
+int levc_sampler_state_load(LevcSampler *s, const void *buf, size_t size)
+{
+    if (size != levc_sampler_state_size(s))
+        return -1;
+    const unsigned char *p = buf;
+    LevcSampler saved;
+    memcpy(&saved, p, sizeof saved);
+    if (saved.cap != s->cap)
+        return -1;
+    p += sizeof saved;
+    memcpy(s->rb_t, p, sizeof(double) * 3 * (size_t)s->cap);
+    p += sizeof(double) * 3 * (size_t)s->cap;
+    memcpy(gsl_rng_state(s->rng), p, gsl_rng_size(s->rng));
+    s->k_ctrl = saved.k_ctrl;
+    s->k_sens = saved.k_sens;
+    s->started = saved.started;
+    s->head = saved.head;
+    s->count = saved.count;
+    s->v_acc = saved.v_acc;
+    s->n_acc = saved.n_acc;
+    s->u_sat_last = saved.u_sat_last;
+    s->u = saved.u;
+    s->setpoint = saved.setpoint;
+    s->y_meas = saved.y_meas;
+    return 0;
 }

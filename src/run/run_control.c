@@ -28,6 +28,13 @@ static void builtin_report(const void *ctx, LevSample *out) { levc_report(ctx, o
 
 static void builtin_destroy(void *ctx) { levc_destroy(ctx); }
 
+static size_t builtin_state_size(const void *ctx) { return levc_state_size(ctx); }
+static void builtin_state_save(const void *ctx, void *buf) { levc_state_save(ctx, buf); }
+static int builtin_state_load(void *ctx, const void *buf, size_t size)
+{
+    return levc_state_load(ctx, buf, size);
+}
+
 /* ---- a user's law on the sampler -------------------------------------------- */
 
 typedef struct Sampled {
@@ -116,5 +123,12 @@ LevState *lev_state_create(const LevModel *m, char *err, size_t err_size)
     LevSimController c;
     if (lev_controller_for(m, &c, err, err_size) != 0)
         return NULL;
-    return lev_sim_create(m, c.command ? &c : NULL, err, err_size);
+    bool builtin = c.command == builtin_command;
+    LevState *s = lev_sim_create(m, c.command ? &c : NULL, err, err_size);
+    if (s && builtin) {   /* its state can be saved (lev_state_save); a user's law's cannot */
+        const LevSimControllerState ops = {builtin_state_size, builtin_state_save,
+                                           builtin_state_load};
+        lev_sim_set_controller_state(s, &ops);
+    }
+    return s;
 }

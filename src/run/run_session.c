@@ -9,6 +9,7 @@
 #include "run/run_events.h"
 #include "run/run_summary.h"
 
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,6 +42,25 @@ static int hold_command(void *ctx, const LevModel *m, double t, const double tru
     return 0;
 }
 
+static size_t hold_state_size(const void *ctx)
+{
+    (void)ctx;
+    return 0;
+}
+
+static void hold_state_save(const void *ctx, void *buf)
+{
+    (void)ctx;
+    (void)buf;
+}
+
+static int hold_state_load(void *ctx, const void *buf, size_t size)
+{
+    (void)ctx;
+    (void)buf;
+    return size == 0 ? 0 : -1;
+}
+
 static void observe(const LevSession *s, LevObs *o)
 {
     LevSample smp;
@@ -61,7 +81,12 @@ static int fresh_state(LevSession *s, char *err, size_t err_size)
     /* ctx points into the session; no destroy: the session owns it */
     const LevSimController c = {&s->hold, hold_command, NULL, NULL};
     s->st = lev_sim_create(&s->m, &c, err, err_size);
-    return s->st ? 0 : -1;
+    if (!s->st)
+        return -1;
+    /* the held voltage is the session's (saved by lev_session_save): nothing in ctx */
+    const LevSimControllerState none = {hold_state_size, hold_state_save, hold_state_load};
+    lev_sim_set_controller_state(s->st, &none);
+    return 0;
 }
 
 LevSession *lev_session_open(const char *scene, const char *const *sets, int n_sets, char *err,
@@ -197,4 +222,89 @@ void lev_session_close(LevSession *s)
     lev_state_destroy(s->st);
     lev_model_free(&s->m);
     free(s);
+}
+
+/* ---- saved state: the session's own fields, then the simulator's blob ---- */
+#define SESSION_MAGIC 0x5353564cu   /* "LVSS" */
+
+typedef struct SessionBlob {
+    uint32_t magic, version;
+    uint64_t size;                  /* bytes of the whole blob */
+    double hold, v_applied;         /* V */
+    LevSumStats stats;              /* plain data */
+    LevEventLog ev;                 /* statistics only (no file): plain data */
+} SessionBlob;
+
+size_t lev_session_state_size(const LevSession *s)
+{
+    return s->st ? sizeof(SessionBlob) + lev_state_size(s->st) : 0;
+}
+
+int lev_session_save(const LevSession *s, void *buf, size_t size, char *err, size_t err_size)
+{
+    if (!s->st) {
+        snprintf(err, err_size, "%s: the simulation failed; reset it before saving its state",
+                 s->m.source);
+        return -1;
+    }
+    size_t need = lev_session_state_size(s);
+    if (size < need) {
+        snprintf(err, err_size, "%s: state buffer of %zu bytes, %zu needed", s->m.source, size,
+                 need);
+        return -1;
+    }
+    SessionBlob *b = calloc(1, sizeof *b);   /* the trace makes it large for the stack */
+    if (!b) {
+        snprintf(err, err_size, "levitator: out of memory");
+        return -1;
+    }
+    b->magic = SESSION_MAGIC;
+    b->version = 1;
+    b->size = need;
+    b->hold = s->hold;
+    b->v_applied = s->v_applied;
+    b->stats = s->stats;
+    b->ev = s->ev;
+    b->ev.rows = NULL;
+    memcpy(buf, b, sizeof *b);
+    free(b);
+    return lev_state_save(s->st, (unsigned char *)buf + sizeof *b, size - sizeof *b, err,
+                          err_size);
+}
+
+int lev_session_load(LevSession *s, const void *buf, size_t size, char *err, size_t err_size)
+{
+    SessionBlob *b = malloc(sizeof *b);
+    if (!b) {
+        snprintf(err, err_size, "levitator: out of memory");
+        return -1;
+    }
+    int rc = -1;
+    if (size < sizeof *b) {
+        snprintf(err, err_size, "%s: not a saved session state (%zu bytes)", s->m.source, size);
+        goto out;
+    }
+    memcpy(b, buf, sizeof *b);
+    if (b->magic != SESSION_MAGIC || b->version != 1 || b->size != size) {
+        snprintf(err, err_size, "%s: not a saved session state of this version of levitator",
+                 s->m.source);
+        goto out;
+    }
+    /* a failed session has no state to load into: make a fresh one first */
+    if (!s->st && fresh_state(s, err, err_size) != 0)
+        goto out;
+    if (lev_state_load(s->st, (const unsigned char *)buf + sizeof *b, size - sizeof *b, err,
+                       err_size) != 0)
+        goto out;
+    s->hold = b->hold;
+    s->v_applied = b->v_applied;
+    s->stats = b->stats;
+    s->ev = b->ev;
+    s->ev.rows = NULL;
+    s->ev.writing = false;
+    observe(s, &s->obs);
+    rc = 0;
+out:
+    free(b);
+    return rc;
 }

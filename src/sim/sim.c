@@ -30,6 +30,7 @@
 #include <gsl/gsl_rng.h>
 #include <math.h>
 #include <ode/ode.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -78,6 +79,8 @@ struct LevState {
     double next_redraw;    /* s */
     /* closed loop: the controller (ctx owned by the state), else ctrl.command == NULL */
     LevSimController ctrl;
+    LevSimControllerState ctrl_state;   /* how to save ctrl.ctx (lev_state_save) */
+    double quat_prev[4];   /* the body's quaternion before the last step (lev_state_load) */
 };
 
 /* The reported centre (m) and height y (m): ODE's position taken half a step
@@ -513,6 +516,7 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
     const dReal *X0 = dBodyGetPosition(s->body);
     double rho0 = hypot(X0[0], X0[2]);
     double old_n[2] = {rho0 > 0.0 ? X0[0] / rho0 : 1.0, rho0 > 0.0 ? X0[2] / rho0 : 0.0};
+    memcpy(s->quat_prev, dBodyGetQuaternion(s->body), sizeof s->quat_prev);
     dWorldStep(s->world, h);
     dJointGroupEmpty(s->contacts);
     settle_contacts(s);
@@ -577,3 +581,199 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
 
 double lev_time(const LevState *s) { return (double)s->n * s->dt; }
 long lev_step_count(const LevState *s) { return s->n; }
+
+/* ---- saving and restoring the state (lev_state_save/load) ----------------
+ * The blob: a header, the plain fields below, the disturbance generator's
+ * state (gsl_rng_state, gsl_rng_size bytes), the controller's state.  Native
+ * byte order and layout: for the same build of the library only (an FMU's
+ * rollback, copy.deepcopy or pickle in one process tree), not an archive. */
+#define STATE_MAGIC   0x5345564cu   /* "LEVS" */
+#define STATE_VERSION 1u
+
+typedef struct StateBlob {
+    uint32_t magic, version;
+    uint64_t size;                 /* bytes of the whole blob */
+    uint64_t rng_size, ctrl_size;  /* bytes after this header */
+    double dt;                     /* s: a blob of another dt is refused */
+    long n;
+    double x[2], v, v_cmd, fan_angle;
+    unsigned char sat_voltage, sat_current, speculative[N_WALLS];
+    unsigned contact_bits, joined;
+    double depth[N_WALLS], approach[N_WALLS], arrival[N_WALLS], pending[N_WALLS],
+           bounce_min[N_WALLS], normal[N_WALLS][3], force[N_WALLS];
+    double f_dist[2], next_redraw;
+    /* ODE's body: position X (ODE's, half a step ahead), velocity, quaternion
+     * (w, x, y, z), angular velocity */
+    double pos[3], vel[3], quat[4], avel[3];
+    double quat_prev[4];           /* before the last step (set_quaternion_exactly) */
+} StateBlob;
+
+/* dBodySetQuaternion normalises what it is given (q / |q|, and the rotation
+ * matrix from that), which moves a saved, already normalised q by an ulp or
+ * so about half the time, and the step's world-frame inertia R I R^T with
+ * it: the run would then leave the saved one in the last bits.  ODE's own
+ * step normalises the unnormalised update q_prev + h dq(w, q_prev) (dWtoDQ,
+ * its infinitesimal rotation): handing ODE that same update gives it the
+ * same q and R, bit for bit. */
+static void set_quaternion_exactly(dBodyID body, double h, const double want[4],
+                                   const double q_prev[4], const double w[3])
+{
+    dQuaternion q = {want[0], want[1], want[2], want[3]};
+    dBodySetQuaternion(body, q);
+    const dReal *got = dBodyGetQuaternion(body);
+    if (got[0] == want[0] && got[1] == want[1] && got[2] == want[2] && got[3] == want[3])
+        return;
+    dVector3 wv = {w[0], w[1], w[2]};
+    dQuaternion qp = {q_prev[0], q_prev[1], q_prev[2], q_prev[3]};
+    dReal dq[4];
+    dWtoDQ(wv, qp, dq);
+    dQuaternion raw;
+    for (int k = 0; k < 4; k++)
+        raw[k] = qp[k] + h * dq[k];
+    dBodySetQuaternion(body, raw);
+    got = dBodyGetQuaternion(body);
+    if (!(got[0] == want[0] && got[1] == want[1] && got[2] == want[2] && got[3] == want[3]))
+        dBodySetQuaternion(body, q);   /* not met in the tests: within an ulp */
+}
+
+void lev_sim_set_controller_state(LevState *s, const LevSimControllerState *ops)
+{
+    s->ctrl_state = ops ? *ops : (LevSimControllerState){0};
+}
+
+static size_t ctrl_state_size(const LevState *s)
+{
+    if (!s->ctrl.command)
+        return 0;
+    return s->ctrl_state.size ? s->ctrl_state.size(s->ctrl.ctx) : 0;
+}
+
+size_t lev_state_size(const LevState *s)
+{
+    return sizeof(StateBlob) + gsl_rng_size(s->rng) + ctrl_state_size(s);
+}
+
+int lev_state_save(const LevState *s, void *buf, size_t size, char *err, size_t err_size)
+{
+    if (s->ctrl.command && !s->ctrl_state.save) {
+        snprintf(err, err_size, "sim: this controller's state cannot be saved (a plugin or an "
+                 "external process keeps it to itself)");
+        return -1;
+    }
+    size_t need = lev_state_size(s);
+    if (size < need) {
+        snprintf(err, err_size, "sim: state buffer of %zu bytes, %zu needed", size, need);
+        return -1;
+    }
+    StateBlob b;
+    memset(&b, 0, sizeof b);   /* padding too: equal states give equal bytes */
+    b.magic = STATE_MAGIC;
+    b.version = STATE_VERSION;
+    b.size = need;
+    b.rng_size = gsl_rng_size(s->rng);
+    b.ctrl_size = ctrl_state_size(s);
+    b.dt = s->dt;
+    b.n = s->n;
+    b.x[0] = s->x[0];
+    b.x[1] = s->x[1];
+    b.v = s->v;
+    b.v_cmd = s->v_cmd;
+    b.fan_angle = s->fan_angle;
+    b.sat_voltage = s->sat_voltage;
+    b.sat_current = s->sat_current;
+    b.contact_bits = s->contact_bits;
+    b.joined = s->joined;
+    for (int k = 0; k < N_WALLS; k++) {
+        b.speculative[k] = s->speculative[k];
+        b.depth[k] = s->depth[k];
+        b.approach[k] = s->approach[k];
+        b.arrival[k] = s->arrival[k];
+        b.pending[k] = s->pending[k];
+        b.bounce_min[k] = s->bounce_min[k];
+        b.force[k] = s->force[k];
+        for (int j = 0; j < 3; j++)
+            b.normal[k][j] = s->normal[k][j];
+    }
+    b.f_dist[0] = s->f_dist[0];
+    b.f_dist[1] = s->f_dist[1];
+    b.next_redraw = s->next_redraw;
+    const dReal *X = dBodyGetPosition(s->body), *V = dBodyGetLinearVel(s->body);
+    const dReal *q = dBodyGetQuaternion(s->body), *W = dBodyGetAngularVel(s->body);
+    for (int k = 0; k < 3; k++) {
+        b.pos[k] = X[k];
+        b.vel[k] = V[k];
+        b.avel[k] = W[k];
+    }
+    for (int k = 0; k < 4; k++) {
+        b.quat[k] = q[k];
+        b.quat_prev[k] = s->quat_prev[k];
+    }
+    unsigned char *p = buf;
+    memcpy(p, &b, sizeof b);
+    memcpy(p + sizeof b, gsl_rng_state(s->rng), b.rng_size);
+    if (b.ctrl_size)
+        s->ctrl_state.save(s->ctrl.ctx, p + sizeof b + b.rng_size);
+    return 0;
+}
+
+int lev_state_load(LevState *s, const void *buf, size_t size, char *err, size_t err_size)
+{
+    StateBlob b;
+    if (size < sizeof b) {
+        snprintf(err, err_size, "sim: not a saved state (%zu bytes, fewer than a header)", size);
+        return -1;
+    }
+    memcpy(&b, buf, sizeof b);
+    if (b.magic != STATE_MAGIC || b.version != STATE_VERSION || b.size != size) {
+        snprintf(err, err_size, "sim: not a saved state of this version of levitator "
+                 "(bad header or size)");
+        return -1;
+    }
+    if (b.dt != s->dt || b.rng_size != gsl_rng_size(s->rng) ||
+        b.ctrl_size != ctrl_state_size(s) || sizeof b + b.rng_size + b.ctrl_size != size) {
+        snprintf(err, err_size, "sim: the saved state belongs to another scene (dt %g s here, "
+                 "%g s saved, or another controller)", s->dt, b.dt);
+        return -1;
+    }
+    if (s->ctrl.command && b.ctrl_size == 0 && !s->ctrl_state.save) {
+        snprintf(err, err_size, "sim: this controller's state cannot be restored");
+        return -1;
+    }
+    const unsigned char *p = buf;
+    if (b.ctrl_size &&
+        s->ctrl_state.load(s->ctrl.ctx, p + sizeof b + b.rng_size, b.ctrl_size) != 0) {
+        snprintf(err, err_size, "sim: the saved controller state does not fit this controller");
+        return -1;
+    }
+    memcpy(gsl_rng_state(s->rng), p + sizeof b, b.rng_size);
+    s->n = b.n;
+    s->x[0] = b.x[0];
+    s->x[1] = b.x[1];
+    s->v = b.v;
+    s->v_cmd = b.v_cmd;
+    s->fan_angle = b.fan_angle;
+    s->sat_voltage = b.sat_voltage;
+    s->sat_current = b.sat_current;
+    s->contact_bits = b.contact_bits;
+    s->joined = b.joined;
+    for (int k = 0; k < N_WALLS; k++) {
+        s->speculative[k] = b.speculative[k];
+        s->depth[k] = b.depth[k];
+        s->approach[k] = b.approach[k];
+        s->arrival[k] = b.arrival[k];
+        s->pending[k] = b.pending[k];
+        s->bounce_min[k] = b.bounce_min[k];
+        s->force[k] = b.force[k];
+        for (int j = 0; j < 3; j++)
+            s->normal[k][j] = b.normal[k][j];
+    }
+    s->f_dist[0] = b.f_dist[0];
+    s->f_dist[1] = b.f_dist[1];
+    s->next_redraw = b.next_redraw;
+    memcpy(s->quat_prev, b.quat_prev, sizeof s->quat_prev);
+    dBodySetPosition(s->body, b.pos[0], b.pos[1], b.pos[2]);
+    dBodySetLinearVel(s->body, b.vel[0], b.vel[1], b.vel[2]);
+    dBodySetAngularVel(s->body, b.avel[0], b.avel[1], b.avel[2]);
+    set_quaternion_exactly(s->body, s->dt, b.quat, b.quat_prev, b.avel);
+    return 0;
+}
