@@ -10,6 +10,8 @@ OPT     ?= -O2 -g
 SAN     ?=
 # The core (simulation, scenes, control, analysis, batches, CSV, JSON, PNG) needs only these:
 CORE_PKGS   = ode gsl yaml-0.1 libpng json-c
+# levitator fmu writes the zip and its modelDescription.xml with these:
+CORE_PKGS  += libzip libxml-2.0
 # The render layer (levitator-render.so, loaded on first use) adds these:
 RENDER_PKGS = osmesa egl libavcodec libavformat libswscale libavutil plplot freetype2
 PKGS        = $(CORE_PKGS) $(RENDER_PKGS)
@@ -23,7 +25,8 @@ APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri 
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
            fonts-dejavu-core libcmocka-dev time python3 python3-numpy \
            slurmctld slurmd slurm-client munge parallel \
-           libjson-c-dev chromium python3-websocket
+           libjson-c-dev chromium python3-websocket \
+           libzip-dev libxml2-dev
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \
           -Wvla -Werror
@@ -56,7 +59,9 @@ SRC_ALL    = $(wildcard src/*/*.c src/*/*/*.c)
 MODULE_SRC = src/render/render_module.c
 LOADER_SRC = src/run/run_render_load.c
 RENDER_SRC = $(filter-out src/render/render_draw.c $(MODULE_SRC),$(filter src/render/% src/plot/%,$(SRC_ALL)))
-CORE_SRC   = $(filter-out src/cli/main.c $(MODULE_SRC) $(LOADER_SRC) $(RENDER_SRC),$(SRC_ALL))
+# the FMI binaries' own code (src/fmu: the FMU block below), not in the program
+FMU_BIN_SRC = src/fmu/fmu_inst.c src/fmu/fmu_fmi2.c src/fmu/fmu_fmi3.c
+CORE_SRC   = $(filter-out src/cli/main.c $(MODULE_SRC) $(LOADER_SRC) $(RENDER_SRC) $(FMU_BIN_SRC),$(SRC_ALL))
 LIB_SRC    = $(CORE_SRC) $(RENDER_SRC)
 SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
 GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
@@ -147,6 +152,30 @@ $(BUILD)/levitator: $(BUILD)/obj/cli/main.o $(CORE_OBJ) $(LOADER_OBJ) | $(MODULE
 	$(CC) $(OPT) $(SAN) -o $@ $(BUILD)/obj/cli/main.o $(CORE_OBJ) $(LOADER_OBJ) $(CORE_LIBS)
 
 $(LOADER_OBJ): CFLAGS_ALL += -DLEV_MODULE_DIR='"$(MODULE_DIR)"'
+
+# ---- FMU (FMI 2.0 / 3.0 Co-Simulation; docs/design.md, "FMU") -----------------
+# levitator-fmi2.so / levitator-fmi3.so: the FMI layer (src/fmu) over the PIC
+# archive, exporting exactly the FMI functions of its version (src/fmu/fmu2.map,
+# fmu3.map); ODE, GSL, libyaml, ... stay shared libraries (Debian's .a are not
+# PIC), found through the run path $ORIGIN (DT_RPATH, so that it also serves
+# their own dependencies) where `levitator fmu` bundles them beside it.
+# `make fmu` packs scenes/default.yaml into build/levitator.fmu.
+FMU_BINS = $(BUILD)/levitator-fmi2.so $(BUILD)/levitator-fmi3.so
+FMU_INST_OBJ = $(BUILD)/obj/fmu/fmu_inst.o
+$(BUILD)/levitator-fmi%.so: $(BUILD)/obj/fmu/fmu_fmi%.o $(FMU_INST_OBJ) $(BUILD)/liblevitator.a src/fmu/fmu%.map
+	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,levitator.so -Wl,-z,defs -Wl,-Bsymbolic \
+	    -Wl,--version-script=src/fmu/fmu$*.map -Wl,--as-needed -Wl,--disable-new-dtags \
+	    -Wl,-rpath,'$$ORIGIN' -o $@.tmp $< $(FMU_INST_OBJ) $(BUILD)/liblevitator.a $(CORE_LIBS)
+	mv $@.tmp $@
+.SECONDARY: $(BUILD)/obj/fmu/fmu_fmi2.o $(BUILD)/obj/fmu/fmu_fmi3.o $(FMU_INST_OBJ)
+$(BUILD)/obj/cli/cli_fmu.o: CFLAGS_ALL += -DLEV_FMU_DIR='"$(MODULE_DIR)"'
+$(BUILD)/levitator.fmu: $(BUILD)/levitator $(FMU_BINS) scenes/default.yaml
+	$(BUILD)/levitator fmu scenes/default.yaml -o $@
+fmu: $(BUILD)/levitator.fmu
+all: $(FMU_BINS)
+# the importer test (tests/fmu/test_fmu.c) unzips and reads FMUs itself
+$(BUILD)/tests/fmu/test_fmu: $(FMU_BINS) $(BUILD)/levitator
+.PHONY: fmu
 
 $(BUILD)/tests/%: tests/%.c $(BUILD)/liblevitator.a $(HDRS)
 	@mkdir -p $(dir $@)

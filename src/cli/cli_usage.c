@@ -109,6 +109,13 @@ const LevCliCommand lev_cli_commands[] = {
      "\nPrints every scene key: its unit, its default (without a preset) and what it\n"
      "takes (kind, range or choices). A key the scene's input.type does not read is\n"
      "an error.\n"},
+    {"fmu", lev_cli_fmu, "SCENE -o FILE.fmu [--fmi 2|3]",
+     "\nPacks SCENE into a self-contained FMU (FMI 2.0 by default, or 3.0) for\n"
+     "Co-Simulation: inputs voltage, setpoint, force; outputs y, vy, x, z, omega, ...;\n"
+     "a parameter per scene number (README.md, \"Use it from Simulink / OpenModelica /\n"
+     "FMPy\").\n"
+     "  -o FILE.fmu         where to write it\n"
+     "  --fmi 2|3           the FMI version (default 2)\n"},
     {NULL, NULL, NULL, NULL},
 };
 

@@ -14,7 +14,7 @@ typedef struct Fmi2 {
     fmi2Real last_ok;
 } Fmi2;
 
-static void log2(void *env, const char *instance, int status, const char *category,
+static void logger2(void *env, const char *instance, int status, const char *category,
                  const char *message)
 {
     const Fmi2 *f = env;
@@ -39,7 +39,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     if (functions)
         f->cb = *functions;
     /* a stand-in instance to log through until the real one exists */
-    LevfInst tmp = {.log = log2, .env = f, .log_on = LEVF_LOG_ALL};
+    LevfInst tmp = {.log = logger2, .env = f, .log_on = LEVF_LOG_ALL};
     snprintf(tmp.name, sizeof tmp.name, "%s", instanceName ? instanceName : "levitator");
     if (fmuType != fmi2CoSimulation) {
         levf_refuse(&tmp, "fmi2Instantiate: Model Exchange");
@@ -54,7 +54,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         free(f);
         return NULL;
     }
-    f->in = levf_new(instanceName, 2, fmuGUID, fmuResourceLocation ? res : NULL, log2, f,
+    f->in = levf_new(instanceName, 2, fmuGUID, fmuResourceLocation ? res : NULL, logger2, f,
                      loggingOn);
     if (!f->in) {
         free(f);

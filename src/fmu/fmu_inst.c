@@ -32,7 +32,19 @@ void levf_logf(LevfInst *in, int status, unsigned cat, const char *fmt, ...)
     in->log(in->env, in->name, status, levf_log_categories[k], msg);
 }
 
-#define FAIL(in, ...) (levf_logf((in), LEVF_ERROR, LEVF_LOG_ERROR, __VA_ARGS__), LEVF_ERROR)
+/* log an error; LEVF_ERROR */
+static int fail(LevfInst *in, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static int fail(LevfInst *in, const char *fmt, ...)
+{
+    char msg[1536];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    levf_logf(in, LEVF_ERROR, LEVF_LOG_ERROR, "%s", msg);
+    return LEVF_ERROR;
+}
+#define FAIL fail
 
 int levf_refuse(LevfInst *in, const char *what)
 {

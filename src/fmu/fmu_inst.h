@@ -37,7 +37,7 @@ typedef struct LevfInst {
     void *env;
     unsigned log_on;              /* LEVF_LOG_* enabled (errors and warnings always go out) */
     char res[4096];               /* resources folder, ending in '/' */
-    char scene[4096];             /* the scene file in it */
+    char scene[8400];             /* the scene file in it */
     char *base_sets[4];           /* overrides that put the scene's files into resources/ */
     int n_base_sets;
     LevModel m;                   /* the model as last loaded (parameters applied) */
