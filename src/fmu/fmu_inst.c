@@ -493,8 +493,10 @@ int levf_do_step(LevfInst *in, double tc, double h, bool *terminated, double *la
                                     : in->phase == LEVF_FAILED   ? "the simulation failed: reset it"
                                                                  : "initialize first");
     const double dt = in->m.dt;
-    const double tol = 1e-9 * dt;   /* s: rounding of the importer's time arithmetic */
-    if (!(h >= 0.0) || !isfinite(tc) || fabs(tc - in->t) > tol + 1e-12 * fabs(in->t))
+    /* s: the rounding of the importer's time arithmetic (t += h a million
+     * times over drifts by ~1e-10 dt): a remainder below it is no step */
+    const double tol = 1e-6 * dt;
+    if (!(h >= 0.0) || !isfinite(tc) || fabs(tc - in->t) > tol)
         return FAIL(in, "doStep: communication point %.17g s, step %g s: the FMU is at %.17g s "
                         "(steps must follow on, h >= 0)", tc, h, in->t);
     double end = tc + h;

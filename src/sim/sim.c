@@ -125,8 +125,10 @@ static long ode_users;
 static void ode_acquire(void)
 {
     pthread_mutex_lock(&ode_lock);
-    if (ode_users++ == 0)
+    if (ode_users++ == 0) {
         dInitODE2(0);
+        lev_tube_class_forget();   /* ODE may have been closed since: register it anew */
+    }
     pthread_mutex_unlock(&ode_lock);
 }
 
@@ -451,7 +453,7 @@ static void paper_force(const LevModel *m, const LevState *s, const dReal *V, do
     const LevParams *p = &m->p;
     const double h = m->dt;
     double thrust = p->C * (w0 * w0 + 4.0 * wm * wm + w1 * w1) / 6.0;
-    double f[3] = {s->f_dist[0], thrust, s->f_dist[1]};         /* N, without drag */
+    double f[3] = {s->f_dist[0], thrust + s->f_ext, s->f_dist[1]};   /* N, without drag */
     double W[3] = {V[0] + 0.5 * h * f[0] / p->m, V[1] + 0.5 * h * (f[1] / p->m - p->g),
                    V[2] + 0.5 * h * f[2] / p->m};
     double wn = sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]);
@@ -484,13 +486,13 @@ static void gap_flow_force(const LevModel *m, const LevState *s, const dReal *V,
     const double ab = lev_area_ball(p), ag = lev_area_gap(p);
     const double kappa = p->k_L / (ag * ag);                   /* N s^2 / m^6 */
     const double q = p->k_V * wm;                              /* m^3/s */
-    const double W = V[1] - 0.5 * h * p->g;                     /* m/s (the disturbance is lateral) */
+    const double W = V[1] + 0.5 * h * (s->f_ext / p->m - p->g); /* m/s (the disturbance is lateral) */
     const double r = q - ab * W;                               /* m^3/s */
     const double alpha = ab * h * kappa / (2.0 * p->m);        /* s/m^3 */
     double za = 2.0 * fabs(r) / (1.0 + sqrt(1.0 + 4.0 * alpha * fabs(r)));
     double z = r < 0.0 ? -za : za;
     F[0] = s->f_dist[0];
-    F[1] = kappa * z * fabs(z);
+    F[1] = kappa * z * fabs(z) + s->f_ext;
     F[2] = s->f_dist[1];
 }
 
@@ -517,7 +519,6 @@ static int step_physics(const LevModel *m, LevState *s, char *err, size_t err_si
         gap_flow_force(m, s, V, wm, F);
     else
         paper_force(m, s, V, w0, wm, w1, F);
-    F[1] += s->f_ext;   /* the external vertical force (lev_sim_set_force), held over the step */
     dBodyAddForce(s->body, F[0], F[1], F[2]);
     const double speed0 = sqrt(V[0] * V[0] + V[1] * V[1] + V[2] * V[2]);
     const double a_free[3] = {F[0] / p->m, F[1] / p->m - p->g, F[2] / p->m};

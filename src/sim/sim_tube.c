@@ -59,6 +59,8 @@ static void infinite_aabb(dGeomID g, dReal aabb[6])
         aabb[k] = (k % 2) ? dInfinity : -dInfinity;
 }
 
+void lev_tube_class_forget(void) { tube_class = -1; }
+
 dGeomID lev_tube_wall_create(double inner_radius)
 {
     if (tube_class < 0) {
