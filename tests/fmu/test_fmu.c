@@ -1192,23 +1192,32 @@ static void test_unload_then_run(void **state)
     a.free_instance(c);
 }
 
+/* each test starts on the default scene's reference (a failed one may not have restored it) */
+static int on_default(void **state)
+{
+    (void)state;
+    REF = REF_Y;
+    VOLTS = NAN;
+    return 0;
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_exports),
-        cmocka_unit_test(test_description),
-        cmocka_unit_test(test_ldd),
-        cmocka_unit_test(test_fmi2_steps),
-        cmocka_unit_test(test_fmi2_split_steps_in_flight),
-        cmocka_unit_test(test_fmi2_start_time_and_stop),
-        cmocka_unit_test(test_fmi2_rollback),
-        cmocka_unit_test(test_fmi2_two_instances_and_parameters),
-        cmocka_unit_test(test_fmi2_force),
-        cmocka_unit_test(test_fmi2_refusals),
-        cmocka_unit_test(test_fmi2_quiet),
-        cmocka_unit_test(test_fmi3_sequence),
-        cmocka_unit_test(test_fmi3_refusals),
-        cmocka_unit_test(test_unload_then_run),
+        cmocka_unit_test_setup(test_exports, on_default),
+        cmocka_unit_test_setup(test_description, on_default),
+        cmocka_unit_test_setup(test_ldd, on_default),
+        cmocka_unit_test_setup(test_fmi2_steps, on_default),
+        cmocka_unit_test_setup(test_fmi2_split_steps_in_flight, on_default),
+        cmocka_unit_test_setup(test_fmi2_start_time_and_stop, on_default),
+        cmocka_unit_test_setup(test_fmi2_rollback, on_default),
+        cmocka_unit_test_setup(test_fmi2_two_instances_and_parameters, on_default),
+        cmocka_unit_test_setup(test_fmi2_force, on_default),
+        cmocka_unit_test_setup(test_fmi2_refusals, on_default),
+        cmocka_unit_test_setup(test_fmi2_quiet, on_default),
+        cmocka_unit_test_setup(test_fmi3_sequence, on_default),
+        cmocka_unit_test_setup(test_fmi3_refusals, on_default),
+        cmocka_unit_test_setup(test_unload_then_run, on_default),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
