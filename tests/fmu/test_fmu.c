@@ -970,6 +970,74 @@ static void test_fmi2_refusals(void **state)
     a.free_instance(c);
 }
 
+/* A closed-loop scene (PID, sensor noise): the setpoint input replaces the
+ * scene's schedule; the run equals the library's with input.setpoints
+ * [[0, 0.4]], bit for bit; the sphere settles at the setpoint; a rollback
+ * restores the controller and the sensor's noise generator too. */
+static void test_fmi2_closed_loop_setpoint(void **state)
+{
+    (void)state;
+    char bin[1200];
+    snprintf(bin, sizeof bin, "%s/pid/binaries/linux64/levitator.so", TMP);
+    void *h = dlopen(bin, RTLD_NOW | RTLD_LOCAL);
+    assert_non_null(h);
+    Fmu P = {.fmi = 2, .h = h};
+    snprintf(P.dir, sizeof P.dir, "%s/pid", TMP);
+    snprintf(P.binary, sizeof P.binary, "%.1000s", bin);
+    read_description(&P);
+    __typeof__(&fmi2Instantiate) inst = SYM(&P, fmi2Instantiate);
+    __typeof__(&fmi2SetReal) set_real = SYM(&P, fmi2SetReal);
+    __typeof__(&fmi2GetReal) get_real = SYM(&P, fmi2GetReal);
+    __typeof__(&fmi2DoStep) do_step = SYM(&P, fmi2DoStep);
+    __typeof__(&fmi2GetFMUstate) get_state = SYM(&P, fmi2GetFMUstate);
+    __typeof__(&fmi2SetFMUstate) set_state = SYM(&P, fmi2SetFMUstate);
+    char uri[1200];
+    snprintf(uri, sizeof uri, "file://%s/resources", P.dir);
+    fmi2Component c = inst("pid", fmi2CoSimulation, P.token, uri, &CB2, fmi2False, fmi2False);
+    assert_non_null(c);
+    const unsigned vsp = var(&P, "setpoint")->vr, vy = var(&P, "y")->vr;
+    const double sp = 0.4;
+    assert_int_equal(SYM(&P, fmi2SetupExperiment)(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), fmi2OK);
+    assert_int_equal(SYM(&P, fmi2EnterInitializationMode)(c), fmi2OK);
+    assert_int_equal(set_real(c, &vsp, 1, &sp), fmi2OK);
+    assert_int_equal(SYM(&P, fmi2ExitInitializationMode)(c), fmi2OK);
+    LevModel m;
+    char err[1024];
+    const char *sets[] = {"input.setpoints=[[0, 0.4]]"};
+    assert_int_equal(levs_scene_load("scenes/pid_setpoints.yaml", sets, 1, &m, err, sizeof err), 0);
+    LevState *st = lev_state_create(&m, err, sizeof err);
+    assert_non_null(st);
+    double t = 0.0, y = 0.0, ys[500], again[500];
+    fmi2FMUstate saved = NULL;
+    for (long k = 0; k < 8000; k++, t += m.dt) {
+        if (k == 3000)
+            assert_int_equal(get_state(c, &saved), fmi2OK);
+        assert_int_equal(do_step(c, t, m.dt, fmi2True), fmi2OK);
+        assert_int_equal(lev_step(&m, st, err, sizeof err), 0);
+        assert_int_equal(get_real(c, &vy, 1, &y), fmi2OK);
+        if (k >= 3000 && k < 3500)
+            ys[k - 3000] = y;
+        LevSample smp;
+        lev_sample(&m, st, &smp);
+        if (y != smp.y)
+            fail_msg("t = %.3f s: y = %.17g m, the library's %.17g m", t + m.dt, y, smp.y);
+    }
+    print_message("closed loop, setpoint 0.4 m: y(8 s) = %.4f m\n", y);
+    assert_true(fabs(y - sp) < 0.01);
+    assert_int_equal(set_state(c, saved), fmi2OK);
+    t = 3000 * m.dt;
+    for (int k = 0; k < 500; k++, t += m.dt) {
+        assert_int_equal(do_step(c, t, m.dt, fmi2True), fmi2OK);
+        assert_int_equal(get_real(c, &vy, 1, &again[k]), fmi2OK);
+    }
+    assert_memory_equal(ys, again, sizeof ys);
+    SYM(&P, fmi2FreeFMUstate)(c, &saved);
+    SYM(&P, fmi2FreeInstance)(c);
+    lev_state_destroy(st);
+    lev_model_free(&m);
+    dlclose(h);
+}
+
 /* Nothing on stdout or stderr: a whole run with logging on, both descriptors
  * redirected to a file that must stay empty. */
 static void test_fmi2_quiet(void **state)
@@ -1214,6 +1282,7 @@ int main(void)
         cmocka_unit_test_setup(test_fmi2_two_instances_and_parameters, on_default),
         cmocka_unit_test_setup(test_fmi2_force, on_default),
         cmocka_unit_test_setup(test_fmi2_refusals, on_default),
+        cmocka_unit_test_setup(test_fmi2_closed_loop_setpoint, on_default),
         cmocka_unit_test_setup(test_fmi2_quiet, on_default),
         cmocka_unit_test_setup(test_fmi3_sequence, on_default),
         cmocka_unit_test_setup(test_fmi3_refusals, on_default),
