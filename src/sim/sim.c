@@ -30,6 +30,7 @@
 #include <gsl/gsl_rng.h>
 #include <math.h>
 #include <ode/ode.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -58,6 +59,7 @@ struct LevState {
     LevMotorZoh zoh;
     /* ODE */
     dWorldID world;
+    dThreadingImplementationID threading;   /* the world's own (see ode_init_once) */
     dBodyID  body;
     dGeomID  sphere, walls[N_WALLS];
     dJointGroupID contacts;
@@ -110,13 +112,33 @@ static double sample_i_a(const LevModel *m, const LevState *s)
     return m->p.motor_model == LEV_MOTOR_PT2 ? 0.0 : s->x[0];
 }
 
+/* ODE once per process, thread-safe (pthread_once): dInitODE2, the tube's
+ * geom class (a global table) and the collider table (filled on first use).
+ * Each thread that creates or steps a world also asks for ODE's per-thread
+ * data (dAllocateODEDataForThread; a no-op where ODE keeps none).  With a
+ * threading implementation of their own per world (lev_sim_create), worlds
+ * in different threads share nothing: ODE's default one is a single global
+ * job list, and two threads stepping through it abort (issue 18, item 14). */
+static pthread_once_t ode_once = PTHREAD_ONCE_INIT;
+
+static void ode_init(void)
+{
+    dInitODE2(0);
+    atexit(dCloseODE);
+    dGeomID a = dCreateSphere(0, 1.0), b = lev_tube_wall_create(2.0);
+    dContactGeom cg;
+    dCollide(a, b, 1, &cg, (int)sizeof cg);
+    dGeomDestroy(a);
+    dGeomDestroy(b);
+}
+
 static void ode_init_once(void)
 {
-    static bool done = false;
-    if (!done) {
-        dInitODE2(0);
-        atexit(dCloseODE);
-        done = true;
+    static _Thread_local bool thread_ready = false;
+    pthread_once(&ode_once, ode_init);
+    if (!thread_ready) {
+        dAllocateODEDataForThread(dAllocateMaskAll);
+        thread_ready = true;
     }
 }
 
@@ -181,6 +203,10 @@ LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *
     ode_init_once();
     const LevParams *p = &m->p;
     s->world = dWorldCreate();
+    s->threading = dThreadingAllocateSelfThreadedImplementation();
+    if (s->threading)
+        dWorldSetStepThreadingImplementation(
+            s->world, dThreadingImplementationGetFunctions(s->threading), s->threading);
     dWorldSetGravity(s->world, 0.0, -p->g, 0.0);
     s->body = dBodyCreate(s->world);
     dMass mass;
@@ -242,7 +268,11 @@ void lev_state_destroy(LevState *s)
     for (int k = 0; k < N_WALLS; k++)
         dGeomDestroy(s->walls[k]);
     dGeomDestroy(s->sphere);
+    if (s->threading)
+        dWorldSetStepThreadingImplementation(s->world, NULL, NULL);
     dWorldDestroy(s->world); /* destroys the body */
+    if (s->threading)
+        dThreadingFreeImplementation(s->threading);
     if (s->rng)
         gsl_rng_free(s->rng);
     controller_destroy(&s->ctrl);
@@ -471,6 +501,7 @@ static void gap_flow_force(const LevModel *m, const LevState *s, const dReal *V,
 
 int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
 {
+    ode_init_once();   /* this thread's ODE data */
     const LevParams *p = &m->p;
     const double h = m->dt;
     const double t = (double)s->n * h;
