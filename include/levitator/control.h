@@ -272,6 +272,11 @@ void levc_metrics_add(LevcMetrics *mm, double t, double y, bool sat);
 /* Number of steps in the schedule, and the metrics of step k (0 or -1 as
  * levc_stream_result). */
 int levc_metrics_steps(const LevcMetrics *mm);
+/* Its state as bytes (levitator/session.h's save): load returns -1 for bytes
+ * of another schedule. */
+size_t levc_metrics_state_size(const LevcMetrics *mm);
+void levc_metrics_state_save(const LevcMetrics *mm, void *buf);
+int levc_metrics_state_load(LevcMetrics *mm, const void *buf, size_t size);
 int levc_metrics_get(const LevcMetrics *mm, int k, LevcStepMetrics *out);
 /* Write one line per step with metrics to f:
  *   "control: step K at T s: Y0 -> Y1 m: rise ... s, overshoot ... %, ..."

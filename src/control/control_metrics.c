@@ -291,3 +291,29 @@ int levc_metrics_write(const LevcMetrics *mm, FILE *f)
     }
     return reported;
 }
+
+/* ---- saved state (levitator/session.h): the windows, plain data ------------ */
+
+size_t levc_metrics_state_size(const LevcMetrics *mm)
+{
+    return sizeof mm->cur + sizeof(MetricsStep) * (size_t)mm->n;
+}
+
+void levc_metrics_state_save(const LevcMetrics *mm, void *buf)
+{
+    unsigned char *p = buf;
+    memcpy(p, &mm->cur, sizeof mm->cur);
+    if (mm->n > 0)
+        memcpy(p + sizeof mm->cur, mm->w, sizeof(MetricsStep) * (size_t)mm->n);
+}
+
+int levc_metrics_state_load(LevcMetrics *mm, const void *buf, size_t size)
+{
+    if (size != levc_metrics_state_size(mm))
+        return -1;
+    const unsigned char *p = buf;
+    memcpy(&mm->cur, p, sizeof mm->cur);
+    if (mm->n > 0)
+        memcpy(mm->w, p + sizeof mm->cur, sizeof(MetricsStep) * (size_t)mm->n);
+    return 0;
+}
