@@ -104,15 +104,15 @@ int lev_vec_reset(LevVec *v, int i, const double *initial, double *obs, char *er
     return 0;
 }
 
-int lev_vec_step(LevVec *v, const double *volts, long n_steps, int autoreset, double *obs,
-                 uint8_t *status)
+int lev_vec_step(LevVec *v, const double *volts, long n_steps, const uint8_t *reset,
+                 int autoreset, double *obs, uint8_t *status)
 {
     int not_running = 0;
     char err[256];
     for (int i = 0; i < v->n; i++) {
         LevSession *s = v->s[i];
         int st = lev_session_status(s);
-        if (autoreset && st != LEV_SESSION_RUNNING) {
+        if ((reset && reset[i]) || (autoreset && st != LEV_SESSION_RUNNING)) {
             /* reset instead of a step: the failure's message stays readable */
             if (reset_one(v, i, NULL, err, sizeof err) == 0)
                 st = LEV_VEC_RESET;
