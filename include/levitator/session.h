@@ -167,12 +167,13 @@ LEV_API void lev_vec_reseed(LevVec *v, uint64_t seed);
 /* Step every session n_steps times holding volts[i] (NaN: the scene's
  * input), except those reset instead: reset[i] != 0 (reset may be NULL),
  * and with autoreset those ENDED or FAILED when the call began (Gymnasium
- * 1.x's "next step" autoreset).  status[i]: LEV_SESSION_RUNNING, _ENDED,
+ * 1.x's "next step" autoreset), from initial[3 i .. 3 i + 2] as in
+ * lev_session_reset_with (initial NULL: the scene's).  status[i]: LEV_SESSION_RUNNING, _ENDED,
  * _FAILED after the call, or LEV_VEC_RESET for a session reset by it.
  * obs: n x DIM.  Returns the number of sessions not RUNNING. */
 enum { LEV_VEC_RESET = 3 };
 LEV_API int lev_vec_step(LevVec *v, const double *volts, long n_steps, const uint8_t *reset,
-                         int autoreset, double *obs, uint8_t *status);
+                         const double *initial, int autoreset, double *obs, uint8_t *status);
 LEV_API const char *lev_vec_error(const LevVec *v, int i);
 LEV_API void lev_vec_close(LevVec *v);
 LEV_API void lev_session_close(LevSession *s);

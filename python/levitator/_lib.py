@@ -134,7 +134,7 @@ def _prototypes(lib):
         "lev_vec_session": (P, [P, I]),
         "lev_vec_reset": (I, [P, I, DP, DP, C, S]),
         "lev_vec_reseed": (None, [P, U64]),
-        "lev_vec_step": (I, [P, DP, L, U8P, I, DP, U8P]),
+        "lev_vec_step": (I, [P, DP, L, U8P, DP, I, DP, U8P]),
         "lev_vec_error": (C, [P, I]),
         "lev_vec_close": (None, [P]),
     }

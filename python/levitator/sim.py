@@ -95,6 +95,24 @@ def _initial_array(initial):
     return (ctypes.c_double * 3)(*[_NAN if v is None else float(v) for v in vals])
 
 
+def _render_session(lib, h, format):
+    """lev_session_render of session h as an RGB image (Simulation.render)."""
+    if format not in (None, "numpy", "bytes"):
+        raise ValueError("levitator: render format %r: None, \"numpy\" or \"bytes\"" % format)
+    px = ctypes.c_void_p()
+    w, hh = ctypes.c_int(), ctypes.c_int()
+    if lib.lev_session_render(h, ctypes.byref(px), ctypes.byref(w), ctypes.byref(hh)) != 0:
+        raise Error(lib.lev_session_error(h).decode(errors="replace"))
+    rgba = ctypes.string_at(px, w.value * hh.value * 4)
+    if np is not None and format != "bytes":
+        a = np.frombuffer(rgba, dtype=np.uint8).reshape(hh.value, w.value, 4)
+        return np.ascontiguousarray(a[:, :, :3])
+    rgb = bytearray(w.value * hh.value * 3)
+    for c in range(3):
+        rgb[c::3] = rgba[c::4]
+    return Frame(w.value, hh.value, bytes(rgb))
+
+
 class Simulation:
     """One scene, stepped by you.  `set` maps dotted keys to values, as
     `levitator run --set KEY=VALUE` (applied after the file).
@@ -309,23 +327,8 @@ class Simulation:
         Returns an RGB image: a numpy array (height, width, 3) of uint8 when
         numpy is present and format is None or "numpy", else a Frame
         (format "bytes": width, height, data)."""
-        if format not in (None, "numpy", "bytes"):
-            raise ValueError("levitator: render format %r: None, \"numpy\" or \"bytes\"" % format)
         with self._lock:
-            h = self._h()
-            px = ctypes.c_void_p()
-            w, hh = ctypes.c_int(), ctypes.c_int()
-            if self._lib.lev_session_render(h, ctypes.byref(px), ctypes.byref(w),
-                                            ctypes.byref(hh)) != 0:
-                raise Error(self._message_now())
-            rgba = ctypes.string_at(px, w.value * hh.value * 4)
-        if np is not None and format != "bytes":
-            a = np.frombuffer(rgba, dtype=np.uint8).reshape(hh.value, w.value, 4)
-            return np.ascontiguousarray(a[:, :, :3])
-        rgb = bytearray(w.value * hh.value * 3)
-        for c in range(3):
-            rgb[c::3] = rgba[c::4]
-        return Frame(w.value, hh.value, bytes(rgb))
+            return _render_session(self._lib, self._h(), format)
 
     # ---- copies ---------------------------------------------------------------
     def save_state(self):

@@ -136,12 +136,14 @@ class VecSimulation:
                         out[r * STATE_DIM + c]
             return self._copy_obs()
 
-    def step(self, volts=None, n_steps=1, reset_mask=None):
+    def step(self, volts=None, n_steps=1, reset_mask=None, initial=None):
         """Hold volts[i] (V; a scalar for all; None or NaN: the scene's input)
         over n_steps steps of every running simulation, in one call.
         Simulations with reset_mask[i] true, and with autoreset those ENDED or
-        FAILED before this call, are reset instead (status RESET).  Returns
-        (observations (n, DIM), statuses (n,)), fresh arrays."""
+        FAILED before this call, are reset instead (status RESET), from
+        initial[i] = (height, speed, fan_speed) when given (an (n, 3) array;
+        NaN: the scene's).  Returns (observations (n, DIM), statuses (n,)),
+        fresh arrays."""
         with self._lock:
             h = self._h()
             self._fill(self._volts, volts)
@@ -149,9 +151,25 @@ class VecSimulation:
             if reset_mask is not None:
                 self._fill(self._mask, reset_mask, integer=True)
                 mask = self._p_mask
-            self._step(h, self._p_volts, int(n_steps), mask, self.autoreset, self._p_obs,
+            ini = None
+            if initial is not None:
+                flat = [float("nan") if x is None else float(x)
+                        for row in initial for x in row]
+                if len(flat) != 3 * self.n:
+                    raise ValueError("levitator: initial: (n, 3) values")
+                ini = (ctypes.c_double * len(flat))(*flat)
+            self._step(h, self._p_volts, int(n_steps), mask, ini, self.autoreset, self._p_obs,
                        self._p_status)
             return self._copy_obs(), self._copy_status()
+
+    def render(self, i=0, format=None):
+        """Simulation i drawn as Simulation.render does."""
+        from .sim import _render_session
+        with self._lock:
+            s = self._lib.lev_vec_session(self._h(), int(i))
+            if not s:
+                raise IndexError("levitator: index %r: must be in [0, %d)" % (i, self.n))
+            return _render_session(self._lib, s, format)
 
     def _fill(self, buf, values, integer=False):
         n = self.n

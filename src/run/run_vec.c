@@ -105,7 +105,7 @@ int lev_vec_reset(LevVec *v, int i, const double *initial, double *obs, char *er
 }
 
 int lev_vec_step(LevVec *v, const double *volts, long n_steps, const uint8_t *reset,
-                 int autoreset, double *obs, uint8_t *status)
+                 const double *initial, int autoreset, double *obs, uint8_t *status)
 {
     int not_running = 0;
     char err[256];
@@ -114,7 +114,7 @@ int lev_vec_step(LevVec *v, const double *volts, long n_steps, const uint8_t *re
         int st = lev_session_status(s);
         if ((reset && reset[i]) || (autoreset && st != LEV_SESSION_RUNNING)) {
             /* reset instead of a step: the failure's message stays readable */
-            if (reset_one(v, i, NULL, err, sizeof err) == 0)
+            if (reset_one(v, i, initial ? initial + 3 * (size_t)i : NULL, err, sizeof err) == 0)
                 st = LEV_VEC_RESET;
         } else if (st == LEV_SESSION_RUNNING) {
             lev_session_step_n(s, volts[i], n_steps);
