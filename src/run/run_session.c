@@ -459,6 +459,7 @@ typedef struct SessionBlob {
     uint32_t magic, version;
     uint64_t size;                  /* bytes of the whole blob */
     uint64_t metrics_size;          /* bytes after this header, before the simulator's */
+    uint64_t scene;                 /* fingerprint of the scene (scene_print) */
     uint64_t seed;                  /* the model's seed and initial state (reset_with) */
     LevInitial init;
     double hold, v_applied;         /* V */
@@ -466,6 +467,29 @@ typedef struct SessionBlob {
     LevSumStats stats;              /* plain data */
     LevEventLog ev;                 /* statistics only (no file): plain data */
 } SessionBlob;
+
+/* FNV-1a over the numbers that make the scene's model (a saved state loads
+ * only into a session of the same scene, wherever its file lies: a best
+ * effort, the size and dt checks of lev_state_load come on top). */
+static uint64_t fnv(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t k = 0; k < n; k++)
+        h = (h ^ b[k]) * 0x100000001b3ull;
+    return h;
+}
+
+static uint64_t scene_print(const LevModel *m)
+{
+    uint64_t h = 0xcbf29ce484222325ull;
+    const LevParams *p = &m->p;
+    const double v[] = {m->dt, m->duration, p->R, p->L, p->k, p->J, p->b, p->v_max, p->i_max,
+                        p->m, p->radius, p->C, p->B, p->tube_length, p->tube_radius, p->g,
+                        p->friction, p->restitution, m->dist_force_std, m->dist_interval};
+    h = fnv(h, v, sizeof v);
+    const int e[] = {(int)p->fan_model, (int)p->motor_model, (int)m->input.type};
+    return fnv(h, e, sizeof e);
+}
 
 static size_t metrics_size(const LevSession *s)
 {
@@ -499,6 +523,7 @@ int lev_session_save(const LevSession *s, void *buf, size_t size, char *err, siz
     b->version = 2;
     b->size = need;
     b->metrics_size = metrics_size(s);
+    b->scene = scene_print(&s->m);
     b->seed = s->m.seed;
     b->init = s->m.init;
     b->hold = s->hold;
@@ -543,7 +568,7 @@ int lev_session_load(LevSession *s, const void *buf, size_t size, char *err, siz
         release(s);
         goto out;
     }
-    if (b->metrics_size != metrics_size(s)) {
+    if (b->scene != scene_print(&s->m) || b->metrics_size != metrics_size(s)) {
         snprintf(err, err_size, "%s: the saved state belongs to another scene", s->m.source);
         goto out;
     }
