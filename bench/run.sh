@@ -15,4 +15,6 @@ printf '|%s|%s|%s|\n' "------------------------------------------------" "------
 sh bench/bench_sweep.sh "$build/levitator"
 "$build/bench_startup" "$build/levitator" "$build/bench_startup_min" 21
 "$build/bench_controllers" "$build" 5
+LEVITATOR_LIB="$(cd "$build" && pwd)/liblevitator.so" PYTHONPATH=python /usr/bin/python3 bench/bench_python.py 5 ||
+    echo "bench: the Python vector rows failed" >&2
 sh bench/bench_report.sh "$build"

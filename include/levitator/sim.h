@@ -114,5 +114,7 @@ LEV_API int lev_state_load(LevState *s, const void *buf, size_t size, char *err,
 
 double lev_time(const LevState *s);   /* s */
 long   lev_step_count(const LevState *s);
+/* V, the voltage held over the step that starts now (lev_sample's v, cheaper). */
+double lev_held_voltage(const LevState *s);
 
 #endif

@@ -83,4 +83,11 @@ int lev_controller_for(const LevModel *m, LevSimController *out, char *err, size
 int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, size_t err_size);
 
 
+/* For the vector of sessions (src/run/run_vec.c; levitator/session.h):
+ * lev_session_step_n without refreshing the session's observation, and a
+ * session that keeps no summary statistics (faster per step). */
+typedef struct LevSession LevSession;
+long lev_session_advance(LevSession *s, double volts, long n);
+void lev_session_set_quiet(LevSession *s, bool quiet);
+
 #endif

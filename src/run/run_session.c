@@ -44,6 +44,7 @@ struct LevSession {
      * voltage the next step may still change: it is added at summary time) */
     LevSumStats stats;
     LevEventLog ev;
+    bool quiet;         /* no summary statistics (the sessions of a LevVec) */
     double wall0;       /* s, at the last reset */
     /* rendering (lev_session_render): made on first use; the chart's
      * history is kept from then on */
@@ -162,7 +163,7 @@ static int fresh_state(LevSession *s, char *err, size_t err_size)
     s->sensor = levc_sampler_create(&s->m, s->m.dt, 0.0, err, err_size);
     if (!s->sensor)
         return -1;
-    if (s->stats.closed_loop) {
+    if (s->stats.closed_loop && !s->quiet) {
         s->metrics = levc_metrics_create(&s->m, err, err_size);
         if (!s->metrics)
             return -1;
@@ -279,7 +280,10 @@ static int step_once(LevSession *s, char *err, size_t err_size)
     /* the voltage of the step that starts now was chosen when the last one
      * ended, with the old hold: choose again with this one */
     int rc = lev_sim_recommand(&s->m, s->st, err, err_size);
-    if (rc == 0) {
+    if (rc == 0 && s->quiet) {
+        s->v_applied = lev_held_voltage(s->st);
+        rc = lev_step(&s->m, s->st, err, err_size);
+    } else if (rc == 0) {
         LevSample smp;
         lev_sample(&s->m, s->st, &smp);   /* smp.v: the voltage this step will apply */
         s->v_applied = smp.v;
@@ -332,6 +336,24 @@ long lev_session_step_n(LevSession *s, double volts, long n)
     if (s->st)
         observe(s, &s->obs);
     return k;
+}
+
+long lev_session_advance(LevSession *s, double volts, long n)
+{
+    s->hold = volts;
+    long k = 0;
+    while (k < n && step_once(s, s->err, sizeof s->err) == 0)
+        k++;
+    return k;
+}
+
+void lev_session_set_quiet(LevSession *s, bool quiet)
+{
+    s->quiet = quiet;
+    if (quiet) {
+        levc_metrics_destroy(s->metrics);
+        s->metrics = NULL;
+    }
 }
 
 const LevObs *lev_session_obs(const LevSession *s) { return &s->obs; }

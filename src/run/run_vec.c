@@ -4,6 +4,8 @@
  * interpreter's overhead. */
 #include "levitator/session.h"
 
+#include "run/run.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -70,6 +72,8 @@ LevVec *lev_vec_open(const char *scene, const char *const *sets, int n_sets, int
     v->seed = seed;
     for (int i = 0; i < n; i++) {
         v->s[i] = lev_session_open(scene, sets, n_sets, err, err_size);
+        if (v->s[i])
+            lev_session_set_quiet(v->s[i], true);
         if (!v->s[i] || reset_one(v, i, NULL, err, err_size) != 0) {
             lev_vec_close(v);
             return NULL;
@@ -117,7 +121,7 @@ int lev_vec_step(LevVec *v, const double *volts, long n_steps, const uint8_t *re
             if (reset_one(v, i, initial ? initial + 3 * (size_t)i : NULL, err, sizeof err) == 0)
                 st = LEV_VEC_RESET;
         } else if (st == LEV_SESSION_RUNNING) {
-            lev_session_step_n(s, volts[i], n_steps);
+            lev_session_advance(s, volts[i], n_steps);
             st = lev_session_status(s);
         }
         status[i] = (uint8_t)st;

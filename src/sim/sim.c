@@ -611,6 +611,7 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
 }
 
 double lev_time(const LevState *s) { return (double)s->n * s->dt; }
+double lev_held_voltage(const LevState *s) { return s->v; }
 long lev_step_count(const LevState *s) { return s->n; }
 
 /* ---- saving and restoring the state (lev_state_save/load) ----------------
