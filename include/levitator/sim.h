@@ -126,5 +126,7 @@ LEV_API int lev_state_load(LevState *s, const void *buf, size_t size, char *err,
 
 double lev_time(const LevState *s);   /* s: full steps times dt, plus the shortened steps */
 long   lev_step_count(const LevState *s);   /* full steps */
+/* V, the voltage held over the step that starts now (lev_sample's v, cheaper). */
+double lev_held_voltage(const LevState *s);
 
 #endif

@@ -31,6 +31,7 @@
 #include <math.h>
 #include <ode/ode.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -63,6 +64,7 @@ struct LevState {
     LevMotorZoh zoh;
     /* ODE */
     dWorldID world;
+    dThreadingImplementationID threading;   /* the world's own (see ode_acquire) */
     dBodyID  body;
     dGeomID  sphere, walls[N_WALLS];
     dJointGroupID contacts;
@@ -115,21 +117,48 @@ static double sample_i_a(const LevModel *m, const LevState *s)
     return m->p.motor_model == LEV_MOTOR_PT2 ? 0.0 : s->x[0];
 }
 
-/* ODE is initialised while a state lives: reference-counted, so that a
- * shared object holding this code (the FMU) can be unloaded without shutting
- * ODE down for the process (no atexit(dCloseODE)); ODE counts its own
- * dInitODE2/dCloseODE pairs, so each copy of this code can pair its own. */
+/* ODE is initialised while a state lives, reference-counted (no
+ * atexit(dCloseODE)): a shared object holding this code (the FMU, src/fmu)
+ * can be unloaded without shutting ODE down for the process, and ODE counts
+ * its own dInitODE2/dCloseODE pairs, so each copy of this code pairs its own.
+ * At each first state (0 -> 1): dInitODE2, the tube's geom class registered
+ * anew (a dCloseODE since may have cleared ODE's user classes) and the
+ * collider table filled (on first use it is not thread-safe), all under the
+ * lock.  Each thread that creates or steps a world also asks for ODE's
+ * per-thread data once per initialisation (dAllocateODEDataForThread; a no-op
+ * where ODE keeps none).  With a threading implementation of their own per
+ * world (lev_sim_create), worlds in different threads share nothing: ODE's
+ * default one is a single global job list, and two threads stepping through
+ * it abort (issue 18, item 14). */
 static pthread_mutex_t ode_lock = PTHREAD_MUTEX_INITIALIZER;
 static long ode_users;
+static _Atomic unsigned ode_generation;   /* counts the initialisations (0 -> 1) */
+
+static void ode_thread_data(void)
+{
+    static _Thread_local unsigned thread_generation = 0;
+    unsigned g = atomic_load(&ode_generation);
+    if (thread_generation != g) {
+        dAllocateODEDataForThread(dAllocateMaskAll);
+        thread_generation = g;
+    }
+}
 
 static void ode_acquire(void)
 {
     pthread_mutex_lock(&ode_lock);
     if (ode_users++ == 0) {
         dInitODE2(0);
+        ode_generation++;
         lev_tube_class_forget();   /* ODE may have been closed since: register it anew */
+        dGeomID a = dCreateSphere(0, 1.0), b = lev_tube_wall_create(2.0);
+        dContactGeom cg;
+        dCollide(a, b, 1, &cg, (int)sizeof cg);
+        dGeomDestroy(a);
+        dGeomDestroy(b);
     }
     pthread_mutex_unlock(&ode_lock);
+    ode_thread_data();
 }
 
 static void ode_release(void)
@@ -204,6 +233,10 @@ LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *
     ode_acquire();
     const LevParams *p = &m->p;
     s->world = dWorldCreate();
+    s->threading = dThreadingAllocateSelfThreadedImplementation();
+    if (s->threading)
+        dWorldSetStepThreadingImplementation(
+            s->world, dThreadingImplementationGetFunctions(s->threading), s->threading);
     dWorldSetGravity(s->world, 0.0, -p->g, 0.0);
     s->body = dBodyCreate(s->world);
     dMass mass;
@@ -267,7 +300,11 @@ void lev_state_destroy(LevState *s)
         for (int k = 0; k < N_WALLS; k++)
             dGeomDestroy(s->walls[k]);
         dGeomDestroy(s->sphere);
+        if (s->threading)
+            dWorldSetStepThreadingImplementation(s->world, NULL, NULL);
         dWorldDestroy(s->world); /* destroys the body */
+        if (s->threading)
+            dThreadingFreeImplementation(s->threading);
         ode_release();
     }
     if (s->rng)
@@ -501,6 +538,7 @@ static void gap_flow_force(const LevModel *m, const LevState *s, const dReal *V,
  * the short h and the motor's discretisation for it in s->zoh). */
 static int step_physics(const LevModel *m, LevState *s, char *err, size_t err_size)
 {
+    ode_thread_data();   /* this thread's ODE data */
     const LevParams *p = &m->p;
     const double h = m->dt;
     const double t = sim_time(s);
@@ -655,6 +693,7 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
 }
 
 double lev_time(const LevState *s) { return sim_time(s); }
+double lev_held_voltage(const LevState *s) { return s->v; }
 long lev_step_count(const LevState *s) { return s->n; }
 
 /* ---- saving and restoring the state (lev_state_save/load) ----------------
