@@ -1038,6 +1038,59 @@ static void test_fmi2_closed_loop_setpoint(void **state)
     dlclose(h);
 }
 
+/* The files a scene names travel in resources/: a plugin controller (its
+ * state cannot be saved: refused with the reason) and a CSV input. */
+static void run_packed(const char *scene, const char *tag, bool plugin)
+{
+    static Fmu P;
+    memset(&P, 0, sizeof P);
+    P.fmi = 2;
+    char fmu[400], cmd[1400];
+    snprintf(fmu, sizeof fmu, "%s/%s.fmu", TMP, tag);
+    snprintf(cmd, sizeof cmd, "%s fmu %s -o %s 2>/dev/null", lev_bin(), scene, fmu);
+    assert_int_equal(system(cmd), 0);
+    snprintf(P.dir, sizeof P.dir, "%s/%s", TMP, tag);
+    assert_int_equal(unzip_to(fmu, P.dir), 0);
+    read_description(&P);
+    snprintf(P.binary, sizeof P.binary, "%.900s/binaries/linux64/levitator.so", P.dir);
+    P.h = dlopen(P.binary, RTLD_NOW | RTLD_LOCAL);
+    assert_non_null(P.h);
+    char uri[1200];
+    snprintf(uri, sizeof uri, "file://%.900s/resources", P.dir);
+    fmi2Component c = SYM(&P, fmi2Instantiate)(tag, fmi2CoSimulation, P.token, uri, &CB2, fmi2False,
+                                               fmi2False);
+    assert_non_null(c);
+    assert_int_equal(SYM(&P, fmi2SetupExperiment)(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), fmi2OK);
+    assert_int_equal(SYM(&P, fmi2EnterInitializationMode)(c), fmi2OK);
+    assert_int_equal(SYM(&P, fmi2ExitInitializationMode)(c), fmi2OK);
+    double t = 0.0;
+    for (int k = 0; k < 200; k++, t += 0.005)
+        assert_int_equal(SYM(&P, fmi2DoStep)(c, t, 0.005, fmi2True), fmi2OK);
+    fmi2FMUstate st = NULL;
+    LOG_N = 0;
+    int rc = SYM(&P, fmi2GetFMUstate)(c, &st);
+    if (plugin) {
+        assert_int_equal(rc, fmi2Error);
+        assert_true(LOG_N >= 1);
+        assert_non_null(strstr(LOG_MSG, "cannot be saved"));
+    } else {
+        assert_int_equal(rc, fmi2OK);
+        SYM(&P, fmi2FreeFMUstate)(c, &st);
+    }
+    SYM(&P, fmi2FreeInstance)(c);
+    dlclose(P.h);
+}
+
+static void test_fmi2_named_files(void **state)
+{
+    (void)state;
+    run_packed("scenes/csv_input.yaml", "csv", false);
+    if (access("build/examples/controllers/pid_plugin.so", R_OK) == 0)
+        run_packed("examples/controllers/pid_plugin.yaml", "plugin", true);
+    else
+        print_message("skipped: the plugin (make examples)\n");
+}
+
 /* Nothing on stdout or stderr: a whole run with logging on, both descriptors
  * redirected to a file that must stay empty. */
 static void test_fmi2_quiet(void **state)
@@ -1283,6 +1336,7 @@ int main(void)
         cmocka_unit_test_setup(test_fmi2_force, on_default),
         cmocka_unit_test_setup(test_fmi2_refusals, on_default),
         cmocka_unit_test_setup(test_fmi2_closed_loop_setpoint, on_default),
+        cmocka_unit_test_setup(test_fmi2_named_files, on_default),
         cmocka_unit_test_setup(test_fmi2_quiet, on_default),
         cmocka_unit_test_setup(test_fmi3_sequence, on_default),
         cmocka_unit_test_setup(test_fmi3_refusals, on_default),
