@@ -555,6 +555,7 @@ int levf_state_get(LevfInst *in, LevfSaved **io)
     if (!in->st || in->dirty)
         return FAIL(in, "getFMUState: no simulation state yet (after exitInitializationMode)");
     size_t ns = lev_state_size(in->st), total = sizeof(SavedHead) + ns;
+    const bool fresh = *io == NULL;   /* ours to free again on failure */
     LevfSaved *s = *io;
     if (!s || s->size != total) {
         LevfSaved *n = realloc(s, sizeof *s + total);
@@ -578,8 +579,13 @@ int levf_state_get(LevfInst *in, LevfSaved **io)
     h.sim_size = ns;
     memcpy(s->data, &h, sizeof h);
     char err[512];
-    if (lev_state_save(in->st, s->data + sizeof h, ns, err, sizeof err) != 0)
+    if (lev_state_save(in->st, s->data + sizeof h, ns, err, sizeof err) != 0) {
+        if (fresh) {
+            free(s);
+            *io = NULL;
+        }
         return FAIL(in, "getFMUState: %s", err);
+    }
     return LEVF_OK;
 }
 
