@@ -557,6 +557,35 @@ static void test_description(void **state)
     assert_int_equal(WEXITSTATUS(system(cmd)), 2);
     snprintf(fmu, sizeof fmu, "%s/bad.fmu", TMP);
     assert_int_not_equal(access(fmu, F_OK), 0);
+    /* bad input leaves an existing file as it was: a bad key, --fmi 4, an external controller */
+    char keep[400], bad[400];
+    snprintf(keep, sizeof keep, "%s/keep.fmu", TMP);
+    snprintf(bad, sizeof bad, "%s/bad.yaml", TMP);
+    FILE *f = fopen(keep, "w");
+    fputs("old", f);
+    fclose(f);
+    const char *texts[] = {"preset: paper\nsphere:\n  mass: -1\n",
+                           "preset: paper\ninput:\n  type: external\n  command: [\"/bin/true\"]\n"
+                           "  setpoints: [[0, 0.2]]\n"};
+    for (int k = 0; k < 3; k++) {
+        f = fopen(bad, "w");
+        fputs(texts[k == 2 ? 1 : 0], f);
+        fclose(f);
+        snprintf(cmd, sizeof cmd, "%s fmu %s -o %s%s 2>%s/err", lev_bin(), k == 1 ? SCENE : bad, keep,
+                 k == 1 ? " --fmi 4" : "", TMP);
+        assert_int_equal(WEXITSTATUS(system(cmd)), 2);
+        char text[16] = "";
+        f = fopen(keep, "r");
+        assert_non_null(fgets(text, sizeof text, f));
+        fclose(f);
+        assert_string_equal(text, "old");
+    }
+    /* the loader's message names file, line and key */
+    f = fopen(bad, "w");
+    fputs(texts[0], f);
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "%s fmu %s -o %s 2>&1 | grep -q 'bad.yaml:3: sphere.mass'", lev_bin(), bad, keep);
+    assert_int_equal(system(cmd), 0);
 }
 
 /* ldd, without LD_LIBRARY_PATH: every library inside the FMU or Debian's base system */
