@@ -20,6 +20,7 @@
 
 #include <stddef.h>
 
+#include "levitator/export.h"
 #include "levitator/model.h"
 #include "levitator/sample.h"
 
@@ -65,6 +66,18 @@ void lev_state_destroy(LevState *s);
 #define LEV_STEP_CONTROLLER_FAILED (-2)
 int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size);
 
+/* Advance one step of h (s), 0 < h <= m->dt: a full step (h = dt) is
+ * lev_step's; a shortened one takes the same physics at h (the motor advanced
+ * exactly over h, forces and contacts at h) and leaves the state ready for
+ * full steps again (for an importer that shortens a communication step, the
+ * FMU: src/fmu).  The voltage held over it is the one chosen when the last
+ * step ended.  Returns as lev_step. */
+LEV_API int lev_step_h(const LevModel *m, LevState *s, double h, char *err, size_t err_size);
+
+/* Hold an external vertical force f_y (N, + up) on the sphere from the next
+ * step on, until set again (0 at creation). */
+LEV_API void lev_sim_set_force(LevState *s, double f_y);
+
 /* Ask the controller again for the voltage of the step that starts now
  * (normally chosen when the last step ended): for a caller whose controller
  * has changed its mind since, e.g. a binding that holds the voltage it was
@@ -74,7 +87,46 @@ int lev_sim_recommand(const LevModel *m, LevState *s, char *err, size_t err_size
 /* Describe the current state (after the last step, or t = 0). */
 void lev_sample(const LevModel *m, const LevState *s, LevSample *out);
 
-double lev_time(const LevState *s);   /* s */
-long   lev_step_count(const LevState *s);
+/* Saving and restoring a state (rollback, copies; an FMU's
+ * fmi2GetFMUstate, Python's copy.deepcopy and pickle):
+ *     size_t n = lev_state_size(s);
+ *     void *buf = malloc(n);
+ *     lev_state_save(s, buf, n, err, sizeof err);     // now
+ *     ... steps ...
+ *     lev_state_load(s, buf, n, err, sizeof err);     // back to then
+ * The blob holds everything that changes while a run goes on: time, the
+ * motor [i_a, omega] and the held voltage, the saturation flags, ODE's body
+ * (position, velocity, quaternion, angular velocity), the contacts carried
+ * into the next step (pending bounces, speculative arrivals), the
+ * disturbance and its random generator, and the controller's state.  Native
+ * layout, for the same build of the library; it must be loaded into a state
+ * of the same model (dt and controller are checked).  Stepping on from a
+ * loaded state gives the same numbers as stepping on from the saved one,
+ * bit for bit (tests/sim/test_state_save.c).  The controller's state is
+ * saved when it says how (LevSimControllerState; the built-in PID and LQR do,
+ * lev_state_create sets it); a state driven by a controller that does not
+ * (a plugin, an external process) refuses to save. */
+typedef struct LevSimControllerState {
+    size_t (*size)(const void *ctx);                        /* bytes; 0: stateless */
+    void (*save)(const void *ctx, void *buf);               /* size() bytes into buf */
+    int (*load)(void *ctx, const void *buf, size_t size);   /* 0, or -1: not its state */
+} LevSimControllerState;
+/* How to save the context of the state's controller (ops copied; NULL: none). */
+LEV_API void lev_sim_set_controller_state(LevState *s, const LevSimControllerState *ops);
+/* Bytes of a saved state. */
+LEV_API size_t lev_state_size(const LevState *s);
+/* Write the state into buf (size >= lev_state_size).  0, or -1 with err. */
+LEV_API int lev_state_save(const LevState *s, void *buf, size_t size, char *err,
+                           size_t err_size);
+/* Restore a state saved from a state of the same model.  0, or -1 with err
+ * (not a saved state, another scene or controller); the state is unchanged
+ * on failure. */
+LEV_API int lev_state_load(LevState *s, const void *buf, size_t size, char *err,
+                           size_t err_size);
+
+double lev_time(const LevState *s);   /* s: full steps times dt, plus the shortened steps */
+long   lev_step_count(const LevState *s);   /* full steps */
+/* V, the voltage held over the step that starts now (lev_sample's v, cheaper). */
+double lev_held_voltage(const LevState *s);
 
 #endif

@@ -209,14 +209,12 @@ static const struct { const char *name, *unit; } UNITS[] = {
     /* the PT2 motor: omega'' = (k_s v - omega) / T^2 - 2 d omega' / T;
      * the gap-flow fan: s = (k_V omega - A_ball vy) / A_gap, F = k_L s |s|
      * (docs/design.md, "Model") */
-    {"motor.time_constant", "s"}, {"motor.damping", "1"}, {"motor.gain", "rad/(V s)"},
-    {"fan.flow_coeff", "m^3/rad"}, {"fan.force_coeff", "N s^2/m^2"},
+    {"motor.time_constant", "s"}, {"motor.damping", "1"},
+    {"motor.gain", "rad/(V s) (pt2), m/s per input unit (lag)"}, {"motor.u_offset", "input unit"},
+    {"fan.flow_coeff", "m^3/rad"}, {"fan.force_coeff", "N s^2/m^2"}, {"fan.height_decay", "1/s"},
     {"motor.resistance", "ohm"}, {"motor.inductance", "H"}, {"motor.k", "V s/rad"},
     {"motor.inertia", "kg m^2"}, {"motor.viscous_friction", "N m s/rad"}, {"motor.v_max", "V"},
     {"motor.i_max", "A"}, {"fan.thrust_coeff", "N s^2/rad^2"},
-    {"motor.time_constant", "s"}, {"motor.damping", "1"},
-    {"motor.gain", "(rad|m)/s/u"}, {"motor.u_offset", "input unit"},
-    {"fan.flow_coeff", "m^3/rad"}, {"fan.force_coeff", "N s^2/m^2"}, {"fan.height_decay", "1/s"},
     {"initial.omega_rate", "rad/s^2"}, {"initial.airspeed", "m/s"},
     {"sphere.mass", "kg"}, {"sphere.radius", "m"}, {"sphere.drag_coeff", "kg/m"},
     {"sphere.restitution", "1"}, {"sphere.friction", "1"},
@@ -248,6 +246,8 @@ static const char *key_unit(const char *name)
             return UNITS[i].unit;
     return "-";
 }
+
+const char *levs_key_unit(const char *name) { return key_unit(name); }
 
 /* The n-th '|'-separated word of list into buf. */
 static const char *nth_choice(const char *list, int n, char *buf, size_t size)

@@ -35,6 +35,9 @@
 #include <gsl/gsl_rng.h>
 #include <math.h>
 #include <ode/ode.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,8 +55,12 @@ enum { WALL_GRILLE = 0, WALL_TUBE = 1, WALL_CAP = 2, N_WALLS = 3 };
 
 struct LevState {
     /* time */
-    long   n;              /* steps taken; t = n * dt */
+    long   n;              /* full steps taken; t = n * dt + t_short */
     double dt;             /* s, copy of the model's */
+    double t_short;        /* s, time of the shortened steps (lev_step_h); 0 without */
+    LevMotorZoh zoh_short; /* the motor over the last shortened step's h (0: none yet) */
+    double f_ext;          /* N, external vertical force (lev_sim_set_force), held */
+    double h_last;         /* s, the last step's h (dt, or a shortened one) */
     /* motor [i_a, omega] at t and the voltage held over [t, t + dt) */
     double x[2];
     double v, v_cmd;       /* V */
@@ -62,6 +69,7 @@ struct LevState {
     LevMotorZoh zoh;
     /* ODE */
     dWorldID world;
+    dThreadingImplementationID threading;   /* the world's own (see ode_acquire) */
     dBodyID  body;
     dGeomID  sphere, walls[N_WALLS];
     dJointGroupID contacts;
@@ -83,6 +91,8 @@ struct LevState {
     double next_redraw;    /* s */
     /* closed loop: the controller (ctx owned by the state), else ctrl.command == NULL */
     LevSimController ctrl;
+    LevSimControllerState ctrl_state;   /* how to save ctrl.ctx (lev_state_save) */
+    double quat_prev[4];   /* the body's quaternion before the last step (lev_state_load) */
 };
 
 /* The reported centre (m) and height y (m): ODE's position taken half a step
@@ -112,15 +122,60 @@ static double sample_i_a(const LevModel *m, const LevState *s)
     return m->p.motor_model == LEV_MOTOR_DC ? s->x[0] : 0.0;
 }
 
-static void ode_init_once(void)
+/* ODE is initialised while a state lives, reference-counted (no
+ * atexit(dCloseODE)): a shared object holding this code (the FMU, src/fmu)
+ * can be unloaded without shutting ODE down for the process, and ODE counts
+ * its own dInitODE2/dCloseODE pairs, so each copy of this code pairs its own.
+ * At each first state (0 -> 1): dInitODE2, the tube's geom class registered
+ * anew (a dCloseODE since may have cleared ODE's user classes) and the
+ * collider table filled (on first use it is not thread-safe), all under the
+ * lock.  Each thread that creates or steps a world also asks for ODE's
+ * per-thread data once per initialisation (dAllocateODEDataForThread; a no-op
+ * where ODE keeps none).  With a threading implementation of their own per
+ * world (lev_sim_create), worlds in different threads share nothing: ODE's
+ * default one is a single global job list, and two threads stepping through
+ * it abort (issue 18, item 14). */
+static pthread_mutex_t ode_lock = PTHREAD_MUTEX_INITIALIZER;
+static long ode_users;
+static _Atomic unsigned ode_generation;   /* counts the initialisations (0 -> 1) */
+
+static void ode_thread_data(void)
 {
-    static bool done = false;
-    if (!done) {
-        dInitODE2(0);
-        atexit(dCloseODE);
-        done = true;
+    static _Thread_local unsigned thread_generation = 0;
+    unsigned g = atomic_load(&ode_generation);
+    if (thread_generation != g) {
+        dAllocateODEDataForThread(dAllocateMaskAll);
+        thread_generation = g;
     }
 }
+
+static void ode_acquire(void)
+{
+    pthread_mutex_lock(&ode_lock);
+    if (ode_users++ == 0) {
+        dInitODE2(0);
+        ode_generation++;
+        lev_tube_class_forget();   /* ODE may have been closed since: register it anew */
+        dGeomID a = dCreateSphere(0, 1.0), b = lev_tube_wall_create(2.0);
+        dContactGeom cg;
+        dCollide(a, b, 1, &cg, (int)sizeof cg);
+        dGeomDestroy(a);
+        dGeomDestroy(b);
+    }
+    pthread_mutex_unlock(&ode_lock);
+    ode_thread_data();
+}
+
+static void ode_release(void)
+{
+    pthread_mutex_lock(&ode_lock);
+    if (--ode_users == 0)
+        dCloseODE();
+    pthread_mutex_unlock(&ode_lock);
+}
+
+/* s, the state's time: n full steps and the shortened ones */
+static double sim_time(const LevState *s) { return (double)s->n * s->dt + s->t_short; }
 
 static double sat(double v, double lo, double hi, bool *hit)
 {
@@ -132,7 +187,7 @@ static double sat(double v, double lo, double hi, bool *hit)
  * stepping", first item).  Returns 0, or LEV_STEP_CONTROLLER_FAILED. */
 static int choose_voltage(const LevModel *m, LevState *s, char *err, size_t err_size)
 {
-    double t = (double)s->n * m->dt;
+    double t = sim_time(s);
     if (s->ctrl.command) {
         /* the controller sees the true state (its sensor model adds the rest)
          * and the voltage applied over the step that just ended */
@@ -180,9 +235,13 @@ LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *
         free(s);
         return NULL;
     }
-    ode_init_once();
+    ode_acquire();
     const LevParams *p = &m->p;
     s->world = dWorldCreate();
+    s->threading = dThreadingAllocateSelfThreadedImplementation();
+    if (s->threading)
+        dWorldSetStepThreadingImplementation(
+            s->world, dThreadingImplementationGetFunctions(s->threading), s->threading);
     dWorldSetGravity(s->world, 0.0, -p->g, 0.0);
     s->body = dBodyCreate(s->world);
     dMass mass;
@@ -220,6 +279,7 @@ LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *
     }
     dGeomSphereSetRadius(s->sphere, p->radius);
     s->dt = m->dt;
+    s->h_last = m->dt;
     s->rng = gsl_rng_alloc(gsl_rng_mt19937);
     if (!s->rng) {   /* GSL's handler is off: NULL, not abort() */
         snprintf(err, err_size, "sim: out of memory");
@@ -239,11 +299,18 @@ void lev_state_destroy(LevState *s)
 {
     if (!s)
         return;
-    dJointGroupDestroy(s->contacts);
-    for (int k = 0; k < N_WALLS; k++)
-        dGeomDestroy(s->walls[k]);
-    dGeomDestroy(s->sphere);
-    dWorldDestroy(s->world); /* destroys the body */
+    if (s->world) {
+        dJointGroupDestroy(s->contacts);
+        for (int k = 0; k < N_WALLS; k++)
+            dGeomDestroy(s->walls[k]);
+        dGeomDestroy(s->sphere);
+        if (s->threading)
+            dWorldSetStepThreadingImplementation(s->world, NULL, NULL);
+        dWorldDestroy(s->world); /* destroys the body */
+        if (s->threading)
+            dThreadingFreeImplementation(s->threading);
+        ode_release();
+    }
     if (s->rng)
         gsl_rng_free(s->rng);
     controller_destroy(&s->ctrl);
@@ -411,11 +478,15 @@ static int blowup(const LevModel *m, const LevState *s, double t, const dReal *X
     return -1;
 }
 
-int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
+/* One step of h = m->dt, up to the choice of the next voltage (lev_step,
+ * lev_step_h: a shortened step calls it with a copy of the model whose dt is
+ * the short h and the motor's discretisation for it in s->zoh). */
+static int step_physics(const LevModel *m, LevState *s, char *err, size_t err_size)
 {
+    ode_thread_data();   /* this thread's ODE data */
     const LevParams *p = &m->p;
     const double h = m->dt;
-    const double t = (double)s->n * h;
+    const double t = sim_time(s);
 
     /* 2. motor over [t, t + h) at the held voltage: omega at t, t + h/2, t + h */
     double xm[2], x1[2];
@@ -428,7 +499,7 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
     const dReal *V = dBodyGetLinearVel(s->body);
     double c_now[3];
     LevAirStep air = {.act = {w0, wm, w1}, .y = reported_centre(m, s, c_now),
-                      .v = {V[0], V[1], V[2]}, .f_ext = {s->f_dist[0], 0.0, s->f_dist[1]}};
+                      .v = {V[0], V[1], V[2]}, .f_ext = {s->f_dist[0], s->f_ext, s->f_dist[1]}};
     LevAirForce out;
     lev_air_step(p, h, &air, &out);   /* src/core/core_air.h: the laws and their midpoint rule */
     const double *F = out.F;
@@ -459,6 +530,8 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
     const dReal *X0 = dBodyGetPosition(s->body);
     double rho0 = hypot(X0[0], X0[2]);
     double old_n[2] = {rho0 > 0.0 ? X0[0] / rho0 : 1.0, rho0 > 0.0 ? X0[2] / rho0 : 0.0};
+    memcpy(s->quat_prev, dBodyGetQuaternion(s->body), sizeof s->quat_prev);
+    s->h_last = h;
     dWorldStep(s->world, h);
     dJointGroupEmpty(s->contacts);
     settle_contacts(s);
@@ -470,15 +543,59 @@ int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
     s->fan_angle = fmod(s->fan_angle + h * (w0 + 4.0 * wm + w1) / 6.0, 2.0 * M_PI);
     if (s->fan_angle < 0.0)
         s->fan_angle += 2.0 * M_PI;
-    s->n++;
+    if (h == s->dt)
+        s->n++;
+    else
+        s->t_short += h;
 
     const dReal *X = dBodyGetPosition(s->body);
     V = dBodyGetLinearVel(s->body);
     if (!finite_state(m, s, X, V))
-        return blowup(m, s, (double)s->n * h, X, V, err, err_size);
+        return blowup(m, s, sim_time(s), X, V, err, err_size);
+    return 0;
+}
+
+int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size)
+{
+    int rc = step_physics(m, s, err, err_size);
     /* 5. voltage for the next step */
+    return rc != 0 ? rc : choose_voltage(m, s, err, err_size);
+}
+
+/* A step of h < dt: the same physics with every dt-dependent quantity at h
+ * (the model copied with dt = h, the motor discretised at h). ODE's position
+ * runs half a step ahead of the reported one, X = x + (dt/2) V (header
+ * comment): it is moved to x + (h/2) V for this step and back to
+ * x' + (dt/2) V' after it, so the steps that follow see the usual offset. */
+int lev_step_h(const LevModel *m, LevState *s, double h, char *err, size_t err_size)
+{
+    if (!(h > 0.0) || h >= m->dt)
+        return lev_step(m, s, err, err_size);
+    if (s->zoh_short.h != h && lev_motor_zoh(&m->p, h, &s->zoh_short) != 0) {
+        s->zoh_short.h = 0.0;
+        snprintf(err, err_size, "%s: motor: cannot be advanced exactly over a shortened step "
+                 "of %g s (t = %.9g s)", m->source, h, sim_time(s));
+        return -1;
+    }
+    LevModel mh = *m;   /* shallow: read only, for this step */
+    mh.dt = h;
+    const LevMotorZoh zoh = s->zoh;
+    s->zoh = s->zoh_short;
+    const dReal *X = dBodyGetPosition(s->body);
+    const dReal *V = dBodyGetLinearVel(s->body);
+    double shift = 0.5 * (h - m->dt);   /* s */
+    dBodySetPosition(s->body, X[0] + shift * V[0], X[1] + shift * V[1], X[2] + shift * V[2]);
+    int rc = step_physics(&mh, s, err, err_size);
+    s->zoh = zoh;
+    if (rc != 0)
+        return rc;
+    X = dBodyGetPosition(s->body);
+    V = dBodyGetLinearVel(s->body);
+    dBodySetPosition(s->body, X[0] - shift * V[0], X[1] - shift * V[1], X[2] - shift * V[2]);
     return choose_voltage(m, s, err, err_size);
 }
+
+void lev_sim_set_force(LevState *s, double f_y) { s->f_ext = f_y; }
 
 int lev_sim_recommand(const LevModel *m, LevState *s, char *err, size_t err_size)
 {
@@ -490,7 +607,7 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
     const dReal *V = dBodyGetLinearVel(s->body);
     const dReal *q = dBodyGetQuaternion(s->body);
     memset(out, 0, sizeof *out);
-    out->t = (double)s->n * m->dt;
+    out->t = sim_time(s);
     out->v = s->v;
     out->v_cmd = s->v_cmd;
     out->i_a = sample_i_a(m, s);
@@ -521,5 +638,209 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
         s->ctrl.report(s->ctrl.ctx, out);
 }
 
-double lev_time(const LevState *s) { return (double)s->n * s->dt; }
+double lev_time(const LevState *s) { return sim_time(s); }
+double lev_held_voltage(const LevState *s) { return s->v; }
 long lev_step_count(const LevState *s) { return s->n; }
+
+/* ---- saving and restoring the state (lev_state_save/load) ----------------
+ * The blob: a header, the plain fields below, the disturbance generator's
+ * state (gsl_rng_state, gsl_rng_size bytes), the controller's state.  Native
+ * byte order and layout: for the same build of the library only (an FMU's
+ * rollback, copy.deepcopy or pickle in one process tree), not an archive. */
+#define STATE_MAGIC   0x5345564cu   /* "LEVS" */
+#define STATE_VERSION 1u
+
+typedef struct StateBlob {
+    uint32_t magic, version;
+    uint64_t size;                 /* bytes of the whole blob */
+    uint64_t rng_size, ctrl_size;  /* bytes after this header */
+    double dt;                     /* s: a blob of another dt is refused */
+    long n;
+    double x[2], v, v_cmd, fan_angle;
+    unsigned char sat_voltage, sat_current, speculative[N_WALLS];
+    unsigned contact_bits, joined;
+    double depth[N_WALLS], approach[N_WALLS], arrival[N_WALLS], pending[N_WALLS],
+           bounce_min[N_WALLS], normal[N_WALLS][3], force[N_WALLS];
+    double f_dist[2], next_redraw;
+    /* ODE's body: position X (ODE's, half a step ahead), velocity, quaternion
+     * (w, x, y, z), angular velocity */
+    double pos[3], vel[3], quat[4], avel[3];
+    double quat_prev[4];           /* before the last step (set_quaternion_exactly) */
+    double t_short, f_ext, h_last; /* s, N, s (lev_step_h, lev_sim_set_force) */
+} StateBlob;
+
+/* dBodySetQuaternion normalises what it is given (q / |q|, and the rotation
+ * matrix from that), which moves a saved, already normalised q by an ulp or
+ * so about half the time, and the step's world-frame inertia R I R^T with
+ * it: the run would then leave the saved one in the last bits.  ODE's own
+ * step normalises the unnormalised update q_prev + h dq(w, q_prev) (dWtoDQ,
+ * its infinitesimal rotation): handing ODE that same update gives it the
+ * same q and R, bit for bit. */
+static void set_quaternion_exactly(dBodyID body, double h, const double want[4],
+                                   const double q_prev[4], const double w[3])
+{
+    dQuaternion q = {want[0], want[1], want[2], want[3]};
+    dBodySetQuaternion(body, q);
+    const dReal *got = dBodyGetQuaternion(body);
+    if (got[0] == want[0] && got[1] == want[1] && got[2] == want[2] && got[3] == want[3])
+        return;
+    dVector3 wv = {w[0], w[1], w[2]};
+    dQuaternion qp = {q_prev[0], q_prev[1], q_prev[2], q_prev[3]};
+    dReal dq[4];
+    dWtoDQ(wv, qp, dq);
+    dQuaternion raw;
+    for (int k = 0; k < 4; k++)
+        raw[k] = qp[k] + h * dq[k];
+    dBodySetQuaternion(body, raw);
+    got = dBodyGetQuaternion(body);
+    if (!(got[0] == want[0] && got[1] == want[1] && got[2] == want[2] && got[3] == want[3]))
+        dBodySetQuaternion(body, q);   /* not met in the tests: within an ulp */
+}
+
+void lev_sim_set_controller_state(LevState *s, const LevSimControllerState *ops)
+{
+    s->ctrl_state = ops ? *ops : (LevSimControllerState){0};
+}
+
+static size_t ctrl_state_size(const LevState *s)
+{
+    if (!s->ctrl.command)
+        return 0;
+    return s->ctrl_state.size ? s->ctrl_state.size(s->ctrl.ctx) : 0;
+}
+
+size_t lev_state_size(const LevState *s)
+{
+    return sizeof(StateBlob) + gsl_rng_size(s->rng) + ctrl_state_size(s);
+}
+
+int lev_state_save(const LevState *s, void *buf, size_t size, char *err, size_t err_size)
+{
+    if (s->ctrl.command && !s->ctrl_state.save) {
+        snprintf(err, err_size, "sim: this controller's state cannot be saved (a plugin or an "
+                 "external process keeps it to itself)");
+        return -1;
+    }
+    size_t need = lev_state_size(s);
+    if (size < need) {
+        snprintf(err, err_size, "sim: state buffer of %zu bytes, %zu needed", size, need);
+        return -1;
+    }
+    StateBlob b;
+    memset(&b, 0, sizeof b);   /* padding too: equal states give equal bytes */
+    b.magic = STATE_MAGIC;
+    b.version = STATE_VERSION;
+    b.size = need;
+    b.rng_size = gsl_rng_size(s->rng);
+    b.ctrl_size = ctrl_state_size(s);
+    b.dt = s->dt;
+    b.t_short = s->t_short;
+    b.f_ext = s->f_ext;
+    b.h_last = s->h_last;
+    b.n = s->n;
+    b.x[0] = s->x[0];
+    b.x[1] = s->x[1];
+    b.v = s->v;
+    b.v_cmd = s->v_cmd;
+    b.fan_angle = s->fan_angle;
+    b.sat_voltage = s->sat_voltage;
+    b.sat_current = s->sat_current;
+    b.contact_bits = s->contact_bits;
+    b.joined = s->joined;
+    for (int k = 0; k < N_WALLS; k++) {
+        b.speculative[k] = s->speculative[k];
+        b.depth[k] = s->depth[k];
+        b.approach[k] = s->approach[k];
+        b.arrival[k] = s->arrival[k];
+        b.pending[k] = s->pending[k];
+        b.bounce_min[k] = s->bounce_min[k];
+        b.force[k] = s->force[k];
+        for (int j = 0; j < 3; j++)
+            b.normal[k][j] = s->normal[k][j];
+    }
+    b.f_dist[0] = s->f_dist[0];
+    b.f_dist[1] = s->f_dist[1];
+    b.next_redraw = s->next_redraw;
+    const dReal *X = dBodyGetPosition(s->body), *V = dBodyGetLinearVel(s->body);
+    const dReal *q = dBodyGetQuaternion(s->body), *W = dBodyGetAngularVel(s->body);
+    for (int k = 0; k < 3; k++) {
+        b.pos[k] = X[k];
+        b.vel[k] = V[k];
+        b.avel[k] = W[k];
+    }
+    for (int k = 0; k < 4; k++) {
+        b.quat[k] = q[k];
+        b.quat_prev[k] = s->quat_prev[k];
+    }
+    unsigned char *p = buf;
+    memcpy(p, &b, sizeof b);
+    memcpy(p + sizeof b, gsl_rng_state(s->rng), b.rng_size);
+    if (b.ctrl_size)
+        s->ctrl_state.save(s->ctrl.ctx, p + sizeof b + b.rng_size);
+    return 0;
+}
+
+int lev_state_load(LevState *s, const void *buf, size_t size, char *err, size_t err_size)
+{
+    StateBlob b;
+    if (size < sizeof b) {
+        snprintf(err, err_size, "sim: not a saved state (%zu bytes, fewer than a header)", size);
+        return -1;
+    }
+    memcpy(&b, buf, sizeof b);
+    if (b.magic != STATE_MAGIC || b.version != STATE_VERSION || b.size != size) {
+        snprintf(err, err_size, "sim: not a saved state of this version of levitator "
+                 "(bad header or size)");
+        return -1;
+    }
+    if (b.dt != s->dt || b.rng_size != gsl_rng_size(s->rng) ||
+        b.ctrl_size != ctrl_state_size(s) || sizeof b + b.rng_size + b.ctrl_size != size) {
+        snprintf(err, err_size, "sim: the saved state belongs to another scene (dt %g s here, "
+                 "%g s saved, or another controller)", s->dt, b.dt);
+        return -1;
+    }
+    if (s->ctrl.command && b.ctrl_size == 0 && !s->ctrl_state.save) {
+        snprintf(err, err_size, "sim: this controller's state cannot be restored");
+        return -1;
+    }
+    const unsigned char *p = buf;
+    if (b.ctrl_size &&
+        s->ctrl_state.load(s->ctrl.ctx, p + sizeof b + b.rng_size, b.ctrl_size) != 0) {
+        snprintf(err, err_size, "sim: the saved controller state does not fit this controller");
+        return -1;
+    }
+    memcpy(gsl_rng_state(s->rng), p + sizeof b, b.rng_size);
+    s->n = b.n;
+    s->x[0] = b.x[0];
+    s->x[1] = b.x[1];
+    s->v = b.v;
+    s->v_cmd = b.v_cmd;
+    s->fan_angle = b.fan_angle;
+    s->sat_voltage = b.sat_voltage;
+    s->sat_current = b.sat_current;
+    s->contact_bits = b.contact_bits;
+    s->joined = b.joined;
+    for (int k = 0; k < N_WALLS; k++) {
+        s->speculative[k] = b.speculative[k];
+        s->depth[k] = b.depth[k];
+        s->approach[k] = b.approach[k];
+        s->arrival[k] = b.arrival[k];
+        s->pending[k] = b.pending[k];
+        s->bounce_min[k] = b.bounce_min[k];
+        s->force[k] = b.force[k];
+        for (int j = 0; j < 3; j++)
+            s->normal[k][j] = b.normal[k][j];
+    }
+    s->f_dist[0] = b.f_dist[0];
+    s->f_dist[1] = b.f_dist[1];
+    s->next_redraw = b.next_redraw;
+    memcpy(s->quat_prev, b.quat_prev, sizeof s->quat_prev);
+    s->t_short = b.t_short;
+    s->f_ext = b.f_ext;
+    s->h_last = b.h_last;
+    dBodySetPosition(s->body, b.pos[0], b.pos[1], b.pos[2]);
+    dBodySetLinearVel(s->body, b.vel[0], b.vel[1], b.vel[2]);
+    dBodySetAngularVel(s->body, b.avel[0], b.avel[1], b.avel[2]);
+    set_quaternion_exactly(s->body, s->h_last, b.quat, b.quat_prev, b.avel);
+    return 0;
+}
