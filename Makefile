@@ -16,7 +16,7 @@ PKGS        = $(CORE_PKGS) $(RENDER_PKGS)
 TESTPKGS = cmocka
 
 # Debian packages behind PKGS (and the tests, fonts and tools the project uses;
-# python3-numpy only for examples/python/identify_motor.py).
+# python3-numpy for examples/python/identify_motor.py and python/levitator/gym.py).
 APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri \
            libegl-dev libegl-mesa0 \
            libavcodec-dev libavformat-dev libswscale-dev libavutil-dev libpng-dev \

@@ -42,7 +42,8 @@ typedef struct LevObs {
  * err on a bad scene. */
 LEV_API LevSession *lev_session_open(const char *scene, const char *const *sets, int n_sets,
                                      char *err, size_t err_size);
-/* Back to t = 0 (a fresh state of the same model).  0, or -1 with err. */
+/* Back to t = 0 (a fresh state of the same model, with the scene's own seed
+ * and initial state).  0, or -1 with err. */
 LEV_API int lev_session_reset(LevSession *s, LevObs *out, char *err, size_t err_size);
 /* Hold volts (V) for one step of dt.  0 with *out at the new time; -1 with
  * err on a blow-up (the session must be reset) or when the run's duration
@@ -90,7 +91,7 @@ LEV_API int lev_session_load(LevSession *s, const void *buf, size_t size, char *
 /* Back to t = 0 with the scene's seed replaced (has_seed) and, where
  * initial is not NULL, its initial height (m), speed (m/s) and fan speed
  * (rad/s; the motor current then that speed's steady state b w / k), NaN
- * for the scene's own.  Later plain resets keep neither.  0, or -1 with err
+ * for the scene's own (lev_session_reset goes back to the scene's).  0, or -1 with err
  * (a height outside the tube's travel, a negative fan speed). */
 LEV_API int lev_session_reset_with(LevSession *s, int has_seed, uint64_t seed,
                                    const double initial[3], LevObs *out, char *err,

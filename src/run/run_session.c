@@ -211,7 +211,7 @@ LevSession *lev_session_open(const char *scene, const char *const *sets, int n_s
     return s;
 }
 
-int lev_session_reset(LevSession *s, LevObs *out, char *err, size_t err_size)
+static int reset_now(LevSession *s, LevObs *out, char *err, size_t err_size)
 {
     if (fresh_state(s, err, err_size) != 0) {
         release(s);
@@ -221,6 +221,13 @@ int lev_session_reset(LevSession *s, LevObs *out, char *err, size_t err_size)
     if (out)
         *out = s->obs;
     return 0;
+}
+
+int lev_session_reset(LevSession *s, LevObs *out, char *err, size_t err_size)
+{
+    s->m.seed = s->seed0;   /* the scene's own again (lev_session_reset_with) */
+    s->m.init = s->init0;
+    return reset_now(s, out, err, err_size);
 }
 
 int lev_session_reset_with(LevSession *s, int has_seed, uint64_t seed, const double initial[3],
@@ -255,7 +262,7 @@ int lev_session_reset_with(LevSession *s, int has_seed, uint64_t seed, const dou
             s->m.init.i_a = p->motor_model == LEV_MOTOR_PT2 ? 0.0 : p->b * w / p->k;
         }
     }
-    return lev_session_reset(s, out, err, err_size);
+    return reset_now(s, out, err, err_size);
 }
 
 /* One step with the hold already set.  0 or -1 (the state is then gone). */
