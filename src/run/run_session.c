@@ -170,7 +170,8 @@ static int fresh_state(LevSession *s, char *err, size_t err_size)
     }
     /* the scene's controller: only the built-in ones (a plugin or an external
      * process would start for nothing when the caller drives) */
-    if (builtin_scene_controller(&s->m) && lev_controller_for(&s->m, &s->scene, err, err_size) != 0) {
+    if (builtin_scene_controller(&s->m) &&
+        lev_controller_for(&s->m, &s->scene, err, err_size) != 0) {
         s->scene = (LevSimController){0};
         return -1;
     }

@@ -148,7 +148,8 @@ static void refuses_foreign_blobs(void **s)
     const char *sets[] = {"dt=0.002"};
     load("scenes/hover.yaml", sets, 1, &m2);
     char err[512];
-    LevState *a = lev_state_create(&m1, err, sizeof err), *b = lev_state_create(&m2, err, sizeof err);
+    LevState *a = lev_state_create(&m1, err, sizeof err);
+    LevState *b = lev_state_create(&m2, err, sizeof err);
     assert_true(a && b);
     step_n(&m1, a, 10);
     size_t n = lev_state_size(a);
