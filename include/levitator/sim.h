@@ -116,5 +116,10 @@ double lev_time(const LevState *s);   /* s */
 long   lev_step_count(const LevState *s);
 /* V, the voltage held over the step that starts now (lev_sample's v, cheaper). */
 double lev_held_voltage(const LevState *s);
+/* Step s in the working memory of `from` (ODE's dWorldUseSharedWorkingMemory):
+ * for many states stepped one after another in one thread (levitator/session.h's
+ * LevVec), so that they share one cache-warm arena.  Before s's first step; never
+ * for states stepped concurrently.  0, or -1 (out of memory). */
+int lev_sim_share_memory(LevState *s, const LevState *from);
 
 #endif

@@ -89,5 +89,7 @@ int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, siz
 typedef struct LevSession LevSession;
 long lev_session_advance(LevSession *s, double volts, long n);
 void lev_session_set_quiet(LevSession *s, bool quiet);
+/* lev_sim_share_memory of their states (after a reset, before a step). */
+int lev_session_share_memory(LevSession *s, const LevSession *from);
 
 #endif

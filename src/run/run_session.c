@@ -355,6 +355,11 @@ long lev_session_advance(LevSession *s, double volts, long n)
     return k;
 }
 
+int lev_session_share_memory(LevSession *s, const LevSession *from)
+{
+    return s->st && from->st && s != from ? lev_sim_share_memory(s->st, from->st) : 0;
+}
+
 void lev_session_set_quiet(LevSession *s, bool quiet)
 {
     s->quiet = quiet;

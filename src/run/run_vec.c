@@ -50,6 +50,11 @@ static int reset_one(LevVec *v, int i, const double *initial, char *err, size_t 
     uint64_t sd = lev_vec_seed(v->seed, (uint64_t)i, v->episode[i]);
     if (lev_session_reset_with(v->s[i], 1, sd, initial, NULL, err, err_size) != 0)
         return -1;
+    /* stepped one after another: one ODE working memory for all (cache) */
+    if (i > 0 && lev_session_share_memory(v->s[i], v->s[0]) != 0) {
+        snprintf(err, err_size, "levitator: out of memory");
+        return -1;
+    }
     v->episode[i]++;
     return 0;
 }

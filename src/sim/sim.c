@@ -612,6 +612,11 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
 
 double lev_time(const LevState *s) { return (double)s->n * s->dt; }
 double lev_held_voltage(const LevState *s) { return s->v; }
+
+int lev_sim_share_memory(LevState *s, const LevState *from)
+{
+    return dWorldUseSharedWorkingMemory(s->world, from ? from->world : NULL) ? 0 : -1;
+}
 long lev_step_count(const LevState *s) { return s->n; }
 
 /* ---- saving and restoring the state (lev_state_save/load) ----------------
