@@ -1,5 +1,6 @@
 # The Python bindings (python/levitator, ctypes over BUILD/liblevitator.so):
-# each unittest case of tests/python/test_levitator.py is one PASS/FAIL line.
+# each unittest case of tests/python/test_levitator.py, test_parity.py (on par
+# with the CLI; misuse, threads) and test_gym.py (levitator.gym) is one PASS/FAIL line.
 . tests/cli/lib.sh
 B=$(dirname "$LEV")
 if [ ! -f "$B/liblevitator.so" ]; then fail python_library "$B/liblevitator.so missing: run make"; exit 0; fi
