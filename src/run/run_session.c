@@ -170,7 +170,8 @@ static int fresh_state(LevSession *s, char *err, size_t err_size)
     }
     /* the scene's controller: only the built-in ones (a plugin or an external
      * process would start for nothing when the caller drives) */
-    if (builtin_scene_controller(&s->m) && lev_controller_for(&s->m, &s->scene, err, err_size) != 0) {
+    if (builtin_scene_controller(&s->m) &&
+        lev_controller_for(&s->m, &s->scene, err, err_size) != 0) {
         s->scene = (LevSimController){0};
         return -1;
     }
@@ -211,7 +212,7 @@ LevSession *lev_session_open(const char *scene, const char *const *sets, int n_s
     return s;
 }
 
-int lev_session_reset(LevSession *s, LevObs *out, char *err, size_t err_size)
+static int reset_now(LevSession *s, LevObs *out, char *err, size_t err_size)
 {
     if (fresh_state(s, err, err_size) != 0) {
         release(s);
@@ -221,6 +222,13 @@ int lev_session_reset(LevSession *s, LevObs *out, char *err, size_t err_size)
     if (out)
         *out = s->obs;
     return 0;
+}
+
+int lev_session_reset(LevSession *s, LevObs *out, char *err, size_t err_size)
+{
+    s->m.seed = s->seed0;   /* the scene's own again (lev_session_reset_with) */
+    s->m.init = s->init0;
+    return reset_now(s, out, err, err_size);
 }
 
 int lev_session_reset_with(LevSession *s, int has_seed, uint64_t seed, const double initial[3],
@@ -255,7 +263,7 @@ int lev_session_reset_with(LevSession *s, int has_seed, uint64_t seed, const dou
             s->m.init.i_a = p->motor_model == LEV_MOTOR_PT2 ? 0.0 : p->b * w / p->k;
         }
     }
-    return lev_session_reset(s, out, err, err_size);
+    return reset_now(s, out, err, err_size);
 }
 
 /* One step with the hold already set.  0 or -1 (the state is then gone). */
@@ -345,6 +353,11 @@ long lev_session_advance(LevSession *s, double volts, long n)
     while (k < n && step_once(s, s->err, sizeof s->err) == 0)
         k++;
     return k;
+}
+
+int lev_session_share_memory(LevSession *s, const LevSession *from)
+{
+    return s->st && from->st && s != from ? lev_sim_share_memory(s->st, from->st) : 0;
 }
 
 void lev_session_set_quiet(LevSession *s, bool quiet)
