@@ -296,6 +296,24 @@ fuzz: $(FUZZ_BUILD)/fuzz_scene
 
 .PHONY: fuzz
 
+# make fuzz-answer [FUZZ_SECONDS=60]: the same for the external controller's
+# answer parser (tests/fuzz/fuzz_answer.c); regressions in tests/fuzz/regress_answer/
+# (tests/control/test_answer.c parses each).
+$(FUZZ_BUILD)/fuzz_answer: tests/fuzz/fuzz_answer.c $(LIB_SRC) $(HDRS)
+	$(MAKE) CC=$(FUZZ_CC) BUILD=$(FUZZ_BUILD) OPT='-O1 -g' SAN='$(FUZZ_SAN)' $(FUZZ_BUILD)/liblevitator.a
+	$(FUZZ_CC) $(WARN) -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
+	    -Iinclude -Isrc -Itests/fuzz $(DEFS) -o $@ tests/fuzz/fuzz_answer.c $(FUZZ_BUILD)/liblevitator.a $(LDLIBS_ALL)
+
+fuzz-answer: $(FUZZ_BUILD)/fuzz_answer
+	@mkdir -p $(FUZZ_BUILD)/corpus_answer
+	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
+	$(FUZZ_BUILD)/fuzz_answer -max_total_time=$(FUZZ_SECONDS) -timeout=10 -max_len=8192 \
+	    -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crash-answer- \
+	    $(FUZZ_BUILD)/corpus_answer tests/fuzz/regress_answer
+
+.PHONY: fuzz-answer
+
 # ---- packaging --------------------------------------------------------------
 # make install [PREFIX=/usr/local] [DESTDIR=]: the program, the rendering module
 # (PREFIX/lib/levitator/levitator-render.so), the shared library (soname

@@ -18,6 +18,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "levitator/export.h"
+
 /* The fan's law (fan.model; docs/design.md, "The model"). */
 typedef enum LevFanModel {
     LEV_FAN_PAPER = 0,   /* F = C w^2 (+ drag -B |vy| vy): the paper's eq. 6 and 1 */
@@ -123,6 +125,7 @@ typedef struct LevInputSpec {
     char *params;                       /* plugin: "kp=1.5 ki=1" from the input.params mapping (or NULL) */
     char **command;    int n_command;   /* external: argv (NULL-terminated, n_command >= 1) */
     double timeout;                     /* external: s, the longest wait for one answer */
+    int protocol;                       /* external: 1 (default) or 2 (the header carries the facts) */
 } LevInputSpec;
 
 typedef struct LevSensorSpec {          /* height sensor (time-of-flight-like) */
@@ -213,7 +216,17 @@ typedef struct LevModel {
     bool   csv_extra;                   /* vx,vz,radial,spin_*,f_* columns [output.extra_columns] */
     LevRenderSpec render;
     LevTextList expect;                 /* expectations [expect], grammar in run/run_expect.h */
+    /* The parameters the controllers believe (their design model): p with
+     * the scene's design: section applied, and without the plant-only
+     * overrides (--set plant.KEY=..., a sweep's samples:).  Valid when
+     * has_design; otherwise the controllers use p (lev_design_params). */
+    LevParams design;
+    bool has_design;
 } LevModel;
+
+/* The parameters a controller is designed on: &m->design when the scene
+ * separates them from the plant (m->has_design), else &m->p. */
+LEV_API const LevParams *lev_design_params(const LevModel *m);
 
 /* The paper's parameters (eq. 25), exact to double precision. */
 void lev_params_paper(LevParams *p);

@@ -1,3 +1,4 @@
+#define _GNU_SOURCE 1   /* pipe2 */
 /* The local pool (see batch_pool.h). */
 #include "batch/batch_pool.h"
 
@@ -63,7 +64,7 @@ static int read_full(int fd, void *buf, size_t n)
 static void worker(const LevPoolSpec *p, long *next, int fd)
 {
     if (p->quiet_workers) {
-        int nul = open("/dev/null", O_WRONLY);
+        int nul = open("/dev/null", O_WRONLY | O_CLOEXEC);
         if (nul >= 0) {
             dup2(nul, 2);
             close(nul);
@@ -120,7 +121,9 @@ int lev_pool_run(const LevPoolSpec *p)
     int started = 0;
     for (int w = 0; w < jobs; w++) {
         int pp[2];
-        if (pipe(pp) != 0)
+        /* close-on-exec: an external controller a worker starts must not hold
+         * the pool's pipe (its children would keep the pool waiting) */
+        if (pipe2(pp, O_CLOEXEC) != 0)
             break;
         pid_t c = fork();
         if (c < 0) {

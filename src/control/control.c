@@ -2,6 +2,7 @@
  * (control_sensor.c: sensor model, setpoints, sample clock).
  * See include/levitator/control.h for the design model and the conventions. */
 #include "control/control_internal.h"
+#include "control/control_law.h"
 #include "levitator/analysis.h"
 
 #include <assert.h>
@@ -46,6 +47,29 @@ void levc_set_err(char *err, size_t n, const char *fmt, ...)
 double levc_clamp(double x, double lo, double hi)
 {
     return x < lo ? lo : (x > hi ? hi : x);
+}
+
+/* ---- the facts every controller receives (control_law.h) ------------------ */
+
+void levc_facts(const LevModel *m, double T, LevCtrlFacts *f)
+{
+    const LevParams *d = lev_design_params(m);
+    LevaLinear lin;
+    leva_linearize(d, LEVA_CORRECT, &lin);
+    memset(f, 0, sizeof *f);
+    f->size = sizeof *f;
+    f->dt = m->dt;
+    f->sample_period = T;
+    f->v_max = d->v_max;
+    f->i_max = d->i_max;
+    f->v_hover = lin.eq.v;
+    f->omega_hover = lin.eq.omega;
+    f->i_hover = lin.eq.i_a;
+    f->setpoint = levc_setpoint(m, 0.0);
+    memcpy(f->A, lin.A, sizeof f->A);
+    memcpy(f->B, lin.B, sizeof f->B);
+    memcpy(f->C, lin.C, sizeof f->C);
+    memcpy(f->D, lin.D, sizeof f->D);
 }
 
 /* ---- setpoints ----------------------------------------------------------- */
@@ -101,10 +125,15 @@ LevcController *levc_create(const LevModel *m, char *err, size_t err_size)
     } else {
         c->T = T;
     }
-    c->v_hover = lev_equilibrium(&m->p).v;
-    c->v_max = m->p.v_max;
-    c->R_ohm = m->p.R;
-    c->k_v = m->p.k;
+    /* the feed-forward and the law's limits come from the design model (the
+     * nominal scene: model.h, lev_design_params), not from the plant a sweep
+     * perturbed: a robustness sweep tests a controller that does not know
+     * the true mass */
+    const LevParams *dp = lev_design_params(m);
+    c->v_hover = lev_equilibrium(dp).v;
+    c->v_max = dp->v_max;
+    c->R_ohm = dp->R;
+    c->k_v = dp->k;
     c->smp = levc_sampler_create(m, c->T, c->v_hover, err, err_size);
     if (!c->smp) {
         free(c);

@@ -411,7 +411,9 @@ int levc_sample_period(const LevModel *m, double *T, char *err, size_t err_size)
 
 int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
 {
-    const LevParams *p = &m->p;
+    /* the design model: the nominal scene (with its design: section), not a
+     * sweep's perturbed plant (model.h, lev_design_params) */
+    const LevParams *p = lev_design_params(m);
     const LevInputSpec *in = &m->input;
     memset(d, 0, sizeof *d);
     lev_gsl_quiet();   /* every GSL status below is checked (core/core_gsl.h) */

@@ -3,17 +3,27 @@
  *
  * Protocol (docs/design.md, "Inputs and controllers"; docs/levitator.1):
  *     -> levitator-controller 1 sample_period=0.01 fields=t,y,setpoint,v_prev
+ *        (input.protocol 2: "levitator-controller 2 ..." with the facts
+ *        appended as more name=value words: dt, v_max, i_max, v_hover,
+ *        omega_hover, i_hover, setpoint, A, B, C, D; matrices row-major,
+ *        comma separated)
  *     -> t y setpoint v_prev          one line per sample, %.17g, space separated
- *     <- voltage                      one line, a finite number
- * The command runs with the scene's folder as its working directory; its
- * stderr is ours.  It ignores SIGINT: an interrupt (Ctrl-C reaches the whole
- * foreground process group) stops the run at a step boundary and the
- * simulator then ends the controller itself, so the outputs hold whole
- * samples.  Ending it (destroy): close its stdin (a well-behaved controller
- * exits at end of file), wait up to END_GRACE_S, then SIGTERM, the same
- * again, then SIGKILL; always reaped (no zombie).  Writes block SIGPIPE for
- * the calling thread and consume a pending one, so a controller that died
- * gives an error message (EPIPE) instead of killing us. */
+ *     <- voltage                      one line, a finite number (levc_parse_answer)
+ * Exactly one answer line per sample: a second line (sent before the next
+ * sample) is an error, not read as the next answer.
+ * The command runs with the scene's folder as its working directory, in a
+ * process group of its own, with no descriptor of ours but its stdin and
+ * stdout (every other one is marked close-on-exec in the child before the
+ * exec); its stderr is ours.  It ignores SIGINT: an interrupt stops the run
+ * at a step boundary (also while we wait for an answer: levc_set_stop_flag)
+ * and the simulator then ends the controller itself, so the outputs hold
+ * whole samples.  Ending it (destroy): close its stdin (a well-behaved
+ * controller exits at end of file), wait up to END_GRACE_S, then SIGTERM to
+ * its process group (children it started included, also when it exited
+ * itself), the same again, then SIGKILL to the group; always reaped (no
+ * zombie).  Writes block SIGPIPE for the calling thread and consume a
+ * pending one, so a controller that died gives an error message (EPIPE)
+ * instead of killing us. */
 #define _GNU_SOURCE 1   /* pipe2 */
 #include "control/control_law.h"
 #include "control/control_internal.h"
@@ -34,9 +44,17 @@
 
 #define END_GRACE_S 0.2      /* s, after closing its stdin, and again after SIGTERM */
 #define LINE_MAX_BYTES 4096  /* an answer is a number: longer is garbage */
+#define POLL_SLICE_MS 100    /* ms, the longest poll between looks at the stop flag */
+
+static volatile int *stop_flag;   /* levc_set_stop_flag */
+
+void levc_set_stop_flag(volatile int *flag) { stop_flag = flag; }
+
+static bool stop_asked(void) { return stop_flag && *stop_flag; }
 
 typedef struct External {
     pid_t pid;               /* -1 once reaped */
+    pid_t pgid;              /* its process group (= its first pid), 0 before the start */
     int to_child;            /* its stdin (write end), -1 when closed */
     int from_child;          /* its stdout (read end) */
     double timeout;          /* s */
@@ -73,6 +91,21 @@ static bool wait_gone(External *x, double seconds)
     return true;
 }
 
+/* Wait until the controller is reaped and no process is left in its group. */
+static bool group_gone(External *x, double seconds)
+{
+    double end = lev_wall_seconds() + seconds;
+    for (;;) {
+        reaped(x);
+        if (x->pid < 0 && kill(-x->pgid, 0) != 0 && errno == ESRCH)
+            return true;
+        if (lev_wall_seconds() >= end)
+            return false;
+        struct timespec ts = {0, 2000000};   /* 2 ms */
+        nanosleep(&ts, NULL);
+    }
+}
+
 /* "exited with status 3", "was killed by signal 9", or "closed its stdout". */
 static void describe_end(External *x, char *out, size_t n)
 {
@@ -96,15 +129,21 @@ static void external_destroy(void *ctx)
         close(x->to_child);
     if (x->from_child >= 0)
         close(x->from_child);
-    if (x->pid > 0 && !wait_gone(x, END_GRACE_S)) {
+    bool gone = x->pid < 0 || wait_gone(x, END_GRACE_S);
+    if (x->pgid > 0) {
+        /* the group: the controller if it is still there, and whatever it
+         * left running (sh -c 'daemon & exec ctl'); the group's id cannot be
+         * reused while one of its members lives */
+        if (kill(-x->pgid, SIGTERM) == 0 && !(gone = group_gone(x, END_GRACE_S)))
+            kill(-x->pgid, SIGKILL);
+    } else if (!gone) {
         kill(x->pid, SIGTERM);
-        if (!wait_gone(x, END_GRACE_S)) {
+        if (!wait_gone(x, END_GRACE_S))
             kill(x->pid, SIGKILL);
-            while (x->pid > 0 && waitpid(x->pid, &x->status, 0) < 0 && errno == EINTR)
-                ;
-            x->pid = -1;
-        }
     }
+    while (x->pid > 0 && waitpid(x->pid, &x->status, 0) < 0 && errno == EINTR)
+        ;
+    x->pid = -1;
     free(x);
 }
 
@@ -169,10 +208,11 @@ static int write_all(const External *x, const char *s, size_t n)
     return e;
 }
 
-/* One line from the child within the timeout, into line (NUL-terminated,
- * without the newline).  0; -1 on end of file, -2 on timeout, -3 on a line
- * too long, -4 on a read error (errno in *e). */
-static int read_line(External *x, char *line, size_t size, int *e)
+/* One line from the child within the timeout, into line (without the
+ * newline; *len bytes, NULs kept, then a NUL).  0; -1 on end of file, -2 on
+ * timeout, -3 on a line too long, -4 on a read error (errno in *e), -5 when
+ * the stop flag was set (SIGINT, SIGTERM) while waiting. */
+static int read_line(External *x, char *line, size_t size, size_t *len, int *e)
 {
     double deadline = lev_wall_seconds() + x->timeout;
     for (;;) {
@@ -182,20 +222,24 @@ static int read_line(External *x, char *line, size_t size, int *e)
             size_t c = k < size - 1 ? k : size - 1;
             memcpy(line, x->buf, c);
             line[c] = '\0';
+            *len = c;
             memmove(x->buf, nl + 1, x->len - k - 1);
             x->len -= k + 1;
             return 0;
         }
         if (x->len >= sizeof x->buf)
             return -3;
+        if (stop_asked())
+            return -5;
         double left = deadline - lev_wall_seconds();
         if (left <= 0.0)
             return -2;
         struct pollfd pf = {x->from_child, POLLIN, 0};
-        int r = poll(&pf, 1, (int)ceil(left * 1e3));
+        int ms = (int)ceil(left * 1e3);
+        int r = poll(&pf, 1, ms < POLL_SLICE_MS ? ms : POLL_SLICE_MS);
         if (r < 0) {
             if (errno == EINTR)
-                continue;   /* a signal: the run loop sees its flag after this sample */
+                continue;   /* a signal: the stop flag is looked at above */
             *e = errno;
             return -4;
         }
@@ -218,6 +262,20 @@ static int external_step(void *ctx, const LevCtrlSample *s, double *u, char *err
                          size_t err_size)
 {
     External *x = ctx;
+    /* an answer must come only after its sample: anything already there is a
+     * second line for the last one (the two would desynchronise silently) */
+    struct pollfd pf = {x->from_child, POLLIN, 0};
+    if (x->len == 0 && poll(&pf, 1, 0) == 1 && (pf.revents & POLLIN)) {
+        ssize_t r = read(x->from_child, x->buf, sizeof x->buf);
+        if (r > 0)
+            x->len = (size_t)r;
+    }
+    if (x->len > 0) {
+        levc_set_err(err, err_size, "%s: input.command: %s sent more than one line for the sample "
+                     "before t = %.6f s ('%.40s...'): answer each sample with exactly one line",
+                     x->source, x->what, s->t, x->buf);
+        return -1;
+    }
     char out[200];
     int n = snprintf(out, sizeof out, "%.17g %.17g %.17g %.17g\n", s->t, s->y, s->setpoint,
                      s->v_prev);
@@ -236,7 +294,13 @@ static int external_step(void *ctx, const LevCtrlSample *s, double *u, char *err
         return -1;
     }
     char line[LINE_MAX_BYTES];
-    int rc = read_line(x, line, sizeof line, &e);
+    size_t len = 0;
+    int rc = read_line(x, line, sizeof line, &len, &e);
+    if (rc == -5) {
+        levc_set_err(err, err_size, "%s: input.command: %s: interrupted while waiting for the "
+                     "answer at t = %.6f s", x->source, x->what, s->t);
+        return -1;
+    }
     if (rc == -1) {
         char how[80];
         describe_end(x, how, sizeof how);
@@ -255,19 +319,37 @@ static int external_step(void *ctx, const LevCtrlSample *s, double *u, char *err
                      rc == -3 ? "an answer longer than 4096 bytes" : strerror(e), s->t);
         return -1;
     }
-    /* the line: one number, blanks (and a Windows \r) around it allowed */
-    char *a = line + strspn(line, " \t");
-    char *end;
-    errno = 0;
-    double v = strtod(a, &end);
-    bool ok = end != a && errno != ERANGE;
-    end += strspn(end, " \t\r");
-    if (!ok || *end != '\0' || !isfinite(v)) {
-        levc_set_err(err, err_size, "%s: input.command: %s answered '%.60s' at t = %.6f s, not a "
-                     "finite voltage", x->source, x->what, line, s->t);
+    double v;
+    if (levc_parse_answer(line, len, &v) != 0) {
+        bool nul = memchr(line, '\0', len) != NULL;
+        levc_set_err(err, err_size, "%s: input.command: %s answered '%.60s%s' at t = %.6f s, not "
+                     "a finite voltage%s", x->source, x->what, line, nul ? "\\0..." : "", s->t,
+                     nul ? " (a NUL byte inside the line)" : "");
         return -1;
     }
     *u = v;
+    return 0;
+}
+
+int levc_parse_answer(const char *line, size_t n, double *v)
+{
+    /* one number, blanks (and a Windows \r) around it allowed; the bytes are
+     * copied so that strtod stops at the end of the line and a NUL inside
+     * the line is seen as one ("3.3\0junk" is not 3.3) */
+    char buf[LINE_MAX_BYTES];
+    if (n >= sizeof buf || memchr(line, '\0', n))
+        return -1;
+    memcpy(buf, line, n);
+    buf[n] = '\0';
+    char *a = buf + strspn(buf, " \t");
+    char *end;
+    errno = 0;
+    double x = strtod(a, &end);
+    bool ok = end != a && errno != ERANGE;
+    end += strspn(end, " \t\r");
+    if (!ok || *end != '\0' || !isfinite(x))
+        return -1;
+    *v = x;
     return 0;
 }
 
@@ -331,6 +413,7 @@ int levc_external_open(const LevModel *m, double T, LevcLaw *out, char *err, siz
     if (pid == 0) {
         /* the child: only async-signal-safe calls until exec */
         int e;
+        setpgid(0, 0);                 /* a group of its own: ended with the run, children included */
         signal(SIGINT, SIG_IGN);       /* the simulator ends it (see the top of the file) */
         signal(SIGPIPE, SIG_DFL);
         sigset_t none;
@@ -341,6 +424,13 @@ int levc_external_open(const LevModel *m, double T, LevcLaw *out, char *err, siz
             (void)!write(ex_p[1], &e, sizeof e);
             _exit(127);
         }
+        /* no descriptor of ours reaches the controller (a sweep worker's
+         * pipe would keep the pool waiting for a controller's children, and
+         * could be written to), also those a library opened without
+         * O_CLOEXEC; the report pipe ex_p[1] is close-on-exec already */
+        if (close_range(3, ~0U, CLOSE_RANGE_CLOEXEC) != 0)
+            for (int fd = 3; fd < 4096; fd++)
+                fcntl(fd, F_SETFD, FD_CLOEXEC);
         if (chdir(dir) != 0) {
             e = -errno;   /* negative: chdir, positive: exec */
             (void)!write(ex_p[1], &e, sizeof e);
@@ -365,6 +455,8 @@ int levc_external_open(const LevModel *m, double T, LevcLaw *out, char *err, siz
         return -1;
     }
     x->pid = pid;
+    setpgid(pid, pid);   /* as the child does: whichever runs first (EACCES after its exec) */
+    x->pgid = pid;
     x->to_child = in_p[1];
     fcntl(x->to_child, F_SETFL, fcntl(x->to_child, F_GETFL) | O_NONBLOCK);
     x->from_child = out_p[0];
@@ -385,9 +477,24 @@ int levc_external_open(const LevModel *m, double T, LevcLaw *out, char *err, siz
         external_destroy(x);
         return -1;
     }
-    char hello[160];
+    char hello[2048];
     int n = snprintf(hello, sizeof hello,
-                     "levitator-controller 1 sample_period=%.17g fields=t,y,setpoint,v_prev\n", T);
+                     "levitator-controller %d sample_period=%.17g fields=t,y,setpoint,v_prev",
+                     in->protocol >= 2 ? 2 : 1, T);
+    if (in->protocol >= 2) {
+        LevCtrlFacts f;
+        levc_facts(m, T, &f);
+        n += snprintf(hello + n, sizeof hello - (size_t)n, " dt=%.17g v_max=%.17g i_max=%.17g "
+                      "v_hover=%.17g omega_hover=%.17g i_hover=%.17g setpoint=%.17g", f.dt,
+                      f.v_max, f.i_max, f.v_hover, f.omega_hover, f.i_hover, f.setpoint);
+        const struct { const char *name; const double *v; int count; } mat[] = {
+            {"A", &f.A[0][0], 16}, {"B", &f.B[0][0], 8}, {"C", f.C, 4}, {"D", f.D, 2}};
+        for (int k = 0; k < 4; k++)
+            for (int i = 0; i < mat[k].count; i++)
+                n += snprintf(hello + n, sizeof hello - (size_t)n, "%s%s%s%.17g", i ? "" : " ",
+                              i ? "" : mat[k].name, i ? "," : "=", mat[k].v[i]);
+    }
+    n += snprintf(hello + n, sizeof hello - (size_t)n, "\n");
     struct sigaction cur;
     x->pipe_ignored = sigaction(SIGPIPE, NULL, &cur) == 0 && cur.sa_handler == SIG_IGN;
     int e = write_all(x, hello, (size_t)n);

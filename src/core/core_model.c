@@ -113,6 +113,11 @@ double lev_fan_force(const LevParams *p, double w, double vy)
     return p->C * w * w;
 }
 
+const LevParams *lev_design_params(const LevModel *m)
+{
+    return m->has_design ? &m->design : &m->p;
+}
+
 void lev_model_default(LevModel *m)
 {
     memset(m, 0, sizeof *m);
@@ -130,6 +135,7 @@ void lev_model_default(LevModel *m)
     m->input.r = 1.0;
     m->input.observer_speed = 3.0;
     m->input.timeout = 1.0;
+    m->input.protocol = 1;
     m->sensor.range_min = 0.0;
     m->sensor.range_max = 2.0;
     m->dist_interval = 0.05;

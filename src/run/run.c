@@ -29,6 +29,14 @@ int lev_run_plant(const LevModel *m, LevPlant *p, const LevObserver *obs, int n_
             break;
         }
         int sr = p->step(m, p->ctx, err, err_size);
+        if (sr != 0 && stop_flag && *stop_flag) {
+            /* a signal ended the wait for a controller's answer: this step
+             * did not happen, the run stops as interrupted before it */
+            if (err && err_size)
+                err[0] = '\0';
+            res->interrupted = true;
+            break;
+        }
         if (sr != 0) {
             res->controller_failed = (sr == LEV_STEP_CONTROLLER_FAILED);
             rc = -1;

@@ -1,6 +1,7 @@
 /* One job: a model run with its requested outputs (see run_job.h). */
 #include "run/run_job.h"
 
+#include "control/control_law.h"
 #include "core/core_input.h"
 #include "levitator/control.h"
 #include "levitator/render.h"
@@ -41,6 +42,8 @@ void lev_job_catch_signals(void)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    /* a wait for an external controller's answer ends at the signal too */
+    levc_set_stop_flag(&lev_job_stop);
 }
 
 /* "levitator: MESSAGE" on stderr; the first message is kept in res->error. */

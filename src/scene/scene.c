@@ -138,6 +138,19 @@ static int load_text(Ctx *c, const char *text, size_t len, const char *const *ov
     for (int i = 0; rc == 0 && i < n_ov; i++)
         rc = levs_apply_override(c, ov[i], false);
     c->in_set = false;
+    /* 4. design.* and plant.*: the design model is the scene as written (and
+     * overridden) with design.* on top; plant.* changes the plant alone */
+    if (rc == 0 && c->n_scoped > 0) {
+        LevModel *m = c->m;
+        m->design = m->p;
+        m->has_design = true;
+        for (int i = 0; i < c->n_scoped; i++)
+            if (c->scoped[i].scope == SCOPE_DESIGN)
+                *(double *)((char *)&m->design + c->scoped[i].off) = c->scoped[i].x;
+        for (int i = 0; i < c->n_scoped; i++)
+            if (c->scoped[i].scope == SCOPE_PLANT)
+                *(double *)((char *)&m->p + c->scoped[i].off) = c->scoped[i].x;
+    }
     if (rc == 0)
         rc = levs_cross_checks(c);
     if (rc == 0)

@@ -109,7 +109,7 @@ static const char *const INPUT_USES[] = {
                                  "setpoints|setpoint_ramp",
     /* the shared sampler (setpoints, sample clock) and the law's own keys */
     [LEV_INPUT_PLUGIN] = "library|params|sample_period|setpoints|setpoint_ramp",
-    [LEV_INPUT_EXTERNAL] = "command|timeout|sample_period|setpoints|setpoint_ramp",
+    [LEV_INPUT_EXTERNAL] = "command|timeout|protocol|sample_period|setpoints|setpoint_ramp",
 };
 
 static bool in_list(const char *list, const char *word)
@@ -265,8 +265,71 @@ int levs_cross_checks(Ctx *c)
     return 0;
 }
 
+bool levs_param_word(const char *s)
+{
+    static const char *const words[] = {"hover", "hover_voltage", "hover_omega",
+                                        "hover_current", "v_max", "i_max", "dt"};
+    for (size_t i = 0; i < sizeof words / sizeof words[0]; i++)
+        if (!strcmp(s, words[i]))
+            return true;
+    return false;
+}
+
+/* input.params "kp=1 u0=@hover" -> "kp=1 u0=3.2075293808551159" on the design model. */
+static int resolve_param_words(Ctx *c)
+{
+    LevModel *m = c->m;
+    const char *in = m->input.params;
+    if (!in || !strchr(in, '@'))
+        return 0;
+    const LevParams *d = lev_design_params(m);
+    LevEquilibrium e = lev_equilibrium(d);
+    size_t ri = levs_row("input.params");
+    if (!(isfinite(e.omega) && isfinite(e.v) && isfinite(e.i_a)))
+        return levs_xfail(c, ri, "hover: the equilibrium of the design model is not finite "
+                          "(omega* = %g rad/s, v* = %g V)", e.omega, e.v);
+    size_t cap = strlen(in) * 4 + 64, len = 0;
+    char *out = malloc(cap);
+    if (!out)
+        return levs_xfail(c, ri, "out of memory");
+    for (const char *p = in; *p;) {
+        const char *at = strchr(p, '@');
+        size_t lit = at ? (size_t)(at - p) : strlen(p);
+        if (len + lit + 32 >= cap) {
+            cap = 2 * (len + lit + 32);
+            char *o2 = realloc(out, cap);
+            if (!o2) {
+                free(out);
+                return levs_xfail(c, ri, "out of memory");
+            }
+            out = o2;
+        }
+        memcpy(out + len, p, lit);
+        len += lit;
+        if (!at)
+            break;
+        size_t wl = strcspn(at + 1, " ");
+        char word[32];
+        snprintf(word, sizeof word, "%.*s", (int)(wl < 31 ? wl : 31), at + 1);
+        double x = !strcmp(word, "hover_omega")     ? e.omega
+                   : !strcmp(word, "hover_current") ? e.i_a
+                   : !strcmp(word, "v_max")         ? d->v_max
+                   : !strcmp(word, "i_max")         ? d->i_max
+                   : !strcmp(word, "dt")            ? m->dt
+                                                    : e.v;   /* hover, hover_voltage */
+        len += (size_t)snprintf(out + len, cap - len, "%.17g", x);
+        p = at + 1 + wl;
+    }
+    out[len] = '\0';
+    free(m->input.params);
+    m->input.params = out;
+    return 0;
+}
+
 int levs_resolve_hover(Ctx *c)
 {
+    if (resolve_param_words(c) != 0)
+        return -1;
     LevModel *m = c->m;
     LevInputSpec *in = &m->input;
     struct { bool flag; double *dst; const char *key; int what; } hv[] = {

@@ -77,6 +77,17 @@ typedef struct RowSrc {
     int *elem_line;             /* K_PAIRS from the file: line of each pair (malloc'd), else NULL */
 } RowSrc;
 
+/* A physical parameter given for one side only: design.KEY (what the
+ * controllers believe) or plant.KEY (the plant alone); applied after every
+ * other key, in order (scene.c, load_text). */
+enum { SCOPE_DESIGN = 1, SCOPE_PLANT = 2 };
+#define LEVS_MAX_SCOPED 512
+typedef struct Scoped {
+    int scope;                  /* SCOPE_* */
+    size_t off;                 /* offsetof(LevParams, field) */
+    double x;
+} Scoped;
+
 typedef struct Ctx {
     LevModel *m;
     const char *name;           /* scene file name in messages */
@@ -86,6 +97,8 @@ typedef struct Ctx {
     bool in_set;                /* applying an override */
     int seq;
     RowSrc src[LEVS_MAX_ROWS];   /* levs_n_rows used */
+    Scoped scoped[LEVS_MAX_SCOPED];
+    int n_scoped;
 } Ctx;
 
 int levs_report(Ctx *c, const char *file, int line, const char *key, const char *fmt, ...);
@@ -104,6 +117,11 @@ int levs_apply_override(Ctx *c, const char *ov, bool only_preset);
 size_t levs_row(const char *name);
 int levs_cross_checks(Ctx *c);
 int levs_resolve_hover(Ctx *c);
+/* The words input.params takes for a number, resolved on the design model
+ * (lev_design_params) once every key is known: hover (= hover_voltage, V),
+ * hover_omega (rad/s), hover_current (A), v_max (V), i_max (A), dt (s). */
+#define LEVS_PARAM_WORDS "hover, hover_voltage, hover_omega, hover_current, v_max, i_max, dt"
+bool levs_param_word(const char *s);
 int levs_load_csv(Ctx *c);
 
 #endif

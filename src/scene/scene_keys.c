@@ -155,6 +155,7 @@ const KeyRow levs_rows[] = {
     { .name = "input.params", .kind = K_PARAMS, .off = OFF(input.params) },
     { .name = "input.command", .kind = K_STRLIST, .off = OFF(input.command), .off2 = OFF(input.n_command) },
     NUM("input.timeout", input.timeout, 0.0, 1e6, F_GT_MIN),  /* s */
+    INT("input.protocol", input.protocol, 1.0, 2.0, NULL),    /* external: header version */
 
     NUM("sensor.period", sensor.period, GE0),
     NUM("sensor.noise_std", sensor.noise_std, GE0),

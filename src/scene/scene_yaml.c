@@ -240,7 +240,7 @@ static int set_params(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t *
             yaml_node_t *k = yaml_document_get_node(d, p->key);
             yaml_node_t *v = yaml_document_get_node(d, p->value);
             const char *ks = k && k->type == YAML_SCALAR_NODE ? levs_stext(k) : "";
-            if (!*ks || strpbrk(ks, " \t\n=")) {
+            if (!*ks || strpbrk(ks, " \t\n=@")) {
                 free(out);
                 return levs_vfail(c, k ? k : n, r->name, "parameter names must be words without "
                                   "spaces or '=' (got %s)", k ? got(k, b, sizeof b) : "nothing");
@@ -254,13 +254,18 @@ static int set_params(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t *
             }
             double x;
             int e = v && v->type == YAML_SCALAR_NODE ? parse_num(v, &x) : 1;
-            if (e != 0) {
+            const char *word = e != 0 && v && v->type == YAML_SCALAR_NODE &&
+                               levs_param_word(levs_stext(v)) ? levs_stext(v) : NULL;
+            if (e != 0 && !word) {
                 free(out);
-                return levs_vfail(c, v ? v : n, r->name, "%s: must be a finite number (got %s)", ks,
-                                  v ? got(v, b, sizeof b) : "nothing");
+                return levs_vfail(c, v ? v : n, r->name, "%s: must be a finite number or one of "
+                                  "%s (got %s)", ks, LEVS_PARAM_WORDS, v ? got(v, b, sizeof b)
+                                  : "nothing");
             }
             char item[320];
-            int w = snprintf(item, sizeof item, "%s%s=%.17g", len ? " " : "", ks, x);
+            /* a word is kept as @word until every key is known (levs_resolve_hover) */
+            int w = word ? snprintf(item, sizeof item, "%s%s=@%s", len ? " " : "", ks, word)
+                         : snprintf(item, sizeof item, "%s%s=%.17g", len ? " " : "", ks, x);
             if (w < 0 || (size_t)w >= sizeof item) {
                 free(out);
                 return levs_vfail(c, k, r->name, "parameter name too long");
@@ -564,9 +569,55 @@ static int set_row(Ctx *c, size_t ri, yaml_document_t *d, yaml_node_t *n)
 
 int levs_walk_mapping(Ctx *c, yaml_document_t *d, yaml_node_t *map, const char *prefix);
 
+/* design.KEY / plant.KEY (and the sections design:, plant:, design.sphere:
+ * ...): KEY is a number of the physical parameters (LevParams: motor.*,
+ * fan.*, sphere.*, tube.*, gravity), checked as the key itself is; its value
+ * is kept aside for one side (scene.c applies it after every other key). */
+static int apply_scoped(Ctx *c, yaml_document_t *d, const char *key, const char *inner,
+                        int scope, yaml_node_t *key_node, yaml_node_t *v)
+{
+    const char *side = scope == SCOPE_DESIGN ? "design" : "plant";
+    if (!*inner || levs_is_section(inner)) {
+        if (levs_is_null(v))
+            return 0;
+        if (v->type != YAML_MAPPING_NODE) {
+            char b[80];
+            return levs_vfail(c, v, key, "must be a mapping of physical parameters such as "
+                              "sphere: {mass: 0.002} (got %s)", got(v, b, sizeof b));
+        }
+        return levs_walk_mapping(c, d, v, key);
+    }
+    int ri = levs_find_row(inner);
+    const size_t p0 = offsetof(LevModel, p);
+    if (ri < 0 || levs_rows[ri].kind != K_NUM || levs_rows[ri].off < p0 ||
+        levs_rows[ri].off >= p0 + sizeof(LevParams))
+        return levs_vfail(c, key_node ? key_node : v, key, "unknown key (%s: takes the numbers "
+                          "of motor, fan, sphere, tube and gravity)", side);
+    if (c->n_scoped >= LEVS_MAX_SCOPED)
+        return levs_vfail(c, v, key, "more than %d design./plant. values", LEVS_MAX_SCOPED);
+    /* parse and check it as the key itself, then put the plant back */
+    double *field = (double *)((char *)c->m + levs_rows[ri].off);
+    double keep = *field;
+    RowSrc src = c->src[ri];
+    int rc = set_row(c, (size_t)ri, d, v);
+    double x = *field;
+    *field = keep;
+    c->src[ri] = src;
+    if (rc < 0)
+        return -1;
+    c->scoped[c->n_scoped++] = (Scoped){scope, levs_rows[ri].off - p0, x};
+    return 0;
+}
+
 /* Apply value node v to the dotted key `key` (a key of the table or a section). */
 static int apply(Ctx *c, yaml_document_t *d, const char *key, yaml_node_t *key_node, yaml_node_t *v)
 {
+    for (int s = SCOPE_DESIGN; s <= SCOPE_PLANT; s++) {
+        const char *w = s == SCOPE_DESIGN ? "design" : "plant";
+        size_t n = strlen(w);
+        if (!strncmp(key, w, n) && (key[n] == '\0' || key[n] == '.'))
+            return apply_scoped(c, d, key, key[n] ? key + n + 1 : "", s, key_node, v);
+    }
     int ri = levs_find_row(key);
     if (ri >= 0)
         return set_row(c, (size_t)ri, d, v);
