@@ -4,6 +4,7 @@
 
 #include "levitator/model.h"
 
+#include <stdbool.h>
 #include <stdio.h>
 
 /* Load a scene file into *out (filled with lev_model_default() first, then the
@@ -28,5 +29,11 @@ int levs_scene_load_string(const char *name, const char *yaml_text,
 /* Print every scene key, one a line: "name  what it takes" (kind, range or
  * choices), in the order of the key table. */
 void levs_keys_print(FILE *f);
+
+/* True for the keys of the physical parameters (motor.*, fan.*, sphere.*,
+ * tube.*, gravity numbers): those `design.KEY` and `plant.KEY` take, which
+ * set the controllers' design model or the plant alone (docs/design.md,
+ * "Design model and plant"). */
+LEV_API bool levs_key_is_param(const char *key);
 
 #endif

@@ -175,6 +175,17 @@ static yaml_node_t *member(P *p, const yaml_node_t *map, const char *name)
     return NULL;
 }
 
+/* applies_to: plant | both -> *plant. */
+static int get_applies_to(P *p, const yaml_node_t *v, const char *key, bool *plant)
+{
+    const char *s = v && v->type == YAML_SCALAR_NODE ? text(v) : "";
+    if (strcmp(s, "plant") && strcmp(s, "both"))
+        return fail(p, v, key, "must be plant (the plant alone, the controllers keep their "
+                    "design model) or both");
+    *plant = !strcmp(s, "plant");
+    return 0;
+}
+
 static int parse_set(P *p, const yaml_node_t *v)
 {
     LevSweep *sw = p->sw;
@@ -185,16 +196,23 @@ static int parse_set(P *p, const yaml_node_t *v)
     sw->set_line = calloc((size_t)n + 1, sizeof *sw->set_line);
     if (!sw->set || !sw->set_line)
         return fail(p, v, "set", "out of memory");
+    yaml_node_t *scope = member(p, v, "applies_to");
+    if (scope && get_applies_to(p, scope, "set.applies_to", &sw->set_plant) != 0)
+        return -1;
     for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
         const char *k = text(node(p, q->key));
+        if (!strcmp(k, "applies_to"))
+            continue;
         char *val = flow_dup(p, node(p, q->value));
-        size_t len = strlen(k) + 2 + (val ? strlen(val) : 0);
+        /* applies_to: plant: a physical parameter for the plant alone */
+        const char *pre = sw->set_plant && levs_key_is_param(k) ? "plant." : "";
+        size_t len = strlen(pre) + strlen(k) + 2 + (val ? strlen(val) : 0);
         char *kv = val ? malloc(len) : NULL;
         if (!kv) {
             free(val);
             return fail(p, node(p, q->value), "set", "value too long or out of memory");
         }
-        snprintf(kv, len, "%s=%s", k, val);
+        snprintf(kv, len, "%s%s=%s", pre, k, val);
         free(val);
         sw->set_line[sw->n_set] = (int)node(p, q->key)->start_mark.line + 1;
         sw->set[sw->n_set++] = kv;
@@ -288,9 +306,15 @@ static int parse_samples(P *p, const yaml_node_t *v)
         return -1;
     for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
         const char *k = text(node(p, q->key));
-        if (strcmp(k, "count") && strcmp(k, "seed") && strcmp(k, "keys"))
-            return fail(p, node(p, q->key), "samples", "unknown key '%s' (count, seed, keys)", k);
+        if (strcmp(k, "count") && strcmp(k, "seed") && strcmp(k, "keys") && strcmp(k, "applies_to"))
+            return fail(p, node(p, q->key), "samples", "unknown key '%s' (count, seed, keys, "
+                        "applies_to)", k);
     }
+    yaml_node_t *scope = member(p, v, "applies_to");
+    bool plant = true;
+    if (scope && get_applies_to(p, scope, "samples.applies_to", &plant) != 0)
+        return -1;
+    sw->samples_both = !plant;
     yaml_node_t *c = member(p, v, "count"), *s = member(p, v, "seed"), *ks = member(p, v, "keys");
     if (!c || !s || !ks)
         return fail(p, v, "samples", "needs count, seed and keys");
@@ -496,6 +520,14 @@ int lev_sweep_params(const LevSweep *sw, long k, const char **key, const char **
     return n;
 }
 
+/* "plant." for the i-th parameter of a case (grid keys first, then the
+ * sample keys) when it is a sample key of a plant-only samples: and a
+ * physical parameter; "" otherwise. */
+static const char *sample_prefix(const LevSweep *sw, int i, const char *key)
+{
+    return i >= sw->n_grid && !sw->samples_both && levs_key_is_param(key) ? "plant." : "";
+}
+
 int lev_sweep_overrides(const LevSweep *sw, long k, char **ov)
 {
     int n = 0;
@@ -507,10 +539,11 @@ int lev_sweep_overrides(const LevSweep *sw, long k, char **ov)
     unsigned long long seed;
     int np = lev_sweep_params(sw, k, key, txt, buf, sizeof buf, &seed);
     for (int i = 0; i < np; i++) {
-        size_t len = strlen(key[i]) + strlen(txt[i]) + 2;
+        const char *pre = sample_prefix(sw, i, key[i]);
+        size_t len = strlen(pre) + strlen(key[i]) + strlen(txt[i]) + 2;
         if (!(ov[n] = malloc(len)))
             goto oom;
-        snprintf(ov[n++], len, "%s=%s", key[i], txt[i]);
+        snprintf(ov[n++], len, "%s%s=%s", pre, key[i], txt[i]);
     }
     if (sw->has_seeds) {
         if (!(ov[n] = malloc(32)))
@@ -646,7 +679,8 @@ int lev_sweep_load(const char *path, LevSweep *sw, char *err, size_t err_size)
         }
     for (int j = 0; j < sw->n_sample_keys; j++) {
         char kv[200];
-        snprintf(kv, sizeof kv, "%s=%.17g", sw->sample[j].key, sw->sample_values[j]);
+        snprintf(kv, sizeof kv, "%s%s=%.17g", sample_prefix(sw, sw->n_grid + j, sw->sample[j].key),
+                 sw->sample[j].key, sw->sample_values[j]);
         char key[160];
         snprintf(key, sizeof key, "samples.keys.%s", sw->sample[j].key);
         if (try_scene(&q, sw->n_set, kv, sw->sample[j].line, key) != 0)

@@ -58,6 +58,10 @@ typedef struct LevSweep {
     long n_samples;             /* 1 when there are no samples */
     unsigned long samples_seed;
     double *sample_values;      /* n_samples x n_sample_keys */
+    /* applies_to (set:, samples:): plant (a physical parameter changes the
+     * plant and not the controllers' design model: --set plant.KEY) or both */
+    bool set_plant;             /* set: default both */
+    bool samples_both;          /* samples: default plant */
     bool out_csv, out_events, out_video, out_snapshot;
     double snapshot_t;          /* s */
     char **report_metrics;

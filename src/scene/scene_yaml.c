@@ -609,6 +609,14 @@ static int apply_scoped(Ctx *c, yaml_document_t *d, const char *key, const char 
     return 0;
 }
 
+bool levs_key_is_param(const char *key)
+{
+    int ri = levs_find_row(key);
+    const size_t p0 = offsetof(LevModel, p);
+    return ri >= 0 && levs_rows[ri].kind == K_NUM && levs_rows[ri].off >= p0 &&
+           levs_rows[ri].off < p0 + sizeof(LevParams);
+}
+
 /* Apply value node v to the dotted key `key` (a key of the table or a section). */
 static int apply(Ctx *c, yaml_document_t *d, const char *key, yaml_node_t *key_node, yaml_node_t *v)
 {
