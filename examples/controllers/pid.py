@@ -7,26 +7,35 @@ The same law as examples/controllers/pid_plugin.c and the built-in PID:
     I += ki T e unless u is beyond [0, v_max] and the step pushes it further.
 
 Protocol (docs/levitator.1, EXTERNAL CONTROLLERS): the first line on stdin is
-    levitator-controller 1 sample_period=0.01 fields=t,y,setpoint,v_prev
-then one line per sample "t y setpoint v_prev"; answer each with one line
-holding the voltage, and flush.  Gains come from the command line:
-    pid.py kp=3.14 ki=1.68 kd=1.86 tf=0.005 u0=3.2075 v_max=9
+    levitator-controller 2 sample_period=0.01 fields=t,y,setpoint,v_prev dt=0.001 v_max=9 v_hover=3.2075... A=...
+(input.protocol: 2; protocol 1 has only sample_period and fields) then one
+line per sample "t y setpoint v_prev"; answer each with one line holding
+the voltage, and flush.  Gains come from the command line:
+    pid.py kp=3.14 ki=1.68 kd=1.86 tf=0.005
+u0 (the feed-forward, V) and v_max (V) default to the header's v_hover and
+v_max (the scene's design model; with protocol 1: 0 and no limit);
+u0=... v_max=... on the command line override them.
 """
 import sys
 
 
 def main():
-    gains = {"kp": 0.0, "ki": 0.0, "kd": 0.0, "tf": 0.0, "u0": 0.0, "v_max": float("inf")}
+    gains = {"kp": 0.0, "ki": 0.0, "kd": 0.0, "tf": 0.0, "u0": None, "v_max": None}
     for arg in sys.argv[1:]:
         name, _, value = arg.partition("=")
         if name not in gains:
             sys.exit("pid.py: unknown parameter %r (known: %s)" % (name, " ".join(gains)))
         gains[name] = float(value)
     hello = sys.stdin.readline().split()
-    if len(hello) < 3 or hello[0] != "levitator-controller" or hello[1] != "1":
-        sys.exit("pid.py: not a levitator-controller 1 handshake: %r" % hello)
+    if len(hello) < 3 or hello[0] != "levitator-controller" or hello[1] not in ("1", "2"):
+        sys.exit("pid.py: not a levitator-controller 1 or 2 handshake: %r" % hello)
     opts = dict(w.split("=", 1) for w in hello[2:] if "=" in w)
     T = float(opts["sample_period"])
+    # the facts of protocol 2 (the scene's design model) unless given;
+    # protocol 1 has none: no feed-forward, no limit
+    for name, fact, old in (("u0", "v_hover", 0.0), ("v_max", "v_max", float("inf"))):
+        if gains[name] is None:
+            gains[name] = float(opts[fact]) if fact in opts else old
     kp, ki, kd, tf = gains["kp"], gains["ki"], gains["kd"], gains["tf"]
     u0, v_max = gains["u0"], gains["v_max"]
     integ = dfilt = 0.0

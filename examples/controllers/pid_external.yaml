@@ -13,9 +13,10 @@ initial:
   i_a: hover
 input:
   type: external
-  # runs in this folder; u0: the paper preset's hover voltage (V), v_max: motor.v_max (V)
-  command: [/usr/bin/python3, pid.py, kp=3.14, ki=1.68, kd=1.86, tf=0.005,
-            u0=3.207529380855116, v_max=9]
+  # runs in this folder; the feed-forward u0 and v_max come from the
+  # protocol 2 header (v_hover, v_max of the scene), not from this file
+  command: [/usr/bin/python3, pid.py, kp=3.14, ki=1.68, kd=1.86, tf=0.005]
+  protocol: 2         # the header carries the scene's facts
   timeout: 5.0        # s, the longest wait for one answer
   sample_period: 0.01 # s
   setpoints: [[0, 0.2], [8, 0.5], [16, 0.3]]

@@ -7,7 +7,9 @@
  *        D_k = (tf D_k-1 - (y_k - y_k-1)) / (tf + T)
  *     I += ki T e, except when u is beyond [0, v_max] and the step pushes
  *        it further (conditional integration)
- * u0 is the feed-forward (the hover voltage, V), v_max the motor's limit (V).
+ * u0 is the feed-forward (the hover voltage, V), v_max the motor's limit (V):
+ * both from the scene's facts (ABI 2, LevCtrlFacts: v_hover, v_max) unless
+ * params give them.
  *
  * Build:  cc -shared -fPIC -O2 -Iinclude -o pid_plugin.so pid_plugin.c
  * Params: kp ki kd (V/m, V/(m s), V s/m), tf (s), u0, v_max (V). */
@@ -61,15 +63,16 @@ static int parse(Pid *c, const char *params, char *err, size_t err_size)
     return 0;
 }
 
-static void *pid_create(double sample_period, const char *params, char *err, size_t err_size)
+static void *pid_create(const LevCtrlFacts *f, const char *params, char *err, size_t err_size)
 {
     Pid *c = calloc(1, sizeof *c);
     if (!c) {
         snprintf(err, err_size, "out of memory");
         return NULL;
     }
-    c->T = sample_period;
-    c->v_max = 1e300;
+    c->T = f->sample_period;
+    c->u0 = f->v_hover;   /* the defaults: the scene's design model */
+    c->v_max = f->v_max;
     if (parse(c, params, err, err_size) != 0) {
         free(c);
         return NULL;
@@ -103,6 +106,7 @@ static void pid_destroy(void *self) { free(self); }
 
 const LevCtrlPlugin *lev_controller_plugin(void)
 {
-    static const LevCtrlPlugin plugin = {LEV_CONTROLLER_ABI, pid_create, pid_step, pid_destroy};
+    static const LevCtrlPlugin plugin = {LEV_CONTROLLER_ABI, NULL, pid_step, pid_destroy,
+                                         pid_create};
     return &plugin;
 }

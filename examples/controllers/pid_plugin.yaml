@@ -13,8 +13,9 @@ initial:
 input:
   type: plugin
   library: ../../build/examples/controllers/pid_plugin.so   # relative to this file
-  # u0: the hover voltage of the paper preset (V), v_max: motor.v_max (V)
-  params: {kp: 3.14, ki: 1.68, kd: 1.86, tf: 0.005, u0: 3.207529380855116, v_max: 9}
+  # u0 and v_max default to the facts (LevCtrlFacts: v_hover, v_max of the
+  # scene); `u0: hover` would say the same in params
+  params: {kp: 3.14, ki: 1.68, kd: 1.86, tf: 0.005}
   sample_period: 0.01 # s
   setpoints: [[0, 0.2], [8, 0.5], [16, 0.3]]
 sensor:               # time-of-flight-like height sensor

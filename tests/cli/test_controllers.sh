@@ -69,7 +69,7 @@ input: {type: plugin, library: OK.so, params: {kp: 1.5, ki: 1.0}, setpoints: [[0
 EOF
 expect_exit plugin_ok 0 "$LEV" run "$TMP/plug.yaml" --csv "$TMP/ok.csv" --quiet
 expect_exit plugin_missing_library 2 "$LEV" run "$TMP/plug.yaml" --set input.library="$TMP/none.so" --csv "$TMP/m.csv"
-expect_grep plugin_missing_library_message "input.library: cannot load $TMP/none.so: .*cannot open shared object file" "$TMP/err"
+expect_grep plugin_missing_library_message "input.library: cannot load $TMP/none.so: no such file" "$TMP/err"
 expect_exit plugin_missing_symbol 2 "$LEV" run "$TMP/plug.yaml" --set input.library="$TMP/NO_SYMBOL.so" --csv "$TMP/m.csv"
 expect_grep plugin_missing_symbol_message 'input.library: .*does not export lev_controller_plugin: .*undefined symbol' "$TMP/err"
 expect_exit plugin_bad_abi 2 "$LEV" run "$TMP/plug.yaml" --set input.library="$TMP/BAD_ABI.so" --csv "$TMP/m.csv"
@@ -106,10 +106,12 @@ external_case() {   # NAME MODE MESSAGE
 external_case dies 20 'exited with status 3 at t = 0.200000 s'
 external_case garbage garbage "answered 'oops' at t = 0.100000 s, not a finite voltage"
 external_case silent silent 'did not answer within input.timeout = 0.5 s at t = 0.100000 s'
-# a controller that answers without reading its stdin: once the pipe is full
-# (64 KiB, about 940 sample lines) the write times out instead of hanging
+# a controller that answers without reading its stdin: its second line comes
+# before the next sample, and is refused instead of being read as the next
+# answer (once the pipe would be full, 64 KiB, the write would time out
+# instead of hanging)
 expect_exit external_never_reads 1 timeout 30 "$LEV" run "$TMP/ext.yaml" --set duration=100 --set 'input.command=[yes, "3.2"]' --csv "$TMP/runs/yes.csv"
-expect_grep external_never_reads_message "input.command: 'yes 3.2' did not read its stdin within input.timeout = 0.5 s" "$TMP/err"
+expect_grep external_never_reads_message "input.command: 'yes 3.2' sent more than one line for the sample before t = " "$TMP/err"
 if rows_whole "$TMP/runs/yes.csv"; then pass external_never_reads_csv_whole; else fail external_never_reads_csv_whole; fi
 rm -f "$TMP/runs/yes.csv"
 sleep 0.2
