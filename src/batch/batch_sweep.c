@@ -586,7 +586,7 @@ int lev_sweep_load(const char *path, LevSweep *sw, char *err, size_t err_size)
     memset(sw, 0, sizeof *sw);
     snprintf(sw->path, sizeof sw->path, "%s", path);
     P p = {sw, NULL, err, err_size};
-    FILE *f = fopen(path, "rb");
+    FILE *f = fopen(path, "rbe");
     if (!f) {
         snprintf(err, err_size, "%s: cannot read: %s", path, strerror(errno));
         return -1;

@@ -11,9 +11,8 @@
  * file is a regular file of plausible size whose ELF header is this
  * machine's (64-bit, little-endian, ET_DYN) and whose program headers and
  * loadable segments lie inside the file.  After dlopen: the symbol
- * lev_controller_plugin must lie in an executable segment of that object
- * (dl_iterate_phdr), so that a variable of that name is refused instead of
- * being called. */
+ * lev_controller_plugin must lie in an executable segment (dl_iterate_phdr),
+ * so that a variable of that name is refused instead of being called. */
 #define _GNU_SOURCE 1   /* dl_iterate_phdr, dladdr */
 #include "control/control_law.h"
 #include "control/control_internal.h"
@@ -138,48 +137,42 @@ int levc_plugin_check_file(const char *path, char *why, size_t why_size)
     return rc;
 }
 
-/* dl_iterate_phdr: is `addr` inside an executable PT_LOAD segment of the object at `base`? */
+/* dl_iterate_phdr: is `addr` inside an executable PT_LOAD segment of a loaded object? */
 typedef struct ExecQuery {
-    uintptr_t addr, base;
-    int found;                   /* -1 object not seen, 0 not executable, 1 executable */
+    uintptr_t addr;
+    int found;                   /* -1 in no segment, 0 not executable, 1 executable */
 } ExecQuery;
 
 static int exec_visit(struct dl_phdr_info *info, size_t size, void *data)
 {
     (void)size;
     ExecQuery *q = data;
-    if ((uintptr_t)info->dlpi_addr != q->base)
-        return 0;
-    q->found = 0;
     for (int i = 0; i < info->dlpi_phnum; i++) {
         const ElfW(Phdr) *ph = &info->dlpi_phdr[i];
         uintptr_t lo = (uintptr_t)info->dlpi_addr + ph->p_vaddr;
-        if (ph->p_type == PT_LOAD && q->addr >= lo && q->addr < lo + ph->p_memsz)
+        if (ph->p_type == PT_LOAD && q->addr >= lo && q->addr < lo + ph->p_memsz) {
             q->found = (ph->p_flags & PF_X) ? 1 : 0;
+            return 1;
+        }
     }
-    return 1;
+    return 0;
 }
 
-/* 0 when sym is code of the object handle; -1 with why. */
-static int symbol_is_code(void *handle, void *sym, char *why, size_t why_size)
+/* 0 when sym lies in code (an executable segment of the plugin or of a
+ * library it depends on); -1 with why. */
+static int symbol_is_code(void *sym, char *why, size_t why_size)
 {
-    struct link_map *lm = NULL;
-    if (dlinfo(handle, RTLD_DI_LINKMAP, &lm) != 0 || !lm) {
-        levc_set_err(why, why_size, "cannot inspect the loaded object");
-        return -1;
-    }
-    ExecQuery q = {(uintptr_t)sym, (uintptr_t)lm->l_addr, -1};
+    ExecQuery q = {(uintptr_t)sym, -1};
     dl_iterate_phdr(exec_visit, &q);
     if (q.found == 1)
         return 0;
-    /* the symbol came from another object (a dependency) or from data */
     Dl_info di;
     const ElfW(Sym) *es = NULL;
     if (dladdr1(sym, &di, (void **)&es, RTLD_DL_SYMENT) && es &&
         ELF64_ST_TYPE(es->st_info) == STT_OBJECT)
         levc_set_err(why, why_size, "lev_controller_plugin is a variable, not a function");
     else
-        levc_set_err(why, why_size, "lev_controller_plugin is not code of this library");
+        levc_set_err(why, why_size, "lev_controller_plugin does not lie in code");
     return -1;
 }
 
@@ -229,7 +222,7 @@ int levc_plugin_open(const LevModel *m, double T, LevcLaw *out, char *err, size_
         plugin_destroy(p);
         return -1;
     }
-    if (symbol_is_code(p->handle, sym, why, sizeof why) != 0) {
+    if (symbol_is_code(sym, why, sizeof why) != 0) {
         levc_set_err(err, err_size, "%s: input.library: %s: %s (export "
                      "const LevCtrlPlugin *lev_controller_plugin(void))", m->source, lib, why);
         plugin_destroy(p);

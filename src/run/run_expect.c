@@ -5,6 +5,7 @@
 #include "levitator/render.h"
 
 #include <ctype.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -258,6 +259,8 @@ int lev_expect_snapshot_files(LevExpectSet *set, char *err, size_t err_size)
             continue;
         snprintf(x->shot, sizeof x->shot, "%s/levitator-expect-XXXXXX.png", tmp);
         int fd = mkstemps(x->shot, 4);
+        if (fd >= 0)
+            fcntl(fd, F_SETFD, FD_CLOEXEC);   /* not into an external controller */
         if (fd < 0) {
             snprintf(err, err_size, "%s: cannot create a temporary file for a snapshot", tmp);
             x->shot[0] = '\0';

@@ -199,7 +199,7 @@ int levs_scene_load_string(const char *name, const char *yaml_text, const char *
 int levs_scene_load(const char *path, const char *const *overrides, int n_overrides, LevModel *out,
                     char *err, size_t err_size)
 {
-    FILE *f = fopen(path, "rb");
+    FILE *f = fopen(path, "rbe");
     char *text = NULL;
     size_t len = 0, cap = 0;
     int e = 0;

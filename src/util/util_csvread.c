@@ -144,7 +144,7 @@ int lev_csvread_opt(const char *path, const LevCsvOptions *opt, LevCsvTable *t, 
         memset(e, 0, sizeof *e);
     if (o->names && (o->n_names < 1 || o->n_names > max))
         return fail(e, 0, NULL, "bad options: n_names %d", o->n_names);
-    FILE *f = fopen(path, "r");
+    FILE *f = fopen(path, "re");
     if (!f) {
         if (e)
             e->sys_errno = errno;

@@ -2,6 +2,7 @@
 #include "util/util_outfile.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
@@ -60,6 +61,8 @@ int lev_outpath_begin(LevOutPath *o, const char *path, bool allow_direct, char *
         return -1;
     }
     int fd = mkstemp(o->tmp);
+    if (fd >= 0)
+        fcntl(fd, F_SETFD, FD_CLOEXEC);   /* not into an external controller */
     if (fd < 0) {
         snprintf(err, err_size, "%s: cannot write: %s", path, strerror(errno));
         o->tmp[0] = '\0';
@@ -117,7 +120,7 @@ int lev_outfile_open(LevOutFile *f, const char *path, char *err, size_t err_size
     }
     if (lev_outpath_begin(&f->where, path, true, err, err_size) != 0)
         return -1;
-    f->fp = fopen(lev_outpath_file(&f->where), "w");
+    f->fp = fopen(lev_outpath_file(&f->where), "we");
     if (!f->fp) {
         snprintf(err, err_size, "%s: cannot write: %s", path, strerror(errno));
         lev_outpath_abort(&f->where);

@@ -15,7 +15,7 @@
 int lev_png_write_file(const char *file, const char *name, const uint8_t *rgba, int w, int h,
                        char *err, size_t err_size)
 {
-    FILE *f = fopen(file, "wb");
+    FILE *f = fopen(file, "wbe");
     if (!f) {
         snprintf(err, err_size, "%s: cannot write: %s", name, strerror(errno));
         return -1;

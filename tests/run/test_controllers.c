@@ -139,7 +139,9 @@ static void test_params_text(void **st)
     const char *bad = "input: {type: plugin, library: x.so, setpoints: [[0, 0.2]],\n"
                       "        params: {kp: fast}}\n";
     assert_int_not_equal(levs_scene_load_string("p.yaml", bad, NULL, 0, &m, err, sizeof err), 0);
-    assert_string_equal(err, "p.yaml:2: input.params: kp: must be a finite number (got fast)");
+    assert_string_equal(err, "p.yaml:2: input.params: kp: must be a finite number or one of "
+                             "hover, hover_voltage, hover_omega, hover_current, v_max, i_max, dt "
+                             "(got fast)");
     const char *cmd = "input: {type: external, command: [python3, 'a b.py', -v], setpoints: [[0, 0.2]]}\n";
     if (levs_scene_load_string("c.yaml", cmd, NULL, 0, &m, err, sizeof err) != 0)
         fail_msg("%s", err);
