@@ -228,7 +228,7 @@ static void test_parse_answer_regressions(void **st)
     assert_non_null(d);
     int files = 0;
     for (struct dirent *e; (e = readdir(d));) {
-        if (e->d_name[0] == '.')
+        if (e->d_name[0] == '.' || strstr(e->d_name, ".md"))
             continue;
         char path[512];
         snprintf(path, sizeof path, "tests/fuzz/regress_answer/%s", e->d_name);
