@@ -262,4 +262,18 @@ for sig in INT TERM; do
     if [ -s "$TMP/s/hang.csv" ] && [ "$(tail -c 1 "$TMP/s/hang.csv" | od -An -c | tr -d ' ')" = '\n' ] && [ "$last" = "0.0290000" ];
     then pass "external_wait_sig${sig}_csv_whole"; else fail "external_wait_sig${sig}_csv_whole" "last t '$last'"; fi
 done
+# ...and in a sweep, whose workers wait for their controllers
+printf 'scene: hang.yaml\nseeds: [1, 2]\n' >"$TMP/s/hang_sweep.yaml"
+timeout 40 "$LEV" sweep "$TMP/s/hang_sweep.yaml" --out "$TMP/hang_out" --jobs 2 >/dev/null 2>"$TMP/hang.err" &
+lpid=$!
+sleep 2
+t0=$(date +%s.%N)
+kill -INT "$lpid"
+wait "$lpid"; rc=$?
+dt=$(echo "$(date +%s.%N) - $t0" | bc)
+if [ "$rc" -eq 130 ] && [ "$(echo "$dt < 10" | bc)" -eq 1 ]; then pass external_wait_sweep_sigint;
+else fail external_wait_sweep_sigint "exit $rc after $dt s" "$(cat "$TMP/hang.err")"; fi
+sleep 0.5
+if ! pgrep -f "ctl.py hang" >/dev/null; then pass external_wait_controllers_ended;
+else fail external_wait_controllers_ended "$(pgrep -af "ctl.py hang")"; fi
 exit 0
