@@ -63,6 +63,7 @@ typedef struct External {
     char buf[LINE_MAX_BYTES];
     size_t len;              /* bytes in buf */
     int status;              /* wait status once reaped */
+    long samples;            /* sample lines sent */
     bool pipe_ignored;       /* SIGPIPE was ignored when the controller started */
 } External;
 
@@ -271,11 +272,17 @@ static int external_step(void *ctx, const LevCtrlSample *s, double *u, char *err
             x->len = (size_t)r;
     }
     if (x->len > 0) {
-        levc_set_err(err, err_size, "%s: input.command: %s sent more than one line for the sample "
-                     "before t = %.6f s ('%.40s...'): answer each sample with exactly one line",
-                     x->source, x->what, s->t, x->buf);
+        if (x->samples == 0)
+            levc_set_err(err, err_size, "%s: input.command: %s wrote before the first sample "
+                         "('%.40s...'): answer each sample with exactly one line", x->source,
+                         x->what, x->buf);
+        else
+            levc_set_err(err, err_size, "%s: input.command: %s sent more than one line for the "
+                         "sample before t = %.6f s ('%.40s...'): answer each sample with exactly "
+                         "one line", x->source, x->what, s->t, x->buf);
         return -1;
     }
+    x->samples++;
     char out[200];
     int n = snprintf(out, sizeof out, "%.17g %.17g %.17g %.17g\n", s->t, s->y, s->setpoint,
                      s->v_prev);

@@ -110,9 +110,15 @@ external_case silent silent 'did not answer within input.timeout = 0.5 s at t = 
 # before the next sample, and is refused instead of being read as the next
 # answer (once the pipe would be full, 64 KiB, the write would time out
 # instead of hanging)
-expect_exit external_never_reads 1 timeout 30 "$LEV" run "$TMP/ext.yaml" --set duration=100 --set 'input.command=[yes, "3.2"]' --csv "$TMP/runs/yes.csv"
-expect_grep external_never_reads_message "input.command: 'yes 3.2' sent more than one line for the sample before t = " "$TMP/err"
-if rows_whole "$TMP/runs/yes.csv"; then pass external_never_reads_csv_whole; else fail external_never_reads_csv_whole; fi
+# (its lines may come before the first sample: then it fails before its
+# first answer, a bad scene, exit 2 and nothing written; else exit 1 with
+# the rows up to there)
+timeout 30 "$LEV" run "$TMP/ext.yaml" --set duration=100 --set 'input.command=[yes, "3.2"]' --csv "$TMP/runs/yes.csv" 2>"$TMP/err"
+rc=$?
+if [ "$rc" -eq 1 ] || [ "$rc" -eq 2 ]; then pass external_never_reads; else fail external_never_reads "exit $rc" "$(head -c 300 "$TMP/err")"; fi
+expect_grep external_never_reads_message "input.command: 'yes 3.2' \(sent more than one line for the sample before t = \|wrote before the first sample\)" "$TMP/err"
+if { [ "$rc" -eq 1 ] && rows_whole "$TMP/runs/yes.csv"; } || { [ "$rc" -eq 2 ] && [ ! -e "$TMP/runs/yes.csv" ]; };
+then pass external_never_reads_csv_whole; else fail external_never_reads_csv_whole "exit $rc"; fi
 rm -f "$TMP/runs/yes.csv"
 sleep 0.2
 if ! pgrep -f "$ROOT/$ECHO" >/dev/null; then pass external_children_gone;
