@@ -6,6 +6,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <sys/stat.h>
@@ -261,6 +262,8 @@ int lev_expect_snapshot_files(LevExpectSet *set, char *err, size_t err_size)
             continue;
         snprintf(x->shot, sizeof x->shot, "%s/levitator-expect-XXXXXX.png", tmp);
         int fd = mkstemps(x->shot, 4);
+        if (fd >= 0)
+            fcntl(fd, F_SETFD, FD_CLOEXEC);   /* not into an external controller */
         if (fd < 0) {
             snprintf(err, err_size, "%s: cannot create a temporary file for a snapshot", tmp);
             x->shot[0] = '\0';

@@ -69,7 +69,7 @@ input: {type: plugin, library: OK.so, params: {kp: 1.5, ki: 1.0}, setpoints: [[0
 EOF
 expect_exit plugin_ok 0 "$LEV" run "$TMP/plug.yaml" --csv "$TMP/ok.csv" --quiet
 expect_exit plugin_missing_library 2 "$LEV" run "$TMP/plug.yaml" --set input.library="$TMP/none.so" --csv "$TMP/m.csv"
-expect_grep plugin_missing_library_message "input.library: cannot load $TMP/none.so: .*cannot open shared object file" "$TMP/err"
+expect_grep plugin_missing_library_message "input.library: cannot load $TMP/none.so: no such file" "$TMP/err"
 expect_exit plugin_missing_symbol 2 "$LEV" run "$TMP/plug.yaml" --set input.library="$TMP/NO_SYMBOL.so" --csv "$TMP/m.csv"
 expect_grep plugin_missing_symbol_message 'input.library: .*does not export lev_controller_plugin: .*undefined symbol' "$TMP/err"
 expect_exit plugin_bad_abi 2 "$LEV" run "$TMP/plug.yaml" --set input.library="$TMP/BAD_ABI.so" --csv "$TMP/m.csv"
@@ -117,11 +117,17 @@ if head -n 1 "$TMP/runs/first.csv" 2>/dev/null | grep -q '^t,v,' && head -n 1 "$
 rm -f "$TMP/runs/first.csv" "$TMP/runs/first.ev"
 expect_exit external_cannot_start 2 timeout 30 "$LEV" run "$TMP/ext.yaml" --set 'input.command=[no-such-controller-xyz]' --csv "$TMP/runs/nostart.csv"
 [ ! -e "$TMP/runs/nostart.csv" ] && pass external_cannot_start_nothing_written || fail external_cannot_start_nothing_written
-# a controller that answers without reading its stdin: once the pipe is full
-# (64 KiB, about 940 sample lines) the write times out instead of hanging
-expect_exit external_never_reads 1 timeout 30 "$LEV" run "$TMP/ext.yaml" --set duration=100 --set 'input.command=[yes, "3.2"]' --csv "$TMP/runs/yes.csv"
-expect_grep external_never_reads_message "input.command: 'yes 3.2' did not read its stdin within input.timeout = 0.5 s" "$TMP/err"
-if rows_whole "$TMP/runs/yes.csv"; then pass external_never_reads_csv_whole; else fail external_never_reads_csv_whole; fi
+# a controller that answers without reading its stdin: its second line comes
+# before the next sample, and is refused instead of being read as the next
+# answer (once the pipe would be full, 64 KiB, the write would time out
+# instead of hanging)
+# (its lines may come before the first sample: it fails then on its first
+# sample, which is the same rule: exit 1, the rows up to there)
+timeout 30 "$LEV" run "$TMP/ext.yaml" --set duration=100 --set 'input.command=[yes, "3.2"]' --csv "$TMP/runs/yes.csv" 2>"$TMP/err"
+rc=$?
+if [ "$rc" -eq 1 ]; then pass external_never_reads; else fail external_never_reads "exit $rc" "$(head -c 300 "$TMP/err")"; fi
+expect_grep external_never_reads_message "input.command: 'yes 3.2' \(sent more than one line for the sample before t = \|wrote before the first sample\)" "$TMP/err"
+if [ "$rc" -eq 1 ] && rows_whole "$TMP/runs/yes.csv"; then pass external_never_reads_csv_whole; else fail external_never_reads_csv_whole "exit $rc"; fi
 rm -f "$TMP/runs/yes.csv"
 sleep 0.2
 if ! pgrep -f "$ROOT/$ECHO" >/dev/null; then pass external_children_gone;
