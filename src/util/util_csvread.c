@@ -103,6 +103,26 @@ int lev_csvread_number(const char *s, double *x)
     return 0;
 }
 
+/* Split s in place at runs of blanks and tabs into at most cap fields. */
+static int split_ws(char *s, char **fld, int cap)
+{
+    int n = 0;
+    while (*s) {
+        while (*s == ' ' || *s == '\t')
+            s++;
+        if (!*s)
+            break;
+        if (n < cap)
+            fld[n] = s;
+        n++;
+        while (*s && *s != ' ' && *s != '\t')
+            s++;
+        if (*s)
+            *s++ = '\0';
+    }
+    return n < cap ? n : cap;
+}
+
 /* The columns of *t: from opt->names, from the header fields, or "1".."n". */
 static int set_names(LevCsvTable *t, const LevCsvOptions *o, char **fld, int n_f, bool header)
 {
@@ -192,7 +212,8 @@ int lev_csvread_opt(const char *path, const LevCsvOptions *opt, LevCsvTable *t, 
         if (*s == '\0')
             continue;
         strcpy(raw, s);
-        int n_f = split(s, fld, max + 1);
+        int n_f = o->whitespace && !strchr(s, ',') ? split_ws(s, fld, max + 1)
+                                                   : split(s, fld, max + 1);
 
         if (!have_cols) {
             double x;

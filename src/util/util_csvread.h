@@ -48,6 +48,10 @@ typedef struct LevCsvOptions {
     /* The most rows (0: no limit but memory); more is an error at the first
      * row past it, so that an endless FIFO is refused instead of filling memory. */
     int max_rows;
+    /* true: a line without a comma is split at runs of white space (blanks,
+     * tabs), so that "0.1 2.5" and "0.1,2.5" both give two fields (measured
+     * logs written by rigs and terminals). */
+    bool whitespace;
 } LevCsvOptions;
 
 /* What went wrong, for a caller that words its own message (the scene loader
