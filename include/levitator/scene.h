@@ -2,6 +2,7 @@
 #ifndef LEVITATOR_SCENE_H
 #define LEVITATOR_SCENE_H
 
+#include "levitator/export.h"
 #include "levitator/model.h"
 
 #include <stdio.h>
@@ -28,5 +29,10 @@ int levs_scene_load_string(const char *name, const char *yaml_text,
 /* Print every scene key, one a line: "name  what it takes" (kind, range or
  * choices), in the order of the key table. */
 void levs_keys_print(FILE *f);
+
+/* The value of the numeric scene key `key` ("fan.thrust_coeff") in a loaded
+ * model: 0 with *value set, -1 when key is not a numeric key of the table
+ * (a choice, a list, a path, or unknown). */
+LEV_API int levs_key_number(const LevModel *m, const char *key, double *value);
 
 #endif

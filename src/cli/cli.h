@@ -24,6 +24,7 @@ int lev_cli_report(int argc, char **argv);    /* levitator report DIR ...     (s
 int lev_cli_test(int argc, char **argv);      /* levitator test SCENE...      (src/cli/cli_test.c) */
 int lev_cli_sweep(int argc, char **argv);     /* levitator sweep SWEEP.yaml   (src/cli/cli_sweep.c) */
 int lev_cli_keys(int argc, char **argv);      /* levitator keys               (src/cli/cli_keys.c) */
+int lev_cli_fit(int argc, char **argv);       /* levitator fit SCENE --log .. (src/cli/cli_fit.c) */
 
 /* The commands of the program, their synopses and entry points (one table:
  * src/cli/cli_usage.c), ended by a row of NULLs. */

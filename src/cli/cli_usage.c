@@ -58,6 +58,33 @@ const LevCliCommand lev_cli_commands[] = {
      "  --resistance OHM    armature resistance R, default 5.8\n"
      "  --inductance H      armature inductance L, default 1e-3\n"
      "  --intercept         take k and b from the fits with an intercept (as the paper did)\n"},
+    {"fit", lev_cli_fit,
+     "SCENE --log LOG.yaml [--log ...] --fit KEY[,KEY...] [--bounds KEY=LO:HI]...\n"
+     "[--validate LOG.yaml]... [--starts N] [--jobs N] [--plant 1d|3d]\n"
+     "[--json FILE|-] [--out CALIBRATED.yaml] [--plot FILE] [--set KEY=VALUE]...\n"
+     "[--seed N]",
+     "\nFits scene keys to measured logs (output error over the whole record: each log's\n"
+     "input replayed, the simulated height against the measured one; GSL trust region).\n"
+     "Exit 0 converged, 1 not converged (outputs written, marked), 2 bad input.\n"
+     "  --log LOG.yaml      a measured log's descriptor (file, period, columns, units, ...);\n"
+     "                      repeatable: one fit over every log\n"
+     "  --fit KEY,...       numeric scene keys (fan.thrust_coeff, motor.time_constant,\n"
+     "                      initial.vy, ...) and log.u_offset (the log's input unit),\n"
+     "                      log.u_gain, log.y_offset (m), log.delay (s)\n"
+     "  --bounds KEY=LO:HI  keep KEY within [LO, HI] (a smooth transform); repeatable\n"
+     "  --validate LOG.yaml a log to check the fit on: frozen, and with log.u_offset and\n"
+     "                      the initial motor state re-estimated; repeatable\n"
+     "  --starts N          N starts: the scene's values, then spread within the bounds\n"
+     "                      (the best kept; default 1)\n"
+     "  --jobs N            worker processes for the starts or the Jacobian (default 1)\n"
+     "  --plant 1d|3d       the model fitted: 1d, the vertical model without ODE (default),\n"
+     "                      or 3d; the result is always re-simulated on the 3-D model\n"
+     "  --json FILE|-       values, standard errors, correlations, fit % per log as JSON\n"
+     "  --out FILE.yaml     the scene with the fitted values written in (log terms as comments)\n"
+     "  --plot FILE         measured vs simulated height, input and residual per log\n"
+     "                      (.png, .pdf or .svg)\n"
+     "  --set KEY=VALUE     override a scene key before fitting; repeatable\n"
+     "  --seed N            seed of the spread starts (default 1)\n"},
     {"plot", lev_cli_plot,
      "CSV... --out FILE.png|.pdf|.svg [--columns a,b,...] [--labels a,b,...]\n"
      "[--title TEXT]",

@@ -65,6 +65,8 @@ int lev_plant_create(const LevModel *m, LevPlantKind kind, LevPlant *out, char *
                      size_t err_size)
 {
     memset(out, 0, sizeof *out);
+    if (kind == LEV_PLANT_1D)
+        return lev_plant_1d(m, out, err, err_size);
     if (kind != LEV_PLANT_NONLINEAR)
         return lev_plant_linear(m, kind == LEV_PLANT_PAPER_LINEAR     ? 1
                                    : kind == LEV_PLANT_PAPER_DEVIATION ? 2

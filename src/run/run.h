@@ -33,6 +33,7 @@ typedef enum LevPlantKind {
     LEV_PLANT_PAPER_DEVIATION, /* the paper's model (eq. 28) in deviations from the correct hover
                                 * point (i*, omega*, v*), its constant dropped: as the paper's
                                 * Figs. 9-10 were evidently simulated */
+    LEV_PLANT_1D,              /* the nonlinear vertical model without ODE (run_plant1d.c) */
 } LevPlantKind;
 
 typedef struct LevPlant {
@@ -82,5 +83,9 @@ int lev_controller_for(const LevModel *m, LevSimController *out, char *err, size
  * paper's model as printed, 2 the paper's model in deviations from hover. */
 int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, size_t err_size);
 
+/* The 1-D nonlinear plant (src/run/run_plant1d.c): the ball on the axis with
+ * the scene's motor, air law, saturation and contacts at the grille and the
+ * cap, no ODE; open-loop inputs only.  0, or -1 with err. */
+int lev_plant_1d(const LevModel *m, LevPlant *out, char *err, size_t err_size);
 
 #endif

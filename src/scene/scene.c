@@ -91,6 +91,15 @@ int levs_find_row(const char *name)
     return -1;
 }
 
+int levs_key_number(const LevModel *m, const char *key, double *value)
+{
+    int ri = levs_find_row(key);
+    if (ri < 0 || levs_rows[ri].kind != K_NUM)
+        return -1;
+    memcpy(value, (const char *)m + levs_rows[ri].off, sizeof *value);
+    return 0;
+}
+
 /* True when `name` is a section: some key starts with "name.". */
 bool levs_is_section(const char *name)
 {
