@@ -19,31 +19,30 @@
 
 /* ---- parameters: theta (what GSL moves) <-> p (the physical value) -------- */
 
-/* p = lo + (hi - lo) / (1 + e^-theta), or p = start + scale theta. */
+/* MINUIT's transform, p = lo + (hi - lo) (1 + sin theta) / 2, or
+ * p = start + scale theta.  A step that overshoots a bound comes back inside
+ * (sin is periodic) instead of sinking into the flat tail of a logistic. */
 static double to_p(const LevFitParam *q, double th)
 {
     if (q->bounded)
-        return q->lo + (q->hi - q->lo) / (1.0 + exp(-th));
+        return q->lo + 0.5 * (q->hi - q->lo) * (1.0 + sin(th));
     return q->start + q->scale * th;
 }
 
 /* dp/dtheta */
 static double dp_dth(const LevFitParam *q, double th)
 {
-    if (q->bounded) {
-        double s = 1.0 / (1.0 + exp(-th));
-        return (q->hi - q->lo) * s * (1.0 - s);
-    }
+    if (q->bounded)
+        return 0.5 * (q->hi - q->lo) * cos(th);
     return q->scale;
 }
 
 static double to_th(const LevFitParam *q, double p)
 {
     if (q->bounded) {
-        double f = (p - q->lo) / (q->hi - q->lo);
-        const double eps = 1e-9;
-        f = f < eps ? eps : f > 1.0 - eps ? 1.0 - eps : f;
-        return log(f / (1.0 - f));
+        double f = 2.0 * (p - q->lo) / (q->hi - q->lo) - 1.0;
+        f = f < -1.0 ? -1.0 : f > 1.0 ? 1.0 : f;
+        return asin(f);
     }
     return (p - q->start) / q->scale;
 }
@@ -460,9 +459,13 @@ int lev_fit_prepare(LevFitSpec *s, char *err, size_t err_size)
         case LEV_FIT_Y_OFFSET: v = s->terms.y_offset; q->scale = 1e-3; break;
         case LEV_FIT_DELAY:    v = s->terms.delay; q->scale = 0.01; break;
         }
-        if (q->bounded && !(v >= q->lo && v <= q->hi))
-            v = 0.5 * (q->lo + q->hi);
         q->start = v;
+        if (q->bounded) {
+            /* strictly inside: on a bound the transform's slope is 0 and the
+             * key could not move (a delay bounded by 0 starts at 1 % of the range) */
+            double in = 0.01 * (q->hi - q->lo);
+            q->start = v < q->lo + in ? q->lo + in : v > q->hi - in ? q->hi - in : v;
+        }
     }
     lev_model_free(&m);
     return rc;
@@ -552,6 +555,14 @@ int lev_fit_run(LevFitSpec *s, LevFitResult *res, char *err, size_t err_size)
         for (int k = 0; k < ns; k++)
             one_start(&pr, th0 + (size_t)k * (size_t)np, &out[k]);
     }
+    if (getenv("LEV_FIT_DEBUG"))
+        for (int k = 0; k < ns; k++) {
+            fprintf(stderr, "fit: start %d: cost %.6g, status %d, %d iterations:", k, out[k].cost,
+                    out[k].status, out[k].iterations);
+            for (int i = 0; i < np; i++)
+                fprintf(stderr, " %.6g", to_p(&s->par[i], out[k].th[i]));
+            fputc('\n', stderr);
+        }
     int best = 0;
     for (int k = 1; k < ns; k++)
         if (out[k].cost < out[best].cost)
@@ -583,20 +594,27 @@ int lev_fit_run(LevFitSpec *s, LevFitResult *res, char *err, size_t err_size)
             for (int i = 0; i < np; i++)
                 s->par[i].stderr_ = NAN;
         } else {
+            /* a key pinned at a bound (dp/dtheta ~ 0) has no standard error:
+             * its column is left out (zero), its stderr NaN */
+            bool pinned[64] = {false};
             for (int j = 0; j < np; j++) {
                 double d = dp_dth(&s->par[j], out[best].th[j]);
+                pinned[j] = s->par[j].bounded && fabs(d) < 1e-6 * (s->par[j].hi - s->par[j].lo);
                 for (int i = 0; i < pr.n_res; i++)
-                    gsl_matrix_set(J, (size_t)i, (size_t)j, gsl_matrix_get(J, (size_t)i, (size_t)j) / d);
+                    gsl_matrix_set(J, (size_t)i, (size_t)j,
+                                   pinned[j] ? 0.0 : gsl_matrix_get(J, (size_t)i, (size_t)j) / d);
             }
             int st = gsl_multifit_nlinear_covar(J, 1e-12, cov);
             double s2 = res->cost / (double)(pr.n_res - np);
             for (int i = 0; i < np; i++)
-                s->par[i].stderr_ = st == GSL_SUCCESS ? sqrt(s2 * gsl_matrix_get(cov, (size_t)i, (size_t)i)) : NAN;
+                s->par[i].stderr_ = st == GSL_SUCCESS && !pinned[i]
+                                        ? sqrt(s2 * gsl_matrix_get(cov, (size_t)i, (size_t)i)) : NAN;
             for (int i = 0; i < np; i++)
                 for (int j = 0; j < np; j++) {
                     double ci = gsl_matrix_get(cov, (size_t)i, (size_t)i);
                     double cj = gsl_matrix_get(cov, (size_t)j, (size_t)j);
-                    res->corr[i * np + j] = st == GSL_SUCCESS && ci > 0.0 && cj > 0.0
+                    res->corr[i * np + j] = st == GSL_SUCCESS && ci > 0.0 && cj > 0.0 && !pinned[i] &&
+                                                    !pinned[j]
                                                 ? gsl_matrix_get(cov, (size_t)i, (size_t)j) / sqrt(ci * cj)
                                                 : NAN;
                 }

@@ -8,7 +8,7 @@
  * squared differences (m^2) over every row of every log is minimised by GSL's
  * gsl_multifit_nlinear (trust region, Levenberg-Marquardt steps) with a
  * Jacobian by forward differences of whole simulations.  Bounds by a smooth
- * transform: p = lo + (hi - lo) / (1 + e^-theta); unbounded keys
+ * transform: p = lo + (hi - lo) (1 + sin theta) / 2 (MINUIT's); unbounded keys
  * p = p_ref + scale theta.  Layer: cli -> fit -> batch -> run. */
 #ifndef LEV_FIT_FIT_H
 #define LEV_FIT_FIT_H
