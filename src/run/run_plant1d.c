@@ -27,7 +27,7 @@
 
 typedef struct Plant1d {
     LevMotorZoh zoh;
-    double x[2];            /* motor state: [i_a, w] (dc), [w', w] (pt2) */
+    double x[2];            /* motor state: [i_a, w] (dc), [w', w] (pt2), [0, a] (lag) */
     double y, vy;           /* m, m/s */
     double v, v_cmd;        /* V, for the step that starts now */
     bool sat_voltage, sat_current;
@@ -149,8 +149,7 @@ int lev_plant_1d(const LevModel *m, LevPlant *out, char *err, size_t err_size)
         free(r);
         return -1;
     }
-    r->x[0] = m->p.motor_model == LEV_MOTOR_DC ? m->init.i_a : 0.0;   /* pt2: omega'(0) = 0 */
-    r->x[1] = m->init.omega;
+    lev_initial_motor(m, r->x);   /* dc [i_a, w], pt2 [w', w], lag [0, a], as the simulator */
     r->y = m->init.y;
     r->vy = m->init.vy;
     const double top = lev_travel_top(&m->p);
