@@ -92,7 +92,8 @@ typedef enum LevInputType {
     LEV_INPUT_PID,          /* closed loop */
     LEV_INPUT_STATE_FEEDBACK,/* closed loop */
     LEV_INPUT_PLUGIN,       /* closed loop: a C plugin (input.library, input.params; levitator/controller.h) */
-    LEV_INPUT_EXTERNAL      /* closed loop: a process over a pipe (input.command, input.timeout) */
+    LEV_INPUT_EXTERNAL,     /* closed loop: a process over a pipe (input.command, input.timeout) */
+    LEV_INPUT_LOG           /* input.log: a measured log's input replayed (units, offsets, delay; held) */
 } LevInputType;
 
 typedef enum LevAntiWindup {
@@ -132,6 +133,9 @@ typedef struct LevInputSpec {
     char *params;                       /* plugin: "kp=1.5 ki=1" from the input.params mapping (or NULL) */
     char **command;    int n_command;   /* external: argv (NULL-terminated, n_command >= 1) */
     double timeout;                     /* external: s, the longest wait for one answer */
+    /* log (src/scene/scene_log.h): the descriptor's path; its input is in samples (held) */
+    char *log;
+    LevPair *measured;  int n_measured; /* log: (s, m) the measured heights, for the summary */
 } LevInputSpec;
 
 typedef struct LevSensorSpec {          /* height sensor (time-of-flight-like) */

@@ -80,6 +80,7 @@ double lev_input_open_loop(const LevInputSpec *in, double t)
     case LEV_INPUT_SINE:
         return in->offset + in->amplitude * sin(2.0 * M_PI * in->frequency * t + in->phase);
     case LEV_INPUT_CSV:
+    case LEV_INPUT_LOG:   /* the log's samples, held */
         return in->n_samples > 0 ? sampled(in, t) : 0.0;
     case LEV_INPUT_PID:
     case LEV_INPUT_STATE_FEEDBACK:

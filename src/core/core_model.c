@@ -210,6 +210,11 @@ void lev_model_free(LevModel *m)
     free(m->input.train);
     free(m->input.file);
     free(m->input.samples);
+    free(m->input.log);
+    free(m->input.measured);
+    m->input.log = NULL;
+    m->input.measured = NULL;
+    m->input.n_measured = 0;
     free(m->input.setpoints);
     free(m->input.library);
     free(m->input.params);

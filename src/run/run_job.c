@@ -315,6 +315,8 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
     ins[n_in++] = (LevPathRole){m->source, "the scene"};
     if (m->input.type == LEV_INPUT_CSV)
         ins[n_in++] = (LevPathRole){m->input.file, "input.file"};
+    if (m->input.type == LEV_INPUT_LOG)
+        ins[n_in++] = (LevPathRole){m->input.log, "input.log"};
     LevPathRole *all = malloc(sizeof *all * (size_t)(n_out + sp->n_snaps));
     if (!all) {
         say(res, "out of memory");

@@ -17,6 +17,43 @@ void lev_sumstats_init(LevSumStats *s, const LevModel *m)
     s->y_final = NAN;
     s->total = lev_run_steps(m) + 1;
     s->closed_loop = lev_input_is_closed_loop(&m->input);
+    if (m->input.type == LEV_INPUT_LOG) {
+        s->meas = m->input.measured;
+        s->n_meas = m->input.n_measured;
+    }
+}
+
+/* The measured rows at or before this sample, against the simulated height
+ * interpolated linearly from the sample before. */
+static void compare_measured(LevSumStats *s, double t, double y)
+{
+    while (s->k_meas < s->n_meas && s->meas[s->k_meas].t <= t + 1e-9) {
+        double tk = s->meas[s->k_meas].t, yk = s->meas[s->k_meas].value;
+        double yhat = y;
+        if (s->seen > 0 && t > s->prev_t && tk < t)
+            yhat = s->prev_y + (y - s->prev_y) * (tk - s->prev_t) / (t - s->prev_t);
+        s->e2 += (yk - yhat) * (yk - yhat);
+        s->ym += yk;
+        s->ym2 += yk * yk;
+        s->n_cmp++;
+        s->k_meas++;
+    }
+    s->prev_t = t;
+    s->prev_y = y;
+}
+
+/* MATLAB compare's fit %, 100 (1 - ||y - yhat|| / ||y - mean y||), and the RMSE (mm). */
+static double measured_fit(const LevSumStats *s)
+{
+    if (s->n_cmp < 2)
+        return NAN;
+    double d2 = s->ym2 - s->ym * s->ym / (double)s->n_cmp;
+    return d2 > 0.0 ? 100.0 * (1.0 - sqrt(s->e2) / sqrt(d2)) : NAN;
+}
+
+static double measured_rmse_mm(const LevSumStats *s)
+{
+    return s->n_cmp ? 1e3 * sqrt(s->e2 / (double)s->n_cmp) : NAN;
 }
 
 /* Trace point j of P sits at sample round(j (total - 1) / (P - 1)): evenly
@@ -39,6 +76,8 @@ int lev_sumstats_observe(void *ctx, const LevSample *smp, char *err, size_t err_
     if (y > s->y_max) s->y_max = y;
     s->y_sum += y;
     s->y_final = y;
+    if (s->n_meas)
+        compare_measured(s, smp->t, y);
     if (s->n_trace < LEV_TRACE_POINTS && s->seen == trace_index(s, s->n_trace)) {
         s->t[s->n_trace] = smp->t;
         s->y[s->n_trace] = y;
@@ -107,6 +146,8 @@ double lev_summary_metric(const LevSummary *s, const char *path, bool *known)
     if (!strcmp(path, "y.max")) return st->n ? st->y_max : NAN;
     if (!strcmp(path, "y.final")) return st->y_final;
     if (!strcmp(path, "y.mean")) return st->n ? st->y_sum / (double)st->n : NAN;
+    if (!strcmp(path, "measured.fit_percent")) return measured_fit(st);
+    if (!strcmp(path, "measured.rmse_mm")) return measured_rmse_mm(st);
     char b[96];
     for (int k = 0; k < 3; k++) {
         snprintf(b, sizeof b, "contact.%s.time", CONTACTS[k]);
@@ -237,6 +278,13 @@ void lev_summary_json(FILE *f, const LevSummary *s)
                 fputc('}', f);
             }
             fputs("\n  ]", f);
+        }
+        if (s->stats->n_meas) {
+            fputs(",\n  \"measured\": {\"fit_percent\": ", f);
+            lev_json_num(f, measured_fit(s->stats));
+            fputs(", \"rmse_mm\": ", f);
+            lev_json_num(f, measured_rmse_mm(s->stats));
+            fputc('}', f);
         }
     }
     fputs(",\n  \"expectations\": [", f);

@@ -28,6 +28,12 @@ typedef struct LevSumStats {
     double t[LEV_TRACE_POINTS], y[LEV_TRACE_POINTS], v[LEV_TRACE_POINTS],
            sp[LEV_TRACE_POINTS];
     bool closed_loop;
+    /* input.type log with y: the simulated height at the log's instants
+     * (linear between step samples) against the measured one */
+    const LevPair *meas;  int n_meas, k_meas;
+    double prev_t, prev_y;                 /* s, m: the sample before */
+    double e2, ym, ym2;                    /* sums: (y - yhat)^2, y, y^2 (m^2, m, m^2) */
+    long n_cmp;
 } LevSumStats;
 
 void lev_sumstats_init(LevSumStats *s, const LevModel *m);

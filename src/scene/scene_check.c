@@ -39,7 +39,7 @@ static const char *type_name(LevInputType t)
 {
     static const char *const names[] = { "constant", "steps", "pulse", "pulse_train", "ramp",
                                          "sine", "csv", "pid", "state_feedback", "plugin",
-                                         "external" };
+                                         "external", "log" };
     return (unsigned)t < sizeof names / sizeof names[0] ? names[t] : "?";
 }
 
@@ -147,6 +147,7 @@ static const char *const INPUT_USES[] = {
     /* the shared sampler (setpoints, sample clock) and the law's own keys */
     [LEV_INPUT_PLUGIN] = "library|params|sample_period|setpoints|setpoint_ramp",
     [LEV_INPUT_EXTERNAL] = "command|timeout|sample_period|setpoints|setpoint_ramp",
+    [LEV_INPUT_LOG] = "log",
 };
 
 static bool in_list(const char *list, const char *word)
@@ -265,6 +266,11 @@ int levs_cross_checks(Ctx *c)
     case LEV_INPUT_CSV:
         if (!in->file)
             return levs_xfail(c, PICK("input.type", "input.file"), "input.type %s needs input.file", tn);
+        break;
+    case LEV_INPUT_LOG:
+        if (!in->log)
+            return levs_xfail(c, PICK("input.type", "input.log"),
+                              "input.type %s needs input.log (a measured log's descriptor)", tn);
         break;
     case LEV_INPUT_PLUGIN:
     case LEV_INPUT_EXTERNAL:

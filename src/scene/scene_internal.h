@@ -105,5 +105,6 @@ size_t levs_row(const char *name);
 int levs_cross_checks(Ctx *c);
 int levs_resolve_hover(Ctx *c);
 int levs_load_csv(Ctx *c);
+int levs_load_log_input(Ctx *c);   /* input.type log (scene_log.c) */
 
 #endif

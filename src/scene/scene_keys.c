@@ -116,7 +116,7 @@ const KeyRow levs_rows[] = {
     NUMA("initial.omega_rate", init.omega_rate),           /* rad/s^2, pt2 */
     HOVER("initial.airspeed", init.airspeed, init.airspeed_hover), /* m/s, lag */
 
-    CHOICE("input.type", "constant|steps|pulse|pulse_train|ramp|sine|csv|pid|state_feedback|plugin|external",
+    CHOICE("input.type", "constant|steps|pulse|pulse_train|ramp|sine|csv|pid|state_feedback|plugin|external|log",
            set_input_type, 0u),
     HOVER("input.volts", input.volts, input.volts_hover),
     PAIRS("input.steps", input.steps, input.n_steps, "[t, V]", F_T_STRICT),
@@ -135,6 +135,7 @@ const KeyRow levs_rows[] = {
     NUMA("input.phase", input.phase),                      /* rad */
     { .name = "input.file", .kind = K_PATH, .off = OFF(input.file) },
     CHOICE("input.interp", "hold|linear", set_interp, 0u),
+    { .name = "input.log", .kind = K_PATH, .off = OFF(input.log) },   /* input.type log */
 
     NUMA("input.kp", input.kp),
     NUMA("input.ki", input.ki),

@@ -420,3 +420,41 @@ int levs_log_load(const char *path, LevLog *out, char *err, size_t err_size)
     }
     return rc;
 }
+
+/* input.type log: the descriptor at input.log (already resolved against the
+ * scene's folder), its input as held samples with the descriptor's offsets,
+ * gain and delay, its heights for the summary's comparison.  A bad log is a
+ * bad scene: its own "FILE:LINE: ..." message, after the scene's key. */
+int levs_load_log_input(Ctx *c)
+{
+    LevInputSpec *in = &c->m->input;
+    LevLog log;
+    char msg[1024];
+    if (levs_log_load(in->log, &log, msg, sizeof msg) != 0)
+        return levs_xfail(c, levs_row("input.log"), "%s", msg);
+    if (!log.u) {
+        levs_log_free(&log);
+        return levs_xfail(c, levs_row("input.log"), "%s: columns: the log has no u column to replay",
+                          in->log);
+    }
+    int n;
+    LevPair *s = levs_log_samples(&log, c->m->p.v_max, log.u_offset, log.u_gain, log.delay, &n);
+    LevPair *y = log.y ? malloc(sizeof *y * (size_t)log.n) : NULL;
+    if (!s || (log.y && !y)) {
+        free(s);
+        free(y);
+        levs_log_free(&log);
+        return levs_xfail(c, levs_row("input.log"), "out of memory");
+    }
+    for (int k = 0; y && k < log.n; k++)
+        y[k] = (LevPair){log.t[k], log.y[k]};
+    free(in->samples);
+    in->samples = s;
+    in->n_samples = n;
+    in->linear = false;
+    free(in->measured);
+    in->measured = y;
+    in->n_measured = y ? log.n : 0;
+    levs_log_free(&log);
+    return 0;
+}

@@ -82,6 +82,27 @@ P
 then pass "paper: the calibrated scene runs and reproduces the truth within 2 mm"
 else fail "paper: calibrated scene"; fi
 
+# ---- replaying a log: input.type log, measured.* in the summary ----------
+cat > "$TMP/replay.yaml" <<'Y'
+preset: paper
+duration: 6.0
+dt: 0.001
+input: {type: log, log: p1.yaml}
+Y
+pt=$(python3 "$D/fit_percent.py" "$TMP/p1.txt" "$TMP/truth.csv" 1e-3 0 1)
+if $LEV run "$TMP/replay.yaml" --summary "$TMP/rs.json" --quiet && python3 - "$TMP/rs.json" "$pt" <<'P'
+import json, sys
+m = json.load(open(sys.argv[1]))["measured"]
+print(m, sys.argv[2])
+assert abs(m["fit_percent"] - float(sys.argv[2])) < 0.01, m
+assert 0.4 < m["rmse_mm"] < 0.8, m      # the sensor's 0.5 mm noise and 1 mm steps
+P
+then pass "input.type log: replayed, measured.fit_percent as computed from the truth"
+else fail "input.type log: summary"; fi
+printf 'preset: paper\ninput: {type: log, log: nope.yaml}\n' > "$TMP/rb.yaml"
+expect_exit "input.type log, missing log: exit 2" 2 $LEV run "$TMP/rb.yaml"
+expect_grep "input.type log, missing log: named" "rb.yaml:2: input.log: .*nope.yaml: cannot read" "$TMP/err"
+
 # ---- balltube_tud: percent input, y_sign -1 (from the top), a 50 ms delay --
 cat > "$TMP/bt.yaml" <<'Y'
 preset: balltube_tud
