@@ -16,3 +16,4 @@ sh bench/bench_sweep.sh "$build/levitator"
 "$build/bench_startup" "$build/levitator" "$build/bench_startup_min" 21
 "$build/bench_controllers" "$build" 5
 sh bench/bench_report.sh "$build"
+sh bench/bench_fit.sh "$build/levitator"

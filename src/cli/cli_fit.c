@@ -15,6 +15,7 @@
 #include "levitator/scene.h"
 #include "plot/plot.h"
 #include "util/util_ext.h"
+#include "util/util_clock.h"
 #include "util/util_json.h"
 #include "util/util_outfile.h"
 #include "util/util_pathid.h"
@@ -620,10 +621,14 @@ int lev_cli_fit(int argc, char **argv)
     }
     LevFitSpec all = spec;
     all.n_logs = n_all;
+    double wall_3d = 0.0;    /* s, the 3-D re-simulation of every log */
     for (int i = 0; i < n_all; i++) {
         log_fit(&all, p, i, plant, &lf[3 * i]);
-        if (plant != LEV_PLANT_NONLINEAR)
+        if (plant != LEV_PLANT_NONLINEAR) {
+            double t0 = lev_wall_seconds();
             log_fit(&all, p, i, LEV_PLANT_NONLINEAR, &lf[3 * i + 1]);
+            wall_3d += lev_wall_seconds() - t0;
+        }
     }
     /* re-estimation per validation log: log.u_offset and the initial motor state */
     double reest[MAX_LOGS][2];
@@ -691,6 +696,8 @@ int lev_cli_fit(int argc, char **argv)
     fprintf(tf, "fit: %s after %d iterations, %ld simulations, %.2f s (best of %d start%s: #%d)\n",
             res.converged ? "converged" : "NOT converged", res.iterations, res.evaluations,
             res.wall_s, starts, starts > 1 ? "s" : "", res.best_start);
+    if (plant != LEV_PLANT_NONLINEAR)
+        fprintf(tf, "  3-D re-simulation of %d log%s: %.2f s\n", n_all, n_all > 1 ? "s" : "", wall_3d);
     fprintf(tf, "  %-24s %14s %12s %14s\n", "key", "value", "stderr", "start");
     for (int j = 0; j < n_par; j++)
         fprintf(tf, "  %-24s %14.7g %12.3g %14.7g\n", par[j].key, par[j].value, par[j].stderr_,
@@ -782,6 +789,8 @@ int lev_cli_fit(int argc, char **argv)
                 "  \"wall_time\": ", res.converged ? "true" : "false", res.iterations,
                 res.evaluations);
         lev_json_num(f, res.wall_s);
+        fputs(",\n  \"wall_time_3d\": ", f);
+        lev_json_num(f, wall_3d);
         fputs("\n}\n", f);
     }
 

@@ -73,8 +73,9 @@ double lev_fit_measured(const LevFitSpec *s, const double *p, int li, int k)
  * [t_k + d, t_{k+1} + d) (v_0 before), averaged over each step [n dt, (n+1) dt),
  * so that a delay that is not a whole number of steps acts continuously. */
 static LevPair *step_input(const LevLog *log, double v_max, double u_off, double u_gain, double d,
-                           double dt, long steps)
+                           double dt, long steps, int *n_out)
 {
+    *n_out = 0;
     LevPair *s = malloc(sizeof *s * (size_t)(steps + 1));
     if (!s)
         return NULL;
@@ -93,7 +94,9 @@ static LevPair *step_input(const LevLog *log, double v_max, double u_off, double
             acc += v * (end - t);
             t = end;
         }
-        s[n] = (LevPair){a, acc / dt};
+        /* a held value needs one sample where it starts (fewer to search) */
+        if (*n_out == 0 || s[*n_out - 1].value != acc / dt)
+            s[(*n_out)++] = (LevPair){a, acc / dt};
     }
     return s;
 }
@@ -145,8 +148,9 @@ static int run_log(const LevFitSpec *s, LevModel *m, const LevFitTerms *tm, int 
     if ((double)steps * dt < m->duration - 1e-9 * dt)
         steps++;
     m->duration = (double)steps * dt;
+    int n_in;
     LevPair *in = step_input(log, m->p.v_max, tm->u_offset, tm->u_gain, log->delay + tm->delay, dt,
-                             steps);
+                             steps, &n_in);
     if (!in) {
         snprintf(err, err_size, "fit: out of memory");
         return -1;
@@ -155,7 +159,7 @@ static int run_log(const LevFitSpec *s, LevModel *m, const LevFitTerms *tm, int 
     m->input.type = LEV_INPUT_CSV;
     m->input.linear = false;
     m->input.samples = in;
-    m->input.n_samples = (int)(steps + 1);
+    m->input.n_samples = n_in;
     if (!fits_initial_y(s) && log->y) {
         double y0 = log->y[0] + tm->y_offset, top = lev_travel_top(&m->p);
         m->init.y = y0 < 0.0 ? 0.0 : y0 > top ? top : y0;
@@ -163,26 +167,47 @@ static int run_log(const LevFitSpec *s, LevModel *m, const LevFitTerms *tm, int 
     LevPlant pl;
     if (lev_plant_create(m, plant, &pl, err, err_size) != 0)
         return -1;
+    /* y at each log instant t_k: the step sample at n dt = t_k, or linear
+     * between the samples at n dt < t_k < (n + 1) dt; the plant is sampled
+     * only at those steps */
     int k = 0, rc = 0;
-    LevSample a, b;
-    pl.sample(m, pl.ctx, &a);
-    for (long n = 0; k < log->n; n++) {
-        double ta = (double)n * dt;
-        while (k < log->n && log->t[k] <= ta + 1e-9 * dt)
-            yhat[k++] = a.y;
-        if (k >= log->n)
-            break;
-        if (pl.step(m, pl.ctx, err, err_size) != 0) {
-            rc = -1;
-            break;
+    long n = 0, n_y = -1;             /* steps done; the step of y_n (-1: none yet) */
+    double y_n = 0.0, y_prev = NAN;   /* m, y at step n_y and at n_y - 1 (NaN: not sampled) */
+    LevSample smp;
+    while (k < log->n) {
+        double tk = log->t[k];
+        long nk = (long)floor(tk / dt + 1e-9);          /* nk dt <= t_k */
+        double f = tk / dt - (double)nk;
+        bool between = f > 1e-9;                         /* nk dt < t_k < (nk + 1) dt */
+        long need = between ? nk + 1 : nk;
+        if (n >= nk && n_y != n) {                       /* this step's sample, not taken yet */
+            pl.sample(m, pl.ctx, &smp);
+            y_prev = n_y == n - 1 ? y_n : NAN;
+            y_n = smp.y;
+            n_y = n;
         }
-        pl.sample(m, pl.ctx, &b);
-        double tb = (double)(n + 1) * dt;
-        while (k < log->n && log->t[k] < tb - 1e-9 * dt) {
-            double f = (log->t[k] - ta) / dt;
-            yhat[k++] = (1.0 - f) * a.y + f * b.y;
+        while (n < need) {
+            if (pl.step(m, pl.ctx, err, err_size) != 0) {
+                rc = -1;
+                break;
+            }
+            n++;
+            if (n >= nk) {
+                pl.sample(m, pl.ctx, &smp);
+                y_prev = n_y == n - 1 ? y_n : NAN;
+                y_n = smp.y;
+                n_y = n;
+            }
         }
-        a = b;
+        if (rc)
+            break;
+        /* n == need here, or past it when two instants share a step (a log
+         * faster than dt: the nearest sample taken) */
+        if (between && n == need && isfinite(y_prev))
+            yhat[k] = (1.0 - f) * y_prev + f * y_n;
+        else
+            yhat[k] = y_n;
+        k++;
     }
     lev_plant_destroy(&pl);
     return rc;

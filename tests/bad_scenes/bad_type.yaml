@@ -1,3 +1,3 @@
-# expect: :3: input.type: must be constant, steps, pulse, pulse_train, ramp, sine, csv, pid, state_feedback, plugin or external (got step)
+# expect: :3: input.type: must be constant, steps, pulse, pulse_train, ramp, sine, csv, pid, state_feedback, plugin, external or log (got step)
 input:
   type: step
