@@ -51,6 +51,7 @@ rc=$?
 vt=$(python3 "$D/fit_percent.py" "$TMP/v1.txt" "$TMP/val.csv" 1e-3 0 1)
 if python3 "$D/fit_check.py" "$TMP/p.json" fan.thrust_coeff=8.24e-8 sphere.drag_coeff=0.022459 \
     --val-truth "$vt" --val-points 1 >"$TMP/chk"; then
+    sed "s/^/    /" "$TMP/chk"
     pass "paper: thrust and drag within 2 % and 3 stderr; validation fit within 1 point"
 else
     fail "paper: recovery" "$(cat "$TMP/chk")"
@@ -131,6 +132,7 @@ rc=$?
 [ $rc -eq 0 ] && pass "balltube: converged" || fail "balltube: exit $rc" "$(cat "$TMP/err")"
 if python3 "$D/fit_check.py" "$TMP/b.json" fan.force_coeff=2.27269527471e-4 \
     motor.time_constant=0.24757155405 log.delay=0.05 --abs log.delay=0.005 >"$TMP/chk"; then
+    sed "s/^/    /" "$TMP/chk"
     pass "balltube: k_L and T within 2 % and 3 stderr, the delay within 5 ms and 3 stderr"
 else
     fail "balltube: recovery" "$(cat "$TMP/chk")"
@@ -174,6 +176,7 @@ rc=$?
 # B = 0.5 C_d rho 2 pi r^2 and T = a*/(2 g), the preset's a-priori values
 if python3 "$D/fit_check.py" "$TMP/f.json" fan.height_decay=5 sphere.drag_coeff=4.0863481043405835e-4 \
     motor.time_constant=0.4893655948408574 >"$TMP/chk"; then
+    sed "s/^/    /" "$TMP/chk"
     pass "floatshield: k_h, B and T within 2 % and 3 stderr"
 else
     fail "floatshield: recovery" "$(cat "$TMP/chk")"
