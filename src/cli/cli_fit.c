@@ -353,32 +353,59 @@ static int figure(const char *path, const LevFitSpec *s, const FigLog *fl, int n
         }
         LevaSeries *sr = ser + 7 * j;
         static char lab_fit[MAX_LOGS][96], lab_3d[MAX_LOGS][96];
-        snprintf(lab_fit[j], sizeof lab_fit[j], "%s model, fit %.1f %%", plant_name(s->plant),
-                 fl[j].fitted->fit);
+        snprintf(lab_fit[j], sizeof lab_fit[j], "%s model, fit %.1f %%",
+                 s->plant == LEV_PLANT_1D ? "1-D" : "3-D", fl[j].fitted->fit);
         snprintf(lab_3d[j], sizeof lab_3d[j], "3-D model, fit %.1f %%",
                  fl[j].three ? fl[j].three->fit : NAN);
-        sr[0] = (LevaSeries){b[0], b[1], m, "measured", LEVA_BLACK, LEVA_LINE, NULL};
-        sr[1] = (LevaSeries){b[0], b[2], m, lab_fit[j], LEVA_BLUE, LEVA_LINE, NULL};
-        int ns = 2;
+        /* the models first, the measured points over them */
+        sr[0] = (LevaSeries){b[0], b[2], m, lab_fit[j], LEVA_BLUE, LEVA_LINE, NULL};
+        int ns = 1;
         if (fl[j].three && s->plant != LEV_PLANT_NONLINEAR)
             sr[ns++] = (LevaSeries){b[0], b[3], m, lab_3d[j], LEVA_RED, LEVA_DASH, NULL};
+        sr[ns++] = (LevaSeries){b[0], b[1], m, "measured", LEVA_BLACK, LEVA_POINTS, "·"};
+        /* room above the data for the key */
+        double lo = INFINITY, hi = -INFINITY;
+        for (int k = 0; k < m; k++)
+            for (int q = 1; q <= 3; q++)
+                if (isfinite(b[q][k])) {
+                    lo = b[q][k] < lo ? b[q][k] : lo;
+                    hi = b[q][k] > hi ? b[q][k] : hi;
+                }
+        if (!(hi > lo)) {
+            lo -= 1.0;
+            hi += 1.0;
+        }
         sr[3] = (LevaSeries){b[0], b[4], m, NULL, LEVA_GREEN, LEVA_LINE, NULL};
         sr[4] = (LevaSeries){b[0], b[5], m, NULL, LEVA_PURPLE, LEVA_LINE, NULL};
         snprintf(titles[3 * j], sizeof titles[0], "%s: height", fl[j].title);
-        snprintf(titles[3 * j + 1], sizeof titles[0], "%s: input", fl[j].title);
-        snprintf(titles[3 * j + 2], sizeof titles[0], "%s: residual (%s model - measured)",
-                 fl[j].title, plant_name(s->plant));
+        snprintf(titles[3 * j + 1], sizeof titles[0], "input");
+        snprintf(titles[3 * j + 2], sizeof titles[0], "residual, %s model - measured",
+                 s->plant == LEV_PLANT_1D ? "1-D" : "3-D");
         static char ulab[MAX_LOGS][48];
         snprintf(ulab[j], sizeof ulab[j], "u (%s)", levs_log_unit_name(log->u_unit));
         /* rows: height, input, residual; one column per log */
         pan[j] = (LevaPanel){.title = titles[3 * j], .xlabel = "", .ylabel = "y (mm)",
-                             .series = sr, .n_series = ns};
+                             .series = sr, .n_series = ns, .fixed = true, .xmin = log->t[0],
+                             .xmax = log->t[m - 1], .ymin = lo - 0.05 * (hi - lo),
+                             .ymax = hi + 0.8 * (hi - lo)};
         pan[n + j] = (LevaPanel){.title = titles[3 * j + 1], .xlabel = "", .ylabel = ulab[j],
                                  .series = sr + 3, .n_series = 1};
         pan[2 * n + j] = (LevaPanel){.title = titles[3 * j + 2], .xlabel = "t (s)",
                                      .ylabel = "residual (mm)", .series = sr + 4, .n_series = 1};
     }
-    rc = leva_plot_panels(path, 700 * cols > 1000 ? 700 * cols : 1000, 1000, cols, 3,
+    /* the cells of the grid, each a little narrower than the page's share
+     * so that the last tick label of the right column stays on the page */
+    const int W = 750 * cols > 1000 ? 750 * cols : 1000, H = 1150;
+    const double top = 1.0 - 62.0 / H, cw = 0.99 / cols;
+    const double share[4] = {0.0, 0.46, 0.72, 1.0};   /* rows: height, input, residual */
+    for (int i = 0; i < 3 * n; i++) {
+        int cx = i % cols, cy = i / cols;
+        pan[i].cell[0] = cx * cw;
+        pan[i].cell[1] = (cx + 1) * cw - 0.025;
+        pan[i].cell[2] = top * (1.0 - share[cy + 1]);
+        pan[i].cell[3] = top * (1.0 - share[cy]);
+    }
+    rc = leva_plot_panels(path, W, H, cols, 3,
                           "levitator fit: measured and simulated height", pan, 3 * n, err, err_size);
 out:
     for (int q = 0; buf && q < n * 6; q++)
