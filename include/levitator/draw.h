@@ -51,6 +51,12 @@ typedef struct LevrFrame {
      * levr_frame_fill leaves it empty: the model's names are filled here by
      * whoever knows them (the scene's fan.model / motor.model). */
     char model_label[64];
+    /* render.measured: a measured log's ball, drawn as a translucent ghost
+     * beside the simulated one, and its height as a second chart trace
+     * (levr_frame_measured fills them; the renderer reads no file) */
+    bool   has_measured;
+    double measured_y;                 /* m, the measured lowest point at t (NaN: outside the log) */
+    double hist_meas[LEV_HISTORY_MAX]; /* m, at hist_t (NaN: none) */
 } LevrFrame;
 
 /* Fill the geometry, HUD values, chart settings and camera of *f from the
@@ -89,6 +95,11 @@ void levr_history_push_sample(LevrHistory *h, const LevSample *s);
  * first, plus the one sample before the window so the line reaches the left
  * edge) and set f->history_window. */
 void levr_history_fill(const LevrHistory *h, LevrFrame *f);
+
+/* The measured heights of the model's render.measured log (none: has_measured
+ * false) at f->t and at each f->hist_t, linear between the log's samples,
+ * NaN outside its time range.  Call after levr_history_fill. */
+void levr_frame_measured(const LevModel *m, LevrFrame *f);
 
 /* Names before the prefixes were made one per module (kept for one release). */
 typedef LevrFrame LevDrawFrame;

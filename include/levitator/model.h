@@ -228,6 +228,8 @@ typedef struct LevModel {
     double csv_period;                  /* s, 0 = every step [output.csv_period] */
     bool   csv_extra;                   /* vx,vz,radial,spin_*,f_* columns [output.extra_columns] */
     LevRenderSpec render;
+    char *render_measured;              /* render.measured: a measured log's descriptor (path) */
+    LevPair *measured_render; int n_measured_render; /* its heights (s, m), read with the scene */
     LevTextList expect;                 /* expectations [expect], grammar in run/run_expect.h */
 } LevModel;
 

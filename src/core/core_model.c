@@ -211,6 +211,11 @@ void lev_model_free(LevModel *m)
     free(m->input.file);
     free(m->input.samples);
     free(m->input.log);
+    free(m->render_measured);
+    free(m->measured_render);
+    m->render_measured = NULL;
+    m->measured_render = NULL;
+    m->n_measured_render = 0;
     free(m->input.measured);
     m->input.log = NULL;
     m->input.measured = NULL;

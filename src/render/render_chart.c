@@ -58,8 +58,8 @@ static void auto_height(const LevrFrame *f, double t0, double *lo, double *hi)
     for (int k = 0; k < f->n_history; k++) {
         if (f->hist_t[k] < t0 && k + 1 < f->n_history && f->hist_t[k + 1] <= t0)
             continue;
-        double v[2] = {f->hist_y[k], f->hist_sp[k]};
-        for (int j = 0; j < 2; j++)
+        double v[3] = {f->hist_y[k], f->hist_sp[k], f->has_measured ? f->hist_meas[k] : NAN};
+        for (int j = 0; j < 3; j++)
             if (isfinite(v[j])) {
                 a = fmin(a, v[j]);
                 b = fmax(b, v[j]);
@@ -195,7 +195,7 @@ void levr_chart_ranges(const LevrFrame *f, double left[2], double rng[2])
     } else if (radial) {
         llo = 0;
         lhi = play > 0 ? 1.2 * play : 0.005;
-    } else if (isfinite(f->setpoint)) {
+    } else if (isfinite(f->setpoint) || f->has_measured) {
         auto_height(f, t0, &llo, &lhi);
     } else {
         llo = 0;
@@ -300,6 +300,8 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
     rx -= 10;
     if (!radial && isfinite(f->setpoint) && tx + levr_font_width(sm, "setpoint") < rx)
         tx += levr_ui_text(r, 0, tx, ty, 0, C_SETPT, "setpoint") + 10;
+    if (!radial && f->has_measured && tx + levr_font_width(sm, "measured") < rx)
+        tx += levr_ui_text(r, 0, tx, ty, 0, C_MEAS, "measured") + 10;
     int has_cmd = 0;   /* saturation changed the command somewhere in view */
     for (int k = 0; k < f->n_history && right == LEV_CHART_VOLTAGE; k++)
         if (isfinite(f->hist_vcmd[k]) && fabs(f->hist_vcmd[k] - f->hist_v[k]) >= 1e-6)
@@ -324,5 +326,7 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
         trace(r, f, f->hist_vcmd, f->hist_v, t0, win, a, rlo, rhi, 1.2, C_CMD);
     if (right != LEV_CHART_NONE)
         trace(r, f, rval, NULL, t0, win, a, rlo, rhi, 2.0, right == LEV_CHART_CURRENT ? C_I : C_V);
+    if (!radial && f->has_measured)   /* render.measured: the log's height under the model's */
+        trace(r, f, f->hist_meas, NULL, t0, win, a, llo, lhi, 1.6, C_MEAS);
     trace(r, f, radial ? f->hist_r : f->hist_y, NULL, t0, win, a, llo, lhi, 2.0, C_Y);
 }

@@ -120,3 +120,36 @@ void levr_history_fill(const LevrHistory *h, LevrFrame *f)
     }
     f->n_history = count;
 }
+
+/* Linear between the samples (s, m) of a log, NaN outside [t_0, t_n-1]. */
+static double measured_at(const LevPair *s, int n, double t)
+{
+    if (n < 1 || !(t >= s[0].t - 1e-9) || !(t <= s[n - 1].t + 1e-9))
+        return NAN;
+    int lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        int mid = lo + (hi - lo) / 2;
+        if (s[mid].t <= t)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    if (hi == lo || s[hi].t <= s[lo].t)
+        return s[lo].value;
+    double u = (t - s[lo].t) / (s[hi].t - s[lo].t);
+    u = u < 0 ? 0 : u > 1 ? 1 : u;
+    return s[lo].value + u * (s[hi].value - s[lo].value);
+}
+
+void levr_frame_measured(const LevModel *m, LevrFrame *f)
+{
+    f->has_measured = m->n_measured_render > 0;
+    f->measured_y = NAN;
+    for (int k = 0; k < f->n_history; k++)
+        f->hist_meas[k] = NAN;
+    if (!f->has_measured)
+        return;
+    f->measured_y = measured_at(m->measured_render, m->n_measured_render, f->t);
+    for (int k = 0; k < f->n_history; k++)
+        f->hist_meas[k] = measured_at(m->measured_render, m->n_measured_render, f->hist_t[k]);
+}

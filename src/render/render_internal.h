@@ -95,6 +95,7 @@ typedef struct FrameKey {
     double sphere_pos[3], sphere_quat[4], sphere_radius, fan_angle, setpoint;
     unsigned contacts;
     int tube_only;
+    double measured_y;         /* m, the ghost of render.measured (NaN: none) */
 } FrameKey;
 
 struct LevrRenderer {
@@ -146,6 +147,7 @@ static const Rgba C_TICK  = {1.00f, 0.80f, 0.38f, 1};
 static const Rgba C_Y     = {0.30f, 0.80f, 1.00f, 1};
 static const Rgba C_V     = {1.00f, 0.56f, 0.22f, 1};
 static const Rgba C_SETPT = {0.30f, 0.95f, 0.45f, 1};
+static const Rgba C_MEAS  = {0.95f, 0.45f, 0.90f, 1};   /* render.measured (the ghost's colour) */
 static const Rgba C_PANEL = {0.04f, 0.05f, 0.07f, 0.72f};
 static const Rgba C_GRID  = {1, 1, 1, 0.10f};
 static const Rgba C_WARN  = {1.00f, 0.30f, 0.20f, 1};

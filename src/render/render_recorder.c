@@ -188,6 +188,7 @@ static int render_sample(LevrRecorder *rec, const LevSample *s, char *err, size_
         return 0;   /* the renderer already holds this sample's picture */
     levr_frame_fill(rec->m, s, &rec->frame);
     levr_history_fill(&rec->hist, &rec->frame);
+    levr_frame_measured(rec->m, &rec->frame);
     if (levr_draw(rec->r, &rec->frame) != 0) {
         snprintf(err, err_size, "%s", levr_last_error(rec->r));
         return -1;

@@ -28,6 +28,21 @@ static const Material MAT_HILITE = {MODE_UNLIT, {1.00f, 0.30f, 0.20f, 0.55f}, 1,
 /* the blob shader as a soft ring (shininess 2); it clips to |xz| <= specular
  * m: 1 m keeps the whole ring */
 static const Material MAT_GLOW   = {MODE_BLOB, {1.00f, 0.22f, 0.12f, 0.85f}, 2, 1.0f};
+/* render.measured: the measured ball, translucent, beside the tube */
+static const Material MAT_GHOST  = {MODE_LIT, {0.95f, 0.45f, 0.90f, 0.50f}, 20, 0.10f};
+#define GHOST_GAP 0.004         /* m, between the tube's outer wall and the ghost */
+
+/* The ghost's centre: outside the tube on +x (the scale is on -x), at the
+ * measured height; false when there is none at this time. */
+static bool ghost_centre(const LevrFrame *f, double c[3])
+{
+    if (!f->has_measured || !isfinite(f->measured_y))
+        return false;
+    c[0] = f->tube_radius + RIG_WALL + GHOST_GAP + f->sphere_radius;
+    c[1] = f->measured_y + f->sphere_radius;
+    c[2] = 0.0;
+    return true;
+}
 
 static void draw_mesh(LevrRenderer *r, const Mesh *m, const double *model, const Material *mat)
 {
@@ -296,6 +311,19 @@ static void draw_dynamic(LevrRenderer *r, const Camera *c, const LevrFrame *f)
                     ro + 0.0005, 0.012, ro + 0.0005);
         }
     }
+    double gc[3];
+    if (ghost_centre(f, gc)) {   /* render.measured: blended over the scene, no depth writes */
+        double m[16], t[16];
+        levr_m4_translate(m, gc[0], gc[1], gc[2]);
+        levr_m4_scale(t, f->sphere_radius, f->sphere_radius, f->sphere_radius);
+        levr_m4_mul(m, m, t);
+        glDepthMask(GL_FALSE);
+        glEnable(GL_CULL_FACE);
+        glCullFace(GL_BACK);
+        draw_mesh(r, sphere_lod(r, c, f->sphere_radius), m, &MAT_GHOST);
+        glDisable(GL_CULL_FACE);
+        glDepthMask(GL_TRUE);
+    }
     if (f->contacts & LEV_CONTACT_CAP)
         draw_ts(r, &r->disk, &MAT_HILITE, 0, L - 0.001, 0, ri, 1, ri);
     if (f->contacts & LEV_CONTACT_GRILLE)
@@ -385,6 +413,7 @@ void levr_frame_key(FrameKey *k, const Camera *c, const LevrFrame *f, int tube_o
     k->setpoint = f->setpoint;
     k->contacts = f->contacts;
     k->tube_only = tube_only;
+    k->measured_y = f->has_measured ? f->measured_y : NAN;
 }
 
 /* Grow the GL px rect box (x0, y0, x1, y1) by the projection of the world
@@ -432,6 +461,11 @@ void levr_dynamic_rect(const Camera *c, const LevrFrame *f, double *rect)
         /* the ring (0.6 sphere radius) or the 12 mm band, whichever is taller */
         double o = ro + 0.001, hy = fmax(0.007, 0.6 * f->sphere_radius + 0.001);
         double lo[3] = {-o, p[1] - hy, -o}, hi[3] = {o, p[1] + hy, o};
+        bad |= bbox_add(c, lo, hi, box);
+    }
+    double gc[3];
+    if (ghost_centre(f, gc)) {   /* the ghost of render.measured */
+        double lo[3] = {gc[0] - sr, gc[1] - sr, gc[2] - sr}, hi[3] = {gc[0] + sr, gc[1] + sr, gc[2] + sr};
         bad |= bbox_add(c, lo, hi, box);
     }
     if (isfinite(f->setpoint)) {   /* the marker (see draw_dynamic), generously */

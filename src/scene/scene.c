@@ -155,6 +155,8 @@ static int load_text(Ctx *c, const char *text, size_t len, const char *const *ov
         rc = levs_load_csv(c);
     if (rc == 0 && c->m->input.type == LEV_INPUT_LOG)
         rc = levs_load_log_input(c);
+    if (rc == 0 && c->m->render_measured)
+        rc = levs_load_render_measured(c);
     return rc;
 }
 

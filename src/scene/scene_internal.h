@@ -106,5 +106,6 @@ int levs_cross_checks(Ctx *c);
 int levs_resolve_hover(Ctx *c);
 int levs_load_csv(Ctx *c);
 int levs_load_log_input(Ctx *c);   /* input.type log (scene_log.c) */
+int levs_load_render_measured(Ctx *c);   /* render.measured (scene_log.c) */
 
 #endif

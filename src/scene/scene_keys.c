@@ -180,6 +180,7 @@ const KeyRow levs_rows[] = {
     NUM("render.fps", render.fps, LEV_RENDER_MIN_FPS, LEV_RENDER_MAX_FPS, 0u),
     INT("render.msaa", render.msaa, 0.0, 4.0, "0|1|2|4"),
     CHOICE("render.camera", "split|track|wide", set_camera, 0u),
+    { .name = "render.measured", .kind = K_PATH, .off = OFF(render_measured) },   /* a log: the ghost */
     /* the renderer's keys (render.crf, render.chart.*): one block */
     INT("render.crf", render.crf, 0.0, 51.0, NULL),
     CHOICE("render.chart.left", "height|radial", set_chart_left, 0u),

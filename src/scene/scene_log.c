@@ -458,3 +458,31 @@ int levs_load_log_input(Ctx *c)
     levs_log_free(&log);
     return 0;
 }
+
+/* render.measured: the heights of a log (resolved against the scene's
+ * folder), for the ghost ball and the chart's second trace. */
+int levs_load_render_measured(Ctx *c)
+{
+    LevModel *m = c->m;
+    LevLog log;
+    char msg[1024];
+    if (levs_log_load(m->render_measured, &log, msg, sizeof msg) != 0)
+        return levs_xfail(c, levs_row("render.measured"), "%s", msg);
+    if (!log.y) {
+        levs_log_free(&log);
+        return levs_xfail(c, levs_row("render.measured"), "%s: columns: the log has no y column to show",
+                          m->render_measured);
+    }
+    LevPair *y = malloc(sizeof *y * (size_t)log.n);
+    if (!y) {
+        levs_log_free(&log);
+        return levs_xfail(c, levs_row("render.measured"), "out of memory");
+    }
+    for (int k = 0; k < log.n; k++)
+        y[k] = (LevPair){log.t[k], log.y[k]};
+    free(m->measured_render);
+    m->measured_render = y;
+    m->n_measured_render = log.n;
+    levs_log_free(&log);
+    return 0;
+}

@@ -104,6 +104,25 @@ printf 'preset: paper\ninput: {type: log, log: nope.yaml}\n' > "$TMP/rb.yaml"
 expect_exit "input.type log, missing log: exit 2" 2 $LEV run "$TMP/rb.yaml"
 expect_grep "input.type log, missing log: named" "rb.yaml:2: input.log: .*nope.yaml: cannot read" "$TMP/err"
 
+# render.measured: the measured ball as a ghost beside the tube, its height in the chart
+cat > "$TMP/ghost.yaml" <<'Y'
+preset: paper
+duration: 3.0
+dt: 0.001
+input: {type: log, log: p1.yaml}
+render: {measured: p1.yaml, width: 320, height: 240}
+Y
+if timeout 60 $LEV run "$TMP/ghost.yaml" --snapshot 2.5="$TMP/ghost.png" --quiet &&
+    timeout 60 $LEV run "$TMP/ghost.yaml" --set render.measured=p1.txt --snapshot 2.5="$TMP/x.png" --quiet 2>/dev/null; then
+    fail "render.measured: a data file instead of a descriptor was accepted"
+else
+    [ -s "$TMP/ghost.png" ] && pass "render.measured: a snapshot with the ghost" || fail "render.measured: no snapshot"
+fi
+sed '/measured:/d; s/render: {measured: p1.yaml, /render: {/' "$TMP/ghost.yaml" > "$TMP/noghost.yaml"
+timeout 60 $LEV run "$TMP/noghost.yaml" --snapshot 2.5="$TMP/noghost.png" --quiet
+timeout 60 $LEV imgdiff "$TMP/noghost.png" "$TMP/ghost.png" --max-diff 0 >/dev/null 2>&1
+[ $? -eq 1 ] && pass "render.measured: the ghost and the trace change the picture" || fail "render.measured: same picture"
+
 # ---- balltube_tud: percent input, y_sign -1 (from the top), a 50 ms delay --
 cat > "$TMP/bt.yaml" <<'Y'
 preset: balltube_tud

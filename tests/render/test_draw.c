@@ -156,6 +156,35 @@ static void test_time_back(void **state)
     assert_true(f.hist_t[2] == 0.5 && f.hist_y[2] == 3);
 }
 
+/* render.measured: the log's heights at the frame's time and at every
+ * history time, linear between samples, NaN outside the log; nothing without
+ * a log (the renderer then draws no ghost). */
+static void test_measured(void **state)
+{
+    (void)state;
+    static LevrFrame f;
+    LevModel m;
+    lev_model_default(&m);
+    memset(&f, 0, sizeof f);
+    f.t = 0.0375;
+    f.n_history = 3;
+    f.hist_t[0] = 0.0;
+    f.hist_t[1] = 0.0125;
+    f.hist_t[2] = 0.2;
+    levr_frame_measured(&m, &f);
+    assert_false(f.has_measured);
+    assert_true(isnan(f.measured_y));
+    LevPair y[3] = {{0.0, 0.010}, {0.025, 0.020}, {0.05, 0.060}};
+    m.measured_render = y;
+    m.n_measured_render = 3;
+    levr_frame_measured(&m, &f);
+    assert_true(f.has_measured);
+    assert_true(fabs(f.measured_y - 0.040) < 1e-12);     /* halfway from 20 to 60 mm */
+    assert_true(fabs(f.hist_meas[0] - 0.010) < 1e-12);
+    assert_true(fabs(f.hist_meas[1] - 0.015) < 1e-12);
+    assert_true(isnan(f.hist_meas[2]));                  /* after the log's end */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -165,6 +194,7 @@ int main(void)
         cmocka_unit_test(test_thinning),
         cmocka_unit_test(test_time_back),
         cmocka_unit_test(test_window_every_dt),
+        cmocka_unit_test(test_measured),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
