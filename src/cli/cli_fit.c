@@ -241,6 +241,14 @@ static char *calibrated_text(const LevFitSpec *s, const LevFitResult *res, char 
             ed[ne].at = ed[ne].end = at;
             snprintf(ed[ne].text, sizeof ed[ne].text, "%s", line);
             ne++;
+        } else if (missing && !strchr(missing, '.') && node && node != root &&
+                   node->type == YAML_MAPPING_NODE &&
+                   node->data.mapping.style == YAML_FLOW_MAPPING_STYLE) {
+            /* a flow section {a: 1}: the key first inside the brace */
+            ed[ne].at = ed[ne].end = node->start_mark.index + 1;
+            snprintf(ed[ne].text, sizeof ed[ne].text, "%s: %s%s", missing, val,
+                     node->data.mapping.pairs.start < node->data.mapping.pairs.top ? ", " : "");
+            ne++;
         } else {
             /* a new section at the end of the file */
             int depth = 0;
@@ -440,7 +448,7 @@ int lev_cli_fit(int argc, char **argv)
     const char *logs_p[MAX_LOGS], *val_p[MAX_LOGS], *sets[MAX_SETS];
     char *keys_arg = NULL;
     const char *bounds[MAX_KEYS];
-    int n_logs = 0, n_val = 0, n_sets = 0, n_bounds = 0, starts = 1, jobs = 1;
+    int n_logs = 0, n_val = 0, n_sets = 0, n_bounds = 0, starts = 1, jobs = 1, max_iter = 100;
     unsigned long long seed = 1;
     LevPlantKind plant = LEV_PLANT_1D;
     for (int i = 1; i < argc; i++) {
@@ -474,6 +482,9 @@ int lev_cli_fit(int argc, char **argv)
                 return LEV_EXIT_USAGE;
         } else if (!strcmp(a, "--jobs")) {
             if (parse_int(a, argv[++i], 1, 256, &jobs))
+                return LEV_EXIT_USAGE;
+        } else if (!strcmp(a, "--max-iter")) {
+            if (parse_int(a, argv[++i], 1, 100000, &max_iter))
                 return LEV_EXIT_USAGE;
         } else if (!strcmp(a, "--seed")) {
             char *end;
@@ -607,7 +618,7 @@ int lev_cli_fit(int argc, char **argv)
     LevFitSpec spec = {.scene = scene, .fixed = sets, .n_fixed = n_sets, .par = par,
                        .n_par = n_par, .logs = lp, .n_logs = n_logs,
                        .terms = {0.0, 1.0, 0.0, 0.0}, .plant = plant, .starts = starts,
-                       .jobs = jobs, .seed = seed};
+                       .jobs = jobs, .seed = seed, .max_iter = max_iter};
     if (lev_fit_prepare(&spec, err, sizeof err) != 0) {
         fprintf(stderr, "levitator fit: %s\n", err);
         goto done;

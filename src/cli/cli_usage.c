@@ -62,7 +62,7 @@ const LevCliCommand lev_cli_commands[] = {
      "SCENE --log LOG.yaml [--log ...] --fit KEY[,KEY...] [--bounds KEY=LO:HI]...\n"
      "[--validate LOG.yaml]... [--starts N] [--jobs N] [--plant 1d|3d]\n"
      "[--json FILE|-] [--out CALIBRATED.yaml] [--plot FILE] [--set KEY=VALUE]...\n"
-     "[--seed N]",
+     "[--seed N] [--max-iter N]",
      "\nFits scene keys to measured logs (output error over the whole record: each log's\n"
      "input replayed, the simulated height against the measured one; GSL trust region).\n"
      "Exit 0 converged, 1 not converged (outputs written, marked), 2 bad input.\n"
@@ -84,7 +84,8 @@ const LevCliCommand lev_cli_commands[] = {
      "  --plot FILE         measured vs simulated height, input and residual per log\n"
      "                      (.png, .pdf or .svg)\n"
      "  --set KEY=VALUE     override a scene key before fitting; repeatable\n"
-     "  --seed N            seed of the spread starts (default 1)\n"},
+     "  --seed N            seed of the spread starts (default 1)\n"
+     "  --max-iter N        trust-region iterations per start (default 100)\n"},
     {"plot", lev_cli_plot,
      "CSV... --out FILE.png|.pdf|.svg [--columns a,b,...] [--labels a,b,...]\n"
      "[--title TEXT]",

@@ -200,6 +200,38 @@ if python3 "$D/fit_check.py" "$TMP/f.json" fan.height_decay=5 sphere.drag_coeff=
 else
     fail "floatshield: recovery" "$(cat "$TMP/chk")"
 fi
+# validation on a second log: frozen fit % within 1 point of the true values'
+cat > "$TMP/fsv.yaml" <<'Y'
+preset: floatshield
+duration: 10.0
+dt: 0.001
+fan: {height_decay: 5.0}
+output: {csv_period: 0.025}
+initial: {airspeed: 9.602}
+input:
+  type: steps
+  steps: [[0, 45], [0.5, 47], [3.0, 48.5], [5.0, 45.8], [7.5, 48]]
+Y
+$LEV run "$TMP/fsv.yaml" --csv "$TMP/fsv.csv" --quiet
+python3 "$D/fit_synth.py" "$TMP/fsv.csv" "$TMP/fv1" --noise 0.0005 --quant 0.001 --uunit percent --vmax 100 --seed 8
+$FIT "$TMP/fs_start.yaml" --log "$TMP/f1.yaml" --validate "$TMP/fv1.yaml" \
+    --fit fan.height_decay,sphere.drag_coeff,motor.time_constant --json "$TMP/fv.json" >/dev/null 2>&1
+vt=$(python3 "$D/fit_percent.py" "$TMP/fv1.txt" "$TMP/fsv.csv" 1e-3 0 1)
+if python3 "$D/fit_check.py" "$TMP/fv.json" --val-truth "$vt" --val-points 1 >"$TMP/chk"; then
+    sed "s/^/    /" "$TMP/chk"
+    pass "floatshield: validation fit within 1 point of the true values'"
+else
+    fail "floatshield: validation" "$(cat "$TMP/chk")"
+fi
+# two iterations from 30 % off: not converged: exit 1, the outputs written and marked; a key
+# the file's flow section lacks is written into it
+$FIT "$TMP/fs_start.yaml" --log "$TMP/f1.yaml" --fit fan.height_decay,motor.gain --max-iter 2 \
+    --json "$TMP/nc.json" --out "$TMP/nc.yaml" >"$TMP/out" 2>"$TMP/err"
+rc=$?
+[ $rc -eq 1 ] && grep -q '"converged": false' "$TMP/nc.json" && grep -q "NOT CONVERGED" "$TMP/nc.yaml" &&
+    pass "not converged: exit 1, the JSON and the calibrated scene marked" || fail "not converged: exit $rc" "$(cat "$TMP/out" "$TMP/err")"
+grep -q "^motor: {gain: [0-9.e-]*, time_constant: 0.3426}" "$TMP/nc.yaml" && $LEV run "$TMP/nc.yaml" --quiet --set duration=0.1 &&
+    pass "--out: a key written into a flow section, the scene runs" || fail "--out flow section" "$(cat "$TMP/nc.yaml")"
 # the input gain and offset cannot be told apart: a ridge, named
 $FIT "$TMP/fs.yaml" --log "$TMP/f1.yaml" --fit motor.gain,log.u_offset --set motor.gain=0.22 \
     --json "$TMP/r.json" >"$TMP/out" 2>"$TMP/err"
