@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """A synthetic measured log from a `levitator run --csv` file (tests of `levitator fit`).
 
+With --ycol y_measured the heights are the simulator's own sensor readings
+(sensor.noise_std, sensor.quantization, sensor.delay, range), else:
 The sensor model: the reading at t_k is the true height at t_k - delay (a late
 sensor; a whole number of rows), plus Gaussian noise (std, m, seeded), quantized
 to `quant` m; then written in the log's units (y: m|mm|cm, y_sign, y_offset),
@@ -30,11 +32,12 @@ ap.add_argument("--yoff", type=float, default=0.0)
 ap.add_argument("--sep", default=",")
 ap.add_argument("--header", action="store_true")
 ap.add_argument("--seed", type=int, default=1)
+ap.add_argument("--ycol", default="y", help="y_measured: the simulator's own sensor model (sensor.*)")
 a = ap.parse_args()
 
 rows = list(csv.DictReader(open(a.run)))
 t = [float(r["t"]) for r in rows]
-y = [float(r["y"]) for r in rows]
+y = [float(r[a.ycol]) for r in rows]
 v = [float(r["v"]) for r in rows]
 period = t[1] - t[0]
 rng = random.Random(a.seed)

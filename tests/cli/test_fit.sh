@@ -200,6 +200,20 @@ if python3 "$D/fit_check.py" "$TMP/f.json" fan.height_decay=5 sphere.drag_coeff=
 else
     fail "floatshield: recovery" "$(cat "$TMP/chk")"
 fi
+# the simulator's own sensor model (sensor.*: 0.5 mm noise, 1 mm steps, 50 ms late; the
+# y_measured column of an open-loop run), the delay fitted too
+$LEV run "$TMP/fs.yaml" --csv "$TMP/fss.csv" --quiet --set sensor.delay=0.05 \
+    --set sensor.noise_std=0.0005 --set sensor.quantization=0.001
+python3 "$D/fit_synth.py" "$TMP/fss.csv" "$TMP/fss" --ycol y_measured --uunit percent --vmax 100
+$FIT "$TMP/fs_start.yaml" --log "$TMP/fss.yaml" --bounds log.delay=0:0.2 \
+    --fit fan.height_decay,sphere.drag_coeff,motor.time_constant,log.delay --json "$TMP/fss.json" >/dev/null 2>&1
+if python3 "$D/fit_check.py" "$TMP/fss.json" fan.height_decay=5 sphere.drag_coeff=4.0863481043405835e-4 \
+    motor.time_constant=0.4893655948408574 log.delay=0.05 --abs log.delay=0.005 >"$TMP/chk"; then
+    sed "s/^/    /" "$TMP/chk"
+    pass "floatshield, the simulator's sensor: k_h, B, T within 2 % and 3 stderr, the delay within 5 ms"
+else
+    fail "floatshield: simulator's sensor" "$(cat "$TMP/chk")"
+fi
 # validation on a second log: frozen fit % within 1 point of the true values'
 cat > "$TMP/fsv.yaml" <<'Y'
 preset: floatshield
