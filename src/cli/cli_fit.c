@@ -591,7 +591,7 @@ int lev_cli_fit(int argc, char **argv)
     for (int b = 0; b < n_bounds; b++) {
         const char *eq = strchr(bounds[b], '='), *colon = eq ? strchr(eq, ':') : NULL;
         char key[96];
-        char *e1, *e2;
+        char *e1 = NULL, *e2 = NULL;
         double lo = 0, hi = 0;
         if (eq && colon && (size_t)(eq - bounds[b]) < sizeof key) {
             snprintf(key, sizeof key, "%.*s", (int)(eq - bounds[b]), bounds[b]);
