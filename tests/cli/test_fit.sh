@@ -68,6 +68,16 @@ assert {e["mode"] for e in val} == {"frozen", "reestimated"}, val
 assert set(r) >= {"params", "fit", "correlation", "converged", "iterations", "evaluations", "wall_time"}
 assert set(r["params"]["fan.thrust_coeff"]) == {"value", "stderr", "start", "bounds"}
 P
+# the Jacobian's columns in two workers (one start): the same numbers
+$FIT "$TMP/start.yaml" --log "$TMP/p1.yaml" --validate "$TMP/v1.yaml" \
+    --fit fan.thrust_coeff,sphere.drag_coeff --jobs 2 --json "$TMP/pj.json" >/dev/null 2>&1
+python3 - "$TMP/p.json" "$TMP/pj.json" <<'P' && pass "paper: the Jacobian over --jobs 2 gives the same fit" || fail "paper: --jobs 2 differs"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+assert all(a["params"][k]["value"] == b["params"][k]["value"] and
+           a["params"][k]["stderr"] == b["params"][k]["stderr"] for k in a["params"]), (a, b)
+assert a["iterations"] == b["iterations"]
+P
 # the calibrated scene keeps the comments, loads, and reproduces the truth
 grep -q "^# the paper's rig, 30 % off" "$TMP/cal.yaml" && grep -q "# 1.3 x 8.24e-8" "$TMP/cal.yaml" &&
     pass "paper: --out keeps the user's comments" || fail "paper: --out comments" "$(cat "$TMP/cal.yaml")"
