@@ -18,3 +18,4 @@ sh bench/bench_sweep.sh "$build/levitator"
 LEVITATOR_LIB="$(cd "$build" && pwd)/liblevitator.so" PYTHONPATH=python /usr/bin/python3 bench/bench_python.py 5 ||
     echo "bench: the Python vector rows failed" >&2
 sh bench/bench_report.sh "$build"
+sh bench/bench_fit.sh "$build/levitator"

@@ -92,7 +92,8 @@ typedef enum LevInputType {
     LEV_INPUT_PID,          /* closed loop */
     LEV_INPUT_STATE_FEEDBACK,/* closed loop */
     LEV_INPUT_PLUGIN,       /* closed loop: a C plugin (input.library, input.params; levitator/controller.h) */
-    LEV_INPUT_EXTERNAL      /* closed loop: a process over a pipe (input.command, input.timeout) */
+    LEV_INPUT_EXTERNAL,     /* closed loop: a process over a pipe (input.command, input.timeout) */
+    LEV_INPUT_LOG           /* input.log: a measured log's input replayed (units, offsets, delay; held) */
 } LevInputType;
 
 typedef enum LevAntiWindup {
@@ -133,6 +134,9 @@ typedef struct LevInputSpec {
     char **command;    int n_command;   /* external: argv (NULL-terminated, n_command >= 1) */
     double timeout;                     /* external: s, the longest wait for one answer */
     int protocol;                       /* external: 1 (default) or 2 (the header carries the facts) */
+    /* log (src/scene/scene_log.h): the descriptor's path; its input is in samples (held) */
+    char *log;
+    LevPair *measured;  int n_measured; /* log: (s, m) the measured heights, for the summary */
 } LevInputSpec;
 
 typedef struct LevSensorSpec {          /* height sensor (time-of-flight-like) */
@@ -228,6 +232,8 @@ typedef struct LevModel {
     double csv_period;                  /* s, 0 = every step [output.csv_period] */
     bool   csv_extra;                   /* vx,vz,radial,spin_*,f_* columns [output.extra_columns] */
     LevRenderSpec render;
+    char *render_measured;              /* render.measured: a measured log's descriptor (path) */
+    LevPair *measured_render; int n_measured_render; /* its heights (s, m), read with the scene */
     LevTextList expect;                 /* expectations [expect], grammar in run/run_expect.h */
     /* The parameters the controllers believe (their design model): p with
      * the scene's design: section applied, and without the plant-only

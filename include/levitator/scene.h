@@ -2,6 +2,7 @@
 #ifndef LEVITATOR_SCENE_H
 #define LEVITATOR_SCENE_H
 
+#include "levitator/export.h"
 #include "levitator/model.h"
 
 #include <stdbool.h>
@@ -35,5 +36,9 @@ void levs_keys_print(FILE *f);
  * set the controllers' design model or the plant alone (docs/design.md,
  * "Design model and plant"). */
 LEV_API bool levs_key_is_param(const char *key);
+/* The value of the numeric scene key `key` ("fan.thrust_coeff") in a loaded
+ * model: 0 with *value set, -1 when key is not a numeric key of the table
+ * (a choice, a list, a path, or unknown). */
+LEV_API int levs_key_number(const LevModel *m, const char *key, double *value);
 
 #endif

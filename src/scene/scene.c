@@ -91,6 +91,15 @@ int levs_find_row(const char *name)
     return -1;
 }
 
+int levs_key_number(const LevModel *m, const char *key, double *value)
+{
+    int ri = levs_find_row(key);
+    if (ri < 0 || levs_rows[ri].kind != K_NUM)
+        return -1;
+    memcpy(value, (const char *)m + levs_rows[ri].off, sizeof *value);
+    return 0;
+}
+
 /* True when `name` is a section: some key starts with "name.". */
 bool levs_is_section(const char *name)
 {
@@ -157,6 +166,10 @@ static int load_text(Ctx *c, const char *text, size_t len, const char *const *ov
         rc = levs_resolve_hover(c);
     if (rc == 0 && c->m->input.type == LEV_INPUT_CSV)
         rc = levs_load_csv(c);
+    if (rc == 0 && c->m->input.type == LEV_INPUT_LOG)
+        rc = levs_load_log_input(c);
+    if (rc == 0 && c->m->render_measured)
+        rc = levs_load_render_measured(c);
     return rc;
 }
 

@@ -126,5 +126,7 @@ int levs_resolve_hover(Ctx *c);
 #define LEVS_PARAM_WORDS "hover, hover_voltage, hover_omega, hover_current, v_max, i_max, dt"
 bool levs_param_word(const char *s);
 int levs_load_csv(Ctx *c);
+int levs_load_log_input(Ctx *c);   /* input.type log (scene_log.c) */
+int levs_load_render_measured(Ctx *c);   /* render.measured (scene_log.c) */
 
 #endif

@@ -116,7 +116,7 @@ const KeyRow levs_rows[] = {
     NUMA("initial.omega_rate", init.omega_rate),           /* rad/s^2, pt2 */
     HOVER("initial.airspeed", init.airspeed, init.airspeed_hover), /* m/s, lag */
 
-    CHOICE("input.type", "constant|steps|pulse|pulse_train|ramp|sine|csv|pid|state_feedback|plugin|external",
+    CHOICE("input.type", "constant|steps|pulse|pulse_train|ramp|sine|csv|pid|state_feedback|plugin|external|log",
            set_input_type, 0u),
     HOVER("input.volts", input.volts, input.volts_hover),
     PAIRS("input.steps", input.steps, input.n_steps, "[t, V]", F_T_STRICT),
@@ -135,6 +135,7 @@ const KeyRow levs_rows[] = {
     NUMA("input.phase", input.phase),                      /* rad */
     { .name = "input.file", .kind = K_PATH, .off = OFF(input.file) },
     CHOICE("input.interp", "hold|linear", set_interp, 0u),
+    { .name = "input.log", .kind = K_PATH, .off = OFF(input.log) },   /* input.type log */
 
     NUMA("input.kp", input.kp),
     NUMA("input.ki", input.ki),
@@ -180,6 +181,7 @@ const KeyRow levs_rows[] = {
     NUM("render.fps", render.fps, LEV_RENDER_MIN_FPS, LEV_RENDER_MAX_FPS, 0u),
     INT("render.msaa", render.msaa, 0.0, 4.0, "0|1|2|4"),
     CHOICE("render.camera", "split|track|wide", set_camera, 0u),
+    { .name = "render.measured", .kind = K_PATH, .off = OFF(render_measured) },   /* a log: the ghost */
     /* the renderer's keys (render.crf, render.chart.*): one block */
     INT("render.crf", render.crf, 0.0, 51.0, NULL),
     CHOICE("render.chart.left", "height|radial", set_chart_left, 0u),
