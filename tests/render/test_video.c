@@ -315,6 +315,27 @@ static void test_cli_video(void **state)
 
 /* SIGTERM in the middle of a long video run: exit 143, the MP4 so far
  * finalized and decodable, the CSV flushed, no temporary file left. */
+/* Bytes in the files of dir (the run's temporaries while it goes on). */
+static long dir_bytes(const char *dir)
+{
+    long total = 0;
+    DIR *d = opendir(dir);
+    if (!d)
+        return 0;
+    struct dirent *e;
+    char path[600];
+    struct stat st;
+    while ((e = readdir(d)) != NULL) {
+        if (e->d_name[0] == '.')
+            continue;
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        if (stat(path, &st) == 0 && S_ISREG(st.st_mode))
+            total += (long)st.st_size;
+    }
+    closedir(d);
+    return total;
+}
+
 static void test_cli_video_sigterm(void **state)
 {
     (void)state;
@@ -330,7 +351,11 @@ static void test_cli_video_sigterm(void **state)
               (char *)NULL);
         _exit(127);
     }
-    sleep(2);
+    /* SIGTERM once the run has made progress, not after a fixed time (a loaded
+     * machine renders slowly): about 1 s of simulated time of CSV rows (1000
+     * rows of ~120 bytes at dt = 1 ms, 30 frames drawn on the way), at most 120 s */
+    for (int k = 0; k < 1200 && dir_bytes(tmpdir) < 150000; k++)
+        usleep(100000);
     kill(pid, SIGTERM);
     int status = 0;
     assert_int_equal(waitpid(pid, &status, 0), pid);
@@ -340,7 +365,7 @@ static void test_cli_video_sigterm(void **state)
     double dur;
     decode(video, &n, &w, &h, &dur, &n_differ);
     print_message("interrupted: %d frames %dx%d, %.3f s\n", n, w, h, dur);
-    assert_true(n >= 5);                     /* it was rendering for about two seconds */
+    assert_true(n >= 5);                     /* it had drawn about 30 frames */
     assert_true(n < 600 * 30);
     assert_int_equal(w, 320);
     assert_true(fabs(dur - n / 30.0) < 0.1); /* a whole, playable file */
