@@ -16,6 +16,16 @@
 /* More cases than anyone runs on one folder (and the case number fits a long). */
 #define LEV_SWEEP_MAX_CASES 100000000L
 #define SWEEP_MAX_BYTES (16 * 1024 * 1024)
+/* The bounds of a sweep file, checked by the pre-scan before libyaml builds
+ * its document (its scanner costs time quadratic in the depth of flow
+ * collections) and before any value is tried against the scene: a sweep
+ * nests five levels (samples.keys.K.uniform.[LO, HI]), a `set:` value a few
+ * more; a `set:` of N keys costs N scene loads at load time. */
+#define SWEEP_MAX_DEPTH 32
+#define SWEEP_MAX_NODES 1000000L
+#define SWEEP_MAX_SET 256
+/* The Monte Carlo values drawn at load: samples.count x keys doubles */
+#define SWEEP_MAX_SAMPLE_VALUES 20000000L
 
 typedef struct P {
     LevSweep *sw;
@@ -180,7 +190,11 @@ static int parse_set(P *p, const yaml_node_t *v)
     LevSweep *sw = p->sw;
     if (check_mapping(p, v, "set") != 0)
         return -1;
-    int n = (int)(v->data.mapping.pairs.top - v->data.mapping.pairs.start);
+    long n_pairs = (long)(v->data.mapping.pairs.top - v->data.mapping.pairs.start);
+    if (n_pairs > SWEEP_MAX_SET)
+        return fail(p, v, "set", "%ld keys, more than %d (each is tried against the scene)",
+                    n_pairs, SWEEP_MAX_SET);
+    int n = (int)n_pairs;
     sw->set = calloc((size_t)n + 1, sizeof *sw->set);
     sw->set_line = calloc((size_t)n + 1, sizeof *sw->set_line);
     if (!sw->set || !sw->set_line)
@@ -272,11 +286,8 @@ static int parse_seeds(P *p, const yaml_node_t *v)
         return fail(p, c, "seeds.count", "must be in 1..%ld", LEV_SWEEP_MAX_CASES);
     if (from + count - 1 < from)
         return fail(p, c, "seeds.count", "from + count - 1 passes 2^64");
-    sw->seeds = calloc((size_t)count, sizeof *sw->seeds);
-    if (!sw->seeds)
-        return fail(p, v, "seeds", "out of memory");
-    for (unsigned long long i = 0; i < count; i++)
-        sw->seeds[i] = from + i;
+    /* the list is made after the case count is checked (lev_sweep_load) */
+    sw->seeds_from = from;
     sw->n_seeds = (long)count;
     return 0;
 }
@@ -411,6 +422,7 @@ static int parse_root(P *p, const yaml_node_t *root)
             rc = parse_outputs(p, v);
         } else if (!strcmp(k, "snapshot")) {
             snapshot = v;
+            sw->snapshot_line = (int)kn->start_mark.line + 1;
             rc = get_number(p, v, "snapshot", &sw->snapshot_t);
             if (rc == 0 && sw->snapshot_t < 0)
                 rc = fail(p, v, "snapshot", "must be a time >= 0 s (got %g)", sw->snapshot_t);
@@ -544,7 +556,127 @@ static int try_scene(P *p, int n_set, const char *extra, int line, const char *k
         snprintf(p->err, p->n, "%s:%d: %s: %s", sw->path, line, key, e);
         return -1;
     }
+    double duration = m.duration;
     lev_model_free(&m);
+    if (sw->out_snapshot && sw->snapshot_t > duration) {
+        snprintf(p->err, p->n, "%s:%d: snapshot: %g s is past the end of the run (duration %g s%s%s)",
+                 sw->path, sw->snapshot_line, sw->snapshot_t, duration, extra ? " with " : "",
+                 extra ? extra : "");
+        return -1;
+    }
+    return 0;
+}
+
+/* The events of the sweep file before libyaml builds its document: nesting,
+ * the count of values, explicit tags (a sweep has no typed values, as a scene
+ * has none) and NUL characters, each refused at its line; the scan stops at
+ * the first problem.  0, 1 (a syntax error, worded by the loader) or -1. */
+static int prescan(const char *path, const char *text, size_t len, char *err, size_t err_size)
+{
+    yaml_parser_t ps;
+    if (!yaml_parser_initialize(&ps)) {
+        snprintf(err, err_size, "%s: out of memory", path);
+        return -1;
+    }
+    yaml_parser_set_input_string(&ps, (const unsigned char *)text, len);
+    long depth = 0, nodes = 0;
+    int rc = 0;
+    for (bool done = false; !done && rc == 0;) {
+        yaml_event_t ev;
+        if (!yaml_parser_parse(&ps, &ev)) {
+            rc = 1;
+            break;
+        }
+        const yaml_char_t *tag = NULL;
+        int line = (int)ev.start_mark.line + 1;
+        switch (ev.type) {
+        case YAML_STREAM_END_EVENT:
+            done = true;
+            break;
+        case YAML_SEQUENCE_START_EVENT:
+        case YAML_MAPPING_START_EVENT:
+            tag = ev.type == YAML_SEQUENCE_START_EVENT ? ev.data.sequence_start.tag
+                                                       : ev.data.mapping_start.tag;
+            nodes++;
+            if (++depth > SWEEP_MAX_DEPTH) {
+                snprintf(err, err_size, "%s:%d: sweep: YAML nested deeper than %d levels", path,
+                         line, SWEEP_MAX_DEPTH);
+                rc = -1;
+            }
+            break;
+        case YAML_SEQUENCE_END_EVENT:
+        case YAML_MAPPING_END_EVENT:
+            depth--;
+            break;
+        case YAML_SCALAR_EVENT:
+            tag = ev.data.scalar.tag;
+            nodes++;
+            if (memchr(ev.data.scalar.value, '\0', ev.data.scalar.length)) {
+                snprintf(err, err_size, "%s:%d: sweep: a string with a NUL character (\\0) is "
+                         "not allowed", path, line);
+                rc = -1;
+            }
+            break;
+        default:
+            break;
+        }
+        if (rc == 0 && tag) {
+            snprintf(err, err_size, "%s:%d: sweep: YAML tag '%.200s' is not allowed (a sweep "
+                     "has no tagged values)", path, line, (const char *)tag);
+            rc = -1;
+        }
+        if (rc == 0 && nodes > SWEEP_MAX_NODES) {
+            snprintf(err, err_size, "%s:%d: sweep: more than %ld YAML values", path, line,
+                     SWEEP_MAX_NODES);
+            rc = -1;
+        }
+        yaml_event_delete(&ev);
+    }
+    yaml_parser_delete(&ps);
+    return rc;
+}
+
+/* The one case-count check: seeds x samples x grid points, refused (with the
+ * product named) before anything is allocated for the cases or created on
+ * disk.  0, or -1 with err. */
+static int check_count(LevSweep *sw, char *err, size_t err_size)
+{
+    char what[1024];
+    size_t at = 0;
+    long double total = 1;
+    int line = 0;
+    what[0] = '\0';
+#define TERM(N, NAME, LINE)                                                                  \
+    do {                                                                                    \
+        total *= (long double)(N);                                                          \
+        at += (size_t)snprintf(what + at, at < sizeof what ? sizeof what - at : 0, "%s%ld %s", \
+                               at ? " x " : "", (long)(N), NAME);                           \
+        if (!line) line = (LINE);                                                           \
+    } while (0)
+    for (int i = 0; i < sw->n_grid; i++)
+        TERM(sw->grid[i].n, sw->grid[i].key, sw->grid[i].line);
+    if (sw->n_sample_keys > 0)
+        TERM(sw->n_samples, "samples", sw->sample[0].line);
+    if (sw->has_seeds)
+        TERM(sw->n_seeds, "seeds", 0);
+#undef TERM
+    if (total > (long double)LEV_SWEEP_MAX_CASES) {
+        snprintf(err, err_size, "%s:%d: sweep: %s = %.0Lf cases, more than the %ld a sweep may "
+                 "have; split it into several sweeps", sw->path, line ? line : 1,
+                 what, total, LEV_SWEEP_MAX_CASES);
+        return -1;
+    }
+    if ((long double)sw->n_samples * sw->n_sample_keys > (long double)SWEEP_MAX_SAMPLE_VALUES) {
+        snprintf(err, err_size, "%s:%d: samples: %ld samples x %d keys = %.0Lf values drawn at "
+                 "load, more than %ld", sw->path, sw->sample[0].line, sw->n_samples,
+                 sw->n_sample_keys, (long double)sw->n_samples * sw->n_sample_keys,
+                 SWEEP_MAX_SAMPLE_VALUES);
+        return -1;
+    }
+    sw->n_grid_points = 1;
+    for (int i = 0; i < sw->n_grid; i++)
+        sw->n_grid_points *= sw->grid[i].n;
+    sw->n_cases = (long)total;
     return 0;
 }
 
@@ -564,6 +696,11 @@ int lev_sweep_load(const char *path, LevSweep *sw, char *err, size_t err_size)
     if (!buf || len > SWEEP_MAX_BYTES) {
         free(buf);
         snprintf(err, err_size, "%s: not a sweep file (too large)", path);
+        return -1;
+    }
+    int pre = prescan(path, buf, len, err, err_size);
+    if (pre < 0) {
+        free(buf);
         return -1;
     }
     yaml_parser_t ps;
@@ -590,20 +727,20 @@ int lev_sweep_load(const char *path, LevSweep *sw, char *err, size_t err_size)
         sw->n_seeds = 1;
     if (sw->n_samples == 0)
         sw->n_samples = 1;
-    /* the case count, refusing what would not fit */
-    double total = (double)sw->n_seeds * (double)sw->n_samples;
-    sw->n_grid_points = 1;
-    for (int i = 0; i < sw->n_grid; i++) {
-        sw->n_grid_points *= sw->grid[i].n;
-        total *= sw->grid[i].n;
-        if (total > (double)LEV_SWEEP_MAX_CASES) {
-            snprintf(err, err_size, "%s:%d: grid: more than %ld cases", path, sw->grid[i].line,
-                     LEV_SWEEP_MAX_CASES);
+    if (check_count(sw, err, err_size) != 0) {
+        lev_sweep_free(sw);
+        return -1;
+    }
+    if (sw->has_seeds && !sw->seeds) {   /* {from: S, count: N} */
+        sw->seeds = calloc((size_t)sw->n_seeds, sizeof *sw->seeds);
+        if (!sw->seeds) {
+            snprintf(err, err_size, "%s: out of memory for %ld seeds", path, sw->n_seeds);
             lev_sweep_free(sw);
             return -1;
         }
+        for (long i = 0; i < sw->n_seeds; i++)
+            sw->seeds[i] = sw->seeds_from + (unsigned long long)i;
     }
-    sw->n_cases = (long)total;
     /* the Monte Carlo values, all drawn now */
     if (sw->n_sample_keys > 0) {
         sw->sample_values = calloc((size_t)sw->n_samples * (size_t)sw->n_sample_keys, sizeof(double));

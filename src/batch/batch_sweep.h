@@ -52,6 +52,7 @@ typedef struct LevSweep {
     int n_grid;
     bool has_seeds;
     unsigned long long *seeds;
+    unsigned long long seeds_from;   /* seeds: {from: S, count: N} */
     long n_seeds;               /* 1 when has_seeds is false */
     LevSweepSample sample[LEV_SWEEP_MAX_KEYS];
     int n_sample_keys;
@@ -60,6 +61,7 @@ typedef struct LevSweep {
     double *sample_values;      /* n_samples x n_sample_keys */
     bool out_csv, out_events, out_video, out_snapshot;
     double snapshot_t;          /* s */
+    int snapshot_line;
     char **report_metrics;
     int n_report_metrics;
     long n_grid_points;

@@ -2,6 +2,7 @@
  * LevRepCase (report_int.h); the page is written by report_write.c. */
 #include "report/report_int.h"
 #include "levitator/version.h"
+#include "util/util_json.h"
 
 #include <json-c/json.h>
 #include <math.h>
@@ -150,12 +151,9 @@ LevReport *levrep_create(const char *title, const char *meta_json, char *err, si
     r->title = levrep_strdup(title ? title : "levitator report");
     json_object *meta = NULL, *metrics = NULL;
     if (meta_json) {
-        enum json_tokener_error je;
-        meta = json_tokener_parse_verbose(meta_json, &je);
-        if (!meta || !json_object_is_type(meta, json_type_object)) {
-            snprintf(err, err_size, "sweep.json: %s", meta ? "not a JSON object"
-                                                             : json_tokener_error_desc(je));
-            json_object_put(meta);
+        /* the one bounded reader (size, depth, count: util/util_json.h) */
+        meta = lev_json_parse(meta_json, strlen(meta_json), "sweep.json", err, err_size);
+        if (!meta) {
             levrep_destroy(r);
             return NULL;
         }
@@ -348,9 +346,10 @@ static int read_case(LevReport *r, LevRepCase *c, json_object *s)
     json_object *ctl = get(s, "control");
     LevRepBuf b = {0};
     levrep_buf_puts(&b, "\"expectations\":");
-    levrep_buf_puts(&b, exps ? json_object_to_json_string_ext(exps, JSON_C_TO_STRING_PLAIN) : "[]");
+    /* json-c's text, made safe inside <script> and valid UTF-8 */
+    levrep_buf_json_raw(&b, exps ? json_object_to_json_string_ext(exps, JSON_C_TO_STRING_PLAIN) : "[]");
     levrep_buf_puts(&b, ",\"control\":");
-    levrep_buf_puts(&b, ctl ? json_object_to_json_string_ext(ctl, JSON_C_TO_STRING_PLAIN) : "null");
+    levrep_buf_json_raw(&b, ctl ? json_object_to_json_string_ext(ctl, JSON_C_TO_STRING_PLAIN) : "null");
     if (b.oom)
         return -1;
     c->extra_json = b.s;
@@ -374,13 +373,10 @@ static int set_dir(LevRepCase *c, const char *dir)
 int levrep_add_case(LevReport *r, const char *summary_json_text, const char *case_dir_rel,
                     char *err, size_t err_size)
 {
-    enum json_tokener_error je;
-    json_object *s = json_tokener_parse_verbose(summary_json_text, &je);
-    if (!s || !json_object_is_type(s, json_type_object)) {
-        snprintf(err, err_size, "summary: %s", s ? "not a JSON object" : json_tokener_error_desc(je));
-        json_object_put(s);
+    json_object *s = lev_json_parse(summary_json_text, strlen(summary_json_text), "summary",
+                                    err, err_size);
+    if (!s)
         return -1;
-    }
     LevRepCase *c = new_case(r);
     int rc = c && read_case(r, c, s) == 0 && set_dir(c, case_dir_rel) == 0 ? 0 : -1;
     json_object_put(s);

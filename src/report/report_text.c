@@ -1,6 +1,7 @@
 /* Growing strings, JSON and HTML escapes of the report (see report_int.h). */
 #include "report/report_int.h"
 #include "run/run_csv.h"
+#include "util/util_json.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -61,6 +62,13 @@ void levrep_buf_printf(LevRepBuf *b, const char *fmt, ...)
     b->n += (size_t)n;
 }
 
+static void buf_sink(void *ctx, const char *s, size_t n)
+{
+    if (n)
+        levrep_buf_add(ctx, s, n);
+}
+
+/* one writer for every text (util/util_json.h: valid UTF-8, safe in <script>) */
 void levrep_buf_json_str(LevRepBuf *b, const char *s)
 {
     if (!s) {
@@ -68,29 +76,7 @@ void levrep_buf_json_str(LevRepBuf *b, const char *s)
         return;
     }
     levrep_buf_add(b, "\"", 1);
-    const unsigned char *p = (const unsigned char *)s, *run = p;
-    for (; *p; p++) {
-        const char *esc = NULL;
-        char u[8];
-        if (*p == '"') esc = "\\\"";
-        else if (*p == '\\') esc = "\\\\";
-        else if (*p == '\n') esc = "\\n";
-        else if (*p == '\t') esc = "\\t";
-        else if (*p < 0x20 || *p == '<' || *p == '>' || *p == '&') {
-            snprintf(u, sizeof u, "\\u%04x", *p);
-            esc = u;
-        } else if (p[0] == 0xe2 && p[1] == 0x80 && (p[2] == 0xa8 || p[2] == 0xa9)) {
-            esc = p[2] == 0xa8 ? "\\u2028" : "\\u2029";   /* line separators end a JS line */
-        }
-        if (!esc)
-            continue;
-        levrep_buf_add(b, (const char *)run, (size_t)(p - run));
-        levrep_buf_puts(b, esc);
-        if (esc[1] == 'u' && esc[2] == '2')
-            p += 2;
-        run = p + 1;
-    }
-    levrep_buf_add(b, (const char *)run, (size_t)(p - run));
+    lev_text_escape(s, LEV_TEXT_JSON, buf_sink, b);
     levrep_buf_add(b, "\"", 1);
 }
 
@@ -132,26 +118,8 @@ void levrep_buf_json_num(LevRepBuf *b, double x, int digits)
 
 void levrep_buf_html(LevRepBuf *b, const char *s)
 {
-    if (!s)
-        return;
-    const char *run = s, *p = s;
-    for (; *p; p++) {
-        const char *esc = NULL;
-        switch (*p) {
-        case '<': esc = "&lt;"; break;
-        case '>': esc = "&gt;"; break;
-        case '&': esc = "&amp;"; break;
-        case '"': esc = "&quot;"; break;
-        case '\'': esc = "&#39;"; break;
-        default: break;
-        }
-        if (!esc)
-            continue;
-        levrep_buf_add(b, run, (size_t)(p - run));
-        levrep_buf_puts(b, esc);
-        run = p + 1;
-    }
-    levrep_buf_add(b, run, (size_t)(p - run));
+    if (s)
+        lev_text_escape(s, LEV_TEXT_HTML, buf_sink, b);
 }
 
 void levrep_buf_free(LevRepBuf *b)
@@ -177,13 +145,5 @@ void levrep_buf_json_raw(LevRepBuf *b, const char *json)
         levrep_buf_puts(b, "null");
         return;
     }
-    const char *run = json, *p = json;
-    for (; *p; p++) {
-        if (*p != '<' && *p != '>' && *p != '&')
-            continue;
-        levrep_buf_add(b, run, (size_t)(p - run));
-        levrep_buf_printf(b, "\\u%04x", (unsigned)*p);
-        run = p + 1;
-    }
-    levrep_buf_add(b, run, (size_t)(p - run));
+    lev_text_escape(json, LEV_TEXT_JSON_RAW, buf_sink, b);
 }
