@@ -9,7 +9,7 @@ BUILD   ?= build
 OPT     ?= -O2 -g
 SAN     ?=
 # The core (simulation, scenes, control, analysis, batches, CSV, JSON, PNG) needs only these:
-CORE_PKGS   = ode gsl yaml-0.1 libpng json-c
+CORE_PKGS   = ode gsl yaml-0.1 libpng json-c zlib
 # The render layer (levitator-render.so, loaded on first use) adds these:
 RENDER_PKGS = osmesa egl libavcodec libavformat libswscale libavutil plplot freetype2
 PKGS        = $(CORE_PKGS) $(RENDER_PKGS)
@@ -23,7 +23,7 @@ APT_PKGS = build-essential pkg-config libode-dev libosmesa6-dev libgl1-mesa-dri 
            libgsl-dev libyaml-dev libplplot-dev plplot-driver-cairo libfreetype-dev \
            fonts-dejavu-core libcmocka-dev time python3 python3-numpy \
            slurmctld slurmd slurm-client munge parallel \
-           libjson-c-dev chromium python3-websocket
+           libjson-c-dev chromium python3-websocket zlib1g-dev
 
 WARN    = -std=c11 -Wall -Wextra -Wpedantic -Wmissing-prototypes -Wstrict-prototypes \
           -Wvla -Werror
@@ -294,7 +294,25 @@ fuzz: $(FUZZ_BUILD)/fuzz_scene
 	    -rss_limit_mb=2048 -dict=tests/fuzz/scene.dict -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crash- \
 	    $(FUZZ_BUILD)/corpus scenes tests/bad_scenes tests/fuzz/regress
 
-.PHONY: fuzz
+# make fuzz-batch [FUZZ_SECONDS=60]: the same for the batch layer's readers
+# (tests/fuzz/fuzz_batch.c: the sweep-file parser, the summary.json and
+# sweep.json readers of --collect and report), seeded with
+# tests/fuzz/corpus_batch/ and tests/fuzz/regress_batch/ (a crash input goes
+# there once fixed: tests/batch/test_fuzz_batch_regress.c loads each).
+$(FUZZ_BUILD)/fuzz_batch: tests/fuzz/fuzz_batch.c tests/fuzz/fuzz_batch.h $(LIB_SRC) $(HDRS)
+	$(MAKE) CC=$(FUZZ_CC) BUILD=$(FUZZ_BUILD) OPT='-O1 -g' SAN='$(FUZZ_SAN)' $(FUZZ_BUILD)/liblevitator.a
+	$(FUZZ_CC) $(WARN) -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
+	    -Iinclude -Isrc -Itests/fuzz $(DEFS) $(PKG_CFLAGS) -o $@ tests/fuzz/fuzz_batch.c $(FUZZ_BUILD)/liblevitator.a $(LDLIBS_ALL)
+
+fuzz-batch: $(FUZZ_BUILD)/fuzz_batch
+	@mkdir -p $(FUZZ_BUILD)/corpus_batch
+	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
+	$(FUZZ_BUILD)/fuzz_batch -max_total_time=$(FUZZ_SECONDS) -timeout=10 -max_len=16384 \
+	    -rss_limit_mb=2048 -dict=tests/fuzz/batch.dict -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crash-batch- \
+	    $(FUZZ_BUILD)/corpus_batch tests/fuzz/corpus_batch tests/fuzz/regress_batch
+
+.PHONY: fuzz fuzz-batch
 
 # ---- packaging --------------------------------------------------------------
 # make install [PREFIX=/usr/local] [DESTDIR=]: the program, the rendering module

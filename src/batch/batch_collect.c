@@ -6,6 +6,7 @@
 #include "util/util_outfile.h"
 
 #include <json-c/json.h>
+#include <zlib.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,12 +23,92 @@ void lev_sweep_case_summary(const char *dir, long k, char *buf, size_t size)
     snprintf(buf, size, "%s/cases/%ld/summary.json", dir, k);
 }
 
-bool lev_sweep_case_finished(const char *dir, long k)
+char *lev_sweep_case_inputs(const LevSweep *sw, long k)
+{
+    /* the scene's CRC, once per process (the sweep file names one scene) */
+    static char crc_of[4096];
+    static unsigned long crc;
+    static size_t scene_len;
+    if (strcmp(crc_of, sw->scene) != 0) {
+        char err[512];
+        size_t len;
+        char *text = lev_file_read_bounded(sw->scene, 64u << 20, &len, err, sizeof err);
+        if (!text)
+            return NULL;
+        crc = crc32(0L, (const Bytef *)text, (uInt)len);
+        scene_len = len;
+        free(text);
+        snprintf(crc_of, sizeof crc_of, "%s", sw->scene);
+    }
+    int nov = lev_sweep_n_overrides(sw);
+    char **ov = calloc((size_t)nov + 1, sizeof *ov);
+    int n = ov ? lev_sweep_overrides(sw, k, ov) : -1;
+    if (n < 0) {
+        free(ov);
+        return NULL;
+    }
+    size_t len = 128;
+    for (int i = 0; i < n; i++)
+        len += strlen(ov[i]) + 1;
+    char *s = malloc(len);
+    if (s) {
+        size_t at = (size_t)snprintf(s, len, "scene %zu bytes crc32 %08lx\n", scene_len, crc);
+        for (int i = 0; i < n; i++)
+            at += (size_t)snprintf(s + at, len - at, "%s\n", ov[i]);
+    }
+    lev_sweep_free_overrides(ov, n);
+    free(ov);
+    return s;
+}
+
+int lev_sweep_write_case_inputs(const char *dir, long k, const char *inputs, char *err,
+                                size_t err_size)
 {
     char p[4200];
+    snprintf(p, sizeof p, "%s/cases/%ld/inputs.txt", dir, k);
+    LevOutFile out;
+    if (lev_outfile_open(&out, p, err, err_size) != 0)
+        return -1;
+    fputs(inputs, out.fp);
+    return lev_outfile_commit(&out, err, err_size);
+}
+
+bool lev_sweep_case_finished(const char *dir, long k, const char *inputs, char *why,
+                             size_t why_size)
+{
+    char p[4200], err[1024];
+    char dummy[8];
+    if (!why) {
+        why = dummy;
+        why_size = sizeof dummy;
+    }
+    why[0] = '\0';
     lev_sweep_case_summary(dir, k, p, sizeof p);
     struct stat st;
-    return stat(p, &st) == 0 && S_ISREG(st.st_mode);
+    if (stat(p, &st) != 0)
+        return false;   /* not run (or killed before its summary) */
+    snprintf(p, sizeof p, "%s/cases/%ld/inputs.txt", dir, k);
+    size_t len;
+    char *rec = lev_file_read_bounded(p, 1u << 20, &len, err, sizeof err);
+    bool same = rec && inputs && !strcmp(rec, inputs);
+    free(rec);
+    if (!same) {
+        snprintf(why, why_size, "its recorded inputs differ from the sweep's (or are missing)");
+        return false;
+    }
+    lev_sweep_case_summary(dir, k, p, sizeof p);
+    json_object *o = lev_json_read_file(p, err, sizeof err), *v;
+    if (!o) {
+        snprintf(why, why_size, "%s", err);
+        return false;
+    }
+    bool done = json_object_object_get_ex(o, "verdict", &v) &&
+                json_object_is_type(v, json_type_string) &&
+                strcmp(json_object_get_string(v), "error") != 0;
+    json_object_put(o);
+    if (!done)
+        snprintf(why, why_size, "its run ended in an error");
+    return done;
 }
 
 static void str_list(FILE *f, char *const *s, int n)
@@ -82,18 +163,30 @@ int lev_sweep_write_meta(const LevSweep *sw, const char *dir, char *err, size_t 
 
 /* ---- summary.csv ------------------------------------------------------------ */
 
+/* More metric columns than any summary has: a forged summary with 100 000
+ * leaves is refused, not written as a 100 000-column table. */
+#define MAX_COLS 4096
+
 typedef struct Cols {
     char **name;
     int n, cap;
+    json_object *index;   /* name -> column (json-c's hash table: no quadratic lookup) */
+    bool too_many;
 } Cols;
 
 static int col_index(Cols *c, const char *name, bool add)
 {
-    for (int i = 0; i < c->n; i++)
-        if (!strcmp(c->name[i], name))
-            return i;
+    json_object *v;
+    if (c->index && json_object_object_get_ex(c->index, name, &v))
+        return json_object_get_int(v);
     if (!add)
         return -1;
+    if (!c->index && !(c->index = json_object_new_object()))
+        return -1;
+    if (c->n >= MAX_COLS) {
+        c->too_many = true;
+        return -1;
+    }
     if (c->n == c->cap) {
         int cap = c->cap ? 2 * c->cap : 64;
         char **nn = realloc(c->name, (size_t)cap * sizeof *nn);
@@ -103,7 +196,10 @@ static int col_index(Cols *c, const char *name, bool add)
         c->cap = cap;
     }
     c->name[c->n] = strdup(name);
-    return c->name[c->n] ? c->n++ : -1;
+    if (!c->name[c->n])
+        return -1;
+    json_object_object_add(c->index, name, json_object_new_int(c->n));
+    return c->n++;
 }
 
 /* Keys of the summary that are not metrics (or have their own column). */
@@ -181,32 +277,64 @@ int lev_sweep_collect(const LevSweep *sw, const char *dir, long *missing, char *
         return -1;
     }
     Cols cols = {0};
-    long shown = 0;
+    long shown = 0, stale = 0;
     for (long k = 0; k < sw->n_cases; k++) {
         char p[4200];
         lev_sweep_case_summary(dir, k, p, sizeof p);
-        if (access(p, F_OK) != 0) {
+        /* a case run with other inputs (another grid order, another scene
+         * text) is not this sweep's: missing, not mislabelled */
+        char q[4200], *rec = NULL, *want = NULL, e2[256];
+        size_t rl;
+        snprintf(q, sizeof q, "%s/cases/%ld/inputs.txt", dir, k);
+        bool have = access(p, F_OK) == 0;
+        if (have) {
+            rec = lev_file_read_bounded(q, 1u << 20, &rl, e2, sizeof e2);
+            want = lev_sweep_case_inputs(sw, k);
+            have = rec && want && !strcmp(rec, want);
+            if (!have)
+                stale++;
+        }
+        free(rec);
+        free(want);
+        if (!have) {
             if ((*missing)++ == 0)
                 fprintf(stderr, "levitator: sweep: missing cases (not finished):");
             if (shown++ < 1000)
                 fprintf(stderr, " %ld", k);
             continue;
         }
-        js[k] = json_object_from_file(p);
+        js[k] = lev_json_read_file(p, err, err_size);
         if (!js[k]) {
-            snprintf(err, err_size, "%s: not a summary (%s)", p, json_util_get_last_err());
             for (long i = 0; i < k; i++)
                 json_object_put(js[i]);
             free(js);
+            json_object_put(cols.index);
             return -1;
         }
         walk(js[k], "", &cols, NULL, true);
+        if (cols.too_many) {
+            snprintf(err, err_size, "%s: more than %d metric columns over the cases; not a "
+                     "summary levitator wrote", p, MAX_COLS);
+            for (long i = 0; i <= k; i++)
+                json_object_put(js[i]);
+            free(js);
+            for (int i = 0; i < cols.n; i++)
+                free(cols.name[i]);
+            free(cols.name);
+            json_object_put(cols.index);
+            return -1;
+        }
     }
+
     if (*missing) {
         if (shown > 1000)
             fprintf(stderr, " ...");
         fprintf(stderr, " (%ld of %ld)\n", *missing, sw->n_cases);
     }
+    if (stale)
+        fprintf(stderr, "levitator: sweep: %ld case%s ran with other inputs (the sweep file or "
+                "its scene changed since): run the sweep again to rerun them\n", stale,
+                stale == 1 ? "" : "s");
     char path[4200];
     snprintf(path, sizeof path, "%s/summary.csv", dir);
     LevOutFile out;
@@ -271,5 +399,6 @@ int lev_sweep_collect(const LevSweep *sw, const char *dir, long *missing, char *
     for (int i = 0; i < cols.n; i++)
         free(cols.name[i]);
     free(cols.name);
+    json_object_put(cols.index);
     return rc;
 }

@@ -163,6 +163,10 @@ static int check_mapping(P *p, const yaml_node_t *v, const char *key)
 {
     if (!v || v->type != YAML_MAPPING_NODE)
         return fail(p, v, key, "must be a mapping");
+    /* the duplicate check below is quadratic: no sweep mapping is this long */
+    long n_pairs = (long)(v->data.mapping.pairs.top - v->data.mapping.pairs.start);
+    if (n_pairs > SWEEP_MAX_SET)
+        return fail(p, v, key, "%ld keys, more than %d", n_pairs, SWEEP_MAX_SET);
     for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
         const char *k = text(node(p, q->key));
         if (!k)
@@ -190,11 +194,7 @@ static int parse_set(P *p, const yaml_node_t *v)
     LevSweep *sw = p->sw;
     if (check_mapping(p, v, "set") != 0)
         return -1;
-    long n_pairs = (long)(v->data.mapping.pairs.top - v->data.mapping.pairs.start);
-    if (n_pairs > SWEEP_MAX_SET)
-        return fail(p, v, "set", "%ld keys, more than %d (each is tried against the scene)",
-                    n_pairs, SWEEP_MAX_SET);
-    int n = (int)n_pairs;
+    int n = (int)(v->data.mapping.pairs.top - v->data.mapping.pairs.start);
     sw->set = calloc((size_t)n + 1, sizeof *sw->set);
     sw->set_line = calloc((size_t)n + 1, sizeof *sw->set_line);
     if (!sw->set || !sw->set_line)

@@ -5,6 +5,7 @@
  * report.  Exit 0 written, 1 I/O failure, 2 bad usage or no such folder. */
 #include "cli/cli.h"
 #include "report/report.h"
+#include "util/util_pathid.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -42,10 +43,33 @@ int lev_cli_report(int argc, char **argv)
         fprintf(stderr, "report: %s: not a folder\n", dir);
         return LEV_EXIT_USAGE;
     }
-    char err[1024], def[4096];
+    char err[9000], def[4096];
+    if (lev_path_nonempty(dir, "the sweep folder", err, sizeof err) != 0 ||
+        lev_path_nonempty(out, "--out", err, sizeof err) != 0) {
+        fprintf(stderr, "report: %s\n", err);
+        return LEV_EXIT_USAGE;
+    }
     if (!out) {
         snprintf(def, sizeof def, "%.4000s/report.html", dir);
         out = def;
+    }
+    /* the page is no input: not DIR/sweep.json, DIR/summary.csv, nor a file
+     * of the cases (their summary.json, run.csv, ...) */
+    char meta[4200], csv[4200], cases[4200];
+    snprintf(meta, sizeof meta, "%.4000s/sweep.json", dir);
+    snprintf(csv, sizeof csv, "%.4000s/summary.csv", dir);
+    snprintf(cases, sizeof cases, "%.4000s/cases", dir);
+    LevPathRole outs[] = {{out, "--out"}};
+    LevPathRole ins[] = {{meta, "the sweep's sweep.json"}, {csv, "the sweep's summary.csv"},
+                         {cases, "the folder of the cases"}};
+    if (lev_path_within(out, cases)) {
+        fprintf(stderr, "report: %s: --out lies inside %s, among the case files the report "
+                "reads; an output never replaces an input\n", out, cases);
+        return LEV_EXIT_USAGE;
+    }
+    if (lev_paths_check(outs, 1, ins, 3, err, sizeof err) != 0) {
+        fprintf(stderr, "report: %s\n", err);
+        return LEV_EXIT_USAGE;
     }
     if (levrep_from_dir(dir, out, err, sizeof err) != 0) {
         fprintf(stderr, "report: %s\n", err);

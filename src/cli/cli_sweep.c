@@ -12,11 +12,14 @@
  * (only finished cases are left behind). */
 #include "batch/batch_collect.h"
 #include "report/report.h"
+#include "util/util_json.h"
 #include "batch/batch_pool.h"
 #include "batch/batch_sweep.h"
 #include "cli/cli.h"
 #include "levitator/scene.h"
 #include "run/run_job.h"
+#include "util/util_outfile.h"
+#include "util/util_pathid.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -55,11 +58,28 @@ static int sweep_work(void *vctx, long k, char **payload, size_t *len)
     *payload = NULL;
     *len = 0;
     char cdir[4200], sum_path[4300], csv[4300], ev[4300], snap[4300], video[4300];
+    char rel[64], perr[4400];
     lev_sweep_case_dir(c->dir, k, cdir, sizeof cdir);
-    if (mkdir_p(cdir) != 0) {
-        fprintf(stderr, "levitator: sweep: %s: %s\n", cdir, strerror(errno));
+    snprintf(rel, sizeof rel, "cases/%ld", k);
+    /* a real folder (no link followed), stale links and a killed run's
+     * temporaries removed; a stale summary first, so that a run killed from
+     * here on never leaves it beside the new inputs */
+    static const char *const names[] = {"summary.json", "inputs.txt", "run.csv", "events.csv",
+                                        "snapshot.png", "video.mp4", "detail.js"};
+    if (lev_outdir_prepare(c->dir, rel, names, 7, perr, sizeof perr) != 0) {
+        fprintf(stderr, "levitator: sweep: case %ld: %s\n", k, perr);
         return LEV_EXIT_RUNTIME;
     }
+    char *inputs = lev_sweep_case_inputs(sw, k);
+    snprintf(sum_path, sizeof sum_path, "%s/summary.json", cdir);
+    unlink(sum_path);
+    if (!inputs || lev_sweep_write_case_inputs(c->dir, k, inputs, perr, sizeof perr) != 0) {
+        fprintf(stderr, "levitator: sweep: case %ld: %s\n", k,
+                inputs ? perr : "cannot read the scene or out of memory");
+        free(inputs);
+        return LEV_EXIT_RUNTIME;
+    }
+    free(inputs);
     snprintf(sum_path, sizeof sum_path, "%s/summary.json", cdir);
     snprintf(csv, sizeof csv, "%s/run.csv", cdir);
     snprintf(ev, sizeof ev, "%s/events.csv", cdir);
@@ -96,6 +116,12 @@ static int sweep_work(void *vctx, long k, char **payload, size_t *len)
         if (!sw->has_seeds)
             sc.seed = m.seed;
         const char *snap_paths[1] = {snap};
+        char who[64], set_origin[4200] = "";
+        snprintf(who, sizeof who, "sweep: case %ld", k);
+        for (int i = 0; i < sw->n_set; i++)   /* expectations given by the sweep's set: */
+            if (!strncmp(sw->set[i], "expect=", 7))
+                snprintf(set_origin, sizeof set_origin, "%s:%d: set.expect", sw->path,
+                         sw->set_line[i]);
         double snap_t[1] = {sw->snapshot_t};
         LevJobSpec spec = {
             .plant = LEV_PLANT_NONLINEAR,
@@ -104,6 +130,7 @@ static int sweep_work(void *vctx, long k, char **payload, size_t *len)
             .video_path = sw->out_video ? video : NULL,
             .n_snaps = sw->out_snapshot ? 1 : 0, .snap_t = snap_t, .snap_path = snap_paths,
             .quiet = true, .summary_path = sum_path, .sweep_case = &sc, .discard_on_stop = true,
+            .who = who, .set_origin = set_origin[0] ? set_origin : NULL,
         };
         LevJobResult res;
         rc = lev_job_run(&m, &spec, &res);
@@ -126,9 +153,9 @@ static void sweep_done(void *vctx, long k, int exit, const char *payload, size_t
     c->ran++;
     if (exit == LEV_EXIT_OK)
         c->passed++;
-    else if (exit == LEV_EXIT_EXPECT)
-        c->failed++;
-    else {
+    else if (exit == LEV_EXIT_EXPECT) {
+        c->failed++;   /* named by the worker, each check with where it came from */
+    } else {
         c->errors++;
         if (exit < 0)
             fprintf(stderr, "levitator: sweep: case %ld: %.*s\n", k, (int)len, payload ? payload : "");
@@ -231,6 +258,10 @@ int lev_cli_sweep(int argc, char **argv)
         return lev_cli_usage_error("sweep", "%s", "no sweep file given");
     if (!dir)
         return lev_cli_usage_error("sweep", "%s", "--out DIR is required");
+    char perr[8800];
+    if (lev_path_nonempty(dir, "--out", perr, sizeof perr) != 0 ||
+        lev_path_nonempty(file, "the sweep file", perr, sizeof perr) != 0)
+        return lev_cli_usage_error("sweep", "%s", perr);
     if ((list + collect + (one >= 0) + (shard_n > 0)) > 1)
         return lev_cli_usage_error("sweep", "%s", "--list, --collect, --case and --shard exclude each other");
 
@@ -241,6 +272,30 @@ int lev_cli_sweep(int argc, char **argv)
         return LEV_EXIT_USAGE;
     }
     int rc = LEV_EXIT_OK;
+    /* no output may be an input: DIR's files (sweep.json, summary.csv,
+     * report.html, cases/...) against the sweep file and the scene */
+    {
+        char o_meta[4200], o_csv[4200], o_html[4200], o_cases[4200];
+        snprintf(o_meta, sizeof o_meta, "%s/sweep.json", dir);
+        snprintf(o_csv, sizeof o_csv, "%s/summary.csv", dir);
+        snprintf(o_html, sizeof o_html, "%s/report.html", dir);
+        snprintf(o_cases, sizeof o_cases, "%s/cases", dir);
+        LevPathRole outs[] = {{o_meta, "DIR/sweep.json"}, {o_csv, "DIR/summary.csv"},
+                              {o_html, "DIR/report.html"}, {o_cases, "DIR/cases"}};
+        LevPathRole ins[] = {{file, "the sweep file"}, {sw.scene, "the sweep's scene"}};
+        const char *clash = NULL;
+        for (int i = 0; i < 2 && !clash; i++)
+            if (lev_path_within(ins[i].path, o_cases))
+                clash = ins[i].what;
+        if (clash || lev_paths_check(outs, list ? 0 : 4, ins, 2, perr, sizeof perr) != 0) {
+            if (clash)
+                snprintf(perr, sizeof perr, "%s/cases: %s lies inside the folder of the cases; an "
+                         "output never replaces an input", dir, clash);
+            fprintf(stderr, "levitator: sweep: %s\n", perr);
+            lev_sweep_free(&sw);
+            return LEV_EXIT_USAGE;
+        }
+    }
     if (one >= sw.n_cases) {
         fprintf(stderr, "levitator: sweep: --case %ld: the sweep has cases 0..%ld\n", one,
                 sw.n_cases - 1);
@@ -248,6 +303,16 @@ int lev_cli_sweep(int argc, char **argv)
         return LEV_EXIT_USAGE;
     }
     if (list) {
+        /* one command a line: a newline in a word would split one */
+        const char *prog = argv[-1] ? argv[-1] : "levitator";
+        const char *words[3] = {prog, file, dir};
+        for (int i = 0; i < 3; i++)
+            if (strpbrk(words[i], "\n\r")) {
+                fprintf(stderr, "levitator: sweep: --list: '%s' holds a newline; one command a "
+                        "line cannot carry it (rename it)\n", words[i]);
+                lev_sweep_free(&sw);
+                return LEV_EXIT_USAGE;
+            }
         for (long k = 0; k < sw.n_cases; k++) {
             /* main passes argv + 1: argv[-1] is the program as it was invoked */
             shell_word(stdout, argv[-1] ? argv[-1] : "levitator");
@@ -260,6 +325,11 @@ int lev_cli_sweep(int argc, char **argv)
         lev_sweep_free(&sw);
         return fflush(stdout) == 0 ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
     }
+    if (lev_outdir_own(dir, perr, sizeof perr) != 0) {
+        fprintf(stderr, "levitator: sweep: %s\n", perr);
+        lev_sweep_free(&sw);
+        return LEV_EXIT_USAGE;
+    }
     if (collect) {
         rc = collect_and_report(&sw, dir, quiet, rc);
         lev_sweep_free(&sw);
@@ -269,8 +339,12 @@ int lev_cli_sweep(int argc, char **argv)
     /* the cases to run: the selection, less the finished ones */
     char cases_dir[4200];
     snprintf(cases_dir, sizeof cases_dir, "%s/cases", dir);
-    if (mkdir_p(cases_dir) != 0) {
-        fprintf(stderr, "levitator: sweep: %s: %s\n", cases_dir, strerror(errno));
+    static const char *const top[] = {"sweep.json", "summary.csv", "report.html"};
+    perr[0] = '\0';
+    errno = 0;
+    if (mkdir_p(dir) != 0 || lev_outdir_prepare(dir, NULL, top, 3, perr, sizeof perr) != 0 ||
+        lev_outdir_prepare(dir, "cases", NULL, 0, perr, sizeof perr) != 0) {
+        fprintf(stderr, "levitator: sweep: %s\n", errno && !perr[0] ? strerror(errno) : perr);
         lev_sweep_free(&sw);
         return LEV_EXIT_RUNTIME;
     }
@@ -287,8 +361,10 @@ int lev_cli_sweep(int argc, char **argv)
         if (shard_n > 0 && k % shard_n != shard_i)
             continue;
         selected++;
-        if (!lev_sweep_case_finished(dir, k))
+        char *inputs = lev_sweep_case_inputs(&sw, k);
+        if (!lev_sweep_case_finished(dir, k, inputs, NULL, 0))
             todo[n++] = k;
+        free(inputs);
     }
     if (!todo) {
         lev_sweep_free(&sw);
@@ -318,6 +394,8 @@ int lev_cli_sweep(int argc, char **argv)
                     jobs < n ? jobs : (int)(n > 0 ? n : 1));
         if (c.errors > 0)
             rc = LEV_EXIT_RUNTIME;
+        else if (c.failed > 0)
+            rc = LEV_EXIT_EXPECT;   /* cases failed their expectations: as run and test */
         /* the whole sweep ran here: its table */
         if (one < 0 && shard_n == 0)
             rc = collect_and_report(&sw, dir, true, rc);

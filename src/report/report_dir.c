@@ -2,6 +2,8 @@
  * and DIR/cases/<k>/summary.json, in case order; a k without a summary (not
  * run yet, or unreadable) is listed as missing. */
 #include "report/report_int.h"
+#include "util/util_json.h"
+#include "util/util_outfile.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -124,6 +126,10 @@ int levrep_from_dir(const char *dir, const char *html_path, char *err, size_t er
         snprintf(err, err_size, "%s: not a folder", dir);
         return -1;
     }
+    /* the folder is the program's: no link inside it is written through
+     * (detail.js of each case; util/util_outfile.h) */
+    if (lev_outdir_own(dir, err, err_size) != 0)
+        return -1;
     char def[4096], p[4096];
     if (!html_path) {
         snprintf(def, sizeof def, "%s/report.html", dir);

@@ -272,8 +272,10 @@ int lev_job_error_summary(const char *scene, const char *message, int exit,
     return emit_summary(&sum, path, text, NULL);
 }
 
-static void job_expect_stderr(const LevModel *m, const LevExpectSet *ex, LevJobResult *res)
+static void job_expect_stderr(const LevModel *m, const LevExpectSet *ex, const LevJobSpec *sp,
+                              LevJobResult *res)
 {
+    const char *who = sp->who ? sp->who : "", *sep = sp->who ? ": " : "";
     size_t used = 0;
     for (int i = 0; i < ex->n; i++) {
         const LevExpect *x = &ex->e[i];
@@ -282,11 +284,11 @@ static void job_expect_stderr(const LevModel *m, const LevExpectSet *ex, LevJobR
         char v[40];
         lev_fmt_shortest(v, sizeof v, x->value);
         if (x->line > 0)
-            fprintf(stderr, "levitator: %s:%d: expectation failed: %s (value %s)\n", m->source,
-                    x->line, x->text, v);
+            fprintf(stderr, "levitator: %s%s%s:%d: expectation failed: %s (value %s)\n", who, sep,
+                    m->source, x->line, x->text, v);
         else
-            fprintf(stderr, "levitator: --set expect: expectation failed: %s (value %s)\n",
-                    x->text, v);
+            fprintf(stderr, "levitator: %s%s%s: expectation failed: %s (value %s)\n", who, sep,
+                    sp->set_origin ? sp->set_origin : "--set expect", x->text, v);
         int w = snprintf(res->failed + used, sizeof res->failed - used, "%s%s (value %s)",
                          used ? "; " : "", x->text, v);
         if (w > 0 && used + (size_t)w < sizeof res->failed)
@@ -462,7 +464,7 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
         se[i] = (LevSumExpect){ex.e[i].text, ex.e[i].ok, ex.e[i].value};
     sum.expect = se;
     sum.n_expect = se ? ex.n : 0;
-    job_expect_stderr(m, &ex, res);
+    job_expect_stderr(m, &ex, sp, res);
     if (rc == LEV_EXIT_OK && res->n_failed > 0)
         rc = LEV_EXIT_EXPECT;
     char why[128] = "";

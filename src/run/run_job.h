@@ -37,6 +37,9 @@ typedef struct LevJobSpec {
     char **summary_text;           /* not NULL: *summary_text = the JSON (malloc'd) */
     const LevSumCase *sweep_case;  /* sweep-case fields of the summary, or NULL */
     bool discard_on_stop;          /* interrupted: discard every output (a sweep case) */
+    const char *who;               /* names the run in messages ("sweep: case 3"), or NULL */
+    const char *set_origin;        /* where the --set expectations came from
+                                    * ("SWEEP:7: set.expect"), NULL: "--set expect" */
 } LevJobSpec;
 
 typedef struct LevJobResult {

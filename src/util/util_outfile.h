@@ -35,6 +35,26 @@ int  lev_outpath_commit(LevOutPath *o, char *err, size_t err_size);
 /* Remove the temporary file (no-op if none). */
 void lev_outpath_abort(LevOutPath *o);
 
+/* ---- folders the program owns (a sweep's DIR) -----------------------------
+ * Inside them nothing is written through a symbolic link: a link planted at
+ * DIR/cases/K, DIR/cases/K/run.csv or DIR/cases/K/detail.js is never
+ * followed.  lev_outdir_own registers DIR for this process (its absolute
+ * path as written); lev_outpath_begin then refuses a path below it that
+ * passes through a link (a linked DIR/cases/K) and, for an existing link at
+ * the file's own name, does not resolve it: the temporary file (created with
+ * O_EXCL, which never follows) is renamed over the link, replacing the link,
+ * not the file it named.  DIR itself may be a link: the user named it. */
+int  lev_outdir_own(const char *dir, char *err, size_t err_size);
+/* DIR/REL as real folders (made 0777 & ~umask where missing), each level
+ * below DIR checked with lstat and opened O_NOFOLLOW|O_DIRECTORY: a link or a
+ * file there is refused ("DIR/cases/3: a symbolic link inside the output
+ * folder; levitator never writes through one (remove it)").  Then, in that
+ * folder, each of names[] that is a symbolic link is removed (a link, not the
+ * file it names), and each temporary `*.tmp-XXXXXX` left by a run killed
+ * with SIGKILL is removed.  0, or -1 with err. */
+int  lev_outdir_prepare(const char *dir, const char *rel, const char *const *names, int n_names,
+                        char *err, size_t err_size);
+
 typedef struct LevOutFile {
     FILE *fp;             /* write here */
     LevOutPath where;     /* "-" = stdout, written directly */

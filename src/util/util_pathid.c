@@ -101,3 +101,27 @@ int lev_paths_check(const LevPathRole *outputs, int n_out, const LevPathRole *in
     free(out);
     return rc;
 }
+
+bool lev_path_within(const char *path, const char *dir)
+{
+    PathId id;
+    char real[PATH_MAX];
+    if (!path || !dir || !*dir || !realpath(dir, real))
+        return false;
+    path_id(path, &id);
+    if (!id.valid)
+        return false;
+    size_t n = strlen(real);
+    if (n == 1)
+        return true;   /* dir is / */
+    return !strncmp(id.resolved, real, n) && id.resolved[n] == '/';
+}
+
+int lev_path_nonempty(const char *path, const char *what, char *err, size_t err_size)
+{
+    if (path && !*path) {
+        snprintf(err, err_size, "%s: an empty name is not a file or folder", what);
+        return -1;
+    }
+    return 0;
+}

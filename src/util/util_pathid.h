@@ -24,4 +24,15 @@ typedef struct LevPathRole {
 int lev_paths_check(const LevPathRole *outputs, int n_out, const LevPathRole *inputs, int n_in,
                     char *err, size_t err_size);
 
+/* Whether path (existing or not) lies inside the folder dir, at any depth
+ * (links resolved, as lev_paths_check compares).  An output folder's files
+ * are then checked against the inputs as a whole: `sweep D/sweep.json --out
+ * D`, `report D --out D/cases/0/summary.json`. */
+bool lev_path_within(const char *path, const char *dir);
+
+/* An output name that is empty ("--out ''") would write at the filesystem
+ * root or the current folder under no name: a usage error everywhere.
+ * Returns 0, or -1 with err = "WHAT: an empty name is not a file or folder". */
+int  lev_path_nonempty(const char *path, const char *what, char *err, size_t err_size);
+
 #endif
