@@ -11,7 +11,9 @@
 #include "report/report.h"
 #include "levitator/scene.h"
 #include "run/run_job.h"
+#include "util/util_json.h"
 #include "util/util_outfile.h"
+#include "util/util_pathid.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -63,10 +65,12 @@ static int test_work(void *vctx, long k, char **payload, size_t *len)
         o.exit = lev_job_run(&m, &spec, &res);
         snprintf(o.error, sizeof o.error, "%s", res.error);
         snprintf(o.failed, sizeof o.failed, "%s", res.failed);
+        lev_utf8_truncate(o.failed);   /* a long message cut inside a character */
         o.n_expect = res.n_expect;
         o.n_failed = res.n_failed;
         lev_model_free(&m);
     }
+    lev_utf8_truncate(o.error);
     o.wall = lev_wall_seconds() - t0;
     size_t jl = json ? strlen(json) : 0;
     *payload = malloc(sizeof o + jl);
@@ -110,22 +114,11 @@ static const char *verdict(const TestCase *c)
     return c->out.exit == LEV_EXIT_OK ? "pass" : c->out.exit == LEV_EXIT_EXPECT ? "fail" : "error";
 }
 
-/* XML text with &, <, >, " and ' escaped; control characters but tab and
- * newline dropped (XML 1.0 cannot hold them). */
+/* XML text: the one writer (util/util_json.h: entities, valid UTF-8, no
+ * character XML 1.0 cannot hold). */
 static void xml(FILE *f, const char *s)
 {
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        switch (*p) {
-        case '&': fputs("&amp;", f); break;
-        case '<': fputs("&lt;", f); break;
-        case '>': fputs("&gt;", f); break;
-        case '"': fputs("&quot;", f); break;
-        case '\'': fputs("&apos;", f); break;
-        default:
-            if (*p >= 0x20 || *p == '\t' || *p == '\n')
-                fputc(*p, f);
-        }
-    }
+    lev_text_write(f, s, LEV_TEXT_XML);
 }
 
 static int write_junit(const TestCtx *t, const char *path, double wall)
@@ -170,6 +163,7 @@ static int write_junit(const TestCtx *t, const char *path, double wall)
                 size_t n = e ? (size_t)(e - s) : strlen(s);
                 char line[2048];
                 snprintf(line, sizeof line, "%.*s\n", (int)n, s);
+                lev_utf8_truncate(line);
                 xml(f, line);
                 s += n + (e ? 2 : 0);
             }
@@ -298,17 +292,38 @@ int lev_cli_test(int argc, char **argv)
         free(t.scenes);
         return lev_cli_usage_error("test", "%s", "no scene given");
     }
-    const char *outs[3] = {junit, summary, report};
-    for (int i = 0; i < 3; i++)
-        for (int j = i + 1; j < 3; j++)
-            if (outs[i] && outs[j] && !strcmp(outs[i], outs[j])) {
-                free(t.scenes);
-                return lev_cli_usage_error("test", "--junit, --summary and --report name the same file '%s'",
-                                   outs[i]);
-            }
     if (report && !strcmp(report, "-")) {
         free(t.scenes);
         return lev_cli_usage_error("test", "--report needs a file name, not '%s'", report);
+    }
+    /* every output against every scene and each other (device and inode, so
+     * ./s.yaml and a link to it are caught), and writable before any case
+     * runs: a folder, a missing folder or an empty name fails here, exit 2 */
+    {
+        char perr[9000] = "out of memory";
+        LevPathRole outs[3] = {{junit, "--junit"}, {summary, "--summary"}, {report, "--report"}};
+        LevPathRole *ins = calloc((size_t)t.n, sizeof *ins);
+        int bad = ins ? 0 : 1;
+        for (int k = 0; k < t.n && ins; k++)
+            ins[k] = (LevPathRole){t.scenes[k], "a scene"};
+        for (int i = 0; i < 3 && !bad; i++)
+            if (lev_path_nonempty(outs[i].path, outs[i].what, perr, sizeof perr) != 0)
+                bad = 1;
+        if (!bad && lev_paths_check(outs, 3, ins, t.n, perr, sizeof perr) != 0)
+            bad = 1;
+        for (int i = 0; i < 3 && !bad; i++) {
+            char e2[1024];
+            if (outs[i].path && strcmp(outs[i].path, "-") &&
+                lev_outpath_probe(outs[i].path, true, e2, sizeof e2) != 0) {
+                snprintf(perr, sizeof perr, "%s: %s", outs[i].what, e2);
+                bad = 1;
+            }
+        }
+        free(ins);
+        if (bad) {
+            free(t.scenes);
+            return lev_cli_usage_error("test", "%s", perr);
+        }
     }
     t.c = calloc((size_t)t.n, sizeof *t.c);
     long *cases = calloc((size_t)t.n, sizeof *cases);

@@ -3,9 +3,11 @@
 
 #include "core/core_input.h"
 #include "levitator/render.h"
+#include "util/util_json.h"
 
 #include <ctype.h>
 #include <math.h>
+#include <png.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -32,6 +34,52 @@ static int fail(const LevModel *m, const LevExpect *x, char *err, size_t n, cons
     else
         snprintf(err, n, "--set expect: '%s': %s", x->text, what);
     return -1;
+}
+
+/* A golden image is read whole and decoded at load (libpng), so that a
+ * non-PNG, a truncated one, an absurd size, a FIFO, /dev/zero or a folder is
+ * refused before anything runs or is written (exit 2), not after. */
+#define GOLDEN_MAX_BYTES (64u << 20)
+#define GOLDEN_MAX_SIDE 16384
+
+static int golden_check(const char *path, char *why, size_t n)
+{
+    size_t len;
+    char e[512];
+    unsigned char *png = (unsigned char *)lev_file_read_bounded(path, GOLDEN_MAX_BYTES, &len, e,
+                                                                 sizeof e);
+    if (!png) {
+        snprintf(why, n, "the golden image %.500s", e);
+        return -1;
+    }
+    png_image im;
+    memset(&im, 0, sizeof im);
+    im.version = PNG_IMAGE_VERSION;
+    int rc = -1;
+    if (len < 8 || png_sig_cmp(png, 0, 8) != 0) {
+        snprintf(why, n, "%.400s: the golden image is not a PNG file", path);
+    } else if (!png_image_begin_read_from_memory(&im, png, len)) {
+        snprintf(why, n, "%.400s: the golden image is not a readable PNG: %s", path, im.message);
+    } else if (im.width == 0 || im.height == 0 || im.width > GOLDEN_MAX_SIDE ||
+               im.height > GOLDEN_MAX_SIDE) {
+        snprintf(why, n, "%.400s: the golden image is %ux%u pixels; a frame is at most %dx%d", path,
+                 im.width, im.height, GOLDEN_MAX_SIDE, GOLDEN_MAX_SIDE);
+        png_image_free(&im);
+    } else {
+        im.format = PNG_FORMAT_RGBA;
+        void *px = malloc(PNG_IMAGE_SIZE(im));
+        if (!px) {
+            snprintf(why, n, "%.400s: out of memory for the golden image", path);
+            png_image_free(&im);
+        } else if (!png_image_finish_read(&im, NULL, px, 0, NULL)) {
+            snprintf(why, n, "%.400s: the golden image is damaged or truncated: %s", path, im.message);
+        } else {
+            rc = 0;
+        }
+        free(px);
+    }
+    free(png);
+    return rc;
 }
 
 static const char *skip(const char *p)
@@ -156,8 +204,9 @@ static int parse_one(const LevModel *m, LevExpect *x, char *err, size_t n)
             return fail(m, x, err, n, "expected a number of dB after 'psnr >='");
         if (*skip(p))
             return fail(m, x, err, n, "unexpected '%s' at the end", skip(p));
-        if (access(x->golden, R_OK) != 0)
-            return fail(m, x, err, n, "%s: cannot read the golden image", x->golden);
+        char why[600];
+        if (golden_check(x->golden, why, sizeof why) != 0)
+            return fail(m, x, err, n, "%s", why);
         return 0;
     }
     if (!w[0])
@@ -182,6 +231,9 @@ static int parse_one(const LevModel *m, LevExpect *x, char *err, size_t n)
             return fail(m, x, err, n, "the window [%g, %g] must have 0 <= T0 <= T1", x->t0, x->t1);
         if (x->t0 > m->duration)
             return fail(m, x, err, n, "the window starts after the run ends (%g s)", m->duration);
+        if (x->t1 > m->duration + WIN_EPS)
+            return fail(m, x, err, n, "the window [%g, %g] ends after the run (duration %g s)",
+                        x->t0, x->t1, m->duration);
         p = skip(skip(a) + 1);
     } else {
         x->kind = LEV_EX_METRIC;
