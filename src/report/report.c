@@ -393,6 +393,11 @@ int levrep_add_case(LevReport *r, const char *summary_json_text, const char *cas
 int levrep_add_missing(LevReport *r, int case_id, const char *case_dir_rel, const char *why,
                        char *err, size_t err_size)
 {
+    if (r->n_missing_listed >= LEVREP_MAX_MISSING_ROWS) {
+        r->n_missing_unlisted++;
+        return 0;
+    }
+    r->n_missing_listed++;
     LevRepCase *c = new_case(r);
     if (!c || set_dir(c, case_dir_rel) != 0 ||
         !(c->error = levrep_strdup(why ? why : "no summary.json (not run, or not finished)"))) {
@@ -417,7 +422,7 @@ void levrep_counts(const LevReport *r, int *cases, int *passed, int *failed, int
     if (passed) *passed = n[LEVREP_PASS];
     if (failed) *failed = n[LEVREP_FAIL];
     if (errors) *errors = n[LEVREP_ERROR];
-    if (missing) *missing = n[LEVREP_MISSING];
+    if (missing) *missing = n[LEVREP_MISSING] + (int)r->n_missing_unlisted;
 }
 
 static void free_list(char **v, int n)

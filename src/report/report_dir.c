@@ -56,15 +56,22 @@ static int cmp_int(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* The case numbers: 0..N-1 from sweep.json, plus any decimal folder in cases/. */
-static int *case_numbers(const char *dir, int n_meta, int *n_out)
+static int cmp_case(const void *a, const void *b)
 {
-    int n = 0, cap = n_meta > 0 ? n_meta + 16 : 64;
+    int x = ((const LevRepCase *)a)->id, y = ((const LevRepCase *)b)->id;
+    return (x > y) - (x < y);
+}
+
+/* The case numbers that have a folder in DIR/cases (decimal names), sorted,
+ * one each ("007" and "7" name the same case).  The cases 0..N-1 of
+ * sweep.json without a folder are not listed here: the caller walks that
+ * range (a forged "cases": 99999999 costs no memory). */
+static int *case_numbers(const char *dir, int *n_out)
+{
+    int n = 0, cap = 64;
     int *v = malloc((size_t)cap * sizeof *v);
     if (!v)
         return NULL;
-    for (int k = 0; k < n_meta; k++)
-        v[n++] = k;
     char p[4096];
     snprintf(p, sizeof p, "%s/cases", dir);
     DIR *d = opendir(p);
@@ -72,8 +79,7 @@ static int *case_numbers(const char *dir, int n_meta, int *n_out)
     while (d && (e = readdir(d))) {
         char *end;
         long k = strtol(e->d_name, &end, 10);
-        if (!e->d_name[0] || *end || e->d_name[0] == '-' || e->d_name[0] == '+' || k > INT_MAX ||
-            (k < n_meta && n_meta > 0))
+        if (!e->d_name[0] || *end || e->d_name[0] == '-' || e->d_name[0] == '+' || k > INT_MAX)
             continue;
         if (n == cap) {
             int *t = realloc(v, (size_t)(cap *= 2) * sizeof *v);
@@ -89,7 +95,7 @@ static int *case_numbers(const char *dir, int n_meta, int *n_out)
     if (d)
         closedir(d);
     qsort(v, (size_t)n, sizeof *v, cmp_int);
-    int m = 0;   /* "007" and "7" name the same case: keep one */
+    int m = 0;
     for (int k = 0; k < n; k++)
         if (!m || v[m - 1] != v[k])
             v[m++] = v[k];
@@ -165,13 +171,35 @@ int levrep_from_dir(const char *dir, const char *html_path, char *err, size_t er
     free(meta);
     if (!r)
         return -1;
-    int n = 0, *ks = case_numbers(dir, r->n_cases_meta, &n);
+    int n = 0, *ks = case_numbers(dir, &n);
     if (!ks) {
         snprintf(err, err_size, "report: out of memory");
         levrep_destroy(r);
         return -1;
     }
     int rc = 0;
+    /* in case order: the cases of sweep.json (a folder or missing), then the
+     * folders past them */
+    long n_meta = r->n_cases_meta > 0 ? r->n_cases_meta : 0;
+    int fi = 0;
+    for (long k = 0; k < n_meta && rc == 0; k++) {
+        if (fi < n && ks[fi] == k) {
+            fi++;
+            continue;   /* read below, with the other folders */
+        }
+        if (r->n_missing_listed >= LEVREP_MAX_MISSING_ROWS) {
+            /* the rest of the range counted at once: no row for them anyway */
+            long folders = 0;
+            for (int j = fi; j < n && ks[j] < n_meta; j++)
+                folders++;
+            r->n_missing_unlisted += (n_meta - k) - folders;
+            break;
+        }
+        char case_rel[4096];
+        if (!strcmp(rel, ".")) snprintf(case_rel, sizeof case_rel, "cases/%ld", k);
+        else snprintf(case_rel, sizeof case_rel, "%.3000s/cases/%ld", rel, k);
+        rc = levrep_add_missing(r, (int)k, case_rel, NULL, err, err_size);
+    }
     for (int i = 0; i < n && rc == 0; i++) {
         char case_rel[4096], why[600];
         if (!strcmp(rel, ".")) snprintf(case_rel, sizeof case_rel, "cases/%d", ks[i]);
@@ -198,8 +226,10 @@ int levrep_from_dir(const char *dir, const char *html_path, char *err, size_t er
         free(text);
     }
     free(ks);
-    if (rc == 0)
+    if (rc == 0) {
+        qsort(r->cases, (size_t)r->n_cases, sizeof *r->cases, cmp_case);   /* case order */
         rc = levrep_write(r, html_path, err, err_size);
+    }
     levrep_destroy(r);
     return rc;
 }

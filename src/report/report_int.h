@@ -17,6 +17,12 @@ enum { LEVREP_OUT_CSV, LEVREP_OUT_EVENTS, LEVREP_OUT_SNAPSHOT, LEVREP_OUT_VIDEO,
 extern const char *const levrep_out_keys[LEVREP_N_OUT];   /* "csv", "events", ... */
 extern const char *const levrep_verdict_names[4];         /* "pass", "fail", ... */
 
+/* Bounds of the page: the missing cases listed one a row (the rest counted:
+ * a forged sweep.json with "cases": 99999999, or a 3 x 10^6-case sweep with
+ * one case run, stays a small page), and the rows of the plain table. */
+#define LEVREP_MAX_MISSING_ROWS 1000
+#define LEVREP_TABLE_ROWS 2000
+
 /* The sparkline of a row: LEVREP_SPARK points of y(t), min/max of 20 buckets. */
 #define LEVREP_SPARK 40
 
@@ -71,6 +77,8 @@ struct LevReport {
     char **param_names;
     int n_cases, cap_cases;
     LevRepCase *cases;
+    int n_missing_listed;
+    long n_missing_unlisted;   /* past LEVREP_MAX_MISSING_ROWS: counted, no row */
 };
 
 /* report.c */

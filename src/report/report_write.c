@@ -210,7 +210,10 @@ static void noscript_table(LevRepBuf *b, const LevReport *r, const bool *show, c
         }
     levrep_buf_puts(b, "<th>files</th></tr></thead><tbody>\n");
     char s[64];
-    for (int i = 0; i < r->n_cases; i++) {
+    /* the plain table is paged: its first LEVREP_TABLE_ROWS rows (the
+     * scripted table pages all of them) */
+    int rows = r->n_cases < LEVREP_TABLE_ROWS ? r->n_cases : LEVREP_TABLE_ROWS;
+    for (int i = 0; i < rows; i++) {
         const LevRepCase *c = &r->cases[i];
         levrep_buf_printf(b, "<tr><td>%d</td>", c->id);
         for (int k = 0; k < r->n_params; k++) {
@@ -257,7 +260,16 @@ static void noscript_table(LevRepBuf *b, const LevReport *r, const bool *show, c
         }
         levrep_buf_puts(b, "</td></tr>\n");
     }
-    levrep_buf_puts(b, "</tbody></table></div></noscript>\n");
+    levrep_buf_puts(b, "</tbody></table></div>");
+    if (rows < r->n_cases)
+        levrep_buf_printf(b, "<p class=\"note\">The first %d of %d cases; DIR/summary.csv has "
+                          "every one.</p>", rows, r->n_cases);
+    levrep_buf_puts(b, "</noscript>\n");
+    if (r->n_missing_unlisted > 0)
+        levrep_buf_printf(b, "<p class=\"note\" id=\"missing-unlisted\">%ld more missing cases "
+                          "(not run or not finished) are counted but not listed: only the first "
+                          "%d missing cases get a row.</p>\n", r->n_missing_unlisted,
+                          LEVREP_MAX_MISSING_ROWS);
 }
 
 static void meta_line(LevRepBuf *b, const char *label, const char *value)
