@@ -22,7 +22,7 @@ static const struct { const char *path, *label, *unit; } BASE_COLS[] = {
     {"saturated.voltage.time", "V saturated", "s"},
     {"saturated.current.time", "I saturated", "s"},
     {"control.rise_time", "rise time", "s"},
-    {"control.overshoot", "overshoot", ""},
+    {"control.overshoot", "overshoot", "%"},
     {"control.settling_time", "settling", "s"},
     {"control.steady_state_error", "ss error", "m"},
     {"wall_time", "wall time", "s"},
@@ -107,8 +107,30 @@ static double lookup(json_object *o, const char *path)
     return dot ? lookup(v, dot + 1) : num(v);
 }
 
+/* The unit of a summary metric, from its last name (docs/design.md, the run
+ * summary): every metric column carries one. */
+static const char *unit_of(const char *path)
+{
+    const char *last = strrchr(path, '.');
+    last = last ? last + 1 : path;
+    static const struct { const char *name, *unit; } U[] = {
+        {"time", "s"}, {"rise_time", "s"}, {"settling_time", "s"}, {"wall_time", "s"},
+        {"simulated_time", "s"}, {"t0", "s"}, {"overshoot", "%"}, {"count", "count"},
+        {"peak_penetration", "m"}, {"steady_state_error", "m"}, {"error_max", "m"},
+        {"setpoint", "m"}, {"steps", "count"},
+    };
+    for (size_t k = 0; k < sizeof U / sizeof U[0]; k++)
+        if (!strcmp(last, U[k].name))
+            return U[k].unit;
+    if (!strncmp(path, "y.", 2))
+        return "m";   /* y.min, y.max, y.final, y.mean */
+    return "";
+}
+
 static int add_col(LevReport *r, const char *path, const char *label, const char *unit, bool plot)
 {
+    if (!unit || !*unit)
+        unit = unit_of(path);
     for (int k = 0; k < r->n_cols; k++)
         if (!strcmp(r->cols[k].path, path)) {
             r->cols[k].plot |= plot;
@@ -187,6 +209,19 @@ LevReport *levrep_create(const char *title, const char *meta_json, char *err, si
         const char *m = json_object_get_string(json_object_array_get_idx(metrics, (size_t)k));
         if (m && *m)
             ok = add_col(r, m, NULL, NULL, true) == 0;
+        /* one column per quantity: a sweep's control.K.overshoot (or
+         * settling_time, ...) replaces the base column of the worst segment */
+        for (int b = 0; ok && m && !strncmp(m, "control.", 8) && b < r->n_cols; b++) {
+            const char *tail = strrchr(m, '.'), *btail = strrchr(r->cols[b].path, '.');
+            if (strcmp(r->cols[b].path, m) && !strncmp(r->cols[b].path, "control.", 8) &&
+                tail && btail && !strcmp(tail, btail) && strchr(r->cols[b].path + 8, '.') == NULL) {
+                free(r->cols[b].path);
+                free(r->cols[b].label);
+                memmove(&r->cols[b], &r->cols[b + 1], (size_t)(r->n_cols - b - 1) * sizeof *r->cols);
+                r->n_cols--;
+                b--;
+            }
+        }
     }
     if (!metrics)
         for (int k = 0; k < (int)(sizeof DEFAULT_METRICS / sizeof *DEFAULT_METRICS) && ok; k++)
@@ -344,6 +379,14 @@ static int read_case(LevReport *r, LevRepCase *c, json_object *s)
     }
     /* the rest of the detail: every expectation, every control segment */
     json_object *ctl = get(s, "control");
+    /* control segments that never settled in the +-2 % band (settling_time
+     * null): counted and marked in the page, not silently left out of plots */
+    if (ctl && json_object_is_type(ctl, json_type_array))
+        for (size_t k = 0; k < json_object_array_length(ctl); k++) {
+            json_object *seg = json_object_array_get_idx(ctl, k), *st;
+            if (seg && json_object_object_get_ex(seg, "settling_time", &st) && st == NULL)
+                c->n_unsettled++;
+        }
     LevRepBuf b = {0};
     levrep_buf_puts(&b, "\"expectations\":");
     /* json-c's text, made safe inside <script> and valid UTF-8 */

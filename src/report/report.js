@@ -83,9 +83,14 @@
     var varies = seen.some(function (c) { return c.m[i] !== seen[0].m[i]; });
     var useful = cases.length < 3 || m.plot || /^y\./.test(m.path) || nonzero && (varies || !D.meta);
     if (!useful) return;
-    COLS.push({id: 'm' + i, label: m.label, title: m.path + (m.unit ? ' [' + m.unit + ']' : ''), num: true,
+    var settling = /settling_time$/.test(m.path);
+    COLS.push({id: 'm' + i, label: m.label + (m.unit ? ' [' + m.unit + ']' : ''), title: m.path + (m.unit ? ' [' + m.unit + ']' : ''), num: true,
                get: function (c) { return c.m ? c.m[i] : null; },
-               cell: function (c) { return c.m ? esc(fmt(c.m[i], 4)) : ''; }});
+               cell: function (c) {
+                 /* a step that never settled: said, not a blank */
+                 if (settling && c.us && c.m && c.m[i] === null) return '<span class="unsettled" title="never settled in the 2 % band">&#9888; not settled</span>';
+                 return c.m ? esc(fmt(c.m[i], 4)) : '';
+               }});
   });
   COLS.push({id: 'files', label: 'files', cls: 'files', nosort: true, get: function () { return 0; },
              cell: function (c) {
@@ -231,8 +236,15 @@
     });
     plotHits.push(hit);
     return '<figure class="plot" data-hit="' + (plotHits.length - 1) + '" title="click a point: its case">' +
-      '<figcaption>' + esc(m.label) + ' vs ' + esc(params[pi].replace(/^.*\./, '')) +
+      '<figcaption>' + esc(m.label) + ' vs ' + esc(params[pi].replace(/^.*\./, '')) + unsettledNote(cols.indexOf(m)) +
       '</figcaption><svg viewBox="0 0 ' + W + ' ' + H + '" width="' + W + '" height="' + H + '">' + s + '</svg></figure>';
+  }
+  /* the cases a settling-time plot cannot show: counted in its caption */
+  function unsettledNote(mi) {
+    var m = cols[mi];
+    if (!m || !/settling_time$/.test(m.path)) return '';
+    var n = cases.filter(function (c) { return c.us && c.m && c.m[mi] === null; }).length;
+    return n ? ' <span class="unsettled">(&#9888; ' + n + ' case' + (n === 1 ? '' : 's') + ' never settled: not plotted)</span>' : '';
   }
   function histogram(mi, W, H) {
     var m = cols[mi], vals = [];
@@ -256,7 +268,7 @@
         base += b[v];
       });
     });
-    return '<figure class="plot"><figcaption>' + esc(m.label) + ': histogram</figcaption><svg viewBox="0 0 ' +
+    return '<figure class="plot"><figcaption>' + esc(m.label) + ': histogram' + unsettledNote(mi) + '</figcaption><svg viewBox="0 0 ' +
       W + ' ' + H + '" width="' + W + '" height="' + H + '">' + s + '</svg></figure>';
   }
   function drawPlots() {
@@ -477,7 +489,7 @@
         if (d.omega) h += lineChart('motor speed', 'omega [rad/s]', t, [{v: d.omega, cls: 'c-om', label: 'omega'}], W, H);
       } else h += '<p class="note">no trace in the summary</p>';
       if (d.control && d.control.length)
-        h += '<h3>Control</h3>' + table(['t0 [s]', 'setpoint [m]', 'rise [s]', 'overshoot', 'settling [s]', 'ss error [m]', 'max error [m]'],
+        h += '<h3>Control</h3>' + table(['t0 [s]', 'setpoint [m]', 'rise [s]', 'overshoot [%]', 'settling [s]', 'ss error [m]', 'max error [m]'],
           d.control.map(function (s) {
             return [s.t0, s.setpoint, s.rise_time, s.overshoot, s.settling_time, s.steady_state_error, s.error_max].map(function (x) { return esc(fmt(x, 4)); });
           }));

@@ -48,6 +48,7 @@ typedef struct LevRepCase {
     double *fail_value; /* NAN when null */
     double *metric;     /* LevReport.n_cols values, NAN when null */
     double wall_time, sim_time;
+    int n_unsettled;    /* control segments with no settling time (never settled) */
     char *outputs[LEVREP_N_OUT];  /* file names inside dir, or NULL */
     /* the summary's trace (float: 10 000 cases x 800 values stay small) */
     int n_trace;

@@ -86,6 +86,8 @@ static void case_json(LevRepBuf *b, const LevReport *r, const LevRepCase *c, con
                       double lo, double hi)
 {
     levrep_buf_printf(b, "{\"k\":%d,\"v\":%d", c->id, c->verdict);
+    if (c->n_unsettled)
+        levrep_buf_printf(b, ",\"us\":%d", c->n_unsettled);
     if (c->dir) {
         levrep_buf_puts(b, ",\"d\":");
         levrep_buf_json_str(b, c->dir);
@@ -184,6 +186,14 @@ static void counts_html(LevRepBuf *b, const LevReport *r)
         levrep_buf_printf(b, "<div class=\"tile %s\"><b id=\"count-%s\">%d</b><span>%s</span></div>",
                           tiles[k].cls, tiles[k].cls, tiles[k].v, tiles[k].label);
     }
+    int unsettled = 0;
+    for (int k = 0; k < r->n_cases; k++)
+        unsettled += r->cases[k].n_unsettled > 0;
+    if (unsettled)
+        levrep_buf_printf(b, "<div class=\"tile unsettled\" title=\"cases with a setpoint step "
+                          "that never settled in the 2 %% band: no settling time, marked "
+                          "&#9888; in the table, counted under the plots\"><b id=\"count-unsettled\">%d"
+                          "</b><span>never settled</span></div>", unsettled);
     levrep_buf_printf(b, "<div class=\"tile time\"><b id=\"wall-total\">%.3g s</b><span>wall time, total</span></div>",
                       wall);
     levrep_buf_printf(b, "<div class=\"tile time\"><b id=\"wall-mean\">%.3g s</b><span>per case (mean)</span></div>",
@@ -206,6 +216,11 @@ static void noscript_table(LevRepBuf *b, const LevReport *r, const bool *show, c
         if (show[k]) {
             levrep_buf_puts(b, "<th>");
             levrep_buf_html(b, r->cols[k].label);
+            if (r->cols[k].unit[0]) {
+                levrep_buf_puts(b, " [");
+                levrep_buf_html(b, r->cols[k].unit);
+                levrep_buf_puts(b, "]");
+            }
             levrep_buf_puts(b, "</th>");
         }
     levrep_buf_puts(b, "<th>files</th></tr></thead><tbody>\n");
@@ -241,6 +256,9 @@ static void noscript_table(LevRepBuf *b, const LevReport *r, const bool *show, c
         for (int k = 0; k < r->n_cols; k++)
             if (show[k]) {
                 fmt_num(s, sizeof s, c->metric[k]);
+                if (!isfinite(c->metric[k]) && c->n_unsettled &&
+                    strstr(r->cols[k].path, "settling_time"))
+                    snprintf(s, sizeof s, "&#9888; not settled");
                 levrep_buf_printf(b, "<td>%s</td>", s);
             }
         levrep_buf_puts(b, "<td>");
