@@ -304,6 +304,20 @@ $(FUZZ_BUILD)/fuzz_batch: tests/fuzz/fuzz_batch.c tests/fuzz/fuzz_batch.h $(LIB_
 	$(FUZZ_CC) $(WARN) -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
 	    -Iinclude -Isrc -Itests/fuzz $(DEFS) $(PKG_CFLAGS) -o $@ tests/fuzz/fuzz_batch.c $(FUZZ_BUILD)/liblevitator.a $(LDLIBS_ALL)
 
+# fuzz_batch_json: the summary.json reader alone (the selector fixed to 'J')
+$(FUZZ_BUILD)/fuzz_batch_json: $(FUZZ_BUILD)/fuzz_batch
+	$(FUZZ_CC) $(WARN) -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -DLEV_FUZZ_SELECT="'J'" \
+	    -Iinclude -Isrc -Itests/fuzz $(DEFS) $(PKG_CFLAGS) -o $@ tests/fuzz/fuzz_batch.c $(FUZZ_BUILD)/liblevitator.a $(LDLIBS_ALL)
+
+fuzz-batch-json: $(FUZZ_BUILD)/fuzz_batch_json
+	@mkdir -p $(FUZZ_BUILD)/corpus_json
+	for f in tests/fuzz/corpus_batch/summary* tests/fuzz/corpus_batch/meta*; do tail -c +2 $$f > $(FUZZ_BUILD)/corpus_json/$$(basename $$f); done
+	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
+	$(FUZZ_BUILD)/fuzz_batch_json -max_total_time=$(FUZZ_SECONDS) -timeout=10 -max_len=65536 \
+	    -rss_limit_mb=2048 -dict=tests/fuzz/batch.dict -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crash-json- \
+	    $(FUZZ_BUILD)/corpus_json
+
 fuzz-batch: $(FUZZ_BUILD)/fuzz_batch
 	@mkdir -p $(FUZZ_BUILD)/corpus_batch
 	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
@@ -312,7 +326,7 @@ fuzz-batch: $(FUZZ_BUILD)/fuzz_batch
 	    -rss_limit_mb=2048 -dict=tests/fuzz/batch.dict -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crash-batch- \
 	    $(FUZZ_BUILD)/corpus_batch tests/fuzz/corpus_batch tests/fuzz/regress_batch
 
-.PHONY: fuzz fuzz-batch
+.PHONY: fuzz fuzz-batch fuzz-batch-json
 
 # ---- packaging --------------------------------------------------------------
 # make install [PREFIX=/usr/local] [DESTDIR=]: the program, the rendering module

@@ -238,6 +238,12 @@ json_object *lev_json_parse(const char *text, size_t len, const char *name, char
     json_object *o = json_tokener_parse_ex(tok, text, (int)len);
     enum json_tokener_error je = json_tokener_get_error(tok);
     size_t used = json_tokener_get_parse_end(tok);
+    if (!o && je == json_tokener_continue) {
+        /* a bare number at the very end ("42") waits for its terminator */
+        o = json_tokener_parse_ex(tok, " ", 1);
+        je = json_tokener_get_error(tok);
+        used = len;
+    }
     json_tokener_free(tok);
     if (!o || je != json_tokener_success) {
         json_object_put(o);

@@ -1,0 +1,103 @@
+/* The batch fuzz harness's inputs outside the fuzzer (tests/fuzz/fuzz_batch.h):
+ * every input the fuzzer ever failed on (tests/fuzz/regress_batch/) and the
+ * seed corpus (tests/fuzz/corpus_batch/) must be accepted or refused with a
+ * message; the seeds that are whole sweeps and summaries must be accepted. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "fuzz/fuzz_batch.h"
+
+#include <dirent.h>
+
+static uint8_t *read_all(const char *path, size_t *size)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    uint8_t *b = malloc(LEV_FUZZ_BATCH_MAX_LEN + 1);
+    *size = b ? fread(b, 1, LEV_FUZZ_BATCH_MAX_LEN + 1, f) : 0;
+    fclose(f);
+    return b;
+}
+
+/* Every file of dir (but dot files and README*): its result. */
+static int each(const char *dir, int want_ok)
+{
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    struct dirent *e;
+    int n = 0;
+    while ((e = readdir(d))) {
+        if (e->d_name[0] == '.' || !strncmp(e->d_name, "README", 6))
+            continue;
+        char p[1024];
+        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+        size_t size = 0;
+        uint8_t *b = read_all(p, &size);
+        assert_non_null(b);
+        int rc = lev_fuzz_batch(b, size);
+        if (rc == -2 || (want_ok && rc != 0))
+            fail_msg("%s: result %d", p, rc);
+        free(b);
+        n++;
+    }
+    closedir(d);
+    return n;
+}
+
+static void test_regressions(void **state)
+{
+    (void)state;
+    each("tests/fuzz/regress_batch", 0);
+}
+
+static void test_seeds_load(void **state)
+{
+    (void)state;
+    assert_true(each("tests/fuzz/corpus_batch", 1) >= 4);
+}
+
+/* The readers refuse what they must, with a message (independent of the
+ * fuzzer: hostile inputs of issue 18 item 11). */
+static void test_hostile_json(void **state)
+{
+    (void)state;
+    char err[512];
+    /* 100 000 nested arrays: the tokener's depth limit, not the stack */
+    size_t n = 200000;
+    char *deep = malloc(n + 3);
+    assert_non_null(deep);
+    deep[0] = '{';
+    deep[1] = '"';
+    memset(deep + 2, '[', n);
+    deep[n + 2] = '\0';
+    deep[1] = '[';
+    deep[0] = '[';
+    err[0] = '\0';
+    assert_null(lev_json_parse(deep, strlen(deep), "deep", err, sizeof err));
+    assert_non_null(strstr(err, "deep"));
+    free(deep);
+    /* a number, a list: not a summary */
+    err[0] = '\0';
+    assert_null(lev_json_parse("42", 2, "x", err, sizeof err));
+    assert_non_null(strstr(err, "not a JSON object"));
+    assert_null(lev_json_parse("[1,2,3]", 7, "x", err, sizeof err));
+    assert_null(lev_json_parse("{\"a\": 1} junk", 13, "x", err, sizeof err));
+    assert_null(lev_json_parse("{\"a\": 1", 7, "x", err, sizeof err));
+    json_object *o = lev_json_parse("{\"a\": [1, 2]}", 13, "x", err, sizeof err);
+    assert_non_null(o);
+    json_object_put(o);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_regressions),
+        cmocka_unit_test(test_seeds_load),
+        cmocka_unit_test(test_hostile_json),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
