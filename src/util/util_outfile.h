@@ -2,7 +2,7 @@
  * folder as the target, renamed over it only when complete. A failed or
  * interrupted run never leaves a half-written file and never clobbers an
  * existing one. Symbolic links are followed (the file they name is replaced,
- * the link kept); an existing device or FIFO (/dev/null, /dev/stdout, a pipe)
+ * the link kept), but inside a folder the program owns (lev_outdir_own); an existing device or FIFO (/dev/null, /dev/stdout, a pipe)
  * is written in place where the caller allows it; a folder is refused. */
 #ifndef LEV_UTIL_OUTFILE_H
 #define LEV_UTIL_OUTFILE_H
