@@ -73,9 +73,11 @@ int lev_sweep_write_case_inputs(const char *dir, long k, const char *inputs, cha
     return lev_outfile_commit(&out, err, err_size);
 }
 
-bool lev_sweep_case_finished(const char *dir, long k, const char *inputs, char *why,
-                             size_t why_size)
+bool lev_sweep_case_finished(const char *dir, long k, const char *inputs, bool *failed,
+                             char *why, size_t why_size)
 {
+    if (failed)
+        *failed = false;
     char p[4200], err[1024];
     char dummy[8];
     if (!why) {
@@ -105,6 +107,8 @@ bool lev_sweep_case_finished(const char *dir, long k, const char *inputs, char *
     bool done = json_object_object_get_ex(o, "verdict", &v) &&
                 json_object_is_type(v, json_type_string) &&
                 strcmp(json_object_get_string(v), "error") != 0;
+    if (done && failed)
+        *failed = !strcmp(json_object_get_string(v), "fail");
     json_object_put(o);
     if (!done)
         snprintf(why, why_size, "its run ended in an error");

@@ -26,10 +26,11 @@ int  lev_sweep_write_case_inputs(const char *dir, long k, const char *inputs, ch
  * case's inputs (inputs) and its summary.json is whole (the bounded reader
  * reads it as an object) with a verdict other than "error".  Anything else
  * (another grid order, another scene text, a run that failed at run time, a
- * truncated summary) is run again.  why (may be NULL) gets the reason when
+ * truncated summary) is run again.  *failed (may be NULL): a finished case
+ * whose verdict is "fail" (its expectations).  why (may be NULL) gets the reason when
  * the folder exists but is not finished. */
-bool lev_sweep_case_finished(const char *dir, long k, const char *inputs, char *why,
-                             size_t why_size);
+bool lev_sweep_case_finished(const char *dir, long k, const char *inputs, bool *failed,
+                             char *why, size_t why_size);
 
 /* DIR/sweep.json, atomically.  0, or -1 with err. */
 int lev_sweep_write_meta(const LevSweep *sw, const char *dir, char *err, size_t err_size);

@@ -66,7 +66,7 @@ static int sweep_work(void *vctx, long k, char **payload, size_t *len)
      * here on never leaves it beside the new inputs */
     static const char *const names[] = {"summary.json", "inputs.txt", "run.csv", "events.csv",
                                         "snapshot.png", "video.mp4", "detail.js"};
-    if (lev_outdir_prepare(c->dir, rel, names, 7, perr, sizeof perr) != 0) {
+    if (lev_outdir_prepare(c->dir, rel, names, 7, true, perr, sizeof perr) != 0) {
         fprintf(stderr, "levitator: sweep: case %ld: %s\n", k, perr);
         return LEV_EXIT_RUNTIME;
     }
@@ -138,8 +138,12 @@ static int sweep_work(void *vctx, long k, char **payload, size_t *len)
             lev_job_error_summary(sw->scene, res.error, rc, &sc, sum_path, NULL);
         lev_model_free(&m);
     }
-    if (rc >= 128)
-        rmdir(cdir);   /* interrupted: nothing of this case is left (the folder if empty) */
+    if (rc >= 128) {   /* interrupted: nothing of this case is left (the folder if empty) */
+        char in_path[4300];
+        snprintf(in_path, sizeof in_path, "%s/inputs.txt", cdir);
+        unlink(in_path);
+        rmdir(cdir);
+    }
     lev_sweep_free_overrides(ov, n);
     free(ov);
     return rc;
@@ -342,8 +346,8 @@ int lev_cli_sweep(int argc, char **argv)
     static const char *const top[] = {"sweep.json", "summary.csv", "report.html"};
     perr[0] = '\0';
     errno = 0;
-    if (mkdir_p(dir) != 0 || lev_outdir_prepare(dir, NULL, top, 3, perr, sizeof perr) != 0 ||
-        lev_outdir_prepare(dir, "cases", NULL, 0, perr, sizeof perr) != 0) {
+    if (mkdir_p(dir) != 0 || lev_outdir_prepare(dir, NULL, top, 3, false, perr, sizeof perr) != 0 ||
+        lev_outdir_prepare(dir, "cases", NULL, 0, false, perr, sizeof perr) != 0) {
         fprintf(stderr, "levitator: sweep: %s\n", errno && !perr[0] ? strerror(errno) : perr);
         lev_sweep_free(&sw);
         return LEV_EXIT_RUNTIME;
@@ -354,7 +358,7 @@ int lev_cli_sweep(int argc, char **argv)
         return LEV_EXIT_RUNTIME;
     }
     long *todo = calloc((size_t)sw.n_cases, sizeof *todo);
-    long n = 0, selected = 0;
+    long n = 0, selected = 0, failed_before = 0;
     for (long k = 0; todo && k < sw.n_cases; k++) {
         if (one >= 0 && k != one)
             continue;
@@ -362,8 +366,11 @@ int lev_cli_sweep(int argc, char **argv)
             continue;
         selected++;
         char *inputs = lev_sweep_case_inputs(&sw, k);
-        if (!lev_sweep_case_finished(dir, k, inputs, NULL, 0))
+        bool was_failed;
+        if (!lev_sweep_case_finished(dir, k, inputs, &was_failed, NULL, 0))
             todo[n++] = k;
+        else
+            failed_before += was_failed;
         free(inputs);
     }
     if (!todo) {
@@ -394,8 +401,11 @@ int lev_cli_sweep(int argc, char **argv)
                     jobs < n ? jobs : (int)(n > 0 ? n : 1));
         if (c.errors > 0)
             rc = LEV_EXIT_RUNTIME;
-        else if (c.failed > 0)
+        else if (c.failed > 0 || failed_before > 0)
             rc = LEV_EXIT_EXPECT;   /* cases failed their expectations: as run and test */
+        if (failed_before > 0 && !quiet)
+            fprintf(stderr, "levitator: sweep: %ld case%s finished before failed %s expectations\n",
+                    failed_before, failed_before == 1 ? "" : "s", failed_before == 1 ? "its" : "their");
         /* the whole sweep ran here: its table */
         if (one < 0 && shard_n == 0)
             rc = collect_and_report(&sw, dir, true, rc);

@@ -49,7 +49,7 @@ static int golden_check(const char *path, char *why, size_t n)
     unsigned char *png = (unsigned char *)lev_file_read_bounded(path, GOLDEN_MAX_BYTES, &len, e,
                                                                  sizeof e);
     if (!png) {
-        snprintf(why, n, "the golden image %.500s", e);
+        snprintf(why, n, "cannot read the golden image (%.500s)", e);
         return -1;
     }
     png_image im;

@@ -105,7 +105,7 @@ static int check_no_links(const char *path, const char *abs, size_t root_len, ch
 }
 
 int lev_outdir_prepare(const char *dir, const char *rel, const char *const *names, int n_names,
-                       char *err, size_t err_size)
+                       bool clean_tmp, char *err, size_t err_size)
 {
     int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd < 0) {
@@ -150,7 +150,7 @@ int lev_outdir_prepare(const char *dir, const char *rel, const char *const *name
             unlinkat(fd, names[i], 0);   /* the link, never the file it names */
     }
     /* temporaries of a run killed with SIGKILL: NAME.tmp-XXXXXX */
-    int dfd = dup(fd);
+    int dfd = clean_tmp ? dup(fd) : -1;
     DIR *d = dfd >= 0 ? fdopendir(dfd) : NULL;
     struct dirent *e;
     while (d && (e = readdir(d))) {

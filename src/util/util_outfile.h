@@ -50,10 +50,11 @@ int  lev_outdir_own(const char *dir, char *err, size_t err_size);
  * file there is refused ("DIR/cases/3: a symbolic link inside the output
  * folder; levitator never writes through one (remove it)").  Then, in that
  * folder, each of names[] that is a symbolic link is removed (a link, not the
- * file it names), and each temporary `*.tmp-XXXXXX` left by a run killed
- * with SIGKILL is removed.  0, or -1 with err. */
+ * file it names), and with clean_tmp each temporary `*.tmp-XXXXXX` left by a
+ * run killed with SIGKILL (only for a folder no other process writes at the
+ * same time: a case's, not DIR itself, which shards share).  0, or -1 with err. */
 int  lev_outdir_prepare(const char *dir, const char *rel, const char *const *names, int n_names,
-                        char *err, size_t err_size);
+                        bool clean_tmp, char *err, size_t err_size);
 
 typedef struct LevOutFile {
     FILE *fp;             /* write here */

@@ -208,3 +208,9 @@ expect_exit "a sweep whose case fails its expectations exits 3" 3 $T 120 "$LEV" 
 grep -q "case 0: fx.yaml:2: set.expect: expectation failed: y.max > 0.1" "$TMP/err" &&
     pass "... the message names the case and the sweep file's line" ||
     fail "... the message names the case and the sweep file's line" "$(cat "$TMP/err")"
+expect_exit "... and again when the failed cases are finished before (resume)" 3 $T 120 "$LEV" sweep fx.yaml --out FX
+grep -q "1 case finished before failed its expectations" "$TMP/err" && pass "... saying so" || fail "... saying so" "$(cat "$TMP/err")"
+# concurrent shards share DIR: a temporary at DIR's top is not another run's to remove
+: >FX/summary.csv.tmp-XyZ789
+$T 120 "$LEV" sweep fx.yaml --out FX --shard 0/2 -q 2>/dev/null
+[ -e FX/summary.csv.tmp-XyZ789 ] && pass "a shard leaves DIR's top-level temporaries alone" || fail "a shard leaves DIR's top-level temporaries alone"

@@ -152,7 +152,7 @@ static void test_from_dir(void **state)
     assert_non_null(strstr(s, "\"d\":\"cases/0\""));
     assert_non_null(strstr(s, "{\"k\":3,\"v\":3"));
     /* sweep.json's extra metric, through an array index */
-    assert_non_null(strstr(s, "\"path\":\"control.0.overshoot\",\"label\":\"control.0.overshoot\",\"unit\":\"\",\"plot\":true"));
+    assert_non_null(strstr(s, "\"path\":\"control.0.overshoot\",\"label\":\"control.0.overshoot\",\"unit\":\"%\",\"plot\":true"));
     free(s);
     snprintf(p, sizeof p, "%s/cases/0/detail.js", dir);
     s = slurp(p);
