@@ -6,10 +6,12 @@
  * one command per case for GNU Parallel (--list), runs one case (--case K) or
  * every N-th case from I (--shard I/N, a Slurm array task), or builds
  * DIR/summary.csv from the finished cases (--collect).  Finished cases (their
- * summary.json present) are never run again.  Exit 0 when every selected case
- * finished, 1 when one could not run (a runtime failure) or --collect misses
- * cases, 2 for a bad sweep file or bad usage, 128 + signal when interrupted
- * (only finished cases are left behind). */
+ * inputs.txt equal to the case's inputs, their summary.json whole with a
+ * verdict other than error: batch/batch_collect.h) are never run again.
+ * Exit 0 when every selected case finished and passed, 3 when one failed its
+ * expectations, 1 when one could not run (a runtime failure) or --collect
+ * misses cases, 2 for a bad sweep file or bad usage, 128 + signal when
+ * interrupted (only finished cases are left behind). */
 #include "batch/batch_collect.h"
 #include "report/report.h"
 #include "util/util_json.h"

@@ -36,13 +36,28 @@ static const char LEV_FUZZ_SCENE[] =
     "dt: 0.001\n"
     "input: {type: constant, volts: 3.2}\n";
 
-/* The scratch folder (created once per process). */
+static char lev_fuzz_dir[64];
+
+/* At exit: the scratch folder removed (its two files, then the folder). */
+static inline void lev_fuzz_scratch_remove(void)
+{
+    const char *names[] = {"s.yaml", "sweep.yaml"};
+    char p[128];
+    for (int i = 0; i < 2; i++) {
+        snprintf(p, sizeof p, "%s/%s", lev_fuzz_dir, names[i]);
+        unlink(p);
+    }
+    rmdir(lev_fuzz_dir);
+}
+
+/* The scratch folder (created once per process, removed at exit). */
 static inline const char *lev_fuzz_scratch(void)
 {
-    static char dir[64];
+    char *dir = lev_fuzz_dir;
     if (!dir[0]) {
-        snprintf(dir, sizeof dir, "/tmp/lev-fuzz-batch-%ld", (long)getpid());
+        snprintf(dir, sizeof lev_fuzz_dir, "/tmp/lev-fuzz-batch-%ld", (long)getpid());
         mkdir(dir, 0700);
+        atexit(lev_fuzz_scratch_remove);
         char p[128];
         snprintf(p, sizeof p, "%s/s.yaml", dir);
         FILE *f = fopen(p, "w");
