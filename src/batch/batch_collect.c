@@ -312,6 +312,9 @@ int lev_sweep_collect(const LevSweep *sw, const char *dir, long *missing, char *
             for (long i = 0; i < k; i++)
                 json_object_put(js[i]);
             free(js);
+            for (int i = 0; i < cols.n; i++)
+                free(cols.name[i]);
+            free(cols.name);
             json_object_put(cols.index);
             return -1;
         }
