@@ -2,6 +2,7 @@
  * LevRepCase (report_int.h); the page is written by report_write.c. */
 #include "report/report_int.h"
 #include "levitator/version.h"
+#include "util/util_json.h"
 
 #include <json-c/json.h>
 #include <math.h>
@@ -21,7 +22,7 @@ static const struct { const char *path, *label, *unit; } BASE_COLS[] = {
     {"saturated.voltage.time", "V saturated", "s"},
     {"saturated.current.time", "I saturated", "s"},
     {"control.rise_time", "rise time", "s"},
-    {"control.overshoot", "overshoot", ""},
+    {"control.overshoot", "overshoot", "%"},
     {"control.settling_time", "settling", "s"},
     {"control.steady_state_error", "ss error", "m"},
     {"wall_time", "wall time", "s"},
@@ -106,8 +107,30 @@ static double lookup(json_object *o, const char *path)
     return dot ? lookup(v, dot + 1) : num(v);
 }
 
+/* The unit of a summary metric, from its last name (docs/design.md, the run
+ * summary): every metric column carries one. */
+static const char *unit_of(const char *path)
+{
+    const char *last = strrchr(path, '.');
+    last = last ? last + 1 : path;
+    static const struct { const char *name, *unit; } U[] = {
+        {"time", "s"}, {"rise_time", "s"}, {"settling_time", "s"}, {"wall_time", "s"},
+        {"simulated_time", "s"}, {"t0", "s"}, {"overshoot", "%"}, {"count", "count"},
+        {"peak_penetration", "m"}, {"steady_state_error", "m"}, {"error_max", "m"},
+        {"setpoint", "m"}, {"steps", "count"},
+    };
+    for (size_t k = 0; k < sizeof U / sizeof U[0]; k++)
+        if (!strcmp(last, U[k].name))
+            return U[k].unit;
+    if (!strncmp(path, "y.", 2))
+        return "m";   /* y.min, y.max, y.final, y.mean */
+    return "";
+}
+
 static int add_col(LevReport *r, const char *path, const char *label, const char *unit, bool plot)
 {
+    if (!unit || !*unit)
+        unit = unit_of(path);
     for (int k = 0; k < r->n_cols; k++)
         if (!strcmp(r->cols[k].path, path)) {
             r->cols[k].plot |= plot;
@@ -150,12 +173,9 @@ LevReport *levrep_create(const char *title, const char *meta_json, char *err, si
     r->title = levrep_strdup(title ? title : "levitator report");
     json_object *meta = NULL, *metrics = NULL;
     if (meta_json) {
-        enum json_tokener_error je;
-        meta = json_tokener_parse_verbose(meta_json, &je);
-        if (!meta || !json_object_is_type(meta, json_type_object)) {
-            snprintf(err, err_size, "sweep.json: %s", meta ? "not a JSON object"
-                                                             : json_tokener_error_desc(je));
-            json_object_put(meta);
+        /* the one bounded reader (size, depth, count: util/util_json.h) */
+        meta = lev_json_parse(meta_json, strlen(meta_json), "sweep.json", err, err_size);
+        if (!meta) {
             levrep_destroy(r);
             return NULL;
         }
@@ -189,6 +209,19 @@ LevReport *levrep_create(const char *title, const char *meta_json, char *err, si
         const char *m = json_object_get_string(json_object_array_get_idx(metrics, (size_t)k));
         if (m && *m)
             ok = add_col(r, m, NULL, NULL, true) == 0;
+        /* one column per quantity: a sweep's control.K.overshoot (or
+         * settling_time, ...) replaces the base column of the worst segment */
+        for (int b = 0; ok && m && !strncmp(m, "control.", 8) && b < r->n_cols; b++) {
+            const char *tail = strrchr(m, '.'), *btail = strrchr(r->cols[b].path, '.');
+            if (strcmp(r->cols[b].path, m) && !strncmp(r->cols[b].path, "control.", 8) &&
+                tail && btail && !strcmp(tail, btail) && strchr(r->cols[b].path + 8, '.') == NULL) {
+                free(r->cols[b].path);
+                free(r->cols[b].label);
+                memmove(&r->cols[b], &r->cols[b + 1], (size_t)(r->n_cols - b - 1) * sizeof *r->cols);
+                r->n_cols--;
+                b--;
+            }
+        }
     }
     if (!metrics)
         for (int k = 0; k < (int)(sizeof DEFAULT_METRICS / sizeof *DEFAULT_METRICS) && ok; k++)
@@ -346,11 +379,20 @@ static int read_case(LevReport *r, LevRepCase *c, json_object *s)
     }
     /* the rest of the detail: every expectation, every control segment */
     json_object *ctl = get(s, "control");
+    /* control segments that never settled in the +-2 % band (settling_time
+     * null): counted and marked in the page, not silently left out of plots */
+    if (ctl && json_object_is_type(ctl, json_type_array))
+        for (size_t k = 0; k < json_object_array_length(ctl); k++) {
+            json_object *seg = json_object_array_get_idx(ctl, k), *st;
+            if (seg && json_object_object_get_ex(seg, "settling_time", &st) && st == NULL)
+                c->n_unsettled++;
+        }
     LevRepBuf b = {0};
     levrep_buf_puts(&b, "\"expectations\":");
-    levrep_buf_puts(&b, exps ? json_object_to_json_string_ext(exps, JSON_C_TO_STRING_PLAIN) : "[]");
+    /* json-c's text, made safe inside <script> and valid UTF-8 */
+    levrep_buf_json_raw(&b, exps ? json_object_to_json_string_ext(exps, JSON_C_TO_STRING_PLAIN) : "[]");
     levrep_buf_puts(&b, ",\"control\":");
-    levrep_buf_puts(&b, ctl ? json_object_to_json_string_ext(ctl, JSON_C_TO_STRING_PLAIN) : "null");
+    levrep_buf_json_raw(&b, ctl ? json_object_to_json_string_ext(ctl, JSON_C_TO_STRING_PLAIN) : "null");
     if (b.oom)
         return -1;
     c->extra_json = b.s;
@@ -374,13 +416,10 @@ static int set_dir(LevRepCase *c, const char *dir)
 int levrep_add_case(LevReport *r, const char *summary_json_text, const char *case_dir_rel,
                     char *err, size_t err_size)
 {
-    enum json_tokener_error je;
-    json_object *s = json_tokener_parse_verbose(summary_json_text, &je);
-    if (!s || !json_object_is_type(s, json_type_object)) {
-        snprintf(err, err_size, "summary: %s", s ? "not a JSON object" : json_tokener_error_desc(je));
-        json_object_put(s);
+    json_object *s = lev_json_parse(summary_json_text, strlen(summary_json_text), "summary",
+                                    err, err_size);
+    if (!s)
         return -1;
-    }
     LevRepCase *c = new_case(r);
     int rc = c && read_case(r, c, s) == 0 && set_dir(c, case_dir_rel) == 0 ? 0 : -1;
     json_object_put(s);
@@ -397,6 +436,11 @@ int levrep_add_case(LevReport *r, const char *summary_json_text, const char *cas
 int levrep_add_missing(LevReport *r, int case_id, const char *case_dir_rel, const char *why,
                        char *err, size_t err_size)
 {
+    if (r->n_missing_listed >= LEVREP_MAX_MISSING_ROWS) {
+        r->n_missing_unlisted++;
+        return 0;
+    }
+    r->n_missing_listed++;
     LevRepCase *c = new_case(r);
     if (!c || set_dir(c, case_dir_rel) != 0 ||
         !(c->error = levrep_strdup(why ? why : "no summary.json (not run, or not finished)"))) {
@@ -421,7 +465,7 @@ void levrep_counts(const LevReport *r, int *cases, int *passed, int *failed, int
     if (passed) *passed = n[LEVREP_PASS];
     if (failed) *failed = n[LEVREP_FAIL];
     if (errors) *errors = n[LEVREP_ERROR];
-    if (missing) *missing = n[LEVREP_MISSING];
+    if (missing) *missing = n[LEVREP_MISSING] + (int)r->n_missing_unlisted;
 }
 
 static void free_list(char **v, int n)
