@@ -60,6 +60,16 @@ typedef struct LevrFrame {
                               * when the sphere is off the wall at t (NaN: use sphere_pos) */
     unsigned hist_ev[LEV_HISTORY_MAX]; /* LEVR_EV_* bits held within each chart sample's
                                         * interval (since the sample kept before it) */
+    /* ---- what the input and the actuator are (motor.model; issue 19's lag) ----
+     * levr_frame_fill names them from the model; empty strings (a frame built
+     * by hand) mean the DC motor's: input "V", actuator "fan" in rpm. */
+    char u_unit[8];          /* unit of v, v_cmd, hist_v, hist_vcmd: "V" (dc, pt2), "%" (lag,
+                              * motor.v_max = 100: percent), "" (lag: the input's own unit) */
+    char u_symbol[8];        /* the input's symbol in the limit badge and chart: "V" or "u" */
+    char act_label[16];      /* the actuator row: "fan" (omega, shown in rpm) or "airspeed" */
+    char act_unit[8];        /* "rpm" (omega in rad/s x 60 / 2 pi) or "m/s" (omega holds a) */
+    bool no_current;         /* lag: no armature current (i_a NaN, no current row, no I-limit
+                              * badge; pt2 still shows its i_a = 0 row as before) */
 } LevrFrame;
 
 /* Events a frame or a chart sample can carry: the contact bits of sample.h,

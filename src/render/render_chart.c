@@ -312,7 +312,13 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
      * setpoint and the window between them when there is room */
     double ty = y + 4 + sm->ascent;
     const char *lt = radial ? "off axis (mm)" : "height (mm)";
-    const char *rt = right == LEV_CHART_CURRENT ? "current (A)" : right == LEV_CHART_VOLTAGE ? "voltage (V)" : "";
+    /* the right channel's title follows the motor model (render_draw.c):
+     * the lag actuator's input u in its unit, and no current */
+    char vt[32] = "voltage (V)";
+    if (f->u_symbol[0] && strcmp(f->u_symbol, "V"))
+        snprintf(vt, sizeof vt, f->u_unit[0] ? "input %s (%s)" : "input %s", f->u_symbol, f->u_unit);
+    const char *rt = right == LEV_CHART_CURRENT ? (f->no_current ? "current (n/a)" : "current (A)")
+                   : right == LEV_CHART_VOLTAGE ? vt : "";
     double tx = x + 6 + levr_ui_text(r, 0, x + 6, ty, 0, C_Y, lt) + 10;
     double rx = x + w - 6 - levr_font_width(sm, rt);
     if (rt[0] && rx > tx)

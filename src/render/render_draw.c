@@ -37,6 +37,21 @@ void levr_frame_fill(const LevModel *m, const LevSample *s, LevrFrame *f)
     snprintf(f->model_label, sizeof f->model_label, "%s", lev_model_label(&m->p));
     for (int k = 0; k < 3; k++)
         f->contact_pos[k] = NAN;
+    /* what v and omega are: the lag actuator (motor.model lag) is driven by
+     * u in the input's unit (percent when motor.v_max = 100, FloatShield)
+     * and its state a (m/s, in the omega slot) is the air speed; it has no
+     * armature current (sim.c reports 0) and no current limit */
+    bool lag = m->p.motor_model == LEV_MOTOR_LAG;
+    snprintf(f->u_unit, sizeof f->u_unit, "%s", !lag ? "V" : m->p.v_max == 100.0 ? "%" : "");
+    snprintf(f->u_symbol, sizeof f->u_symbol, "%s", lag ? "u" : "V");
+    snprintf(f->act_label, sizeof f->act_label, "%s", lag ? "airspeed" : "fan");
+    snprintf(f->act_unit, sizeof f->act_unit, "%s", lag ? "m/s" : "rpm");
+    f->no_current = lag;
+    if (lag) {
+        f->i_a = NAN;
+        f->i_max = 0;
+        f->sat_current = false;
+    }
 }
 
 unsigned levr_sample_events(const LevSample *s)

@@ -111,7 +111,7 @@ double levr_hud_height(const LevrRenderer *r, const LevrFrame *f, int font)
     const LevrFont *big = &r->font[font], *sm = &r->font[0];
     double line = big->ascent + big->descent + 3;
     int rows = 4 + (isfinite(f->setpoint) ? 1 : 0) + (isfinite(f->v_cmd) ? 1 : 0) +
-               (isfinite(f->i_a) ? 1 : 0);
+               (isfinite(f->i_a) && !f->no_current ? 1 : 0);
     double ph = sm->ascent + sm->descent + 4;
     double label = f->model_label[0] ? sm->ascent + sm->descent + 2 : 0;
     return label + rows * line + 2 * ph + 5 + sm->ascent + sm->descent + 12;

@@ -250,21 +250,26 @@ static void overlay_hud(LevrRenderer *r, const Layout *L, const LevrFrame *f)
         levr_ui_text(r, 0, bx, y + 4 + sm->ascent, 0, C_DIM, f->model_label);
         by += sm->ascent + sm->descent + 2;
     }
-    double rpm = f->omega * 60 / (2 * M_PI);
-    int sat = f->sat_voltage || f->sat_current;
+    /* the input's unit and the actuator's row follow the motor model (an
+     * empty name is the DC motor's: a hand-built frame) */
+    const char *uu = f->u_symbol[0] ? f->u_unit : "V";
+    int air = !strcmp(f->act_unit, "m/s");   /* omega holds the air speed a (m/s) */
+    double act = air ? f->omega : f->omega * 60 / (2 * M_PI);
+    int sat = f->sat_voltage || (f->sat_current && !f->no_current);
     hud_row(r, fb, bx, colw, by, "time", C_TEXT, 3, f->t, "s");
     by += line;
-    hud_row(r, fb, bx, colw, by, "applied", sat ? C_WARN : C_V, 3, f->v, "V");
+    hud_row(r, fb, bx, colw, by, "applied", sat ? C_WARN : C_V, 3, f->v, uu);
     by += line;
     if (isfinite(f->v_cmd)) {
-        hud_row(r, fb, bx, colw, by, "command", C_DIM, 3, f->v_cmd, "V");
+        hud_row(r, fb, bx, colw, by, "command", C_DIM, 3, f->v_cmd, uu);
         by += line;
     }
-    if (isfinite(f->i_a)) {
+    if (isfinite(f->i_a) && !f->no_current) {
         hud_row(r, fb, bx, colw, by, "current", f->sat_current ? C_WARN : C_TEXT, 3, f->i_a, "A");
         by += line;
     }
-    hud_row(r, fb, bx, colw, by, "fan", C_TEXT, 0, rpm, "rpm");
+    hud_row(r, fb, bx, colw, by, f->act_label[0] ? f->act_label : "fan", C_TEXT, air ? 2 : 0, act,
+            f->act_unit[0] ? f->act_unit : "rpm");
     by += line;
     hud_row(r, fb, bx, colw, by, "height", C_Y, 1, f->y * 1000, "mm");
     by += line;
@@ -275,12 +280,16 @@ static void overlay_hud(LevrRenderer *r, const Layout *L, const LevrFrame *f)
     /* contact pills, then the limit badges, the top view at their right */
     static const char *const contacts[3] = {"grille", "wall", "cap"};
     static const char *const limits[2] = {"V limit", "I limit"};
+    static const char *const u_limits[1] = {"u limit"};   /* lag: the input's range only */
     int con[3] = {(f->contacts & LEV_CONTACT_GRILLE) != 0, (f->contacts & LEV_CONTACT_WALL) != 0,
                   (f->contacts & LEV_CONTACT_CAP) != 0};
-    int lim[2] = {f->sat_voltage, f->sat_current};
+    int lim[2] = {f->sat_voltage, f->sat_current && !f->no_current};
     double cy = by - big->ascent + 2;
     double ph = pills(r, bx, cy, 3, contacts, con);
-    pills(r, bx, cy + ph + 5, 2, limits, lim);
+    if (f->no_current)
+        pills(r, bx, cy + ph + 5, 1, u_limits, lim);
+    else
+        pills(r, bx, cy + ph + 5, 2, limits, lim);
     /* the top view in the room right of the pills, at most its natural size */
     double tv = 2 * ph + 5 + sm->ascent + sm->descent + 2;
     double room = w - 8 - levr_pill_row_width(r) - 10 - 6;

@@ -1,0 +1,211 @@
+/* The HUD of the lag actuator (motor.model lag, preset floatshield): the
+ * draw data names the input u in percent and the actuator state the air
+ * speed in m/s, with no current (levr_frame_fill); the picture has one HUD
+ * row less than the DC motor's and no I-limit badge that could light.
+ *
+ * scenes/floatshield_pulse.yaml is simulated to 1.2 s: the input steps from
+ * 40 % to 48 % at 0.5 s, so the air speed there is the first-order step
+ * response of da/dt = (k_s (u - u_0) - a) / T (exact ZOH in the simulator):
+ *   a(t) = a_inf + (a_0 - a_inf) exp(-(t - 0.5) / T),  a_inf = k_s (48 - u_0),
+ * computed here from the scene's values, not from the code under test. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "render/render_internal.h"
+#include "levitator/scene.h"
+#include "run/run.h"
+#include "render_fixture.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+typedef struct Capture {
+    LevrRecorder *rec;
+    double t_snap, half_dt;
+    int have;
+    LevSample s;
+} Capture;
+
+static int observe(void *ctx, const LevSample *s, char *err, size_t n)
+{
+    Capture *c = ctx;
+    if (!c->have && s->t >= c->t_snap - c->half_dt) {
+        c->s = *s;
+        c->have = 1;
+    }
+    return c->rec ? levr_recorder_observe(c->rec, s, err, n) : 0;
+}
+
+static LevModel m;
+static Capture cap;
+static char png[96];
+
+/* Simulate the pulse scene to 1.2 s; the recorder writes its snapshot
+ * (the PNG a user gets from --snapshot) to png, kept when LEV_KEEP_PNG is set. */
+static int setup(void **state)
+{
+    (void)state;
+    char err[1024];
+    const char *sets[] = {"duration=1.2"};
+    if (levs_scene_load("scenes/floatshield_pulse.yaml", sets, 1, &m, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    double t = 1.2;
+    snprintf(png, sizeof png, "/tmp/test_render_lag_%ld.png", (long)getpid());
+    const char *paths[] = {png};
+    LevrRecordOptions o = {.n_snapshots = 1, .snapshot_t = &t, .snapshot_path = paths, .quiet = true};
+    bool usage = false;
+    cap = (Capture){.t_snap = t, .half_dt = 0.5 * m.dt};
+    cap.rec = levr_recorder_create(&m, &o, &usage, err, sizeof err);
+    if (!cap.rec) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    LevObserver obs = {&cap, observe};
+    LevRunResult res;
+    if (lev_run(&m, &obs, 1, NULL, &res, err, sizeof err) != 0 ||
+        levr_recorder_finish(cap.rec, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    levr_recorder_destroy(cap.rec);
+    cap.rec = NULL;
+    return cap.have ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    if (!getenv("LEV_KEEP_PNG"))
+        unlink(png);
+    else
+        fprintf(stderr, "test_render_lag: snapshot kept in %s\n", png);
+    lev_model_free(&m);
+    return 0;
+}
+
+/* The draw data: units and names per motor model, the air speed value. */
+static void test_lag_labels(void **state)
+{
+    (void)state;
+    static LevrFrame f;
+    levr_frame_fill(&m, &cap.s, &f);
+    assert_string_equal(f.u_unit, "%");
+    assert_string_equal(f.u_symbol, "u");
+    assert_string_equal(f.act_label, "airspeed");
+    assert_string_equal(f.act_unit, "m/s");
+    assert_true(f.no_current);
+    assert_true(isnan(f.i_a));
+    assert_true(f.i_max == 0 && !f.sat_current);
+    assert_true(fabs(f.v - 48.0) < 1e-9);   /* % : the pulse's level */
+    double a0 = 8.535, T = m.p.T_m, a_inf = m.p.k_s * (48.0 - m.p.u_0);
+    double a = a_inf + (a0 - a_inf) * exp(-(cap.s.t - 0.5) / T);
+    print_message("t %.4f s: air speed %.5f m/s (step response %.5f), u %.3f %s\n", cap.s.t, f.omega,
+                  a, f.v, f.u_unit);
+    assert_true(fabs(f.omega - a) < 5e-4);   /* m/s; one step (1 ms) late would be 8e-4 */
+
+    /* the DC motor (the paper's rig): volts, the fan in rpm, the current */
+    LevModel d;
+    lev_model_default(&d);
+    LevSample s = cap.s;
+    s.i_a = 0.05;
+    levr_frame_fill(&d, &s, &f);
+    assert_string_equal(f.u_unit, "V");
+    assert_string_equal(f.u_symbol, "V");
+    assert_string_equal(f.act_label, "fan");
+    assert_string_equal(f.act_unit, "rpm");
+    assert_false(f.no_current);
+    assert_true(f.i_a == 0.05);
+    /* a lag actuator with an input range other than 100: the input's own unit */
+    d.p.motor_model = LEV_MOTOR_LAG;
+    d.p.v_max = 5.0;
+    levr_frame_fill(&d, &s, &f);
+    assert_string_equal(f.u_unit, "");
+    assert_string_equal(f.u_symbol, "u");
+}
+
+static int near_rgb(const uint8_t *p, Rgba c, int tol)
+{
+    int want[3] = {(int)lround(c.r * 255), (int)lround(c.g * 255), (int)lround(c.b * 255)};
+    for (int k = 0; k < 3; k++)
+        if (abs(p[k] - want[k]) > tol)
+            return 0;
+    return 1;
+}
+
+static int count_rgb(const uint8_t *px, int w, int x0, int y0, int x1, int y1, Rgba c, int tol)
+{
+    int n = 0;
+    for (int y = y0; y < y1; y++)
+        for (int x = x0; x < x1; x++)
+            n += near_rgb(px + 4 * ((size_t)y * w + x), c, tol);
+    return n;
+}
+
+/* The picture: the lag HUD is one row (no current) shorter than the same
+ * sample's with the DC motor's labels; the snapshot the recorder wrote is
+ * that frame (the recorder fills it the same way); a current limit flag
+ * lights nothing, the input's range limit lights its badge. */
+static void test_lag_picture(void **state)
+{
+    (void)state;
+    char err[512];
+    LevrRenderer *r = levr_create(&m.render, err, sizeof err);
+    assert_non_null(r);
+    static LevrFrame f, dc;
+    levr_frame_fill(&m, &cap.s, &f);
+    dc = f;   /* the same values with the DC motor's labels and a current row */
+    dc.u_unit[0] = dc.u_symbol[0] = dc.act_label[0] = dc.act_unit[0] = '\0';
+    dc.no_current = false;
+    dc.i_a = 0.0;
+    Layout L, Ld;
+    levr_make_layout(r, &f, &L);
+    levr_make_layout(r, &dc, &Ld);
+    const LevrFont *big = &r->font[L.hud_font];
+    double line = big->ascent + big->descent + 3;
+    print_message("HUD height: lag %.1f px, dc labels %.1f px (a row: %.1f px)\n", L.hud[3], Ld.hud[3], line);
+    assert_true(fabs(Ld.hud[3] - L.hud[3] - line) < 1e-9);
+
+    /* the snapshot of the run shows this frame's HUD (same HUD pixels) */
+    uint8_t *snap = NULL;
+    int w = 0, h = 0;
+    assert_int_equal(levr_png_read(png, &snap, &w, &h, err, sizeof err), 0);
+    assert_int_equal(levr_draw(r, &f), 0);
+    const uint8_t *px = levr_pixels(r, NULL, NULL);
+    int x0 = (int)L.column_x, y1 = (int)(L.hud[1] + L.hud[3]), diff = 0;
+    for (int y = 0; y < y1; y++)
+        for (int x = x0; x < w; x++)
+            diff += memcmp(snap + 4 * ((size_t)y * w + x), px + 4 * ((size_t)y * w + x), 3) != 0;
+    print_message("snapshot vs frame: %d HUD px differ\n", diff);
+    assert_int_equal(diff, 0);
+    free(snap);
+
+    /* badges: sat_current cannot light anything; sat_voltage lights "u limit" */
+    int n[3];
+    for (int k = 0; k < 3; k++) {
+        f.sat_voltage = k == 1;
+        f.sat_current = k == 2;
+        assert_int_equal(levr_draw(r, &f), 0);
+        px = levr_pixels(r, NULL, NULL);
+        n[k] = count_rgb(px, w, x0, 0, w, y1, C_WARN, 3);
+    }
+    print_message("red HUD px: none %d, u limit %d, I limit flag %d\n", n[0], n[1], n[2]);
+    assert_true(n[1] >= n[0] + 150);
+    assert_int_equal(n[2], n[0]);
+    levr_destroy(r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_lag_labels),
+        cmocka_unit_test(test_lag_picture),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
