@@ -8,7 +8,8 @@ set -eu
 lev=$1; out=$2; shift 2
 small="--set render.width=320 --set render.height=240"
 # name scene time (s) [more --set]: rising in the pulse; pinned at the cap at
-# 9 V; pushed against the wall by the random disturbance of wall_contact
+# 9 V; pushed against the wall by the random disturbance of wall_contact;
+# FloatShield (motor.model lag) in flight after its pulse: the HUD in % and m/s
 while read -r name scene t extra; do
     [ -n "$name" ] || continue
     # shellcheck disable=SC2086
@@ -19,4 +20,5 @@ default_rising default 1.5
 default_grille default 0.3
 top_cap top_cap 3.0
 wall_contact wall_contact 2.0 --set render.camera=track
+floatshield_pulse floatshield_pulse 1.8
 LIST
