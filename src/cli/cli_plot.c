@@ -1,13 +1,17 @@
 /* levitator plot CSV... --out FILE.png|.pdf|.svg [--columns a,b,...]
- *                  [--labels a,b,...] [--title TEXT]
+ *                  [--labels a,b,...] [--title TEXT] [--scene SCENE.yaml]
  *
  * Overlays runs (the CSVs of `levitator run`) against time, one panel per
  * column (default y, v, i_a, omega: the paper's Figs. 9 and 10 and the
  * armature current).  A file with a `setpoint` column (closed loop) gets its
  * setpoint history drawn dashed in the height panel.  `nan` cells (what `run`
  * writes for values that do not exist, such as xhat_* without an observer)
- * are missing values: the line breaks there. */
+ * are missing values: the line breaks there.  The CSV does not say which
+ * motor model made it (its columns are the same for all): --scene names the
+ * scene, and for motor.model lag the columns v, v_cmd, u are the input u (in
+ * percent when motor.v_max = 100) and omega the air speed a (m/s). */
 #include "cli/cli.h"
+#include "levitator/scene.h"
 #include "util/util_pathid.h"
 #include "util/util_csvread.h"
 #include "plot/plot.h"
@@ -52,6 +56,37 @@ static const struct {
     {"xhat_y", "Observer: height", "ŷ (m)"},
     {"xhat_vy", "Observer: vertical velocity", "v̂#dy#u (m/s)"},
 };
+
+/* The same columns of a run with motor.model lag (FloatShield): the input
+ * u in its unit, the air speed a in the omega column, no current. */
+static const struct {
+    const char *name, *title, *ylabel;
+} LAG_INFO[] = {
+    {"v", "Applied input", "u (%s)"},
+    {"v_cmd", "Commanded input", "u#dcmd#u (%s)"},
+    {"u", "Controller output", "u (%s)"},
+    {"i_a", "Armature current (none: motor.model lag)", "i#da#u (A)"},
+    {"omega", "Air speed (motor.model lag)", "a (m/s)"},
+    {"xhat_omega", "Observer: air speed", "â (m/s)"},
+};
+
+/* lag: the titles of LAG_INFO, "%s" in the label the input's unit u_unit
+ * (written into buf) */
+static void column_info_lag(const char *name, const char *u_unit, char *buf, size_t n,
+                            const char **title, const char **ylabel)
+{
+    for (size_t i = 0; i < sizeof LAG_INFO / sizeof LAG_INFO[0]; i++)
+        if (!strcmp(LAG_INFO[i].name, name)) {
+            *title = LAG_INFO[i].title;
+            if (strstr(LAG_INFO[i].ylabel, "%s")) {
+                snprintf(buf, n, LAG_INFO[i].ylabel, u_unit);
+                *ylabel = buf;
+            } else {
+                *ylabel = LAG_INFO[i].ylabel;
+            }
+            return;
+        }
+}
 
 static void column_info(const char *name, const char **title, const char **ylabel)
 {
@@ -105,11 +140,12 @@ static bool any_finite(const double *x, int n)
 int lev_cli_plot(int argc, char **argv)
 {
     const char *files[MAX_RUNS], *out = NULL, *labels = NULL, *title = NULL, *columns = NULL;
+    const char *scene = NULL;
     int n = 0;
     for (int k = 1; k < argc; k++) {
         const char *o = argv[k];
         int takes = !strcmp(o, "--out") || !strcmp(o, "--labels") || !strcmp(o, "--title") ||
-                    !strcmp(o, "--columns");
+                    !strcmp(o, "--columns") || !strcmp(o, "--scene");
         if (takes && k + 1 >= argc)
             return lev_cli_usage_error("plot", "%s needs a value", o);
         if (!strcmp(o, "--out"))
@@ -120,6 +156,8 @@ int lev_cli_plot(int argc, char **argv)
             title = argv[++k];
         else if (!strcmp(o, "--columns"))
             columns = argv[++k];
+        else if (!strcmp(o, "--scene"))
+            scene = argv[++k];
         else if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
             lev_cli_usage(stdout, "plot");
             return LEV_EXIT_OK;
@@ -134,6 +172,20 @@ int lev_cli_plot(int argc, char **argv)
         return lev_cli_usage_error("plot", "no CSV file");
     if (!out)
         return lev_cli_usage_error("plot", "no --out FILE (.png, .pdf or .svg)");
+    /* --scene: the motor model that made the CSVs names their columns */
+    bool lag = false;
+    char u_unit[16] = "";
+    if (scene) {
+        LevModel sm;
+        char err[512];
+        if (levs_scene_load(scene, NULL, 0, &sm, err, sizeof err) != 0) {
+            fprintf(stderr, "%s\n", err);
+            return LEV_EXIT_USAGE;
+        }
+        lag = sm.p.motor_model == LEV_MOTOR_LAG;
+        snprintf(u_unit, sizeof u_unit, "%s", sm.p.v_max == 100.0 ? "%" : "input unit");
+        lev_model_free(&sm);
+    }
 
     /* labels: comma-separated, one per file; else the file names */
     {
@@ -273,7 +325,10 @@ int lev_cli_plot(int argc, char **argv)
         memset(pan, 0, sizeof pan);
         for (int c = 0; c < nc; c++) {
             const char *pt, *yl;
+            static char lag_label[MAX_COLS][48];
             column_info(cols[c], &pt, &yl);
+            if (lag)
+                column_info_lag(cols[c], u_unit, lag_label[c], sizeof lag_label[c], &pt, &yl);
             double y1 = c == 0 ? body : body - first - (c - 1) * rest;
             double y0 = c == 0 ? body - first : y1 - rest;
             pan[c] = (LevaPanel){.title = pt, .ylabel = yl, .series = s[c], .n_series = ns[c],

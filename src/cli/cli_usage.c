@@ -62,13 +62,15 @@ const LevCliCommand lev_cli_commands[] = {
      "  --intercept         take k and b from the fits with an intercept (as the paper did)\n"},
     {"plot", lev_cli_plot,
      "CSV... --out FILE.png|.pdf|.svg [--columns a,b,...] [--labels a,b,...]\n"
-     "[--title TEXT]",
+     "[--title TEXT] [--scene SCENE.yaml]",
      "\nOverlays up to 8 run CSVs against time, one panel per column.\n"
      "  --out FILE          the figure; the format follows the extension\n"
      "  --columns a,b,...   the columns to plot (default y,v,i_a,omega); a file with a\n"
      "                      setpoint column gets its setpoint history in the y panel\n"
      "  --labels a,b,...    one label per CSV, in order (default the file names)\n"
      "  --title TEXT        the figure's title\n"
+     "  --scene SCENE.yaml  the scene that made the CSVs: with motor.model lag the\n"
+     "                      labels say input u (%) and air speed a (m/s)\n"
      "nan cells (written by run for values that do not exist) are gaps in the lines.\n"},
     {"imgdiff", lev_cli_imgdiff,
      "A B [--min-psnr DB] [--max-diff PERCENT] [--mask MASK.png] [--diff OUT]\n"
