@@ -24,9 +24,9 @@ typedef struct LevrFrame {
     unsigned contacts;       /* LEV_CONTACT_* bits, for highlighting */
     /* HUD */
     double t;                /* s */
-    double v;                /* V applied */
+    double v;                /* V applied (lag: the input u in its unit, u_unit) */
     double v_max;            /* V, full scale of the voltage chart */
-    double omega;            /* rad/s */
+    double omega;            /* rad/s (lag: the air speed a, m/s) */
     double y;                /* m, lowest point above the grille */
     double setpoint;         /* m, NaN in open loop */
     /* strip chart: the last n samples, oldest first, times in s */

@@ -269,6 +269,9 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
     double t0 = f->t - win > 0 ? f->t - win : 0, t1 = t0 + win;
 
     int radial = cs->left == LEV_CHART_RADIAL, right = cs->right;
+    /* a current chart of a motor without current (lag): its title says n/a,
+     * no axis labels and no trace */
+    int right_na = right == LEV_CHART_CURRENT && f->no_current;
     double play = f->tube_radius - f->sphere_radius;
     const double *rval = right == LEV_CHART_CURRENT ? f->hist_i : f->hist_v;
     double lr[2], rr[2];
@@ -299,7 +302,7 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
         levr_fmt_fixed(buf, sizeof buf, dl, v * 1000);
         levr_ui_text(r, 0, px0 - 4, py1 - (py1 - py0) * k / 4 + sm->ascent * 0.4, 2, C_Y, buf);
     }
-    if (right != LEV_CHART_NONE) {
+    if (right != LEV_CHART_NONE && !right_na) {
         Rgba rc = right == LEV_CHART_CURRENT ? C_I : C_V;
         int dr = decimals(rlo, rhi, 1);
         levr_fmt_fixed(buf, sizeof buf, dr, rhi);
@@ -350,7 +353,7 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
     /* traces: the right channel under the left one */
     if (right == LEV_CHART_VOLTAGE)   /* the command where saturation changed it */
         trace(r, f, f->hist_vcmd, f->hist_v, t0, win, a, rlo, rhi, 1.2, C_CMD);
-    if (right != LEV_CHART_NONE)
+    if (right != LEV_CHART_NONE && !right_na)
         trace(r, f, rval, NULL, t0, win, a, rlo, rhi, 2.0, right == LEV_CHART_CURRENT ? C_I : C_V);
     trace(r, f, radial ? f->hist_r : f->hist_y, NULL, t0, win, a, llo, lhi, 2.0, C_Y);
     event_ticks(r, f, t0, win, a);
