@@ -24,9 +24,9 @@ typedef struct LevrFrame {
     unsigned contacts;       /* LEV_CONTACT_* bits, for highlighting */
     /* HUD */
     double t;                /* s */
-    double v;                /* V applied */
+    double v;                /* V applied (lag: the input u in its unit, u_unit) */
     double v_max;            /* V, full scale of the voltage chart */
-    double omega;            /* rad/s */
+    double omega;            /* rad/s (lag: the air speed a, m/s) */
     double y;                /* m, lowest point above the grille */
     double setpoint;         /* m, NaN in open loop */
     /* strip chart: the last n samples, oldest first, times in s */
@@ -66,6 +66,16 @@ typedef struct LevrFrame {
     bool   has_measured;
     double measured_y;                 /* m, the measured lowest point at t (NaN: outside the log) */
     double hist_meas[LEV_HISTORY_MAX]; /* m, at hist_t (NaN: none) */
+    /* ---- what the input and the actuator are (motor.model; issue 19's lag) ----
+     * levr_frame_fill names them from the model; empty strings (a frame built
+     * by hand) mean the DC motor's: input "V", actuator "fan" in rpm. */
+    char u_unit[8];          /* unit of v, v_cmd, hist_v, hist_vcmd: "V" (dc, pt2), "%" (lag,
+                              * motor.v_max = 100: percent), "" (lag: the input's own unit) */
+    char u_symbol[8];        /* the input's symbol in the limit badge and chart: "V" or "u" */
+    char act_label[16];      /* the actuator row: "fan" (omega, shown in rpm) or "airspeed" */
+    char act_unit[8];        /* "rpm" (omega in rad/s x 60 / 2 pi) or "m/s" (omega holds a) */
+    bool no_current;         /* lag: no armature current (i_a NaN, no current row, no I-limit
+                              * badge; pt2 still shows its i_a = 0 row as before) */
 } LevrFrame;
 
 /* Events a frame or a chart sample can carry: the contact bits of sample.h,
