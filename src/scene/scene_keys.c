@@ -237,7 +237,7 @@ static const struct { const char *name, *unit; } UNITS[] = {
     {"disturbance.force_std", "N"}, {"disturbance.interval", "s"}, {"output.csv_period", "s"},
     {"render.width", "px"}, {"render.height", "px"}, {"render.fps", "1/s"},
     {"render.msaa", "samples"},
-    {"input.timeout", "s"}, {"render.crf", "1"}, {"render.chart.left_range", "m"},
+    {"input.timeout", "s"}, {"input.protocol", "version"}, {"render.crf", "1"}, {"render.chart.left_range", "m"},
     {"render.chart.right_range", "V or A"}, {"render.chart.window", "s"},
     {"input.params", "plugin's"}, {"expect", "-"},
 };
