@@ -28,6 +28,8 @@
 #define LEVS_MAX_CSV_LINE 4096
 /* Room for the key table in the loading context (checked in scene_keys.c). */
 #define LEVS_MAX_ROWS 256
+/* input.params: at most this many name: number entries */
+#define LEVS_MAX_PARAMS 256
 
 typedef enum KeyKind {
     K_PRESET,   /* string naming a preset; applied before every other key */

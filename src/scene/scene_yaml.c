@@ -223,13 +223,19 @@ static int set_numlist(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t 
 }
 
 /* input.params: {kp: 1.5, ki: 1} -> "kp=1.5 ki=1" (file order, one space,
- * %.17g so that the plugin reads back the very doubles of the scene). */
+ * %.17g so that the plugin reads back the very doubles of the scene). At most
+ * LEVS_MAX_PARAMS entries, checked before any work (the duplicate check below
+ * compares each name with those before it). */
 static int set_params(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t *n)
 {
     char b[80];
     if (n->type != YAML_MAPPING_NODE && !levs_is_null(n))
         return levs_vfail(c, n, r->name, "must be a mapping of names to numbers (got %s)",
                           got(n, b, sizeof b));
+    if (n->type == YAML_MAPPING_NODE &&
+        n->data.mapping.pairs.top - n->data.mapping.pairs.start > LEVS_MAX_PARAMS)
+        return levs_vfail(c, n, r->name, "at most %d parameters (got %ld)", LEVS_MAX_PARAMS,
+                          (long)(n->data.mapping.pairs.top - n->data.mapping.pairs.start));
     size_t cap = 64, len = 0;
     char *out = malloc(cap);
     if (!out)
