@@ -43,20 +43,23 @@ LDLIBS_ALL = $(PKG_LIBS) -ldl -lpthread -lm $(LDLIBS)
 MODULE_DIR ?= $(abspath $(BUILD))
 
 # Sources live in one folder per layer (src/LAYER/LAYER_*.c, src/render/gl/); the
-# program's entry point is src/cli/main.c. Three parts (docs/design.md, Layers
-# and interfaces):
-#   RENDER: src/render (but the pure-data frame fill render_draw.c), src/render/gl,
-#           src/plot and the embedded shaders: built into levitator-render.so;
-#   LOADER: src/run/run_render_load.c, the forwarders that dlopen that module on
-#           first use: in the program and liblevitator.so, not in the archive;
-#   CORE:   the rest.
+# program's entry point is src/cli/main.c. The parts follow the folders
+# (docs/design.md, Layers and interfaces):
+#   RENDER: src/render/*.c, src/render/gl, src/plot and the embedded shaders: built
+#           into levitator-render.so (render_module.c is its entry table);
+#   LOADER: src/render/load, the forwarders that dlopen that module on first use
+#           (generated from src/render/render_api.def): in the program and
+#           liblevitator.so, not in the archive;
+#   CLI:    src/cli, the program's commands: in the program only;
+#   CORE:   every other folder.
 # liblevitator.a = CORE + RENDER (no module needed); liblevitator.so = CORE +
-# LOADER; the program = main + CORE + LOADER, linked with CORE_PKGS only.
+# LOADER; the program = CLI + CORE + LOADER, linked with CORE_PKGS only.
 SRC_ALL    = $(wildcard src/*/*.c src/*/*/*.c)
-MODULE_SRC = src/render/render_module.c
-LOADER_SRC = src/run/run_render_load.c
-RENDER_SRC = $(filter-out src/render/render_draw.c $(MODULE_SRC),$(filter src/render/% src/plot/%,$(SRC_ALL)))
-CORE_SRC   = $(filter-out src/cli/main.c $(MODULE_SRC) $(LOADER_SRC) $(RENDER_SRC),$(SRC_ALL))
+RENDER_DIRS = src/render/ src/render/gl/ src/plot/
+RENDER_SRC = $(foreach d,$(RENDER_DIRS),$(wildcard $(d)*.c))
+LOADER_SRC = $(wildcard src/render/load/*.c)
+CLI_SRC    = $(wildcard src/cli/*.c)
+CORE_SRC   = $(filter-out src/render/% src/plot/% src/cli/%,$(SRC_ALL))
 LIB_SRC    = $(CORE_SRC) $(RENDER_SRC)
 SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
 GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
@@ -65,7 +68,7 @@ REPORT_GEN_OBJ = $(BUILD)/obj/gen/report_assets.o
 CORE_OBJ   = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o) $(REPORT_GEN_OBJ)
 RENDER_OBJ = $(RENDER_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
 LOADER_OBJ = $(LOADER_SRC:src/%.c=$(BUILD)/obj/%.o)
-MODULE_OBJ = $(MODULE_SRC:src/%.c=$(BUILD)/obj/%.o)
+CLI_OBJ    = $(CLI_SRC:src/%.c=$(BUILD)/obj/%.o)
 LIB_OBJ    = $(CORE_OBJ) $(RENDER_OBJ)
 MODULE     = $(BUILD)/levitator-render.so
 # liblevitator.so.MAJOR -> .so.MAJOR.MINOR.PATCH, from include/levitator/version.h
@@ -127,10 +130,10 @@ $(BUILD)/liblevitator.a: $(LIB_OBJ)
 # core code they call (outputs, PNG, render checks, transfer functions); the
 # version script exports levr_module only. -z defs: nothing left to resolve
 # from whoever loads it (the program, or liblevitator.so opened by ctypes).
-$(MODULE): $(RENDER_OBJ) $(MODULE_OBJ) $(BUILD)/liblevitator.a src/render/render_module.map
+$(MODULE): $(RENDER_OBJ) $(BUILD)/liblevitator.a src/render/render_module.map
 	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,levitator-render.so -Wl,-z,defs \
 	    -Wl,--version-script=src/render/render_module.map -o $@.tmp \
-	    $(MODULE_OBJ) $(RENDER_OBJ) $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+	    $(RENDER_OBJ) $(BUILD)/liblevitator.a $(LDLIBS_ALL)
 	mv $@.tmp $@
 
 $(BUILD)/$(SO_REAL): $(CORE_OBJ) $(LOADER_OBJ)
@@ -143,8 +146,8 @@ $(BUILD)/liblevitator.so: $(BUILD)/$(SO_NAME)
 
 # The program links the core only; the module is built beside it (it is found
 # next to the program first).
-$(BUILD)/levitator: $(BUILD)/obj/cli/main.o $(CORE_OBJ) $(LOADER_OBJ) | $(MODULE)
-	$(CC) $(OPT) $(SAN) -o $@ $(BUILD)/obj/cli/main.o $(CORE_OBJ) $(LOADER_OBJ) $(CORE_LIBS)
+$(BUILD)/levitator: $(CLI_OBJ) $(CORE_OBJ) $(LOADER_OBJ) | $(MODULE)
+	$(CC) $(OPT) $(SAN) -o $@ $(CLI_OBJ) $(CORE_OBJ) $(LOADER_OBJ) $(CORE_LIBS)
 
 $(LOADER_OBJ): CFLAGS_ALL += -DLEV_MODULE_DIR='"$(MODULE_DIR)"'
 

@@ -1,5 +1,6 @@
-/* The plain picture description: from a sample to a LevrFrame, and the
- * strip-chart history ring.  No GL, no ODE. */
+/* The plain picture description (levitator/draw.h): from a sample to a
+ * LevrFrame, and the strip-chart history ring.  No GL, no ODE: part of the
+ * core, which the renderer reads (docs/design.md, "Rendering pipeline"). */
 #include "levitator/draw.h"
 
 #include <math.h>
