@@ -8,7 +8,7 @@
 #include <stdbool.h>
 
 #include "levitator/model.h"
-#include "levitator/sim.h"
+#include "levitator/sample.h"
 
 #define LEV_HISTORY_MAX 1024   /* strip-chart samples the frame can carry */
 

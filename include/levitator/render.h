@@ -17,7 +17,7 @@
 
 #include "levitator/draw.h"
 #include "levitator/model.h"
-#include "levitator/sim.h"
+#include "levitator/sample.h"
 
 /* ---- renderer -------------------------------------------------------------- */
 

@@ -2,7 +2,7 @@
 #include "run/run_expect.h"
 
 #include "core/core_input.h"
-#include "levitator/render.h"
+#include "util/util_png.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -343,13 +343,13 @@ static double snapshot_psnr(const LevExpect *x)
     uint8_t *a = NULL, *b = NULL;
     int aw, ah, bw, bh;
     double psnr = NAN;
-    if (levr_png_read(x->shot, &a, &aw, &ah, e, sizeof e) != 0 ||
-        levr_png_read(x->golden, &b, &bw, &bh, e, sizeof e) != 0)
+    if (lev_png_read(x->shot, &a, &aw, &ah, e, sizeof e) != 0 ||
+        lev_png_read(x->golden, &b, &bw, &bh, e, sizeof e) != 0)
         fprintf(stderr, "levitator: %s\n", e);
     else if (aw != bw || ah != bh)
         fprintf(stderr, "levitator: %s is %dx%d, the frame %dx%d\n", x->golden, bw, bh, aw, ah);
     else
-        psnr = levr_psnr(a, b, (size_t)aw * (size_t)ah, NULL);
+        psnr = lev_psnr(a, b, (size_t)aw * (size_t)ah, NULL);
     free(a);
     free(b);
     return psnr;

@@ -1,6 +1,7 @@
 /* PNG files through libpng's simplified API: atomic writes (temp file in the
- * same folder, then rename) and a reader for imgdiff and the tests. */
-#include "levitator/render.h"
+ * same folder, then rename) and a reader for imgdiff and the tests.  util's
+ * own: the public names of levitator/render.h (levr_png_write, levr_png_read,
+ * levr_psnr) call these (src/core/core_png.c). */
 #include "util/util_outfile.h"
 #include "util/util_png.h"
 
@@ -41,8 +42,8 @@ int lev_png_write_file(const char *file, const char *name, const uint8_t *rgba, 
     return 0;
 }
 
-int levr_png_write(const char *path, const uint8_t *rgba, int w, int h,
-                   char *err, size_t err_size)
+int lev_png_write(const char *path, const uint8_t *rgba, int w, int h,
+                  char *err, size_t err_size)
 {
     LevOutPath out;   /* atomic (outfile.h) */
     if (lev_outpath_begin(&out, path, false, err, err_size) != 0)
@@ -54,8 +55,8 @@ int levr_png_write(const char *path, const uint8_t *rgba, int w, int h,
     return lev_outpath_commit(&out, err, err_size);
 }
 
-int levr_png_read(const char *path, uint8_t **rgba, int *w, int *h,
-                  char *err, size_t err_size)
+int lev_png_read(const char *path, uint8_t **rgba, int *w, int *h,
+                 char *err, size_t err_size)
 {
     png_image img;
     memset(&img, 0, sizeof img);
@@ -84,7 +85,7 @@ int levr_png_read(const char *path, uint8_t **rgba, int *w, int *h,
     return 0;
 }
 
-double levr_psnr(const uint8_t *a, const uint8_t *b, size_t n, size_t *n_diff)
+double lev_psnr(const uint8_t *a, const uint8_t *b, size_t n, size_t *n_diff)
 {
     size_t nd = 0;
     double sse = 0;
