@@ -34,7 +34,9 @@ PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 CORE_LIBS  = $(shell pkg-config --libs $(CORE_PKGS) 2>/dev/null) -ldl -lpthread -lm $(LDLIBS)
 # Every object is position independent: one object set makes the program, the
 # static archive (usable from a shared object), liblevitator.so and the module.
-PIC        = -fPIC -fno-semantic-interposition
+# Hidden by default: a shared object exports only what is marked LEV_API
+# (levitator/export.h; the module's levr_module), src/liblevitator.map.
+PIC        = -fPIC -fno-semantic-interposition -fvisibility=hidden
 CFLAGS_ALL = $(WARN) $(OPT) $(SAN) $(PIC) -ffp-contract=off -fno-fast-math -Iinclude -Isrc \
              $(DEFS) $(PKG_CFLAGS) $(CFLAGS)
 LDLIBS_ALL = $(PKG_LIBS) -ldl -lpthread -lm $(LDLIBS)
@@ -136,8 +138,9 @@ $(MODULE): $(RENDER_OBJ) $(BUILD)/liblevitator.a src/render/render_module.map
 	    $(RENDER_OBJ) $(BUILD)/liblevitator.a $(LDLIBS_ALL)
 	mv $@.tmp $@
 
-$(BUILD)/$(SO_REAL): $(CORE_OBJ) $(LOADER_OBJ)
-	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,$(SO_NAME) -Wl,-z,defs -o $@ \
+$(BUILD)/$(SO_REAL): $(CORE_OBJ) $(LOADER_OBJ) src/liblevitator.map
+	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,$(SO_NAME) -Wl,-z,defs \
+	    -Wl,--version-script=src/liblevitator.map -o $@ \
 	    $(CORE_OBJ) $(LOADER_OBJ) $(CORE_LIBS)
 $(BUILD)/$(SO_NAME): $(BUILD)/$(SO_REAL)
 	ln -sf $(SO_REAL) $@

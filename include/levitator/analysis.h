@@ -15,6 +15,8 @@
 #ifndef LEVITATOR_ANALYSIS_H
 #define LEVITATOR_ANALYSIS_H
 
+#include "levitator/export.h"
+
 #include <stdbool.h>
 
 #include "levitator/model.h"
@@ -39,18 +41,18 @@ typedef struct LevaLinear {
 /* Fill *out with the linearization of the model with parameters p: LEVA_CORRECT
  * the Jacobian of the laws p names (fan.model, motor.model) at hover;
  * LEVA_PAPER the paper's eq. 28, meaningful only when leva_paper_applies(p). */
-void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear *out);
+LEV_API void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear *out);
 
 /* True for the paper's model (fan.model paper, motor.model dc), the only one
  * the paper's variant describes. */
-bool leva_paper_applies(const LevParams *p);
+LEV_API bool leva_paper_applies(const LevParams *p);
 
 /* "correct" or "paper". */
-const char *leva_variant_name(LevaVariant v);
+LEV_API const char *leva_variant_name(LevaVariant v);
 
 /* Operating point of the linear model in absolute values (see the mapping
  * above): x_abs = x_op + x, u_abs = u_op + u.  */
-void leva_operating_point(const LevaLinear *lin, double x_op[4], double u_op[2]);
+LEV_API void leva_operating_point(const LevaLinear *lin, double x_op[4], double u_op[2]);
 
 /* ---- transfer function, poles, zeros ------------------------------------ */
 
@@ -71,22 +73,22 @@ typedef struct LevaTransfer {
 
 /* Transfer function from input `input` (0 = v, 1 = g) to y, from the state
  * space by Faddeev-LeVerrier: den = det(sI - A), num = C adj(sI - A) b + D det(sI - A). */
-void leva_transfer(const LevaLinear *lin, int input, LevaTransfer *tf);
+LEV_API void leva_transfer(const LevaLinear *lin, int input, LevaTransfer *tf);
 
 /* Roots of den (poles) or num (zeros), zero roots exact; complex pairs adjacent,
  * sorted by real part descending.  Returns the count (<= 4), or -1 if GSL fails. */
-int leva_poles(const LevaTransfer *tf, LevaComplex out[4]);
-int leva_zeros(const LevaTransfer *tf, LevaComplex out[4]);
+LEV_API int leva_poles(const LevaTransfer *tf, LevaComplex out[4]);
+LEV_API int leva_zeros(const LevaTransfer *tf, LevaComplex out[4]);
 
 /* G(j w), w in rad/s. */
-LevaComplex leva_freqresp(const LevaTransfer *tf, double w);
+LEV_API LevaComplex leva_freqresp(const LevaTransfer *tf, double w);
 
 /* ---- ranks --------------------------------------------------------------- */
 
 /* Numerical rank of a row-major rows x cols matrix by SVD: columns scaled to unit
  * norm (rank is invariant), singular values above 1e-10 * sigma_max count; -1
  * when the SVD fails (entries that are not finite). */
-int leva_rank(const double *M, int rows, int cols);
+LEV_API int leva_rank(const double *M, int rows, int cols);
 
 typedef struct LevaRanks {
     int controllability;        /* [b Ab A^2b A^3b], b = the v column alone */
@@ -95,7 +97,7 @@ typedef struct LevaRanks {
     int output_controllability; /* [CB CAB CA^2B CA^3B D] with B = [v, g] (1 x 10) */
     int output_controllability_v; /* same for v alone (1 x 5) */
 } LevaRanks;
-void leva_ranks(const LevaLinear *lin, LevaRanks *out);
+LEV_API void leva_ranks(const LevaLinear *lin, LevaRanks *out);
 
 /* ---- frequency response and margins ------------------------------------- */
 
@@ -109,22 +111,22 @@ typedef struct LevaMargins {
     double phase_deg;       /* phase margin, deg, 180 + arg G(j w_gc) in (-180, 180] */
     double phase_crossover; /* rad/s, arg G = -180 deg (where the gain margin is read) */
 } LevaMargins;
-int leva_margins(const LevaTransfer *tf, LevaMargins *out);
+LEV_API int leva_margins(const LevaTransfer *tf, LevaMargins *out);
 
 /* Bode data on n log-spaced frequencies in [w_min, w_max] rad/s: magnitude in dB,
  * phase in degrees, unwrapped (continuous, from the factored form). */
-void leva_bode(const LevaTransfer *tf, double w_min, double w_max, int n,
-               double *w, double *mag_db, double *phase_deg);
+LEV_API void leva_bode(const LevaTransfer *tf, double w_min, double w_max, int n,
+                       double *w, double *mag_db, double *phase_deg);
 
 /* Frequency range covering the poles and zeros (two decades either side). */
-void leva_freq_range(const LevaTransfer *tf, double *w_min, double *w_max);
+LEV_API void leva_freq_range(const LevaTransfer *tf, double *w_min, double *w_max);
 
 /* Phase of G(j w), deg, unwrapped as in leva_bode. */
-double leva_phase_deg(const LevaTransfer *tf, double w);
+LEV_API double leva_phase_deg(const LevaTransfer *tf, double w);
 
 /* Root locus of 1 + K G(s) = 0: for each of the nK gains K[i], the den_deg roots
  * of den + K num into poles[i * den_deg ...].  Returns 0, or -1 if GSL fails. */
-int leva_rlocus(const LevaTransfer *tf, const double *K, int nK, LevaComplex *poles);
+LEV_API int leva_rlocus(const LevaTransfer *tf, const double *K, int nK, LevaComplex *poles);
 
 /* ---- stability verdict --------------------------------------------------- */
 
@@ -133,18 +135,18 @@ typedef enum LevaStability {
     LEVA_MARGINAL,          /* simple poles on the imaginary axis, the rest stable */
     LEVA_UNSTABLE           /* a pole in the right half plane, or a repeated one on the axis */
 } LevaStability;
-LevaStability leva_stability(const LevaComplex *poles, int n);
-const char *leva_stability_name(LevaStability s);
+LEV_API LevaStability leva_stability(const LevaComplex *poles, int n);
+LEV_API const char *leva_stability_name(LevaStability s);
 
 /* One sentence on the open loop and on proportional feedback, into buf. */
-void leva_verdict(const LevaTransfer *tf, char *buf, size_t size);
+LEV_API void leva_verdict(const LevaTransfer *tf, char *buf, size_t size);
 
 /* ---- exact discretisation and linear simulation -------------------------- */
 
 /* Zero-order-hold discretisation over dt (s): x[k+1] = Phi x[k] + Gam u[k], from
  * the exponential of the augmented matrix [[A B], [0 0]] dt (GSL).  Returns 0,
  * or -1 when the exponential fails or is not finite. */
-int leva_zoh(const LevaLinear *lin, double dt, double Phi[4][4], double Gam[4][2]);
+LEV_API int leva_zoh(const LevaLinear *lin, double dt, double Phi[4][4], double Gam[4][2]);
 
 /* A linear simulation in absolute values (see the mapping at the top). */
 typedef struct LevaLinSim {
@@ -162,12 +164,12 @@ typedef struct LevaLinSim {
 /* x_abs: initial absolute state [i_a, omega, y, vy].  clamp: keep y inside
  * [0, tube_length - 2 radius] like the tube does (linear models fall through
  * the grille otherwise).  Returns 0, or -1 when leva_zoh fails. */
-int leva_linsim_init(LevaLinSim *s, const LevParams *p, LevaVariant variant, double dt,
-                      const double x_abs[4], bool clamp);
+LEV_API int leva_linsim_init(LevaLinSim *s, const LevParams *p, LevaVariant variant, double dt,
+                              const double x_abs[4], bool clamp);
 /* Advance dt with v (V) and gravity g (m/s^2) held over the step. */
-void leva_linsim_step(LevaLinSim *s, double v, double g);
+LEV_API void leva_linsim_step(LevaLinSim *s, double v, double g);
 /* Current absolute state [i_a, omega, y, vy]. */
-void leva_linsim_state(const LevaLinSim *s, double x_abs[4]);
+LEV_API void leva_linsim_state(const LevaLinSim *s, double x_abs[4]);
 
 /* ---- motor identification (paper Tables 3 and 4, eqs. 16, 22, 24) --------- */
 
@@ -183,7 +185,7 @@ typedef struct LevaFit {
 
 /* Fit through the origin (gsl_fit_mul) or with an intercept (gsl_fit_linear).
  * n >= 2 (>= 3 with the intercept).  Returns 0, or -1 if the data are degenerate. */
-int leva_fit_line(const double *x, const double *y, int n, bool intercept, LevaFit *out);
+LEV_API int leva_fit_line(const double *x, const double *y, int n, bool intercept, LevaFit *out);
 
 typedef struct LevaMotorId {
     int n;                      /* data points */
@@ -204,9 +206,10 @@ typedef struct LevaMotorId {
  * back-EMF or torque at rest), or with use_intercept the slopes of the affine
  * fits (the paper's k_v = 0.0038 and B_m = 1.9e-6 are these).
  * Returns 0, or -1 with err filled (too few or degenerate rows). */
-int leva_identify_motor(const double *i, const double *w, const double *e, int n, double R,
-                        double L, double t_m, bool use_intercept, LevaMotorId *out, char *err,
-                        size_t err_size);
+LEV_API int leva_identify_motor(const double *i, const double *w, const double *e, int n, double R,
+                                double L, double t_m, bool use_intercept, LevaMotorId *out,
+                                char *err,
+                                size_t err_size);
 
 /* Names before the prefixes were made one per module (kept for one release). */
 typedef LevaLinear LevLinear;

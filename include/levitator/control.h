@@ -47,6 +47,8 @@
 #ifndef LEVITATOR_CONTROL_H
 #define LEVITATOR_CONTROL_H
 
+#include "levitator/export.h"
+
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -63,8 +65,8 @@ typedef struct LevcController LevcController;   /* opaque, mutable */
  * converge, unobservable pair) or a setpoint height outside the sphere's
  * travel [0, tube.length - 2 sphere.radius]:
  *   "SOURCE: input.setpoints: height 1.2 m is outside the tube's travel [0, 0.95] m".  The model must outlive the controller. */
-LevcController *levc_create(const LevModel *m, char *err, size_t err_size);
-void levc_destroy(LevcController *c);
+LEV_API LevcController *levc_create(const LevModel *m, char *err, size_t err_size);
+LEV_API void levc_destroy(LevcController *c);
 
 /* Called at the start of EVERY physics step at time t (s) with the true
  * state truth = [i_a (A), omega (rad/s), y (m), vy (m/s)] and the voltage
@@ -72,17 +74,17 @@ void levc_destroy(LevcController *c);
  * limit; ignored at the first call).  Samples the sensor and runs the
  * controller when their sample times come (the first at t = 0) and returns
  * the held command (V, before saturation: the caller clamps it). */
-double levc_command(LevcController *c, const LevModel *m, double t, const double truth[4],
-                    double v_applied_prev);
+LEV_API double levc_command(LevcController *c, const LevModel *m, double t, const double truth[4],
+                            double v_applied_prev);
 
 /* Fill out->setpoint, y_meas, u and xhat (NaN for PID, which has no
  * estimate) from the last call of levc_command. */
-void levc_report(const LevcController *c, LevSample *out);
+LEV_API void levc_report(const LevcController *c, LevSample *out);
 
 /* Setpoint (m) of the schedule input.setpoints at time t (s): held, or linear
  * between points when input.setpoint_ramp; the first height before the first
  * time; m->init.y when the schedule is empty. */
-double levc_setpoint(const LevModel *m, double t);
+LEV_API double levc_setpoint(const LevModel *m, double t);
 
 /* ---- the sampler: what every sampled controller shares ---------------------
  *
@@ -101,7 +103,7 @@ typedef struct LevcSampler LevcSampler;
 
 /* The controller's sample period T (s): input.sample_period rounded to a
  * whole number (>= 1) of physics steps.  0, or -1 with err when it is not > 0. */
-int levc_sample_period(const LevModel *m, double *T, char *err, size_t err_size);
+LEV_API int levc_sample_period(const LevModel *m, double *T, char *err, size_t err_size);
 
 typedef struct LevcTick {
     double t;           /* s, sample time */
@@ -115,20 +117,20 @@ typedef struct LevcTick {
 /* A sampler of period T (s, from levc_sample_period) whose held command is
  * u0 (V) until the first sample.  NULL with "SOURCE: KEY: what is wrong" for
  * a bad sensor or an unreachable setpoint. */
-LevcSampler *levc_sampler_create(const LevModel *m, double T, double u0, char *err,
-                                 size_t err_size);
-void levc_sampler_destroy(LevcSampler *s);
-double levc_sampler_period(const LevcSampler *s);
+LEV_API LevcSampler *levc_sampler_create(const LevModel *m, double T, double u0, char *err,
+                                         size_t err_size);
+LEV_API void levc_sampler_destroy(LevcSampler *s);
+LEV_API double levc_sampler_period(const LevcSampler *s);
 /* At the start of every physics step (t, truth and v_applied_prev as for
  * levc_command): true with *out filled when a controller sample is due. */
-bool levc_sampler_tick(LevcSampler *s, const LevModel *m, double t, const double truth[4],
-                       double v_applied_prev, LevcTick *out);
+LEV_API bool levc_sampler_tick(LevcSampler *s, const LevModel *m, double t, const double truth[4],
+                               double v_applied_prev, LevcTick *out);
 /* The law's command u (V, before saturation) for the sample just taken. */
-void levc_sampler_hold(LevcSampler *s, double u);
-double levc_sampler_u(const LevcSampler *s);       /* V, the held command */
-double levc_sampler_u_sat(const LevcSampler *s);   /* V, clamped to [0, motor.v_max] */
+LEV_API void levc_sampler_hold(LevcSampler *s, double u);
+LEV_API double levc_sampler_u(const LevcSampler *s);       /* V, the held command */
+LEV_API double levc_sampler_u_sat(const LevcSampler *s);   /* V, clamped to [0, motor.v_max] */
 /* out->setpoint, y_meas and u of the last call. */
-void levc_sampler_report(const LevcSampler *s, LevSample *out);
+LEV_API void levc_sampler_report(const LevcSampler *s, LevSample *out);
 
 /* ---- the state-feedback design, for tests and `analyze` -------------------- */
 
@@ -184,10 +186,10 @@ typedef struct LevcDesign {
  * With a delayed sensor (nd > 0) the integrator integrates the estimate of
  * the present height instead of the delayed reading.  The tachometer's
  * Kalman observer (ny = 2) does not model the delay (nd = 0). */
-int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size);
+LEV_API int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size);
 
 /* The design a controller uses (NULL for PID). */
-const LevcDesign *levc_get_design(const LevcController *c);
+LEV_API const LevcDesign *levc_get_design(const LevcController *c);
 
 /* ---- step-response metrics (pure) --------------------------------------- */
 
@@ -207,8 +209,8 @@ typedef struct LevcStepMetrics {
  * t0.  Crossing times are interpolated linearly between samples; means are
  * over samples (uniform sampling assumed).  Returns 0, or -1 if n < 2 or
  * y1 == y0. */
-int levc_step_metrics(const double *t, const double *y, const bool *sat, int n, double t0,
-                      double y0, double y1, LevcStepMetrics *out);
+LEV_API int levc_step_metrics(const double *t, const double *y, const bool *sat, int n, double t0,
+                              double y0, double y1, LevcStepMetrics *out);
 
 /* ---- streaming step metrics (O(1) memory per step) ------------------------ */
 
@@ -238,12 +240,12 @@ typedef struct LevcStepStream {
     double emax_in;             /* m, max |y - y1| since the last entry into the band */
 } LevcStepStream;
 
-void levc_stream_init(LevcStepStream *s, double t0, double y0, double y1, double t_first,
-                      double t_last);
-void levc_stream_add(LevcStepStream *s, double t, double y, bool sat);
+LEV_API void levc_stream_init(LevcStepStream *s, double t0, double y0, double y1, double t_first,
+                              double t_last);
+LEV_API void levc_stream_add(LevcStepStream *s, double t, double y, bool sat);
 /* 0, or -1 when fewer than 2 samples came or y1 == y0.  A window cut short
  * (interrupted run) has sse NaN if none of its last 10 % came. */
-int levc_stream_result(const LevcStepStream *s, LevcStepMetrics *out);
+LEV_API int levc_stream_result(const LevcStepStream *s, LevcStepMetrics *out);
 
 /* The end-of-run summary of a closed-loop run, streaming: one LevcStepStream
  * per setpoint step of m's schedule (including the step from initial.y to the
@@ -254,18 +256,18 @@ int levc_stream_result(const LevcStepStream *s, LevcStepMetrics *out);
 typedef struct LevcMetrics LevcMetrics;
 
 /* NULL (with err) when out of memory. m must outlive it. */
-LevcMetrics *levc_metrics_create(const LevModel *m, char *err, size_t err_size);
-void levc_metrics_destroy(LevcMetrics *mm);
+LEV_API LevcMetrics *levc_metrics_create(const LevModel *m, char *err, size_t err_size);
+LEV_API void levc_metrics_destroy(LevcMetrics *mm);
 /* One sample (t increasing) of the height y (m); sat: voltage or current saturated. */
-void levc_metrics_add(LevcMetrics *mm, double t, double y, bool sat);
+LEV_API void levc_metrics_add(LevcMetrics *mm, double t, double y, bool sat);
 /* Number of steps in the schedule, and the metrics of step k (0 or -1 as
  * levc_stream_result). */
-int levc_metrics_steps(const LevcMetrics *mm);
-int levc_metrics_get(const LevcMetrics *mm, int k, LevcStepMetrics *out);
+LEV_API int levc_metrics_steps(const LevcMetrics *mm);
+LEV_API int levc_metrics_get(const LevcMetrics *mm, int k, LevcStepMetrics *out);
 /* Write one line per step with metrics to f:
  *   "control: step K at T s: Y0 -> Y1 m: rise ... s, overshoot ... %, ..."
  * Returns the number of steps written. */
-int levc_metrics_write(const LevcMetrics *mm, FILE *f);
+LEV_API int levc_metrics_write(const LevcMetrics *mm, FILE *f);
 
 /* Names before the prefixes were made one per module (kept for one release). */
 typedef LevcController LevController;

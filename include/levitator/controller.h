@@ -20,6 +20,8 @@
 #ifndef LEVITATOR_CONTROLLER_H
 #define LEVITATOR_CONTROLLER_H
 
+#include "levitator/export.h"
+
 #include <stddef.h>
 
 #define LEV_CONTROLLER_ABI 1
@@ -35,6 +37,7 @@ typedef struct LevCtrlPlugin {
     double (*step)(void *self, const LevCtrlSample *s);   /* commanded voltage */
     void (*destroy)(void *self);
 } LevCtrlPlugin;
-const LevCtrlPlugin *lev_controller_plugin(void);         /* the one symbol a plugin exports */
+/* the one symbol a plugin exports (the plugin defines it, not the library) */
+LEV_API const LevCtrlPlugin *lev_controller_plugin(void);
 
 #endif

@@ -5,6 +5,8 @@
 #ifndef LEVITATOR_DRAW_H
 #define LEVITATOR_DRAW_H
 
+#include "levitator/export.h"
+
 #include <stdbool.h>
 
 #include "levitator/model.h"
@@ -58,7 +60,7 @@ typedef struct LevrFrame {
  * (n_history = 0, history_window = the model's render.chart.window): see
  * levr_history_fill. */
 #define LEV_HISTORY_WINDOW 5.0   /* s */
-void levr_frame_fill(const LevModel *m, const LevSample *s, LevrFrame *f);
+LEV_API void levr_frame_fill(const LevModel *m, const LevSample *s, LevrFrame *f);
 
 /* A ring of recent samples for the strip chart.  Push every sample; it keeps
  * a new sample only once the newest kept one lies at least
@@ -80,15 +82,15 @@ typedef struct LevrHistory {
     double r[LEV_HISTORY_MAX];     /* m, radial offset */
 } LevrHistory;
 
-void levr_history_init(LevrHistory *h, double window_s);
+LEV_API void levr_history_init(LevrHistory *h, double window_s);
 /* Push (t, y, v); the other channels NaN. */
-void levr_history_push(LevrHistory *h, double t, double y, double v);
+LEV_API void levr_history_push(LevrHistory *h, double t, double y, double v);
 /* Push every channel of a sample (t, y, v, setpoint, v_cmd, i_a, radial). */
-void levr_history_push_sample(LevrHistory *h, const LevSample *s);
+LEV_API void levr_history_push_sample(LevrHistory *h, const LevSample *s);
 /* Copy the samples within the window before the newest one into f (oldest
  * first, plus the one sample before the window so the line reaches the left
  * edge) and set f->history_window. */
-void levr_history_fill(const LevrHistory *h, LevrFrame *f);
+LEV_API void levr_history_fill(const LevrHistory *h, LevrFrame *f);
 
 /* Names before the prefixes were made one per module (kept for one release). */
 typedef LevrFrame LevDrawFrame;

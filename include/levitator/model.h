@@ -14,6 +14,8 @@
 #ifndef LEVITATOR_MODEL_H
 #define LEVITATOR_MODEL_H
 
+#include "levitator/export.h"
+
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -174,11 +176,11 @@ typedef struct LevRenderSpec {
  * `moving` (video or frames) fps in (0, LEV_RENDER_MAX_FPS]; with `video` an
  * even width and height (H.264).  Returns 0, or -1 with
  * "render.KEY: what is wrong" in err. */
-int lev_render_spec_check(const LevRenderSpec *rs, bool moving, bool video, char *err,
-                          size_t err_size);
+LEV_API int lev_render_spec_check(const LevRenderSpec *rs, bool moving, bool video, char *err,
+                                  size_t err_size);
 
 /* The GL backends a run may ask for (--gl): "osmesa", "egl", "auto". */
-bool lev_gl_backend_valid(const char *name);
+LEV_API bool lev_gl_backend_valid(const char *name);
 #define LEV_GL_BACKENDS "osmesa, egl or auto"
 
 typedef struct LevInitial {
@@ -216,59 +218,59 @@ typedef struct LevModel {
 } LevModel;
 
 /* The paper's parameters (eq. 25), exact to double precision. */
-void lev_params_paper(LevParams *p);
+LEV_API void lev_params_paper(LevParams *p);
 
 /* The TU Dresden ball-in-tube rig (PyMoskito's values in SI units, w in
  * rad/s): fan.model gap_flow, motor.model pt2, 64.4 mm x 1.5 m tube, 60 mm
  * 2.8 g ball, 12 V supply.  The DC motor and paper fan fields keep the
  * paper's values (unused). */
-void lev_params_balltube_tud(LevParams *p);
+LEV_API void lev_params_balltube_tud(LevParams *p);
 
 /* Fill p with the named preset's parameters; -1 for an unknown name. */
-int lev_params_preset(const char *name, LevParams *p);
+LEV_API int lev_params_preset(const char *name, LevParams *p);
 
 /* m^2: the ball's cross-section pi r^2 and the annular gap pi (R^2 - r^2). */
-double lev_area_ball(const LevParams *p);
-double lev_area_gap(const LevParams *p);
+LEV_API double lev_area_ball(const LevParams *p);
+LEV_API double lev_area_gap(const LevParams *p);
 
 /* N, the fan's vertical force on the sphere at fan speed w (rad/s) and
  * sphere vertical speed vy (m/s), without the paper's drag term: C w^2
  * (paper) or k_L s |s| with s = (k_V w - A_ball vy) / A_gap (gap_flow). */
-double lev_fan_force(const LevParams *p, double w, double vy);
+LEV_API double lev_fan_force(const LevParams *p, double w, double vy);
 
 /* "paper" / "gap_flow", "dc" / "pt2". */
-const char *lev_fan_model_name(LevFanModel f);
-const char *lev_motor_model_name(LevMotorModel mm);
+LEV_API const char *lev_fan_model_name(LevFanModel f);
+LEV_API const char *lev_motor_model_name(LevMotorModel mm);
 
 /* The HUD's model label: "" for the paper's laws (fan paper, motor dc), else
  * "fan gap_flow, motor pt2" and the like. */
-const char *lev_model_label(const LevParams *p);
+LEV_API const char *lev_model_label(const LevParams *p);
 
 /* Fill a model with the `paper` preset and the defaults of every key.
  * Owns nothing; safe to pass to lev_model_free(). */
-void lev_model_default(LevModel *m);
+LEV_API void lev_model_default(LevModel *m);
 
 /* Free what a loaded model owns (lists, strings); the struct itself is the caller's. */
-void lev_model_free(LevModel *m);
-void lev_textlist_free(LevTextList *l);
+LEV_API void lev_model_free(LevModel *m);
+LEV_API void lev_textlist_free(LevTextList *l);
 
 /* Steps of a run of m: the last sample is at the largest n dt <= duration
  * (with 1e-9 relative slack for rounding), the one count every plant uses. */
-long lev_run_steps(const LevModel *m);
+LEV_API long lev_run_steps(const LevModel *m);
 
 /* m, the top of the travel of the sphere's lowest point: heights lie in
  * [0, tube.length - 2 sphere.radius]. */
-double lev_travel_top(const LevParams *p);
+LEV_API double lev_travel_top(const LevParams *p);
 
 /* The index of the first setpoint height outside [0, lev_travel_top] (NaN
  * included), or -1 when all are reachable: the one check the scene (with the
  * line of the pair) and the controllers (without) make. */
-int lev_setpoint_unreachable(const LevModel *m);
+LEV_API int lev_setpoint_unreachable(const LevModel *m);
 
 /* A 32-bit, never zero seed for GSL's generators from the scene's 64-bit seed
  * and a stream number (0: disturbance, 1: sensor noise), so that every seed
  * gives its own run. */
-unsigned long lev_seed32(uint64_t seed, uint64_t stream);
+LEV_API unsigned long lev_seed32(uint64_t seed, uint64_t stream);
 
 /* Hover equilibrium of the 1-D model (vy = 0):
  *   fan paper:    C w*^2 = m g             -> w* = sqrt(g m / C)
@@ -280,6 +282,6 @@ typedef struct LevEquilibrium {
     double i_a;     /* A (dc), 0 (pt2) */
     double v;       /* V */
 } LevEquilibrium;
-LevEquilibrium lev_equilibrium(const LevParams *p);
+LEV_API LevEquilibrium lev_equilibrium(const LevParams *p);
 
 #endif

@@ -2,6 +2,8 @@
 #ifndef LEVITATOR_SCENE_H
 #define LEVITATOR_SCENE_H
 
+#include "levitator/export.h"
+
 #include "levitator/model.h"
 
 #include <stdio.h>
@@ -16,17 +18,17 @@
  *     FILE:LINE: KEY: what is wrong           (keys from the file)
  *     --set KEY: what is wrong                (overrides)
  * Returns 0 on success; the caller releases *out with lev_model_free(). */
-int levs_scene_load(const char *path, const char *const *overrides, int n_overrides,
-                    LevModel *out, char *err, size_t err_size);
+LEV_API int levs_scene_load(const char *path, const char *const *overrides, int n_overrides,
+                            LevModel *out, char *err, size_t err_size);
 
 /* Same, from a YAML text in memory; `name` stands for the file in messages and
  * relative paths (input.file) resolve against the current directory. */
-int levs_scene_load_string(const char *name, const char *yaml_text,
-                           const char *const *overrides, int n_overrides,
-                           LevModel *out, char *err, size_t err_size);
+LEV_API int levs_scene_load_string(const char *name, const char *yaml_text,
+                                   const char *const *overrides, int n_overrides,
+                                   LevModel *out, char *err, size_t err_size);
 
 /* Print every scene key, one a line: "name  what it takes" (kind, range or
  * choices), in the order of the key table. */
-void levs_keys_print(FILE *f);
+LEV_API void levs_keys_print(FILE *f);
 
 #endif

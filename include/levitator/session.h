@@ -18,6 +18,8 @@
 #ifndef LEVITATOR_SESSION_H
 #define LEVITATOR_SESSION_H
 
+#include "levitator/export.h"
+
 #include <stddef.h>
 
 typedef struct LevSession LevSession;   /* opaque: the model and its state */
@@ -37,30 +39,31 @@ typedef struct LevObs {
 /* Load the scene with overrides "key=value" (as `run --set`) and create the
  * state at t = 0.  NULL with the loader's "FILE:LINE: KEY: what is wrong" in
  * err on a bad scene. */
-LevSession *lev_session_open(const char *scene, const char *const *sets, int n_sets, char *err,
-                             size_t err_size);
+LEV_API LevSession *lev_session_open(const char *scene, const char *const *sets, int n_sets,
+                                     char *err,
+                                     size_t err_size);
 /* Back to t = 0 (a fresh state of the same model).  0, or -1 with err. */
-int lev_session_reset(LevSession *s, LevObs *out, char *err, size_t err_size);
+LEV_API int lev_session_reset(LevSession *s, LevObs *out, char *err, size_t err_size);
 /* Hold volts (V) for one step of dt.  0 with *out at the new time; -1 with
  * err on a blow-up (the session must be reset) or when the run's duration
  * has been reached ("step after the end of the run"). */
-int lev_session_step(LevSession *s, double volts, LevObs *out, char *err, size_t err_size);
+LEV_API int lev_session_step(LevSession *s, double volts, LevObs *out, char *err, size_t err_size);
 /* The fast path for bindings (one call, two arguments): lev_session_step
  * into the session's own observation (lev_session_obs, valid as long as the
  * session), the message of a failure in lev_session_error. */
-int lev_session_step_fast(LevSession *s, double volts);
-const LevObs *lev_session_obs(const LevSession *s);
-const char *lev_session_error(const LevSession *s);
-double lev_session_dt(const LevSession *s);         /* s */
-double lev_session_duration(const LevSession *s);   /* s */
-long lev_session_steps_left(const LevSession *s);
+LEV_API int lev_session_step_fast(LevSession *s, double volts);
+LEV_API const LevObs *lev_session_obs(const LevSession *s);
+LEV_API const char *lev_session_error(const LevSession *s);
+LEV_API double lev_session_dt(const LevSession *s);         /* s */
+LEV_API double lev_session_duration(const LevSession *s);   /* s */
+LEV_API long lev_session_steps_left(const LevSession *s);
 /* The run summary so far (the JSON object of `run --summary`, docs/design.md,
  * "Run summary JSON": y statistics over every sample, contacts and
  * saturation, a trace; "control" null, since the caller is the controller),
  * as a malloc'd string for lev_session_free; NULL when out of memory.  After
  * a failure: verdict "error" with the message. */
-char *lev_session_summary_json(const LevSession *s);
-void lev_session_free(void *p);
-void lev_session_close(LevSession *s);
+LEV_API char *lev_session_summary_json(const LevSession *s);
+LEV_API void lev_session_free(void *p);
+LEV_API void lev_session_close(LevSession *s);
 
 #endif

@@ -18,6 +18,8 @@
 #ifndef LEVITATOR_SIM_H
 #define LEVITATOR_SIM_H
 
+#include "levitator/export.h"
+
 #include <stddef.h>
 
 #include "levitator/model.h"
@@ -48,33 +50,33 @@ typedef struct LevSimController {
  * context, also when creation fails.  Returns NULL and fills err on failure
  * (bad model for the simulator, or a controller that fails at t = 0).  The
  * model must outlive the state. */
-LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *err,
-                         size_t err_size);
+LEV_API LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *err,
+                                 size_t err_size);
 
 /* lev_sim_create with the controller the model's input names (none for the
  * open-loop inputs; the built-in PID/LQR, a plugin or an external process for
  * the closed-loop ones).  Defined in the run layer, which knows the
  * controllers (src/run/run_control.c). */
-LevState *lev_state_create(const LevModel *m, char *err, size_t err_size);
-void lev_state_destroy(LevState *s);
+LEV_API LevState *lev_state_create(const LevModel *m, char *err, size_t err_size);
+LEV_API void lev_state_destroy(LevState *s);
 
 /* Advance one step of m->dt.  Returns 0, or -1 with err filled ("t = ...:
  * state ...") when the state is no longer finite or runs away, or
  * LEV_STEP_CONTROLLER_FAILED with the controller's message when it fails
  * (the state is then whole at the step's end: outputs may keep it). */
 #define LEV_STEP_CONTROLLER_FAILED (-2)
-int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size);
+LEV_API int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size);
 
 /* Ask the controller again for the voltage of the step that starts now
  * (normally chosen when the last step ended): for a caller whose controller
  * has changed its mind since, e.g. a binding that holds the voltage it was
  * given (levitator/session.h).  0, or LEV_STEP_CONTROLLER_FAILED with err. */
-int lev_sim_recommand(const LevModel *m, LevState *s, char *err, size_t err_size);
+LEV_API int lev_sim_recommand(const LevModel *m, LevState *s, char *err, size_t err_size);
 
 /* Describe the current state (after the last step, or t = 0). */
-void lev_sample(const LevModel *m, const LevState *s, LevSample *out);
+LEV_API void lev_sample(const LevModel *m, const LevState *s, LevSample *out);
 
-double lev_time(const LevState *s);   /* s */
-long   lev_step_count(const LevState *s);
+LEV_API double lev_time(const LevState *s);   /* s */
+LEV_API long   lev_step_count(const LevState *s);
 
 #endif

@@ -43,7 +43,8 @@ typedef struct LevrModule {
 #undef LEVR_FREE
 } LevrModule;
 
-/* The one symbol the module exports (LEVR_MODULE_SYMBOL). */
-const LevrModule *levr_module(void);
+/* The one symbol the module exports (LEVR_MODULE_SYMBOL; its version script
+ * src/render/render_module.map). */
+LEV_API const LevrModule *levr_module(void);
 
 #endif
