@@ -81,6 +81,10 @@ SO_NAME    = liblevitator.so.$(SO_MAJOR)
 TEST_SRC = $(wildcard tests/*/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 HDRS     = $(wildcard include/levitator/*.h src/*/*.h src/*/*/*.h tests/*.h tests/fuzz/*.h)
+# Header dependencies: each compile writes the headers it read (-MMD -MP) next
+# to its object (obj/X.d) or, for the programs of tests/ and bench/, under
+# BUILD/dep/; a header edit rebuilds only what includes it (tests/cli/test_deps.sh).
+DEPFLAGS = -MMD -MP
 DEPS_STAMP = $(BUILD)/.deps-ok
 
 all: $(BUILD)/levitator $(MODULE) $(BUILD)/liblevitator.a $(BUILD)/liblevitator.so
@@ -96,33 +100,36 @@ $(DEPS_STAMP):
 # DEFS, CFLAGS or MODULE_DIR (make install PREFIX=B after PREFIX=A) rewrites
 # BUILD/.config and so rebuilds them.
 CONFIG_STAMP = $(BUILD)/.config
-CONFIG_NOW   = $(CC) $(WARN) $(OPT) $(SAN) $(PIC) $(DEFS) $(CFLAGS) $(LDLIBS) $(MODULE_DIR)
+CONFIG_NOW   = $(CC) $(WARN) $(OPT) $(SAN) $(PIC) $(DEFS) $(DEPFLAGS) $(CFLAGS) $(LDLIBS) $(MODULE_DIR)
+# (not under make -n, which changes nothing)
+ifeq ($(findstring n,$(firstword -$(MAKEFLAGS))),)
 ifneq ($(CONFIG_NOW),$(file <$(CONFIG_STAMP)))
 $(shell mkdir -p $(BUILD))
 $(file >$(CONFIG_STAMP),$(CONFIG_NOW))
 endif
+endif
 
-$(BUILD)/obj/%.o: src/%.c $(HDRS) $(CONFIG_STAMP) | $(DEPS_STAMP)
+$(BUILD)/obj/%.o: src/%.c $(CONFIG_STAMP) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -c $< -o $@
+	$(CC) $(CFLAGS_ALL) $(DEPFLAGS) -c $< -o $@
 
 # GLSL sources embedded into the library (the binary needs no shaders/ at run time).
 $(BUILD)/gen/shaders.c: $(SHADERS) shaders/embed.sh
 	@mkdir -p $(dir $@)
 	sh shaders/embed.sh $@ $(SHADERS)
 
-$(BUILD)/obj/gen/shaders.o: $(BUILD)/gen/shaders.c src/render/render_shaders.h $(CONFIG_STAMP)
+$(BUILD)/obj/gen/shaders.o: $(BUILD)/gen/shaders.c $(CONFIG_STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -c $< -o $@
+	$(CC) $(CFLAGS_ALL) $(DEPFLAGS) -c $< -o $@
 
 # The HTML report's CSS and JS, embedded the same way (src/report/embed.sh).
 $(BUILD)/gen/report_assets.c: src/report/report.css src/report/report.js src/report/embed.sh
 	@mkdir -p $(dir $@)
 	sh src/report/embed.sh $@ src/report/report.css src/report/report.js
 
-$(BUILD)/obj/gen/report_assets.o: $(BUILD)/gen/report_assets.c src/report/report_int.h $(CONFIG_STAMP)
+$(BUILD)/obj/gen/report_assets.o: $(BUILD)/gen/report_assets.c $(CONFIG_STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -c $< -o $@
+	$(CC) $(CFLAGS_ALL) $(DEPFLAGS) -c $< -o $@
 
 $(BUILD)/liblevitator.a: $(LIB_OBJ)
 	@rm -f $@
@@ -154,9 +161,13 @@ $(BUILD)/levitator: $(CLI_OBJ) $(CORE_OBJ) $(LOADER_OBJ) | $(MODULE)
 
 $(LOADER_OBJ): CFLAGS_ALL += -DLEV_MODULE_DIR='"$(MODULE_DIR)"'
 
-$(BUILD)/tests/%: tests/%.c $(BUILD)/liblevitator.a $(HDRS)
-	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -Itests -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL) \
+# the headers each object, test and bench program was compiled from (DEPFLAGS)
+-include $(LIB_OBJ:.o=.d) $(LOADER_OBJ:.o=.d) $(CLI_OBJ:.o=.d) \
+         $(wildcard $(BUILD)/dep/*.d $(BUILD)/dep/tests/*/*.d)
+
+$(BUILD)/tests/%: tests/%.c $(BUILD)/liblevitator.a
+	@mkdir -p $(dir $@) $(dir $(BUILD)/dep/tests/$*)
+	$(CC) $(CFLAGS_ALL) $(DEPFLAGS) -MF $(BUILD)/dep/tests/$*.d -Itests -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL) \
 	    $(shell pkg-config --libs $(TESTPKGS) 2>/dev/null)
 
 # ---- examples: your own controller (examples/controllers/) --------------------
@@ -222,9 +233,9 @@ figures: $(BUILD)/levitator
 	    --out $(FIG)/fig_mismatch_pulse.png
 	@echo "figures: wrote $(FIG)/*.png"
 
-$(BUILD)/bench_%: bench/bench_%.c $(BUILD)/liblevitator.a $(HDRS)
-	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+$(BUILD)/bench_%: bench/bench_%.c $(BUILD)/liblevitator.a
+	@mkdir -p $(dir $@) $(BUILD)/dep
+	$(CC) $(CFLAGS_ALL) $(DEPFLAGS) -MF $(BUILD)/dep/bench_$*.d -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL)
 
 # The start-up floor: ODE, GSL and libyaml only (bench/bench_startup.c runs it).
 $(BUILD)/bench_startup_min: bench/bench_startup_min.c
