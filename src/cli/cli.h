@@ -4,15 +4,11 @@
 #ifndef LEV_CLI_H
 #define LEV_CLI_H
 
-#define LEV_EXIT_OK      0
-#define LEV_EXIT_RUNTIME 1
-#define LEV_EXIT_USAGE   2
-#define LEV_EXIT_EXPECT  3
-
 #include <stddef.h>
 #include <stdio.h>
 
 #include "levitator/model.h"
+#include "run/run_verdict.h"   /* LEV_EXIT_* */
 
 int lev_cli_run(int argc, char **argv);       /* levitator run SCENE ...      (src/cli_run.c) */
 int lev_cli_analyze(int argc, char **argv);   /* levitator analyze SCENE ...  (src/cli_analyze.c) */

@@ -106,8 +106,8 @@ static void test_done(void *vctx, long k, int exit, const char *payload, size_t 
 static const char *verdict(const TestCase *c)
 {
     if (!c->done)
-        return "error";
-    return c->out.exit == LEV_EXIT_OK ? "pass" : c->out.exit == LEV_EXIT_EXPECT ? "fail" : "error";
+        return lev_verdict_name(LEV_VERDICT_ERROR);
+    return lev_verdict_name(lev_verdict_of_exit(c->out.exit));
 }
 
 /* XML text with &, <, >, " and ' escaped; control characters but tab and

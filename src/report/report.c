@@ -2,6 +2,7 @@
  * LevRepCase (report_int.h); the page is written by report_write.c. */
 #include "report/report_int.h"
 #include "levitator/version.h"
+#include "run/run_verdict.h"
 
 #include <json-c/json.h>
 #include <math.h>
@@ -9,7 +10,10 @@
 #include <string.h>
 
 const char *const levrep_out_keys[LEVREP_N_OUT] = {"csv", "events", "snapshot", "video"};
-const char *const levrep_verdict_names[4] = {"pass", "fail", "error", "missing"};
+const char *const levrep_verdict_names[4] = {LEV_VERDICT_NAMES, "missing"};
+_Static_assert(LEVREP_PASS == (int)LEV_VERDICT_PASS && LEVREP_FAIL == (int)LEV_VERDICT_FAIL &&
+               LEVREP_ERROR == (int)LEV_VERDICT_ERROR && LEVREP_MISSING == (int)LEV_N_VERDICTS,
+               "the report's verdicts are run_verdict.h's, then missing");
 
 /* The table's metric columns; sweep.json's report.metrics adds any other. */
 static const struct { const char *path, *label, *unit; } BASE_COLS[] = {
@@ -263,9 +267,7 @@ static int read_case(LevReport *r, LevRepCase *c, json_object *s)
 {
     const char *verdict = get_str(s, "verdict");
     json_object *okv = get(s, "ok");
-    if (verdict && !strcmp(verdict, "pass")) c->verdict = LEVREP_PASS;
-    else if (verdict && !strcmp(verdict, "fail")) c->verdict = LEVREP_FAIL;
-    else if (verdict && !strcmp(verdict, "error")) c->verdict = LEVREP_ERROR;
+    if (verdict && lev_verdict_parse(verdict) >= 0) c->verdict = lev_verdict_parse(verdict);
     else if (!verdict && okv) c->verdict = json_object_get_boolean(okv) ? LEVREP_PASS : LEVREP_FAIL;
     else c->verdict = LEVREP_ERROR;
     double id = num(get(s, "case"));

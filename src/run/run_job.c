@@ -264,7 +264,7 @@ int lev_job_error_summary(const char *scene, const char *message, int exit,
     LevSummary sum;
     memset(&sum, 0, sizeof sum);
     sum.scene = scene;
-    sum.verdict = "error";
+    sum.verdict = lev_verdict_name(LEV_VERDICT_ERROR);
     sum.error = message;
     sum.exit = exit;
     if (sweep_case)
@@ -434,7 +434,7 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
             fprintf(stderr, "levitator: the outputs hold the run up to the failure\n");
         outputs_discard(&out);
         rc = LEV_EXIT_RUNTIME;
-        sum.verdict = "error";
+        sum.verdict = lev_verdict_name(LEV_VERDICT_ERROR);
         sum.error = res->error;
         sum.exit = rc;
         emit_summary(&sum, spx.summary_path, spx.summary_text, NULL);
@@ -474,7 +474,7 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
         snprintf(why, sizeof why, "interrupted by signal %d at t = %g s", sig, res->run.t_end);
     }
     sum.exit = rc;
-    sum.verdict = rc == LEV_EXIT_OK ? "pass" : rc == LEV_EXIT_EXPECT ? "fail" : "error";
+    sum.verdict = lev_verdict_name(lev_verdict_of_exit(rc));
     sum.error = rc == LEV_EXIT_OK || rc == LEV_EXIT_EXPECT ? NULL : why[0] ? why : res->error;
     if (emit_summary(&sum, spx.summary_path, spx.summary_text, res) != 0 && rc == LEV_EXIT_OK)
         rc = LEV_EXIT_RUNTIME;

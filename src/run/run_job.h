@@ -12,14 +12,9 @@
 
 #include "run/run.h"
 #include "run/run_summary.h"
+#include "run/run_verdict.h"   /* LEV_EXIT_* */
 
 #include <signal.h>
-
-/* Exit statuses (the same values as cli/cli.h; identical redefinitions). */
-#define LEV_EXIT_OK      0
-#define LEV_EXIT_RUNTIME 1
-#define LEV_EXIT_USAGE   2
-#define LEV_EXIT_EXPECT  3
 
 typedef struct LevJobSpec {
     LevPlantKind plant;

@@ -2,6 +2,7 @@
 #include "run/run_summary.h"
 
 #include "core/core_input.h"
+#include "run/run_verdict.h"
 #include "util/util_json.h"
 #include "util/util_outfile.h"
 
@@ -188,7 +189,7 @@ void lev_summary_json(FILE *f, const LevSummary *s)
     fputs("{\n  ", f);
     key(f, "scene"); lev_json_str(f, s->scene);
     fputs(",\n  ", f);
-    bool ok = !strcmp(s->verdict, "pass");
+    bool ok = lev_verdict_parse(s->verdict) == LEV_VERDICT_PASS;
     key(f, "ok"); fputs(ok ? "true" : "false", f);
     fputs(",\n  ", f);
     key(f, "verdict"); lev_json_str(f, s->verdict);
