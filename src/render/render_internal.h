@@ -27,6 +27,7 @@
 
 #include "render/gl/gl_context.h"
 #include "render/render_text.h"
+#include "util/util_fmt.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -211,8 +212,9 @@ void levr_ui_frame(LevrRenderer *r, double x, double y, double w, double h, doub
 double levr_ui_text(LevrRenderer *r, int font, double x, double y, int align, Rgba c, const char *s);
 double levr_ui_textf(LevrRenderer *r, int font, double x, double y, int align, Rgba c,
                      const char *fmt, ...) __attribute__((format(printf, 7, 8)));
-/* snprintf of "%.*f" that never prints a negative zero ("-0.0" -> "0.0"). */
-void levr_fmt_fixed(char *buf, size_t n, int decimals, double x);
+/* snprintf of "%.*f" that never prints a negative zero ("-0.0" -> "0.0"):
+ * util's (util/util_fmt.h), under the render layer's name. */
+#define levr_fmt_fixed lev_fmt_fixed_exact
 
 /* ---- render_chart.c: the strip chart ---------------------------------------- */
 /* The plot area of the chart (image px: x, y top-left, w, h); w = 0: no chart. */

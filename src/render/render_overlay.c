@@ -153,14 +153,6 @@ static void overlay_scale(LevrRenderer *r, const Camera *c, const LevrFrame *f)
     }
 }
 
-void levr_fmt_fixed(char *buf, size_t n, int decimals, double x)
-{
-    snprintf(buf, n, "%.*f", decimals, x);
-    /* "-0.0", "-0.000": a value that rounds to zero is printed without its sign */
-    if (buf[0] == '-' && strspn(buf + 1, "0.") == strlen(buf + 1))
-        memmove(buf, buf + 1, strlen(buf));
-}
-
 /* One HUD row: label, then the value formatted with `decimals` and its unit. */
 static void hud_row(LevrRenderer *r, int fb, double bx, double colw, double by, const char *label,
                     Rgba col, int decimals, double value, const char *unit)

@@ -8,6 +8,7 @@
 #define LEV_RUN_CSV_H
 
 #include "levitator/sim.h"
+#include "util/util_fmt.h"   /* lev_fmt_fixed, lev_no_negzero */
 #include "util/util_outfile.h"
 
 typedef struct LevCsvWriter {
@@ -24,18 +25,5 @@ int  lev_csv_create(LevCsvWriter *w, const LevModel *m, const char *path, char *
 int  lev_csv_observe(LevCsvWriter *w, const LevSample *s);
 int  lev_csv_finish(LevCsvWriter *w, char *err, size_t n);    /* commit the file */
 void lev_csv_abort(LevCsvWriter *w);
-
-/* Write x with `decimals` digits after the point into p (no terminator);
- * returns the number of characters (at most 24 + decimals). Rounds x 10^d
- * half away from zero (so within half a unit of the last digit, but for ties
- * blurred by the product's own rounding), several times faster than printf
- * for the fixed formats of a CSV; no "-0";
- * values too large for that (|x| 10^decimals >= 9e15), inf and nan are
- * written with %.17g. */
-int lev_fmt_fixed(char *p, double x, int decimals);
-/* x, or +0 when x printed with `decimals` decimals would read "-0.00..." (a
- * sphere resting a few nm into the grille): for printf("%.*f") of summaries,
- * which never show a negative zero. */
-double lev_no_negzero(double x, int decimals);
 
 #endif
