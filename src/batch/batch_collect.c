@@ -30,17 +30,6 @@ bool lev_sweep_case_finished(const char *dir, long k)
     return stat(p, &st) == 0 && S_ISREG(st.st_mode);
 }
 
-static void str_list(FILE *f, char *const *s, int n)
-{
-    fputc('[', f);
-    for (int i = 0; i < n; i++) {
-        if (i)
-            fputs(", ", f);
-        lev_json_str(f, s[i]);
-    }
-    fputc(']', f);
-}
-
 int lev_sweep_write_meta(const LevSweep *sw, const char *dir, char *err, size_t err_size)
 {
     char path[4200];
@@ -68,7 +57,7 @@ int lev_sweep_write_meta(const LevSweep *sw, const char *dir, char *err, size_t 
         lev_json_str(f, sw->sample[i].key);
     }
     fputs("],\n  \"report\": {\"metrics\": ", f);
-    str_list(f, sw->report_metrics, sw->n_report_metrics);
+    lev_json_str_list(f, (const char *const *)sw->report_metrics, sw->n_report_metrics);
     fputs("},\n  \"outputs\": [", f);
     const char *names[4] = {"csv", "events", "video", "snapshot"};
     bool on[4] = {sw->out_csv, sw->out_events, sw->out_video, sw->out_snapshot};

@@ -62,3 +62,14 @@ void lev_json_num_list(FILE *f, const double *x, int n)
     }
     fputc(']', f);
 }
+
+void lev_json_str_list(FILE *f, const char *const *s, int n)
+{
+    fputc('[', f);
+    for (int i = 0; i < n; i++) {
+        if (i)
+            fputs(", ", f);
+        lev_json_str(f, s[i]);
+    }
+    fputc(']', f);
+}

@@ -16,5 +16,7 @@ void lev_json_num(FILE *f, double x);
 void lev_json_str(FILE *f, const char *s);
 /* [x0, x1, ...] with lev_json_num, ", " between. */
 void lev_json_num_list(FILE *f, const double *x, int n);
+/* ["s0", "s1", ...] with lev_json_str, ", " between. */
+void lev_json_str_list(FILE *f, const char *const *s, int n);
 
 #endif
