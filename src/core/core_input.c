@@ -2,6 +2,37 @@
 #include "core/core_input.h"
 
 #include <math.h>
+#include <string.h>
+
+/* input.type's names, indexed by the enum (model.h): the scene's key table
+ * (src/scene/scene_keys.c) stores a type by its name through this table. */
+static const char *const INPUT_TYPE_NAMES[] = {
+    [LEV_INPUT_CONSTANT] = "constant",
+    [LEV_INPUT_STEPS] = "steps",
+    [LEV_INPUT_PULSE] = "pulse",
+    [LEV_INPUT_PULSE_TRAIN] = "pulse_train",
+    [LEV_INPUT_RAMP] = "ramp",
+    [LEV_INPUT_SINE] = "sine",
+    [LEV_INPUT_CSV] = "csv",
+    [LEV_INPUT_PID] = "pid",
+    [LEV_INPUT_STATE_FEEDBACK] = "state_feedback",
+    [LEV_INPUT_PLUGIN] = "plugin",
+    [LEV_INPUT_EXTERNAL] = "external",
+};
+#define N_INPUT_TYPES (int)(sizeof INPUT_TYPE_NAMES / sizeof INPUT_TYPE_NAMES[0])
+
+const char *lev_input_type_name(LevInputType t)
+{
+    return (int)t >= 0 && (int)t < N_INPUT_TYPES && INPUT_TYPE_NAMES[t] ? INPUT_TYPE_NAMES[t] : "?";
+}
+
+int lev_input_type_parse(const char *name)
+{
+    for (int t = 0; name && t < N_INPUT_TYPES; t++)
+        if (INPUT_TYPE_NAMES[t] && !strcmp(name, INPUT_TYPE_NAMES[t]))
+            return t;
+    return -1;
+}
 
 bool lev_input_is_closed_loop(const LevInputSpec *in)
 {

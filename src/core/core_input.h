@@ -12,4 +12,10 @@ double lev_input_open_loop(const LevInputSpec *in, double t);
 /* True for input.type pid, state_feedback, plugin and external. */
 bool lev_input_is_closed_loop(const LevInputSpec *in);
 
+/* The scene's name of an input type (input.type: "constant", "steps", ...),
+ * from the one table indexed by LevInputType; "?" for a value past it. */
+const char *lev_input_type_name(LevInputType t);
+/* The input type named `name`, or -1 when no type has that name. */
+int lev_input_type_parse(const char *name);
+
 #endif

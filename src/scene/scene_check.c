@@ -2,6 +2,7 @@
  * the samples of input.type csv (see scene_internal.h). */
 #include "scene/scene_internal.h"
 
+#include "core/core_input.h"
 #include "util/util_csvread.h"
 
 #include <errno.h>
@@ -34,14 +35,6 @@ static size_t pick(const Ctx *c, const char *const *names)
     return best;
 }
 #define PICK(...) pick(c, (const char *const[]){ __VA_ARGS__, NULL })
-
-static const char *type_name(LevInputType t)
-{
-    static const char *const names[] = { "constant", "steps", "pulse", "pulse_train", "ramp",
-                                         "sine", "csv", "pid", "state_feedback", "plugin",
-                                         "external" };
-    return (unsigned)t < sizeof names / sizeof names[0] ? names[t] : "?";
-}
 
 /* A cross-check message about element k of input.setpoints: the line of that
  * pair when it came from the file. */
@@ -149,7 +142,7 @@ static int unused_input_keys(Ctx *c)
                 }
             }
             return levs_xfail(c, i, "not used by input.type %s (it reads %s)",
-                              type_name((LevInputType)t), uses);
+                              lev_input_type_name((LevInputType)t), uses);
         }
     }
     return 0;
@@ -208,7 +201,7 @@ int levs_cross_checks(Ctx *c)
                      "needs sensor.range_min < sensor.range_max (got %g >= %g)", m->sensor.range_min,
                      m->sensor.range_max);
     const LevInputSpec *in = &m->input;
-    const char *tn = type_name(in->type);
+    const char *tn = lev_input_type_name(in->type);
     switch (in->type) {
     case LEV_INPUT_STEPS:
         if (in->n_steps < 1)

@@ -2,8 +2,10 @@
  * destination in LevModel, range, flags), and levs_keys_print. */
 #include "scene/scene_internal.h"
 
+#include "core/core_input.h"
 #include "util/util_csvread.h"
 
+#include <assert.h>
 #include <errno.h>
 #include <inttypes.h>
 #include <math.h>
@@ -15,8 +17,10 @@
 
 static void set_input_type(LevModel *m, int i, const char *s)
 {
-    (void)s;
-    m->input.type = (LevInputType)i;       /* choices listed in enum order */
+    (void)i;
+    int t = lev_input_type_parse(s);       /* by name: core's one table (core_input.c) */
+    assert(t >= 0 && "an input.type choice without a name in core_input.c");
+    m->input.type = (LevInputType)t;
 }
 static void set_anti_windup(LevModel *m, int i, const char *s)
 {
@@ -270,7 +274,7 @@ static const char *key_default(const KeyRow *r, const LevModel *d, char *buf, si
     case K_CHOICE:
         /* the stored value of each choice key (set_choice has no getter) */
         if (!strcmp(r->name, "input.type"))
-            return nth_choice(r->choices, (int)d->input.type, buf, size);
+            return lev_input_type_name(d->input.type);
         if (!strcmp(r->name, "input.anti_windup"))
             return nth_choice(r->choices, (int)d->input.anti_windup, buf, size);
         if (!strcmp(r->name, "input.interp"))
