@@ -18,6 +18,7 @@
 #include "levitator/export.h"
 
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "levitator/model.h"
 
@@ -46,6 +47,11 @@ LEV_API void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear 
 /* True for the paper's model (fan.model paper, motor.model dc), the only one
  * the paper's variant describes. */
 LEV_API bool leva_paper_applies(const LevParams *p);
+
+/* Whether p has a hover point to linearize at: the paper's fan needs
+ * fan.thrust_coeff > 0 (omega* = sqrt(g m / C)), and gravity must be >= 0.
+ * 0, or -1 with "KEY: must be ... to linearize at hover (got X)" in err. */
+LEV_API int leva_hover_check(const LevParams *p, char *err, size_t err_size);
 
 /* "correct" or "paper". */
 LEV_API const char *leva_variant_name(LevaVariant v);

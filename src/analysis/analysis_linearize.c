@@ -3,6 +3,7 @@
 #include "levitator/analysis.h"
 #include "core/core_gsl.h"
 
+#include <stdio.h>
 #include <string.h>
 
 /* The paper's eq. 28 coefficients, as printed. */
@@ -13,6 +14,22 @@
 bool leva_paper_applies(const LevParams *p)
 {
     return p->fan_model == LEV_FAN_PAPER && p->motor_model == LEV_MOTOR_DC;
+}
+
+int leva_hover_check(const LevParams *p, char *err, size_t err_size)
+{
+    /* no hover: omega* = sqrt(g m / C) needs C > 0 (the loader allows C = 0 for a
+     * fan that does not lift, e.g. free fall) */
+    if (p->fan_model == LEV_FAN_PAPER && !(p->C > 0.0)) {
+        snprintf(err, err_size, "fan.thrust_coeff: must be > 0 to linearize at hover (got %g)",
+                 p->C);
+        return -1;
+    }
+    if (!(p->g >= 0.0)) {
+        snprintf(err, err_size, "gravity: must be >= 0 to linearize at hover (got %g)", p->g);
+        return -1;
+    }
+    return 0;
 }
 
 void leva_linearize(const LevParams *p, LevaVariant variant, LevaLinear *out)

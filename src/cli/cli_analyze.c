@@ -429,15 +429,8 @@ int lev_cli_analyze(int argc, char **argv)
         lev_model_free(&m);
         return LEV_EXIT_USAGE;
     }
-    if ((m.p.fan_model == LEV_FAN_PAPER && !(m.p.C > 0.0)) || !(m.p.g >= 0.0)) {
-        /* no hover: omega* = sqrt(g m / C) needs C > 0 (the loader allows C = 0 for a
-         * fan that does not lift, e.g. free fall) */
-        if (!(m.p.C > 0.0))
-            fprintf(stderr, "%s: fan.thrust_coeff: must be > 0 to linearize at hover (got %g)\n",
-                    scene, m.p.C);
-        else
-            fprintf(stderr, "%s: gravity: must be >= 0 to linearize at hover (got %g)\n", scene,
-                    m.p.g);
+    if (leva_hover_check(&m.p, err, sizeof err) != 0) {
+        fprintf(stderr, "%s: %s\n", scene, err);
         lev_model_free(&m);
         return LEV_EXIT_USAGE;
     }
