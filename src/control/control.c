@@ -33,40 +33,6 @@ struct LevcController {
     double sp_prev;              /* m, the setpoint at the last sample */
 };
 
-void levc_set_err(char *err, size_t n, const char *fmt, ...)
-{
-    if (!err || n == 0)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, n, fmt, ap);
-    va_end(ap);
-}
-
-double levc_clamp(double x, double lo, double hi)
-{
-    return x < lo ? lo : (x > hi ? hi : x);
-}
-
-/* ---- setpoints ----------------------------------------------------------- */
-
-double levc_setpoint(const LevModel *m, double t)
-{
-    const LevInputSpec *in = &m->input;
-    if (in->n_setpoints <= 0)
-        return m->init.y;
-    const LevPair *s = in->setpoints;
-    if (t < s[0].t)
-        return s[0].value;
-    int i = 0;
-    while (i + 1 < in->n_setpoints && t >= s[i + 1].t)
-        i++;
-    if (!in->setpoint_ramp || i + 1 >= in->n_setpoints)
-        return s[i].value;
-    double f = (t - s[i].t) / (s[i + 1].t - s[i].t);
-    return s[i].value + f * (s[i + 1].value - s[i].value);
-}
-
 /* ---- the controller ------------------------------------------------------- */
 
 LevcController *levc_create(const LevModel *m, char *err, size_t err_size)

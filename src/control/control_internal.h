@@ -1,7 +1,8 @@
 /* levitator — closed-loop control, shared by the files of src/control/ (not
  * public).
+ *   control_util.c     levc_set_err, levc_clamp (used by every file here; calls none)
  *   control_design.c   the state-feedback design: ZOH, DARE, observer poles, Kalman
- *   control_sensor.c   the sampler: sensor model, setpoints, sample clock, hold
+ *   control_sensor.c   the sampler: sensor model, setpoints (levc_setpoint), sample clock, hold
  *   control.c          the built-in laws at run time: PID, LQR + observer
  *   control_metrics.c  step-response metrics */
 #ifndef LEV_CONTROL_INTERNAL_H

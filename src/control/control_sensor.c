@@ -187,3 +187,22 @@ void levc_sampler_report(const LevcSampler *s, LevSample *out)
     out->y_meas = s->y_meas;
     out->u = s->u;
 }
+
+/* ---- setpoints ----------------------------------------------------------- */
+
+double levc_setpoint(const LevModel *m, double t)
+{
+    const LevInputSpec *in = &m->input;
+    if (in->n_setpoints <= 0)
+        return m->init.y;
+    const LevPair *s = in->setpoints;
+    if (t < s[0].t)
+        return s[0].value;
+    int i = 0;
+    while (i + 1 < in->n_setpoints && t >= s[i + 1].t)
+        i++;
+    if (!in->setpoint_ramp || i + 1 >= in->n_setpoints)
+        return s[i].value;
+    double f = (t - s[i].t) / (s[i + 1].t - s[i].t);
+    return s[i].value + f * (s[i + 1].value - s[i].value);
+}

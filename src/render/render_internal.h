@@ -16,8 +16,8 @@
  * The files: render.c (create/destroy, levr_draw: one frame), render_math.c
  * (matrices), render_mesh.c (meshes, shaders), render_layout.c (layout,
  * cameras, levr_project), render_scene.c (3-D drawing, static and dynamic
- * layers, the caches), render_overlay.c (2-D primitives, scale labels, HUD,
- * top view), render_chart.c (the strip chart).  See docs/design.md,
+ * layers, the caches), render_ui.c (2-D primitives), render_overlay.c (scale
+ * labels, HUD, top view), render_chart.c (the strip chart).  See docs/design.md,
  * "Rendering pipeline".
  */
 #ifndef LEV_RENDER_INTERNAL_H
@@ -197,7 +197,7 @@ void levr_dynamic_rect(const Camera *c, const LevrFrame *f, double *rect);
 void levr_draw_view(LevrRenderer *r, int slot, const Camera *c, const Camera *canon,
                     const LevrFrame *f, const double *rect);
 
-/* ---- render_overlay.c: the 2-D overlay -------------------------------------- */
+/* ---- render_ui.c: the 2-D primitives; render_overlay.c: the overlay --------- */
 /* Vertical gradient (image px, top-left origin) into the solid layer. */
 void levr_ui_gradient(LevrRenderer *r, double x, double y, double w, double h, Rgba top, Rgba bottom);
 /* Draw and empty the 2-D layers into the bound framebuffer. */
