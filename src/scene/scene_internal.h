@@ -97,6 +97,7 @@ const char *levs_stext(const yaml_node_t *n);
 bool levs_is_null(const yaml_node_t *n);
 const char *levs_range_text(const KeyRow *r, double x, char *buf, size_t size);
 const char *levs_choice_list(const char *choices, char *buf, size_t size);
+int levs_choice_count(const char *choices);   /* words of "a|b|c" */
 int levs_apply_preset(Ctx *c, const KeyRow *r, const yaml_node_t *n);
 int levs_walk_mapping(Ctx *c, yaml_document_t *d, yaml_node_t *map, const char *prefix);
 int levs_load_doc(Ctx *c, const char *text, size_t len, const char *set_key, yaml_document_t *doc);

@@ -102,25 +102,6 @@ static int get_num(Ctx *c, const KeyRow *r, const yaml_node_t *n, const char *wh
     return 0;
 }
 
-/* "must be > 0", "must be in [0, 1]", ... for x outside row r's range; NULL if inside. */
-const char *levs_range_text(const KeyRow *r, double x, char *buf, size_t size)
-{
-    bool lo_ok = (r->flags & F_GT_MIN) ? x > r->lo : x >= r->lo;
-    bool hi_ok = x <= r->hi;
-    if (lo_ok && hi_ok)
-        return NULL;
-    const char *op = (r->flags & F_GT_MIN) ? ">" : ">=";
-    if (isinf(r->hi))
-        snprintf(buf, size, "must be %s %g", op, r->lo);
-    else if (isinf(r->lo))
-        snprintf(buf, size, "must be <= %g", r->hi);
-    else if (r->flags & F_GT_MIN)
-        snprintf(buf, size, "must be > %g and <= %g", r->lo, r->hi);
-    else
-        snprintf(buf, size, "must be in [%g, %g]", r->lo, r->hi);
-    return buf;
-}
-
 /* ---- setting one key ---------------------------------------------------- */
 
 static int set_pairs(Ctx *c, const KeyRow *r, yaml_document_t *d, yaml_node_t *n)
@@ -384,31 +365,6 @@ static int choice_index(const char *choices, const char *s)
     return -1;
 }
 
-static int choice_count(const char *choices)
-{
-    int k = 1;
-    for (const char *p = choices; *p; p++)
-        k += (*p == '|');
-    return k;
-}
-
-/* "a, b or c" from "a|b|c". */
-const char *levs_choice_list(const char *choices, char *buf, size_t size)
-{
-    size_t j = 0;
-    int last = choice_count(choices) - 1, i = 0;
-    for (const char *p = choices; *p && j + 8 < size; p++) {
-        if (*p == '|') {
-            const char *sep = (++i == last) ? " or " : ", ";
-            j += (size_t)snprintf(buf + j, size - j, "%s", sep);
-        } else {
-            buf[j++] = *p;
-        }
-    }
-    buf[j < size ? j : size - 1] = '\0';
-    return buf;
-}
-
 int levs_apply_preset(Ctx *c, const KeyRow *r, const yaml_node_t *n)
 {
     char b[80], cl[200];
@@ -500,7 +456,7 @@ static int set_row(Ctx *c, size_t ri, yaml_document_t *d, yaml_node_t *n)
                          kind_name(n));
         int i = choice_index(r->choices, levs_stext(n));
         if (i < 0 && (r->flags & F_BOOL_ALIAS) && parse_bool(n, &v) == 0)
-            i = v ? 0 : choice_count(r->choices) - 1;
+            i = v ? 0 : levs_choice_count(r->choices) - 1;
         if (i < 0 || levs_is_null(n))
             return levs_vfail(c, n, r->name, "must be %s (got %s)", levs_choice_list(r->choices, rb, sizeof rb),
                          got(n, b, sizeof b));
