@@ -2,7 +2,7 @@
  *
  * Three stages (as in MuJoCo's mjv/mjr): physics fills a LevrFrame
  * (draw.h, pure data), levr_draw() turns it into pixels with GL 3.3+ core
- * (OSMesa or EGL surfaceless, behind src/gl_context.h), levr_pixels() hands
+ * (OSMesa or EGL surfaceless, behind src/render/gl/gl_context.h), levr_pixels() hands
  * them out.
  * Nothing here includes or reads ODE.
  *

@@ -1,4 +1,4 @@
-/* levitator — subcommands of the command-line program (src/main.c dispatches).
+/* levitator — subcommands of the command-line program (src/cli/main.c dispatches).
  * Each returns the process exit status: 0 ok, 1 runtime failure, 2 bad usage
  * or bad scene. */
 #ifndef LEV_CLI_H
@@ -10,10 +10,10 @@
 #include "levitator/model.h"
 #include "run/run_verdict.h"   /* LEV_EXIT_* */
 
-int lev_cli_run(int argc, char **argv);       /* levitator run SCENE ...      (src/cli_run.c) */
-int lev_cli_analyze(int argc, char **argv);   /* levitator analyze SCENE ...  (src/cli_analyze.c) */
-int lev_cli_identify(int argc, char **argv);  /* levitator identify [CSV] ... (src/cli_identify.c) */
-int lev_cli_plot(int argc, char **argv);      /* levitator plot CSV... --out  (src/cli_plot.c) */
+int lev_cli_run(int argc, char **argv);       /* levitator run SCENE ...      (src/cli/cli_run.c) */
+int lev_cli_analyze(int argc, char **argv);   /* levitator analyze SCENE ...  (src/cli/cli_analyze.c) */
+int lev_cli_identify(int argc, char **argv);  /* levitator identify [CSV] ... (src/cli/cli_identify.c) */
+int lev_cli_plot(int argc, char **argv);      /* levitator plot CSV... --out  (src/cli/cli_plot.c) */
 
 int lev_cli_imgdiff(int argc, char **argv);   /* levitator imgdiff A B ...    (src/cli/cli_imgdiff.c) */
 int lev_cli_report(int argc, char **argv);    /* levitator report DIR ...     (src/cli/cli_report.c) */

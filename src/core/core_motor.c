@@ -1,4 +1,4 @@
-/* Exact zero-order-hold discretization of the DC motor (see motor.h). */
+/* Exact zero-order-hold discretization of the DC motor (see core_motor.h). */
 #include "core/core_motor.h"
 #include "core/core_zoh.h"
 

@@ -299,7 +299,7 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
         snprintf(err, err_size, "%s: unsupported figure format (use .png, .pdf or .svg)", path);
         return -1;
     }
-    LevOutPath out;   /* written atomically (outfile.h) */
+    LevOutPath out;   /* written atomically (util/util_outfile.h) */
     if (lev_outpath_begin(&out, path, false, err, err_size) != 0)
         return -1;
     int maxn = 2;

@@ -2,7 +2,7 @@
  * libav* call sequence).  The renderer pushes RGBA frames into a bounded
  * queue of LEVR_VIDEO_QUEUE slots; the worker converts them to yuv420p with
  * swscale, encodes with libx264 and muxes.  Output goes to a temporary file
- * beside PATH (outfile.h), renamed to PATH by levr_video_finish. */
+ * beside PATH (util/util_outfile.h), renamed to PATH by levr_video_finish. */
 #include "levitator/render.h"
 #include "util/util_outfile.h"
 #include "util/util_ext.h"
@@ -24,7 +24,7 @@
 
 struct LevrVideo {
     char path[4096];
-    LevOutPath out;        /* the atomic output (outfile.h) */
+    LevOutPath out;        /* the atomic output (util/util_outfile.h) */
     int w, h;                       /* px */
     AVFormatContext *oc;
     AVStream *st;

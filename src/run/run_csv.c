@@ -1,4 +1,4 @@
-/* CSV writer of a run (see csv.h). */
+/* CSV writer of a run (see run_csv.h). */
 #include "run/run_csv.h"
 
 #include "core/core_input.h"

@@ -5,9 +5,9 @@
  * file or an override, wherever it is written), every key of the file, every
  * override in order, then the cross-checks, `hover`, and the CSV input.
  *
- * The key table ROWS[] below is the single source of truth: one row per
- * dotted key with its kind, destination (offsetof into LevModel), range and
- * flags.  Adding a key of an existing kind is one line there.
+ * The key table levs_rows[] (scene_keys.c) is the single source of truth: one
+ * row per dotted key with its kind, destination (offsetof into LevModel),
+ * range and flags.  Adding a key of an existing kind is one line there.
  *
  * Messages (one per failed load, first error wins):
  *     FILE:LINE: KEY: what is wrong (got VALUE)     a key of the file

@@ -1,4 +1,4 @@
-/* Numeric CSV reader (see csvread.h). */
+/* Numeric CSV reader (see util_csvread.h). */
 #include "util/util_csvread.h"
 
 #include <ctype.h>

@@ -1,4 +1,4 @@
-/* Atomic output files (see outfile.h). */
+/* Atomic output files (see util_outfile.h). */
 #include "util/util_outfile.h"
 
 #include <errno.h>

@@ -45,7 +45,7 @@ int lev_png_write_file(const char *file, const char *name, const uint8_t *rgba, 
 int lev_png_write(const char *path, const uint8_t *rgba, int w, int h,
                   char *err, size_t err_size)
 {
-    LevOutPath out;   /* atomic (outfile.h) */
+    LevOutPath out;   /* atomic (util_outfile.h) */
     if (lev_outpath_begin(&out, path, false, err, err_size) != 0)
         return -1;
     if (lev_png_write_file(lev_outpath_file(&out), path, rgba, w, h, err, err_size) != 0) {

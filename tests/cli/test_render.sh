@@ -1,6 +1,6 @@
 # CLI tests of rendering: scene golden images, --frames, --video
 # paths, bad render settings (exit 2, nothing written).  The MP4 itself is
-# decoded in tests/test_video.c (test_cli_video).
+# decoded in tests/render/test_video.c (test_cli_video).
 . tests/cli/lib.sh
 
 # ---- golden images of scenes (regenerate with `make golden`) ----------------

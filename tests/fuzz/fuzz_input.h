@@ -1,6 +1,6 @@
 /* levitator — how a fuzz input is split into a scene and --set overrides;
  * shared by the libFuzzer target (fuzz_scene.c) and its regression test
- * (tests/test_fuzz_regress.c), so both feed the loader exactly the same way.
+ * (tests/scene/test_fuzz_regress.c), so both feed the loader exactly the same way.
  *
  * The input is the YAML text of a scene. Each line that starts with "#set "
  * also gives one override (the rest of the line, up to 8), applied after the

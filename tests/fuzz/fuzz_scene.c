@@ -3,7 +3,7 @@
  * The input format is in fuzz_input.h. A load may succeed or fail with a
  * message; anything else (a crash, a sanitizer report, a failure without a
  * message, a hang) is a bug. Inputs that found one are kept in
- * tests/fuzz/regress/ and loaded by tests/test_fuzz_regress.c. */
+ * tests/fuzz/regress/ and loaded by tests/scene/test_fuzz_regress.c. */
 #include "fuzz_input.h"
 
 #include <fcntl.h>

@@ -1,4 +1,4 @@
-/* The numeric CSV reader (src/csvread.c): the default (header required) and
+/* The numeric CSV reader (src/util/util_csvread.c): the default (header required) and
  * the scene loader's options (header optional, columns by position or by the
  * caller's names, extra fields ignored, the line cap), on hand-written files
  * whose numbers and line numbers are read off the text below. */
