@@ -11,6 +11,13 @@ const LevrModule *levr_module(void)
         .abi = LEVR_MODULE_ABI,
         .version = LEV_VERSION,
         .layout = LEVR_MODULE_LAYOUT,
+        .api = ""
+#define LEVR_FN LEVR_API_TEXT_FN
+#define LEVR_FREE LEVR_API_TEXT_FREE
+#include "render/render_api.def"
+#undef LEVR_FN
+#undef LEVR_FREE
+        ,
 #define LEVR_FN(ret, name, params, args, gate, fail) .name = name,
 #define LEVR_FREE(name, params, obj) .name = name,
 #include "render/render_api.def"

@@ -10,8 +10,10 @@
  * The functions that cross are listed once, in src/render/render_api.def:
  * the table's fields, the table (render_module.c) and the forwarders are
  * generated from it. A render function called from outside the render layer
- * without a line there leaves the program unlinked (the loud way). Change the
- * list only by bumping LEVR_MODULE_ABI. */
+ * without a line there leaves the program unlinked (the loud way). The list's
+ * text travels with the table (api): a module built from another list is
+ * refused, so a new line needs no ABI bump; LEVR_MODULE_ABI changes only
+ * with the fields before the list. */
 #ifndef LEV_RENDER_MODULE_H
 #define LEV_RENDER_MODULE_H
 
@@ -20,7 +22,7 @@
 #include "plot/plot.h"
 
 #define LEVR_MODULE_ABI    4   /* 2: recorder_prepare, recorder_commit; 3: titles for plot_bode, plot_rlocus;
-                                * 4: the table generated from render_api.def, with the rest of render.h */
+                                * 4: the table generated from render_api.def, checked by its text (api) */
 #define LEVR_MODULE_FILE   "levitator-render.so"
 #define LEVR_MODULE_SYMBOL "levr_module"
 
@@ -35,6 +37,7 @@ typedef struct LevrModule {
     int abi;                                /* LEVR_MODULE_ABI */
     const char *version;                    /* LEV_VERSION of the module's build */
     size_t layout[LEVR_MODULE_N_LAYOUT];    /* LEVR_MODULE_LAYOUT */
+    const char *api;                        /* levr_module_api() of the module's build */
     /* one field per line of render_api.def, named after its function */
 #define LEVR_FN(ret, name, params, args, gate, fail) ret (*name) params;
 #define LEVR_FREE(name, params, obj) void (*name) params;
@@ -42,6 +45,14 @@ typedef struct LevrModule {
 #undef LEVR_FN
 #undef LEVR_FREE
 } LevrModule;
+
+/* The list of render_api.def as text, "ret name(params);" per line (a
+ * string literal: the table's api, and what the loader compares it with):
+ *     #define LEVR_FN LEVR_API_TEXT_FN
+ *     #define LEVR_FREE LEVR_API_TEXT_FREE
+ *     #include "render/render_api.def"   (then #undef both) */
+#define LEVR_API_TEXT_FN(ret, name, params, args, gate, fail) #ret " " #name #params ";"
+#define LEVR_API_TEXT_FREE(name, params, obj) "void " #name #params ";"
 
 /* The one symbol the module exports (LEVR_MODULE_SYMBOL; its version script
  * src/render/render_module.map). */

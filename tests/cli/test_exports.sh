@@ -55,3 +55,38 @@ else fail "levitator-render.so exports levr_module only" "exports: $(echo "$m" |
 # the program's commands are not in the library
 if nm -D --defined-only "$so" | grep -q ' lev_cli_'; then fail "no lev_cli_* in liblevitator.so"
 else pass "no lev_cli_* in liblevitator.so"; fi
+
+# the module's table carries the text of src/render/render_api.def: a module
+# built from another list (here: one parameter renamed in a copy) is refused
+# with exit 1 and nothing written; the unchanged copy works
+if [ -x "$build/levitator" ]; then
+    mkdir -p "$TMP/bin"
+    cp "$build/levitator" "$TMP/bin/levitator"
+    cp "$mod" "$TMP/bin/levitator-render.so"
+    run_snap() {
+        timeout 120 "$TMP/bin/levitator" run scenes/hover.yaml --set duration=0.1 \
+            --set render.width=64 --set render.height=48 --snapshot "0.05=$1" --quiet 2>"$TMP/err"
+    }
+    if run_snap "$TMP/ok.png" && [ -s "$TMP/ok.png" ]; then pass "a copied program uses the module beside it"
+    else fail "a copied program uses the module beside it" "$(head -c 400 "$TMP/err")"; fi
+    if python3 - "$TMP/bin/levitator-render.so" <<'PY'
+import sys
+p = sys.argv[1]
+b = open(p, "rb").read()
+old = b"int levr_draw(LevrRenderer *r, const LevrFrame *f);"
+new = b"int levr_draw(LevrRenderer *r, const LevrFrame *g);"
+if b.count(old) != 1:
+    sys.exit(1)
+open(p, "wb").write(b.replace(old, new))
+PY
+    then
+        run_snap "$TMP/bad.png"; rc=$?
+        if [ "$rc" -eq 1 ] && grep -q 'render functions are not this program' "$TMP/err" && [ ! -e "$TMP/bad.png" ]; then
+            pass "a module of another render_api.def is refused (exit 1, nothing written)"
+        else
+            fail "a module of another render_api.def is refused (exit 1, nothing written)" "exit $rc" "$(head -c 400 "$TMP/err")"
+        fi
+    else
+        fail "the module carries the text of render_api.def" "no 'int levr_draw(...)' once in $mod"
+    fi
+fi

@@ -44,6 +44,19 @@ static const LevrModule *module_check(void *h, char *err, size_t n)
                  m->version, LEV_VERSION);
         return NULL;
     }
+    static const char api[] = ""   /* this program's list of render_api.def */
+#define LEVR_FN LEVR_API_TEXT_FN
+#define LEVR_FREE LEVR_API_TEXT_FREE
+#include "render/render_api.def"
+#undef LEVR_FN
+#undef LEVR_FREE
+        ;
+    if (!m->api || strcmp(m->api, api) != 0) {
+        snprintf(err, n, "%s is of another build (its render functions are not this "
+                 "program's, src/render/render_api.def): rebuild or reinstall both",
+                 LEVR_MODULE_FILE);
+        return NULL;
+    }
     return m;
 }
 
