@@ -60,7 +60,10 @@ done
 # a test program follows its own headers too (tests/video_check.h: the render
 # tests' MP4 decoder, included by no library source)
 a=$build/tests/render/test_video; b=$build/tests/util/test_csvread
-if [ -x "$a" ] && [ -x "$b" ] && [ -f tests/video_check.h ]; then
+if [ -x "$a" ] && [ -x "$b" ] && [ -f tests/video_check.h ] &&
+   $MAKE -n BUILD="$build" "$a" "$b" 2>/dev/null | grep -q ' tests/[^ ]*\.c'; then
+    echo "skipped: $a or $b is not up to date (make them first)"
+elif [ -x "$a" ] && [ -x "$b" ] && [ -f tests/video_check.h ]; then
     $MAKE -n BUILD="$build" -W tests/video_check.h "$a" "$b" 2>/dev/null >"$TMP/t"
     if grep -q ' tests/render/test_video\.c' "$TMP/t" && ! grep -q 'tests/util/test_csvread\.c' "$TMP/t"; then
         pass "a test program is rebuilt for its own headers only"
