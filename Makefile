@@ -37,7 +37,9 @@ PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 CORE_LIBS  = $(shell pkg-config --libs $(CORE_PKGS) 2>/dev/null) -ldl -lpthread -lm $(LDLIBS)
 # Every object is position independent: one object set makes the program, the
 # static archive (usable from a shared object), liblevitator.so and the module.
-PIC        = -fPIC -fno-semantic-interposition
+# Hidden by default: a shared object exports only what is marked LEV_API
+# (levitator/export.h; the module's levr_module), src/liblevitator.map.
+PIC        = -fPIC -fno-semantic-interposition -fvisibility=hidden
 CFLAGS_ALL = $(WARN) $(OPT) $(SAN) $(PIC) -ffp-contract=off -fno-fast-math -Iinclude -Isrc \
              $(DEFS) $(PKG_CFLAGS) $(CFLAGS)
 LDLIBS_ALL = $(PKG_LIBS) -ldl -lpthread -lm $(LDLIBS)
@@ -46,22 +48,25 @@ LDLIBS_ALL = $(PKG_LIBS) -ldl -lpthread -lm $(LDLIBS)
 MODULE_DIR ?= $(abspath $(BUILD))
 
 # Sources live in one folder per layer (src/LAYER/LAYER_*.c, src/render/gl/); the
-# program's entry point is src/cli/main.c. Three parts (docs/design.md, Layers
-# and interfaces):
-#   RENDER: src/render (but the pure-data frame fill render_draw.c), src/render/gl,
-#           src/plot and the embedded shaders: built into levitator-render.so;
-#   LOADER: src/run/run_render_load.c, the forwarders that dlopen that module on
-#           first use: in the program and liblevitator.so, not in the archive;
-#   CORE:   the rest.
+# program's entry point is src/cli/main.c. The parts follow the folders
+# (docs/design.md, Layers and interfaces):
+#   RENDER: src/render/*.c, src/render/gl, src/plot and the embedded shaders: built
+#           into levitator-render.so (render_module.c is its entry table);
+#   LOADER: src/render/load, the forwarders that dlopen that module on first use
+#           (generated from src/render/render_api.def): in the program and
+#           liblevitator.so, not in the archive;
+#   CLI:    src/cli, the program's commands: in the program only;
+#   CORE:   every other folder.
 # liblevitator.a = CORE + RENDER (no module needed); liblevitator.so = CORE +
-# LOADER; the program = main + CORE + LOADER, linked with CORE_PKGS only.
+# LOADER; the program = CLI + CORE + LOADER, linked with CORE_PKGS only.
 SRC_ALL    = $(wildcard src/*/*.c src/*/*/*.c)
-MODULE_SRC = src/render/render_module.c
-LOADER_SRC = src/run/run_render_load.c
-RENDER_SRC = $(filter-out src/render/render_draw.c $(MODULE_SRC),$(filter src/render/% src/plot/%,$(SRC_ALL)))
-# the FMI binaries' own code (src/fmu: the FMU block below), not in the program
+RENDER_DIRS = src/render/ src/render/gl/ src/plot/
+RENDER_SRC = $(foreach d,$(RENDER_DIRS),$(wildcard $(d)*.c))
+LOADER_SRC = $(wildcard src/render/load/*.c)
+CLI_SRC    = $(wildcard src/cli/*.c)
+# the FMI binaries' own code (src/fmu: the FMU block below), in neither the program nor the libraries
 FMU_BIN_SRC = src/fmu/fmu_inst.c src/fmu/fmu_fmi2.c src/fmu/fmu_fmi3.c
-CORE_SRC   = $(filter-out src/cli/main.c $(MODULE_SRC) $(LOADER_SRC) $(RENDER_SRC) $(FMU_BIN_SRC),$(SRC_ALL))
+CORE_SRC   = $(filter-out src/render/% src/plot/% src/cli/% $(FMU_BIN_SRC),$(SRC_ALL))
 LIB_SRC    = $(CORE_SRC) $(RENDER_SRC)
 SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
 GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
@@ -70,7 +75,7 @@ REPORT_GEN_OBJ = $(BUILD)/obj/gen/report_assets.o
 CORE_OBJ   = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o) $(REPORT_GEN_OBJ)
 RENDER_OBJ = $(RENDER_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
 LOADER_OBJ = $(LOADER_SRC:src/%.c=$(BUILD)/obj/%.o)
-MODULE_OBJ = $(MODULE_SRC:src/%.c=$(BUILD)/obj/%.o)
+CLI_OBJ    = $(CLI_SRC:src/%.c=$(BUILD)/obj/%.o)
 LIB_OBJ    = $(CORE_OBJ) $(RENDER_OBJ)
 MODULE     = $(BUILD)/levitator-render.so
 # liblevitator.so.MAJOR -> .so.MAJOR.MINOR.PATCH, from include/levitator/version.h
@@ -81,6 +86,10 @@ SO_NAME    = liblevitator.so.$(SO_MAJOR)
 TEST_SRC = $(wildcard tests/*/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 HDRS     = $(wildcard include/levitator/*.h src/*/*.h src/*/*/*.h tests/*.h tests/fuzz/*.h)
+# Header dependencies: each compile writes the headers it read (-MMD -MP) next
+# to its object (obj/X.d) or, for the programs of tests/ and bench/, under
+# BUILD/dep/; a header edit rebuilds only what includes it (tests/cli/test_deps.sh).
+DEPFLAGS = -MMD -MP
 DEPS_STAMP = $(BUILD)/.deps-ok
 
 all: $(BUILD)/levitator $(MODULE) $(BUILD)/liblevitator.a $(BUILD)/liblevitator.so
@@ -96,33 +105,36 @@ $(DEPS_STAMP):
 # DEFS, CFLAGS or MODULE_DIR (make install PREFIX=B after PREFIX=A) rewrites
 # BUILD/.config and so rebuilds them.
 CONFIG_STAMP = $(BUILD)/.config
-CONFIG_NOW   = $(CC) $(WARN) $(OPT) $(SAN) $(PIC) $(DEFS) $(CFLAGS) $(LDLIBS) $(MODULE_DIR)
+CONFIG_NOW   = $(CC) $(WARN) $(OPT) $(SAN) $(PIC) $(DEFS) $(DEPFLAGS) $(CFLAGS) $(LDLIBS) $(MODULE_DIR)
+# (not under make -n, which changes nothing)
+ifeq ($(findstring n,$(firstword -$(MAKEFLAGS))),)
 ifneq ($(CONFIG_NOW),$(file <$(CONFIG_STAMP)))
 $(shell mkdir -p $(BUILD))
 $(file >$(CONFIG_STAMP),$(CONFIG_NOW))
 endif
+endif
 
-$(BUILD)/obj/%.o: src/%.c $(HDRS) $(CONFIG_STAMP) | $(DEPS_STAMP)
+$(BUILD)/obj/%.o: src/%.c $(CONFIG_STAMP) | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -c $< -o $@
+	$(CC) $(CFLAGS_ALL) $(DEPFLAGS) -c $< -o $@
 
 # GLSL sources embedded into the library (the binary needs no shaders/ at run time).
 $(BUILD)/gen/shaders.c: $(SHADERS) shaders/embed.sh
 	@mkdir -p $(dir $@)
 	sh shaders/embed.sh $@ $(SHADERS)
 
-$(BUILD)/obj/gen/shaders.o: $(BUILD)/gen/shaders.c src/render/render_shaders.h $(CONFIG_STAMP)
+$(BUILD)/obj/gen/shaders.o: $(BUILD)/gen/shaders.c $(CONFIG_STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -c $< -o $@
+	$(CC) $(CFLAGS_ALL) $(DEPFLAGS) -c $< -o $@
 
 # The HTML report's CSS and JS, embedded the same way (src/report/embed.sh).
 $(BUILD)/gen/report_assets.c: src/report/report.css src/report/report.js src/report/embed.sh
 	@mkdir -p $(dir $@)
 	sh src/report/embed.sh $@ src/report/report.css src/report/report.js
 
-$(BUILD)/obj/gen/report_assets.o: $(BUILD)/gen/report_assets.c src/report/report_int.h $(CONFIG_STAMP)
+$(BUILD)/obj/gen/report_assets.o: $(BUILD)/gen/report_assets.c $(CONFIG_STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -c $< -o $@
+	$(CC) $(CFLAGS_ALL) $(DEPFLAGS) -c $< -o $@
 
 $(BUILD)/liblevitator.a: $(LIB_OBJ)
 	@rm -f $@
@@ -132,14 +144,15 @@ $(BUILD)/liblevitator.a: $(LIB_OBJ)
 # core code they call (outputs, PNG, render checks, transfer functions); the
 # version script exports levr_module only. -z defs: nothing left to resolve
 # from whoever loads it (the program, or liblevitator.so opened by ctypes).
-$(MODULE): $(RENDER_OBJ) $(MODULE_OBJ) $(BUILD)/liblevitator.a src/render/render_module.map
+$(MODULE): $(RENDER_OBJ) $(BUILD)/liblevitator.a src/render/render_module.map
 	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,levitator-render.so -Wl,-z,defs \
 	    -Wl,--version-script=src/render/render_module.map -o $@.tmp \
-	    $(MODULE_OBJ) $(RENDER_OBJ) $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+	    $(RENDER_OBJ) $(BUILD)/liblevitator.a $(LDLIBS_ALL)
 	mv $@.tmp $@
 
-$(BUILD)/$(SO_REAL): $(CORE_OBJ) $(LOADER_OBJ)
-	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,$(SO_NAME) -Wl,-z,defs -o $@ \
+$(BUILD)/$(SO_REAL): $(CORE_OBJ) $(LOADER_OBJ) src/liblevitator.map
+	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,$(SO_NAME) -Wl,-z,defs \
+	    -Wl,--version-script=src/liblevitator.map -o $@ \
 	    $(CORE_OBJ) $(LOADER_OBJ) $(CORE_LIBS)
 $(BUILD)/$(SO_NAME): $(BUILD)/$(SO_REAL)
 	ln -sf $(SO_REAL) $@
@@ -148,8 +161,8 @@ $(BUILD)/liblevitator.so: $(BUILD)/$(SO_NAME)
 
 # The program links the core only; the module is built beside it (it is found
 # next to the program first).
-$(BUILD)/levitator: $(BUILD)/obj/cli/main.o $(CORE_OBJ) $(LOADER_OBJ) | $(MODULE)
-	$(CC) $(OPT) $(SAN) -o $@ $(BUILD)/obj/cli/main.o $(CORE_OBJ) $(LOADER_OBJ) $(CORE_LIBS)
+$(BUILD)/levitator: $(CLI_OBJ) $(CORE_OBJ) $(LOADER_OBJ) | $(MODULE)
+	$(CC) $(OPT) $(SAN) -o $@ $(CLI_OBJ) $(CORE_OBJ) $(LOADER_OBJ) $(CORE_LIBS)
 
 $(LOADER_OBJ): CFLAGS_ALL += -DLEV_MODULE_DIR='"$(MODULE_DIR)"'
 
@@ -177,9 +190,13 @@ all: $(FMU_BINS)
 $(BUILD)/tests/fmu/test_fmu: $(FMU_BINS) $(BUILD)/levitator
 .PHONY: fmu
 
-$(BUILD)/tests/%: tests/%.c $(BUILD)/liblevitator.a $(HDRS)
-	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -Itests -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL) \
+# the headers each object, test and bench program was compiled from (DEPFLAGS)
+-include $(LIB_OBJ:.o=.d) $(LOADER_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(FMU_BIN_SRC:src/%.c=$(BUILD)/obj/%.d) \
+         $(wildcard $(BUILD)/dep/*.d $(BUILD)/dep/tests/*/*.d)
+
+$(BUILD)/tests/%: tests/%.c $(BUILD)/liblevitator.a
+	@mkdir -p $(dir $@) $(dir $(BUILD)/dep/tests/$*)
+	$(CC) $(CFLAGS_ALL) $(DEPFLAGS) -MF $(BUILD)/dep/tests/$*.d -Itests -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL) \
 	    $(shell pkg-config --libs $(TESTPKGS) 2>/dev/null)
 
 # ---- examples: your own controller (examples/controllers/) --------------------
@@ -245,9 +262,9 @@ figures: $(BUILD)/levitator
 	    --out $(FIG)/fig_mismatch_pulse.png
 	@echo "figures: wrote $(FIG)/*.png"
 
-$(BUILD)/bench_%: bench/bench_%.c $(BUILD)/liblevitator.a $(HDRS)
-	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+$(BUILD)/bench_%: bench/bench_%.c $(BUILD)/liblevitator.a
+	@mkdir -p $(dir $@) $(BUILD)/dep
+	$(CC) $(CFLAGS_ALL) $(DEPFLAGS) -MF $(BUILD)/dep/bench_$*.d -o $@ $< $(BUILD)/liblevitator.a $(LDLIBS_ALL)
 
 # The start-up floor: ODE, GSL and libyaml only (bench/bench_startup.c runs it).
 $(BUILD)/bench_startup_min: bench/bench_startup_min.c

@@ -27,6 +27,8 @@
 #ifndef LEVITATOR_CONTROLLER_H
 #define LEVITATOR_CONTROLLER_H
 
+#include "levitator/export.h"
+
 #include <stddef.h>
 
 #define LEV_CONTROLLER_ABI 2
@@ -70,6 +72,7 @@ typedef struct LevCtrlPlugin {
     /* ABI 2 (not read for abi 1): used instead of create when not NULL */
     void *(*create2)(const LevCtrlFacts *facts, const char *params, char *err, size_t err_size);
 } LevCtrlPlugin;
-const LevCtrlPlugin *lev_controller_plugin(void);         /* the one symbol a plugin exports */
+/* the one symbol a plugin exports (the plugin defines it, not the library) */
+LEV_API const LevCtrlPlugin *lev_controller_plugin(void);
 
 #endif

@@ -5,11 +5,13 @@
 #ifndef LEVITATOR_DRAW_H
 #define LEVITATOR_DRAW_H
 
+#include "levitator/export.h"
+
 #include <stdbool.h>
 
 #include "levitator/export.h"
 #include "levitator/model.h"
-#include "levitator/sim.h"
+#include "levitator/sample.h"
 
 #define LEV_HISTORY_MAX 1024   /* strip-chart samples the frame can carry */
 
@@ -111,7 +113,7 @@ LEV_API void levr_span_apply(const LevrSpan *sp, double t_from, LevrFrame *f);
  * (n_history = 0, history_window = the model's render.chart.window): see
  * levr_history_fill. */
 #define LEV_HISTORY_WINDOW 5.0   /* s */
-void levr_frame_fill(const LevModel *m, const LevSample *s, LevrFrame *f);
+LEV_API void levr_frame_fill(const LevModel *m, const LevSample *s, LevrFrame *f);
 
 /* A ring of recent samples for the strip chart.  Push every sample; it keeps
  * a new sample only once the newest kept one lies at least
@@ -134,20 +136,20 @@ typedef struct LevrHistory {
     unsigned ev[LEV_HISTORY_MAX];  /* LEVR_EV_* bits of every sample folded into the slot */
 } LevrHistory;
 
-void levr_history_init(LevrHistory *h, double window_s);
+LEV_API void levr_history_init(LevrHistory *h, double window_s);
 /* Push (t, y, v); the other channels NaN. */
-void levr_history_push(LevrHistory *h, double t, double y, double v);
+LEV_API void levr_history_push(LevrHistory *h, double t, double y, double v);
 /* Push every channel of a sample (t, y, v, setpoint, v_cmd, i_a, radial). */
-void levr_history_push_sample(LevrHistory *h, const LevSample *s);
+LEV_API void levr_history_push_sample(LevrHistory *h, const LevSample *s);
 /* Copy the samples within the window before the newest one into f (oldest
  * first, plus the one sample before the window so the line reaches the left
  * edge) and set f->history_window. */
-void levr_history_fill(const LevrHistory *h, LevrFrame *f);
+LEV_API void levr_history_fill(const LevrHistory *h, LevrFrame *f);
 
 /* The measured heights of the model's render.measured log (none: has_measured
  * false) at f->t and at each f->hist_t, linear between the log's samples,
  * NaN outside its time range.  Call after levr_history_fill. */
-void levr_frame_measured(const LevModel *m, LevrFrame *f);
+LEV_API void levr_frame_measured(const LevModel *m, LevrFrame *f);
 
 /* Names before the prefixes were made one per module (kept for one release). */
 typedef LevrFrame LevDrawFrame;

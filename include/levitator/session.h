@@ -18,6 +18,8 @@
 #ifndef LEVITATOR_SESSION_H
 #define LEVITATOR_SESSION_H
 
+#include "levitator/export.h"
+
 #include <stddef.h>
 #include <stdint.h>
 

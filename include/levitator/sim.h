@@ -18,6 +18,8 @@
 #ifndef LEVITATOR_SIM_H
 #define LEVITATOR_SIM_H
 
+#include "levitator/export.h"
+
 #include <stddef.h>
 
 #include "levitator/export.h"
@@ -49,22 +51,22 @@ typedef struct LevSimController {
  * context, also when creation fails.  Returns NULL and fills err on failure
  * (bad model for the simulator, or a controller that fails at t = 0).  The
  * model must outlive the state. */
-LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *err,
-                         size_t err_size);
+LEV_API LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *err,
+                                 size_t err_size);
 
 /* lev_sim_create with the controller the model's input names (none for the
  * open-loop inputs; the built-in PID/LQR, a plugin or an external process for
  * the closed-loop ones).  Defined in the run layer, which knows the
  * controllers (src/run/run_control.c). */
-LevState *lev_state_create(const LevModel *m, char *err, size_t err_size);
-void lev_state_destroy(LevState *s);
+LEV_API LevState *lev_state_create(const LevModel *m, char *err, size_t err_size);
+LEV_API void lev_state_destroy(LevState *s);
 
 /* Advance one step of m->dt.  Returns 0, or -1 with err filled ("t = ...:
  * state ...") when the state is no longer finite or runs away, or
  * LEV_STEP_CONTROLLER_FAILED with the controller's message when it fails
  * (the state is then whole at the step's end: outputs may keep it). */
 #define LEV_STEP_CONTROLLER_FAILED (-2)
-int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size);
+LEV_API int lev_step(const LevModel *m, LevState *s, char *err, size_t err_size);
 
 /* Advance one step of h (s), 0 < h <= m->dt: a full step (h = dt) is
  * lev_step's; a shortened one takes the same physics at h (the motor advanced
@@ -82,10 +84,10 @@ LEV_API void lev_sim_set_force(LevState *s, double f_y);
  * (normally chosen when the last step ended): for a caller whose controller
  * has changed its mind since, e.g. a binding that holds the voltage it was
  * given (levitator/session.h).  0, or LEV_STEP_CONTROLLER_FAILED with err. */
-int lev_sim_recommand(const LevModel *m, LevState *s, char *err, size_t err_size);
+LEV_API int lev_sim_recommand(const LevModel *m, LevState *s, char *err, size_t err_size);
 
 /* Describe the current state (after the last step, or t = 0). */
-void lev_sample(const LevModel *m, const LevState *s, LevSample *out);
+LEV_API void lev_sample(const LevModel *m, const LevState *s, LevSample *out);
 
 /* Saving and restoring a state (rollback, copies; an FMU's
  * fmi2GetFMUstate, Python's copy.deepcopy and pickle):
@@ -124,14 +126,14 @@ LEV_API int lev_state_save(const LevState *s, void *buf, size_t size, char *err,
 LEV_API int lev_state_load(LevState *s, const void *buf, size_t size, char *err,
                            size_t err_size);
 
-double lev_time(const LevState *s);   /* s: full steps times dt, plus the shortened steps */
-long   lev_step_count(const LevState *s);   /* full steps */
+LEV_API double lev_time(const LevState *s);   /* s: full steps times dt, plus the shortened steps */
+LEV_API long   lev_step_count(const LevState *s);   /* full steps */
 /* V, the voltage held over the step that starts now (lev_sample's v, cheaper). */
-double lev_held_voltage(const LevState *s);
+LEV_API double lev_held_voltage(const LevState *s);
 /* Step s in the working memory of `from` (ODE's dWorldUseSharedWorkingMemory):
  * for many states stepped one after another in one thread (levitator/session.h's
  * LevVec), so that they share one cache-warm arena.  Before s's first step; never
  * for states stepped concurrently.  0, or -1 (out of memory). */
-int lev_sim_share_memory(LevState *s, const LevState *from);
+LEV_API int lev_sim_share_memory(LevState *s, const LevState *from);
 
 #endif

@@ -16,8 +16,8 @@
  * The files: render.c (create/destroy, levr_draw: one frame), render_math.c
  * (matrices), render_mesh.c (meshes, shaders), render_layout.c (layout,
  * cameras, levr_project), render_scene.c (3-D drawing, static and dynamic
- * layers, the caches), render_overlay.c (2-D primitives, scale labels, HUD,
- * top view), render_chart.c (the strip chart).  See docs/design.md,
+ * layers, the caches), render_ui.c (2-D primitives), render_overlay.c (scale
+ * labels, HUD, top view), render_chart.c (the strip chart).  See docs/design.md,
  * "Rendering pipeline".
  */
 #ifndef LEV_RENDER_INTERNAL_H
@@ -27,6 +27,7 @@
 
 #include "render/gl/gl_context.h"
 #include "render/render_text.h"
+#include "util/util_fmt.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -199,7 +200,7 @@ void levr_dynamic_rect(const Camera *c, const LevrFrame *f, double *rect);
 void levr_draw_view(LevrRenderer *r, int slot, const Camera *c, const Camera *canon,
                     const LevrFrame *f, const double *rect);
 
-/* ---- render_overlay.c: the 2-D overlay -------------------------------------- */
+/* ---- render_ui.c: the 2-D primitives; render_overlay.c: the overlay --------- */
 /* Vertical gradient (image px, top-left origin) into the solid layer. */
 void levr_ui_gradient(LevrRenderer *r, double x, double y, double w, double h, Rgba top, Rgba bottom);
 /* Draw and empty the 2-D layers into the bound framebuffer. */
@@ -214,8 +215,9 @@ void levr_ui_frame(LevrRenderer *r, double x, double y, double w, double h, doub
 double levr_ui_text(LevrRenderer *r, int font, double x, double y, int align, Rgba c, const char *s);
 double levr_ui_textf(LevrRenderer *r, int font, double x, double y, int align, Rgba c,
                      const char *fmt, ...) __attribute__((format(printf, 7, 8)));
-/* snprintf of "%.*f" that never prints a negative zero ("-0.0" -> "0.0"). */
-void levr_fmt_fixed(char *buf, size_t n, int decimals, double x);
+/* snprintf of "%.*f" that never prints a negative zero ("-0.0" -> "0.0"):
+ * util's (util/util_fmt.h), under the render layer's name. */
+#define levr_fmt_fixed lev_fmt_fixed_exact
 
 /* ---- render_chart.c: the strip chart ---------------------------------------- */
 /* The plot area of the chart (image px: x, y top-left, w, h); w = 0: no chart. */

@@ -5,9 +5,9 @@
  * file or an override, wherever it is written), every key of the file, every
  * override in order, then the cross-checks, `hover`, and the CSV input.
  *
- * The key table ROWS[] below is the single source of truth: one row per
- * dotted key with its kind, destination (offsetof into LevModel), range and
- * flags.  Adding a key of an existing kind is one line there.
+ * The key table levs_rows[] (scene_keys.c) is the single source of truth: one
+ * row per dotted key with its kind, destination (offsetof into LevModel),
+ * range and flags.  Adding a key of an existing kind is one line there.
  *
  * Messages (one per failed load, first error wins):
  *     FILE:LINE: KEY: what is wrong (got VALUE)     a key of the file
@@ -30,67 +30,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Write the one message: "FILE:LINE: KEY: text", "FILE: KEY: text" (line 0),
- * "--set KEY: text" (file NULL), "FILE:LINE: text" (key NULL).  Returns -1. */
-int levs_report(Ctx *c, const char *file, int line, const char *key, const char *fmt, ...)
-{
-    if (c->err == NULL || c->err_size == 0 || c->err[0] != '\0')
-        return -1;
-    char head[700];
-    if (file == NULL)
-        snprintf(head, sizeof head, "--set %s: ", key ? key : "");
-    else if (line > 0 && key)
-        snprintf(head, sizeof head, "%s:%d: %s: ", file, line, key);
-    else if (line > 0)
-        snprintf(head, sizeof head, "%s:%d: ", file, line);
-    else if (key)
-        snprintf(head, sizeof head, "%s: %s: ", file, key);
-    else
-        snprintf(head, sizeof head, "%s: ", file);
-    char body[1024];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(body, sizeof body, fmt, ap);
-    va_end(ap);
-    snprintf(c->err, c->err_size, "%s%s", head, body);
-    return -1;
-}
-
-/* A message about the value node of key `key` (while walking the file or an override). */
-int levs_vfail(Ctx *c, const yaml_node_t *n, const char *key, const char *fmt, ...)
-{
-    char body[1024];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(body, sizeof body, fmt, ap);
-    va_end(ap);
-    if (c->in_set)
-        return levs_report(c, NULL, 0, key, "%s", body);
-    return levs_report(c, c->name, (int)n->start_mark.line + 1, key, "%s", body);
-}
-
-/* A cross-check message naming row ri wherever its value came from. */
-int levs_xfail(Ctx *c, size_t ri, const char *fmt, ...)
-{
-    char body[1024];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(body, sizeof body, fmt, ap);
-    va_end(ap);
-    const RowSrc *s = &c->src[ri];
-    if (s->src == SRC_SET)
-        return levs_report(c, NULL, 0, levs_rows[ri].name, "%s", body);
-    return levs_report(c, c->name, s->src == SRC_FILE ? s->line : 0, levs_rows[ri].name, "%s", body);
-}
-
-int levs_find_row(const char *name)
-{
-    for (size_t i = 0; i < levs_n_rows; i++)
-        if (strcmp(levs_rows[i].name, name) == 0)
-            return (int)i;
-    return -1;
-}
-
 int levs_key_number(const LevModel *m, const char *key, double *value)
 {
     int ri = levs_find_row(key);
@@ -98,16 +37,6 @@ int levs_key_number(const LevModel *m, const char *key, double *value)
         return -1;
     memcpy(value, (const char *)m + levs_rows[ri].off, sizeof *value);
     return 0;
-}
-
-/* True when `name` is a section: some key starts with "name.". */
-bool levs_is_section(const char *name)
-{
-    size_t n = strlen(name);
-    for (size_t i = 0; i < levs_n_rows; i++)
-        if (strncmp(levs_rows[i].name, name, n) == 0 && levs_rows[i].name[n] == '.')
-            return true;
-    return false;
 }
 
 /* ---- entry points ------------------------------------------------------- */

@@ -349,3 +349,14 @@ json_object *lev_json_read_file(const char *path, char *err, size_t err_size)
     free(s);
     return o;
 }
+
+void lev_json_str_list(FILE *f, const char *const *s, int n)
+{
+    fputc('[', f);
+    for (int i = 0; i < n; i++) {
+        if (i)
+            fputs(", ", f);
+        lev_json_str(f, s[i]);
+    }
+    fputc(']', f);
+}
