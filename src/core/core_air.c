@@ -86,3 +86,15 @@ double lev_air_force_at(const LevParams *p, double act, double y, double vy)
     }
     return p->C * act * act;
 }
+
+/* levitator/model.h's names for the instantaneous force (kept in this file:
+ * core_model.c computes areas the laws use, so it must not call back here). */
+double lev_fan_force(const LevParams *p, double w, double vy)
+{
+    return lev_air_force_at(p, w, 0.0, vy);
+}
+
+double lev_fan_force_at(const LevParams *p, double w, double y, double vy)
+{
+    return lev_air_force_at(p, w, y, vy);
+}

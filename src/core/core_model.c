@@ -1,7 +1,6 @@
 /* The presets (`paper`, `balltube_tud`) and the defaults of every scene key. */
 #include "levitator/model.h"
 
-#include "core/core_air.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -164,16 +163,6 @@ const char *lev_model_label(const LevParams *p)
         {"fan airspeed, motor dc", "fan airspeed, motor pt2", "fan airspeed, motor lag"}};
     unsigned f = (unsigned)p->fan_model, mm = (unsigned)p->motor_model;
     return labels[f < 3 ? f : 0][mm < 3 ? mm : 0];
-}
-
-double lev_fan_force(const LevParams *p, double w, double vy)
-{
-    return lev_air_force_at(p, w, 0.0, vy);
-}
-
-double lev_fan_force_at(const LevParams *p, double w, double y, double vy)
-{
-    return lev_air_force_at(p, w, y, vy);
 }
 
 const LevParams *lev_design_params(const LevModel *m)

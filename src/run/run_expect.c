@@ -425,11 +425,11 @@ static void keep_failed_snapshot(LevExpect *x)
     char e[512], dir[4200], name[1024];
     uint8_t *a = NULL, *b = NULL;
     int aw, ah, bw = -1, bh = -1;
-    if (levr_png_read(x->shot, &a, &aw, &ah, e, sizeof e) != 0) {
+    if (lev_png_read(x->shot, &a, &aw, &ah, e, sizeof e) != 0) {
         fprintf(stderr, "levitator: the failed snapshot's frame is lost: %s\n", e);
         return;
     }
-    if (levr_png_read(x->golden, &b, &bw, &bh, e, sizeof e) != 0)
+    if (lev_png_read(x->golden, &b, &bw, &bh, e, sizeof e) != 0)
         b = NULL;   /* a missing golden: the frame alone */
     const char *slash = strrchr(x->golden, '/');
     const char *base = slash ? slash + 1 : x->golden;
@@ -446,7 +446,7 @@ static void keep_failed_snapshot(LevExpect *x)
         return;
     }
     snprintf(x->kept_frame, sizeof x->kept_frame, "%s/%s-actual.png", dir, name);
-    if (levr_png_write(x->kept_frame, a, aw, ah, e, sizeof e) != 0) {
+    if (lev_png_write(x->kept_frame, a, aw, ah, e, sizeof e) != 0) {
         fprintf(stderr, "levitator: %s\n", e);
         x->kept_frame[0] = '\0';
     }
@@ -461,7 +461,7 @@ static void keep_failed_snapshot(LevExpect *x)
             d[4 * i + 3] = 255;
         }
         snprintf(x->kept_diff, sizeof x->kept_diff, "%s/%s-diff.png", dir, name);
-        if (!d || levr_png_write(x->kept_diff, d, aw, ah, e, sizeof e) != 0) {
+        if (!d || lev_png_write(x->kept_diff, d, aw, ah, e, sizeof e) != 0) {
             fprintf(stderr, "levitator: %s\n", d ? e : "out of memory");
             x->kept_diff[0] = '\0';
         }
