@@ -185,6 +185,8 @@ static void session_roundtrip(void **s)
     LevSession *b = lev_session_open("scenes/hover.yaml", sets, 2, err, sizeof err);
     assert_true(a && b);
     LevObs o, p;
+    memset(&o, 0, sizeof o);   /* the padding after contacts too: compared bytewise below */
+    memset(&p, 0, sizeof p);
     for (int k = 0; k < 700; k++)
         assert_int_equal(lev_session_step(a, 3.0 + 0.5 * sin(0.01 * k), &o, err, sizeof err), 0);
     size_t n = lev_session_state_size(a);
