@@ -218,6 +218,11 @@ demo: $(BUILD)/levitator $(MODULE)
 	    --snapshot 1.5=renders/default.png
 	@echo "demo: wrote renders/default.csv, default-events.csv, default.mp4, default.png"
 
+# A rig calibrated end to end (README, "Calibrate to your rig"): a FloatShield
+# log made by the simulator's sensor model, fitted from 30 % off, replayed.
+fit-demo: $(BUILD)/levitator $(MODULE)
+	sh examples/fit/floatshield_demo.sh $(BUILD)/levitator renders/fit
+
 test: $(BUILD)/levitator $(MODULE) $(BUILD)/liblevitator.so $(TEST_BIN) $(EXAMPLES)
 	@sh tests/run.sh $(BUILD)
 
@@ -458,4 +463,4 @@ uninstall:
 clean:
 	rm -rf $(BUILD)
 
-.PHONY: all deps demo test bench bench-render golden clean figures examples
+.PHONY: all deps demo fit-demo test bench bench-render golden clean figures examples

@@ -414,6 +414,14 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
             double ytick = (nrm <= 1.001 ? 1.0 : nrm <= 2.001 ? 2.0 : nrm <= 5.001 ? 5.0 : 10.0) * mag;
             if (!isfinite(ytick) || !(ytick > 0.0))
                 ytick = 0.0;
+            /* at least two labelled ticks, so that the axis has a scale (a
+             * residual of +-1.5 mm got only "0" with a step of 2): down the
+             * 1-2-5 sequence until two fit */
+            for (int k = 0; k < 6 && ytick > 0.0 &&
+                            floor(win[3] / ytick) - ceil(win[2] / ytick) + 1.0 < 2.0; k++) {
+                double m10 = pow(10.0, floor(log10(ytick) + 1e-9)), d = ytick / m10;
+                ytick = (d > 4.999 ? 2.0 : d > 1.999 ? 1.0 : 0.5) * m10;
+            }
             plcol0(LEVA_GREY);
             pllsty(2);
             plbox(P->logx ? "glh" : "g", 0.0, 0, "g", ytick, 0);

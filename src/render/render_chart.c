@@ -331,8 +331,12 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
     rx -= 10;
     if (!radial && isfinite(f->setpoint) && tx + levr_font_width(sm, "setpoint") < rx)
         tx += levr_ui_text(r, 0, tx, ty, 0, C_SETPT, "setpoint") + 10;
-    if (!radial && f->has_measured && tx + levr_font_width(sm, "measured") < rx)
-        tx += levr_ui_text(r, 0, tx, ty, 0, C_MEAS, "measured") + 10;
+    if (!radial && f->has_measured) {   /* in the title line, else inside the plot's top left */
+        if (tx + levr_font_width(sm, "measured") < rx)
+            tx += levr_ui_text(r, 0, tx, ty, 0, C_MEAS, "measured") + 10;
+        else
+            levr_ui_text(r, 0, px0 + 4, py0 + sm->ascent + 3, 0, C_MEAS, "measured");
+    }
     int has_cmd = 0;   /* saturation changed the command somewhere in view */
     for (int k = 0; k < f->n_history && right == LEV_CHART_VOLTAGE; k++)
         if (isfinite(f->hist_vcmd[k]) && fabs(f->hist_vcmd[k] - f->hist_v[k]) >= 1e-6)
@@ -357,8 +361,10 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
         trace(r, f, f->hist_vcmd, f->hist_v, t0, win, a, rlo, rhi, 1.2, C_CMD);
     if (right != LEV_CHART_NONE && !right_na)
         trace(r, f, rval, NULL, t0, win, a, rlo, rhi, 2.0, right == LEV_CHART_CURRENT ? C_I : C_V);
-    if (!radial && f->has_measured)   /* render.measured: the log's height under the model's */
-        trace(r, f, f->hist_meas, NULL, t0, win, a, llo, lhi, 1.6, C_MEAS);
     trace(r, f, radial ? f->hist_r : f->hist_y, NULL, t0, win, a, llo, lhi, 2.0, C_Y);
+    /* render.measured: the log's height, thinner and on top of the model's, so
+     * that it shows where the two agree too */
+    if (!radial && f->has_measured)
+        trace(r, f, f->hist_meas, NULL, t0, win, a, llo, lhi, 1.2, C_MEAS);
     event_ticks(r, f, t0, win, a);
 }
