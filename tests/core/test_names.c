@@ -21,6 +21,7 @@ static const struct { const char *name; LevInputType type; } WANT[] = {
     {"csv", LEV_INPUT_CSV},             {"pid", LEV_INPUT_PID},
     {"state_feedback", LEV_INPUT_STATE_FEEDBACK},
     {"plugin", LEV_INPUT_PLUGIN},       {"external", LEV_INPUT_EXTERNAL},
+    {"log", LEV_INPUT_LOG},
 };
 #define N_WANT (int)(sizeof WANT / sizeof WANT[0])
 
