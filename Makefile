@@ -10,11 +10,13 @@ OPT     ?= -O2 -g
 SAN     ?=
 # The core (simulation, scenes, control, analysis, batches, CSV, JSON, PNG) needs only these:
 CORE_PKGS   = ode gsl yaml-0.1 libpng json-c zlib
-# levitator fmu writes the zip and its modelDescription.xml with these:
-CORE_PKGS  += libzip libxml-2.0
 # The render layer (levitator-render.so, loaded on first use) adds these:
 RENDER_PKGS = osmesa egl libavcodec libavformat libswscale libavutil plplot freetype2
-PKGS        = $(CORE_PKGS) $(RENDER_PKGS)
+# The FMU packer (levitator-pack.so, loaded by `levitator fmu` on first use)
+# writes the zip and its modelDescription.xml with these (libxml2 maps ICU,
+# libzip libcrypto: in no other command); tests/fmu/test_fmu.c reads FMUs with them.
+PACK_PKGS   = libzip libxml-2.0
+PKGS        = $(CORE_PKGS) $(RENDER_PKGS) $(PACK_PKGS)
 TESTPKGS = cmocka
 
 # Debian packages behind PKGS (and the tests, fonts and tools the project uses;
@@ -35,6 +37,9 @@ DEFS    = -D_DEFAULT_SOURCE -DLEV_SHADER_DIR='"$(abspath shaders)"' \
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 CORE_LIBS  = $(shell pkg-config --libs $(CORE_PKGS) 2>/dev/null) -ldl -lpthread -lm $(LDLIBS)
+# what liblevitator.a (CORE + RENDER) and so the render module link with
+LIB_LIBS   = $(shell pkg-config --libs $(CORE_PKGS) $(RENDER_PKGS) 2>/dev/null) -ldl -lpthread -lm $(LDLIBS)
+PACK_LIBS  = $(shell pkg-config --libs $(PACK_PKGS) 2>/dev/null) $(CORE_LIBS)
 # Every object is position independent: one object set makes the program, the
 # static archive (usable from a shared object), liblevitator.so and the module.
 # Hidden by default: a shared object exports only what is marked LEV_API
@@ -56,17 +61,22 @@ MODULE_DIR ?= $(abspath $(BUILD))
 #           (generated from src/render/render_api.def): in the program and
 #           liblevitator.so, not in the archive;
 #   CLI:    src/cli, the program's commands: in the program only;
+#   PACK:   src/pack, the FMU packer (zip, XML): built into levitator-pack.so,
+#           which `levitator fmu` opens on first use (pack_module.c its entry table);
 #   CORE:   every other folder.
 # liblevitator.a = CORE + RENDER (no module needed); liblevitator.so = CORE +
-# LOADER; the program = CLI + CORE + LOADER, linked with CORE_PKGS only.
+# LOADER; the program = CLI + CORE + LOADER, linked with CORE_PKGS only;
+# levitator-pack.so = PACK over the archive, linked with PACK_PKGS.
 SRC_ALL    = $(wildcard src/*/*.c src/*/*/*.c)
 RENDER_DIRS = src/render/ src/render/gl/ src/plot/
 RENDER_SRC = $(foreach d,$(RENDER_DIRS),$(wildcard $(d)*.c))
 LOADER_SRC = $(wildcard src/render/load/*.c)
 CLI_SRC    = $(wildcard src/cli/*.c)
+PACK_DIRS  = src/pack/
+PACK_SRC   = $(foreach d,$(PACK_DIRS),$(wildcard $(d)*.c))
 # the FMI binaries' own code (src/fmu: the FMU block below), in neither the program nor the libraries
 FMU_BIN_SRC = src/fmu/fmu_inst.c src/fmu/fmu_fmi2.c src/fmu/fmu_fmi3.c
-CORE_SRC   = $(filter-out src/render/% src/plot/% src/cli/% $(FMU_BIN_SRC),$(SRC_ALL))
+CORE_SRC   = $(filter-out src/render/% src/plot/% src/cli/% src/pack/% $(FMU_BIN_SRC),$(SRC_ALL))
 LIB_SRC    = $(CORE_SRC) $(RENDER_SRC)
 SHADERS  = $(wildcard shaders/*.vert shaders/*.frag)
 GEN_OBJ  = $(BUILD)/obj/gen/shaders.o
@@ -76,8 +86,10 @@ CORE_OBJ   = $(CORE_SRC:src/%.c=$(BUILD)/obj/%.o) $(REPORT_GEN_OBJ)
 RENDER_OBJ = $(RENDER_SRC:src/%.c=$(BUILD)/obj/%.o) $(GEN_OBJ)
 LOADER_OBJ = $(LOADER_SRC:src/%.c=$(BUILD)/obj/%.o)
 CLI_OBJ    = $(CLI_SRC:src/%.c=$(BUILD)/obj/%.o)
+PACK_OBJ   = $(PACK_SRC:src/%.c=$(BUILD)/obj/%.o)
 LIB_OBJ    = $(CORE_OBJ) $(RENDER_OBJ)
 MODULE     = $(BUILD)/levitator-render.so
+PACK_MODULE = $(BUILD)/levitator-pack.so
 # liblevitator.so.MAJOR -> .so.MAJOR.MINOR.PATCH, from include/levitator/version.h
 LEV_VERSION_STR = $(shell sed -n 's/^\#define LEV_VERSION "\(.*\)"/\1/p' include/levitator/version.h)
 SO_MAJOR   = $(firstword $(subst ., ,$(LEV_VERSION_STR)))
@@ -147,7 +159,7 @@ $(BUILD)/liblevitator.a: $(LIB_OBJ)
 $(MODULE): $(RENDER_OBJ) $(BUILD)/liblevitator.a src/render/render_module.map
 	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,levitator-render.so -Wl,-z,defs \
 	    -Wl,--version-script=src/render/render_module.map -o $@.tmp \
-	    $(RENDER_OBJ) $(BUILD)/liblevitator.a $(LDLIBS_ALL)
+	    $(RENDER_OBJ) $(BUILD)/liblevitator.a $(LIB_LIBS)
 	mv $@.tmp $@
 
 $(BUILD)/$(SO_REAL): $(CORE_OBJ) $(LOADER_OBJ) src/liblevitator.map
@@ -174,6 +186,15 @@ $(LOADER_OBJ): CFLAGS_ALL += -DLEV_MODULE_DIR='"$(MODULE_DIR)"'
 # their own dependencies) where `levitator fmu` bundles them beside it.
 # `make fmu` packs scenes/default.yaml into build/levitator.fmu.
 FMU_BINS = $(BUILD)/levitator-fmi2.so $(BUILD)/levitator-fmi3.so
+# levitator-pack.so: the packer (src/pack) over the archive (its own copies of
+# fmu_vars.c and what that calls), exporting levp_module only; the one object
+# linked with libzip and libxml2. `levitator fmu` finds it as it finds the
+# renderer (beside the program, PROGRAM/../lib/levitator, MODULE_DIR).
+$(PACK_MODULE): $(PACK_OBJ) $(BUILD)/liblevitator.a src/pack/pack_module.map
+	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,levitator-pack.so -Wl,-z,defs -Wl,--as-needed \
+	    -Wl,--version-script=src/pack/pack_module.map -o $@.tmp \
+	    $(PACK_OBJ) $(BUILD)/liblevitator.a $(PACK_LIBS)
+	mv $@.tmp $@
 FMU_INST_OBJ = $(BUILD)/obj/fmu/fmu_inst.o
 $(BUILD)/levitator-fmi%.so: $(BUILD)/obj/fmu/fmu_fmi%.o $(FMU_INST_OBJ) $(BUILD)/liblevitator.a src/fmu/fmu%.map
 	$(CC) -shared $(OPT) $(SAN) -Wl,-soname,levitator.so -Wl,-z,defs -Wl,-Bsymbolic \
@@ -182,16 +203,17 @@ $(BUILD)/levitator-fmi%.so: $(BUILD)/obj/fmu/fmu_fmi%.o $(FMU_INST_OBJ) $(BUILD)
 	mv $@.tmp $@
 .SECONDARY: $(BUILD)/obj/fmu/fmu_fmi2.o $(BUILD)/obj/fmu/fmu_fmi3.o $(FMU_INST_OBJ)
 $(BUILD)/obj/cli/cli_fmu.o: CFLAGS_ALL += -DLEV_FMU_DIR='"$(MODULE_DIR)"'
-$(BUILD)/levitator.fmu: $(BUILD)/levitator $(FMU_BINS) scenes/default.yaml
+$(BUILD)/levitator.fmu: $(BUILD)/levitator $(FMU_BINS) $(PACK_MODULE) scenes/default.yaml
 	$(BUILD)/levitator fmu scenes/default.yaml -o $@
 fmu: $(BUILD)/levitator.fmu
-all: $(FMU_BINS)
+all: $(FMU_BINS) $(PACK_MODULE)
+test: $(PACK_MODULE)
 # the importer test (tests/fmu/test_fmu.c) unzips and reads FMUs itself
-$(BUILD)/tests/fmu/test_fmu: $(FMU_BINS) $(BUILD)/levitator
+$(BUILD)/tests/fmu/test_fmu: $(FMU_BINS) $(PACK_MODULE) $(BUILD)/levitator
 .PHONY: fmu
 
 # the headers each object, test and bench program was compiled from (DEPFLAGS)
--include $(LIB_OBJ:.o=.d) $(LOADER_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(FMU_BIN_SRC:src/%.c=$(BUILD)/obj/%.d) \
+-include $(LIB_OBJ:.o=.d) $(LOADER_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(PACK_OBJ:.o=.d) $(FMU_BIN_SRC:src/%.c=$(BUILD)/obj/%.d) \
          $(wildcard $(BUILD)/dep/*.d $(BUILD)/dep/tests/*/*.d)
 
 $(BUILD)/tests/%: tests/%.c $(BUILD)/liblevitator.a
@@ -410,7 +432,7 @@ INST_MODDIR  = $(INST_LIBDIR)/levitator
 # machine): it goes to Libs.private, after -Wl,-Bdynamic so that a link which
 # asks for the archive (-Wl,-Bstatic before the pkg-config output) still takes
 # the dependencies' shared libraries.
-PC_LIBS_PRIVATE = -Wl,-Bdynamic $(PKG_LIBS) -ldl -lpthread -lm
+PC_LIBS_PRIVATE = -Wl,-Bdynamic $(shell pkg-config --libs $(CORE_PKGS) $(RENDER_PKGS) 2>/dev/null) -ldl -lpthread -lm
 
 # The Python package (python/levitator) where Debian's /usr/bin/python3 looks:
 # PREFIX/lib/python3.X/dist-packages (on sys.path for /usr/local and /usr).

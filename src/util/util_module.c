@@ -48,6 +48,14 @@ static void say(char *err, size_t err_size, const char *fmt, const char *a, cons
 
 void *lev_module_open(const char *name, const char *compiled_dir, char *err, size_t err_size)
 {
+    return lev_module_open_for(name, "the rendering module",
+                               "needed to draw: video, frames, snapshots, plots", compiled_dir,
+                               err, err_size);
+}
+
+void *lev_module_open_for(const char *name, const char *what, const char *why_needed,
+                          const char *compiled_dir, char *err, size_t err_size)
+{
     static char dirs[MAX_DIRS][4096];   /* only under the caller's load lock */
     char buf[4096];
     int n = 0;
@@ -83,8 +91,7 @@ void *lev_module_open(const char *name, const char *compiled_dir, char *err, siz
     n = add_dir(dirs, n, compiled_dir);
 
     if (err_size)
-        snprintf(err, err_size, "cannot load the rendering module %s (needed to draw: video, "
-                 "frames, snapshots, plots); tried:", name);
+        snprintf(err, err_size, "cannot load %s %s (%s); tried:", what, name, why_needed);
     for (int k = 0; k < n; k++) {
         char path[4096 + 256];
         size_t ld = strlen(dirs[k]), ln = strlen(name);

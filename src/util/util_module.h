@@ -1,7 +1,8 @@
 /* Modules of our own opened with dlopen at first use (docs/design.md, Layers
  * and interfaces): the rendering and plotting layer lives in
  * levitator-render.so so that a command which draws nothing never maps
- * OSMesa/EGL/LLVM, libav* or PLplot. This finds the file and opens it; the
+ * OSMesa/EGL/LLVM, libav* or PLplot; the FMU packer (zip, XML) in
+ * levitator-pack.so, so that no other command maps libzip or libxml2 (ICU). This finds the file and opens it; the
  * caller resolves its one entry symbol. */
 #ifndef LEV_UTIL_MODULE_H
 #define LEV_UTIL_MODULE_H
@@ -17,6 +18,12 @@
  * scope. Returns the handle, or NULL with err naming every path tried and why
  * each failed. */
 void *lev_module_open(const char *name, const char *compiled_dir, char *err, size_t err_size);
+
+/* lev_module_open for another module: err begins "cannot load WHAT NAME
+ * (WHY_NEEDED); tried:" (lev_module_open is this with the rendering
+ * module's words). */
+void *lev_module_open_for(const char *name, const char *what, const char *why_needed,
+                          const char *compiled_dir, char *err, size_t err_size);
 
 /* The module's entry symbol `sym` in handle h, or NULL with err filled. */
 void *lev_module_symbol(void *h, const char *path_hint, const char *sym, char *err,

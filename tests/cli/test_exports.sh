@@ -51,6 +51,10 @@ else fail "the Python binding's symbols are exported" "missing: $(tr '\n' ' ' <"
 m=$(nm -D --defined-only "$mod" | awk '$2 != "A" { sub(/@.*/, "", $3); print $3 }' | tr '\n' ' ')
 if [ "$m" = "levr_module " ]; then pass "levitator-render.so exports levr_module only"
 else fail "levitator-render.so exports levr_module only" "exports: $(echo "$m" | head -c 400)"; fi
+# the FMU packer (levitator-pack.so): its entry table only
+m=$(nm -D --defined-only "$build/levitator-pack.so" | awk '$2 != "A" { sub(/@.*/, "", $3); print $3 }' | tr '\n' ' ')
+if [ "$m" = "levp_module " ]; then pass "levitator-pack.so exports levp_module only"
+else fail "levitator-pack.so exports levp_module only" "exports: $(echo "$m" | head -c 400)"; fi
 
 # the program's commands are not in the library
 if nm -D --defined-only "$so" | grep -q ' lev_cli_'; then fail "no lev_cli_* in liblevitator.so"

@@ -4,12 +4,15 @@
 # (LD_DEBUG=libs, also for forked workers) names every library it loads; none
 # of OSMesa, EGL, Mesa's gallium/LLVM, libav*, PLplot, FreeType nor our
 # levitator-render.so may be in it for a CSV/events run, analyze or identify
-# without plots, levitator test, a sweep without video, --version. A run
-# that draws does load the module (so the test would see a loader that never
-# loads anything), and the CSV run stays within the memory budget.
+# without plots, levitator test, a sweep without video, --version. Nor
+# the FMU packer's: levitator-pack.so, libzip (and its libcrypto), libxml2
+# (and its ICU) are for `levitator fmu` only. A run that draws does load the
+# render module and `levitator fmu` the packer (so the test would see a
+# loader that never loads anything), and the CSV run stays within the
+# memory budget.
 . "$(dirname "$0")/lib.sh"
 
-heavy='levitator-render\.so\|libOSMesa\|libEGL\|libgallium\|libLLVM\|swrast_dri\|libavcodec\|libavformat\|libswscale\|libavutil\|libplplot\|libfreetype\|libcairo'
+heavy='levitator-render\.so\|levitator-pack\.so\|libzip\|libxml2\|libicu\|libcrypto\|libOSMesa\|libEGL\|libgallium\|libLLVM\|swrast_dri\|libavcodec\|libavformat\|libswscale\|libavutil\|libplplot\|libfreetype\|libcairo'
 
 # no_render NAME CMD...: CMD exits 0 and loads nothing of the above
 no_render() {
@@ -17,9 +20,9 @@ no_render() {
     if LD_DEBUG=libs timeout 60 "$@" >"$TMP/out" 2>"$TMP/ld"; then
         if grep -q 'calling init' "$TMP/ld"; then
             if grep "$heavy" "$TMP/ld" | grep -q .; then
-                fail "$name loads no rendering library" "$(grep "$heavy" "$TMP/ld" | head -n 5)"
+                fail "$name loads no rendering or packing library" "$(grep "$heavy" "$TMP/ld" | head -n 5)"
             else
-                pass "$name loads no rendering library"
+                pass "$name loads no rendering or packing library"
             fi
         else
             fail "$name: LD_DEBUG=libs logged nothing" "$(head -c 300 "$TMP/ld")"
@@ -62,13 +65,33 @@ else
     fail "analyze --bode" "$(grep -v '^ *[0-9]*:' "$TMP/ld" | tail -n 5)"
 fi
 
-# the program itself links only the core's libraries
+# levitator fmu loads the packer, and libzip and libxml2 through it
+if LD_DEBUG=libs timeout 120 "$LEV" fmu scenes/default.yaml -o "$TMP/x.fmu" >"$TMP/out" 2>"$TMP/ld"; then
+    grep 'calling init' "$TMP/ld" | grep -q 'levitator-pack\.so' &&
+        grep 'calling init' "$TMP/ld" | grep -q 'libzip' &&
+        grep 'calling init' "$TMP/ld" | grep -q 'libxml2' && [ -s "$TMP/x.fmu" ] &&
+        pass "levitator fmu loads levitator-pack.so, libzip and libxml2" ||
+        fail "levitator fmu loads levitator-pack.so, libzip and libxml2" "$(grep 'calling init' "$TMP/ld" | tail -n 5)"
+else
+    fail "levitator fmu" "$(grep -v '^ *[0-9]*:' "$TMP/ld" | tail -n 5)"
+fi
+
+# the program and liblevitator.so link only the core's libraries
 if command -v readelf >/dev/null 2>&1; then
     if readelf -d "$LEV" | grep NEEDED | grep -q 'OSMesa\|EGL\|avcodec\|plplot\|freetype'; then
         fail "the program needs no rendering library" "$(readelf -d "$LEV" | grep NEEDED)"
     else
         pass "the program needs no rendering library"
     fi
+    so="$(dirname "$LEV")/liblevitator.so"
+    for f in "$LEV" "$so"; do
+        [ -e "$f" ] || { fail "$(basename "$f") exists"; continue; }
+        if readelf -d "$f" | grep NEEDED | grep -q 'libzip\|libxml2\|libicu\|libcrypto'; then
+            fail "$(basename "$f") needs neither libzip nor libxml2" "$(readelf -d "$f" | grep NEEDED)"
+        else
+            pass "$(basename "$f") needs neither libzip nor libxml2"
+        fi
+    done
 fi
 
 # peak RSS of the CSV-only run (the target is 25 MiB; the renderer alone is ~80)
