@@ -416,7 +416,9 @@ fuzz-answer: $(FUZZ_BUILD)/fuzz_answer
 
 # ---- packaging --------------------------------------------------------------
 # make install [PREFIX=/usr/local] [DESTDIR=]: the program, the rendering module
-# (PREFIX/lib/levitator/levitator-render.so), the shared library (soname
+# (PREFIX/lib/levitator/levitator-render.so), what `levitator fmu` needs (the
+# FMI binaries levitator-fmi2.so, levitator-fmi3.so and the packer
+# levitator-pack.so, also in PREFIX/lib/levitator), the shared library (soname
 # liblevitator.so.MAJOR) and the static archive, the public headers, scenes,
 # data, shaders, the man page and levitator.pc. The installed program is built
 # apart (BUILD/install-tree) with the installed shader, data and module folders
@@ -443,7 +445,8 @@ install-build:
 	$(MAKE) BUILD=$(INST_BUILD) MODULE_DIR='$(INST_MODDIR)' \
 	    DEFS='-D_DEFAULT_SOURCE -DLEV_SHADER_DIR="\"$(INST_DATADIR)/shaders\"" -DLEV_DATA_DIR="\"$(INST_DATADIR)/data\""' \
 	    $(INST_BUILD)/levitator $(INST_BUILD)/levitator-render.so $(INST_BUILD)/liblevitator.a \
-	    $(INST_BUILD)/$(SO_REAL)
+	    $(INST_BUILD)/$(SO_REAL) \
+	    $(INST_BUILD)/levitator-fmi2.so $(INST_BUILD)/levitator-fmi3.so $(INST_BUILD)/levitator-pack.so
 
 install: install-build
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(INST_LIBDIR)/pkgconfig $(DESTDIR)$(INST_MODDIR) \
@@ -451,6 +454,8 @@ install: install-build
 	    $(DESTDIR)$(INST_DATADIR)/scenes $(DESTDIR)$(INST_DATADIR)/data $(DESTDIR)$(INST_DATADIR)/shaders
 	install -m 755 $(INST_BUILD)/levitator $(DESTDIR)$(PREFIX)/bin/levitator
 	install -m 755 $(INST_BUILD)/levitator-render.so $(DESTDIR)$(INST_MODDIR)/levitator-render.so
+	install -m 755 $(INST_BUILD)/levitator-fmi2.so $(INST_BUILD)/levitator-fmi3.so \
+	    $(INST_BUILD)/levitator-pack.so $(DESTDIR)$(INST_MODDIR)/
 	install -m 755 $(INST_BUILD)/$(SO_REAL) $(DESTDIR)$(INST_LIBDIR)/$(SO_REAL)
 	ln -sf $(SO_REAL) $(DESTDIR)$(INST_LIBDIR)/$(SO_NAME)
 	ln -sf $(SO_NAME) $(DESTDIR)$(INST_LIBDIR)/liblevitator.so
@@ -471,6 +476,8 @@ uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/levitator $(DESTDIR)$(INST_LIBDIR)/liblevitator.a \
 	    $(DESTDIR)$(INST_LIBDIR)/$(SO_REAL) $(DESTDIR)$(INST_LIBDIR)/$(SO_NAME) \
 	    $(DESTDIR)$(INST_LIBDIR)/liblevitator.so $(DESTDIR)$(INST_MODDIR)/levitator-render.so \
+	    $(DESTDIR)$(INST_MODDIR)/levitator-fmi2.so $(DESTDIR)$(INST_MODDIR)/levitator-fmi3.so \
+	    $(DESTDIR)$(INST_MODDIR)/levitator-pack.so \
 	    $(DESTDIR)$(INST_LIBDIR)/pkgconfig/levitator.pc $(DESTDIR)$(PREFIX)/share/man/man1/levitator.1
 	-rmdir $(DESTDIR)$(INST_MODDIR) 2>/dev/null
 	rm -rf $(DESTDIR)$(PREFIX)/include/levitator $(DESTDIR)$(INST_DATADIR) $(DESTDIR)$(PYDIR)/levitator

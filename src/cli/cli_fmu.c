@@ -23,14 +23,20 @@
 #define LEV_FMU_DIR "."
 #endif
 
-/* The FMI binary of version fmi: beside the program, else the build folder. */
+/* The FMI binary of version fmi: beside the program, in PROGRAM/../lib/levitator
+ * (an installed tree, also when moved), else LEV_FMU_DIR (the build folder, or
+ * the install's PREFIX/lib/levitator). */
 static int find_binary(int fmi, char *out, size_t size)
 {
     char exe[4096];
     ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
     if (n > 0) {
         exe[n] = '\0';
-        snprintf(out, size, "%s/levitator-fmi%d.so", dirname(exe), fmi);
+        const char *dir = dirname(exe);
+        snprintf(out, size, "%s/levitator-fmi%d.so", dir, fmi);
+        if (access(out, R_OK) == 0)
+            return 0;
+        snprintf(out, size, "%s/../lib/levitator/levitator-fmi%d.so", dir, fmi);
         if (access(out, R_OK) == 0)
             return 0;
     }
@@ -112,7 +118,8 @@ int lev_cli_fmu(int argc, char **argv)
     char binary[4096];
     if (find_binary(fmi, binary, sizeof binary) != 0) {
         fprintf(stderr, "levitator: fmu: the FMI %d binary levitator-fmi%d.so is neither beside "
-                        "the program nor in %s (build it: make fmu)\n", fmi, fmi, LEV_FMU_DIR);
+                        "the program, in its ../lib/levitator, nor in %s (build it: make fmu; "
+                        "or make install)\n", fmi, fmi, LEV_FMU_DIR);
         rc = LEV_EXIT_RUNTIME;
         goto done;
     }

@@ -21,6 +21,7 @@ missing=""
 so_real=liblevitator.so.$(sed -n 's/^#define LEV_VERSION "\(.*\)"/\1/p' "$src/include/levitator/version.h")
 so_name=liblevitator.so.$(echo "${so_real#liblevitator.so.}" | cut -d. -f1)
 for f in bin/levitator lib/liblevitator.a lib/pkgconfig/levitator.pc lib/$so_real lib/levitator/levitator-render.so \
+         lib/levitator/levitator-fmi2.so lib/levitator/levitator-fmi3.so lib/levitator/levitator-pack.so \
          include/levitator/model.h include/levitator/scene.h include/levitator/sim.h \
          include/levitator/analysis.h include/levitator/draw.h include/levitator/version.h \
          share/man/man1/levitator.1 share/levitator/scenes/default.yaml \
@@ -82,6 +83,42 @@ cc -shared -fPIC -o "$prefix/lib/levitator/levitator-render.so" fake.c
 [ "$rc" -eq 1 ] && grep -q 'another build' "$TMP/err" && pass "a module of another build is refused (exit 1)" ||
     fail "a module of another build is refused (exit 1)" "exit $rc" "$(cat "$TMP/err")"
 mv "$TMP/module.so" "$prefix/lib/levitator/levitator-render.so"
+
+# levitator fmu from the installed tree: the installed FMI binaries and packer
+# (PREFIX/lib/levitator), not the source tree's; the FMU unzips with its
+# binary (byte for byte the installed one), the scene and modelDescription.xml
+for v in 2 3; do
+    [ "$v" = 2 ] && bindir=binaries/linux64 || bindir=binaries/x86_64-linux
+    if timeout 120 "$prefix/bin/levitator" fmu "$prefix/share/levitator/scenes/default.yaml" --fmi $v \
+        -o x$v.fmu >"$TMP/out" 2>"$TMP/err" &&
+        /usr/bin/python3 - x$v.fmu "$bindir" "$prefix/lib/levitator/levitator-fmi$v.so" "$v.0" >"$TMP/py" 2>&1 <<'PY'
+import sys, zipfile, xml.etree.ElementTree as ET
+fmu, bindir, binary, version = sys.argv[1:5]
+z = zipfile.ZipFile(fmu)
+assert z.testzip() is None
+names = z.namelist()
+for n in ("modelDescription.xml", bindir + "/levitator.so", "resources/default.yaml",
+          "resources/levitator-fmu.txt"):
+    assert n in names, (n, names)
+assert z.read(bindir + "/levitator.so") == open(binary, "rb").read(), "not the installed binary"
+root = ET.fromstring(z.read("modelDescription.xml"))
+assert root.tag == "fmiModelDescription" and root.get("fmiVersion") == version, root.attrib
+assert root.find("CoSimulation").get("modelIdentifier") == "levitator"
+assert any(v.get("name") == "y" for v in root.iter() if v.get("causality") == "output")
+PY
+    then pass "installed levitator fmu --fmi $v: the FMU unzips with the installed binary and modelDescription.xml"
+    else fail "installed levitator fmu --fmi $v: the FMU unzips with the installed binary and modelDescription.xml" \
+        "$(cat "$TMP/err" "$TMP/py" 2>/dev/null | tail -n 5)"; fi
+done
+# the packer missing: exit 1 naming it and the paths tried; an existing FMU is left as it was
+mv "$prefix/lib/levitator/levitator-pack.so" "$TMP/pack.so"
+printf 'old\n' >keep.fmu
+"$prefix/bin/levitator" fmu "$prefix/share/levitator/scenes/default.yaml" -o keep.fmu 2>"$TMP/err"; rc=$?
+[ "$rc" -eq 1 ] && grep -q 'levitator-pack.so' "$TMP/err" && grep -qF "$prefix/lib/levitator/levitator-pack.so" "$TMP/err" &&
+    [ "$(cat keep.fmu)" = old ] && [ -z "$(ls -A . | grep -v '^keep.fmu$' | grep 'keep')" ] &&
+    pass "packer missing: levitator fmu exits 1 naming the paths tried, the old FMU untouched" ||
+    fail "packer missing: levitator fmu exits 1 naming the paths tried, the old FMU untouched" "exit $rc" "$(cat "$TMP/err")"
+mv "$TMP/pack.so" "$prefix/lib/levitator/levitator-pack.so"
 
 # the Python package, where Debian's python3 looks for PREFIX (here on
 # PYTHONPATH, the PREFIX being a temporary folder), loading the installed
@@ -225,4 +262,17 @@ if env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s -j2 -C "$src" install BUILD="
         fail "install PREFIX=B after PREFIX=A: the program's data folder is B's"
 else
     fail "make install PREFIX=B" "$(tail -n 20 "$TMP/log")"
+fi
+
+# make uninstall removes what install put in PREFIX/lib/levitator (and the folder)
+if env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s -C "$src" uninstall BUILD="$build" PREFIX="$prefix2" DESTDIR="$TMP/stage2" >"$TMP/log" 2>&1; then
+    left=""
+    for f in bin/levitator lib/levitator/levitator-render.so lib/levitator/levitator-fmi2.so \
+             lib/levitator/levitator-fmi3.so lib/levitator/levitator-pack.so lib/levitator lib/$so_real; do
+        [ -e "$TMP/stage2$prefix2/$f" ] && left="$left $f"
+    done
+    [ -z "$left" ] && pass "make uninstall removes the program, the modules and the FMI binaries" ||
+        fail "make uninstall removes the program, the modules and the FMI binaries" "left:$left"
+else
+    fail "make uninstall" "$(tail -n 20 "$TMP/log")"
 fi
