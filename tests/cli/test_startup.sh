@@ -94,11 +94,24 @@ if command -v readelf >/dev/null 2>&1; then
     done
 fi
 
-# peak RSS of the CSV-only run (the target is 25 MiB; the renderer alone is ~80)
+# peak RSS of the CSV-only run (the target is 25 MiB; the renderer alone is ~80).
+# Under AddressSanitizer (make asan: the program needs libasan) the runtime's
+# own floor is ~24 MiB (`--version`: 24.6 MiB, measured), so there the budget
+# is that floor, measured on the same binary, plus 6 MiB (the CSV run adds
+# 1.2 MiB to --version in a plain build, 3.7 MiB under ASan).
 if [ -x /usr/bin/time ]; then
     /usr/bin/time -f '%M' -o "$TMP/rss" "$LEV" run scenes/hover.yaml --set duration=0.1 \
         --csv /dev/null --quiet 2>/dev/null
     kib=$(tail -n 1 "$TMP/rss")
-    [ "${kib:-999999}" -le 25600 ] && pass "CSV-only run: peak RSS $kib KiB <= 25 MiB" ||
-        fail "CSV-only run: peak RSS ${kib:-?} KiB <= 25 MiB"
+    if readelf -d "$LEV" 2>/dev/null | grep NEEDED | grep -q 'libasan'; then
+        /usr/bin/time -f '%M' -o "$TMP/rss0" "$LEV" --version >/dev/null 2>&1
+        floor=$(tail -n 1 "$TMP/rss0")
+        budget=$(( ${floor:-999999} + 6144 ))
+        [ "${kib:-999999}" -le "$budget" ] &&
+            pass "CSV-only run (ASan): peak RSS $kib KiB <= --version's $floor KiB + 6 MiB" ||
+            fail "CSV-only run (ASan): peak RSS ${kib:-?} KiB <= --version's ${floor:-?} KiB + 6 MiB"
+    else
+        [ "${kib:-999999}" -le 25600 ] && pass "CSV-only run: peak RSS $kib KiB <= 25 MiB" ||
+            fail "CSV-only run: peak RSS ${kib:-?} KiB <= 25 MiB"
+    fi
 fi
