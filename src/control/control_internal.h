@@ -3,7 +3,9 @@
  *   control_util.c     levc_set_err, levc_clamp (used by every file here; calls none)
  *   control_design.c   the state-feedback design: ZOH, DARE, observer poles, Kalman
  *   control_sensor.c   the sampler: sensor model, setpoints (levc_setpoint), sample clock, hold
- *   control.c          the built-in laws at run time: PID, LQR + observer
+ *   control.c          the built-in controllers: create, run a law on the sampler, save state
+ *   control_pid.c      the PID law at run time (one sample)
+ *   control_lqr.c      the LQR + observer law at run time (one sample)
  *   control_metrics.c  step-response metrics */
 #ifndef LEV_CONTROL_INTERNAL_H
 #define LEV_CONTROL_INTERNAL_H
