@@ -442,12 +442,25 @@ static void jlog(FILE *f, const char *path, const LogFit *o, LevPlantKind plant,
     fputs("}", f);
 }
 
-int lev_cli_fit(int argc, char **argv)
+/* The command line of levitator fit (lev_cli_fit). */
+typedef struct FitArgs {
+    const char *scene, *json, *outp, *plot;
+    const char *logs_p[MAX_LOGS], *val_p[MAX_LOGS], *sets[MAX_SETS];
+    char *keys_arg;
+    const char *bounds[MAX_KEYS];
+    int n_logs, n_val, n_sets, n_bounds, starts, jobs, max_iter;
+    unsigned long long seed;
+    LevPlantKind plant;
+} FitArgs;
+
+/* Step 1: the options into *o.  -1: go on; else the exit status (--help: 0,
+ * a bad option: 2 with the usage message). */
+static int parse_args(int argc, char **argv, FitArgs *o)
 {
     const char *scene = NULL, *json = NULL, *outp = NULL, *plot = NULL;
-    const char *logs_p[MAX_LOGS], *val_p[MAX_LOGS], *sets[MAX_SETS];
+    const char **logs_p = o->logs_p, **val_p = o->val_p, **sets = o->sets;
     char *keys_arg = NULL;
-    const char *bounds[MAX_KEYS];
+    const char **bounds = o->bounds;
     int n_logs = 0, n_val = 0, n_sets = 0, n_bounds = 0, starts = 1, jobs = 1, max_iter = 100;
     unsigned long long seed = 1;
     LevPlantKind plant = LEV_PLANT_1D;
@@ -520,71 +533,37 @@ int lev_cli_fit(int argc, char **argv)
     if (!keys_arg || !*keys_arg)
         return usage("needs --fit KEY[,KEY...]%s", "");
 
-    char err[2048];
-    /* the logs (exit 2 with file:line) */
-    LevLog *logs = calloc((size_t)(n_logs + n_val), sizeof *logs);
-    const LevLog **lp = calloc((size_t)(n_logs + n_val), sizeof *lp);
-    LevFitParam *par = calloc(MAX_KEYS, sizeof *par);
-    int rc = LEV_EXIT_USAGE, n_par = 0;
-    LevOutFile jf = {0}, of = {0};
-    bool jf_open = false, of_open = false;
-    LogFit *lf = NULL;
-    LevFitResult res = {0};
-    char *calib = NULL;
-    if (!logs || !lp || !par) {
-        fprintf(stderr, "levitator fit: out of memory\n");
-        rc = LEV_EXIT_RUNTIME;
-        goto done;
-    }
-    for (int i = 0; i < n_logs + n_val; i++) {
-        const char *p = i < n_logs ? logs_p[i] : val_p[i - n_logs];
-        if (levs_log_load(p, &logs[i], err, sizeof err) != 0) {
-            fprintf(stderr, "levitator fit: %s\n", err);
-            goto done;
-        }
-        if (!logs[i].y || !logs[i].u) {
-            fprintf(stderr, "levitator fit: %s: columns: a log to fit needs both y and u\n", p);
-            goto done;
-        }
-        lp[i] = &logs[i];
-    }
-    {
-        /* outputs must not name an input or each other */
-        LevPathRole outs[3] = {{outp, "--out"}, {plot, "--plot"},
-                               {json && strcmp(json, "-") ? json : NULL, "--json"}};
-        LevPathRole ins[2 * MAX_LOGS + 1];
-        int ni = 0;
-        ins[ni++] = (LevPathRole){scene, "the scene"};
-        for (int i = 0; i < n_logs + n_val; i++) {
-            ins[ni++] = (LevPathRole){logs[i].path, "a log"};
-            ins[ni++] = (LevPathRole){logs[i].data, "a log's data"};
-        }
-        if (lev_paths_check(outs, 3, ins, ni, err, sizeof err) != 0) {
-            fprintf(stderr, "levitator fit: %s\n", err);
-            goto done;
-        }
-    }
-    if (plot && lev_figure_check("--plot", plot, err, sizeof err) != 0) {
-        fprintf(stderr, "levitator fit: %s\n", err);
-        goto done;
-    }
+    o->scene = scene; o->json = json; o->outp = outp; o->plot = plot;
+    o->keys_arg = keys_arg;
+    o->n_logs = n_logs; o->n_val = n_val; o->n_sets = n_sets; o->n_bounds = n_bounds;
+    o->starts = starts; o->jobs = jobs; o->max_iter = max_iter;
+    o->seed = seed; o->plant = plant;
+    return -1;
+}
+
+/* Step 2: --fit KEY[,KEY...] into par[0 .. *n_out) and --bounds KEY=LO:HI
+ * onto them.  0, or -1 with the message printed (exit 2). */
+static int parse_keys(char *keys_arg, const char *const *bounds, int n_bounds, LevFitParam *par,
+                      int *n_out)
+{
+    int n_par = 0;
     /* the keys */
     for (char *k = strtok(keys_arg, ","); k; k = strtok(NULL, ",")) {
         if (n_par == MAX_KEYS) {
             fprintf(stderr, "levitator fit: --fit: at most %d keys\n", MAX_KEYS);
-            goto done;
+            return -1;
         }
         for (int j = 0; j < n_par; j++)
             if (!strcmp(par[j].key, k)) {
                 fprintf(stderr, "levitator fit: --fit: %s named twice\n", k);
-                goto done;
+                return -1;
             }
         snprintf(par[n_par].key, sizeof par[n_par].key, "%s", k);
         par[n_par].kind = kind_of(k);
         if (!strncmp(k, "log.", 4) && par[n_par].kind == LEV_FIT_SCENE) {
             fprintf(stderr, "levitator fit: --fit %s: the log terms are log.u_offset, log.u_gain, "
                     "log.y_offset and log.delay\n", k);
-            goto done;
+            return -1;
         }
         n_par++;
     }
@@ -602,74 +581,66 @@ int lev_cli_fit(int argc, char **argv)
             !isfinite(hi) || !(lo < hi)) {
             fprintf(stderr, "levitator fit: --bounds %s: expected KEY=LO:HI with LO < HI\n",
                     bounds[b]);
-            goto done;
+            return -1;
         }
         int j = 0;
         while (j < n_par && strcmp(par[j].key, key))
             j++;
         if (j == n_par) {
             fprintf(stderr, "levitator fit: --bounds %s: %s is not in --fit\n", bounds[b], key);
-            goto done;
+            return -1;
         }
         par[j].bounded = true;
         par[j].lo = lo;
         par[j].hi = hi;
     }
-    LevFitSpec spec = {.scene = scene, .fixed = sets, .n_fixed = n_sets, .par = par,
-                       .n_par = n_par, .logs = lp, .n_logs = n_logs,
-                       .terms = {0.0, 1.0, 0.0, 0.0}, .plant = plant, .starts = starts,
-                       .jobs = jobs, .seed = seed, .max_iter = max_iter};
-    if (lev_fit_prepare(&spec, err, sizeof err) != 0) {
-        fprintf(stderr, "levitator fit: %s\n", err);
-        goto done;
-    }
-    for (int j = 0; j < n_par; j++)
-        if (par[j].bounded && !(par[j].start >= par[j].lo && par[j].start <= par[j].hi)) {
-            fprintf(stderr, "levitator fit: --bounds %s: the start %.6g is outside [%.6g, %.6g]\n",
-                    par[j].key, par[j].start, par[j].lo, par[j].hi);
-            goto done;
+    *n_out = n_par;
+    return 0;
+}
+
+/* Step 3: the outputs name no input and not each other; --plot is a figure
+ * format.  0, or -1 with the message printed (exit 2). */
+static int check_outputs(const FitArgs *o, const LevLog *logs)
+{
+    const char *scene = o->scene, *json = o->json, *outp = o->outp, *plot = o->plot;
+    int n_logs = o->n_logs, n_val = o->n_val;
+    char err[2048];
+    {
+        /* outputs must not name an input or each other */
+        LevPathRole outs[3] = {{outp, "--out"}, {plot, "--plot"},
+                               {json && strcmp(json, "-") ? json : NULL, "--json"}};
+        LevPathRole ins[2 * MAX_LOGS + 1];
+        int ni = 0;
+        ins[ni++] = (LevPathRole){scene, "the scene"};
+        for (int i = 0; i < n_logs + n_val; i++) {
+            ins[ni++] = (LevPathRole){logs[i].path, "a log"};
+            ins[ni++] = (LevPathRole){logs[i].data, "a log's data"};
         }
-    /* open the outputs before the work: a bad folder is exit 2, nothing written */
-    if (json && lev_outfile_open(&jf, json, err, sizeof err) != 0) {
-        fprintf(stderr, "levitator fit: --json %s\n", err);
-        goto done;
-    }
-    jf_open = json != NULL;
-    if (outp && lev_outfile_open(&of, outp, err, sizeof err) != 0) {
-        fprintf(stderr, "levitator fit: --out %s\n", err);
-        goto done;
-    }
-    of_open = outp != NULL;
-
-    if (lev_fit_run(&spec, &res, err, sizeof err) != 0) {
-        fprintf(stderr, "levitator fit: %s\n", err);
-        goto done;
-    }
-    double p[MAX_KEYS];
-    for (int j = 0; j < n_par; j++)
-        p[j] = par[j].value;
-
-    /* identification logs on the fitted plant and the 3-D model; validation
-     * logs frozen (both plants) and re-estimated (u_offset, initial motor state) */
-    int n_all = n_logs + n_val;
-    lf = calloc((size_t)n_all * 3, sizeof *lf);
-    if (!lf) {
-        rc = LEV_EXIT_RUNTIME;
-        goto done;
-    }
-    LevFitSpec all = spec;
-    all.n_logs = n_all;
-    double wall_3d = 0.0;    /* s, the 3-D re-simulation of every log */
-    for (int i = 0; i < n_all; i++) {
-        log_fit(&all, p, i, plant, &lf[3 * i]);
-        if (plant != LEV_PLANT_NONLINEAR) {
-            double t0 = lev_wall_seconds();
-            log_fit(&all, p, i, LEV_PLANT_NONLINEAR, &lf[3 * i + 1]);
-            wall_3d += lev_wall_seconds() - t0;
+        if (lev_paths_check(outs, 3, ins, ni, err, sizeof err) != 0) {
+            fprintf(stderr, "levitator fit: %s\n", err);
+            return -1;
         }
     }
+    if (plot && lev_figure_check("--plot", plot, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator fit: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* Step 5: per validation log, log.u_offset and the initial motor state
+ * re-estimated with the fitted values fixed (reest[v]: the two values, NAN
+ * when it failed), simulated into lf[3 i + 2]. */
+static void reestimate(const FitArgs *o, const LevFitParam *par, int n_par,
+                       const LevLog *const *lp, LogFit *lf, double reest[][2])
+{
+    const char *scene = o->scene;
+    const char *const *sets = o->sets;
+    int n_logs = o->n_logs, n_val = o->n_val, n_sets = o->n_sets, jobs = o->jobs;
+    unsigned long long seed = o->seed;
+    LevPlantKind plant = o->plant;
+    char err[2048];
     /* re-estimation per validation log: log.u_offset and the initial motor state */
-    double reest[MAX_LOGS][2];
     for (int v = 0; v < n_val; v++) {
         int i = n_logs + v;
         char fixed_buf[MAX_KEYS][160];
@@ -719,10 +690,21 @@ int lev_cli_fit(int argc, char **argv)
         }
     }
 
+}
+
+/* Step 6: the ridges (warnings on stderr) and the text report (stdout, or
+ * stderr when the JSON goes to stdout). */
+static void text_report(const FitArgs *o, const LevFitParam *par, int n_par, const LevFitResult *res,
+                        const LevLog *const *lp, const LogFit *lf, double reest[][2],
+                        double wall_3d)
+{
+    const char *json = o->json;
+    int n_logs = o->n_logs, n_all = o->n_logs + o->n_val, starts = o->starts;
+    LevPlantKind plant = o->plant;
     /* ridges */
     for (int a = 0; a < n_par; a++)
         for (int b = a + 1; b < n_par; b++) {
-            double r = res.corr[a * n_par + b];
+            double r = res->corr[a * n_par + b];
             if (fabs(r) > RIDGE)
                 fprintf(stderr, "levitator fit: warning: %s and %s are correlated (r = %.4f): a "
                         "ridge, the data cannot tell them apart; fix one of them\n",
@@ -732,8 +714,8 @@ int lev_cli_fit(int argc, char **argv)
     /* the text report (stdout, unless the JSON goes there) */
     FILE *tf = json && !strcmp(json, "-") ? stderr : stdout;
     fprintf(tf, "fit: %s after %d iterations, %ld simulations, %.2f s (best of %d start%s: #%d)\n",
-            res.converged ? "converged" : "NOT converged", res.iterations, res.evaluations,
-            res.wall_s, starts, starts > 1 ? "s" : "", res.best_start);
+            res->converged ? "converged" : "NOT converged", res->iterations, res->evaluations,
+            res->wall_s, starts, starts > 1 ? "s" : "", res->best_start);
     if (plant != LEV_PLANT_NONLINEAR)
         fprintf(tf, "  3-D re-simulation of %d log%s: %.2f s\n", n_all, n_all > 1 ? "s" : "", wall_3d);
     fprintf(tf, "  %-24s %14s %12s %14s\n", "key", "value", "stderr", "start");
@@ -745,7 +727,7 @@ int lev_cli_fit(int argc, char **argv)
         for (int a = 0; a < n_par; a++) {
             fprintf(tf, "    %-22s", par[a].key);
             for (int b = 0; b < n_par; b++)
-                fprintf(tf, " %+7.3f", res.corr[a * n_par + b]);
+                fprintf(tf, " %+7.3f", res->corr[a * n_par + b]);
             fputc('\n', tf);
         }
     }
@@ -764,132 +746,306 @@ int lev_cli_fit(int argc, char **argv)
             fprintf(tf, "    (%s)\n", lf[3 * i].err);
     }
 
-    /* JSON */
-    if (jf_open) {
-        FILE *f = jf.fp;
-        fputs("{\n  \"params\": {", f);
-        for (int j = 0; j < n_par; j++) {
-            fprintf(f, "%s\n    ", j ? "," : "");
-            lev_json_str(f, par[j].key);
-            fputs(": {\"value\": ", f);
-            lev_json_num(f, par[j].value);
-            fputs(", \"stderr\": ", f);
-            lev_json_num(f, par[j].stderr_);
-            fputs(", \"start\": ", f);
-            lev_json_num(f, par[j].start_used);
-            fputs(", \"bounds\": ", f);
-            if (par[j].bounded) {
-                double bb[2] = {par[j].lo, par[j].hi};
-                lev_json_num_list(f, bb, 2);
-            } else {
-                fputs("null", f);
-            }
-            fputs("}", f);
+}
+
+/* Step 7: the JSON report into f. */
+static void json_report(FILE *f, const FitArgs *o, const LevFitParam *par, int n_par,
+                        const LevFitResult *res, const LevLog *const *lp, const LogFit *lf,
+                        double wall_3d)
+{
+    int n_logs = o->n_logs, n_all = o->n_logs + o->n_val;
+    LevPlantKind plant = o->plant;
+    fputs("{\n  \"params\": {", f);
+    for (int j = 0; j < n_par; j++) {
+        fprintf(f, "%s\n    ", j ? "," : "");
+        lev_json_str(f, par[j].key);
+        fputs(": {\"value\": ", f);
+        lev_json_num(f, par[j].value);
+        fputs(", \"stderr\": ", f);
+        lev_json_num(f, par[j].stderr_);
+        fputs(", \"start\": ", f);
+        lev_json_num(f, par[j].start_used);
+        fputs(", \"bounds\": ", f);
+        if (par[j].bounded) {
+            double bb[2] = {par[j].lo, par[j].hi};
+            lev_json_num_list(f, bb, 2);
+        } else {
+            fputs("null", f);
         }
-        fputs("\n  },\n  \"fit\": {\n    \"identification\": [", f);
-        bool first = true;
-        for (int i = 0; i < n_logs; i++) {
-            jlog(f, lp[i]->path, &lf[3 * i], plant, NULL, first);
-            first = false;
-            if (plant != LEV_PLANT_NONLINEAR)
-                jlog(f, lp[i]->path, &lf[3 * i + 1], LEV_PLANT_NONLINEAR, NULL, false);
-        }
-        fputs("\n    ],\n    \"validation\": [", f);
-        first = true;
-        for (int i = n_logs; i < n_all; i++) {
-            jlog(f, lp[i]->path, &lf[3 * i], plant, "frozen", first);
-            first = false;
-            if (plant != LEV_PLANT_NONLINEAR)
-                jlog(f, lp[i]->path, &lf[3 * i + 1], LEV_PLANT_NONLINEAR, "frozen", false);
-            jlog(f, lp[i]->path, &lf[3 * i + 2], plant, "reestimated", false);
-        }
-        fputs("\n    ]\n  },\n  \"correlation\": [", f);
-        for (int a = 0; a < n_par; a++) {
-            fputs(a ? ",\n    " : "\n    ", f);
-            lev_json_num_list(f, res.corr + a * n_par, n_par);
-        }
-        fputs("\n  ],\n  \"ridges\": [", f);
-        first = true;
-        for (int a = 0; a < n_par; a++)
-            for (int b = a + 1; b < n_par; b++)
-                if (fabs(res.corr[a * n_par + b]) > RIDGE) {
-                    fputs(first ? "" : ", ", f);
-                    fputs("[", f);
-                    lev_json_str(f, par[a].key);
-                    fputs(", ", f);
-                    lev_json_str(f, par[b].key);
-                    fputs(", ", f);
-                    lev_json_num(f, res.corr[a * n_par + b]);
-                    fputs("]", f);
-                    first = false;
-                }
-        fprintf(f, "],\n  \"converged\": %s,\n  \"iterations\": %d,\n  \"evaluations\": %ld,\n"
-                "  \"wall_time\": ", res.converged ? "true" : "false", res.iterations,
-                res.evaluations);
-        lev_json_num(f, res.wall_s);
-        fputs(",\n  \"wall_time_3d\": ", f);
-        lev_json_num(f, wall_3d);
-        fputs("\n}\n", f);
+        fputs("}", f);
     }
+    fputs("\n  },\n  \"fit\": {\n    \"identification\": [", f);
+    bool first = true;
+    for (int i = 0; i < n_logs; i++) {
+        jlog(f, lp[i]->path, &lf[3 * i], plant, NULL, first);
+        first = false;
+        if (plant != LEV_PLANT_NONLINEAR)
+            jlog(f, lp[i]->path, &lf[3 * i + 1], LEV_PLANT_NONLINEAR, NULL, false);
+    }
+    fputs("\n    ],\n    \"validation\": [", f);
+    first = true;
+    for (int i = n_logs; i < n_all; i++) {
+        jlog(f, lp[i]->path, &lf[3 * i], plant, "frozen", first);
+        first = false;
+        if (plant != LEV_PLANT_NONLINEAR)
+            jlog(f, lp[i]->path, &lf[3 * i + 1], LEV_PLANT_NONLINEAR, "frozen", false);
+        jlog(f, lp[i]->path, &lf[3 * i + 2], plant, "reestimated", false);
+    }
+    fputs("\n    ]\n  },\n  \"correlation\": [", f);
+    for (int a = 0; a < n_par; a++) {
+        fputs(a ? ",\n    " : "\n    ", f);
+        lev_json_num_list(f, res->corr + a * n_par, n_par);
+    }
+    fputs("\n  ],\n  \"ridges\": [", f);
+    first = true;
+    for (int a = 0; a < n_par; a++)
+        for (int b = a + 1; b < n_par; b++)
+            if (fabs(res->corr[a * n_par + b]) > RIDGE) {
+                fputs(first ? "" : ", ", f);
+                fputs("[", f);
+                lev_json_str(f, par[a].key);
+                fputs(", ", f);
+                lev_json_str(f, par[b].key);
+                fputs(", ", f);
+                lev_json_num(f, res->corr[a * n_par + b]);
+                fputs("]", f);
+                first = false;
+            }
+    fprintf(f, "],\n  \"converged\": %s,\n  \"iterations\": %d,\n  \"evaluations\": %ld,\n"
+            "  \"wall_time\": ", res->converged ? "true" : "false", res->iterations,
+            res->evaluations);
+    lev_json_num(f, res->wall_s);
+    fputs(",\n  \"wall_time_3d\": ", f);
+    lev_json_num(f, wall_3d);
+    fputs("\n}\n", f);
+}
+
+/* Step 4 (after the options): the --log then the --validate logs into
+ * logs[], lp[i] = &logs[i]; each needs y and u.  0, or -1 with the message
+ * printed (exit 2). */
+static int load_logs(const FitArgs *o, LevLog *logs, const LevLog **lp)
+{
+    const char *const *logs_p = o->logs_p, *const *val_p = o->val_p;
+    int n_logs = o->n_logs, n_val = o->n_val;
+    char err[2048];
+    for (int i = 0; i < n_logs + n_val; i++) {
+        const char *p = i < n_logs ? logs_p[i] : val_p[i - n_logs];
+        if (levs_log_load(p, &logs[i], err, sizeof err) != 0) {
+            fprintf(stderr, "levitator fit: %s\n", err);
+            return -1;
+        }
+        if (!logs[i].y || !logs[i].u) {
+            fprintf(stderr, "levitator fit: %s: columns: a log to fit needs both y and u\n", p);
+            return -1;
+        }
+        lp[i] = &logs[i];
+    }
+    return 0;
+}
+
+/* Every log simulated with the fitted values p on the fitted plant
+ * (lf[3 i]) and, for the 1-D plant, on the 3-D model (lf[3 i + 1]).  The wall
+ * time of the 3-D runs, s. */
+static double resimulate(const LevFitSpec *spec, const double *p, int n_all, LevPlantKind plant,
+                         LogFit *lf)
+{
+    LevFitSpec all = *spec;
+    all.n_logs = n_all;
+    double wall_3d = 0.0;    /* s, the 3-D re-simulation of every log */
+    for (int i = 0; i < n_all; i++) {
+        log_fit(&all, p, i, plant, &lf[3 * i]);
+        if (plant != LEV_PLANT_NONLINEAR) {
+            double t0 = lev_wall_seconds();
+            log_fit(&all, p, i, LEV_PLANT_NONLINEAR, &lf[3 * i + 1]);
+            wall_3d += lev_wall_seconds() - t0;
+        }
+    }
+    return wall_3d;
+}
+
+/* Step 8: the calibrated scene into the open output of (its temporary file),
+ * closed and loaded back.  0, or -1 with the message printed (exit 1; *of_open
+ * false once closed). */
+static int write_calibrated(const LevFitSpec *spec, const LevFitResult *res, const FitArgs *o,
+                            LevOutFile *of, bool *of_open)
+{
+    const char *const *sets = o->sets;
+    int n_sets = o->n_sets;
+    char err[2048];
+    char *calib = calibrated_text(spec, res, err, sizeof err);
+    if (!calib) {
+        fprintf(stderr, "levitator fit: --out: %s\n", err);
+        free(calib);
+        return -1;
+    }
+    /* written to the temporary file beside the target (relative paths
+     * resolve the same), loaded back, and only then renamed */
+    fputs(calib, of->fp);
+    if (lev_outfile_close(of, err, sizeof err) != 0) {
+        *of_open = false;
+        fprintf(stderr, "levitator fit: %s\n", err);
+        free(calib);
+        return -1;
+    }
+    LevModel cm;
+    if (levs_scene_load(lev_outpath_file(&of->where), sets, n_sets, &cm, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator fit: --out: the calibrated scene does not load: %s\n", err);
+        free(calib);
+        return -1;
+    }
+    lev_model_free(&cm);
+    free(calib);
+    return 0;
+}
+
+/* Step 9: the figure (--plot) of at most four logs: measured, fitted, 3-D.
+ * 0, or -1 with the message printed (exit 1). */
+static int write_plot(const char *plot, const LevFitSpec *spec, const FitArgs *o,
+                      const LevLog *const *lp, LogFit *lf)
+{
+    int n_logs = o->n_logs, n_all = o->n_logs + o->n_val;
+    LevPlantKind plant = o->plant;
+    char err[2048];
+    FigLog fl[MAX_LOGS];
+    static char ttl[MAX_LOGS][128];
+    int nfl = 0;
+    for (int i = 0; i < n_all && nfl < 4; i++) {
+        const char *b = strrchr(lp[i]->path, '/');
+        snprintf(ttl[nfl], sizeof ttl[nfl], "%s %.100s", i < n_logs ? "fit" : "validation",
+                 b ? b + 1 : lp[i]->path);
+        fl[nfl] = (FigLog){lp[i], ttl[nfl], &lf[3 * i],
+                           plant != LEV_PLANT_NONLINEAR ? &lf[3 * i + 1] : NULL};
+        nfl++;
+    }
+    if (figure(plot, spec, fl, nfl, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator fit: --plot: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* Step 10: the JSON committed, then the calibrated scene renamed into place
+ * (each open flag false once it is done).  0, or -1 with the message printed
+ * (exit 1). */
+static int commit_outputs(LevOutFile *jf, bool *jf_open, LevOutFile *of, bool *of_open)
+{
+    char err[2048];
+    if (*jf_open) {
+        *jf_open = false;
+        if (lev_outfile_commit(jf, err, sizeof err) != 0) {
+            fprintf(stderr, "levitator fit: %s\n", err);
+            return -1;
+        }
+    }
+    if (*of_open) {
+        *of_open = false;
+        if (lev_outfile_rename(of, err, sizeof err) != 0) {
+            fprintf(stderr, "levitator fit: %s\n", err);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+int lev_cli_fit(int argc, char **argv)
+{
+    FitArgs o;
+    int st = parse_args(argc, argv, &o);
+    if (st >= 0)
+        return st;
+    const char *scene = o.scene, *json = o.json, *outp = o.outp, *plot = o.plot;
+    const char **sets = o.sets;
+    char *keys_arg = o.keys_arg;
+    const char **bounds = o.bounds;
+    int n_logs = o.n_logs, n_val = o.n_val, n_sets = o.n_sets, n_bounds = o.n_bounds;
+    LevPlantKind plant = o.plant;
+
+    char err[2048];
+    /* the logs (exit 2 with file:line) */
+    LevLog *logs = calloc((size_t)(n_logs + n_val), sizeof *logs);
+    const LevLog **lp = calloc((size_t)(n_logs + n_val), sizeof *lp);
+    LevFitParam *par = calloc(MAX_KEYS, sizeof *par);
+    int rc = LEV_EXIT_USAGE, n_par = 0;
+    LevOutFile jf = {0}, of = {0};
+    bool jf_open = false, of_open = false;
+    LogFit *lf = NULL;
+    LevFitResult res = {0};
+    if (!logs || !lp || !par) {
+        fprintf(stderr, "levitator fit: out of memory\n");
+        rc = LEV_EXIT_RUNTIME;
+        goto done;
+    }
+    if (load_logs(&o, logs, lp) != 0)
+        goto done;
+    if (check_outputs(&o, logs) != 0)
+        goto done;
+    if (parse_keys(keys_arg, bounds, n_bounds, par, &n_par) != 0)
+        goto done;
+    LevFitSpec spec = {.scene = scene, .fixed = sets, .n_fixed = n_sets, .par = par,
+                       .n_par = n_par, .logs = lp, .n_logs = n_logs,
+                       .terms = {0.0, 1.0, 0.0, 0.0}, .plant = plant, .starts = o.starts,
+                       .jobs = o.jobs, .seed = o.seed, .max_iter = o.max_iter};
+    if (lev_fit_prepare(&spec, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator fit: %s\n", err);
+        goto done;
+    }
+    for (int j = 0; j < n_par; j++)
+        if (par[j].bounded && !(par[j].start >= par[j].lo && par[j].start <= par[j].hi)) {
+            fprintf(stderr, "levitator fit: --bounds %s: the start %.6g is outside [%.6g, %.6g]\n",
+                    par[j].key, par[j].start, par[j].lo, par[j].hi);
+            goto done;
+        }
+    /* open the outputs before the work: a bad folder is exit 2, nothing written */
+    if (json && lev_outfile_open(&jf, json, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator fit: --json %s\n", err);
+        goto done;
+    }
+    jf_open = json != NULL;
+    if (outp && lev_outfile_open(&of, outp, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator fit: --out %s\n", err);
+        goto done;
+    }
+    of_open = outp != NULL;
+
+    if (lev_fit_run(&spec, &res, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator fit: %s\n", err);
+        goto done;
+    }
+    double p[MAX_KEYS];
+    for (int j = 0; j < n_par; j++)
+        p[j] = par[j].value;
+
+    /* identification logs on the fitted plant and the 3-D model; validation
+     * logs frozen (both plants) and re-estimated (u_offset, initial motor state) */
+    int n_all = n_logs + n_val;
+    lf = calloc((size_t)n_all * 3, sizeof *lf);
+    if (!lf) {
+        rc = LEV_EXIT_RUNTIME;
+        goto done;
+    }
+    double wall_3d = resimulate(&spec, p, n_all, plant, lf); /* s */
+    /* re-estimation per validation log: log.u_offset and the initial motor state */
+    double reest[MAX_LOGS][2];
+    reestimate(&o, par, n_par, lp, lf, reest);
+
+    text_report(&o, par, n_par, &res, lp, lf, reest, wall_3d);
+
+    /* JSON */
+    if (jf_open)
+        json_report(jf.fp, &o, par, n_par, &res, lp, lf, wall_3d);
 
     /* the calibrated scene: written, then loaded back */
-    if (of_open) {
-        calib = calibrated_text(&spec, &res, err, sizeof err);
-        if (!calib) {
-            fprintf(stderr, "levitator fit: --out: %s\n", err);
-            rc = LEV_EXIT_RUNTIME;
-            goto done;
-        }
-        /* written to the temporary file beside the target (relative paths
-         * resolve the same), loaded back, and only then renamed */
-        fputs(calib, of.fp);
-        if (lev_outfile_close(&of, err, sizeof err) != 0) {
-            of_open = false;
-            fprintf(stderr, "levitator fit: %s\n", err);
-            rc = LEV_EXIT_RUNTIME;
-            goto done;
-        }
-        LevModel cm;
-        if (levs_scene_load(lev_outpath_file(&of.where), sets, n_sets, &cm, err, sizeof err) != 0) {
-            fprintf(stderr, "levitator fit: --out: the calibrated scene does not load: %s\n", err);
-            rc = LEV_EXIT_RUNTIME;
-            goto done;
-        }
-        lev_model_free(&cm);
+    if (of_open && write_calibrated(&spec, &res, &o, &of, &of_open) != 0) {
+        rc = LEV_EXIT_RUNTIME;
+        goto done;
     }
-    if (plot) {
-        FigLog fl[MAX_LOGS];
-        static char ttl[MAX_LOGS][128];
-        int nfl = 0;
-        for (int i = 0; i < n_all && nfl < 4; i++) {
-            const char *b = strrchr(lp[i]->path, '/');
-            snprintf(ttl[nfl], sizeof ttl[nfl], "%s %.100s", i < n_logs ? "fit" : "validation",
-                     b ? b + 1 : lp[i]->path);
-            fl[nfl] = (FigLog){lp[i], ttl[nfl], &lf[3 * i],
-                               plant != LEV_PLANT_NONLINEAR ? &lf[3 * i + 1] : NULL};
-            nfl++;
-        }
-        if (figure(plot, &spec, fl, nfl, err, sizeof err) != 0) {
-            fprintf(stderr, "levitator fit: --plot: %s\n", err);
-            rc = LEV_EXIT_RUNTIME;
-            goto done;
-        }
+    if (plot && write_plot(plot, &spec, &o, lp, lf) != 0) {
+        rc = LEV_EXIT_RUNTIME;
+        goto done;
     }
-    if (jf_open) {
-        jf_open = false;
-        if (lev_outfile_commit(&jf, err, sizeof err) != 0) {
-            fprintf(stderr, "levitator fit: %s\n", err);
-            rc = LEV_EXIT_RUNTIME;
-            goto done;
-        }
-    }
-    if (of_open) {
-        of_open = false;
-        if (lev_outfile_rename(&of, err, sizeof err) != 0) {
-            fprintf(stderr, "levitator fit: %s\n", err);
-            rc = LEV_EXIT_RUNTIME;
-            goto done;
-        }
+    if (commit_outputs(&jf, &jf_open, &of, &of_open) != 0) {
+        rc = LEV_EXIT_RUNTIME;
+        goto done;
     }
     rc = res.converged ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
 done:
@@ -897,7 +1053,6 @@ done:
         lev_outfile_abort(&jf);
     if (of_open)
         lev_outfile_abort(&of);
-    free(calib);
     if (lf) {
         for (int i = 0; i < (n_logs + n_val) * 3; i++)
             log_fit_free(&lf[i]);
