@@ -387,12 +387,11 @@ static void job_expect_stderr(const LevModel *m, const LevExpectSet *ex, const L
     }
 }
 
-int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
+/* Step 1: the outputs checked before anything runs: none is an input or
+ * another output (by any spelling: util/util_pathid.h), the video format, the
+ * summary's folder.  0, or the exit status with res->error set. */
+static int check_outputs(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
 {
-    memset(res, 0, sizeof *res);
-    if (sp->summary_text)
-        *sp->summary_text = NULL;
-    volatile int *stop = sp->stop ? sp->stop : &lev_job_stop;
     char err[1024] = "";
 
     /* an output that is an input or another output, by any spelling: a bad
@@ -413,7 +412,7 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
     LevPathRole *all = malloc(sizeof *all * (size_t)(n_out + sp->n_snaps));
     if (!all) {
         say(res, "out of memory");
-        return res->exit = LEV_EXIT_RUNTIME;
+        return LEV_EXIT_RUNTIME;
     }
     memcpy(all, outs, sizeof outs[0] * (size_t)n_out);
     for (int k = 0; k < sp->n_snaps; k++)
@@ -422,21 +421,152 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
     free(all);
     if (clash != 0) {
         say(res, err);
-        return res->exit = LEV_EXIT_USAGE;
+        return LEV_EXIT_USAGE;
     }
     if (sp->video_path && !lev_video_path_ok(sp->video_path)) {
         snprintf(err, sizeof err, "--video: %s: unsupported video format (use .mp4 or .mkv)",
                  sp->video_path);
         say(res, err);
-        return res->exit = LEV_EXIT_USAGE;
+        return LEV_EXIT_USAGE;
     }
     /* the summary is written after the run: its folder checked now, as for
      * every other output (a usage error before the run) */
     if (sp->summary_path && strcmp(sp->summary_path, "-") != 0 &&
         lev_outpath_probe(sp->summary_path, true, err, sizeof err) != 0) {
         say(res, err);
-        return res->exit = LEV_EXIT_USAGE;
+        return LEV_EXIT_USAGE;
     }
+    return 0;
+}
+
+/* Step 2: the snapshot expectations' frames join the requested snapshots:
+ * *snap_t, *snap_path (NULL when there are none; else n_snaps of them, freed by
+ * the caller).  0, or -1 with res->error set (exit 1). */
+static int merge_snapshots(const LevJobSpec *sp, LevExpectSet *ex, int *n_snaps_out,
+                           double **snap_t_out, const char ***snap_path_out, LevJobResult *res)
+{
+    char err[1024] = "";
+    int n_snaps = sp->n_snaps;
+    double *snap_t = NULL;
+    const char **snap_path = NULL;
+    if (ex->n_snapshots > 0) {
+        snap_t = calloc((size_t)(n_snaps + ex->n_snapshots), sizeof *snap_t);
+        snap_path = calloc((size_t)(n_snaps + ex->n_snapshots), sizeof *snap_path);
+        if (!snap_t || !snap_path || lev_expect_snapshot_files(ex, err, sizeof err) != 0) {
+            say(res, err[0] ? err : "out of memory");
+            free(snap_t);
+            free(snap_path);
+            return -1;
+        }
+        for (int k = 0; k < sp->n_snaps; k++) {
+            snap_t[k] = sp->snap_t[k];
+            snap_path[k] = sp->snap_path[k];
+        }
+        for (int i = 0; i < ex->n; i++)
+            if (ex->e[i].kind == LEV_EX_SNAPSHOT) {
+                snap_t[n_snaps] = ex->e[i].snap_t;
+                snap_path[n_snaps++] = ex->e[i].shot;
+            }
+    }
+    *n_snaps_out = n_snaps;
+    *snap_t_out = snap_t;
+    *snap_path_out = snap_path;
+    return 0;
+}
+
+/* The controller failed on its first sample (out.first_failed): one rule for
+ * a failing controller, at its first sample as later: exit 1, the outputs up
+ * to the failure (here the CSV and events files with their headers) kept, an
+ * "error" summary.  Frees the outputs. */
+static void first_sample_failed(const LevModel *m, const LevJobSpec *sp, const LevJobSpec *spx,
+                                JobOutputs *out, LevJobResult *res)
+{
+    if (outputs_commit(out, true, res) == 0)
+        fprintf(stderr, "levitator: the outputs hold the run up to the failure (none: it "
+                        "failed on the first sample)\n");
+    outputs_discard(out);
+    LevSummary fs;
+    memset(&fs, 0, sizeof fs);
+    fs.scene = m->source;
+    fs.m = m;
+    if (sp->sweep_case)
+        fs.c = *sp->sweep_case;
+    fs.verdict = "error";
+    fs.error = res->error;
+    fs.exit = LEV_EXIT_RUNTIME;
+    emit_summary(&fs, spx->summary_path, spx->summary_text, NULL);
+}
+
+/* The observers of one run into obs[6]: the CSV, the events, the metrics,
+ * the recorder (those that are on), the summary statistics and the windowed
+ * expectations.  Their count. */
+static int add_observers(JobOutputs *o, LevSumStats *stats, LevExpectSet *ex, LevObserver *obs)
+{
+    int n_obs = 0;
+    if (o->csv_on)
+        obs[n_obs++] = (LevObserver){&o->csv, observe_csv};
+    obs[n_obs++] = (LevObserver){&o->ev, observe_events};
+    if (o->metrics)
+        obs[n_obs++] = (LevObserver){o->metrics, observe_metrics};
+    if (o->rec)
+        obs[n_obs++] = (LevObserver){o->rec, observe_recorder};
+    obs[n_obs++] = (LevObserver){stats, lev_sumstats_observe};
+    if (ex->n_windows > 0)
+        obs[n_obs++] = (LevObserver){ex, lev_expect_observe};
+    return n_obs;
+}
+
+/* After a committed run: the summary's facts, the expectations evaluated
+ * (and printed on stderr), the exit status (expectations failed: 3; a signal:
+ * 128 + its number), the summary written.  The exit status. */
+static int finish_run(const LevModel *m, const LevJobSpec *sp, const LevJobSpec *spx,
+                      JobOutputs *out, LevSumStats *stats, LevExpectSet *ex, LevSummary *sum,
+                      int rc, LevJobResult *res)
+{
+    sum->ran = true;
+    sum->steps = res->run.steps;
+    sum->simulated_time = res->run.t_end;
+    sum->wall_time = res->run.wall_s;
+    sum->stats = stats;
+    sum->ev = &out->ev;
+    sum->metrics = out->metrics;
+    res->n_failed = lev_expect_evaluate(ex, sum);
+    LevSumExpect *se = ex->n ? calloc((size_t)ex->n, sizeof *se) : NULL;
+    for (int i = 0; se && i < ex->n; i++)
+        se[i] = (LevSumExpect){ex->e[i].text, ex->e[i].ok, ex->e[i].value};
+    sum->expect = se;
+    sum->n_expect = se ? ex->n : 0;
+    job_expect_stderr(m, ex, sp, res);
+    if (rc == LEV_EXIT_OK && res->n_failed > 0)
+        rc = LEV_EXIT_EXPECT;
+    char why[128] = "";
+    if (res->run.interrupted) {
+        int sig = lev_job_signal ? (int)lev_job_signal : SIGINT;
+        fprintf(stderr, "levitator: interrupted by signal %d at t = %.4f s; the outputs hold "
+                        "the run up to there\n", sig, res->run.t_end);
+        rc = 128 + sig;
+        snprintf(why, sizeof why, "interrupted by signal %d at t = %g s", sig, res->run.t_end);
+    }
+    sum->exit = rc;
+    sum->verdict = lev_verdict_name(lev_verdict_of_exit(rc));
+    sum->error = rc == LEV_EXIT_OK || rc == LEV_EXIT_EXPECT ? NULL : why[0] ? why : res->error;
+    if (emit_summary(sum, spx->summary_path, spx->summary_text, res) != 0 && rc == LEV_EXIT_OK)
+        rc = LEV_EXIT_RUNTIME;
+    free(se);
+    return rc;
+}
+
+int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
+{
+    memset(res, 0, sizeof *res);
+    if (sp->summary_text)
+        *sp->summary_text = NULL;
+    volatile int *stop = sp->stop ? sp->stop : &lev_job_stop;
+    char err[1024] = "";
+
+    int rc = check_outputs(m, sp, res);
+    if (rc != 0)
+        return res->exit = rc;
 
     /* expectations: checked before anything is opened (a bad one is a bad scene) */
     LevExpectSet ex;
@@ -450,28 +580,12 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
     }
     res->n_expect = ex.n;
     /* the snapshot expectations' frames join the requested snapshots */
-    int n_snaps = sp->n_snaps;
-    double *snap_t = NULL;
-    const char **snap_path = NULL;
-    if (ex.n_snapshots > 0) {
-        snap_t = calloc((size_t)(n_snaps + ex.n_snapshots), sizeof *snap_t);
-        snap_path = calloc((size_t)(n_snaps + ex.n_snapshots), sizeof *snap_path);
-        if (!snap_t || !snap_path || lev_expect_snapshot_files(&ex, err, sizeof err) != 0) {
-            say(res, err[0] ? err : "out of memory");
-            free(snap_t);
-            free(snap_path);
-            lev_expect_free(&ex);
-            return res->exit = LEV_EXIT_RUNTIME;
-        }
-        for (int k = 0; k < sp->n_snaps; k++) {
-            snap_t[k] = sp->snap_t[k];
-            snap_path[k] = sp->snap_path[k];
-        }
-        for (int i = 0; i < ex.n; i++)
-            if (ex.e[i].kind == LEV_EX_SNAPSHOT) {
-                snap_t[n_snaps] = ex.e[i].snap_t;
-                snap_path[n_snaps++] = ex.e[i].shot;
-            }
+    int n_snaps;
+    double *snap_t;
+    const char **snap_path;
+    if (merge_snapshots(sp, &ex, &n_snaps, &snap_t, &snap_path, res) != 0) {
+        lev_expect_free(&ex);
+        return res->exit = LEV_EXIT_RUNTIME;
     }
     LevJobSpec spx = *sp;
     if (snap_t) {
@@ -481,28 +595,12 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
     }
 
     JobOutputs out;
-    int rc = outputs_open(m, &spx, &out, res);
+    rc = outputs_open(m, &spx, &out, res);
     if (rc == 0 && out.first_failed) {
-        /* one rule for a failing controller, at its first sample as later:
-         * exit 1, the outputs up to the failure (here the CSV and events
-         * files with their headers) kept */
-        if (outputs_commit(&out, true, res) == 0)
-            fprintf(stderr, "levitator: the outputs hold the run up to the failure (none: it "
-                            "failed on the first sample)\n");
-        outputs_discard(&out);
+        first_sample_failed(m, sp, &spx, &out, res);
         free(snap_t);
         free(snap_path);
         lev_expect_free(&ex);
-        LevSummary fs;
-        memset(&fs, 0, sizeof fs);
-        fs.scene = m->source;
-        fs.m = m;
-        if (sp->sweep_case)
-            fs.c = *sp->sweep_case;
-        fs.verdict = "error";
-        fs.error = res->error;
-        fs.exit = LEV_EXIT_RUNTIME;
-        emit_summary(&fs, spx.summary_path, spx.summary_text, NULL);
         return res->exit = LEV_EXIT_RUNTIME;
     }
     if (rc != 0) {
@@ -525,17 +623,7 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
     }
     lev_sumstats_init(stats, m);
     LevObserver obs[6];
-    int n_obs = 0;
-    if (out.csv_on)
-        obs[n_obs++] = (LevObserver){&out.csv, observe_csv};
-    obs[n_obs++] = (LevObserver){&out.ev, observe_events};
-    if (out.metrics)
-        obs[n_obs++] = (LevObserver){out.metrics, observe_metrics};
-    if (out.rec)
-        obs[n_obs++] = (LevObserver){out.rec, observe_recorder};
-    obs[n_obs++] = (LevObserver){stats, lev_sumstats_observe};
-    if (ex.n_windows > 0)
-        obs[n_obs++] = (LevObserver){&ex, lev_expect_observe};
+    int n_obs = add_observers(&out, stats, &ex, obs);
 
     LevSummary sum;
     memset(&sum, 0, sizeof sum);
@@ -567,36 +655,7 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
     rc = outputs_commit(&out, res->run.interrupted, res) == 0 ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
     if (!sp->quiet && rc == LEV_EXIT_OK)   /* a failed commit discarded the statistics */
         print_summary(m, &spx, &res->run, &out);
-    sum.ran = true;
-    sum.steps = res->run.steps;
-    sum.simulated_time = res->run.t_end;
-    sum.wall_time = res->run.wall_s;
-    sum.stats = stats;
-    sum.ev = &out.ev;
-    sum.metrics = out.metrics;
-    res->n_failed = lev_expect_evaluate(&ex, &sum);
-    LevSumExpect *se = ex.n ? calloc((size_t)ex.n, sizeof *se) : NULL;
-    for (int i = 0; se && i < ex.n; i++)
-        se[i] = (LevSumExpect){ex.e[i].text, ex.e[i].ok, ex.e[i].value};
-    sum.expect = se;
-    sum.n_expect = se ? ex.n : 0;
-    job_expect_stderr(m, &ex, sp, res);
-    if (rc == LEV_EXIT_OK && res->n_failed > 0)
-        rc = LEV_EXIT_EXPECT;
-    char why[128] = "";
-    if (res->run.interrupted) {
-        int sig = lev_job_signal ? (int)lev_job_signal : SIGINT;
-        fprintf(stderr, "levitator: interrupted by signal %d at t = %.4f s; the outputs hold "
-                        "the run up to there\n", sig, res->run.t_end);
-        rc = 128 + sig;
-        snprintf(why, sizeof why, "interrupted by signal %d at t = %g s", sig, res->run.t_end);
-    }
-    sum.exit = rc;
-    sum.verdict = lev_verdict_name(lev_verdict_of_exit(rc));
-    sum.error = rc == LEV_EXIT_OK || rc == LEV_EXIT_EXPECT ? NULL : why[0] ? why : res->error;
-    if (emit_summary(&sum, spx.summary_path, spx.summary_text, res) != 0 && rc == LEV_EXIT_OK)
-        rc = LEV_EXIT_RUNTIME;
-    free(se);
+    rc = finish_run(m, sp, &spx, &out, stats, &ex, &sum, rc, res);
     outputs_discard(&out);  /* everything committed: this only frees */
 done:
     free(stats);
