@@ -137,6 +137,137 @@ static bool any_finite(const double *x, int n)
     return false;
 }
 
+/* One CSV run: read into *t (*loaded once it is, to be freed), its t column,
+ * the columns cols[0 .. nc) and the setpoint column copied out (*tc, yc[c],
+ * *sp; malloc'ed, NAN where missing).  The exit status: 0, 2 with
+ * "file:line: what" (no such file, no t column, no such column), 1 out of
+ * memory. */
+static int load_run(const char *file, const LevCsvOptions *opt, const char *const *cols, int nc,
+                    LevCsvTable *t, bool *loaded, double **tc, double **yc, double **sp)
+{
+    LevCsvError e;
+    if (lev_csvread_opt(file, opt, t, &e) != 0) {
+        if (e.sys_errno || e.line == 0)
+            fprintf(stderr, "%s: %s%s%s\n", file, e.where, e.where[0] ? ": " : "", e.what);
+        else
+            fprintf(stderr, "%s:%d: %s%s%s\n", file, e.line, e.where,
+                    e.where[0] ? ": " : "", e.what);
+        return LEV_EXIT_USAGE;
+    }
+    *loaded = true;
+    int jt = lev_csvread_col(t, "t");
+    if (jt < 0) {
+        fprintf(stderr, "%s:%d: t: missing column (a run CSV starts t,v,i_a,omega,y,vy)\n",
+                file, t->header_line);
+        return LEV_EXIT_USAGE;
+    }
+    for (int c = 0; c < nc; c++) {
+        if (lev_csvread_col(t, cols[c]) < 0) {
+            fprintf(stderr, "%s:%d: %s: no such column (the header has:", file,
+                    t->header_line, cols[c]);
+            for (int j = 0; j < t->n_cols; j++)
+                fprintf(stderr, " %s", t->names[j]);
+            fputs(")\n", stderr);
+            return LEV_EXIT_USAGE;
+        }
+    }
+    *tc = column(t, jt);
+    *sp = column(t, lev_csvread_col(t, "setpoint"));
+    for (int c = 0; c < nc; c++)
+        yc[c] = column(t, lev_csvread_col(t, cols[c]));
+    bool ok = *tc && *sp;
+    for (int c = 0; c < nc; c++)
+        ok = ok && yc[c];
+    if (!ok) {
+        fprintf(stderr, "levitator: plot: out of memory\n");
+        return LEV_EXIT_RUNTIME;
+    }
+    return LEV_EXIT_OK;
+}
+
+/* The figure: one panel per column (the runs, the setpoints with the
+ * heights), the key in a strip above them, written to out (.png, .pdf or
+ * .svg).  0, or 1 with the message printed. */
+static int draw_figure(const char *out, const char *title, int n, const char *const *lab,
+                       const LevCsvTable *t, double *const *tc, double *yc[][MAX_COLS],
+                       double *const *sp, const char *const *cols, int nc, bool lag,
+                       const char *u_unit)
+{
+    char err[1024];
+    static const int colors[MAX_RUNS] = {LEVA_BLACK, LEVA_BLUE, LEVA_RED, LEVA_GREEN,
+                                         LEVA_ORANGE, LEVA_PURPLE, LEVA_CYAN, LEVA_GREY};
+    /* per panel: the runs, then the setpoints of the runs that have one */
+    static LevaSeries s[MAX_COLS][2 * MAX_RUNS];
+    static LevaSeries key[2 * MAX_RUNS];
+    static char sp_label[MAX_RUNS][160];
+    int ns[MAX_COLS] = {0}, nk = 0;
+    for (int i = 0; i < n; i++)
+        key[nk++] = (LevaSeries){NULL, NULL, 0, lab[i], colors[i],
+                                 i % 2 ? LEVA_DASH : LEVA_LINE, NULL};
+    for (int c = 0; c < nc; c++)
+        for (int i = 0; i < n; i++)
+            s[c][ns[c]++] = (LevaSeries){tc[i], yc[i][c], t[i].n_rows, NULL, colors[i],
+                                         i % 2 ? LEVA_DASH : LEVA_LINE, NULL};
+    /* the setpoint history goes with the height (and the measured and
+     * estimated heights, which it is compared with) */
+    for (int i = 0; i < n; i++) {
+        if (!any_finite(sp[i], t[i].n_rows))
+            continue;
+        bool drawn = false;
+        for (int c = 0; c < nc; c++)
+            if (!strcmp(cols[c], "y") || !strcmp(cols[c], "y_meas") ||
+                !strcmp(cols[c], "xhat_y")) {
+                s[c][ns[c]++] = (LevaSeries){tc[i], sp[i], t[i].n_rows, NULL,
+                                             n == 1 ? LEVA_GREY : colors[i], LEVA_DOT, NULL};
+                drawn = true;
+            }
+        if (drawn) {
+            snprintf(sp_label[i], sizeof sp_label[i], n == 1 ? "setpoint" : "setpoint (%s)",
+                     lab[i]);
+            key[nk++] = (LevaSeries){NULL, NULL, 0, sp_label[i], n == 1 ? LEVA_GREY : colors[i],
+                                     LEVA_DOT, NULL};
+        }
+    }
+    /* the key sits in a strip above the panels, so it never covers a curve;
+     * the first panel (the height, by default) gets the most room */
+    const double H = 300.0 + 260.0 * nc;
+    /* as many key columns as the longest entry allows: about 95 characters
+     * fit across the figure, with the line sample and a gap per entry */
+    size_t longest = 1;
+    for (int k = 0; k < nk; k++)
+        longest = strlen(key[k].label) > longest ? strlen(key[k].label) : longest;
+    int key_cols = (int)(95 / (longest + 8));
+    key_cols = key_cols < 1 ? 1 : key_cols > nk ? nk : key_cols;
+    const int key_rows = (nk + key_cols - 1) / key_cols;
+    const double top = 1.0 - (title ? 62.0 : 12.0) / H;
+    const double key_h = (44.0 + 34.0 * key_rows) / H;   /* the key's rows and a gap above the first panel's title */
+    const double body = top - key_h, foot = 24.0 / H;   /* room for the t (s) label */
+    const double first = nc == 1 ? body - foot : (body - foot) * 1.5 / (nc + 0.5);
+    const double rest = nc == 1 ? 0.0 : (body - foot - first) / (nc - 1);
+    LevaPanel pan[MAX_COLS + 1];
+    memset(pan, 0, sizeof pan);
+    for (int c = 0; c < nc; c++) {
+        const char *pt, *yl;
+        static char lag_label[MAX_COLS][48];
+        column_info(cols[c], &pt, &yl);
+        if (lag)
+            column_info_lag(cols[c], u_unit, lag_label[c], sizeof lag_label[c], &pt, &yl);
+        double y1 = c == 0 ? body : body - first - (c - 1) * rest;
+        double y0 = c == 0 ? body - first : y1 - rest;
+        pan[c] = (LevaPanel){.title = pt, .ylabel = yl, .series = s[c], .n_series = ns[c],
+                             .xlabel = c == nc - 1 ? "t (s)" : NULL,
+                             .cell = {0.0, 0.99, y0, y1}};
+    }
+    pan[nc] = (LevaPanel){.series = key, .n_series = nk, .text_only = true,
+                          .legend_cols = key_cols, .cell = {0.06, 0.99, body, top}};
+    if (leva_plot_panels(out, 1000, (int)H, 1, nc, title, pan, nc + 1, err,
+                         sizeof err) != 0) {
+        fprintf(stderr, "plot: %s\n", err);
+        return LEV_EXIT_RUNTIME;
+    }
+    return LEV_EXIT_OK;
+}
+
 int lev_cli_plot(int argc, char **argv)
 {
     const char *files[MAX_RUNS], *out = NULL, *labels = NULL, *title = NULL, *columns = NULL;
@@ -227,122 +358,12 @@ int lev_cli_plot(int argc, char **argv)
     const LevCsvOptions opt = {.nan_missing = true};
     int rc = LEV_EXIT_OK, loaded = 0;
     for (int i = 0; i < n && rc == LEV_EXIT_OK; i++) {
-        LevCsvError e;
-        if (lev_csvread_opt(files[i], &opt, &t[i], &e) != 0) {
-            if (e.sys_errno || e.line == 0)
-                fprintf(stderr, "%s: %s%s%s\n", files[i], e.where, e.where[0] ? ": " : "", e.what);
-            else
-                fprintf(stderr, "%s:%d: %s%s%s\n", files[i], e.line, e.where,
-                        e.where[0] ? ": " : "", e.what);
-            rc = LEV_EXIT_USAGE;
-            break;
-        }
-        loaded++;
-        int jt = lev_csvread_col(&t[i], "t");
-        if (jt < 0) {
-            fprintf(stderr, "%s:%d: t: missing column (a run CSV starts t,v,i_a,omega,y,vy)\n",
-                    files[i], t[i].header_line);
-            rc = LEV_EXIT_USAGE;
-            break;
-        }
-        for (int c = 0; c < nc; c++) {
-            if (lev_csvread_col(&t[i], cols[c]) < 0) {
-                fprintf(stderr, "%s:%d: %s: no such column (the header has:", files[i],
-                        t[i].header_line, cols[c]);
-                for (int j = 0; j < t[i].n_cols; j++)
-                    fprintf(stderr, " %s", t[i].names[j]);
-                fputs(")\n", stderr);
-                rc = LEV_EXIT_USAGE;
-                break;
-            }
-        }
-        if (rc != LEV_EXIT_OK)
-            break;
-        tc[i] = column(&t[i], jt);
-        sp[i] = column(&t[i], lev_csvread_col(&t[i], "setpoint"));
-        for (int c = 0; c < nc; c++)
-            yc[i][c] = column(&t[i], lev_csvread_col(&t[i], cols[c]));
-        bool ok = tc[i] && sp[i];
-        for (int c = 0; c < nc; c++)
-            ok = ok && yc[i][c];
-        if (!ok) {
-            fprintf(stderr, "levitator: plot: out of memory\n");
-            rc = LEV_EXIT_RUNTIME;
-        }
+        bool ld = false;
+        rc = load_run(files[i], &opt, cols, nc, &t[i], &ld, &tc[i], yc[i], &sp[i]);
+        loaded += ld;
     }
-    if (rc == LEV_EXIT_OK) {
-        static const int colors[MAX_RUNS] = {LEVA_BLACK, LEVA_BLUE, LEVA_RED, LEVA_GREEN,
-                                             LEVA_ORANGE, LEVA_PURPLE, LEVA_CYAN, LEVA_GREY};
-        /* per panel: the runs, then the setpoints of the runs that have one */
-        static LevaSeries s[MAX_COLS][2 * MAX_RUNS];
-        static LevaSeries key[2 * MAX_RUNS];
-        static char sp_label[MAX_RUNS][160];
-        int ns[MAX_COLS] = {0}, nk = 0;
-        for (int i = 0; i < n; i++)
-            key[nk++] = (LevaSeries){NULL, NULL, 0, lab[i], colors[i],
-                                     i % 2 ? LEVA_DASH : LEVA_LINE, NULL};
-        for (int c = 0; c < nc; c++)
-            for (int i = 0; i < n; i++)
-                s[c][ns[c]++] = (LevaSeries){tc[i], yc[i][c], t[i].n_rows, NULL, colors[i],
-                                             i % 2 ? LEVA_DASH : LEVA_LINE, NULL};
-        /* the setpoint history goes with the height (and the measured and
-         * estimated heights, which it is compared with) */
-        for (int i = 0; i < n; i++) {
-            if (!any_finite(sp[i], t[i].n_rows))
-                continue;
-            bool drawn = false;
-            for (int c = 0; c < nc; c++)
-                if (!strcmp(cols[c], "y") || !strcmp(cols[c], "y_meas") ||
-                    !strcmp(cols[c], "xhat_y")) {
-                    s[c][ns[c]++] = (LevaSeries){tc[i], sp[i], t[i].n_rows, NULL,
-                                                 n == 1 ? LEVA_GREY : colors[i], LEVA_DOT, NULL};
-                    drawn = true;
-                }
-            if (drawn) {
-                snprintf(sp_label[i], sizeof sp_label[i], n == 1 ? "setpoint" : "setpoint (%s)",
-                         lab[i]);
-                key[nk++] = (LevaSeries){NULL, NULL, 0, sp_label[i], n == 1 ? LEVA_GREY : colors[i],
-                                         LEVA_DOT, NULL};
-            }
-        }
-        /* the key sits in a strip above the panels, so it never covers a curve;
-         * the first panel (the height, by default) gets the most room */
-        const double H = 300.0 + 260.0 * nc;
-        /* as many key columns as the longest entry allows: about 95 characters
-         * fit across the figure, with the line sample and a gap per entry */
-        size_t longest = 1;
-        for (int k = 0; k < nk; k++)
-            longest = strlen(key[k].label) > longest ? strlen(key[k].label) : longest;
-        int key_cols = (int)(95 / (longest + 8));
-        key_cols = key_cols < 1 ? 1 : key_cols > nk ? nk : key_cols;
-        const int key_rows = (nk + key_cols - 1) / key_cols;
-        const double top = 1.0 - (title ? 62.0 : 12.0) / H;
-        const double key_h = (44.0 + 34.0 * key_rows) / H;   /* the key's rows and a gap above the first panel's title */
-        const double body = top - key_h, foot = 24.0 / H;   /* room for the t (s) label */
-        const double first = nc == 1 ? body - foot : (body - foot) * 1.5 / (nc + 0.5);
-        const double rest = nc == 1 ? 0.0 : (body - foot - first) / (nc - 1);
-        LevaPanel pan[MAX_COLS + 1];
-        memset(pan, 0, sizeof pan);
-        for (int c = 0; c < nc; c++) {
-            const char *pt, *yl;
-            static char lag_label[MAX_COLS][48];
-            column_info(cols[c], &pt, &yl);
-            if (lag)
-                column_info_lag(cols[c], u_unit, lag_label[c], sizeof lag_label[c], &pt, &yl);
-            double y1 = c == 0 ? body : body - first - (c - 1) * rest;
-            double y0 = c == 0 ? body - first : y1 - rest;
-            pan[c] = (LevaPanel){.title = pt, .ylabel = yl, .series = s[c], .n_series = ns[c],
-                                 .xlabel = c == nc - 1 ? "t (s)" : NULL,
-                                 .cell = {0.0, 0.99, y0, y1}};
-        }
-        pan[nc] = (LevaPanel){.series = key, .n_series = nk, .text_only = true,
-                              .legend_cols = key_cols, .cell = {0.06, 0.99, body, top}};
-        if (leva_plot_panels(out, 1000, (int)H, 1, nc, title, pan, nc + 1, err,
-                             sizeof err) != 0) {
-            fprintf(stderr, "plot: %s\n", err);
-            rc = LEV_EXIT_RUNTIME;
-        }
-    }
+    if (rc == LEV_EXIT_OK)
+        rc = draw_figure(out, title, n, lab, t, tc, yc, sp, cols, nc, lag, u_unit);
     for (int i = 0; i < loaded; i++) {
         free(tc[i]);
         free(sp[i]);
