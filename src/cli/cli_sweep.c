@@ -210,6 +210,141 @@ static void shell_word(FILE *f, const char *s)
     fputc('\'', f);
 }
 
+/* No output may be an input: DIR's files (sweep.json, summary.csv,
+ * report.html, cases/...) against the sweep file and the scene (--list writes
+ * none of them; the cases folder still may not hold an input).  0, or -1
+ * with the message printed (exit 2). */
+static int check_outputs(const char *file, const char *dir, const LevSweep *sw, bool list)
+{
+    char perr[8800];
+    char o_meta[4200], o_csv[4200], o_html[4200], o_cases[4200];
+    snprintf(o_meta, sizeof o_meta, "%s/sweep.json", dir);
+    snprintf(o_csv, sizeof o_csv, "%s/summary.csv", dir);
+    snprintf(o_html, sizeof o_html, "%s/report.html", dir);
+    snprintf(o_cases, sizeof o_cases, "%s/cases", dir);
+    LevPathRole outs[] = {{o_meta, "DIR/sweep.json"}, {o_csv, "DIR/summary.csv"},
+                          {o_html, "DIR/report.html"}, {o_cases, "DIR/cases"}};
+    LevPathRole ins[] = {{file, "the sweep file"}, {sw->scene, "the sweep's scene"}};
+    const char *clash = NULL;
+    for (int i = 0; i < 2 && !clash; i++)
+        if (lev_path_within(ins[i].path, o_cases))
+            clash = ins[i].what;
+    if (clash || lev_paths_check(outs, list ? 0 : 4, ins, 2, perr, sizeof perr) != 0) {
+        if (clash)
+            snprintf(perr, sizeof perr, "%s/cases: %s lies inside the folder of the cases; an "
+                     "output never replaces an input", dir, clash);
+        fprintf(stderr, "levitator: sweep: %s\n", perr);
+        return -1;
+    }
+    return 0;
+}
+
+/* --list: one "levitator sweep FILE --case K --out DIR" command a line, the
+ * words shell-quoted (argv[-1]: the program as it was invoked).  The exit
+ * status (2: a word holds a newline). */
+static int list_cases(char **argv, const char *file, const char *dir, const LevSweep *sw)
+{
+    /* one command a line: a newline in a word would split one */
+    const char *prog = argv[-1] ? argv[-1] : "levitator";
+    const char *words[3] = {prog, file, dir};
+    for (int i = 0; i < 3; i++)
+        if (strpbrk(words[i], "\n\r")) {
+            fprintf(stderr, "levitator: sweep: --list: '%s' holds a newline; one command a "
+                    "line cannot carry it (rename it)\n", words[i]);
+            return LEV_EXIT_USAGE;
+        }
+    for (long k = 0; k < sw->n_cases; k++) {
+        /* main passes argv + 1: argv[-1] is the program as it was invoked */
+        shell_word(stdout, argv[-1] ? argv[-1] : "levitator");
+        fputs(" sweep ", stdout);
+        shell_word(stdout, file);
+        printf(" --case %ld --out ", k);
+        shell_word(stdout, dir);
+        fputc('\n', stdout);
+    }
+    return fflush(stdout) == 0 ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
+}
+
+/* The cases to run: the selection (--case, --shard), less the finished ones,
+ * on jobs workers; then, when the whole sweep ran here, its table and report.
+ * The exit status (1 an error, 3 a case failed its expectations, 128 + N a
+ * signal). */
+static int run_cases(const LevSweep *sw, const char *dir, int jobs, long one, long shard_i,
+                     long shard_n, bool quiet)
+{
+    int rc = LEV_EXIT_OK;
+    char perr[8800], err[2048];
+    /* the cases to run: the selection, less the finished ones */
+    char cases_dir[4200];
+    snprintf(cases_dir, sizeof cases_dir, "%s/cases", dir);
+    static const char *const top[] = {"sweep.json", "summary.csv", "report.html"};
+    perr[0] = '\0';
+    errno = 0;
+    if (mkdir_p(dir) != 0 || lev_outdir_prepare(dir, NULL, top, 3, false, perr, sizeof perr) != 0 ||
+        lev_outdir_prepare(dir, "cases", NULL, 0, false, perr, sizeof perr) != 0) {
+        fprintf(stderr, "levitator: sweep: %s\n", errno && !perr[0] ? strerror(errno) : perr);
+        return LEV_EXIT_RUNTIME;
+    }
+    if (lev_sweep_write_meta(sw, dir, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator: %s\n", err);
+        return LEV_EXIT_RUNTIME;
+    }
+    long *todo = calloc((size_t)sw->n_cases, sizeof *todo);
+    long n = 0, selected = 0, failed_before = 0;
+    for (long k = 0; todo && k < sw->n_cases; k++) {
+        if (one >= 0 && k != one)
+            continue;
+        if (shard_n > 0 && k % shard_n != shard_i)
+            continue;
+        selected++;
+        char *inputs = lev_sweep_case_inputs(sw, k);
+        bool was_failed;
+        if (!lev_sweep_case_finished(dir, k, inputs, &was_failed, NULL, 0))
+            todo[n++] = k;
+        else
+            failed_before += was_failed;
+        free(inputs);
+    }
+    if (!todo) {
+        return LEV_EXIT_RUNTIME;
+    }
+    SweepCtx c = {sw, dir, 0, 0, 0, 0, n, !quiet && isatty(2)};
+    double t0 = lev_wall_seconds();
+    LevPoolSpec ps = {todo, n, jobs, false, sweep_work, sweep_done, &c};
+    fflush(stdout);
+    int prc = lev_pool_run(&ps);
+    double wall = lev_wall_seconds() - t0;
+    if (c.progress)
+        fputs("\r\033[K", stderr);
+    if (prc < 0) {
+        perror("levitator: sweep: cannot start the workers");
+        rc = LEV_EXIT_RUNTIME;
+    } else if (prc > 0) {
+        fprintf(stderr, "levitator: sweep: interrupted by signal %d: %ld of %ld cases finished "
+                        "in this run; run the same command again to resume\n",
+                prc - 128, c.ran, n);
+        rc = prc;
+    } else {
+        if (!quiet)
+            fprintf(stderr, "levitator: sweep: %ld cases run (%ld passed, %ld failed, %ld errors), "
+                            "%ld finished before, in %.3f s on %d jobs\n",
+                    c.ran, c.passed, c.failed, c.errors, selected - n, wall,
+                    jobs < n ? jobs : (int)(n > 0 ? n : 1));
+        if (c.errors > 0)
+            rc = LEV_EXIT_RUNTIME;
+        else if (c.failed > 0 || failed_before > 0)
+            rc = LEV_EXIT_EXPECT;   /* cases failed their expectations: as run and test */
+        if (failed_before > 0 && !quiet)
+            fprintf(stderr, "levitator: sweep: %ld case%s finished before failed %s expectations\n",
+                    failed_before, failed_before == 1 ? "" : "s", failed_before == 1 ? "its" : "their");
+        /* the whole sweep ran here: its table */
+        if (one < 0 && shard_n == 0)
+            rc = collect_and_report(sw, dir, true, rc);
+    }
+    free(todo);
+    return rc;
+}
+
 int lev_cli_sweep(int argc, char **argv)
 {
     const char *file = NULL, *dir = NULL;
@@ -278,29 +413,10 @@ int lev_cli_sweep(int argc, char **argv)
         return LEV_EXIT_USAGE;
     }
     int rc = LEV_EXIT_OK;
-    /* no output may be an input: DIR's files (sweep.json, summary.csv,
-     * report.html, cases/...) against the sweep file and the scene */
-    {
-        char o_meta[4200], o_csv[4200], o_html[4200], o_cases[4200];
-        snprintf(o_meta, sizeof o_meta, "%s/sweep.json", dir);
-        snprintf(o_csv, sizeof o_csv, "%s/summary.csv", dir);
-        snprintf(o_html, sizeof o_html, "%s/report.html", dir);
-        snprintf(o_cases, sizeof o_cases, "%s/cases", dir);
-        LevPathRole outs[] = {{o_meta, "DIR/sweep.json"}, {o_csv, "DIR/summary.csv"},
-                              {o_html, "DIR/report.html"}, {o_cases, "DIR/cases"}};
-        LevPathRole ins[] = {{file, "the sweep file"}, {sw.scene, "the sweep's scene"}};
-        const char *clash = NULL;
-        for (int i = 0; i < 2 && !clash; i++)
-            if (lev_path_within(ins[i].path, o_cases))
-                clash = ins[i].what;
-        if (clash || lev_paths_check(outs, list ? 0 : 4, ins, 2, perr, sizeof perr) != 0) {
-            if (clash)
-                snprintf(perr, sizeof perr, "%s/cases: %s lies inside the folder of the cases; an "
-                         "output never replaces an input", dir, clash);
-            fprintf(stderr, "levitator: sweep: %s\n", perr);
-            lev_sweep_free(&sw);
-            return LEV_EXIT_USAGE;
-        }
+    /* no output may be an input */
+    if (check_outputs(file, dir, &sw, list) != 0) {
+        lev_sweep_free(&sw);
+        return LEV_EXIT_USAGE;
     }
     if (one >= sw.n_cases) {
         fprintf(stderr, "levitator: sweep: --case %ld: the sweep has cases 0..%ld\n", one,
@@ -309,27 +425,9 @@ int lev_cli_sweep(int argc, char **argv)
         return LEV_EXIT_USAGE;
     }
     if (list) {
-        /* one command a line: a newline in a word would split one */
-        const char *prog = argv[-1] ? argv[-1] : "levitator";
-        const char *words[3] = {prog, file, dir};
-        for (int i = 0; i < 3; i++)
-            if (strpbrk(words[i], "\n\r")) {
-                fprintf(stderr, "levitator: sweep: --list: '%s' holds a newline; one command a "
-                        "line cannot carry it (rename it)\n", words[i]);
-                lev_sweep_free(&sw);
-                return LEV_EXIT_USAGE;
-            }
-        for (long k = 0; k < sw.n_cases; k++) {
-            /* main passes argv + 1: argv[-1] is the program as it was invoked */
-            shell_word(stdout, argv[-1] ? argv[-1] : "levitator");
-            fputs(" sweep ", stdout);
-            shell_word(stdout, file);
-            printf(" --case %ld --out ", k);
-            shell_word(stdout, dir);
-            fputc('\n', stdout);
-        }
+        rc = list_cases(argv, file, dir, &sw);
         lev_sweep_free(&sw);
-        return fflush(stdout) == 0 ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
+        return rc;
     }
     if (lev_outdir_own(dir, perr, sizeof perr) != 0) {
         fprintf(stderr, "levitator: sweep: %s\n", perr);
@@ -342,77 +440,7 @@ int lev_cli_sweep(int argc, char **argv)
         return rc;
     }
 
-    /* the cases to run: the selection, less the finished ones */
-    char cases_dir[4200];
-    snprintf(cases_dir, sizeof cases_dir, "%s/cases", dir);
-    static const char *const top[] = {"sweep.json", "summary.csv", "report.html"};
-    perr[0] = '\0';
-    errno = 0;
-    if (mkdir_p(dir) != 0 || lev_outdir_prepare(dir, NULL, top, 3, false, perr, sizeof perr) != 0 ||
-        lev_outdir_prepare(dir, "cases", NULL, 0, false, perr, sizeof perr) != 0) {
-        fprintf(stderr, "levitator: sweep: %s\n", errno && !perr[0] ? strerror(errno) : perr);
-        lev_sweep_free(&sw);
-        return LEV_EXIT_RUNTIME;
-    }
-    if (lev_sweep_write_meta(&sw, dir, err, sizeof err) != 0) {
-        fprintf(stderr, "levitator: %s\n", err);
-        lev_sweep_free(&sw);
-        return LEV_EXIT_RUNTIME;
-    }
-    long *todo = calloc((size_t)sw.n_cases, sizeof *todo);
-    long n = 0, selected = 0, failed_before = 0;
-    for (long k = 0; todo && k < sw.n_cases; k++) {
-        if (one >= 0 && k != one)
-            continue;
-        if (shard_n > 0 && k % shard_n != shard_i)
-            continue;
-        selected++;
-        char *inputs = lev_sweep_case_inputs(&sw, k);
-        bool was_failed;
-        if (!lev_sweep_case_finished(dir, k, inputs, &was_failed, NULL, 0))
-            todo[n++] = k;
-        else
-            failed_before += was_failed;
-        free(inputs);
-    }
-    if (!todo) {
-        lev_sweep_free(&sw);
-        return LEV_EXIT_RUNTIME;
-    }
-    SweepCtx c = {&sw, dir, 0, 0, 0, 0, n, !quiet && isatty(2)};
-    double t0 = lev_wall_seconds();
-    LevPoolSpec ps = {todo, n, jobs, false, sweep_work, sweep_done, &c};
-    fflush(stdout);
-    int prc = lev_pool_run(&ps);
-    double wall = lev_wall_seconds() - t0;
-    if (c.progress)
-        fputs("\r\033[K", stderr);
-    if (prc < 0) {
-        perror("levitator: sweep: cannot start the workers");
-        rc = LEV_EXIT_RUNTIME;
-    } else if (prc > 0) {
-        fprintf(stderr, "levitator: sweep: interrupted by signal %d: %ld of %ld cases finished "
-                        "in this run; run the same command again to resume\n",
-                prc - 128, c.ran, n);
-        rc = prc;
-    } else {
-        if (!quiet)
-            fprintf(stderr, "levitator: sweep: %ld cases run (%ld passed, %ld failed, %ld errors), "
-                            "%ld finished before, in %.3f s on %d jobs\n",
-                    c.ran, c.passed, c.failed, c.errors, selected - n, wall,
-                    jobs < n ? jobs : (int)(n > 0 ? n : 1));
-        if (c.errors > 0)
-            rc = LEV_EXIT_RUNTIME;
-        else if (c.failed > 0 || failed_before > 0)
-            rc = LEV_EXIT_EXPECT;   /* cases failed their expectations: as run and test */
-        if (failed_before > 0 && !quiet)
-            fprintf(stderr, "levitator: sweep: %ld case%s finished before failed %s expectations\n",
-                    failed_before, failed_before == 1 ? "" : "s", failed_before == 1 ? "its" : "their");
-        /* the whole sweep ran here: its table */
-        if (one < 0 && shard_n == 0)
-            rc = collect_and_report(&sw, dir, true, rc);
-    }
-    free(todo);
+    rc = run_cases(&sw, dir, jobs, one, shard_i, shard_n, quiet);
     lev_sweep_free(&sw);
     return rc;
 }
