@@ -409,49 +409,12 @@ int levc_sample_period(const LevModel *m, double *T, char *err, size_t err_size)
     return 0;
 }
 
-int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
+/* input.q: 4 weights [i_a, omega, y, vy] or 5 with the integral of the
+ * height error, each finite and >= 0; input.r > 0.  0, or -1 with the
+ * message in err. */
+static int check_weights(const LevModel *m, char *err, size_t err_size)
 {
-    /* the design model: the nominal scene (with its design: section), not a
-     * sweep's perturbed plant (model.h, lev_design_params) */
-    const LevParams *p = lev_design_params(m);
     const LevInputSpec *in = &m->input;
-    memset(d, 0, sizeof *d);
-    lev_gsl_quiet();   /* every GSL status below is checked (core/core_gsl.h) */
-
-    if (levc_sample_period(m, &d->T, err, err_size) != 0)
-        return -1;
-
-    /* The reduced design model below takes the DC motor's current as
-     * quasi-static (a first-order motor); a PT2 motor has a second-order
-     * speed response that this model does not hold. */
-    if (p->motor_model != LEV_MOTOR_DC) {
-        levc_set_err(err, err_size, "%s: input.type: state_feedback is designed on the DC motor "
-                "(motor.model dc); motor.model %s is not supported: use input.type pid",
-                m->source, lev_motor_model_name(p->motor_model));
-        return -1;
-    }
-    LevaLinear lin;
-    leva_linearize(p, LEVA_CORRECT, &lin);
-    d->v_hover = lin.eq.v;
-    d->omega_hover = lin.eq.omega;
-    d->i_hover = lin.eq.i_a;
-    /* quasi-static current i = (v - k w)/R in J w' = k i - b w */
-    d->a_m = p->b / p->J + p->k * p->k / (p->J * p->R);
-    d->b_m = p->k / (p->J * p->R);
-    d->c_t = lin.A[3][1];
-    d->Ac[0][0] = -d->a_m;
-    d->Ac[1][2] = 1.0;
-    d->Ac[2][0] = d->c_t;
-    d->Ac[2][2] = lin.A[3][3];   /* dvy'/dvy: 0 for the paper's law, the gap law's damping */
-    d->Bc[0] = d->b_m;
-
-    double Ad3[LEVC_NX][LEVC_NX], Bd3[LEVC_NX];
-    if (zoh3(d->Ac, d->Bc, d->T, Ad3, Bd3) != 0) {
-        levc_set_err(err, err_size, "%s: input.sample_period: cannot discretize the model", m->source);
-        return -1;
-    }
-
-    /* weights */
     int nq = in->n_q;
     if (nq != 4 && nq != 5) {
         levc_set_err(err, err_size, "%s: input.q: state_feedback needs 4 weights [i_a, omega, y, vy] "
@@ -467,28 +430,16 @@ int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
         levc_set_err(err, err_size, "%s: input.r: must be > 0", m->source);
         return -1;
     }
-    d->integrator = nq == 5;
-    d->n = d->integrator ? 4 : 3;
-    int n = d->n;
-    for (int i = 0; i < LEVC_NX; i++) {
-        for (int j = 0; j < LEVC_NX; j++)
-            d->Ad[i][j] = Ad3[i][j];
-        d->Bd[i] = Bd3[i];
-    }
-    if (d->integrator) {
-        d->Ad[3][1] = d->T;      /* z+ = z + T (y - y_ref) */
-        d->Ad[3][3] = 1.0;
-    }
-    /* per-sample cost on [w, y, vy, z] and the current via i = (u - k w)/R */
-    double q0 = in->q[0], R2 = p->R * p->R;
-    d->Q[0][0] = in->q[1] + q0 * p->k * p->k / R2;
-    d->Q[1][1] = in->q[2];
-    d->Q[2][2] = in->q[3];
-    if (d->integrator)
-        d->Q[3][3] = in->q[4];
-    d->R = in->r + q0 / R2;
-    d->N[0] = -q0 * p->k / R2;
+    return 0;
+}
 
+/* The LQR gain K of the n-state discrete model d->Ad, d->Bd with the cost
+ * d->Q, d->R, d->N (the DARE solved by dlqr: P, K, the iteration count), and
+ * the closed-loop poles eig(Ad - Bd K) inside the unit circle.  0, or -1 with
+ * the message in err. */
+static int lqr_gain(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
+{
+    int n = d->n;
     double A[16], B[4], Q[16], N[4], P[16], K[4];
     for (int i = 0; i < n; i++) {
         for (int j = 0; j < n; j++) {
@@ -526,7 +477,14 @@ int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
                     "is needed)", m->source);
             return -1;
         }
+    return 0;
+}
 
+/* The set-point weight (d->sp_weight, d->z_jump) from the gains and the
+ * closed-loop poles of the n-state design. */
+static void setpoint_weight(LevcDesign *d)
+{
+    int n = d->n;
     /* set-point weight: the reference zero 1 - K_z T / (b K_y) on the slowest
      * closed-loop pole when it is real (see control.h) */
     d->sp_weight = 1.0;
@@ -542,7 +500,17 @@ int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
             d->z_jump = (1.0 - d->sp_weight) * d->K[1] / d->K[3];
         }
     }
+}
 
+/* The observer on the 3-state model Ad3, Bd3: with the height alone, poles
+ * observer_speed times faster than the loop's, augmented with the sensor
+ * delay's chain; with a tachometer too, the steady-state Kalman gain.  0, or
+ * -1 with the message in err. */
+static int design_observer(const LevModel *m, LevcDesign *d, double Ad3[LEVC_NX][LEVC_NX],
+                           const double Bd3[LEVC_NX], char *err, size_t err_size)
+{
+    const LevInputSpec *in = &m->input;
+    int n = d->n;
     /* observer */
     d->ny = m->sensor.tachometer ? 2 : 1;
     d->Cm[0][1] = 1.0;
@@ -594,4 +562,79 @@ int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
         }
     }
     return 0;
+}
+
+int levc_design(const LevModel *m, LevcDesign *d, char *err, size_t err_size)
+{
+    /* the design model: the nominal scene (with its design: section), not a
+     * sweep's perturbed plant (model.h, lev_design_params) */
+    const LevParams *p = lev_design_params(m);
+    const LevInputSpec *in = &m->input;
+    memset(d, 0, sizeof *d);
+    lev_gsl_quiet();   /* every GSL status below is checked (core/core_gsl.h) */
+
+    if (levc_sample_period(m, &d->T, err, err_size) != 0)
+        return -1;
+
+    /* The reduced design model below takes the DC motor's current as
+     * quasi-static (a first-order motor); a PT2 motor has a second-order
+     * speed response that this model does not hold. */
+    if (p->motor_model != LEV_MOTOR_DC) {
+        levc_set_err(err, err_size, "%s: input.type: state_feedback is designed on the DC motor "
+                "(motor.model dc); motor.model %s is not supported: use input.type pid",
+                m->source, lev_motor_model_name(p->motor_model));
+        return -1;
+    }
+    LevaLinear lin;
+    leva_linearize(p, LEVA_CORRECT, &lin);
+    d->v_hover = lin.eq.v;
+    d->omega_hover = lin.eq.omega;
+    d->i_hover = lin.eq.i_a;
+    /* quasi-static current i = (v - k w)/R in J w' = k i - b w */
+    d->a_m = p->b / p->J + p->k * p->k / (p->J * p->R);
+    d->b_m = p->k / (p->J * p->R);
+    d->c_t = lin.A[3][1];
+    d->Ac[0][0] = -d->a_m;
+    d->Ac[1][2] = 1.0;
+    d->Ac[2][0] = d->c_t;
+    d->Ac[2][2] = lin.A[3][3];   /* dvy'/dvy: 0 for the paper's law, the gap law's damping */
+    d->Bc[0] = d->b_m;
+
+    double Ad3[LEVC_NX][LEVC_NX], Bd3[LEVC_NX];
+    if (zoh3(d->Ac, d->Bc, d->T, Ad3, Bd3) != 0) {
+        levc_set_err(err, err_size, "%s: input.sample_period: cannot discretize the model", m->source);
+        return -1;
+    }
+
+    /* weights */
+    if (check_weights(m, err, err_size) != 0)
+        return -1;
+    int nq = in->n_q;
+    d->integrator = nq == 5;
+    d->n = d->integrator ? 4 : 3;
+    for (int i = 0; i < LEVC_NX; i++) {
+        for (int j = 0; j < LEVC_NX; j++)
+            d->Ad[i][j] = Ad3[i][j];
+        d->Bd[i] = Bd3[i];
+    }
+    if (d->integrator) {
+        d->Ad[3][1] = d->T;      /* z+ = z + T (y - y_ref) */
+        d->Ad[3][3] = 1.0;
+    }
+    /* per-sample cost on [w, y, vy, z] and the current via i = (u - k w)/R */
+    double q0 = in->q[0], R2 = p->R * p->R;
+    d->Q[0][0] = in->q[1] + q0 * p->k * p->k / R2;
+    d->Q[1][1] = in->q[2];
+    d->Q[2][2] = in->q[3];
+    if (d->integrator)
+        d->Q[3][3] = in->q[4];
+    d->R = in->r + q0 / R2;
+    d->N[0] = -q0 * p->k / R2;
+
+    if (lqr_gain(m, d, err, err_size) != 0)
+        return -1;
+
+    setpoint_weight(d);
+
+    return design_observer(m, d, Ad3, Bd3, err, err_size);
 }
