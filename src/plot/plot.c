@@ -581,20 +581,15 @@ static void fmt_pole(char *buf, size_t n, LevaComplex z)
         snprintf(buf, n, "%.4g %s %.4gj", re, z.im < 0 ? "−" : "+", fabs(z.im));
 }
 
-int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
-                     const char *title_in, char *err, size_t err_size)
+/* The closed-loop roots of 1 + K G(s) for NK gains K[] spanning the locus
+ * (1e-5 .. 1e8 times the gain that puts the closed-loop constant term at the
+ * size of the open-loop one): re, im (1/s) and re_k, im_k (1000/s), n per
+ * gain.  0, or -1 with "path: root finding failed". */
+static int locus_points(const char *path, const LevaTransfer *tf, int NK, double *K,
+                        LevaComplex *cl, double *re, double *im, double *re_k, double *im_k,
+                        char *err, size_t err_size)
 {
-    enum { NK = 2000 };
     const int n = tf->den_deg;
-    static double K[NK];
-    static LevaComplex cl[NK * 4];
-    static double re[NK * 4], im[NK * 4], re_k[NK * 4], im_k[NK * 4];
-    LevaComplex p[4], z[4];
-    int np = leva_poles(tf, p), nz = leva_zeros(tf, z);
-    if (np < 0 || nz < 0) {
-        snprintf(err, err_size, "%s: root finding failed", path);
-        return -1;
-    }
     /* gains spanning the locus: 1e-5 .. 1e8 times the gain that puts the
      * closed-loop constant term at the size of the open-loop one */
     double k0 = 1.0;
@@ -614,6 +609,107 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
         re_k[i] = 1e-3 * re[i];     /* the whole plane in units of 1000 1/s */
         im_k[i] = 1e-3 * im[i];
     }
+    return 0;
+}
+
+/* Gains at whole decades along the branches (upper half plane and real axis,
+ * in the main panel's window of size E (1/s) only), as 10^j labels gl[] at
+ * (gx, gy), not on an open-loop pole p[] and not crowded.  Their count (at
+ * most NL). */
+static int decade_labels(const LevaTransfer *tf, const double *K, int NK, const LevaComplex *p,
+                         int np, double E, int NL, LevaLabel *gl, char (*gtext)[32], double *gx,
+                         double *gy)
+{
+    const int n = tf->den_deg;
+    int ng = 0;
+    for (int j = (int)ceil(log10(K[0])); j <= (int)floor(log10(K[NK - 1])) && ng < NL - 4; j++) {
+        double Kj = pow(10.0, j);
+        LevaComplex r[4];
+        if (leva_rlocus(tf, &Kj, 1, r) != 0)
+            continue;
+        for (int i = 0; i < n && ng < NL; i++) {
+            if (r[i].im < 0.0 || r[i].re < -4.0 * E || r[i].re > 2.5 * E || r[i].im > 3.0 * E)
+                continue;
+            bool at_pole = false;   /* not yet moved off an open-loop pole: no label */
+            for (int q = 0; q < np; q++)
+                at_pole = at_pole || hypot(r[i].re - p[q].re, r[i].im - p[q].im) < 0.08 * E;
+            bool crowded = false;   /* a label already this close: skip (legible text) */
+            for (int q = 0; q < ng; q++)
+                crowded = crowded || hypot(r[i].re - gx[q], r[i].im - gy[q]) < 0.4 * E;
+            if (at_pole || crowded)
+                continue;
+            gx[ng] = r[i].re;
+            gy[ng] = r[i].im;
+            snprintf(gtext[ng], sizeof gtext[ng], "10#u%d#d", j);
+            /* on the real axis the text goes under the axis, else right of the point */
+            bool real = fabs(r[i].im) < 1e-6 * E;
+            gl[ng] = (LevaLabel){real ? r[i].re - 0.15 * E : r[i].re,
+                                 real ? -0.35 * E : r[i].im, gtext[ng], LEVA_BLACK};
+            ng++;
+        }
+    }
+    return ng;
+}
+
+/* The notes under the key: the open-loop poles p[] (1/s) and what
+ * proportional feedback does (n_origin poles at s = 0; stable up to the gain
+ * margin gain when the locus crosses, cross[0] set).  Their count. */
+static int rlocus_notes(char (*note)[128], const LevaComplex *p, int np, int n_origin,
+                        const char *cross, double gain)
+{
+    int nn = 0;
+    {
+        size_t w = (size_t)snprintf(note[nn], sizeof note[nn], "poles (1/s):");
+        for (int i = 0; i < np && w < sizeof note[nn]; i++) {
+            char b[48];
+            fmt_pole(b, sizeof b, p[i]);
+            w += (size_t)snprintf(note[nn] + w, sizeof note[nn] - w, "%s %s", i ? "," : "", b);
+        }
+        nn++;
+    }
+    if (n_origin >= 2) {
+        snprintf(note[nn++], sizeof note[0], "%d poles at s = 0: no K > 0 stabilises", n_origin);
+    } else if (cross[0]) {
+        snprintf(note[nn++], sizeof note[0], "stable for 0 < K < %.3g V/m", gain);
+    }
+    snprintf(note[nn++], sizeof note[0], "gain K (V/m) marked at decades 10#un#d");
+    return nn;
+}
+
+/* The key beside the plot (so it never covers a branch): the labelled series
+ * of s[2 .. 7) with no points (their labels taken off s), then the nn notes.
+ * The number of key entries (the notes follow them in sn). */
+static int key_entries(LevaSeries *s, LevaSeries *sn, char (*note)[128], int nn)
+{
+    int nk = 0;
+    for (int i = 2; i < 7; i++)
+        if (s[i].label && s[i].n > 0) {
+            sn[nk] = s[i];
+            sn[nk].n = 0;
+            s[i].label = NULL;
+            nk++;
+        }
+    for (int i = 0; i < nn; i++)
+        sn[nk + i] = (LevaSeries){NULL, NULL, 0, note[i], LEVA_BLACK, LEVA_NOTE, NULL};
+    return nk;
+}
+
+int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
+                     const char *title_in, char *err, size_t err_size)
+{
+    enum { NK = 2000 };
+    const int n = tf->den_deg;
+    static double K[NK];
+    static LevaComplex cl[NK * 4];
+    static double re[NK * 4], im[NK * 4], re_k[NK * 4], im_k[NK * 4];
+    LevaComplex p[4], z[4];
+    int np = leva_poles(tf, p), nz = leva_zeros(tf, z);
+    if (np < 0 || nz < 0) {
+        snprintf(err, err_size, "%s: root finding failed", path);
+        return -1;
+    }
+    if (locus_points(path, tf, NK, K, cl, re, im, re_k, im_k, err, err_size) != 0)
+        return -1;
     LevaMargins mg;
     leva_margins(tf, &mg);
     /* slow poles: those under a tenth of the fastest; the main panel spans them
@@ -662,33 +758,7 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
     static LevaLabel gl[NL];
     static char gtext[NL][32];
     static double gx[NL], gy[NL];
-    int ng = 0;
-    for (int j = (int)ceil(log10(K[0])); j <= (int)floor(log10(K[NK - 1])) && ng < NL - 4; j++) {
-        double Kj = pow(10.0, j);
-        LevaComplex r[4];
-        if (leva_rlocus(tf, &Kj, 1, r) != 0)
-            continue;
-        for (int i = 0; i < n && ng < NL; i++) {
-            if (r[i].im < 0.0 || r[i].re < -4.0 * E || r[i].re > 2.5 * E || r[i].im > 3.0 * E)
-                continue;
-            bool at_pole = false;   /* not yet moved off an open-loop pole: no label */
-            for (int q = 0; q < np; q++)
-                at_pole = at_pole || hypot(r[i].re - p[q].re, r[i].im - p[q].im) < 0.08 * E;
-            bool crowded = false;   /* a label already this close: skip (legible text) */
-            for (int q = 0; q < ng; q++)
-                crowded = crowded || hypot(r[i].re - gx[q], r[i].im - gy[q]) < 0.4 * E;
-            if (at_pole || crowded)
-                continue;
-            gx[ng] = r[i].re;
-            gy[ng] = r[i].im;
-            snprintf(gtext[ng], sizeof gtext[ng], "10#u%d#d", j);
-            /* on the real axis the text goes under the axis, else right of the point */
-            bool real = fabs(r[i].im) < 1e-6 * E;
-            gl[ng] = (LevaLabel){real ? r[i].re - 0.15 * E : r[i].re,
-                                 real ? -0.35 * E : r[i].im, gtext[ng], LEVA_BLACK};
-            ng++;
-        }
-    }
+    int ng = decade_labels(tf, K, NK, p, np, E, NL, gl, gtext, gx, gy);
     double axis_x[2] = {-1e9, 1e9}, axis_y0[2] = {0.0, 0.0};
     double vx[2] = {0.0, 0.0}, vy[2] = {-1e9, 1e9};
     LevaSeries s[] = {
@@ -710,34 +780,10 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
     /* notes: the poles and what proportional feedback does */
     enum { NN = 7 };
     static char note[NN][128];
-    int nn = 0;
-    {
-        size_t w = (size_t)snprintf(note[nn], sizeof note[nn], "poles (1/s):");
-        for (int i = 0; i < np && w < sizeof note[nn]; i++) {
-            char b[48];
-            fmt_pole(b, sizeof b, p[i]);
-            w += (size_t)snprintf(note[nn] + w, sizeof note[nn] - w, "%s %s", i ? "," : "", b);
-        }
-        nn++;
-    }
-    if (n_origin >= 2) {
-        snprintf(note[nn++], sizeof note[0], "%d poles at s = 0: no K > 0 stabilises", n_origin);
-    } else if (cross[0]) {
-        snprintf(note[nn++], sizeof note[0], "stable for 0 < K < %.3g V/m", mg.gain);
-    }
-    snprintf(note[nn++], sizeof note[0], "gain K (V/m) marked at decades 10#un#d");
+    int nn = rlocus_notes(note, p, np, n_origin, cross, mg.gain);
     /* the key goes with the notes, beside the plot, so it never covers a branch */
     LevaSeries sn[NN + 4];
-    int nk = 0;
-    for (int i = 2; i < 7; i++)
-        if (s[i].label && s[i].n > 0) {
-            sn[nk] = s[i];
-            sn[nk].n = 0;
-            s[i].label = NULL;
-            nk++;
-        }
-    for (int i = 0; i < nn; i++)
-        sn[nk + i] = (LevaSeries){NULL, NULL, 0, note[i], LEVA_BLACK, LEVA_NOTE, NULL};
+    int nk = key_entries(s, sn, note, nn);
     char t1[96], t2[96];
     snprintf(t1, sizeof t1, "near the origin: slow poles, branches leaving s = 0");
     snprintf(t2, sizeof t2, "whole plane%s", n_fast > 0 ? ": electrical pole" : "");
