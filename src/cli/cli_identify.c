@@ -196,6 +196,107 @@ static int plot_fits(const char *path, const char *title, const LevaMotorId *id,
     return rc;
 }
 
+/* --json: the fits, the constants and the eq. 25 coefficients on stdout. */
+static void print_json(const char *file, int n, double R, double L, double t_m, int icept,
+                       const LevaMotorId *id, const double *ww, const double *ee,
+                       const double *tau)
+{
+    printf("{\n  \"file\": \"");
+    for (const char *c = file; *c; c++) {
+        if (*c == '"' || *c == '\\')
+            putchar('\\');
+        putchar(*c);
+    }
+    printf("\",\n  \"n\": %d,\n  \"resistance\": %.17g,\n  \"inductance\": %.17g,\n"
+           "  \"t_m\": %.17g,\n", n, R, L, t_m);
+    jfit(stdout, "kv_origin", &id->kv_origin, ww, ee, n, 0);
+    jfit(stdout, "kv_affine", &id->kv_affine, ww, ee, n, 0);
+    jfit(stdout, "b_origin", &id->b_origin, ww, tau, n, 0);
+    jfit(stdout, "b_affine", &id->b_affine, ww, tau, n, 0);
+    printf("  \"use_intercept\": %s,\n", icept ? "true" : "false");
+    printf("  \"k\": %.17g,\n  \"viscous_friction\": %.17g,\n  \"inertia\": %.17g,\n", id->k,
+           id->b, id->J);
+    printf("  \"eq25\": {\"inv_L\": %.17g, \"R_over_L\": %.17g, \"k_over_L\": %.17g, "
+           "\"k_over_J\": %.17g, \"b_over_J\": %.17g}\n}\n", id->inv_L, id->R_over_L,
+           id->k_over_L, id->k_over_J, id->b_over_J);
+}
+
+/* The text report: the fits with their R^2, the inertia, the eq. 25
+ * coefficients and a scene fragment, on stdout. */
+static void print_text(const char *file, int n, double R, double L, double t_m, int icept,
+                       const LevaMotorId *id, const double *ww, const double *ee,
+                       const double *tau)
+{
+    printf("levitator identify: %s (%d rows)\n\n", file, n);
+    printf("Speed constant k_v from back-EMF vs speed (paper Table 3, Fig. 4):\n");
+    text_fit("E_a = k_v w", "V s/rad", &id->kv_origin, ww, ee, n);
+    text_fit("E_a = k_v w + c", "V s/rad", &id->kv_affine, ww, ee, n);
+    printf("Viscous friction b from torque k_T i_a vs speed, k_T = k = %.6g "
+           "(paper Table 4, Fig. 6, eq. 22 at steady state):\n", id->k);
+    text_fit("k_T i_a = b w", "N m s", &id->b_origin, ww, tau, n);
+    text_fit("k_T i_a = b w + tau_0", "N m s", &id->b_affine, ww, tau, n);
+    printf("  (R^2 is the centred 1 - RSS/TSS for every fit.)\n\n");
+    printf("Inertia from the mechanical time constant t_m = %g s, R = %g ohm "
+           "(paper eq. 16 solved for J, eq. 24):\n", t_m, R);
+    printf("  J = t_m (R b + k^2) / R = %.6g kg m^2\n\n", id->J);
+    printf("Model coefficients (paper eq. 25), k and b from the fits %s:\n",
+           icept ? "with an intercept (as the paper did: its k_v = 0.0038, B_m = 1.9e-6)"
+                 : "through the origin (--intercept for the paper's choice)");
+    printf("  di_a/dt   = %.6g v - %.6g i_a - %.6g omega\n", id->inv_L, id->R_over_L,
+           id->k_over_L);
+    printf("  domega/dt = %.6g i_a - %.6g omega\n\n", id->k_over_J, id->b_over_J);
+    printf("Scene fragment:\n");
+    printf("motor:\n  resistance: %.6g\n  inductance: %.6g\n  k: %.6g\n  inertia: %.6g\n"
+           "  viscous_friction: %.6g\n", R, L, id->k, id->J, id->b);
+}
+
+/* The figures (--plot, --spinup) replace neither the data nor each other, by
+ * any spelling, and have a figure format.  0, or -1 with the message printed
+ * (exit 2). */
+static int check_outputs(const char *file, const char *plot, const char *spin)
+{
+    char err[1024];
+    {
+        /* the plots must not replace the data or each other, by any spelling */
+        LevPathRole outs[2] = {{plot, "--plot"}, {spin, "--spinup"}};
+        LevPathRole ins[1] = {{file, "the data"}};
+        if (lev_paths_check(outs, 2, ins, 1, err, sizeof err) != 0) {
+            fprintf(stderr, "levitator: identify: %s\n", err);
+            return -1;
+        }
+    }
+    if ((plot && lev_figure_check("--plot", plot, err, sizeof err) != 0) ||
+        (spin && lev_figure_check("--spinup", spin, err, sizeof err) != 0)) {
+        fprintf(stderr, "levitator: identify: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* The rows of t into vv (V), ii (A), ww (rad/s) and ee (V: the back_emf
+ * column, else E_a = v - R i), each speed positive and current non-negative.
+ * 0, or -1 with "file:line: column: must be ..." printed (exit 2). */
+static int read_rows(const char *file, const LevCsvTable *t, const int *ci,
+                     const char *const *cols, double R, double *vv, double *ii, double *ww,
+                     double *ee)
+{
+    const int n = t->n_rows;
+    for (int r = 0; r < n; r++) {
+        const double *row = t->data + (size_t)r * (size_t)t->n_cols;
+        vv[r] = row[ci[0]];
+        ii[r] = row[ci[1]];
+        ww[r] = row[ci[2]];
+        ee[r] = ci[3] >= 0 ? row[ci[3]] : vv[r] - R * ii[r];   /* V */
+        const char *bad = ww[r] <= 0.0 ? cols[2] : ii[r] < 0.0 ? cols[1] : NULL;
+        if (bad) {
+            fprintf(stderr, "%s:%d: %s: must be %s, got %g\n", file, t->line[r], bad,
+                    bad == cols[2] ? "positive" : "non-negative", bad == cols[2] ? ww[r] : ii[r]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 int lev_cli_identify(int argc, char **argv)
 {
     const char *file = NULL, *plot = NULL, *spin = NULL, *title = NULL;
@@ -249,20 +350,8 @@ int lev_cli_identify(int argc, char **argv)
     if (!file)
         file = LEV_DATA_DIR "/paper_motor.csv";
     char err[1024];
-    {
-        /* the plots must not replace the data or each other, by any spelling */
-        LevPathRole outs[2] = {{plot, "--plot"}, {spin, "--spinup"}};
-        LevPathRole ins[1] = {{file, "the data"}};
-        if (lev_paths_check(outs, 2, ins, 1, err, sizeof err) != 0) {
-            fprintf(stderr, "levitator: identify: %s\n", err);
-            return LEV_EXIT_USAGE;
-        }
-    }
-    if ((plot && lev_figure_check("--plot", plot, err, sizeof err) != 0) ||
-        (spin && lev_figure_check("--spinup", spin, err, sizeof err) != 0)) {
-        fprintf(stderr, "levitator: identify: %s\n", err);
+    if (check_outputs(file, plot, spin) != 0)
         return LEV_EXIT_USAGE;
-    }
     LevCsvTable t;
     if (lev_csvread(file, &t, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
@@ -292,20 +381,10 @@ int lev_cli_identify(int argc, char **argv)
         return LEV_EXIT_RUNTIME;
     }
     double *vv = buf, *ii = buf + n, *ww = buf + 2 * n, *ee = buf + 3 * n, *tau = buf + 4 * n;
-    for (int r = 0; r < n; r++) {
-        const double *row = t.data + (size_t)r * (size_t)t.n_cols;
-        vv[r] = row[ci[0]];
-        ii[r] = row[ci[1]];
-        ww[r] = row[ci[2]];
-        ee[r] = ci[3] >= 0 ? row[ci[3]] : vv[r] - R * ii[r];   /* V */
-        const char *bad = ww[r] <= 0.0 ? cols[2] : ii[r] < 0.0 ? cols[1] : NULL;
-        if (bad) {
-            fprintf(stderr, "%s:%d: %s: must be %s, got %g\n", file, t.line[r], bad,
-                    bad == cols[2] ? "positive" : "non-negative", bad == cols[2] ? ww[r] : ii[r]);
-            free(buf);
-            lev_csvread_free(&t);
-            return LEV_EXIT_USAGE;
-        }
+    if (read_rows(file, &t, ci, cols, R, vv, ii, ww, ee) != 0) {
+        free(buf);
+        lev_csvread_free(&t);
+        return LEV_EXIT_USAGE;
     }
     LevaMotorId id;
     if (leva_identify_motor(ii, ww, ee, n, R, L, t_m, icept, &id, err, sizeof err) != 0) {
@@ -316,48 +395,10 @@ int lev_cli_identify(int argc, char **argv)
     }
     for (int r = 0; r < n; r++)
         tau[r] = id.k * ii[r];
-    if (json) {
-        printf("{\n  \"file\": \"");
-        for (const char *c = file; *c; c++) {
-            if (*c == '"' || *c == '\\')
-                putchar('\\');
-            putchar(*c);
-        }
-        printf("\",\n  \"n\": %d,\n  \"resistance\": %.17g,\n  \"inductance\": %.17g,\n"
-               "  \"t_m\": %.17g,\n", n, R, L, t_m);
-        jfit(stdout, "kv_origin", &id.kv_origin, ww, ee, n, 0);
-        jfit(stdout, "kv_affine", &id.kv_affine, ww, ee, n, 0);
-        jfit(stdout, "b_origin", &id.b_origin, ww, tau, n, 0);
-        jfit(stdout, "b_affine", &id.b_affine, ww, tau, n, 0);
-        printf("  \"use_intercept\": %s,\n", icept ? "true" : "false");
-        printf("  \"k\": %.17g,\n  \"viscous_friction\": %.17g,\n  \"inertia\": %.17g,\n", id.k,
-               id.b, id.J);
-        printf("  \"eq25\": {\"inv_L\": %.17g, \"R_over_L\": %.17g, \"k_over_L\": %.17g, "
-               "\"k_over_J\": %.17g, \"b_over_J\": %.17g}\n}\n", id.inv_L, id.R_over_L,
-               id.k_over_L, id.k_over_J, id.b_over_J);
-    } else {
-        printf("levitator identify: %s (%d rows)\n\n", file, n);
-        printf("Speed constant k_v from back-EMF vs speed (paper Table 3, Fig. 4):\n");
-        text_fit("E_a = k_v w", "V s/rad", &id.kv_origin, ww, ee, n);
-        text_fit("E_a = k_v w + c", "V s/rad", &id.kv_affine, ww, ee, n);
-        printf("Viscous friction b from torque k_T i_a vs speed, k_T = k = %.6g "
-               "(paper Table 4, Fig. 6, eq. 22 at steady state):\n", id.k);
-        text_fit("k_T i_a = b w", "N m s", &id.b_origin, ww, tau, n);
-        text_fit("k_T i_a = b w + tau_0", "N m s", &id.b_affine, ww, tau, n);
-        printf("  (R^2 is the centred 1 - RSS/TSS for every fit.)\n\n");
-        printf("Inertia from the mechanical time constant t_m = %g s, R = %g ohm "
-               "(paper eq. 16 solved for J, eq. 24):\n", t_m, R);
-        printf("  J = t_m (R b + k^2) / R = %.6g kg m^2\n\n", id.J);
-        printf("Model coefficients (paper eq. 25), k and b from the fits %s:\n",
-               icept ? "with an intercept (as the paper did: its k_v = 0.0038, B_m = 1.9e-6)"
-                     : "through the origin (--intercept for the paper's choice)");
-        printf("  di_a/dt   = %.6g v - %.6g i_a - %.6g omega\n", id.inv_L, id.R_over_L,
-               id.k_over_L);
-        printf("  domega/dt = %.6g i_a - %.6g omega\n\n", id.k_over_J, id.b_over_J);
-        printf("Scene fragment:\n");
-        printf("motor:\n  resistance: %.6g\n  inductance: %.6g\n  k: %.6g\n  inertia: %.6g\n"
-               "  viscous_friction: %.6g\n", R, L, id.k, id.J, id.b);
-    }
+    if (json)
+        print_json(file, n, R, L, t_m, icept, &id, ww, ee, tau);
+    else
+        print_text(file, n, R, L, t_m, icept, &id, ww, ee, tau);
     int rc = LEV_EXIT_OK;
     if (plot && plot_fits(plot, title, &id, ww, ee, tau, n, err, sizeof err) != 0) {
         fprintf(stderr, "identify: %s\n", err);
