@@ -154,6 +154,73 @@ static void join_names(const LevCsvOptions *o, char *buf, size_t size)
     }
 }
 
+/* The first line that holds fields: the header (names from it, or from
+ * o->names when given), or with o->header_optional a first row of numbers
+ * (*header false; the columns named by set_names).  0, or fail()'s -1 with
+ * e filled. */
+static int first_line(LevCsvTable *t, const LevCsvOptions *o, char **fld, int n_f, int lineno,
+                      const char *expected, const char *raw, bool *header_out, LevCsvError *e)
+{
+    double x;
+    bool header = !o->header_optional || lev_csvread_number(fld[0], &x) == 1;
+    *header_out = header;
+    if (header && !o->names)
+        for (int c = 0; c < n_f; c++)
+            if (fld[c][0] == '\0')
+                return fail(e, lineno, "header", "empty column name");
+    if (set_names(t, o, fld, n_f, header) != 0)
+        return fail(e, lineno, NULL, "out of memory");
+    if (header) {
+        t->header_line = lineno;
+        if (n_f < t->n_cols)
+            return fail(e, lineno, NULL, "expected '%s' (got '%s')", expected, raw);
+    }
+    return 0;
+}
+
+/* Room for more rows: the capacity *cap_rows doubled (256 at first), data
+ * and line grown to it.  0, or fail()'s -1 ("too many rows", out of memory). */
+static int grow_rows(LevCsvTable *t, int *cap_rows, int lineno, LevCsvError *e)
+{
+    if (*cap_rows >= INT_MAX / 4)
+        return fail(e, lineno, "row", "too many rows");
+    int nc = *cap_rows ? 2 * *cap_rows : 256;
+    if ((size_t)nc > SIZE_MAX / sizeof(double) / (size_t)t->n_cols)
+        return fail(e, lineno, "row", "too many rows");
+    double *d = realloc(t->data, sizeof *d * (size_t)nc * (size_t)t->n_cols);
+    if (d)
+        t->data = d;
+    int *l = d ? realloc(t->line, sizeof *l * (size_t)nc) : NULL;
+    if (l)
+        t->line = l;
+    if (!d || !l)
+        return fail(e, lineno, NULL, "out of memory");
+    *cap_rows = nc;
+    return 0;
+}
+
+/* One data row: its fields as numbers into the next row of t->data (with
+ * o->nan_missing, "nan" is NAN), its line number into t->line.  0, or
+ * fail()'s -1 naming the column ("not a number", "not a finite number"). */
+static int read_row(LevCsvTable *t, const LevCsvOptions *o, char **fld, int lineno,
+                    LevCsvError *e)
+{
+    double *row = t->data + (size_t)t->n_rows * (size_t)t->n_cols;
+    for (int c = 0; c < t->n_cols; c++) {
+        int k = lev_csvread_number(fld[c], &row[c]);
+        if (k == 2 && o->nan_missing &&
+            (!strcmp(fld[c], "nan") || !strcmp(fld[c], "-nan"))) {
+            row[c] = NAN;
+            k = 0;
+        }
+        if (k)
+            return fail(e, lineno, t->names[c], "%s: '%s'",
+                        k == 2 ? "not a finite number" : "not a number", fld[c]);
+    }
+    t->line[t->n_rows++] = lineno;
+    return 0;
+}
+
 int lev_csvread_opt(const char *path, const LevCsvOptions *opt, LevCsvTable *t, LevCsvError *e)
 {
     static const LevCsvOptions defaults = { 0 };
@@ -216,27 +283,13 @@ int lev_csvread_opt(const char *path, const LevCsvOptions *opt, LevCsvTable *t, 
                                                    : split(s, fld, max + 1);
 
         if (!have_cols) {
-            double x;
-            bool header = !o->header_optional || lev_csvread_number(fld[0], &x) == 1;
-            if (header && !o->names)
-                for (int c = 0; c < n_f; c++)
-                    if (fld[c][0] == '\0') {
-                        rc = fail(e, lineno, "header", "empty column name");
-                        goto done;
-                    }
-            if (set_names(t, o, fld, n_f, header) != 0) {
-                rc = fail(e, lineno, NULL, "out of memory");
+            bool header;
+            rc = first_line(t, o, fld, n_f, lineno, expected, raw, &header, e);
+            if (rc != 0)
                 break;
-            }
             have_cols = true;
-            if (header) {
-                t->header_line = lineno;
-                if (n_f < t->n_cols) {
-                    rc = fail(e, lineno, NULL, "expected '%s' (got '%s')", expected, raw);
-                    break;
-                }
+            if (header)
                 continue;
-            }
         }
 
         if (n_f < t->n_cols) {
@@ -256,43 +309,10 @@ int lev_csvread_opt(const char *path, const LevCsvOptions *opt, LevCsvTable *t, 
             rc = fail(e, lineno, "row", "more than %d rows", o->max_rows);
             break;
         }
-        if (t->n_rows == cap_rows) {
-            if (cap_rows >= INT_MAX / 4) {
-                rc = fail(e, lineno, "row", "too many rows");
-                break;
-            }
-            int nc = cap_rows ? 2 * cap_rows : 256;
-            if ((size_t)nc > SIZE_MAX / sizeof(double) / (size_t)t->n_cols) {
-                rc = fail(e, lineno, "row", "too many rows");
-                break;
-            }
-            double *d = realloc(t->data, sizeof *d * (size_t)nc * (size_t)t->n_cols);
-            if (d)
-                t->data = d;
-            int *l = d ? realloc(t->line, sizeof *l * (size_t)nc) : NULL;
-            if (l)
-                t->line = l;
-            if (!d || !l) {
-                rc = fail(e, lineno, NULL, "out of memory");
-                break;
-            }
-            cap_rows = nc;
-        }
-        double *row = t->data + (size_t)t->n_rows * (size_t)t->n_cols;
-        for (int c = 0; c < t->n_cols; c++) {
-            int k = lev_csvread_number(fld[c], &row[c]);
-            if (k == 2 && o->nan_missing &&
-                (!strcmp(fld[c], "nan") || !strcmp(fld[c], "-nan"))) {
-                row[c] = NAN;
-                k = 0;
-            }
-            if (k) {
-                rc = fail(e, lineno, t->names[c], "%s: '%s'",
-                          k == 2 ? "not a finite number" : "not a number", fld[c]);
-                goto done;
-            }
-        }
-        t->line[t->n_rows++] = lineno;
+        if (t->n_rows == cap_rows && (rc = grow_rows(t, &cap_rows, lineno, e)) != 0)
+            break;
+        if ((rc = read_row(t, o, fld, lineno, e)) != 0)
+            break;
     }
     if (rc == 0 && !have_cols && !o->header_optional)
         rc = fail(e, 0, NULL, "no header line");
