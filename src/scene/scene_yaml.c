@@ -388,6 +388,110 @@ int levs_apply_preset(Ctx *c, const KeyRow *r, const yaml_node_t *n)
     return 0;
 }
 
+/* An integer key: in its range (or one of its choices), a whole number.  0,
+ * or -1 with the message (levs_vfail). */
+static int set_int(Ctx *c, const KeyRow *r, yaml_node_t *n)
+{
+    char *base = (char *)c->m;
+    char b[80], rb[120];
+    double x;
+    if (get_num(c, r, n, "an integer", &x) < 0)
+        return -1;
+    /* out of range first: 1e9 is an integer, but not a width */
+    const char *bad = r->choices ? NULL : levs_range_text(r, x, rb, sizeof rb);
+    if (bad)
+        return levs_vfail(c, n, r->name, "%s (got %s)", bad, got(n, b, sizeof b));
+    char *end;
+    errno = 0;
+    long v = strtol(levs_stext(n), &end, 10);
+    if (*end != '\0' || errno == ERANGE)
+        return levs_vfail(c, n, r->name, "must be an integer (got %s)", got(n, b, sizeof b));
+    if (r->choices && choice_index(r->choices, levs_stext(n)) < 0)
+        return levs_vfail(c, n, r->name, "must be %s (got %s)", levs_choice_list(r->choices, rb, sizeof rb),
+                     got(n, b, sizeof b));
+    bad = levs_range_text(r, (double)v, rb, sizeof rb);
+    if (bad)
+        return levs_vfail(c, n, r->name, "%s (got %s)", bad, got(n, b, sizeof b));
+    *(int *)(base + r->off) = (int)v;
+    return 0;
+}
+
+/* A 64-bit unsigned key (a seed): a whole number in [0, 2^64).  0, or -1
+ * with the message (levs_vfail). */
+static int set_u64(Ctx *c, const KeyRow *r, yaml_node_t *n)
+{
+    char *base = (char *)c->m;
+    char b[80];
+    double x;
+    if (get_num(c, r, n, "an integer", &x) < 0)
+        return -1;
+    const char *s = levs_stext(n);
+    if (x < 0)
+        return levs_vfail(c, n, r->name, "must be >= 0 (got %s)", got(n, b, sizeof b));
+    char *end;
+    errno = 0;
+    unsigned long long v = strtoull(s, &end, 10);
+    if (*end != '\0' || *s == '-')
+        return levs_vfail(c, n, r->name, "must be an integer (got %s)", got(n, b, sizeof b));
+    if (errno == ERANGE)
+        return levs_vfail(c, n, r->name, "must be < 2^64 (got %s)", got(n, b, sizeof b));
+    *(uint64_t *)(base + r->off) = (uint64_t)v;
+    return 0;
+}
+
+/* A choice key: one of its words (or a bool alias), handed to the row's
+ * set_choice with its text.  0, or -1 with the message (levs_vfail). */
+static int set_choice(Ctx *c, const KeyRow *r, yaml_node_t *n)
+{
+    char b[80], rb[120];
+    bool v;
+    if (n->type != YAML_SCALAR_NODE)
+        return levs_vfail(c, n, r->name, "must be %s, not %s", levs_choice_list(r->choices, rb, sizeof rb),
+                     kind_name(n));
+    int i = choice_index(r->choices, levs_stext(n));
+    if (i < 0 && (r->flags & F_BOOL_ALIAS) && parse_bool(n, &v) == 0)
+        i = v ? 0 : levs_choice_count(r->choices) - 1;
+    if (i < 0 || levs_is_null(n))
+        return levs_vfail(c, n, r->name, "must be %s (got %s)", levs_choice_list(r->choices, rb, sizeof rb),
+                     got(n, b, sizeof b));
+    /* the text of the choice itself (a bool alias names no choice) */
+    char name[64];
+    const char *p = r->choices;
+    for (int k = 0; k < i; k++)
+        p = strchr(p, '|') + 1;
+    size_t len = strcspn(p, "|");
+    snprintf(name, sizeof name, "%.*s", (int)len, p);
+    r->set_choice(c->m, i, name);
+    return 0;
+}
+
+/* A file name key: a path written in the scene file is relative to the
+ * scene's folder (one given with --set, or an absolute one, is taken as it
+ * is); the new copy replaces the old one.  0, or -1 with the message
+ * (levs_vfail). */
+static int set_path(Ctx *c, const KeyRow *r, yaml_node_t *n)
+{
+    char *base = (char *)c->m;
+    char b[80];
+    if (n->type != YAML_SCALAR_NODE)
+        return levs_vfail(c, n, r->name, "must be a file name, not %s", kind_name(n));
+    const char *s = levs_stext(n);
+    if (levs_is_null(n) || !*s)
+        return levs_vfail(c, n, r->name, "must be a file name (got %s)", got(n, b, sizeof b));
+    /* relative to the scene's folder when written in the file */
+    const char *dir = (c->in_set || s[0] == '/') ? "" : c->dir;
+    size_t len = strlen(dir) + 1 + strlen(s) + 1;
+    char *path = malloc(len);
+    if (!path)
+        return levs_vfail(c, n, r->name, "out of memory");
+    bool sep = *dir && dir[strlen(dir) - 1] != '/';
+    snprintf(path, len, "%s%s%s", dir, sep ? "/" : "", s);
+    char **dst = (char **)(base + r->off);
+    free(*dst);
+    *dst = path;
+    return 0;
+}
+
 static int set_row(Ctx *c, size_t ri, yaml_document_t *d, yaml_node_t *n)
 {
     const KeyRow *r = &levs_rows[ri];
@@ -413,45 +517,14 @@ static int set_row(Ctx *c, size_t ri, yaml_document_t *d, yaml_node_t *n)
             *hover = false;
         break;
     }
-    case K_INT: {
-        double x;
-        if (get_num(c, r, n, "an integer", &x) < 0)
+    case K_INT:
+        if (set_int(c, r, n) < 0)
             return -1;
-        /* out of range first: 1e9 is an integer, but not a width */
-        const char *bad = r->choices ? NULL : levs_range_text(r, x, rb, sizeof rb);
-        if (bad)
-            return levs_vfail(c, n, r->name, "%s (got %s)", bad, got(n, b, sizeof b));
-        char *end;
-        errno = 0;
-        long v = strtol(levs_stext(n), &end, 10);
-        if (*end != '\0' || errno == ERANGE)
-            return levs_vfail(c, n, r->name, "must be an integer (got %s)", got(n, b, sizeof b));
-        if (r->choices && choice_index(r->choices, levs_stext(n)) < 0)
-            return levs_vfail(c, n, r->name, "must be %s (got %s)", levs_choice_list(r->choices, rb, sizeof rb),
-                         got(n, b, sizeof b));
-        bad = levs_range_text(r, (double)v, rb, sizeof rb);
-        if (bad)
-            return levs_vfail(c, n, r->name, "%s (got %s)", bad, got(n, b, sizeof b));
-        *(int *)(base + r->off) = (int)v;
         break;
-    }
-    case K_U64: {
-        double x;
-        if (get_num(c, r, n, "an integer", &x) < 0)
+    case K_U64:
+        if (set_u64(c, r, n) < 0)
             return -1;
-        const char *s = levs_stext(n);
-        if (x < 0)
-            return levs_vfail(c, n, r->name, "must be >= 0 (got %s)", got(n, b, sizeof b));
-        char *end;
-        errno = 0;
-        unsigned long long v = strtoull(s, &end, 10);
-        if (*end != '\0' || *s == '-')
-            return levs_vfail(c, n, r->name, "must be an integer (got %s)", got(n, b, sizeof b));
-        if (errno == ERANGE)
-            return levs_vfail(c, n, r->name, "must be < 2^64 (got %s)", got(n, b, sizeof b));
-        *(uint64_t *)(base + r->off) = (uint64_t)v;
         break;
-    }
     case K_BOOL: {
         bool v;
         if (n->type != YAML_SCALAR_NODE)
@@ -461,46 +534,14 @@ static int set_row(Ctx *c, size_t ri, yaml_document_t *d, yaml_node_t *n)
         *(bool *)(base + r->off) = v;
         break;
     }
-    case K_CHOICE: {
-        bool v;
-        if (n->type != YAML_SCALAR_NODE)
-            return levs_vfail(c, n, r->name, "must be %s, not %s", levs_choice_list(r->choices, rb, sizeof rb),
-                         kind_name(n));
-        int i = choice_index(r->choices, levs_stext(n));
-        if (i < 0 && (r->flags & F_BOOL_ALIAS) && parse_bool(n, &v) == 0)
-            i = v ? 0 : levs_choice_count(r->choices) - 1;
-        if (i < 0 || levs_is_null(n))
-            return levs_vfail(c, n, r->name, "must be %s (got %s)", levs_choice_list(r->choices, rb, sizeof rb),
-                         got(n, b, sizeof b));
-        /* the text of the choice itself (a bool alias names no choice) */
-        char name[64];
-        const char *p = r->choices;
-        for (int k = 0; k < i; k++)
-            p = strchr(p, '|') + 1;
-        size_t len = strcspn(p, "|");
-        snprintf(name, sizeof name, "%.*s", (int)len, p);
-        r->set_choice(c->m, i, name);
+    case K_CHOICE:
+        if (set_choice(c, r, n) < 0)
+            return -1;
         break;
-    }
-    case K_PATH: {
-        if (n->type != YAML_SCALAR_NODE)
-            return levs_vfail(c, n, r->name, "must be a file name, not %s", kind_name(n));
-        const char *s = levs_stext(n);
-        if (levs_is_null(n) || !*s)
-            return levs_vfail(c, n, r->name, "must be a file name (got %s)", got(n, b, sizeof b));
-        /* relative to the scene's folder when written in the file */
-        const char *dir = (c->in_set || s[0] == '/') ? "" : c->dir;
-        size_t len = strlen(dir) + 1 + strlen(s) + 1;
-        char *path = malloc(len);
-        if (!path)
-            return levs_vfail(c, n, r->name, "out of memory");
-        bool sep = *dir && dir[strlen(dir) - 1] != '/';
-        snprintf(path, len, "%s%s%s", dir, sep ? "/" : "", s);
-        char **dst = (char **)(base + r->off);
-        free(*dst);
-        *dst = path;
+    case K_PATH:
+        if (set_path(c, r, n) < 0)
+            return -1;
         break;
-    }
     case K_PAIRS:
         if (set_pairs(c, r, d, n) < 0)
             return -1;
