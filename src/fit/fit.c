@@ -502,6 +502,114 @@ void lev_fit_result_free(LevFitResult *res)
     memset(res, 0, sizeof *res);
 }
 
+/* The ns start points th0[k np + i] (in theta): the given starts first, then
+ * uniform draws (seeded by s->seed: reproducible) inside the bounds (5 % off
+ * them) or over one scale around the start.  0, or -1 out of memory. */
+static int draw_starts(const LevFitSpec *s, int ns, int np, double *th0)
+{
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!rng)
+        return -1;
+    gsl_rng_set(rng, lev_seed32(s->seed, 2));
+    for (int k = 0; k < ns; k++)
+        for (int i = 0; i < np; i++) {
+            const LevFitParam *q = &s->par[i];
+            double p = q->start;
+            if (k > 0) {
+                double u = gsl_rng_uniform(rng);
+                p = q->bounded ? q->lo + (q->hi - q->lo) * (0.05 + 0.9 * u)
+                               : q->start + q->scale * (u - 0.5);
+            }
+            th0[(size_t)k * (size_t)np + (size_t)i] = to_th(q, p);
+        }
+    gsl_rng_free(rng);
+    return 0;
+}
+
+/* Each start's local fit into out[k]: over the worker pool when there are
+ * several starts and jobs, else one after the other.  0, or the pool's
+ * status (128 + N interrupted, -1 no workers) with the message in err. */
+static int run_starts(Problem *pr, const LevFitSpec *s, int ns, int np, double *th0,
+                      StartOut *out, char *err, size_t err_size)
+{
+    if (ns > 1 && s->jobs > 1) {
+        Starts st = {pr, th0, out};
+        long *cases = malloc(sizeof *cases * (size_t)ns);
+        for (int k = 0; cases && k < ns; k++)
+            cases[k] = k;
+        LevPoolSpec ps = {cases, ns, s->jobs < ns ? s->jobs : ns, true, start_work, start_done, &st};
+        int rc = cases ? lev_pool_run(&ps) : -1;
+        free(cases);
+        if (rc != 0) {
+            snprintf(err, err_size, rc > 0 ? "fit: interrupted" : "fit: cannot start the workers");
+            return rc > 0 ? rc : -1;
+        }
+        for (int k = 0; k < ns; k++)
+            pr->evals += out[k].evals;
+    } else {
+        for (int k = 0; k < ns; k++)
+            one_start(pr, th0 + (size_t)k * (size_t)np, &out[k]);
+    }
+    return 0;
+}
+
+/* Standard errors and correlations at the optimum th (theta): J in the
+ * physical values, scaled by the residual variance s^2 = cost / (N - p):
+ * cov = s^2 (J^T J)^-1; a key pinned at a bound has none (NaN).  0, or -1
+ * out of memory. */
+static int standard_errors(Problem *pr, LevFitSpec *s, const double *th, LevFitResult *res,
+                           char *err, size_t err_size)
+{
+    int np = s->n_par;
+    /* standard errors: J in the physical values at the optimum, scaled by the
+     * residual variance s^2 = cost / (N - p):  cov = s^2 (J^T J)^-1 */
+    pr->jobs = s->jobs;
+    gsl_matrix *J = gsl_matrix_alloc((size_t)pr->n_res, (size_t)np);
+    gsl_matrix *cov = gsl_matrix_alloc((size_t)np, (size_t)np);
+    double *f0 = malloc(sizeof *f0 * (size_t)pr->n_res);
+    res->corr = calloc((size_t)np * (size_t)np, sizeof *res->corr);
+    int rc = 0;
+    if (!J || !cov || !f0 || !res->corr) {
+        snprintf(err, err_size, "fit: out of memory");
+        rc = -1;
+    } else {
+        residuals(pr, th, f0);
+        if (jacobian(pr, th, f0, J) != GSL_SUCCESS) {
+            for (int i = 0; i < np; i++)
+                s->par[i].stderr_ = NAN;
+        } else {
+            /* a key pinned at a bound (dp/dtheta ~ 0) has no standard error:
+             * its column is left out (zero), its stderr NaN */
+            bool pinned[64] = {false};
+            for (int j = 0; j < np; j++) {
+                double d = dp_dth(&s->par[j], th[j]);
+                pinned[j] = s->par[j].bounded && fabs(d) < 1e-6 * (s->par[j].hi - s->par[j].lo);
+                for (int i = 0; i < pr->n_res; i++)
+                    gsl_matrix_set(J, (size_t)i, (size_t)j,
+                                   pinned[j] ? 0.0 : gsl_matrix_get(J, (size_t)i, (size_t)j) / d);
+            }
+            int st = gsl_multifit_nlinear_covar(J, 1e-12, cov);
+            double s2 = res->cost / (double)(pr->n_res - np);
+            for (int i = 0; i < np; i++)
+                s->par[i].stderr_ = st == GSL_SUCCESS && !pinned[i]
+                                        ? sqrt(s2 * gsl_matrix_get(cov, (size_t)i, (size_t)i)) : NAN;
+            for (int i = 0; i < np; i++)
+                for (int j = 0; j < np; j++) {
+                    double ci = gsl_matrix_get(cov, (size_t)i, (size_t)i);
+                    double cj = gsl_matrix_get(cov, (size_t)j, (size_t)j);
+                    res->corr[i * np + j] = st == GSL_SUCCESS && ci > 0.0 && cj > 0.0 && !pinned[i] &&
+                                                    !pinned[j]
+                                                ? gsl_matrix_get(cov, (size_t)i, (size_t)j) / sqrt(ci * cj)
+                                                : NAN;
+                }
+        }
+    }
+    gsl_matrix_free(J);
+    gsl_matrix_free(cov);
+    free(f0);
+    return rc;
+}
+
 int lev_fit_run(LevFitSpec *s, LevFitResult *res, char *err, size_t err_size)
 {
     memset(res, 0, sizeof *res);
@@ -537,48 +645,18 @@ int lev_fit_run(LevFitSpec *s, LevFitResult *res, char *err, size_t err_size)
     int ns = s->starts > 0 ? s->starts : 1;
     double *th0 = malloc(sizeof(double) * (size_t)ns * (size_t)np);
     StartOut *out = calloc((size_t)ns, sizeof *out);
-    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
-    if (!th0 || !out || !rng) {
+    if (!th0 || !out || draw_starts(s, ns, np, th0) != 0) {
         free(th0);
         free(out);
-        if (rng)
-            gsl_rng_free(rng);
         snprintf(err, err_size, "fit: out of memory");
         return -1;
     }
-    gsl_rng_set(rng, lev_seed32(s->seed, 2));
-    for (int k = 0; k < ns; k++)
-        for (int i = 0; i < np; i++) {
-            const LevFitParam *q = &s->par[i];
-            double p = q->start;
-            if (k > 0) {
-                double u = gsl_rng_uniform(rng);
-                p = q->bounded ? q->lo + (q->hi - q->lo) * (0.05 + 0.9 * u)
-                               : q->start + q->scale * (u - 0.5);
-            }
-            th0[(size_t)k * (size_t)np + (size_t)i] = to_th(q, p);
-        }
-    gsl_rng_free(rng);
 
-    if (ns > 1 && s->jobs > 1) {
-        Starts st = {&pr, th0, out};
-        long *cases = malloc(sizeof *cases * (size_t)ns);
-        for (int k = 0; cases && k < ns; k++)
-            cases[k] = k;
-        LevPoolSpec ps = {cases, ns, s->jobs < ns ? s->jobs : ns, true, start_work, start_done, &st};
-        int rc = cases ? lev_pool_run(&ps) : -1;
-        free(cases);
-        if (rc != 0) {
-            free(th0);
-            free(out);
-            snprintf(err, err_size, rc > 0 ? "fit: interrupted" : "fit: cannot start the workers");
-            return rc > 0 ? rc : -1;
-        }
-        for (int k = 0; k < ns; k++)
-            pr.evals += out[k].evals;
-    } else {
-        for (int k = 0; k < ns; k++)
-            one_start(&pr, th0 + (size_t)k * (size_t)np, &out[k]);
+    int rs = run_starts(&pr, s, ns, np, th0, out, err, err_size);
+    if (rs != 0) {
+        free(th0);
+        free(out);
+        return rs;
     }
     if (getenv("LEV_FIT_DEBUG"))
         for (int k = 0; k < ns; k++) {
@@ -602,53 +680,9 @@ int lev_fit_run(LevFitSpec *s, LevFitResult *res, char *err, size_t err_size)
         s->par[i].start_used = to_p(&s->par[i], th0[(size_t)best * (size_t)np + (size_t)i]);
     }
 
-    /* standard errors: J in the physical values at the optimum, scaled by the
-     * residual variance s^2 = cost / (N - p):  cov = s^2 (J^T J)^-1 */
-    pr.jobs = s->jobs;
-    gsl_matrix *J = gsl_matrix_alloc((size_t)pr.n_res, (size_t)np);
-    gsl_matrix *cov = gsl_matrix_alloc((size_t)np, (size_t)np);
-    double *f0 = malloc(sizeof *f0 * (size_t)pr.n_res);
-    res->corr = calloc((size_t)np * (size_t)np, sizeof *res->corr);
-    int rc = 0;
-    if (!J || !cov || !f0 || !res->corr) {
-        snprintf(err, err_size, "fit: out of memory");
-        rc = -1;
-    } else {
-        residuals(&pr, out[best].th, f0);
-        if (jacobian(&pr, out[best].th, f0, J) != GSL_SUCCESS) {
-            for (int i = 0; i < np; i++)
-                s->par[i].stderr_ = NAN;
-        } else {
-            /* a key pinned at a bound (dp/dtheta ~ 0) has no standard error:
-             * its column is left out (zero), its stderr NaN */
-            bool pinned[64] = {false};
-            for (int j = 0; j < np; j++) {
-                double d = dp_dth(&s->par[j], out[best].th[j]);
-                pinned[j] = s->par[j].bounded && fabs(d) < 1e-6 * (s->par[j].hi - s->par[j].lo);
-                for (int i = 0; i < pr.n_res; i++)
-                    gsl_matrix_set(J, (size_t)i, (size_t)j,
-                                   pinned[j] ? 0.0 : gsl_matrix_get(J, (size_t)i, (size_t)j) / d);
-            }
-            int st = gsl_multifit_nlinear_covar(J, 1e-12, cov);
-            double s2 = res->cost / (double)(pr.n_res - np);
-            for (int i = 0; i < np; i++)
-                s->par[i].stderr_ = st == GSL_SUCCESS && !pinned[i]
-                                        ? sqrt(s2 * gsl_matrix_get(cov, (size_t)i, (size_t)i)) : NAN;
-            for (int i = 0; i < np; i++)
-                for (int j = 0; j < np; j++) {
-                    double ci = gsl_matrix_get(cov, (size_t)i, (size_t)i);
-                    double cj = gsl_matrix_get(cov, (size_t)j, (size_t)j);
-                    res->corr[i * np + j] = st == GSL_SUCCESS && ci > 0.0 && cj > 0.0 && !pinned[i] &&
-                                                    !pinned[j]
-                                                ? gsl_matrix_get(cov, (size_t)i, (size_t)j) / sqrt(ci * cj)
-                                                : NAN;
-                }
-        }
-    }
+    /* standard errors */
+    int rc = standard_errors(&pr, s, out[best].th, res, err, err_size);
     res->evaluations = pr.evals;
-    gsl_matrix_free(J);
-    gsl_matrix_free(cov);
-    free(f0);
     free(th0);
     free(out);
     res->wall_s = lev_wall_seconds() - t0;
