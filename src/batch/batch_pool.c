@@ -95,29 +95,12 @@ static void worker(const LevPoolSpec *p, long *next, int fd)
     _exit(0);
 }
 
-int lev_pool_run(const LevPoolSpec *p)
+/* Fork up to jobs workers, each with a close-on-exec pipe back: pid[w],
+ * fd[w] (the read end), running[w] = -1.  How many started (fewer when a
+ * pipe or fork fails). */
+static int start_workers(const LevPoolSpec *p, long *next, int jobs, pid_t *pid, int *fd,
+                         long *running)
 {
-    if (p->n <= 0)
-        return 0;
-    int jobs = p->jobs < 1 ? 1 : p->jobs;
-    if (jobs > p->n)
-        jobs = (int)p->n;
-    long *next = mmap(NULL, sizeof *next, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-    if (next == MAP_FAILED)
-        return -1;
-    *next = 0;
-    pid_t *pid = calloc((size_t)jobs, sizeof *pid);
-    int *fd = calloc((size_t)jobs, sizeof *fd);
-    long *running = calloc((size_t)jobs, sizeof *running);   /* the case in hand, -1 none */
-    if (!pid || !fd || !running) {
-        free(pid);
-        free(fd);
-        free(running);
-        munmap(next, sizeof *next);
-        return -1;
-    }
-    lev_job_catch_signals();
-    fflush(NULL);
     int started = 0;
     for (int w = 0; w < jobs; w++) {
         int pp[2];
@@ -143,6 +126,77 @@ int lev_pool_run(const LevPoolSpec *p)
         running[w] = -1;
         started++;
     }
+    return started;
+}
+
+/* Worker w's pipe is readable: a message (a case started, len < 0; or
+ * done, with its payload, handed to p->done), or the end of the pipe (the
+ * worker is reaped, *open_fds counts it off; a case in hand is reported as
+ * failed with why the worker died). */
+static void serve_worker(const LevPoolSpec *p, int w, const pid_t *pid, int *fd, long *running,
+                         int *open_fds)
+{
+    Msg m;
+    int rc = read_full(fd[w], &m, sizeof m);
+    char *payload = NULL;
+    if (rc == 0 && m.len > 0) {
+        payload = malloc((size_t)m.len + 1);
+        if (!payload || read_full(fd[w], payload, (size_t)m.len) != 0)
+            rc = -1;
+        else
+            payload[m.len] = '\0';
+    }
+    if (rc != 0) {
+        close(fd[w]);
+        fd[w] = -1;
+        (*open_fds)--;
+        int st = 0;
+        waitpid(pid[w], &st, 0);
+        if (running[w] >= 0) {
+            char why[128];
+            if (WIFSIGNALED(st))
+                snprintf(why, sizeof why, "worker died of signal %d", WTERMSIG(st));
+            else
+                snprintf(why, sizeof why, "worker exited with status %d", WEXITSTATUS(st));
+            p->done(p->ctx, running[w], -1, why, strlen(why));
+            running[w] = -1;
+        }
+        free(payload);
+        return;
+    }
+    if (m.len < 0) {
+        running[w] = m.k;
+    } else {
+        running[w] = -1;
+        p->done(p->ctx, m.k, m.exit, payload, payload ? (size_t)m.len : 0);
+    }
+    free(payload);
+}
+
+int lev_pool_run(const LevPoolSpec *p)
+{
+    if (p->n <= 0)
+        return 0;
+    int jobs = p->jobs < 1 ? 1 : p->jobs;
+    if (jobs > p->n)
+        jobs = (int)p->n;
+    long *next = mmap(NULL, sizeof *next, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (next == MAP_FAILED)
+        return -1;
+    *next = 0;
+    pid_t *pid = calloc((size_t)jobs, sizeof *pid);
+    int *fd = calloc((size_t)jobs, sizeof *fd);
+    long *running = calloc((size_t)jobs, sizeof *running);   /* the case in hand, -1 none */
+    if (!pid || !fd || !running) {
+        free(pid);
+        free(fd);
+        free(running);
+        munmap(next, sizeof *next);
+        return -1;
+    }
+    lev_job_catch_signals();
+    fflush(NULL);
+    int started = start_workers(p, next, jobs, pid, fd, running);
     if (started == 0) {
         free(pid);
         free(fd);
@@ -172,41 +226,7 @@ int lev_pool_run(const LevPoolSpec *p)
         for (int w = 0; w < started; w++) {
             if (fd[w] < 0 || !(pf[w].revents & (POLLIN | POLLHUP | POLLERR)))
                 continue;
-            Msg m;
-            int rc = read_full(fd[w], &m, sizeof m);
-            char *payload = NULL;
-            if (rc == 0 && m.len > 0) {
-                payload = malloc((size_t)m.len + 1);
-                if (!payload || read_full(fd[w], payload, (size_t)m.len) != 0)
-                    rc = -1;
-                else
-                    payload[m.len] = '\0';
-            }
-            if (rc != 0) {
-                close(fd[w]);
-                fd[w] = -1;
-                open_fds--;
-                int st = 0;
-                waitpid(pid[w], &st, 0);
-                if (running[w] >= 0) {
-                    char why[128];
-                    if (WIFSIGNALED(st))
-                        snprintf(why, sizeof why, "worker died of signal %d", WTERMSIG(st));
-                    else
-                        snprintf(why, sizeof why, "worker exited with status %d", WEXITSTATUS(st));
-                    p->done(p->ctx, running[w], -1, why, strlen(why));
-                    running[w] = -1;
-                }
-                free(payload);
-                continue;
-            }
-            if (m.len < 0) {
-                running[w] = m.k;
-            } else {
-                running[w] = -1;
-                p->done(p->ctx, m.k, m.exit, payload, payload ? (size_t)m.len : 0);
-            }
-            free(payload);
+            serve_worker(p, w, pid, fd, running, &open_fds);
         }
     }
     free(pf);
