@@ -211,14 +211,9 @@ static void draw_static(LevrRenderer *r, const Camera *c, const LevrFrame *f)
  * blended again where it is set, so what lies inside the tube is seen
  * through the glass exactly once.  The sphere's shadow on the grille is a
  * translucent blob over the static layer (its glass included): no stencil. */
-static void draw_dynamic(LevrRenderer *r, const Camera *c, const LevrFrame *f)
+/* The fan: five pitched blades at the simulated angle f->fan_angle (rad). */
+static void draw_fan(LevrRenderer *r, const LevrFrame *f)
 {
-    double L = f->tube_length, ri = f->tube_radius, ro = ri + RIG_WALL;
-    view_uniforms(r, c, f);
-    glEnable(GL_STENCIL_TEST);
-    glStencilFunc(GL_ALWAYS, 1, 0xff);
-    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-    /* fan: five pitched blades at the simulated angle */
     for (int k = 0; k < 5; k++) {
         double a = f->fan_angle + 2 * M_PI * k / 5;
         double m[16], t[16];
@@ -233,9 +228,14 @@ static void draw_dynamic(LevrRenderer *r, const Camera *c, const LevrFrame *f)
         levr_m4_mul(m, m, t);
         draw_mesh(r, &r->box, m, &MAT_BLADE);
     }
-    /* the sphere's shadow on the grille: a soft blob where the key light
-     * projects the centre onto y = 0, spreading and fading with the height
-     * (h = 0: a contact shadow under the sphere; gone above 8 cm) */
+}
+
+/* The sphere's shadow on the grille: a soft blob where the key light
+ * projects the centre onto y = 0, spreading and fading with the height
+ * (h = 0: a contact shadow under the sphere; gone above 8 cm).  ri: the
+ * tube's inner radius (m). */
+static void draw_shadow(LevrRenderer *r, const LevrFrame *f, double ri)
+{
     double h = f->sphere_pos[1] - f->sphere_radius;
     if (h < 0.08) {
         double l[3] = {0.35, 1.0, 0.45}, k = f->sphere_pos[1] / l[1];
@@ -251,6 +251,45 @@ static void draw_dynamic(LevrRenderer *r, const Camera *c, const LevrFrame *f)
         glDepthMask(GL_TRUE);
         glDisable(GL_POLYGON_OFFSET_FILL);
     }
+}
+
+/* A wall contact (f->contacts & LEV_CONTACT_WALL): a soft red glow on the wall
+ * where the sphere touches it (the side the centre is pushed to), or the
+ * ring when there is no side to show.  ri, ro: the tube's radii (m). */
+static void draw_wall_contact(LevrRenderer *r, const Camera *c, const LevrFrame *f, double ri,
+                              double ro)
+{
+    /* where it touched: now, or earlier in the frame's interval (contact_pos) */
+    const double *cp = isfinite(f->contact_pos[0]) ? f->contact_pos : f->sphere_pos;
+    double dx = cp[0], dz = cp[2], d = sqrt(dx * dx + dz * dz);
+    if (d > 1e-9) {
+        /* a soft red ring (MODE_BLOB on a disk) on the wall round the contact,
+         * the disk turned upright (Rz 90 deg: its normal along x) and then
+         * about y so that its normal points along the centre's offset */
+        double m[16], t[16], cr = ri + 0.0003, sz = 0.6 * f->sphere_radius;   /* see dynamic_rect */
+        levr_m4_translate(m, cr * dx / d, cp[1], cr * dz / d);
+        levr_m4_rot(t, 1, atan2(-dz, dx));
+        levr_m4_mul(m, m, t);
+        levr_m4_rot(t, 2, M_PI / 2);
+        levr_m4_mul(m, m, t);
+        levr_m4_scale(t, sz, 1, sz);
+        levr_m4_mul(m, m, t);
+        draw_mesh(r, &r->disk, m, &MAT_GLOW);
+    } else {   /* no side to show: the ring */
+        draw_ts(r, tube_lod(r, c, ro), &MAT_HILITE, 0, cp[1] - 0.006, 0,
+                ro + 0.0005, 0.012, ro + 0.0005);
+    }
+}
+
+static void draw_dynamic(LevrRenderer *r, const Camera *c, const LevrFrame *f)
+{
+    double L = f->tube_length, ri = f->tube_radius, ro = ri + RIG_WALL;
+    view_uniforms(r, c, f);
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_ALWAYS, 1, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    draw_fan(r, f);   /* five pitched blades at the simulated angle */
+    draw_shadow(r, f, ri);   /* the sphere's shadow on the grille */
     if (isfinite(f->setpoint)) {   /* setpoint marker on the scale */
         double px = 1.0 / c->px_per_m;
         double th = 1.6 * px > 0.0008 ? 1.6 * px : 0.0008;
@@ -291,28 +330,8 @@ static void draw_dynamic(LevrRenderer *r, const Camera *c, const LevrFrame *f)
     glDisable(GL_STENCIL_TEST);
     /* contacts: a red glow on the wall where the sphere touches it (the
      * side the centre is pushed to), on the cap or grille disk */
-    if (f->contacts & LEV_CONTACT_WALL) {
-        /* where it touched: now, or earlier in the frame's interval (contact_pos) */
-        const double *cp = isfinite(f->contact_pos[0]) ? f->contact_pos : f->sphere_pos;
-        double dx = cp[0], dz = cp[2], d = sqrt(dx * dx + dz * dz);
-        if (d > 1e-9) {
-            /* a soft red ring (MODE_BLOB on a disk) on the wall round the contact,
-             * the disk turned upright (Rz 90 deg: its normal along x) and then
-             * about y so that its normal points along the centre's offset */
-            double m[16], t[16], cr = ri + 0.0003, sz = 0.6 * f->sphere_radius;   /* see dynamic_rect */
-            levr_m4_translate(m, cr * dx / d, cp[1], cr * dz / d);
-            levr_m4_rot(t, 1, atan2(-dz, dx));
-            levr_m4_mul(m, m, t);
-            levr_m4_rot(t, 2, M_PI / 2);
-            levr_m4_mul(m, m, t);
-            levr_m4_scale(t, sz, 1, sz);
-            levr_m4_mul(m, m, t);
-            draw_mesh(r, &r->disk, m, &MAT_GLOW);
-        } else {   /* no side to show: the ring */
-            draw_ts(r, tube_lod(r, c, ro), &MAT_HILITE, 0, cp[1] - 0.006, 0,
-                    ro + 0.0005, 0.012, ro + 0.0005);
-        }
-    }
+    if (f->contacts & LEV_CONTACT_WALL)
+        draw_wall_contact(r, c, f, ri, ro);
     double gc[3];
     if (ghost_centre(f, gc)) {   /* render.measured: blended over the scene, no depth writes */
         double m[16], t[16];
