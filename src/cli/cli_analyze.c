@@ -439,6 +439,42 @@ static void text_report_one(const LevModel *m, const Report *c)
     printf("\nVerdict: %s.\n", c->verdict);
 }
 
+/* The figures (--bode, --rlocus) replace neither the scene nor each other,
+ * by any spelling, and have a figure format.  0, or -1 with the message
+ * printed (exit 2). */
+static int check_outputs(const char *scene, const char *bode, const char *rlocus)
+{
+    char err[1024];
+    {
+        /* the plots must not replace the scene or each other, by any spelling */
+        LevPathRole outs[2] = {{bode, "--bode"}, {rlocus, "--rlocus"}};
+        LevPathRole ins[1] = {{scene, "the scene"}};
+        if (lev_paths_check(outs, 2, ins, 1, err, sizeof err) != 0) {
+            fprintf(stderr, "levitator: analyze: %s\n", err);
+            return -1;
+        }
+    }
+    if ((bode && lev_figure_check("--bode", bode, err, sizeof err) != 0) ||
+        (rlocus && lev_figure_check("--rlocus", rlocus, err, sizeof err) != 0)) {
+        fprintf(stderr, "levitator: analyze: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* The text report's zero-order-hold discrete model of sel at period T (s):
+ * Ad = e^{A T}, Bd = int_0^T e^{A s} ds B. */
+static void print_zoh(const Report *sel, double T, double Ad[4][4], double Bd[4][2])
+{
+    printf("\nZero-order-hold discrete model (%s), sample period %g s:\n"
+           "  x[k+1] = Ad x[k] + Bd u[k],  Ad = e^{A T},  Bd = int_0^T e^{A s} ds B\n",
+           leva_variant_name(sel->lin.variant), T);
+    for (int i = 0; i < 4; i++)
+        printf("  %s [%12.6g %12.6g %12.6g %12.6g]   %s [%10.6g %10.6g]\n",
+               i == 0 ? "Ad =" : "    ", Ad[i][0], Ad[i][1], Ad[i][2], Ad[i][3],
+               i == 0 ? "Bd =" : "    ", Bd[i][0], Bd[i][1]);
+}
+
 int lev_cli_analyze(int argc, char **argv)
 {
     const char *scene = NULL, *bode = NULL, *rlocus = NULL, *title = NULL, *period = NULL;
@@ -492,20 +528,8 @@ int lev_cli_analyze(int argc, char **argv)
     }
     LevModel m;
     char err[1024];
-    {
-        /* the plots must not replace the scene or each other, by any spelling */
-        LevPathRole outs[2] = {{bode, "--bode"}, {rlocus, "--rlocus"}};
-        LevPathRole ins[1] = {{scene, "the scene"}};
-        if (lev_paths_check(outs, 2, ins, 1, err, sizeof err) != 0) {
-            fprintf(stderr, "levitator: analyze: %s\n", err);
-            return LEV_EXIT_USAGE;
-        }
-    }
-    if ((bode && lev_figure_check("--bode", bode, err, sizeof err) != 0) ||
-        (rlocus && lev_figure_check("--rlocus", rlocus, err, sizeof err) != 0)) {
-        fprintf(stderr, "levitator: analyze: %s\n", err);
+    if (check_outputs(scene, bode, rlocus) != 0)
         return LEV_EXIT_USAGE;
-    }
     if (levs_scene_load(scene, (const char *const *)sets, n_sets, &m, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return LEV_EXIT_USAGE;
@@ -549,15 +573,8 @@ int lev_cli_analyze(int argc, char **argv)
         text_report(&m, &rc, &rp);
     else
         text_report_one(&m, &rc);
-    if (!json && T > 0.0) {
-        printf("\nZero-order-hold discrete model (%s), sample period %g s:\n"
-               "  x[k+1] = Ad x[k] + Bd u[k],  Ad = e^{A T},  Bd = int_0^T e^{A s} ds B\n",
-               leva_variant_name(sel->lin.variant), T);
-        for (int i = 0; i < 4; i++)
-            printf("  %s [%12.6g %12.6g %12.6g %12.6g]   %s [%10.6g %10.6g]\n",
-                   i == 0 ? "Ad =" : "    ", Ad[i][0], Ad[i][1], Ad[i][2], Ad[i][3],
-                   i == 0 ? "Bd =" : "    ", Bd[i][0], Bd[i][1]);
-    }
+    if (!json && T > 0.0)
+        print_zoh(sel, T, Ad, Bd);
     if (bode && leva_plot_bode(bode, &rc.tf, paper_model ? &rp.tf : NULL, title, err, sizeof err) != 0) {
         fprintf(stderr, "analyze: %s\n", err);
         rcode = LEV_EXIT_RUNTIME;
