@@ -260,6 +260,63 @@ static void field(FILE *f, const char *s)
     fputc('"', f);
 }
 
+/* summary.csv into f: a header (case, the grid and sample keys, seed, ok, the
+ * metric columns), then one row per collected case js[k] (a missing case has
+ * no row). */
+static void write_table(FILE *f, const LevSweep *sw, json_object **js, Cols *cols)
+{
+    fputs("case", f);
+    for (int i = 0; i < sw->n_grid; i++) {
+        fputc(',', f);
+        field(f, sw->grid[i].key);
+    }
+    for (int i = 0; i < sw->n_sample_keys; i++) {
+        fputc(',', f);
+        field(f, sw->sample[i].key);
+    }
+    fputs(",seed,ok", f);
+    for (int i = 0; i < cols->n; i++) {
+        fputc(',', f);
+        field(f, cols->name[i]);
+    }
+    fputc('\n', f);
+    char **vals = calloc((size_t)cols->n + 1, sizeof *vals);
+    for (long k = 0; k < sw->n_cases && vals; k++) {
+        if (!js[k])
+            continue;
+        const char *key[2 * LEV_SWEEP_MAX_KEYS], *txt[2 * LEV_SWEEP_MAX_KEYS];
+        char buf[40 * LEV_SWEEP_MAX_KEYS];
+        unsigned long long seed;
+        int np = lev_sweep_params(sw, k, key, txt, buf, sizeof buf, &seed);
+        fprintf(f, "%ld", k);
+        for (int i = 0; i < np; i++) {
+            fputc(',', f);
+            field(f, txt[i]);
+        }
+        json_object *o;
+        fputc(',', f);
+        if (json_object_object_get_ex(js[k], "seed", &o) && json_object_is_type(o, json_type_int))
+            fprintf(f, "%llu", (unsigned long long)json_object_get_uint64(o));
+        bool ok = json_object_object_get_ex(js[k], "ok", &o) && json_object_get_boolean(o);
+        fprintf(f, ",%d", ok ? 1 : 0);
+        for (int i = 0; i < cols->n; i++) {
+            free(vals[i]);
+            vals[i] = NULL;
+        }
+        walk(js[k], "", cols, vals, false);
+        for (int i = 0; i < cols->n; i++) {
+            fputc(',', f);
+            if (vals[i])
+                field(f, vals[i]);
+        }
+        fputc('\n', f);
+    }
+    if (vals)
+        for (int i = 0; i < cols->n; i++)
+            free(vals[i]);
+    free(vals);
+}
+
 int lev_sweep_collect(const LevSweep *sw, const char *dir, long *missing, char *err,
                       size_t err_size)
 {
@@ -336,57 +393,7 @@ int lev_sweep_collect(const LevSweep *sw, const char *dir, long *missing, char *
     LevOutFile out;
     int rc = lev_outfile_open(&out, path, err, err_size);
     if (rc == 0) {
-        FILE *f = out.fp;
-        fputs("case", f);
-        for (int i = 0; i < sw->n_grid; i++) {
-            fputc(',', f);
-            field(f, sw->grid[i].key);
-        }
-        for (int i = 0; i < sw->n_sample_keys; i++) {
-            fputc(',', f);
-            field(f, sw->sample[i].key);
-        }
-        fputs(",seed,ok", f);
-        for (int i = 0; i < cols.n; i++) {
-            fputc(',', f);
-            field(f, cols.name[i]);
-        }
-        fputc('\n', f);
-        char **vals = calloc((size_t)cols.n + 1, sizeof *vals);
-        for (long k = 0; k < sw->n_cases && vals; k++) {
-            if (!js[k])
-                continue;
-            const char *key[2 * LEV_SWEEP_MAX_KEYS], *txt[2 * LEV_SWEEP_MAX_KEYS];
-            char buf[40 * LEV_SWEEP_MAX_KEYS];
-            unsigned long long seed;
-            int np = lev_sweep_params(sw, k, key, txt, buf, sizeof buf, &seed);
-            fprintf(f, "%ld", k);
-            for (int i = 0; i < np; i++) {
-                fputc(',', f);
-                field(f, txt[i]);
-            }
-            json_object *o;
-            fputc(',', f);
-            if (json_object_object_get_ex(js[k], "seed", &o) && json_object_is_type(o, json_type_int))
-                fprintf(f, "%llu", (unsigned long long)json_object_get_uint64(o));
-            bool ok = json_object_object_get_ex(js[k], "ok", &o) && json_object_get_boolean(o);
-            fprintf(f, ",%d", ok ? 1 : 0);
-            for (int i = 0; i < cols.n; i++) {
-                free(vals[i]);
-                vals[i] = NULL;
-            }
-            walk(js[k], "", &cols, vals, false);
-            for (int i = 0; i < cols.n; i++) {
-                fputc(',', f);
-                if (vals[i])
-                    field(f, vals[i]);
-            }
-            fputc('\n', f);
-        }
-        if (vals)
-            for (int i = 0; i < cols.n; i++)
-                free(vals[i]);
-        free(vals);
+        write_table(out.fp, sw, js, &cols);
         rc = lev_outfile_commit(&out, err, err_size);
     }
     for (long k = 0; k < sw->n_cases; k++)
