@@ -240,6 +240,66 @@ static int write_report(const TestCtx *t, const char *path)
 }
 
 
+/* Every output against every scene and each other (device and inode, so
+ * ./s.yaml and a link to it are caught), and writable before any case
+ * runs: a folder, a missing folder or an empty name fails here.  0, or exit
+ * 2 with the usage message. */
+static int check_outputs(const TestCtx *t, const char *junit, const char *summary,
+                     const char *report)
+{
+    char perr[9000] = "out of memory";
+    LevPathRole outs[3] = {{junit, "--junit"}, {summary, "--summary"}, {report, "--report"}};
+    LevPathRole *ins = calloc((size_t)t->n, sizeof *ins);
+    int bad = ins ? 0 : 1;
+    for (int k = 0; k < t->n && ins; k++)
+        ins[k] = (LevPathRole){t->scenes[k], "a scene"};
+    for (int i = 0; i < 3 && !bad; i++)
+        if (lev_path_nonempty(outs[i].path, outs[i].what, perr, sizeof perr) != 0)
+            bad = 1;
+    if (!bad && lev_paths_check(outs, 3, ins, t->n, perr, sizeof perr) != 0)
+        bad = 1;
+    for (int i = 0; i < 3 && !bad; i++) {
+        char e2[1024];
+        if (outs[i].path && strcmp(outs[i].path, "-") &&
+            lev_outpath_probe(outs[i].path, true, e2, sizeof e2) != 0) {
+            snprintf(perr, sizeof perr, "%s: %s", outs[i].what, e2);
+            bad = 1;
+        }
+    }
+    free(ins);
+    if (bad)
+        return lev_cli_usage_error("test", "%s", perr);
+    return 0;
+}
+
+/* The table into tab, in the order given: one line per case (verdict, wall
+ * time, the failing expectations or the error) and the totals.  How many
+ * passed. */
+static int print_table(const TestCtx *t, FILE *tab, double wall, int jobs)
+{
+    int w = 4;
+    for (int k = 0; k < t->n; k++)
+        if ((int)strlen(t->scenes[k]) > w)
+            w = (int)strlen(t->scenes[k]);
+    if (w > 60)
+        w = 60;
+    fprintf(tab, "%-*s  %-7s %9s  %s\n", w, "case", "verdict", "wall",
+            "failing expectations / error");
+    int np = 0, nf = 0, ne = 0;
+    for (int k = 0; k < t->n; k++) {
+        const TestCase *c = &t->c[k];
+        const char *v = verdict(c);
+        np += !strcmp(v, "pass");
+        nf += !strcmp(v, "fail");
+        ne += !strcmp(v, "error");
+        fprintf(tab, "%-*s  %-7s %7.3f s  %s\n", w, t->scenes[k], v, c->out.wall,
+                !strcmp(v, "fail") ? c->out.failed : !strcmp(v, "error") ? c->out.error : "");
+    }
+    fprintf(tab, "%d cases: %d passed, %d failed, %d errors (%.3f s, %d jobs)\n", t->n, np, nf, ne,
+            wall, jobs < t->n ? jobs : t->n);
+    return np;
+}
+
 int lev_cli_test(int argc, char **argv)
 {
     TestCtx t;
@@ -296,34 +356,11 @@ int lev_cli_test(int argc, char **argv)
         free(t.scenes);
         return lev_cli_usage_error("test", "--report needs a file name, not '%s'", report);
     }
-    /* every output against every scene and each other (device and inode, so
-     * ./s.yaml and a link to it are caught), and writable before any case
-     * runs: a folder, a missing folder or an empty name fails here, exit 2 */
-    {
-        char perr[9000] = "out of memory";
-        LevPathRole outs[3] = {{junit, "--junit"}, {summary, "--summary"}, {report, "--report"}};
-        LevPathRole *ins = calloc((size_t)t.n, sizeof *ins);
-        int bad = ins ? 0 : 1;
-        for (int k = 0; k < t.n && ins; k++)
-            ins[k] = (LevPathRole){t.scenes[k], "a scene"};
-        for (int i = 0; i < 3 && !bad; i++)
-            if (lev_path_nonempty(outs[i].path, outs[i].what, perr, sizeof perr) != 0)
-                bad = 1;
-        if (!bad && lev_paths_check(outs, 3, ins, t.n, perr, sizeof perr) != 0)
-            bad = 1;
-        for (int i = 0; i < 3 && !bad; i++) {
-            char e2[1024];
-            if (outs[i].path && strcmp(outs[i].path, "-") &&
-                lev_outpath_probe(outs[i].path, true, e2, sizeof e2) != 0) {
-                snprintf(perr, sizeof perr, "%s: %s", outs[i].what, e2);
-                bad = 1;
-            }
-        }
-        free(ins);
-        if (bad) {
-            free(t.scenes);
-            return lev_cli_usage_error("test", "%s", perr);
-        }
+    /* every output checked before any case runs (exit 2) */
+    int bad_out = check_outputs(&t, junit, summary, report);
+    if (bad_out != 0) {
+        free(t.scenes);
+        return bad_out;
     }
     t.c = calloc((size_t)t.n, sizeof *t.c);
     long *cases = calloc((size_t)t.n, sizeof *cases);
@@ -355,26 +392,7 @@ int lev_cli_test(int argc, char **argv)
      * carries the JUnit XML or the summaries (- for either) */
     FILE *tab = (junit && !strcmp(junit, "-")) || (summary && !strcmp(summary, "-")) ? stderr
                                                                                        : stdout;
-    int w = 4;
-    for (int k = 0; k < t.n; k++)
-        if ((int)strlen(t.scenes[k]) > w)
-            w = (int)strlen(t.scenes[k]);
-    if (w > 60)
-        w = 60;
-    fprintf(tab, "%-*s  %-7s %9s  %s\n", w, "case", "verdict", "wall",
-            "failing expectations / error");
-    int np = 0, nf = 0, ne = 0;
-    for (int k = 0; k < t.n; k++) {
-        const TestCase *c = &t.c[k];
-        const char *v = verdict(c);
-        np += !strcmp(v, "pass");
-        nf += !strcmp(v, "fail");
-        ne += !strcmp(v, "error");
-        fprintf(tab, "%-*s  %-7s %7.3f s  %s\n", w, t.scenes[k], v, c->out.wall,
-                !strcmp(v, "fail") ? c->out.failed : !strcmp(v, "error") ? c->out.error : "");
-    }
-    fprintf(tab, "%d cases: %d passed, %d failed, %d errors (%.3f s, %d jobs)\n", t.n, np, nf, ne,
-            wall, jobs < t.n ? jobs : t.n);
+    int np = print_table(&t, tab, wall, jobs);
     int rc = np == t.n ? LEV_EXIT_OK : LEV_EXIT_RUNTIME;
     if (junit && write_junit(&t, junit, wall) != 0)
         rc = LEV_EXIT_RUNTIME;
