@@ -372,6 +372,70 @@ static void scene_dir(const char *source, char *dir, size_t n)
         snprintf(dir, n, "%.*s", (int)(slash - source), source);
 }
 
+/* The child after fork: stdin from in_fd, stdout to out_fd, a process group
+ * of its own, no descriptor of ours, in the scene's folder dir, then exec
+ * input.command; a failure is reported as an errno on ex_fd (negative: chdir,
+ * positive: exec).  Only async-signal-safe calls until exec. */
+static _Noreturn void exec_child(const LevInputSpec *in, const char *dir, int in_fd, int out_fd,
+                                 int ex_fd)
+{
+    /* the child: only async-signal-safe calls until exec */
+    int e;
+    setpgid(0, 0);                 /* a group of its own: ended with the run, children included */
+    signal(SIGINT, SIG_IGN);       /* the simulator ends it (see the top of the file) */
+    signal(SIGPIPE, SIG_DFL);
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, NULL);
+    if (dup2(in_fd, 0) < 0 || dup2(out_fd, 1) < 0) {
+        e = errno;
+        (void)!write(ex_fd, &e, sizeof e);
+        _exit(127);
+    }
+    /* no descriptor of ours reaches the controller (a sweep worker's
+     * pipe would keep the pool waiting for a controller's children, and
+     * could be written to), also those a library opened without
+     * O_CLOEXEC; the report pipe ex_fd is close-on-exec already */
+    if (close_range(3, ~0U, CLOSE_RANGE_CLOEXEC) != 0)
+        for (int fd = 3; fd < 4096; fd++)
+            fcntl(fd, F_SETFD, FD_CLOEXEC);
+    if (chdir(dir) != 0) {
+        e = -errno;   /* negative: chdir, positive: exec */
+        (void)!write(ex_fd, &e, sizeof e);
+        _exit(127);
+    }
+    execvp(in->command[0], in->command);
+    e = errno;
+    (void)!write(ex_fd, &e, sizeof e);
+    _exit(127);
+}
+
+/* The handshake line into hello (size bytes): "levitator-controller
+ * PROTOCOL sample_period=T fields=...", with protocol 2 also the facts
+ * (levc_facts: dt, limits, hover, setpoint, A, B, C, D).  Its length. */
+static int hello_line(const LevModel *m, double T, char *hello, size_t size)
+{
+    const LevInputSpec *in = &m->input;
+    int n = snprintf(hello, size,
+                     "levitator-controller %d sample_period=%.17g fields=t,y,setpoint,v_prev",
+                     in->protocol >= 2 ? 2 : 1, T);
+    if (in->protocol >= 2) {
+        LevCtrlFacts f;
+        levc_facts(m, T, &f);
+        n += snprintf(hello + n, size - (size_t)n, " dt=%.17g v_max=%.17g i_max=%.17g "
+                      "v_hover=%.17g omega_hover=%.17g i_hover=%.17g setpoint=%.17g", f.dt,
+                      f.v_max, f.i_max, f.v_hover, f.omega_hover, f.i_hover, f.setpoint);
+        const struct { const char *name; const double *v; int count; } mat[] = {
+            {"A", &f.A[0][0], 16}, {"B", &f.B[0][0], 8}, {"C", f.C, 4}, {"D", f.D, 2}};
+        for (int k = 0; k < 4; k++)
+            for (int i = 0; i < mat[k].count; i++)
+                n += snprintf(hello + n, size - (size_t)n, "%s%s%s%.17g", i ? "" : " ",
+                              i ? "" : mat[k].name, i ? "," : "=", mat[k].v[i]);
+    }
+    n += snprintf(hello + n, size - (size_t)n, "\n");
+    return n;
+}
+
 int levc_external_open(const LevModel *m, double T, LevcLaw *out, char *err, size_t err_size)
 {
     const LevInputSpec *in = &m->input;
@@ -417,37 +481,8 @@ int levc_external_open(const LevModel *m, double T, LevcLaw *out, char *err, siz
     }
     fflush(NULL);   /* no buffered output of ours duplicated into the child */
     pid_t pid = fork();
-    if (pid == 0) {
-        /* the child: only async-signal-safe calls until exec */
-        int e;
-        setpgid(0, 0);                 /* a group of its own: ended with the run, children included */
-        signal(SIGINT, SIG_IGN);       /* the simulator ends it (see the top of the file) */
-        signal(SIGPIPE, SIG_DFL);
-        sigset_t none;
-        sigemptyset(&none);
-        sigprocmask(SIG_SETMASK, &none, NULL);
-        if (dup2(in_p[0], 0) < 0 || dup2(out_p[1], 1) < 0) {
-            e = errno;
-            (void)!write(ex_p[1], &e, sizeof e);
-            _exit(127);
-        }
-        /* no descriptor of ours reaches the controller (a sweep worker's
-         * pipe would keep the pool waiting for a controller's children, and
-         * could be written to), also those a library opened without
-         * O_CLOEXEC; the report pipe ex_p[1] is close-on-exec already */
-        if (close_range(3, ~0U, CLOSE_RANGE_CLOEXEC) != 0)
-            for (int fd = 3; fd < 4096; fd++)
-                fcntl(fd, F_SETFD, FD_CLOEXEC);
-        if (chdir(dir) != 0) {
-            e = -errno;   /* negative: chdir, positive: exec */
-            (void)!write(ex_p[1], &e, sizeof e);
-            _exit(127);
-        }
-        execvp(in->command[0], in->command);
-        e = errno;
-        (void)!write(ex_p[1], &e, sizeof e);
-        _exit(127);
-    }
+    if (pid == 0)
+        exec_child(in, dir, in_p[0], out_p[1], ex_p[1]);
     int fe = errno;
     close(in_p[0]);
     close(out_p[1]);
@@ -485,23 +520,7 @@ int levc_external_open(const LevModel *m, double T, LevcLaw *out, char *err, siz
         return -1;
     }
     char hello[2048];
-    int n = snprintf(hello, sizeof hello,
-                     "levitator-controller %d sample_period=%.17g fields=t,y,setpoint,v_prev",
-                     in->protocol >= 2 ? 2 : 1, T);
-    if (in->protocol >= 2) {
-        LevCtrlFacts f;
-        levc_facts(m, T, &f);
-        n += snprintf(hello + n, sizeof hello - (size_t)n, " dt=%.17g v_max=%.17g i_max=%.17g "
-                      "v_hover=%.17g omega_hover=%.17g i_hover=%.17g setpoint=%.17g", f.dt,
-                      f.v_max, f.i_max, f.v_hover, f.omega_hover, f.i_hover, f.setpoint);
-        const struct { const char *name; const double *v; int count; } mat[] = {
-            {"A", &f.A[0][0], 16}, {"B", &f.B[0][0], 8}, {"C", f.C, 4}, {"D", f.D, 2}};
-        for (int k = 0; k < 4; k++)
-            for (int i = 0; i < mat[k].count; i++)
-                n += snprintf(hello + n, sizeof hello - (size_t)n, "%s%s%s%.17g", i ? "" : " ",
-                              i ? "" : mat[k].name, i ? "," : "=", mat[k].v[i]);
-    }
-    n += snprintf(hello + n, sizeof hello - (size_t)n, "\n");
+    int n = hello_line(m, T, hello, sizeof hello);
     struct sigaction cur;
     x->pipe_ignored = sigaction(SIGPIPE, NULL, &cur) == 0 && cur.sa_handler == SIG_IGN;
     int e = write_all(x, hello, (size_t)n);
