@@ -159,6 +159,111 @@ static char *read_all(const char *path, size_t *len)
  * written in block style, or appended in a new section; comments and order
  * kept.  The log terms (not scene keys) become comments at the top.  Returns
  * malloc'd text, or NULL with err. */
+/* The edit for one fitted scene key q in the scene's document doc: its value
+ * replaced where the key is written (ed[*ne]), or the key inserted as the
+ * first line of its section (block or flow), or else a new section appended
+ * to tail (*tl bytes of tail_size). */
+static void plan_edit(yaml_document_t *doc, yaml_node_t *root, const LevFitParam *q, Edit *ed,
+                      int *ne, char *tail, size_t tail_size, size_t *tl)
+{
+    if (q->kind != LEV_FIT_SCENE)
+        return;
+    char val[64];
+    snprintf(val, sizeof val, "%.10g", q->value);
+    /* walk the dotted key down the mapping */
+    char key[96];
+    snprintf(key, sizeof key, "%s", q->key);
+    yaml_node_t *node = root, *parent = NULL;
+    char *part = key, *dot;
+    const char *missing = NULL;
+    while (part) {
+        dot = strchr(part, '.');
+        if (dot)
+            *dot = '\0';
+        yaml_node_t *next = map_get(doc, node, part);
+        if (!next) {
+            missing = part;
+            if (dot)
+                *dot = '.';
+            break;
+        }
+        parent = node;
+        node = next;
+        part = dot ? dot + 1 : NULL;
+    }
+    (void)parent;
+    if (!missing && node->type == YAML_SCALAR_NODE) {
+        ed[*ne].at = node->start_mark.index;
+        ed[*ne].end = node->end_mark.index;
+        snprintf(ed[*ne].text, sizeof ed[*ne].text, "%s", val);
+        (*ne)++;
+    } else if (missing && node && node->type == YAML_MAPPING_NODE &&
+               node->data.mapping.style != YAML_FLOW_MAPPING_STYLE && node != root &&
+               node->data.mapping.pairs.start < node->data.mapping.pairs.top) {
+        /* insert as the section's first line, at its indentation */
+        yaml_node_t *k0 = yaml_document_get_node(doc, node->data.mapping.pairs.start->key);
+        size_t at = k0->start_mark.index - k0->start_mark.column;
+        int col = (int)k0->start_mark.column;
+        /* the rest of the key nests below (a.b.c with only a: written) */
+        char rest[96];
+        snprintf(rest, sizeof rest, "%s", missing);
+        char line[512] = "";
+        size_t ll = 0;
+        int depth = 0;
+        for (char *r = rest, *d2; r; r = d2 ? d2 + 1 : NULL, depth++) {
+            d2 = strchr(r, '.');
+            if (d2)
+                *d2 = '\0';
+            ll += (size_t)snprintf(line + ll, sizeof line - ll, "%*s%s:%s%s", col + 2 * depth, "",
+                                   r, d2 ? "\n" : " ", d2 ? "" : val);
+        }
+        snprintf(line + ll, sizeof line - ll, "   # fitted\n");
+        ed[*ne].at = ed[*ne].end = at;
+        snprintf(ed[*ne].text, sizeof ed[*ne].text, "%s", line);
+        (*ne)++;
+    } else if (missing && !strchr(missing, '.') && node && node != root &&
+               node->type == YAML_MAPPING_NODE &&
+               node->data.mapping.style == YAML_FLOW_MAPPING_STYLE) {
+        /* a flow section {a: 1}: the key first inside the brace */
+        ed[*ne].at = ed[*ne].end = node->start_mark.index + 1;
+        snprintf(ed[*ne].text, sizeof ed[*ne].text, "%s: %s%s", missing, val,
+                 node->data.mapping.pairs.start < node->data.mapping.pairs.top ? ", " : "");
+        (*ne)++;
+    } else {
+        /* a new section at the end of the file */
+        int depth = 0;
+        for (char *r = key, *d2; r && *tl < tail_size - 200; r = d2 ? d2 + 1 : NULL, depth++) {
+            d2 = strchr(r, '.');
+            if (d2)
+                *d2 = '\0';
+            *tl += (size_t)snprintf(tail + *tl, tail_size - *tl, "%*s%s:%s%s%s", 2 * depth, "", r,
+                                   d2 ? "" : " ", d2 ? "" : val, d2 ? "\n" : "   # fitted\n");
+        }
+    }
+}
+
+/* The text with the edits ed[0 .. ne) applied, from the end (they are
+ * sorted so), into a growing copy: malloc'ed, NULL out of memory. */
+static char *apply_edits(const char *text, const Edit *ed, int ne)
+{
+    char *cur = strdup(text);
+    for (int i = 0; cur && i < ne; i++) {
+        size_t cl = strlen(cur), nl = strlen(ed[i].text);
+        char *nt = malloc(cl - (ed[i].end - ed[i].at) + nl + 1);
+        if (!nt) {
+            free(cur);
+            cur = NULL;
+            break;
+        }
+        memcpy(nt, cur, ed[i].at);
+        memcpy(nt + ed[i].at, ed[i].text, nl);
+        strcpy(nt + ed[i].at + nl, cur + ed[i].end);
+        free(cur);
+        cur = nt;
+    }
+    return cur;
+}
+
 static char *calibrated_text(const LevFitSpec *s, const LevFitResult *res, char *err,
                              size_t err_size)
 {
@@ -184,83 +289,8 @@ static char *calibrated_text(const LevFitSpec *s, const LevFitResult *res, char 
     int ne = 0;
     char tail[8192] = "";
     size_t tl = 0;
-    for (int i = 0; ed && i < s->n_par; i++) {
-        const LevFitParam *q = &s->par[i];
-        if (q->kind != LEV_FIT_SCENE)
-            continue;
-        char val[64];
-        snprintf(val, sizeof val, "%.10g", q->value);
-        /* walk the dotted key down the mapping */
-        char key[96];
-        snprintf(key, sizeof key, "%s", q->key);
-        yaml_node_t *node = root, *parent = NULL;
-        char *part = key, *dot;
-        const char *missing = NULL;
-        while (part) {
-            dot = strchr(part, '.');
-            if (dot)
-                *dot = '\0';
-            yaml_node_t *next = map_get(&doc, node, part);
-            if (!next) {
-                missing = part;
-                if (dot)
-                    *dot = '.';
-                break;
-            }
-            parent = node;
-            node = next;
-            part = dot ? dot + 1 : NULL;
-        }
-        (void)parent;
-        if (!missing && node->type == YAML_SCALAR_NODE) {
-            ed[ne].at = node->start_mark.index;
-            ed[ne].end = node->end_mark.index;
-            snprintf(ed[ne].text, sizeof ed[ne].text, "%s", val);
-            ne++;
-        } else if (missing && node && node->type == YAML_MAPPING_NODE &&
-                   node->data.mapping.style != YAML_FLOW_MAPPING_STYLE && node != root &&
-                   node->data.mapping.pairs.start < node->data.mapping.pairs.top) {
-            /* insert as the section's first line, at its indentation */
-            yaml_node_t *k0 = yaml_document_get_node(&doc, node->data.mapping.pairs.start->key);
-            size_t at = k0->start_mark.index - k0->start_mark.column;
-            int col = (int)k0->start_mark.column;
-            /* the rest of the key nests below (a.b.c with only a: written) */
-            char rest[96];
-            snprintf(rest, sizeof rest, "%s", missing);
-            char line[512] = "";
-            size_t ll = 0;
-            int depth = 0;
-            for (char *r = rest, *d2; r; r = d2 ? d2 + 1 : NULL, depth++) {
-                d2 = strchr(r, '.');
-                if (d2)
-                    *d2 = '\0';
-                ll += (size_t)snprintf(line + ll, sizeof line - ll, "%*s%s:%s%s", col + 2 * depth, "",
-                                       r, d2 ? "\n" : " ", d2 ? "" : val);
-            }
-            snprintf(line + ll, sizeof line - ll, "   # fitted\n");
-            ed[ne].at = ed[ne].end = at;
-            snprintf(ed[ne].text, sizeof ed[ne].text, "%s", line);
-            ne++;
-        } else if (missing && !strchr(missing, '.') && node && node != root &&
-                   node->type == YAML_MAPPING_NODE &&
-                   node->data.mapping.style == YAML_FLOW_MAPPING_STYLE) {
-            /* a flow section {a: 1}: the key first inside the brace */
-            ed[ne].at = ed[ne].end = node->start_mark.index + 1;
-            snprintf(ed[ne].text, sizeof ed[ne].text, "%s: %s%s", missing, val,
-                     node->data.mapping.pairs.start < node->data.mapping.pairs.top ? ", " : "");
-            ne++;
-        } else {
-            /* a new section at the end of the file */
-            int depth = 0;
-            for (char *r = key, *d2; r && tl < sizeof tail - 200; r = d2 ? d2 + 1 : NULL, depth++) {
-                d2 = strchr(r, '.');
-                if (d2)
-                    *d2 = '\0';
-                tl += (size_t)snprintf(tail + tl, sizeof tail - tl, "%*s%s:%s%s%s", 2 * depth, "", r,
-                                       d2 ? "" : " ", d2 ? "" : val, d2 ? "\n" : "   # fitted\n");
-            }
-        }
-    }
+    for (int i = 0; ed && i < s->n_par; i++)
+        plan_edit(&doc, root, &s->par[i], ed, &ne, tail, sizeof tail, &tl);
     yaml_document_delete(&doc);
     if (!ed) {
         free(text);
@@ -291,22 +321,7 @@ static char *calibrated_text(const LevFitSpec *s, const LevFitResult *res, char 
         snprintf(err, err_size, "fit: out of memory");
         return NULL;
     }
-    /* apply the edits from the end, into a growing copy */
-    char *cur = strdup(text);
-    for (int i = 0; cur && i < ne; i++) {
-        size_t cl = strlen(cur), nl = strlen(ed[i].text);
-        char *nt = malloc(cl - (ed[i].end - ed[i].at) + nl + 1);
-        if (!nt) {
-            free(cur);
-            cur = NULL;
-            break;
-        }
-        memcpy(nt, cur, ed[i].at);
-        memcpy(nt + ed[i].at, ed[i].text, nl);
-        strcpy(nt + ed[i].at + nl, cur + ed[i].end);
-        free(cur);
-        cur = nt;
-    }
+    char *cur = apply_edits(text, ed, ne);   /* from the end, into a growing copy */
     free(ed);
     free(text);
     if (!cur) {
