@@ -306,6 +306,76 @@ static PLINT legend_place(const LevaPanel *p, Legend *L, double win[4])
     return legend_corner(p, order, true, w, h, win, &hits) | flags;
 }
 
+/* Equal units per pixel on both axes of the window win (x0, x1, y0, y1) over
+ * the viewport vp (page fractions of a width x height px page): the tighter
+ * axis widened about its centre. */
+static void equal_aspect(double win[4], const double vp[4], int width, int height)
+{
+        /* units per pixel equal: widen the tighter axis about its centre */
+        double ux = (win[1] - win[0]) / ((vp[1] - vp[0]) * width);
+        double uy = (win[3] - win[2]) / ((vp[3] - vp[2]) * height);
+        int ax = ux > uy ? 2 : 0;
+        double u = fmax(ux, uy), npx = ax ? (vp[3] - vp[2]) * height : (vp[1] - vp[0]) * width;
+        double mid = 0.5 * (win[ax] + win[ax + 1]);
+        win[ax] = mid - 0.5 * u * npx;
+        win[ax + 1] = mid + 0.5 * u * npx;
+}
+
+/* A data panel in its viewport vp and window win: the grid and the frame
+ * (y ticks at least ~32 px apart, ts: the text scale), the axis labels and
+ * the title, the series (bx, by: scratch of the longest series' size) and the
+ * text labels inside the window. */
+static void draw_panel(const LevaPanel *P, const double win[4], const double vp[4], int height,
+                       double ts, double *bx, double *by)
+{
+    /* y ticks at least ~32 px apart: a 1-2-5 step (PLplot's own choice
+     * crowds the labels of short panels) */
+    double ypx = (vp[3] - vp[2]) * height, raw = (win[3] - win[2]) / fmax(2.0, floor(ypx / (32.0 * ts)));
+    double mag = pow(10.0, floor(log10(raw))), nrm = raw / mag;
+    double ytick = (nrm <= 1.001 ? 1.0 : nrm <= 2.001 ? 2.0 : nrm <= 5.001 ? 5.0 : 10.0) * mag;
+    if (!isfinite(ytick) || !(ytick > 0.0))
+        ytick = 0.0;
+    plcol0(LEVA_GREY);
+    pllsty(2);
+    plbox(P->logx ? "glh" : "g", 0.0, 0, "g", ytick, 0);
+    pllsty(1);
+    plcol0(LEVA_BLACK);
+    plbox(P->logx ? "bclnst" : "bcnst", 0.0, 0, "bcnstv", ytick, 0);
+    pllab(P->xlabel ? P->xlabel : "", P->ylabel ? P->ylabel : "", "");
+    if (P->title)   /* left-aligned, close above its own frame */
+        plmtex("t", TITLE_DISP, 0.0, 0.0, P->title);
+    for (int s = 0; s < P->n_series; s++)
+        if (P->series[s].style != LEVA_NOTE)
+            draw_series(P, &P->series[s], bx, by);
+    plschr(0.0, 0.7);
+    for (int k = 0; k < P->n_labels; k++) {
+        const LevaLabel *q = &P->labels[k];
+        double x = P->logx ? log10(q->x) : q->x;
+        if (isfinite(x) && isfinite(q->y) && x >= win[0] && x <= win[1] &&
+            q->y >= win[2] && q->y <= win[3]) {
+            plcol0(q->color ? q->color : LEVA_BLACK);
+            /* a character's width to the right of the point */
+            plptex(x + 0.012 * (win[1] - win[0]), q->y, 1.0, 0.0, 0.0, q->text);
+        }
+    }
+    plschr(0.0, 0.9);
+}
+
+/* The panel's key at pos, drawn in the rows, columns and scale the
+ * invisible pass (legend_build with invisible true, then legend_place)
+ * chose for L. */
+static void draw_legend(const LevaPanel *P, Legend *L, PLINT pos)
+{
+    PLFLT lw, lh;
+    int nrow = L->nrow, ncol = L->ncol;
+    PLFLT scale = L->scale;
+    legend_build(P, false, L);
+    L->nrow = nrow;
+    L->ncol = ncol;
+    L->scale = scale;
+    legend_draw(P, L, pos, false, &lw, &lh);
+}
+
 int leva_plot_panels(const char *path, int width, int height, int cols, int rows,
                      const char *title, const LevaPanel *p, int np, char *err, size_t err_size)
 {
@@ -389,16 +459,8 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
             win[3] = P->ymax;
         } else
             data_range(P, &win[0], &win[1], &win[2], &win[3]);
-        if (P->equal_aspect) {
-            /* units per pixel equal: widen the tighter axis about its centre */
-            double ux = (win[1] - win[0]) / ((vp[1] - vp[0]) * width);
-            double uy = (win[3] - win[2]) / ((vp[3] - vp[2]) * height);
-            int ax = ux > uy ? 2 : 0;
-            double u = fmax(ux, uy), npx = ax ? (vp[3] - vp[2]) * height : (vp[1] - vp[0]) * width;
-            double mid = 0.5 * (win[ax] + win[ax + 1]);
-            win[ax] = mid - 0.5 * u * npx;
-            win[ax + 1] = mid + 0.5 * u * npx;
-        }
+        if (P->equal_aspect)
+            equal_aspect(win, vp, width, height);
         Legend L;
         legend_build(P, true, &L);
         PLINT pos = PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE | PL_POSITION_VIEWPORT;
@@ -407,52 +469,14 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
         }
         plwind(win[0], win[1], win[2], win[3]);
         if (!P->text_only) {
-            /* y ticks at least ~32 px apart: a 1-2-5 step (PLplot's own choice
-             * crowds the labels of short panels) */
-            double ypx = (vp[3] - vp[2]) * height, raw = (win[3] - win[2]) / fmax(2.0, floor(ypx / (32.0 * ts)));
-            double mag = pow(10.0, floor(log10(raw))), nrm = raw / mag;
-            double ytick = (nrm <= 1.001 ? 1.0 : nrm <= 2.001 ? 2.0 : nrm <= 5.001 ? 5.0 : 10.0) * mag;
-            if (!isfinite(ytick) || !(ytick > 0.0))
-                ytick = 0.0;
-            plcol0(LEVA_GREY);
-            pllsty(2);
-            plbox(P->logx ? "glh" : "g", 0.0, 0, "g", ytick, 0);
-            pllsty(1);
-            plcol0(LEVA_BLACK);
-            plbox(P->logx ? "bclnst" : "bcnst", 0.0, 0, "bcnstv", ytick, 0);
-            pllab(P->xlabel ? P->xlabel : "", P->ylabel ? P->ylabel : "", "");
-            if (P->title)   /* left-aligned, close above its own frame */
-                plmtex("t", TITLE_DISP, 0.0, 0.0, P->title);
-            for (int s = 0; s < P->n_series; s++)
-                if (P->series[s].style != LEVA_NOTE)
-                    draw_series(P, &P->series[s], bx, by);
-            plschr(0.0, 0.7);
-            for (int k = 0; k < P->n_labels; k++) {
-                const LevaLabel *q = &P->labels[k];
-                double x = P->logx ? log10(q->x) : q->x;
-                if (isfinite(x) && isfinite(q->y) && x >= win[0] && x <= win[1] &&
-                    q->y >= win[2] && q->y <= win[3]) {
-                    plcol0(q->color ? q->color : LEVA_BLACK);
-                    /* a character's width to the right of the point */
-                    plptex(x + 0.012 * (win[1] - win[0]), q->y, 1.0, 0.0, 0.0, q->text);
-                }
-            }
-            plschr(0.0, 0.9);
+            draw_panel(P, win, vp, height, ts, bx, by);
         } else if (P->title) {
             plcol0(LEVA_BLACK);
             plmtex("t", 1.0, 0.0, 0.0, P->title);
         }
         plcol0(LEVA_BLACK);
-        if (L.n > 0) {
-            PLFLT lw, lh;
-            int nrow = L.nrow, ncol = L.ncol;
-            PLFLT scale = L.scale;
-            legend_build(P, false, &L);
-            L.nrow = nrow;
-            L.ncol = ncol;
-            L.scale = scale;
-            legend_draw(P, &L, pos, false, &lw, &lh);
-        }
+        if (L.n > 0)
+            draw_legend(P, &L, pos);
     }
     if (title) {
         plvpor(0.0, 1.0, 0.0, 1.0);
