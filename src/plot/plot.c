@@ -306,6 +306,84 @@ static PLINT legend_place(const LevaPanel *p, Legend *L, double win[4])
     return legend_corner(p, order, true, w, h, win, &hits) | flags;
 }
 
+/* Equal units per pixel on both axes of the window win (x0, x1, y0, y1) over
+ * the viewport vp (page fractions of a width x height px page): the tighter
+ * axis widened about its centre. */
+static void equal_aspect(double win[4], const double vp[4], int width, int height)
+{
+        /* units per pixel equal: widen the tighter axis about its centre */
+        double ux = (win[1] - win[0]) / ((vp[1] - vp[0]) * width);
+        double uy = (win[3] - win[2]) / ((vp[3] - vp[2]) * height);
+        int ax = ux > uy ? 2 : 0;
+        double u = fmax(ux, uy), npx = ax ? (vp[3] - vp[2]) * height : (vp[1] - vp[0]) * width;
+        double mid = 0.5 * (win[ax] + win[ax + 1]);
+        win[ax] = mid - 0.5 * u * npx;
+        win[ax + 1] = mid + 0.5 * u * npx;
+}
+
+/* A data panel in its viewport vp and window win: the grid and the frame
+ * (y ticks at least ~32 px apart, ts: the text scale), the axis labels and
+ * the title, the series (bx, by: scratch of the longest series' size) and the
+ * text labels inside the window. */
+static void draw_panel(const LevaPanel *P, const double win[4], const double vp[4], int height,
+                       double ts, double *bx, double *by)
+{
+    /* y ticks at least ~32 px apart: a 1-2-5 step (PLplot's own choice
+     * crowds the labels of short panels) */
+    double ypx = (vp[3] - vp[2]) * height, raw = (win[3] - win[2]) / fmax(2.0, floor(ypx / (32.0 * ts)));
+    double mag = pow(10.0, floor(log10(raw))), nrm = raw / mag;
+    double ytick = (nrm <= 1.001 ? 1.0 : nrm <= 2.001 ? 2.0 : nrm <= 5.001 ? 5.0 : 10.0) * mag;
+    if (!isfinite(ytick) || !(ytick > 0.0))
+        ytick = 0.0;
+    /* at least two labelled ticks, so that the axis has a scale (a residual
+     * of +-1.5 mm got only "0" with a step of 2): down the 1-2-5 sequence
+     * until two fit */
+    for (int k = 0; k < 6 && ytick > 0.0 &&
+                    floor(win[3] / ytick) - ceil(win[2] / ytick) + 1.0 < 2.0; k++) {
+        double m10 = pow(10.0, floor(log10(ytick) + 1e-9)), d = ytick / m10;
+        ytick = (d > 4.999 ? 2.0 : d > 1.999 ? 1.0 : 0.5) * m10;
+    }
+    plcol0(LEVA_GREY);
+    pllsty(2);
+    plbox(P->logx ? "glh" : "g", 0.0, 0, "g", ytick, 0);
+    pllsty(1);
+    plcol0(LEVA_BLACK);
+    plbox(P->logx ? "bclnst" : "bcnst", 0.0, 0, "bcnstv", ytick, 0);
+    pllab(P->xlabel ? P->xlabel : "", P->ylabel ? P->ylabel : "", "");
+    if (P->title)   /* left-aligned, close above its own frame */
+        plmtex("t", TITLE_DISP, 0.0, 0.0, P->title);
+    for (int s = 0; s < P->n_series; s++)
+        if (P->series[s].style != LEVA_NOTE)
+            draw_series(P, &P->series[s], bx, by);
+    plschr(0.0, 0.7);
+    for (int k = 0; k < P->n_labels; k++) {
+        const LevaLabel *q = &P->labels[k];
+        double x = P->logx ? log10(q->x) : q->x;
+        if (isfinite(x) && isfinite(q->y) && x >= win[0] && x <= win[1] &&
+            q->y >= win[2] && q->y <= win[3]) {
+            plcol0(q->color ? q->color : LEVA_BLACK);
+            /* a character's width to the right of the point */
+            plptex(x + 0.012 * (win[1] - win[0]), q->y, 1.0, 0.0, 0.0, q->text);
+        }
+    }
+    plschr(0.0, 0.9);
+}
+
+/* The panel's key at pos, drawn in the rows, columns and scale the
+ * invisible pass (legend_build with invisible true, then legend_place)
+ * chose for L. */
+static void draw_legend(const LevaPanel *P, Legend *L, PLINT pos)
+{
+    PLFLT lw, lh;
+    int nrow = L->nrow, ncol = L->ncol;
+    PLFLT scale = L->scale;
+    legend_build(P, false, L);
+    L->nrow = nrow;
+    L->ncol = ncol;
+    L->scale = scale;
+    legend_draw(P, L, pos, false, &lw, &lh);
+}
+
 int leva_plot_panels(const char *path, int width, int height, int cols, int rows,
                      const char *title, const LevaPanel *p, int np, char *err, size_t err_size)
 {
@@ -389,16 +467,8 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
             win[3] = P->ymax;
         } else
             data_range(P, &win[0], &win[1], &win[2], &win[3]);
-        if (P->equal_aspect) {
-            /* units per pixel equal: widen the tighter axis about its centre */
-            double ux = (win[1] - win[0]) / ((vp[1] - vp[0]) * width);
-            double uy = (win[3] - win[2]) / ((vp[3] - vp[2]) * height);
-            int ax = ux > uy ? 2 : 0;
-            double u = fmax(ux, uy), npx = ax ? (vp[3] - vp[2]) * height : (vp[1] - vp[0]) * width;
-            double mid = 0.5 * (win[ax] + win[ax + 1]);
-            win[ax] = mid - 0.5 * u * npx;
-            win[ax + 1] = mid + 0.5 * u * npx;
-        }
+        if (P->equal_aspect)
+            equal_aspect(win, vp, width, height);
         Legend L;
         legend_build(P, true, &L);
         PLINT pos = PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE | PL_POSITION_VIEWPORT;
@@ -407,60 +477,14 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
         }
         plwind(win[0], win[1], win[2], win[3]);
         if (!P->text_only) {
-            /* y ticks at least ~32 px apart: a 1-2-5 step (PLplot's own choice
-             * crowds the labels of short panels) */
-            double ypx = (vp[3] - vp[2]) * height, raw = (win[3] - win[2]) / fmax(2.0, floor(ypx / (32.0 * ts)));
-            double mag = pow(10.0, floor(log10(raw))), nrm = raw / mag;
-            double ytick = (nrm <= 1.001 ? 1.0 : nrm <= 2.001 ? 2.0 : nrm <= 5.001 ? 5.0 : 10.0) * mag;
-            if (!isfinite(ytick) || !(ytick > 0.0))
-                ytick = 0.0;
-            /* at least two labelled ticks, so that the axis has a scale (a
-             * residual of +-1.5 mm got only "0" with a step of 2): down the
-             * 1-2-5 sequence until two fit */
-            for (int k = 0; k < 6 && ytick > 0.0 &&
-                            floor(win[3] / ytick) - ceil(win[2] / ytick) + 1.0 < 2.0; k++) {
-                double m10 = pow(10.0, floor(log10(ytick) + 1e-9)), d = ytick / m10;
-                ytick = (d > 4.999 ? 2.0 : d > 1.999 ? 1.0 : 0.5) * m10;
-            }
-            plcol0(LEVA_GREY);
-            pllsty(2);
-            plbox(P->logx ? "glh" : "g", 0.0, 0, "g", ytick, 0);
-            pllsty(1);
-            plcol0(LEVA_BLACK);
-            plbox(P->logx ? "bclnst" : "bcnst", 0.0, 0, "bcnstv", ytick, 0);
-            pllab(P->xlabel ? P->xlabel : "", P->ylabel ? P->ylabel : "", "");
-            if (P->title)   /* left-aligned, close above its own frame */
-                plmtex("t", TITLE_DISP, 0.0, 0.0, P->title);
-            for (int s = 0; s < P->n_series; s++)
-                if (P->series[s].style != LEVA_NOTE)
-                    draw_series(P, &P->series[s], bx, by);
-            plschr(0.0, 0.7);
-            for (int k = 0; k < P->n_labels; k++) {
-                const LevaLabel *q = &P->labels[k];
-                double x = P->logx ? log10(q->x) : q->x;
-                if (isfinite(x) && isfinite(q->y) && x >= win[0] && x <= win[1] &&
-                    q->y >= win[2] && q->y <= win[3]) {
-                    plcol0(q->color ? q->color : LEVA_BLACK);
-                    /* a character's width to the right of the point */
-                    plptex(x + 0.012 * (win[1] - win[0]), q->y, 1.0, 0.0, 0.0, q->text);
-                }
-            }
-            plschr(0.0, 0.9);
+            draw_panel(P, win, vp, height, ts, bx, by);
         } else if (P->title) {
             plcol0(LEVA_BLACK);
             plmtex("t", 1.0, 0.0, 0.0, P->title);
         }
         plcol0(LEVA_BLACK);
-        if (L.n > 0) {
-            PLFLT lw, lh;
-            int nrow = L.nrow, ncol = L.ncol;
-            PLFLT scale = L.scale;
-            legend_build(P, false, &L);
-            L.nrow = nrow;
-            L.ncol = ncol;
-            L.scale = scale;
-            legend_draw(P, &L, pos, false, &lw, &lh);
-        }
+        if (L.n > 0)
+            draw_legend(P, &L, pos);
     }
     if (title) {
         plvpor(0.0, 1.0, 0.0, 1.0);
@@ -589,20 +613,15 @@ static void fmt_pole(char *buf, size_t n, LevaComplex z)
         snprintf(buf, n, "%.4g %s %.4gj", re, z.im < 0 ? "−" : "+", fabs(z.im));
 }
 
-int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
-                     const char *title_in, char *err, size_t err_size)
+/* The closed-loop roots of 1 + K G(s) for NK gains K[] spanning the locus
+ * (1e-5 .. 1e8 times the gain that puts the closed-loop constant term at the
+ * size of the open-loop one): re, im (1/s) and re_k, im_k (1000/s), n per
+ * gain.  0, or -1 with "path: root finding failed". */
+static int locus_points(const char *path, const LevaTransfer *tf, int NK, double *K,
+                        LevaComplex *cl, double *re, double *im, double *re_k, double *im_k,
+                        char *err, size_t err_size)
 {
-    enum { NK = 2000 };
     const int n = tf->den_deg;
-    static double K[NK];
-    static LevaComplex cl[NK * 4];
-    static double re[NK * 4], im[NK * 4], re_k[NK * 4], im_k[NK * 4];
-    LevaComplex p[4], z[4];
-    int np = leva_poles(tf, p), nz = leva_zeros(tf, z);
-    if (np < 0 || nz < 0) {
-        snprintf(err, err_size, "%s: root finding failed", path);
-        return -1;
-    }
     /* gains spanning the locus: 1e-5 .. 1e8 times the gain that puts the
      * closed-loop constant term at the size of the open-loop one */
     double k0 = 1.0;
@@ -622,6 +641,107 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
         re_k[i] = 1e-3 * re[i];     /* the whole plane in units of 1000 1/s */
         im_k[i] = 1e-3 * im[i];
     }
+    return 0;
+}
+
+/* Gains at whole decades along the branches (upper half plane and real axis,
+ * in the main panel's window of size E (1/s) only), as 10^j labels gl[] at
+ * (gx, gy), not on an open-loop pole p[] and not crowded.  Their count (at
+ * most NL). */
+static int decade_labels(const LevaTransfer *tf, const double *K, int NK, const LevaComplex *p,
+                         int np, double E, int NL, LevaLabel *gl, char (*gtext)[32], double *gx,
+                         double *gy)
+{
+    const int n = tf->den_deg;
+    int ng = 0;
+    for (int j = (int)ceil(log10(K[0])); j <= (int)floor(log10(K[NK - 1])) && ng < NL - 4; j++) {
+        double Kj = pow(10.0, j);
+        LevaComplex r[4];
+        if (leva_rlocus(tf, &Kj, 1, r) != 0)
+            continue;
+        for (int i = 0; i < n && ng < NL; i++) {
+            if (r[i].im < 0.0 || r[i].re < -4.0 * E || r[i].re > 2.5 * E || r[i].im > 3.0 * E)
+                continue;
+            bool at_pole = false;   /* not yet moved off an open-loop pole: no label */
+            for (int q = 0; q < np; q++)
+                at_pole = at_pole || hypot(r[i].re - p[q].re, r[i].im - p[q].im) < 0.08 * E;
+            bool crowded = false;   /* a label already this close: skip (legible text) */
+            for (int q = 0; q < ng; q++)
+                crowded = crowded || hypot(r[i].re - gx[q], r[i].im - gy[q]) < 0.4 * E;
+            if (at_pole || crowded)
+                continue;
+            gx[ng] = r[i].re;
+            gy[ng] = r[i].im;
+            snprintf(gtext[ng], sizeof gtext[ng], "10#u%d#d", j);
+            /* on the real axis the text goes under the axis, else right of the point */
+            bool real = fabs(r[i].im) < 1e-6 * E;
+            gl[ng] = (LevaLabel){real ? r[i].re - 0.15 * E : r[i].re,
+                                 real ? -0.35 * E : r[i].im, gtext[ng], LEVA_BLACK};
+            ng++;
+        }
+    }
+    return ng;
+}
+
+/* The notes under the key: the open-loop poles p[] (1/s) and what
+ * proportional feedback does (n_origin poles at s = 0; stable up to the gain
+ * margin gain when the locus crosses, cross[0] set).  Their count. */
+static int rlocus_notes(char (*note)[128], const LevaComplex *p, int np, int n_origin,
+                        const char *cross, double gain)
+{
+    int nn = 0;
+    {
+        size_t w = (size_t)snprintf(note[nn], sizeof note[nn], "poles (1/s):");
+        for (int i = 0; i < np && w < sizeof note[nn]; i++) {
+            char b[48];
+            fmt_pole(b, sizeof b, p[i]);
+            w += (size_t)snprintf(note[nn] + w, sizeof note[nn] - w, "%s %s", i ? "," : "", b);
+        }
+        nn++;
+    }
+    if (n_origin >= 2) {
+        snprintf(note[nn++], sizeof note[0], "%d poles at s = 0: no K > 0 stabilises", n_origin);
+    } else if (cross[0]) {
+        snprintf(note[nn++], sizeof note[0], "stable for 0 < K < %.3g V/m", gain);
+    }
+    snprintf(note[nn++], sizeof note[0], "gain K (V/m) marked at decades 10#un#d");
+    return nn;
+}
+
+/* The key beside the plot (so it never covers a branch): the labelled series
+ * of s[2 .. 7) with no points (their labels taken off s), then the nn notes.
+ * The number of key entries (the notes follow them in sn). */
+static int key_entries(LevaSeries *s, LevaSeries *sn, char (*note)[128], int nn)
+{
+    int nk = 0;
+    for (int i = 2; i < 7; i++)
+        if (s[i].label && s[i].n > 0) {
+            sn[nk] = s[i];
+            sn[nk].n = 0;
+            s[i].label = NULL;
+            nk++;
+        }
+    for (int i = 0; i < nn; i++)
+        sn[nk + i] = (LevaSeries){NULL, NULL, 0, note[i], LEVA_BLACK, LEVA_NOTE, NULL};
+    return nk;
+}
+
+int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
+                     const char *title_in, char *err, size_t err_size)
+{
+    enum { NK = 2000 };
+    const int n = tf->den_deg;
+    static double K[NK];
+    static LevaComplex cl[NK * 4];
+    static double re[NK * 4], im[NK * 4], re_k[NK * 4], im_k[NK * 4];
+    LevaComplex p[4], z[4];
+    int np = leva_poles(tf, p), nz = leva_zeros(tf, z);
+    if (np < 0 || nz < 0) {
+        snprintf(err, err_size, "%s: root finding failed", path);
+        return -1;
+    }
+    if (locus_points(path, tf, NK, K, cl, re, im, re_k, im_k, err, err_size) != 0)
+        return -1;
     LevaMargins mg;
     leva_margins(tf, &mg);
     /* slow poles: those under a tenth of the fastest; the main panel spans them
@@ -670,33 +790,7 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
     static LevaLabel gl[NL];
     static char gtext[NL][32];
     static double gx[NL], gy[NL];
-    int ng = 0;
-    for (int j = (int)ceil(log10(K[0])); j <= (int)floor(log10(K[NK - 1])) && ng < NL - 4; j++) {
-        double Kj = pow(10.0, j);
-        LevaComplex r[4];
-        if (leva_rlocus(tf, &Kj, 1, r) != 0)
-            continue;
-        for (int i = 0; i < n && ng < NL; i++) {
-            if (r[i].im < 0.0 || r[i].re < -4.0 * E || r[i].re > 2.5 * E || r[i].im > 3.0 * E)
-                continue;
-            bool at_pole = false;   /* not yet moved off an open-loop pole: no label */
-            for (int q = 0; q < np; q++)
-                at_pole = at_pole || hypot(r[i].re - p[q].re, r[i].im - p[q].im) < 0.08 * E;
-            bool crowded = false;   /* a label already this close: skip (legible text) */
-            for (int q = 0; q < ng; q++)
-                crowded = crowded || hypot(r[i].re - gx[q], r[i].im - gy[q]) < 0.4 * E;
-            if (at_pole || crowded)
-                continue;
-            gx[ng] = r[i].re;
-            gy[ng] = r[i].im;
-            snprintf(gtext[ng], sizeof gtext[ng], "10#u%d#d", j);
-            /* on the real axis the text goes under the axis, else right of the point */
-            bool real = fabs(r[i].im) < 1e-6 * E;
-            gl[ng] = (LevaLabel){real ? r[i].re - 0.15 * E : r[i].re,
-                                 real ? -0.35 * E : r[i].im, gtext[ng], LEVA_BLACK};
-            ng++;
-        }
-    }
+    int ng = decade_labels(tf, K, NK, p, np, E, NL, gl, gtext, gx, gy);
     double axis_x[2] = {-1e9, 1e9}, axis_y0[2] = {0.0, 0.0};
     double vx[2] = {0.0, 0.0}, vy[2] = {-1e9, 1e9};
     LevaSeries s[] = {
@@ -718,34 +812,10 @@ int leva_plot_rlocus(const char *path, const LevaTransfer *tf, const char *name,
     /* notes: the poles and what proportional feedback does */
     enum { NN = 7 };
     static char note[NN][128];
-    int nn = 0;
-    {
-        size_t w = (size_t)snprintf(note[nn], sizeof note[nn], "poles (1/s):");
-        for (int i = 0; i < np && w < sizeof note[nn]; i++) {
-            char b[48];
-            fmt_pole(b, sizeof b, p[i]);
-            w += (size_t)snprintf(note[nn] + w, sizeof note[nn] - w, "%s %s", i ? "," : "", b);
-        }
-        nn++;
-    }
-    if (n_origin >= 2) {
-        snprintf(note[nn++], sizeof note[0], "%d poles at s = 0: no K > 0 stabilises", n_origin);
-    } else if (cross[0]) {
-        snprintf(note[nn++], sizeof note[0], "stable for 0 < K < %.3g V/m", mg.gain);
-    }
-    snprintf(note[nn++], sizeof note[0], "gain K (V/m) marked at decades 10#un#d");
+    int nn = rlocus_notes(note, p, np, n_origin, cross, mg.gain);
     /* the key goes with the notes, beside the plot, so it never covers a branch */
     LevaSeries sn[NN + 4];
-    int nk = 0;
-    for (int i = 2; i < 7; i++)
-        if (s[i].label && s[i].n > 0) {
-            sn[nk] = s[i];
-            sn[nk].n = 0;
-            s[i].label = NULL;
-            nk++;
-        }
-    for (int i = 0; i < nn; i++)
-        sn[nk + i] = (LevaSeries){NULL, NULL, 0, note[i], LEVA_BLACK, LEVA_NOTE, NULL};
+    int nk = key_entries(s, sn, note, nn);
     char t1[96], t2[96];
     snprintf(t1, sizeof t1, "near the origin: slow poles, branches leaving s = 0");
     snprintf(t2, sizeof t2, "whole plane%s", n_fast > 0 ? ": electrical pole" : "");
