@@ -533,7 +533,7 @@ void leva_verdict(const LevaTransfer *tf, char *buf, size_t size)
     bool unstable_below = false;    /* an unstable K below the first stable one */
     if (leva_rlocus(tf, K, NK, cl) == 0)
         for (int i = 0; i < NK; i++) {
-            LevaStability cs = leva_stability(cl + 4 * i, tf->den_deg);
+            LevaStability cs = leva_stability(cl + (size_t)tf->den_deg * i, tf->den_deg);   /* leva_rlocus: den_deg roots per gain */
             if (cs == LEVA_STABLE) {
                 if (isnan(k_lo))
                     k_lo = K[i];

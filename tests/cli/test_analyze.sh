@@ -159,3 +159,25 @@ expect_exit analyze_bad_sample_period 2 "$LEV" analyze "$SCENE" --sample-period 
 expect_grep analyze_bad_sample_period_message 'sample-period' "$TMP/err"
 expect_exit analyze_text_discrete 0 "$LEV" analyze scenes/floatshield_hover.yaml --sample-period 0.025
 expect_grep analyze_text_discrete_rows 'Zero-order-hold discrete model' "$TMP/out"
+# the proportional-feedback verdict of a third-order plant (floatshield: lag
+# and airspeed, G = b0 / (s^3 + a2 s^2 + a1 s)) against Routh-Hurwitz: stable
+# for K < a2 a1 / b0; the verdict names the largest stable K of its grid (20
+# points a decade), so within one grid step below the bound, and the same
+# every run (it read past the closed-loop roots of a third-order model)
+"$LEV" analyze scenes/floatshield_hover.yaml --json >"$TMP/fs.json" 2>"$TMP/err"
+if python3 - "$TMP/fs.json" <<'P' >"$TMP/chk" 2>&1
+import json, re, sys
+d = json.load(open(sys.argv[1]))
+den, num = d["tf"]["den"], d["tf"]["num"]
+assert len(den) == 4 and den[3] == 0 and len(num) == 1, (den, num)
+bound = den[1] * den[2] / (den[0] * num[0])
+k = float(re.search(r"stable for 0 < K < about ([0-9.e+-]+)", d["verdict"]).group(1))
+print("verdict K", k, "Routh bound", bound)
+assert bound / 10 ** 0.05 * 0.999 <= k <= bound * 1.001, (k, bound)
+P
+then pass "analyze: third-order verdict within a grid step of Routh-Hurwitz ($(tail -n 1 "$TMP/chk"))"
+else fail "analyze: third-order verdict" "$(cat "$TMP/chk")"; fi
+v1=$("$LEV" analyze scenes/floatshield_hover.yaml | grep Verdict)
+v2=$("$LEV" analyze scenes/floatshield_hover.yaml | grep Verdict)
+v3=$("$LEV" analyze scenes/floatshield_hover.yaml | grep Verdict)
+[ "$v1" = "$v2" ] && [ "$v2" = "$v3" ] && pass "analyze: the verdict is the same every run" || fail "analyze: verdict differs" "$v1 / $v2 / $v3"
