@@ -106,3 +106,11 @@ double lev_motor_current_limit(const LevMotorZoh *z, double i_max, const double 
     }
     return v;
 }
+
+double lev_motor_drive(const LevMotorZoh *z, const LevParams *p, const double x[2], double v_cmd,
+                       bool *sat_voltage, bool *sat_current)
+{
+    *sat_voltage = v_cmd < 0.0 || v_cmd > p->v_max;
+    double v = v_cmd < 0.0 ? 0.0 : v_cmd > p->v_max ? p->v_max : v_cmd;
+    return lev_motor_current_limit(z, p->i_max, x, v, sat_current);
+}

@@ -49,4 +49,11 @@ void lev_motor_advance(const LevMotorZoh *z, bool half, const double x[2], doubl
 double lev_motor_current_limit(const LevMotorZoh *z, double i_max, const double x[2], double v,
                                bool *limited);
 
+/* The driver: the voltage applied over the step that starts now when v_cmd
+ * is commanded (V): clamped to [0, p->v_max] (*sat_voltage: it had to be),
+ * then the current limit above (*sat_current). One rule for the 3-D world,
+ * the linear plants and the 1-D plant of `fit`. */
+double lev_motor_drive(const LevMotorZoh *z, const LevParams *p, const double x[2], double v_cmd,
+                       bool *sat_voltage, bool *sat_current);
+
 #endif

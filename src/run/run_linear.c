@@ -26,12 +26,9 @@ static void choose_voltage(const LevModel *m, LinRun *r)
 {
     double t = (double)r->n * m->dt;
     r->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
-    double v = r->v_cmd;
-    r->sat_voltage = v < 0.0 || v > m->p.v_max;
-    v = v < 0.0 ? 0.0 : v > m->p.v_max ? m->p.v_max : v;
     double x[4];
     leva_linsim_state(&r->ls, x);
-    r->v = lev_motor_current_limit(&r->zoh, m->p.i_max, x, v, &r->sat_current);
+    r->v = lev_motor_drive(&r->zoh, &m->p, x, r->v_cmd, &r->sat_voltage, &r->sat_current);
 }
 
 static void sample(const LevModel *m, const LinRun *r, LevSample *out)

@@ -40,10 +40,7 @@ static void choose_voltage(const LevModel *m, Plant1d *r)
 {
     double t = (double)r->n * m->dt;
     r->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
-    double v = r->v_cmd;
-    r->sat_voltage = v < 0.0 || v > m->p.v_max;
-    v = v < 0.0 ? 0.0 : v > m->p.v_max ? m->p.v_max : v;
-    r->v = lev_motor_current_limit(&r->zoh, m->p.i_max, r->x, v, &r->sat_current);
+    r->v = lev_motor_drive(&r->zoh, &m->p, r->x, r->v_cmd, &r->sat_voltage, &r->sat_current);
 }
 
 /* The wall at height `wall` reached within this step (dir -1 the grille, +1

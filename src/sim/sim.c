@@ -177,12 +177,6 @@ static void ode_release(void)
 /* s, the state's time: n full steps and the shortened ones */
 static double sim_time(const LevState *s) { return (double)s->n * s->dt + s->t_short; }
 
-static double sat(double v, double lo, double hi, bool *hit)
-{
-    *hit = v < lo || v > hi;
-    return v < lo ? lo : v > hi ? hi : v;
-}
-
 /* Fix the voltage for the step that starts now (docs/design.md, "Time
  * stepping", first item).  Returns 0, or LEV_STEP_CONTROLLER_FAILED. */
 static int choose_voltage(const LevModel *m, LevState *s, char *err, size_t err_size)
@@ -201,8 +195,7 @@ static int choose_voltage(const LevModel *m, LevState *s, char *err, size_t err_
          * step that is due at this very time (signals are right-continuous). */
         s->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
     }
-    double v = sat(s->v_cmd, 0.0, m->p.v_max, &s->sat_voltage);
-    s->v = lev_motor_current_limit(&s->zoh, m->p.i_max, s->x, v, &s->sat_current);
+    s->v = lev_motor_drive(&s->zoh, &m->p, s->x, s->v_cmd, &s->sat_voltage, &s->sat_current);
     return 0;
 }
 
