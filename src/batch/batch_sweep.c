@@ -2,6 +2,7 @@
 #include "batch/batch_sweep.h"
 
 #include "levitator/scene.h"
+#include "util/util_yaml.h"
 
 #include <errno.h>
 #include <gsl/gsl_randist.h>
@@ -606,67 +607,34 @@ static int try_scene(P *p, int n_set, const char *extra, int line, const char *k
  * the first problem.  0, 1 (a syntax error, worded by the loader) or -1. */
 static int prescan(const char *path, const char *text, size_t len, char *err, size_t err_size)
 {
-    yaml_parser_t ps;
-    if (!yaml_parser_initialize(&ps)) {
+    int line;
+    char tag[201];   /* the message quotes at most 200 bytes of a tag */
+    switch (lev_yaml_prescan(text, len, SWEEP_MAX_DEPTH, SWEEP_MAX_NODES, &line, tag, sizeof tag)) {
+    case LEV_YAML_SCAN_OK:
+        return 0;
+    case LEV_YAML_SCAN_SYNTAX:
+        return 1;
+    case LEV_YAML_SCAN_NOMEM:
         snprintf(err, err_size, "%s: out of memory", path);
-        return -1;
+        break;
+    case LEV_YAML_SCAN_DEEP:
+        snprintf(err, err_size, "%s:%d: sweep: YAML nested deeper than %d levels", path, line,
+                 SWEEP_MAX_DEPTH);
+        break;
+    case LEV_YAML_SCAN_NUL:
+        snprintf(err, err_size, "%s:%d: sweep: a string with a NUL character (\\0) is "
+                 "not allowed", path, line);
+        break;
+    case LEV_YAML_SCAN_TAG:
+        snprintf(err, err_size, "%s:%d: sweep: YAML tag '%s' is not allowed (a sweep "
+                 "has no tagged values)", path, line, tag);
+        break;
+    case LEV_YAML_SCAN_MANY:
+        snprintf(err, err_size, "%s:%d: sweep: more than %ld YAML values", path, line,
+                 SWEEP_MAX_NODES);
+        break;
     }
-    yaml_parser_set_input_string(&ps, (const unsigned char *)text, len);
-    long depth = 0, nodes = 0;
-    int rc = 0;
-    for (bool done = false; !done && rc == 0;) {
-        yaml_event_t ev;
-        if (!yaml_parser_parse(&ps, &ev)) {
-            rc = 1;
-            break;
-        }
-        const yaml_char_t *tag = NULL;
-        int line = (int)ev.start_mark.line + 1;
-        switch (ev.type) {
-        case YAML_STREAM_END_EVENT:
-            done = true;
-            break;
-        case YAML_SEQUENCE_START_EVENT:
-        case YAML_MAPPING_START_EVENT:
-            tag = ev.type == YAML_SEQUENCE_START_EVENT ? ev.data.sequence_start.tag
-                                                       : ev.data.mapping_start.tag;
-            nodes++;
-            if (++depth > SWEEP_MAX_DEPTH) {
-                snprintf(err, err_size, "%s:%d: sweep: YAML nested deeper than %d levels", path,
-                         line, SWEEP_MAX_DEPTH);
-                rc = -1;
-            }
-            break;
-        case YAML_SEQUENCE_END_EVENT:
-        case YAML_MAPPING_END_EVENT:
-            depth--;
-            break;
-        case YAML_SCALAR_EVENT:
-            tag = ev.data.scalar.tag;
-            nodes++;
-            if (memchr(ev.data.scalar.value, '\0', ev.data.scalar.length)) {
-                snprintf(err, err_size, "%s:%d: sweep: a string with a NUL character (\\0) is "
-                         "not allowed", path, line);
-                rc = -1;
-            }
-            break;
-        default:
-            break;
-        }
-        if (rc == 0 && tag) {
-            snprintf(err, err_size, "%s:%d: sweep: YAML tag '%.200s' is not allowed (a sweep "
-                     "has no tagged values)", path, line, (const char *)tag);
-            rc = -1;
-        }
-        if (rc == 0 && nodes > SWEEP_MAX_NODES) {
-            snprintf(err, err_size, "%s:%d: sweep: more than %ld YAML values", path, line,
-                     SWEEP_MAX_NODES);
-            rc = -1;
-        }
-        yaml_event_delete(&ev);
-    }
-    yaml_parser_delete(&ps);
-    return rc;
+    return -1;
 }
 
 /* The one case-count check: seeds x samples x grid points, refused (with the

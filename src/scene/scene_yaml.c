@@ -3,6 +3,7 @@
 #include "scene/scene_internal.h"
 
 #include "util/util_csvread.h"
+#include "util/util_yaml.h"
 
 #include <errno.h>
 #include <inttypes.h>
@@ -703,62 +704,34 @@ static int prescan_fail(Ctx *c, const char *set_key, const yaml_mark_t *mark, co
  * message. */
 static int prescan(Ctx *c, const char *text, size_t len, const char *set_key)
 {
-    yaml_parser_t ps;
-    if (!yaml_parser_initialize(&ps))
+    int line;
+    char tag[1024], lim[64];
+    LevYamlScan r = lev_yaml_prescan(text, len, LEVS_MAX_DEPTH, LEVS_MAX_NODES, &line, tag,
+                                     sizeof tag);
+    yaml_mark_t mark = {.line = line > 0 ? (size_t)line - 1 : 0};
+    switch (r) {
+    case LEV_YAML_SCAN_OK:
+        return 0;
+    case LEV_YAML_SCAN_SYNTAX:
+        return 1;
+    case LEV_YAML_SCAN_NOMEM:
         return levs_report(c, c->name, 0, NULL, "out of memory");
-    yaml_parser_set_input_string(&ps, (const unsigned char *)text, len);
-    long depth = 0, nodes = 0;
-    int rc = 0;
-    char lim[64];
-    for (bool done = false; !done && rc == 0;) {
-        yaml_event_t ev;
-        if (!yaml_parser_parse(&ps, &ev)) {
-            rc = 1;
-            break;
-        }
-        const yaml_char_t *tag = NULL;
-        switch (ev.type) {
-        case YAML_STREAM_END_EVENT:
-            done = true;
-            break;
-        case YAML_SEQUENCE_START_EVENT:
-        case YAML_MAPPING_START_EVENT:
-            tag = ev.type == YAML_SEQUENCE_START_EVENT ? ev.data.sequence_start.tag
-                                                       : ev.data.mapping_start.tag;
-            nodes++;
-            if (++depth > LEVS_MAX_DEPTH) {
-                snprintf(lim, sizeof lim, "%d", LEVS_MAX_DEPTH);
-                rc = prescan_fail(c, set_key, &ev.start_mark,
-                                  "YAML nested deeper than %s levels; a scene nests 4", lim);
-            }
-            break;
-        case YAML_SEQUENCE_END_EVENT:
-        case YAML_MAPPING_END_EVENT:
-            depth--;
-            break;
-        case YAML_SCALAR_EVENT:
-            tag = ev.data.scalar.tag;
-            nodes++;
-            if (memchr(ev.data.scalar.value, '\0', ev.data.scalar.length))
-                rc = prescan_fail(c, set_key, &ev.start_mark,
-                                  "a string with a NUL character (\\0)%s is not allowed", "");
-            break;
-        default:
-            break;
-        }
-        if (rc == 0 && tag)
-            rc = prescan_fail(c, set_key, &ev.start_mark,
-                              "YAML tag '%s' is not allowed (a scene has no tagged values)",
-                              (const char *)tag);
-        if (rc == 0 && nodes > LEVS_MAX_NODES) {
-            snprintf(lim, sizeof lim, "%d", LEVS_MAX_NODES);
-            rc = prescan_fail(c, set_key, &ev.start_mark,
-                              "more than %s YAML values; put long inputs in input.file", lim);
-        }
-        yaml_event_delete(&ev);
+    case LEV_YAML_SCAN_DEEP:
+        snprintf(lim, sizeof lim, "%d", LEVS_MAX_DEPTH);
+        return prescan_fail(c, set_key, &mark, "YAML nested deeper than %s levels; a scene nests 4",
+                            lim);
+    case LEV_YAML_SCAN_NUL:
+        return prescan_fail(c, set_key, &mark, "a string with a NUL character (\\0)%s is not allowed",
+                            "");
+    case LEV_YAML_SCAN_TAG:
+        return prescan_fail(c, set_key, &mark,
+                            "YAML tag '%s' is not allowed (a scene has no tagged values)", tag);
+    case LEV_YAML_SCAN_MANY:
+        snprintf(lim, sizeof lim, "%d", LEVS_MAX_NODES);
+        return prescan_fail(c, set_key, &mark,
+                            "more than %s YAML values; put long inputs in input.file", lim);
     }
-    yaml_parser_delete(&ps);
-    return rc;
+    return -1;
 }
 
 int levs_load_doc(Ctx *c, const char *text, size_t len, const char *set_key, yaml_document_t *doc)
