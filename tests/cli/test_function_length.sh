@@ -2,15 +2,13 @@
 # No function in src/ longer than 120 lines (issue 22): counted from the
 # function's opening line (the first line of its signature, at column 0) to its
 # closing brace (a "}" at column 0), the layout every file in src/ uses.
-# src/cli/cli_fmu.c is exempt for now (it was being reworked when this check
-# came: lev_cli_fmu, 129 lines, is the one function over the limit there).
 # Usage: tests/cli/test_function_length.sh [build] [--list]  (--list prints
 # every function with its length, longest first).
 . "$(dirname "$0")/lib.sh"
 MAX=120
 root=$(cd "$(dirname "$0")/../.." && pwd)
 list=0; for a in "$@"; do [ "$a" = --list ] && list=1; done
-files=$(find "$root/src" -name '*.c' ! -path '*/src/cli/cli_fmu.c' | sort)
+files=$(find "$root/src" -name '*.c' | sort)
 # awk: a column-0 line starting with a letter or "_" opens a declaration; a "{"
 # at column 0 after it opens its body; the next "}" at column 0 closes it.
 timeout 60 awk '
