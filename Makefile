@@ -250,40 +250,44 @@ test: $(BUILD)/levitator $(MODULE) $(BUILD)/liblevitator.so $(TEST_BIN) $(EXAMPL
 
 # Figures of the paper, regenerated from the equations (docs/design.md, "Analysis").
 FIG = renders/figures
+# the program that draws them and the folder of its CSVs (a test passes the
+# binary it tests, so that `make figures` never rebuilds it with other flags)
+FIG_LEV ?= $(BUILD)/levitator
+FIG_TMP ?= $(BUILD)/figures
 # The paper's model (eq. 28) as printed needs 0.0346 omega > 24.34, omega > 703 rad/s,
 # v > 4.62 V to lift the sphere: at these pulses (3.0-3.55 V) it stays on the grille.
 # In deviations from the hover point (--model paper-deviation) it lifts, as in the
 # paper's Figs. 9-10.
 FIG_LABELS = nonlinear (3D),linear (Jacobian),paper model (eq. 28) as printed: lifts above 4.62 V,paper model (eq. 28) in deviations from hover
 FIG_MODELS = nonlinear linear paper-linear paper-deviation
-figures: $(BUILD)/levitator
-	@mkdir -p $(FIG) $(BUILD)/figures
-	$(BUILD)/levitator identify --intercept --plot $(FIG)/fig04_06_motor_fits.png \
+figures: $(FIG_LEV)
+	@mkdir -p $(FIG) $(FIG_TMP)
+	$(FIG_LEV) identify --intercept --plot $(FIG)/fig04_06_motor_fits.png \
 	    --spinup $(FIG)/fig05_motor_spinup.png >/dev/null
-	$(BUILD)/levitator analyze scenes/paper_pulse.yaml --bode $(FIG)/fig12_bode.png \
+	$(FIG_LEV) analyze scenes/paper_pulse.yaml --bode $(FIG)/fig12_bode.png \
 	    --rlocus $(FIG)/fig11_rlocus_correct.png >/dev/null
-	$(BUILD)/levitator analyze scenes/paper_pulse.yaml --paper \
+	$(FIG_LEV) analyze scenes/paper_pulse.yaml --paper \
 	    --rlocus $(FIG)/fig11_rlocus_paper.png >/dev/null
 	@for s in paper_pulse paper_pulse_train; do \
 	    for m in $(FIG_MODELS); do \
-	        $(BUILD)/levitator run scenes/$$s.yaml --model $$m --quiet --set output.csv_period=0.01 \
-	            --csv $(BUILD)/figures/$$s-$$m.csv || exit 1; \
+	        $(FIG_LEV) run scenes/$$s.yaml --model $$m --quiet --set output.csv_period=0.01 \
+	            --csv $(FIG_TMP)/$$s-$$m.csv || exit 1; \
 	    done; \
 	done
-	$(BUILD)/levitator plot $(foreach m,$(FIG_MODELS),$(BUILD)/figures/paper_pulse-$(m).csv) \
+	$(FIG_LEV) plot $(foreach m,$(FIG_MODELS),$(FIG_TMP)/paper_pulse-$(m).csv) \
 	    --labels "$(FIG_LABELS)" \
 	    --title "Single pulse, four models (cf. paper Fig. 9)" \
 	    --out $(FIG)/fig09_pulse.png
-	$(BUILD)/levitator plot $(foreach m,$(FIG_MODELS),$(BUILD)/figures/paper_pulse_train-$(m).csv) \
+	$(FIG_LEV) plot $(foreach m,$(FIG_MODELS),$(FIG_TMP)/paper_pulse_train-$(m).csv) \
 	    --labels "$(FIG_LABELS)" \
 	    --title "Pulse train, four models (cf. paper Fig. 10)" \
 	    --out $(FIG)/fig10_pulse_train.png
 	@for f in paper gap_flow; do \
-	    $(BUILD)/levitator run scenes/paper_pulse.yaml --set fan.model=$$f --quiet \
-	        --set output.csv_period=0.01 --csv $(BUILD)/figures/mismatch_pulse-$$f.csv || exit 1; \
+	    $(FIG_LEV) run scenes/paper_pulse.yaml --set fan.model=$$f --quiet \
+	        --set output.csv_period=0.01 --csv $(FIG_TMP)/mismatch_pulse-$$f.csv || exit 1; \
 	done
-	$(BUILD)/levitator plot $(BUILD)/figures/mismatch_pulse-paper.csv \
-	    $(BUILD)/figures/mismatch_pulse-gap_flow.csv \
+	$(FIG_LEV) plot $(FIG_TMP)/mismatch_pulse-paper.csv \
+	    $(FIG_TMP)/mismatch_pulse-gap_flow.csv \
 	    --labels "paper law: C #gw#u2#d and drag -B|v|v,gap flow: k#dL#u s|s| (same hover)" \
 	    --title "The paper's pulse, two laws of the air (same hover)" \
 	    --out $(FIG)/fig_mismatch_pulse.png

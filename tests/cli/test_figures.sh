@@ -11,7 +11,10 @@ T="timeout 300"
 CHK="python3 tests/cli/figcheck.py"
 BUILD=$(dirname "$LEV")
 
-if $T make -s --no-print-directory figures BUILD="$BUILD" FIG="$TMP/fig" >"$TMP/make.out" 2>&1; then
+# the binary under test as it is (FIG_LEV: not rebuilt, e.g. without make
+# asan's sanitizer flags); BUILD only names a scratch folder here
+if $T env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s --no-print-directory figures FIG_LEV="$LEV" \
+    BUILD="$TMP/build" FIG_TMP="$TMP/csv" FIG="$TMP/fig" >"$TMP/make.out" 2>&1; then
     pass make_figures
 else
     fail make_figures "$(tail -n 5 "$TMP/make.out")"
