@@ -1,4 +1,4 @@
-"""make bench rows: the Python binding's speed (issue 20).  Prints markdown
+"""make bench rows: the Python binding's speed.  Prints markdown
 rows for bench/run.sh: the C loop on one core (lev_session_step_n, one call
 for all steps), Simulation.step one step per call, VecSimulation for
 n = 1, 16, 256 (one call per step of all n) and HoverVecEnv over it; the

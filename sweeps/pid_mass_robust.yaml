@@ -1,4 +1,4 @@
-# A robustness sweep (issue 21 item 10): the PID of
+# A robustness sweep: the PID of
 # scenes/pid_mass_nominal.yaml, tuned for the 2 g sphere, on 20 plants with a
 # sphere mass drawn uniformly from 1.6 to 2.4 g.  samples: perturb the plant
 # only (applies_to: plant, the default): the controller keeps its 2 g design

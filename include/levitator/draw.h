@@ -54,7 +54,7 @@ typedef struct LevrFrame {
      * levr_frame_fill leaves it empty: the model's names are filled here by
      * whoever knows them (the scene's fan.model / motor.model). */
     char model_label[64];
-    /* ---- events between frames (issue 21) ----
+    /* ---- events between frames ----
      * contacts, sat_voltage and sat_current above hold the state at t only
      * as levr_frame_fill leaves them; levr_span_apply ORs in every event of
      * the frame's interval (a 2 ms bounce between two frames at 30 fps). */
@@ -68,7 +68,7 @@ typedef struct LevrFrame {
     bool   has_measured;
     double measured_y;                 /* m, the measured lowest point at t (NaN: outside the log) */
     double hist_meas[LEV_HISTORY_MAX]; /* m, at hist_t (NaN: none) */
-    /* ---- what the input and the actuator are (motor.model; issue 19's lag) ----
+    /* ---- what the input and the actuator are (motor.model; the lag actuator) ----
      * levr_frame_fill names them from the model; empty strings (a frame built
      * by hand) mean the DC motor's: input "V", actuator "fan" in rpm. */
     char u_unit[8];          /* unit of v, v_cmd, hist_v, hist_vcmd: "V" (dc, pt2), "%" (lag,

@@ -95,7 +95,7 @@ void lev_params_balltube_tud(LevParams *p)
 #define FS_CD      0.47         /* 1, drag coefficient of a sphere */
 #define FS_RHO     1.23         /* kg/m^3, air */
 #define FS_TRAVEL  (0.271 - 0.017) /* m, the sensor's uncalibrated bottom and top distances */
-#define FS_HOVER_U 45.0         /* %, hover input (measured 38.5 .. 52 %, issue 19) */
+#define FS_HOVER_U 45.0         /* %, hover input (measured on rigs: 38.5 .. 52 %) */
 
 void lev_params_floatshield(LevParams *p)
 {

@@ -434,7 +434,7 @@ int leva_plot_panels(const char *path, int width, int height, int cols, int rows
      * The gap from the panel above's tick labels to a title is then
      * mb_plain + mt - 2.2 - (TITLE_DISP + 1.1) = 1.6 ch, more than the title's
      * ~1 ch from its own frame: a title reads as its own panel's, never as
-     * the x label of the one above (issue 21). */
+     * the x label of the one above. */
     PLFLT chr_def, chr_mm, sx0, sx1, sy0, sy1;
     plgchr(&chr_def, &chr_mm);
     plgspa(&sx0, &sx1, &sy0, &sy1);

@@ -134,7 +134,7 @@ static double sample_i_a(const LevModel *m, const LevState *s)
  * where ODE keeps none).  With a threading implementation of their own per
  * world (lev_sim_create), worlds in different threads share nothing: ODE's
  * default one is a single global job list, and two threads stepping through
- * it abort (issue 18, item 14). */
+ * it abort. */
 static pthread_mutex_t ode_lock = PTHREAD_MUTEX_INITIALIZER;
 static long ode_users;
 static _Atomic unsigned ode_generation;   /* counts the initialisations (0 -> 1) */
