@@ -371,6 +371,22 @@ fuzz: $(FUZZ_BUILD)/fuzz_scene
 	    -rss_limit_mb=2048 -dict=tests/fuzz/scene.dict -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crash- \
 	    $(FUZZ_BUILD)/corpus scenes tests/bad_scenes tests/fuzz/regress
 
+# make fuzz-yaml [FUZZ_SECONDS=60]: the YAML loader against libyaml's own
+# loader (tests/fuzz/fuzz_yaml.c: same tree, same refusals), seeded with the
+# scenes, bad scenes and sweep files.
+$(FUZZ_BUILD)/fuzz_yaml: tests/fuzz/fuzz_yaml.c tests/fuzz/yaml_same.h src/util/util_yaml.c src/util/util_yaml.h
+	@mkdir -p $(FUZZ_BUILD)
+	$(FUZZ_CC) $(WARN) -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
+	    -Isrc -Itests/fuzz $(DEFS) -o $@ tests/fuzz/fuzz_yaml.c src/util/util_yaml.c -lyaml
+
+fuzz-yaml: $(FUZZ_BUILD)/fuzz_yaml
+	@mkdir -p $(FUZZ_BUILD)/corpus_yaml
+	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
+	$(FUZZ_BUILD)/fuzz_yaml -max_total_time=$(FUZZ_SECONDS) -timeout=10 -max_len=16384 \
+	    -rss_limit_mb=2048 -dict=tests/fuzz/scene.dict -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crash-yaml- \
+	    $(FUZZ_BUILD)/corpus_yaml scenes tests/bad_scenes sweeps
+
 # make fuzz-batch [FUZZ_SECONDS=60]: the same for the batch layer's readers
 # (tests/fuzz/fuzz_batch.c: the sweep-file parser, the summary.json and
 # sweep.json readers of --collect and report), seeded with
@@ -403,7 +419,7 @@ fuzz-batch: $(FUZZ_BUILD)/fuzz_batch
 	    -rss_limit_mb=2048 -dict=tests/fuzz/batch.dict -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/crash-batch- \
 	    $(FUZZ_BUILD)/corpus_batch tests/fuzz/corpus_batch tests/fuzz/regress_batch
 
-.PHONY: fuzz fuzz-batch fuzz-batch-json
+.PHONY: fuzz fuzz-batch fuzz-batch-json fuzz-yaml
 
 # make fuzz-answer [FUZZ_SECONDS=60]: the same for the external controller's
 # answer parser (tests/fuzz/fuzz_answer.c); regressions in tests/fuzz/regress_answer/

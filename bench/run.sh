@@ -10,6 +10,7 @@ printf '| %-46s | %12s | %10s |\n' "benchmark" "value" "ratio/rate"
 printf '|%s|%s|%s|\n' "------------------------------------------------" "--------------:" "-----------:"
 "$build/bench_physics" scenes/wall_contact.yaml 5
 "$build/bench_analysis" scenes/paper_pulse.yaml 21
+"$build/bench_yaml" scenes/default.yaml 5
 "$build/bench_render" "$build/levitator"
 "$build/bench_rss" "$build/levitator"
 sh bench/bench_sweep.sh "$build/levitator"

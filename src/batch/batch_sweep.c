@@ -17,8 +17,8 @@
 /* More cases than anyone runs on one folder (and the case number fits a long). */
 #define LEV_SWEEP_MAX_CASES 100000000L
 #define SWEEP_MAX_BYTES (16 * 1024 * 1024)
-/* The bounds of a sweep file, checked by the pre-scan before libyaml builds
- * its document (its scanner costs time quadratic in the depth of flow
+/* The bounds of a sweep file, checked event by event as the loader builds
+ * the document (util_yaml.h; libyaml's scanner costs time quadratic in the depth of flow
  * collections) and before any value is tried against the scene: a sweep
  * nests five levels (samples.keys.K.uniform.[LO, HI]), a `set:` value a few
  * more; a `set:` of N keys costs N scene loads at load time. */
@@ -601,37 +601,42 @@ static int try_scene(P *p, int n_set, const char *extra, int line, const char *k
     return 0;
 }
 
-/* The events of the sweep file before libyaml builds its document: nesting,
- * the count of values, explicit tags (a sweep has no typed values, as a scene
- * has none) and NUL characters, each refused at its line; the scan stops at
- * the first problem.  0, 1 (a syntax error, worded by the loader) or -1. */
-static int prescan(const char *path, const char *text, size_t len, char *err, size_t err_size)
+/* Load the sweep file's one YAML document (util_yaml.h): nesting, the count
+ * of values, explicit tags (a sweep has no typed values, as a scene has
+ * none), NUL characters and a second document are refused at their line, at
+ * the first event past them.  0, or -1 with err. */
+static int load_doc(const char *path, const char *text, size_t len, yaml_document_t *doc,
+                    char *err, size_t err_size)
 {
-    int line;
-    char tag[201];   /* the message quotes at most 200 bytes of a tag */
-    switch (lev_yaml_prescan(text, len, SWEEP_MAX_DEPTH, SWEEP_MAX_NODES, &line, tag, sizeof tag)) {
+    LevYamlError e;
+    switch (lev_yaml_load(text, len, SWEEP_MAX_DEPTH, SWEEP_MAX_NODES, doc, &e)) {
     case LEV_YAML_SCAN_OK:
         return 0;
     case LEV_YAML_SCAN_SYNTAX:
-        return 1;
+        snprintf(err, err_size, "%s:%d: sweep: YAML: %s", path, e.line, e.problem);
+        break;
     case LEV_YAML_SCAN_NOMEM:
         snprintf(err, err_size, "%s: out of memory", path);
         break;
     case LEV_YAML_SCAN_DEEP:
-        snprintf(err, err_size, "%s:%d: sweep: YAML nested deeper than %d levels", path, line,
+        snprintf(err, err_size, "%s:%d: sweep: YAML nested deeper than %d levels", path, e.line,
                  SWEEP_MAX_DEPTH);
         break;
     case LEV_YAML_SCAN_NUL:
         snprintf(err, err_size, "%s:%d: sweep: a string with a NUL character (\\0) is "
-                 "not allowed", path, line);
+                 "not allowed", path, e.line);
         break;
-    case LEV_YAML_SCAN_TAG:
-        snprintf(err, err_size, "%s:%d: sweep: YAML tag '%s' is not allowed (a sweep "
-                 "has no tagged values)", path, line, tag);
+    case LEV_YAML_SCAN_TAG:   /* the message quotes at most 200 bytes of a tag */
+        snprintf(err, err_size, "%s:%d: sweep: YAML tag '%.200s' is not allowed (a sweep "
+                 "has no tagged values)", path, e.line, e.tag);
         break;
     case LEV_YAML_SCAN_MANY:
-        snprintf(err, err_size, "%s:%d: sweep: more than %ld YAML values", path, line,
+        snprintf(err, err_size, "%s:%d: sweep: more than %ld YAML values", path, e.line,
                  SWEEP_MAX_NODES);
+        break;
+    case LEV_YAML_SCAN_MULTI:
+        snprintf(err, err_size, "%s:%d: sweep: more than one YAML document; a sweep is one "
+                 "mapping", path, e.line);
         break;
     }
     return -1;
@@ -699,27 +704,14 @@ int lev_sweep_load(const char *path, LevSweep *sw, char *err, size_t err_size)
         snprintf(err, err_size, "%s: not a sweep file (too large)", path);
         return -1;
     }
-    int pre = prescan(path, buf, len, err, err_size);
-    if (pre < 0) {
-        free(buf);
-        return -1;
-    }
-    yaml_parser_t ps;
     yaml_document_t doc;
-    yaml_parser_initialize(&ps);
-    yaml_parser_set_input_string(&ps, (const unsigned char *)buf, len);
-    if (!yaml_parser_load(&ps, &doc)) {
-        snprintf(err, err_size, "%s:%d: sweep: YAML: %s", path, (int)ps.problem_mark.line + 1,
-                 ps.problem ? ps.problem : "syntax error");
-        yaml_parser_delete(&ps);
-        free(buf);
+    int loaded = load_doc(path, buf, len, &doc, err, err_size);
+    free(buf);
+    if (loaded < 0)
         return -1;
-    }
     p.d = &doc;
     int rc = parse_root(&p, yaml_document_get_root_node(&doc));
     yaml_document_delete(&doc);
-    yaml_parser_delete(&ps);
-    free(buf);
     if (rc != 0) {
         lev_sweep_free(sw);
         return -1;

@@ -679,102 +679,55 @@ int levs_walk_mapping(Ctx *c, yaml_document_t *d, yaml_node_t *map, const char *
     return 0;
 }
 
-/* Load one YAML document from text.  Returns 0 with *doc loaded (root may be
- * NULL: an empty text), or -1 after a message.  For a file (c->in_set false)
- * the message names the file and line; for an override, `--set KEY:`. */
-/* A message of the pre-scan at mark (a file) or about override set_key. */
-static int prescan_fail(Ctx *c, const char *set_key, const yaml_mark_t *mark, const char *fmt,
-                        const char *arg)
+/* A message of the loader at line (a file) or about override set_key. */
+static int load_fail(Ctx *c, const char *set_key, int line, const char *fmt, const char *arg)
 {
     if (set_key)
         return levs_report(c, NULL, 0, set_key, fmt, arg);
-    return levs_report(c, c->name, (int)mark->line + 1, NULL, fmt, arg);
+    return levs_report(c, c->name, line, NULL, fmt, arg);
 }
 
-/* The events of the text, before libyaml builds its document: nesting deeper
- * than LEVS_MAX_DEPTH (libyaml's scanner costs time quadratic in the depth of
- * flow collections, and a scene nests four levels at most), more than
- * LEVS_MAX_NODES nodes (a document node costs about 170 bytes: 16 MB of "1,"
- * would take 1.2 GB), an explicit tag (`!!python/object:...`: a scene has
- * no typed values, and a silently ignored tag would change nothing the user
- * can see), and a scalar with a NUL character (C strings would end there:
- * "duration\0evil" would read as duration).  The scan stops at the first
- * problem, so that a deep or huge text costs no more than the limit.
- * Returns 0, 1 (a YAML syntax error: the loader words it), or -1 after the
- * message. */
-static int prescan(Ctx *c, const char *text, size_t len, const char *set_key)
+/* Load one YAML document from text.  Returns 0 with *doc loaded (root may be
+ * NULL: an empty text), or -1 after a message.  For a file (c->in_set false)
+ * the message names the file and line; for an override, `--set KEY:`.
+ * The loader (util_yaml.h) refuses, at the first event past it: nesting
+ * deeper than LEVS_MAX_DEPTH (libyaml's scanner costs time quadratic in the
+ * depth of flow collections, and a scene nests four levels at most), more
+ * than LEVS_MAX_NODES nodes (a document node costs about 170 bytes: 16 MB of
+ * "1," would take 1.2 GB), an explicit tag (`!!python/object:...`: a scene
+ * has no typed values, and a silently ignored tag would change nothing the
+ * user can see), a scalar with a NUL character (C strings would end there:
+ * "duration\0evil" would read as duration) and a second document. */
+int levs_load_doc(Ctx *c, const char *text, size_t len, const char *set_key, yaml_document_t *doc)
 {
-    int line;
-    char tag[1024], lim[64];
-    LevYamlScan r = lev_yaml_prescan(text, len, LEVS_MAX_DEPTH, LEVS_MAX_NODES, &line, tag,
-                                     sizeof tag);
-    yaml_mark_t mark = {.line = line > 0 ? (size_t)line - 1 : 0};
-    switch (r) {
+    LevYamlError e;
+    char lim[64];
+    switch (lev_yaml_load(text, len, LEVS_MAX_DEPTH, LEVS_MAX_NODES, doc, &e)) {
     case LEV_YAML_SCAN_OK:
         return 0;
     case LEV_YAML_SCAN_SYNTAX:
-        return 1;
+        return load_fail(c, set_key, e.line, "YAML syntax error: %s", e.problem);
     case LEV_YAML_SCAN_NOMEM:
         return levs_report(c, c->name, 0, NULL, "out of memory");
     case LEV_YAML_SCAN_DEEP:
         snprintf(lim, sizeof lim, "%d", LEVS_MAX_DEPTH);
-        return prescan_fail(c, set_key, &mark, "YAML nested deeper than %s levels; a scene nests 4",
-                            lim);
+        return load_fail(c, set_key, e.line, "YAML nested deeper than %s levels; a scene nests 4",
+                         lim);
     case LEV_YAML_SCAN_NUL:
-        return prescan_fail(c, set_key, &mark, "a string with a NUL character (\\0)%s is not allowed",
-                            "");
+        return load_fail(c, set_key, e.line, "a string with a NUL character (\\0)%s is not allowed",
+                         "");
     case LEV_YAML_SCAN_TAG:
-        return prescan_fail(c, set_key, &mark,
-                            "YAML tag '%s' is not allowed (a scene has no tagged values)", tag);
+        return load_fail(c, set_key, e.line,
+                         "YAML tag '%s' is not allowed (a scene has no tagged values)", e.tag);
     case LEV_YAML_SCAN_MANY:
         snprintf(lim, sizeof lim, "%d", LEVS_MAX_NODES);
-        return prescan_fail(c, set_key, &mark,
-                            "more than %s YAML values; put long inputs in input.file", lim);
+        return load_fail(c, set_key, e.line,
+                         "more than %s YAML values; put long inputs in input.file", lim);
+    case LEV_YAML_SCAN_MULTI:
+        return load_fail(c, set_key, e.line, "more than one YAML document%s",
+                         set_key ? "" : "; a scene is one mapping");
     }
     return -1;
-}
-
-int levs_load_doc(Ctx *c, const char *text, size_t len, const char *set_key, yaml_document_t *doc)
-{
-    int pre = prescan(c, text, len, set_key);
-    if (pre < 0)
-        return -1;
-    yaml_parser_t ps;
-    if (!yaml_parser_initialize(&ps))
-        return levs_report(c, c->name, 0, NULL, "out of memory");
-    yaml_parser_set_input_string(&ps, (const unsigned char *)text, len);
-    if (!yaml_parser_load(&ps, doc)) {
-        if (set_key)
-            levs_report(c, NULL, 0, set_key, "YAML syntax error: %s", ps.problem ? ps.problem : "?");
-        else
-            levs_report(c, c->name, (int)ps.problem_mark.line + 1, NULL, "YAML syntax error: %s",
-                   ps.problem ? ps.problem : "?");
-        yaml_parser_delete(&ps);
-        return -1;
-    }
-    /* one document only */
-    yaml_document_t more;
-    if (!yaml_parser_load(&ps, &more)) {
-        if (set_key)
-            levs_report(c, NULL, 0, set_key, "YAML syntax error: %s", ps.problem ? ps.problem : "?");
-        else
-            levs_report(c, c->name, (int)ps.problem_mark.line + 1, NULL, "YAML syntax error: %s",
-                   ps.problem ? ps.problem : "?");
-        yaml_document_delete(doc);
-        yaml_parser_delete(&ps);
-        return -1;
-    }
-    yaml_node_t *extra = yaml_document_get_root_node(&more);
-    int line = extra ? (int)extra->start_mark.line + 1 : 0;
-    yaml_document_delete(&more);
-    yaml_parser_delete(&ps);
-    if (extra) {
-        yaml_document_delete(doc);
-        if (set_key)
-            return levs_report(c, NULL, 0, set_key, "more than one YAML document");
-        return levs_report(c, c->name, line, NULL, "more than one YAML document; a scene is one mapping");
-    }
-    return 0;
 }
 
 /* Split "a.b=value": key trimmed into key[], value pointer into *value. */

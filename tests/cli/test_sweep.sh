@@ -183,6 +183,13 @@ bad_sweep yaml_syntax '[23]' 'sweep: YAML' 'scene: scenes/wall.yaml
 grid: [unclosed'
 bad_sweep duplicate 2 'sweep: duplicate key' 'scene: scenes/wall.yaml
 scene: scenes/wall.yaml'
+bad_sweep second_document 4 'sweep: more than one YAML document' 'scene: scenes/wall.yaml
+grid: {duration: [1]}
+---
+grid: {duration: [2, 3]}'
+bad_sweep duplicate_anchor 3 'sweep: YAML: found duplicate anchor' 'scene: scenes/wall.yaml
+set: {duration: &d 1}
+grid: {dt: [&d 0.001]}'
 expect_exit sweep_case_out_of_range 2 "$LEV" sweep "$TMP/s/sweep.yaml" --out "$TMP/x" --case 16
 expect_exit sweep_bad_shard 2 "$LEV" sweep "$TMP/s/sweep.yaml" --out "$TMP/x" --shard 3/3
 expect_exit sweep_no_out 2 "$LEV" sweep "$TMP/s/sweep.yaml"
