@@ -76,8 +76,8 @@ typedef struct LevrFrame {
     char u_symbol[8];        /* the input's symbol in the limit badge and chart: "V" or "u" */
     char act_label[16];      /* the actuator row: "fan" (omega, shown in rpm) or "airspeed" */
     char act_unit[8];        /* "rpm" (omega in rad/s x 60 / 2 pi) or "m/s" (omega holds a) */
-    bool no_current;         /* lag: no armature current (i_a NaN, no current row, no I-limit
-                              * badge; pt2 still shows its i_a = 0 row as before) */
+    bool no_current;         /* lag, pt2: no armature current (i_a NaN, no current row, one
+                              * limit badge "<u_symbol> limit", a current chart titled n/a) */
 } LevrFrame;
 
 /* Events a frame or a chart sample can carry: the contact bits of sample.h,

@@ -9,7 +9,8 @@
  * are missing values: the line breaks there.  The CSV does not say which
  * motor model made it (its columns are the same for all): --scene names the
  * scene, and for motor.model lag the columns v, v_cmd, u are the input u (in
- * percent when motor.v_max = 100) and omega the air speed a (m/s). */
+ * percent when motor.v_max = 100) and omega the air speed a (m/s); lag and
+ * pt2 have no armature current (their i_a column holds 0). */
 #include "cli/cli.h"
 #include "levitator/scene.h"
 #include "util/util_pathid.h"
@@ -69,6 +70,23 @@ static const struct {
     {"omega", "Air speed (motor.model lag)", "a (m/s)"},
     {"xhat_omega", "Observer: air speed", "â (m/s)"},
 };
+
+/* The PT2 motor (motor.model pt2, the TU Dresden ball in tube): volts and
+ * the fan's speed as the DC motor's, but no current. */
+static const struct {
+    const char *name, *title, *ylabel;
+} PT2_INFO[] = {
+    {"i_a", "Armature current (none: motor.model pt2)", "i#da#u (A)"},
+};
+
+static void column_info_pt2(const char *name, const char **title, const char **ylabel)
+{
+    for (size_t i = 0; i < sizeof PT2_INFO / sizeof PT2_INFO[0]; i++)
+        if (!strcmp(PT2_INFO[i].name, name)) {
+            *title = PT2_INFO[i].title;
+            *ylabel = PT2_INFO[i].ylabel;
+        }
+}
 
 /* lag: the titles of LAG_INFO, "%s" in the label the input's unit u_unit
  * (written into buf) */
@@ -190,7 +208,7 @@ static int load_run(const char *file, const LevCsvOptions *opt, const char *cons
  * .svg).  0, or 1 with the message printed. */
 static int draw_figure(const char *out, const char *title, int n, const char *const *lab,
                        const LevCsvTable *t, double *const *tc, double *yc[][MAX_COLS],
-                       double *const *sp, const char *const *cols, int nc, bool lag,
+                       double *const *sp, const char *const *cols, int nc, LevMotorModel motor,
                        const char *u_unit)
 {
     char err[1024];
@@ -250,7 +268,9 @@ static int draw_figure(const char *out, const char *title, int n, const char *co
         const char *pt, *yl;
         static char lag_label[MAX_COLS][48];
         column_info(cols[c], &pt, &yl);
-        if (lag)
+        if (motor == LEV_MOTOR_PT2)
+            column_info_pt2(cols[c], &pt, &yl);
+        if (motor == LEV_MOTOR_LAG)
             column_info_lag(cols[c], u_unit, lag_label[c], sizeof lag_label[c], &pt, &yl);
         double y1 = c == 0 ? body : body - first - (c - 1) * rest;
         double y0 = c == 0 ? body - first : y1 - rest;
@@ -304,7 +324,7 @@ int lev_cli_plot(int argc, char **argv)
     if (!out)
         return lev_cli_usage_error("plot", "no --out FILE (.png, .pdf or .svg)");
     /* --scene: the motor model that made the CSVs names their columns */
-    bool lag = false;
+    LevMotorModel motor = LEV_MOTOR_DC;   /* without --scene: the plain labels */
     char u_unit[16] = "";
     if (scene) {
         LevModel sm;
@@ -313,7 +333,7 @@ int lev_cli_plot(int argc, char **argv)
             fprintf(stderr, "%s\n", err);
             return LEV_EXIT_USAGE;
         }
-        lag = sm.p.motor_model == LEV_MOTOR_LAG;
+        motor = sm.p.motor_model;
         snprintf(u_unit, sizeof u_unit, "%s", sm.p.v_max == 100.0 ? "%" : "input unit");
         lev_model_free(&sm);
     }
@@ -363,7 +383,7 @@ int lev_cli_plot(int argc, char **argv)
         loaded += ld;
     }
     if (rc == LEV_EXIT_OK)
-        rc = draw_figure(out, title, n, lab, t, tc, yc, sp, cols, nc, lag, u_unit);
+        rc = draw_figure(out, title, n, lab, t, tc, yc, sp, cols, nc, motor, u_unit);
     for (int i = 0; i < loaded; i++) {
         free(tc[i]);
         free(sp[i]);

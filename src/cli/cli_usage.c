@@ -99,6 +99,7 @@ const LevCliCommand lev_cli_commands[] = {
      "  --title TEXT        the figure's title\n"
      "  --scene SCENE.yaml  the scene that made the CSVs: with motor.model lag the\n"
      "                      labels say input u (%) and air speed a (m/s)\n"
+     "                      (lag and pt2: the i_a panel says there is no current)\n"
      "nan cells (written by run for values that do not exist) are gaps in the lines.\n"},
     {"imgdiff", lev_cli_imgdiff,
      "A B [--min-psnr DB] [--max-diff PERCENT] [--mask MASK.png] [--diff OUT]\n"

@@ -40,15 +40,18 @@ void levr_frame_fill(const LevModel *m, const LevSample *s, LevrFrame *f)
         f->contact_pos[k] = NAN;
     /* what v and omega are: the lag actuator (motor.model lag) is driven by
      * u in the input's unit (percent when motor.v_max = 100, FloatShield)
-     * and its state a (m/s, in the omega slot) is the air speed; it has no
-     * armature current (sim.c reports 0) and no current limit */
+     * and its state a (m/s, in the omega slot) is the air speed; the PT2
+     * motor (motor.model pt2, state [w', w]) is driven in V and turns the
+     * fan (rad/s, shown in rpm).  Neither has an armature current (sim.c
+     * reports 0) nor a current limit: only the DC motor has */
     bool lag = m->p.motor_model == LEV_MOTOR_LAG;
+    bool no_current = m->p.motor_model != LEV_MOTOR_DC;
     snprintf(f->u_unit, sizeof f->u_unit, "%s", !lag ? "V" : m->p.v_max == 100.0 ? "%" : "");
     snprintf(f->u_symbol, sizeof f->u_symbol, "%s", lag ? "u" : "V");
     snprintf(f->act_label, sizeof f->act_label, "%s", lag ? "airspeed" : "fan");
     snprintf(f->act_unit, sizeof f->act_unit, "%s", lag ? "m/s" : "rpm");
-    f->no_current = lag;
-    if (lag) {
+    f->no_current = no_current;
+    if (no_current) {
         f->i_a = NAN;
         f->i_max = 0;
         f->sat_current = false;

@@ -269,7 +269,7 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
     double t0 = f->t - win > 0 ? f->t - win : 0, t1 = t0 + win;
 
     int radial = cs->left == LEV_CHART_RADIAL, right = cs->right;
-    /* a current chart of a motor without current (lag): its title says n/a,
+    /* a current chart of a motor without current (lag, pt2): its title says n/a,
      * no axis labels and no trace */
     int right_na = right == LEV_CHART_CURRENT && f->no_current;
     double play = f->tube_radius - f->sphere_radius;
@@ -315,8 +315,8 @@ void levr_overlay_chart(LevrRenderer *r, const Layout *L, const LevrFrame *f)
      * setpoint and the window between them when there is room */
     double ty = y + 4 + sm->ascent;
     const char *lt = radial ? "off axis (mm)" : "height (mm)";
-    /* the right channel's title follows the motor model (render_draw.c):
-     * the lag actuator's input u in its unit, and no current */
+    /* the right channel's title follows the motor model (core_frame.c):
+     * the lag actuator's input u in its unit; no current for lag and pt2 */
     char vt[32] = "voltage (V)";
     if (f->u_symbol[0] && strcmp(f->u_symbol, "V"))
         snprintf(vt, sizeof vt, f->u_unit[0] ? "input %s (%s)" : "input %s", f->u_symbol, f->u_unit);

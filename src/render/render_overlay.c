@@ -157,7 +157,11 @@ static void overlay_hud(LevrRenderer *r, const Layout *L, const LevrFrame *f)
     /* contact pills, then the limit badges, the top view at their right */
     static const char *const contacts[3] = {"grille", "wall", "cap"};
     static const char *const limits[2] = {"V limit", "I limit"};
-    static const char *const u_limits[1] = {"u limit"};   /* lag: the input's range only */
+    /* a motor without current (lag, pt2): the input's range only, named by
+     * its symbol ("u limit" for lag, "V limit" for pt2) */
+    char u_limit[24];
+    snprintf(u_limit, sizeof u_limit, "%s limit", f->u_symbol[0] ? f->u_symbol : "V");
+    const char *const u_limits[1] = {u_limit};
     int con[3] = {(f->contacts & LEV_CONTACT_GRILLE) != 0, (f->contacts & LEV_CONTACT_WALL) != 0,
                   (f->contacts & LEV_CONTACT_CAP) != 0};
     int lim[2] = {f->sat_voltage, f->sat_current && !f->no_current};
