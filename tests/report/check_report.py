@@ -284,13 +284,16 @@ def main():
         if probe:
             c.click("#f-text")
             c.send("Input.insertText", text=probe[0])
-            c.pump(0.4)
+            # the filter may wait for the typing to pause: poll until it has applied
+            c.wait("document.querySelectorAll('#case-table tbody tr[data-case]').length === %d"
+                   % min(100, probe[1]), 10)
             got = rows(c)
             check("the text filter matches the error messages ('%s')" % probe[0], len(got) == min(100, probe[1]) and
                   any(r[1] == "v-error" for r in got), "%d rows, want %d" % (len(got), probe[1]))
         c.js("(function(){var s=document.getElementById('f-text'); s.value='';"
              "s.dispatchEvent(new Event('input'));})()")
-        c.pump(0.4)
+        c.wait("document.querySelectorAll('#case-table tbody tr[data-case]').length === Math.min(100,"
+               " JSON.parse(document.getElementById('levrep-data').textContent).cases.length)", 10)
 
         # the detail of the first failed case that has a run.csv, else of the first failed case
         target = c.js("(function(){var D=JSON.parse(document.getElementById('levrep-data').textContent);"
