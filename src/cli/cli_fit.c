@@ -8,30 +8,22 @@
  * fitted plant and re-simulated on the 3-D model, and validates on other
  * logs twice (frozen; with log.u_offset and the initial motor state
  * re-estimated).  Exit 0 converged, 1 not converged (outputs written, marked
- * "converged": false), 2 bad input (nothing written). */
+ * "converged": false), 2 bad input (nothing written).  The calibrated scene
+ * is written by cli_fit_scene.c, the reports and the figure by
+ * cli_fit_report.c (cli_fit.h). */
 #include "cli/cli.h"
+#include "cli/cli_fit.h"
 
-#include "fit/fit.h"
 #include "levitator/scene.h"
-#include "plot/plot.h"
 #include "util/util_ext.h"
 #include "util/util_clock.h"
-#include "util/util_json.h"
 #include "util/util_outfile.h"
 #include "util/util_pathid.h"
 
-#include <yaml.h>
-
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#define MAX_LOGS 32
-#define MAX_KEYS 32
-#define MAX_SETS 64
-#define RIDGE 0.99
 
 static int usage(const char *fmt, const char *a)
 {
@@ -60,15 +52,6 @@ static LevFitKind kind_of(const char *key)
     return LEV_FIT_SCENE;
 }
 
-/* One log's numbers for a plant: fit %, RMSE, and its simulated heights. */
-typedef struct LogFit {
-    double fit, rmse;
-    double *yhat;       /* log->n, m */
-    double *ymeas;      /* log->n, m (with the log terms) */
-    bool ok;
-    char err[256];
-} LogFit;
-
 static void log_fit(const LevFitSpec *s, const double *p, int li, LevPlantKind plant, LogFit *o)
 {
     const LevLog *log = s->logs[li];
@@ -96,377 +79,7 @@ static void log_fit_free(LogFit *o)
     free(o->ymeas);
 }
 
-static const char *plant_name(LevPlantKind k) { return k == LEV_PLANT_1D ? "1d" : "3d"; }
-
-/* ---- the calibrated scene: the input text with the fitted values written in --- */
-
-typedef struct Edit {
-    size_t at, end;       /* replace text[at, end) */
-    char text[512];
-} Edit;
-
-static int cmp_edit(const void *a, const void *b)
-{
-    const Edit *x = a, *y = b;
-    return x->at < y->at ? 1 : x->at > y->at ? -1 : 0;   /* from the end */
-}
-
-static yaml_node_t *map_get(yaml_document_t *d, yaml_node_t *map, const char *name)
-{
-    if (!map || map->type != YAML_MAPPING_NODE)
-        return NULL;
-    for (yaml_node_pair_t *p = map->data.mapping.pairs.start; p < map->data.mapping.pairs.top; p++) {
-        yaml_node_t *k = yaml_document_get_node(d, p->key);
-        if (k && k->type == YAML_SCALAR_NODE && !strcmp((const char *)k->data.scalar.value, name))
-            return yaml_document_get_node(d, p->value);
-    }
-    return NULL;
-}
-
-static char *read_all(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 8192, n = 0;
-    char *t = malloc(cap);
-    while (t) {
-        if (n + 1 >= cap) {
-            char *nt = realloc(t, cap * 2);
-            if (!nt) {
-                free(t);
-                t = NULL;
-                break;
-            }
-            t = nt;
-            cap *= 2;
-        }
-        size_t got = fread(t + n, 1, cap - n - 1, f);
-        n += got;
-        if (!got)
-            break;
-    }
-    fclose(f);
-    if (t) {
-        t[n] = '\0';
-        *len = n;
-    }
-    return t;
-}
-
-/* The scene text with each fitted scene key's value replaced where the file
- * writes it, inserted as the first line of its section where the section is
- * written in block style, or appended in a new section; comments and order
- * kept.  The log terms (not scene keys) become comments at the top.  Returns
- * malloc'd text, or NULL with err. */
-/* The edit for one fitted scene key q in the scene's document doc: its value
- * replaced where the key is written (ed[*ne]), or the key inserted as the
- * first line of its section (block or flow), or else a new section appended
- * to tail (*tl bytes of tail_size). */
-static void plan_edit(yaml_document_t *doc, yaml_node_t *root, const LevFitParam *q, Edit *ed,
-                      int *ne, char *tail, size_t tail_size, size_t *tl)
-{
-    if (q->kind != LEV_FIT_SCENE)
-        return;
-    char val[64];
-    snprintf(val, sizeof val, "%.10g", q->value);
-    /* walk the dotted key down the mapping */
-    char key[96];
-    snprintf(key, sizeof key, "%s", q->key);
-    yaml_node_t *node = root, *parent = NULL;
-    char *part = key, *dot;
-    const char *missing = NULL;
-    while (part) {
-        dot = strchr(part, '.');
-        if (dot)
-            *dot = '\0';
-        yaml_node_t *next = map_get(doc, node, part);
-        if (!next) {
-            missing = part;
-            if (dot)
-                *dot = '.';
-            break;
-        }
-        parent = node;
-        node = next;
-        part = dot ? dot + 1 : NULL;
-    }
-    (void)parent;
-    if (!missing && node->type == YAML_SCALAR_NODE) {
-        ed[*ne].at = node->start_mark.index;
-        ed[*ne].end = node->end_mark.index;
-        snprintf(ed[*ne].text, sizeof ed[*ne].text, "%s", val);
-        (*ne)++;
-    } else if (missing && node && node->type == YAML_MAPPING_NODE &&
-               node->data.mapping.style != YAML_FLOW_MAPPING_STYLE && node != root &&
-               node->data.mapping.pairs.start < node->data.mapping.pairs.top) {
-        /* insert as the section's first line, at its indentation */
-        yaml_node_t *k0 = yaml_document_get_node(doc, node->data.mapping.pairs.start->key);
-        size_t at = k0->start_mark.index - k0->start_mark.column;
-        int col = (int)k0->start_mark.column;
-        /* the rest of the key nests below (a.b.c with only a: written) */
-        char rest[96];
-        snprintf(rest, sizeof rest, "%s", missing);
-        char line[512] = "";
-        size_t ll = 0;
-        int depth = 0;
-        for (char *r = rest, *d2; r; r = d2 ? d2 + 1 : NULL, depth++) {
-            d2 = strchr(r, '.');
-            if (d2)
-                *d2 = '\0';
-            ll += (size_t)snprintf(line + ll, sizeof line - ll, "%*s%s:%s%s", col + 2 * depth, "",
-                                   r, d2 ? "\n" : " ", d2 ? "" : val);
-        }
-        snprintf(line + ll, sizeof line - ll, "   # fitted\n");
-        ed[*ne].at = ed[*ne].end = at;
-        snprintf(ed[*ne].text, sizeof ed[*ne].text, "%s", line);
-        (*ne)++;
-    } else if (missing && !strchr(missing, '.') && node && node != root &&
-               node->type == YAML_MAPPING_NODE &&
-               node->data.mapping.style == YAML_FLOW_MAPPING_STYLE) {
-        /* a flow section {a: 1}: the key first inside the brace */
-        ed[*ne].at = ed[*ne].end = node->start_mark.index + 1;
-        snprintf(ed[*ne].text, sizeof ed[*ne].text, "%s: %s%s", missing, val,
-                 node->data.mapping.pairs.start < node->data.mapping.pairs.top ? ", " : "");
-        (*ne)++;
-    } else {
-        /* a new section at the end of the file */
-        int depth = 0;
-        for (char *r = key, *d2; r && *tl < tail_size - 200; r = d2 ? d2 + 1 : NULL, depth++) {
-            d2 = strchr(r, '.');
-            if (d2)
-                *d2 = '\0';
-            *tl += (size_t)snprintf(tail + *tl, tail_size - *tl, "%*s%s:%s%s%s", 2 * depth, "", r,
-                                   d2 ? "" : " ", d2 ? "" : val, d2 ? "\n" : "   # fitted\n");
-        }
-    }
-}
-
-/* The text with the edits ed[0 .. ne) applied, from the end (they are
- * sorted so), into a growing copy: malloc'ed, NULL out of memory. */
-static char *apply_edits(const char *text, const Edit *ed, int ne)
-{
-    char *cur = strdup(text);
-    for (int i = 0; cur && i < ne; i++) {
-        size_t cl = strlen(cur), nl = strlen(ed[i].text);
-        char *nt = malloc(cl - (ed[i].end - ed[i].at) + nl + 1);
-        if (!nt) {
-            free(cur);
-            cur = NULL;
-            break;
-        }
-        memcpy(nt, cur, ed[i].at);
-        memcpy(nt + ed[i].at, ed[i].text, nl);
-        strcpy(nt + ed[i].at + nl, cur + ed[i].end);
-        free(cur);
-        cur = nt;
-    }
-    return cur;
-}
-
-static char *calibrated_text(const LevFitSpec *s, const LevFitResult *res, char *err,
-                             size_t err_size)
-{
-    size_t len;
-    char *text = read_all(s->scene, &len);
-    if (!text) {
-        snprintf(err, err_size, "%s: cannot read: %s", s->scene, strerror(errno));
-        return NULL;
-    }
-    yaml_parser_t ps;
-    yaml_document_t doc;
-    yaml_parser_initialize(&ps);
-    yaml_parser_set_input_string(&ps, (const unsigned char *)text, len);
-    if (!yaml_parser_load(&ps, &doc)) {
-        yaml_parser_delete(&ps);
-        free(text);
-        snprintf(err, err_size, "%s: YAML syntax error", s->scene);
-        return NULL;
-    }
-    yaml_parser_delete(&ps);
-    yaml_node_t *root = yaml_document_get_root_node(&doc);
-    Edit *ed = calloc((size_t)s->n_par + 1, sizeof *ed);
-    int ne = 0;
-    char tail[8192] = "";
-    size_t tl = 0;
-    for (int i = 0; ed && i < s->n_par; i++)
-        plan_edit(&doc, root, &s->par[i], ed, &ne, tail, sizeof tail, &tl);
-    yaml_document_delete(&doc);
-    if (!ed) {
-        free(text);
-        snprintf(err, err_size, "fit: out of memory");
-        return NULL;
-    }
-    qsort(ed, (size_t)ne, sizeof *ed, cmp_edit);
-    char head[4096];
-    size_t hl = (size_t)snprintf(head, sizeof head,
-                                 "# Calibrated by `levitator fit` (%s, %s; fit on the %s model):\n",
-                                 res->converged ? "converged" : "NOT CONVERGED",
-                                 s->n_logs == 1 ? s->logs[0]->path : "several logs",
-                                 plant_name(s->plant));
-    for (int i = 0; i < s->n_par && hl < sizeof head - 200; i++) {
-        const LevFitParam *q = &s->par[i];
-        hl += (size_t)snprintf(head + hl, sizeof head - hl, "#   %s = %.10g +- %.3g%s\n", q->key,
-                               q->value, q->stderr_,
-                               q->kind == LEV_FIT_SCENE ? "" : "   (a log term: put it in the log's "
-                                                               "descriptor to replay)");
-    }
-    size_t total = hl + len + tl + 2;
-    for (int i = 0; i < ne; i++)
-        total += strlen(ed[i].text);
-    char *outt = malloc(total);
-    if (!outt) {
-        free(ed);
-        free(text);
-        snprintf(err, err_size, "fit: out of memory");
-        return NULL;
-    }
-    char *cur = apply_edits(text, ed, ne);   /* from the end, into a growing copy */
-    free(ed);
-    free(text);
-    if (!cur) {
-        free(outt);
-        snprintf(err, err_size, "fit: out of memory");
-        return NULL;
-    }
-    size_t cl = strlen(cur);
-    snprintf(outt, total, "%s%s%s%s", head, cur, cl && cur[cl - 1] != '\n' ? "\n" : "", tail);
-    free(cur);
-    return outt;
-}
-
-/* ---- the figure ---------------------------------------------------------- */
-
-typedef struct FigLog {
-    const LevLog *log;
-    const char *title;
-    LogFit *fitted, *three;
-} FigLog;
-
-static int figure(const char *path, const LevFitSpec *s, const FigLog *fl, int n, char *err,
-                  size_t err_size)
-{
-    int cols = n < 4 ? n : 4;
-    n = cols;
-    LevaPanel *pan = calloc((size_t)n * 3, sizeof *pan);
-    LevaSeries *ser = calloc((size_t)n * 7, sizeof *ser);
-    double **buf = calloc((size_t)n * 6, sizeof *buf);
-    char (*titles)[160] = calloc((size_t)n * 3, sizeof *titles);
-    int rc = -1;
-    if (!pan || !ser || !buf || !titles) {
-        snprintf(err, err_size, "fit: out of memory");
-        goto out;
-    }
-    for (int j = 0; j < n; j++) {
-        const LevLog *log = fl[j].log;
-        int m = log->n;
-        double **b = buf + 6 * j;
-        for (int q = 0; q < 6; q++)
-            if (!(b[q] = malloc(sizeof(double) * (size_t)m))) {
-                snprintf(err, err_size, "fit: out of memory");
-                goto out;
-            }
-        for (int k = 0; k < m; k++) {
-            b[0][k] = log->t[k];
-            b[1][k] = 1e3 * fl[j].fitted->ymeas[k];
-            b[2][k] = 1e3 * fl[j].fitted->yhat[k];
-            b[3][k] = fl[j].three ? 1e3 * fl[j].three->yhat[k] : NAN;
-            b[4][k] = log->u[k];
-            b[5][k] = 1e3 * (fl[j].fitted->yhat[k] - fl[j].fitted->ymeas[k]);
-        }
-        LevaSeries *sr = ser + 7 * j;
-        static char lab_fit[MAX_LOGS][96], lab_3d[MAX_LOGS][96];
-        snprintf(lab_fit[j], sizeof lab_fit[j], "%s model, fit %.1f %%",
-                 s->plant == LEV_PLANT_1D ? "1-D" : "3-D", fl[j].fitted->fit);
-        snprintf(lab_3d[j], sizeof lab_3d[j], "3-D model, fit %.1f %%",
-                 fl[j].three ? fl[j].three->fit : NAN);
-        /* the models first, the measured points over them */
-        sr[0] = (LevaSeries){b[0], b[2], m, lab_fit[j], LEVA_BLUE, LEVA_LINE, NULL};
-        int ns = 1;
-        if (fl[j].three && s->plant != LEV_PLANT_NONLINEAR)
-            sr[ns++] = (LevaSeries){b[0], b[3], m, lab_3d[j], LEVA_RED, LEVA_DASH, NULL};
-        sr[ns++] = (LevaSeries){b[0], b[1], m, "measured", LEVA_BLACK, LEVA_POINTS, "·"};
-        /* room above the data for the key */
-        double lo = INFINITY, hi = -INFINITY;
-        for (int k = 0; k < m; k++)
-            for (int q = 1; q <= 3; q++)
-                if (isfinite(b[q][k])) {
-                    lo = b[q][k] < lo ? b[q][k] : lo;
-                    hi = b[q][k] > hi ? b[q][k] : hi;
-                }
-        if (!(hi > lo)) {
-            lo -= 1.0;
-            hi += 1.0;
-        }
-        sr[3] = (LevaSeries){b[0], b[4], m, NULL, LEVA_GREEN, LEVA_LINE, NULL};
-        sr[4] = (LevaSeries){b[0], b[5], m, NULL, LEVA_PURPLE, LEVA_LINE, NULL};
-        snprintf(titles[3 * j], sizeof titles[0], "%s: height", fl[j].title);
-        snprintf(titles[3 * j + 1], sizeof titles[0], "input");
-        snprintf(titles[3 * j + 2], sizeof titles[0], "residual, %s model - measured",
-                 s->plant == LEV_PLANT_1D ? "1-D" : "3-D");
-        static char ulab[MAX_LOGS][48];
-        snprintf(ulab[j], sizeof ulab[j], "u (%s)", levs_log_unit_name(log->u_unit));
-        /* rows: height, input, residual; one column per log */
-        pan[j] = (LevaPanel){.title = titles[3 * j], .xlabel = "", .ylabel = "y (mm)",
-                             .series = sr, .n_series = ns, .fixed = true, .xmin = log->t[0],
-                             .xmax = log->t[m - 1], .ymin = lo - 0.05 * (hi - lo),
-                             .ymax = hi + 0.8 * (hi - lo)};
-        pan[n + j] = (LevaPanel){.title = titles[3 * j + 1], .xlabel = "", .ylabel = ulab[j],
-                                 .series = sr + 3, .n_series = 1};
-        pan[2 * n + j] = (LevaPanel){.title = titles[3 * j + 2], .xlabel = "t (s)",
-                                     .ylabel = "residual (mm)", .series = sr + 4, .n_series = 1};
-    }
-    /* the cells of the grid, each a little narrower than the page's share
-     * so that the last tick label of the right column stays on the page */
-    const int W = 750 * cols > 1000 ? 750 * cols : 1000, H = 1150;
-    const double top = 1.0 - 62.0 / H, cw = 0.99 / cols;
-    const double share[4] = {0.0, 0.46, 0.72, 1.0};   /* rows: height, input, residual */
-    for (int i = 0; i < 3 * n; i++) {
-        int cx = i % cols, cy = i / cols;
-        pan[i].cell[0] = cx * cw;
-        pan[i].cell[1] = (cx + 1) * cw - 0.025;
-        pan[i].cell[2] = top * (1.0 - share[cy + 1]);
-        pan[i].cell[3] = top * (1.0 - share[cy]);
-    }
-    rc = leva_plot_panels(path, W, H, cols, 3,
-                          "levitator fit: measured and simulated height", pan, 3 * n, err, err_size);
-out:
-    for (int q = 0; buf && q < n * 6; q++)
-        free(buf[q]);
-    free(buf);
-    free(pan);
-    free(ser);
-    free(titles);
-    return rc;
-}
-
 /* ---- the command --------------------------------------------------------- */
-
-static void jlog(FILE *f, const char *path, const LogFit *o, LevPlantKind plant, const char *mode,
-                 bool first)
-{
-    fprintf(f, "%s\n      {\"log\": ", first ? "" : ",");
-    lev_json_str(f, path);
-    fputs(", \"fit_percent\": ", f);
-    lev_json_num(f, o->fit);
-    fputs(", \"rmse_mm\": ", f);
-    lev_json_num(f, o->rmse);
-    fprintf(f, ", \"plant\": \"%s\"", plant_name(plant));
-    if (mode)
-        fprintf(f, ", \"mode\": \"%s\"", mode);
-    fputs("}", f);
-}
-
-/* The command line of levitator fit (lev_cli_fit). */
-typedef struct FitArgs {
-    const char *scene, *json, *outp, *plot;
-    const char *logs_p[MAX_LOGS], *val_p[MAX_LOGS], *sets[MAX_SETS];
-    char *keys_arg;
-    const char *bounds[MAX_KEYS];
-    int n_logs, n_val, n_sets, n_bounds, starts, jobs, max_iter;
-    unsigned long long seed;
-    LevPlantKind plant;
-} FitArgs;
 
 /* Step 1: the options into *o.  -1: go on; else the exit status (--help: 0,
  * a bad option: 2 with the usage message). */
@@ -488,21 +101,21 @@ static int parse_args(int argc, char **argv, FitArgs *o)
         } else if (a[0] == '-' && a[1] == '-' && !has) {
             return usage("%s: needs a value", a);
         } else if (!strcmp(a, "--log")) {
-            if (n_logs == MAX_LOGS)
+            if (n_logs == FIT_MAX_LOGS)
                 return usage("--log: at most 32 logs%s", "");
             logs_p[n_logs++] = argv[++i];
         } else if (!strcmp(a, "--validate")) {
-            if (n_val == MAX_LOGS)
+            if (n_val == FIT_MAX_LOGS)
                 return usage("--validate: at most 32 logs%s", "");
             val_p[n_val++] = argv[++i];
         } else if (!strcmp(a, "--fit")) {
             keys_arg = argv[++i];
         } else if (!strcmp(a, "--bounds")) {
-            if (n_bounds == MAX_KEYS)
+            if (n_bounds == FIT_MAX_KEYS)
                 return usage("--bounds: at most 32%s", "");
             bounds[n_bounds++] = argv[++i];
         } else if (!strcmp(a, "--set")) {
-            if (n_sets == MAX_SETS)
+            if (n_sets == FIT_MAX_SETS)
                 return usage("--set: at most 64%s", "");
             sets[n_sets++] = argv[++i];
         } else if (!strcmp(a, "--starts")) {
@@ -564,8 +177,8 @@ static int parse_keys(char *keys_arg, const char *const *bounds, int n_bounds, L
     int n_par = 0;
     /* the keys */
     for (char *k = strtok(keys_arg, ","); k; k = strtok(NULL, ",")) {
-        if (n_par == MAX_KEYS) {
-            fprintf(stderr, "levitator fit: --fit: at most %d keys\n", MAX_KEYS);
+        if (n_par == FIT_MAX_KEYS) {
+            fprintf(stderr, "levitator fit: --fit: at most %d keys\n", FIT_MAX_KEYS);
             return -1;
         }
         for (int j = 0; j < n_par; j++)
@@ -624,7 +237,7 @@ static int check_outputs(const FitArgs *o, const LevLog *logs)
         /* outputs must not name an input or each other */
         LevPathRole outs[3] = {{outp, "--out"}, {plot, "--plot"},
                                {json && strcmp(json, "-") ? json : NULL, "--json"}};
-        LevPathRole ins[2 * MAX_LOGS + 1];
+        LevPathRole ins[2 * FIT_MAX_LOGS + 1];
         int ni = 0;
         ins[ni++] = (LevPathRole){scene, "the scene"};
         for (int i = 0; i < n_logs + n_val; i++) {
@@ -658,8 +271,8 @@ static void reestimate(const FitArgs *o, const LevFitParam *par, int n_par,
     /* re-estimation per validation log: log.u_offset and the initial motor state */
     for (int v = 0; v < n_val; v++) {
         int i = n_logs + v;
-        char fixed_buf[MAX_KEYS][160];
-        const char *fixed[MAX_SETS + MAX_KEYS];
+        char fixed_buf[FIT_MAX_KEYS][160];
+        const char *fixed[FIT_MAX_SETS + FIT_MAX_KEYS];
         int nf = 0;
         for (int k = 0; k < n_sets; k++)
             fixed[nf++] = sets[k];
@@ -707,134 +320,6 @@ static void reestimate(const FitArgs *o, const LevFitParam *par, int n_par,
 
 }
 
-/* Step 6: the ridges (warnings on stderr) and the text report (stdout, or
- * stderr when the JSON goes to stdout). */
-static void text_report(const FitArgs *o, const LevFitParam *par, int n_par, const LevFitResult *res,
-                        const LevLog *const *lp, const LogFit *lf, double reest[][2],
-                        double wall_3d)
-{
-    const char *json = o->json;
-    int n_logs = o->n_logs, n_all = o->n_logs + o->n_val, starts = o->starts;
-    LevPlantKind plant = o->plant;
-    /* ridges */
-    for (int a = 0; a < n_par; a++)
-        for (int b = a + 1; b < n_par; b++) {
-            double r = res->corr[a * n_par + b];
-            if (fabs(r) > RIDGE)
-                fprintf(stderr, "levitator fit: warning: %s and %s are correlated (r = %.4f): a "
-                        "ridge, the data cannot tell them apart; fix one of them\n",
-                        par[a].key, par[b].key, r);
-        }
-
-    /* the text report (stdout, unless the JSON goes there) */
-    FILE *tf = json && !strcmp(json, "-") ? stderr : stdout;
-    fprintf(tf, "fit: %s after %d iterations, %ld simulations, %.2f s (best of %d start%s: #%d)\n",
-            res->converged ? "converged" : "NOT converged", res->iterations, res->evaluations,
-            res->wall_s, starts, starts > 1 ? "s" : "", res->best_start);
-    if (plant != LEV_PLANT_NONLINEAR)
-        fprintf(tf, "  3-D re-simulation of %d log%s: %.2f s\n", n_all, n_all > 1 ? "s" : "", wall_3d);
-    fprintf(tf, "  %-24s %14s %12s %14s\n", "key", "value", "stderr", "start");
-    for (int j = 0; j < n_par; j++)
-        fprintf(tf, "  %-24s %14.7g %12.3g %14.7g\n", par[j].key, par[j].value, par[j].stderr_,
-                par[j].start_used);
-    if (n_par > 1) {
-        fprintf(tf, "  correlation:\n");
-        for (int a = 0; a < n_par; a++) {
-            fprintf(tf, "    %-22s", par[a].key);
-            for (int b = 0; b < n_par; b++)
-                fprintf(tf, " %+7.3f", res->corr[a * n_par + b]);
-            fputc('\n', tf);
-        }
-    }
-    for (int i = 0; i < n_all; i++) {
-        bool val = i >= n_logs;
-        fprintf(tf, "  %s %s: fit %.2f %%, RMSE %.3f mm (%s model)", val ? "validation" : "identification",
-                lp[i]->path, lf[3 * i].fit, lf[3 * i].rmse, plant_name(plant));
-        if (plant != LEV_PLANT_NONLINEAR)
-            fprintf(tf, "; 3-D: fit %.2f %%, RMSE %.3f mm", lf[3 * i + 1].fit, lf[3 * i + 1].rmse);
-        if (val)
-            fprintf(tf, "; re-estimated (u_offset %.4g, initial motor state %.4g): fit %.2f %%, "
-                    "RMSE %.3f mm", reest[i - n_logs][0], reest[i - n_logs][1], lf[3 * i + 2].fit,
-                    lf[3 * i + 2].rmse);
-        fputc('\n', tf);
-        if (!lf[3 * i].ok && lf[3 * i].err[0])
-            fprintf(tf, "    (%s)\n", lf[3 * i].err);
-    }
-
-}
-
-/* Step 7: the JSON report into f. */
-static void json_report(FILE *f, const FitArgs *o, const LevFitParam *par, int n_par,
-                        const LevFitResult *res, const LevLog *const *lp, const LogFit *lf,
-                        double wall_3d)
-{
-    int n_logs = o->n_logs, n_all = o->n_logs + o->n_val;
-    LevPlantKind plant = o->plant;
-    fputs("{\n  \"params\": {", f);
-    for (int j = 0; j < n_par; j++) {
-        fprintf(f, "%s\n    ", j ? "," : "");
-        lev_json_str(f, par[j].key);
-        fputs(": {\"value\": ", f);
-        lev_json_num(f, par[j].value);
-        fputs(", \"stderr\": ", f);
-        lev_json_num(f, par[j].stderr_);
-        fputs(", \"start\": ", f);
-        lev_json_num(f, par[j].start_used);
-        fputs(", \"bounds\": ", f);
-        if (par[j].bounded) {
-            double bb[2] = {par[j].lo, par[j].hi};
-            lev_json_num_list(f, bb, 2);
-        } else {
-            fputs("null", f);
-        }
-        fputs("}", f);
-    }
-    fputs("\n  },\n  \"fit\": {\n    \"identification\": [", f);
-    bool first = true;
-    for (int i = 0; i < n_logs; i++) {
-        jlog(f, lp[i]->path, &lf[3 * i], plant, NULL, first);
-        first = false;
-        if (plant != LEV_PLANT_NONLINEAR)
-            jlog(f, lp[i]->path, &lf[3 * i + 1], LEV_PLANT_NONLINEAR, NULL, false);
-    }
-    fputs("\n    ],\n    \"validation\": [", f);
-    first = true;
-    for (int i = n_logs; i < n_all; i++) {
-        jlog(f, lp[i]->path, &lf[3 * i], plant, "frozen", first);
-        first = false;
-        if (plant != LEV_PLANT_NONLINEAR)
-            jlog(f, lp[i]->path, &lf[3 * i + 1], LEV_PLANT_NONLINEAR, "frozen", false);
-        jlog(f, lp[i]->path, &lf[3 * i + 2], plant, "reestimated", false);
-    }
-    fputs("\n    ]\n  },\n  \"correlation\": [", f);
-    for (int a = 0; a < n_par; a++) {
-        fputs(a ? ",\n    " : "\n    ", f);
-        lev_json_num_list(f, res->corr + a * n_par, n_par);
-    }
-    fputs("\n  ],\n  \"ridges\": [", f);
-    first = true;
-    for (int a = 0; a < n_par; a++)
-        for (int b = a + 1; b < n_par; b++)
-            if (fabs(res->corr[a * n_par + b]) > RIDGE) {
-                fputs(first ? "" : ", ", f);
-                fputs("[", f);
-                lev_json_str(f, par[a].key);
-                fputs(", ", f);
-                lev_json_str(f, par[b].key);
-                fputs(", ", f);
-                lev_json_num(f, res->corr[a * n_par + b]);
-                fputs("]", f);
-                first = false;
-            }
-    fprintf(f, "],\n  \"converged\": %s,\n  \"iterations\": %d,\n  \"evaluations\": %ld,\n"
-            "  \"wall_time\": ", res->converged ? "true" : "false", res->iterations,
-            res->evaluations);
-    lev_json_num(f, res->wall_s);
-    fputs(",\n  \"wall_time_3d\": ", f);
-    lev_json_num(f, wall_3d);
-    fputs("\n}\n", f);
-}
-
 /* Step 4 (after the options): the --log then the --validate logs into
  * logs[], lp[i] = &logs[i]; each needs y and u.  0, or -1 with the message
  * printed (exit 2). */
@@ -878,67 +363,6 @@ static double resimulate(const LevFitSpec *spec, const double *p, int n_all, Lev
     return wall_3d;
 }
 
-/* Step 8: the calibrated scene into the open output of (its temporary file),
- * closed and loaded back.  0, or -1 with the message printed (exit 1; *of_open
- * false once closed). */
-static int write_calibrated(const LevFitSpec *spec, const LevFitResult *res, const FitArgs *o,
-                            LevOutFile *of, bool *of_open)
-{
-    const char *const *sets = o->sets;
-    int n_sets = o->n_sets;
-    char err[2048];
-    char *calib = calibrated_text(spec, res, err, sizeof err);
-    if (!calib) {
-        fprintf(stderr, "levitator fit: --out: %s\n", err);
-        free(calib);
-        return -1;
-    }
-    /* written to the temporary file beside the target (relative paths
-     * resolve the same), loaded back, and only then renamed */
-    fputs(calib, of->fp);
-    if (lev_outfile_close(of, err, sizeof err) != 0) {
-        *of_open = false;
-        fprintf(stderr, "levitator fit: %s\n", err);
-        free(calib);
-        return -1;
-    }
-    LevModel cm;
-    if (levs_scene_load(lev_outpath_file(&of->where), sets, n_sets, &cm, err, sizeof err) != 0) {
-        fprintf(stderr, "levitator fit: --out: the calibrated scene does not load: %s\n", err);
-        free(calib);
-        return -1;
-    }
-    lev_model_free(&cm);
-    free(calib);
-    return 0;
-}
-
-/* Step 9: the figure (--plot) of at most four logs: measured, fitted, 3-D.
- * 0, or -1 with the message printed (exit 1). */
-static int write_plot(const char *plot, const LevFitSpec *spec, const FitArgs *o,
-                      const LevLog *const *lp, LogFit *lf)
-{
-    int n_logs = o->n_logs, n_all = o->n_logs + o->n_val;
-    LevPlantKind plant = o->plant;
-    char err[2048];
-    FigLog fl[MAX_LOGS];
-    static char ttl[MAX_LOGS][128];
-    int nfl = 0;
-    for (int i = 0; i < n_all && nfl < 4; i++) {
-        const char *b = strrchr(lp[i]->path, '/');
-        snprintf(ttl[nfl], sizeof ttl[nfl], "%s %.100s", i < n_logs ? "fit" : "validation",
-                 b ? b + 1 : lp[i]->path);
-        fl[nfl] = (FigLog){lp[i], ttl[nfl], &lf[3 * i],
-                           plant != LEV_PLANT_NONLINEAR ? &lf[3 * i + 1] : NULL};
-        nfl++;
-    }
-    if (figure(plot, spec, fl, nfl, err, sizeof err) != 0) {
-        fprintf(stderr, "levitator fit: --plot: %s\n", err);
-        return -1;
-    }
-    return 0;
-}
-
 /* Step 10: the JSON committed, then the calibrated scene renamed into place
  * (each open flag false once it is done).  0, or -1 with the message printed
  * (exit 1). */
@@ -979,7 +403,7 @@ int lev_cli_fit(int argc, char **argv)
     /* the logs (exit 2 with file:line) */
     LevLog *logs = calloc((size_t)(n_logs + n_val), sizeof *logs);
     const LevLog **lp = calloc((size_t)(n_logs + n_val), sizeof *lp);
-    LevFitParam *par = calloc(MAX_KEYS, sizeof *par);
+    LevFitParam *par = calloc(FIT_MAX_KEYS, sizeof *par);
     int rc = LEV_EXIT_USAGE, n_par = 0;
     LevOutFile jf = {0}, of = {0};
     bool jf_open = false, of_open = false;
@@ -1026,7 +450,7 @@ int lev_cli_fit(int argc, char **argv)
         fprintf(stderr, "levitator fit: %s\n", err);
         goto done;
     }
-    double p[MAX_KEYS];
+    double p[FIT_MAX_KEYS];
     for (int j = 0; j < n_par; j++)
         p[j] = par[j].value;
 
@@ -1040,21 +464,21 @@ int lev_cli_fit(int argc, char **argv)
     }
     double wall_3d = resimulate(&spec, p, n_all, plant, lf); /* s */
     /* re-estimation per validation log: log.u_offset and the initial motor state */
-    double reest[MAX_LOGS][2];
+    double reest[FIT_MAX_LOGS][2];
     reestimate(&o, par, n_par, lp, lf, reest);
 
-    text_report(&o, par, n_par, &res, lp, lf, reest, wall_3d);
+    lev_cli_fit_text_report(&o, par, n_par, &res, lp, lf, reest, wall_3d);
 
     /* JSON */
     if (jf_open)
-        json_report(jf.fp, &o, par, n_par, &res, lp, lf, wall_3d);
+        lev_cli_fit_json_report(jf.fp, &o, par, n_par, &res, lp, lf, wall_3d);
 
     /* the calibrated scene: written, then loaded back */
-    if (of_open && write_calibrated(&spec, &res, &o, &of, &of_open) != 0) {
+    if (of_open && lev_cli_fit_write_calibrated(&spec, &res, &o, &of, &of_open) != 0) {
         rc = LEV_EXIT_RUNTIME;
         goto done;
     }
-    if (plot && write_plot(plot, &spec, &o, lp, lf) != 0) {
+    if (plot && lev_cli_fit_write_plot(plot, &spec, &o, lp, lf) != 0) {
         rc = LEV_EXIT_RUNTIME;
         goto done;
     }

@@ -1,0 +1,285 @@
+/* levitator fit: the calibrated scene (--out), the input scene's text with
+ * the fitted values written in, comments and order kept; written to the
+ * output's temporary file and loaded back before it is renamed. */
+#include "cli/cli_fit.h"
+
+#include "levitator/scene.h"
+
+#include <yaml.h>
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- the calibrated scene: the input text with the fitted values written in --- */
+
+typedef struct Edit {
+    size_t at, end;       /* replace text[at, end) */
+    char text[512];
+} Edit;
+
+static int cmp_edit(const void *a, const void *b)
+{
+    const Edit *x = a, *y = b;
+    return x->at < y->at ? 1 : x->at > y->at ? -1 : 0;   /* from the end */
+}
+
+static yaml_node_t *map_get(yaml_document_t *d, yaml_node_t *map, const char *name)
+{
+    if (!map || map->type != YAML_MAPPING_NODE)
+        return NULL;
+    for (yaml_node_pair_t *p = map->data.mapping.pairs.start; p < map->data.mapping.pairs.top; p++) {
+        yaml_node_t *k = yaml_document_get_node(d, p->key);
+        if (k && k->type == YAML_SCALAR_NODE && !strcmp((const char *)k->data.scalar.value, name))
+            return yaml_document_get_node(d, p->value);
+    }
+    return NULL;
+}
+
+static char *read_all(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    size_t cap = 8192, n = 0;
+    char *t = malloc(cap);
+    while (t) {
+        if (n + 1 >= cap) {
+            char *nt = realloc(t, cap * 2);
+            if (!nt) {
+                free(t);
+                t = NULL;
+                break;
+            }
+            t = nt;
+            cap *= 2;
+        }
+        size_t got = fread(t + n, 1, cap - n - 1, f);
+        n += got;
+        if (!got)
+            break;
+    }
+    fclose(f);
+    if (t) {
+        t[n] = '\0';
+        *len = n;
+    }
+    return t;
+}
+
+/* The edit for one fitted scene key q in the scene's document doc: its value
+ * replaced where the key is written (ed[*ne]), or the key inserted as the
+ * first line of its section (block or flow), or else a new section appended
+ * to tail (*tl bytes of tail_size). */
+static void plan_edit(yaml_document_t *doc, yaml_node_t *root, const LevFitParam *q, Edit *ed,
+                      int *ne, char *tail, size_t tail_size, size_t *tl)
+{
+    if (q->kind != LEV_FIT_SCENE)
+        return;
+    char val[64];
+    snprintf(val, sizeof val, "%.10g", q->value);
+    /* walk the dotted key down the mapping */
+    char key[96];
+    snprintf(key, sizeof key, "%s", q->key);
+    yaml_node_t *node = root, *parent = NULL;
+    char *part = key, *dot;
+    const char *missing = NULL;
+    while (part) {
+        dot = strchr(part, '.');
+        if (dot)
+            *dot = '\0';
+        yaml_node_t *next = map_get(doc, node, part);
+        if (!next) {
+            missing = part;
+            if (dot)
+                *dot = '.';
+            break;
+        }
+        parent = node;
+        node = next;
+        part = dot ? dot + 1 : NULL;
+    }
+    (void)parent;
+    if (!missing && node->type == YAML_SCALAR_NODE) {
+        ed[*ne].at = node->start_mark.index;
+        ed[*ne].end = node->end_mark.index;
+        snprintf(ed[*ne].text, sizeof ed[*ne].text, "%s", val);
+        (*ne)++;
+    } else if (missing && node && node->type == YAML_MAPPING_NODE &&
+               node->data.mapping.style != YAML_FLOW_MAPPING_STYLE && node != root &&
+               node->data.mapping.pairs.start < node->data.mapping.pairs.top) {
+        /* insert as the section's first line, at its indentation */
+        yaml_node_t *k0 = yaml_document_get_node(doc, node->data.mapping.pairs.start->key);
+        size_t at = k0->start_mark.index - k0->start_mark.column;
+        int col = (int)k0->start_mark.column;
+        /* the rest of the key nests below (a.b.c with only a: written) */
+        char rest[96];
+        snprintf(rest, sizeof rest, "%s", missing);
+        char line[512] = "";
+        size_t ll = 0;
+        int depth = 0;
+        for (char *r = rest, *d2; r; r = d2 ? d2 + 1 : NULL, depth++) {
+            d2 = strchr(r, '.');
+            if (d2)
+                *d2 = '\0';
+            ll += (size_t)snprintf(line + ll, sizeof line - ll, "%*s%s:%s%s", col + 2 * depth, "",
+                                   r, d2 ? "\n" : " ", d2 ? "" : val);
+        }
+        snprintf(line + ll, sizeof line - ll, "   # fitted\n");
+        ed[*ne].at = ed[*ne].end = at;
+        snprintf(ed[*ne].text, sizeof ed[*ne].text, "%s", line);
+        (*ne)++;
+    } else if (missing && !strchr(missing, '.') && node && node != root &&
+               node->type == YAML_MAPPING_NODE &&
+               node->data.mapping.style == YAML_FLOW_MAPPING_STYLE) {
+        /* a flow section {a: 1}: the key first inside the brace */
+        ed[*ne].at = ed[*ne].end = node->start_mark.index + 1;
+        snprintf(ed[*ne].text, sizeof ed[*ne].text, "%s: %s%s", missing, val,
+                 node->data.mapping.pairs.start < node->data.mapping.pairs.top ? ", " : "");
+        (*ne)++;
+    } else {
+        /* a new section at the end of the file */
+        int depth = 0;
+        for (char *r = key, *d2; r && *tl < tail_size - 200; r = d2 ? d2 + 1 : NULL, depth++) {
+            d2 = strchr(r, '.');
+            if (d2)
+                *d2 = '\0';
+            *tl += (size_t)snprintf(tail + *tl, tail_size - *tl, "%*s%s:%s%s%s", 2 * depth, "", r,
+                                   d2 ? "" : " ", d2 ? "" : val, d2 ? "\n" : "   # fitted\n");
+        }
+    }
+}
+
+/* The text with the edits ed[0 .. ne) applied, from the end (they are
+ * sorted so), into a growing copy: malloc'ed, NULL out of memory. */
+static char *apply_edits(const char *text, const Edit *ed, int ne)
+{
+    char *cur = strdup(text);
+    for (int i = 0; cur && i < ne; i++) {
+        size_t cl = strlen(cur), nl = strlen(ed[i].text);
+        char *nt = malloc(cl - (ed[i].end - ed[i].at) + nl + 1);
+        if (!nt) {
+            free(cur);
+            cur = NULL;
+            break;
+        }
+        memcpy(nt, cur, ed[i].at);
+        memcpy(nt + ed[i].at, ed[i].text, nl);
+        strcpy(nt + ed[i].at + nl, cur + ed[i].end);
+        free(cur);
+        cur = nt;
+    }
+    return cur;
+}
+
+/* The scene text with each fitted scene key's value replaced where the file
+ * writes it, inserted as the first line of its section where the section is
+ * written in block style, or appended in a new section; comments and order
+ * kept.  The log terms (not scene keys) become comments at the top.  Returns
+ * malloc'd text, or NULL with err. */
+static char *calibrated_text(const LevFitSpec *s, const LevFitResult *res, char *err,
+                             size_t err_size)
+{
+    size_t len;
+    char *text = read_all(s->scene, &len);
+    if (!text) {
+        snprintf(err, err_size, "%s: cannot read: %s", s->scene, strerror(errno));
+        return NULL;
+    }
+    yaml_parser_t ps;
+    yaml_document_t doc;
+    yaml_parser_initialize(&ps);
+    yaml_parser_set_input_string(&ps, (const unsigned char *)text, len);
+    if (!yaml_parser_load(&ps, &doc)) {
+        yaml_parser_delete(&ps);
+        free(text);
+        snprintf(err, err_size, "%s: YAML syntax error", s->scene);
+        return NULL;
+    }
+    yaml_parser_delete(&ps);
+    yaml_node_t *root = yaml_document_get_root_node(&doc);
+    Edit *ed = calloc((size_t)s->n_par + 1, sizeof *ed);
+    int ne = 0;
+    char tail[8192] = "";
+    size_t tl = 0;
+    for (int i = 0; ed && i < s->n_par; i++)
+        plan_edit(&doc, root, &s->par[i], ed, &ne, tail, sizeof tail, &tl);
+    yaml_document_delete(&doc);
+    if (!ed) {
+        free(text);
+        snprintf(err, err_size, "fit: out of memory");
+        return NULL;
+    }
+    qsort(ed, (size_t)ne, sizeof *ed, cmp_edit);
+    char head[4096];
+    size_t hl = (size_t)snprintf(head, sizeof head,
+                                 "# Calibrated by `levitator fit` (%s, %s; fit on the %s model):\n",
+                                 res->converged ? "converged" : "NOT CONVERGED",
+                                 s->n_logs == 1 ? s->logs[0]->path : "several logs",
+                                 fit_plant_name(s->plant));
+    for (int i = 0; i < s->n_par && hl < sizeof head - 200; i++) {
+        const LevFitParam *q = &s->par[i];
+        hl += (size_t)snprintf(head + hl, sizeof head - hl, "#   %s = %.10g +- %.3g%s\n", q->key,
+                               q->value, q->stderr_,
+                               q->kind == LEV_FIT_SCENE ? "" : "   (a log term: put it in the log's "
+                                                               "descriptor to replay)");
+    }
+    size_t total = hl + len + tl + 2;
+    for (int i = 0; i < ne; i++)
+        total += strlen(ed[i].text);
+    char *outt = malloc(total);
+    if (!outt) {
+        free(ed);
+        free(text);
+        snprintf(err, err_size, "fit: out of memory");
+        return NULL;
+    }
+    char *cur = apply_edits(text, ed, ne);   /* from the end, into a growing copy */
+    free(ed);
+    free(text);
+    if (!cur) {
+        free(outt);
+        snprintf(err, err_size, "fit: out of memory");
+        return NULL;
+    }
+    size_t cl = strlen(cur);
+    snprintf(outt, total, "%s%s%s%s", head, cur, cl && cur[cl - 1] != '\n' ? "\n" : "", tail);
+    free(cur);
+    return outt;
+}
+
+/* Step 8: the calibrated scene into the open output of (its temporary file),
+ * closed and loaded back.  0, or -1 with the message printed (exit 1; *of_open
+ * false once closed). */
+int lev_cli_fit_write_calibrated(const LevFitSpec *spec, const LevFitResult *res,
+                                 const FitArgs *o, LevOutFile *of, bool *of_open)
+{
+    const char *const *sets = o->sets;
+    int n_sets = o->n_sets;
+    char err[2048];
+    char *calib = calibrated_text(spec, res, err, sizeof err);
+    if (!calib) {
+        fprintf(stderr, "levitator fit: --out: %s\n", err);
+        free(calib);
+        return -1;
+    }
+    /* written to the temporary file beside the target (relative paths
+     * resolve the same), loaded back, and only then renamed */
+    fputs(calib, of->fp);
+    if (lev_outfile_close(of, err, sizeof err) != 0) {
+        *of_open = false;
+        fprintf(stderr, "levitator fit: %s\n", err);
+        free(calib);
+        return -1;
+    }
+    LevModel cm;
+    if (levs_scene_load(lev_outpath_file(&of->where), sets, n_sets, &cm, err, sizeof err) != 0) {
+        fprintf(stderr, "levitator fit: --out: the calibrated scene does not load: %s\n", err);
+        free(calib);
+        return -1;
+    }
+    lev_model_free(&cm);
+    free(calib);
+    return 0;
+}
