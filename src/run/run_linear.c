@@ -6,8 +6,10 @@
 #include "core/core_input.h"
 #include "core/core_motor.h"
 #include "levitator/analysis.h"
+#include "run/run_plant_state.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -105,17 +107,9 @@ int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, siz
                  lev_motor_model_name(m->p.motor_model));
         return -1;
     }
-    LinRun *r = calloc(1, sizeof *r);
-    if (!r) {
-        snprintf(err, err_size, "sim: out of memory");
+    LinRun *r = lev_plant_state_new(m, sizeof *r, offsetof(LinRun, zoh), err, err_size);
+    if (!r)
         return -1;
-    }
-    if (lev_motor_zoh(&m->p, m->dt, &r->zoh) != 0) {
-        snprintf(err, err_size, "%s: motor: cannot discretize the motor at dt = %g s", m->source,
-                 m->dt);
-        free(r);
-        return -1;
-    }
     /* the motor: [i_a, w] (dc), [w', w] (pt2), [0, a] (lag) */
     double xm[2];
     lev_initial_motor(m, xm);

@@ -17,8 +17,10 @@
 #include "core/core_air.h"
 #include "core/core_input.h"
 #include "core/core_motor.h"
+#include "run/run_plant_state.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -135,17 +137,9 @@ int lev_plant_1d(const LevModel *m, LevPlant *out, char *err, size_t err_size)
                  m->source);
         return -1;
     }
-    Plant1d *r = calloc(1, sizeof *r);
-    if (!r) {
-        snprintf(err, err_size, "sim: out of memory");
+    Plant1d *r = lev_plant_state_new(m, sizeof *r, offsetof(Plant1d, zoh), err, err_size);
+    if (!r)
         return -1;
-    }
-    if (lev_motor_zoh(&m->p, m->dt, &r->zoh) != 0) {
-        snprintf(err, err_size, "%s: motor: cannot discretize the motor at dt = %g s", m->source,
-                 m->dt);
-        free(r);
-        return -1;
-    }
     lev_initial_motor(m, r->x);   /* dc [i_a, w], pt2 [w', w], lag [0, a], as the simulator */
     r->y = m->init.y;
     r->vy = m->init.vy;

@@ -160,12 +160,38 @@ static void test_controller_failure(void **st)
     lev_model_free(&m);
 }
 
+/* A motor whose zero-order hold at dt loses its DC gain (motor.inertia 1e3
+ * kg m^2: J/b = 5.5e8 s against dt = 1 ms, the discrete motor cannot tell its
+ * steady state from rounding) is a bad scene for every plant that is not the
+ * 3-D world, with the same message and no plant made. */
+static void test_motor_not_discretized(void **st)
+{
+    (void)st;
+    LevModel m;
+    char err[512];
+    const char *sets[] = {"motor.inertia=1e3", "dt=0.001"};
+    if (levs_scene_load("scenes/hover.yaml", sets, 2, &m, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    static const LevPlantKind kinds[] = {LEV_PLANT_LINEAR, LEV_PLANT_PAPER_LINEAR,
+                                         LEV_PLANT_PAPER_DEVIATION, LEV_PLANT_1D};
+    for (size_t k = 0; k < sizeof kinds / sizeof kinds[0]; k++) {
+        LevPlant p;
+        memset(err, 0, sizeof err);
+        assert_int_equal(lev_plant_create(&m, kinds[k], &p, err, sizeof err), -1);
+        assert_string_equal(err, "scenes/hover.yaml: motor: cannot discretize the motor at "
+                                 "dt = 0.001 s");
+        assert_null(p.ctx);
+    }
+    lev_model_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_step_count_every_plant),
         cmocka_unit_test(test_controller_interface),
         cmocka_unit_test(test_controller_failure),
+        cmocka_unit_test(test_motor_not_discretized),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
