@@ -75,6 +75,23 @@ static void json_matrix(FILE *f, const double *a, int rows, int cols)
     fputc(']', f);
 }
 
+/* A member of a JSON object whose value is a number. */
+typedef struct JsonNum {
+    const char *key;
+    double value;
+} JsonNum;
+
+/* {"key0": value0, "key1": value1, ...}, the numbers by lev_json_num. */
+static void json_nums(FILE *f, const JsonNum *m, int n)
+{
+    fputc('{', f);
+    for (int i = 0; i < n; i++) {
+        fprintf(f, "%s\"%s\": ", i ? ", " : "", m[i].key);
+        lev_json_num(f, m[i].value);
+    }
+    fputc('}', f);
+}
+
 /* The names of the input columns of B, their units, and of the states. */
 static const char *input0_name(const LevParams *p)
 {
@@ -103,31 +120,22 @@ static void json_report(FILE *f, const LevModel *m, const Report *r, double samp
     fputs("\",\n", f);
     fprintf(f, "  \"fan_model\": \"%s\",\n  \"motor_model\": \"%s\",\n",
             lev_fan_model_name(m->p.fan_model), lev_motor_model_name(m->p.motor_model));
-    fputs("  \"equilibrium\": {\"omega\": ", f);
-    lev_json_num(f, L->eq.omega);
-    fputs(", \"i_a\": ", f);
-    lev_json_num(f, L->eq.i_a);
-    fputs(", \"v\": ", f);
-    lev_json_num(f, L->eq.v);
-    fputs(", \"y\": ", f);
-    lev_json_num(f, L->y_op);
+    const JsonNum eq[] = {
+        {"omega", L->eq.omega}, {"i_a", L->eq.i_a}, {"v", L->eq.v}, {"y", L->y_op},
+    };
+    fputs("  \"equilibrium\": ", f);
+    json_nums(f, eq, (int)(sizeof eq / sizeof eq[0]));
     /* B's columns: the actuator's input (V; lag: the input's unit, percent
      * for FloatShield) and gravity (m/s^2) */
-    fprintf(f, "},\n  \"inputs\": [\"%s\", \"gravity\"],\n  \"input_units\": [\"%s\", \"m/s^2\"],\n"
+    fprintf(f, ",\n  \"inputs\": [\"%s\", \"gravity\"],\n  \"input_units\": [\"%s\", \"m/s^2\"],\n"
                "  \"states\": [\"%s\", \"%s\", \"y\", \"vy\"],\n",
             input0_name(&m->p), m->p.motor_model == LEV_MOTOR_LAG ? "input unit" : "V",
             state0_name(&m->p), m->p.motor_model == LEV_MOTOR_LAG ? "airspeed" : "omega");
-    fputs("  \"A\": [", f);
-    for (int i = 0; i < 4; i++) {
-        fputs(i ? ", " : "", f);
-        lev_json_num_list(f, L->A[i], 4);
-    }
-    fputs("],\n  \"B\": [", f);
-    for (int i = 0; i < 4; i++) {
-        fputs(i ? ", " : "", f);
-        lev_json_num_list(f, L->B[i], 2);
-    }
-    fputs("],\n  \"C\": [", f);
+    fputs("  \"A\": ", f);
+    json_matrix(f, &L->A[0][0], 4, 4);
+    fputs(",\n  \"B\": ", f);
+    json_matrix(f, &L->B[0][0], 4, 2);
+    fputs(",\n  \"C\": [", f);
     lev_json_num_list(f, L->C, 4);
     fputs("],\n  \"D\": [", f);
     lev_json_num_list(f, L->D, 2);
@@ -148,28 +156,23 @@ static void json_report(FILE *f, const LevModel *m, const Report *r, double samp
                "\"output_controllability_v\": %d, \"order\": %d},\n",
             r->rank.controllability, r->rank.controllability_vg, r->rank.observability,
             r->rank.output_controllability, r->rank.output_controllability_v, L->order);
-    fputs("  \"margins\": {\"gain\": ", f);
-    lev_json_num(f, r->mg.gain);
-    fputs(", \"gain_db\": ", f);
-    lev_json_num(f, isfinite(r->mg.gain) ? 20.0 * log10(r->mg.gain) : NAN);
-    fputs(", \"gain_crossover\": ", f);
-    lev_json_num(f, r->mg.gain_crossover);
-    fputs(", \"phase_deg\": ", f);
-    lev_json_num(f, r->mg.phase_deg);
-    fputs(", \"phase_crossover\": ", f);
-    lev_json_num(f, r->mg.phase_crossover);
-    /* python-control's stability_margins names: wgc (|L| = 1, where the phase
-     * margin is read) = gain_crossover, wpc (arg L = -180, where the gain
-     * margin is read) = phase_crossover; spelled out as well */
-    fputs(", \"wgc\": ", f);
-    lev_json_num(f, r->mg.gain_crossover);
-    fputs(", \"wpc\": ", f);
-    lev_json_num(f, r->mg.phase_crossover);
-    fputs(", \"phase_margin_frequency\": ", f);
-    lev_json_num(f, r->mg.gain_crossover);
-    fputs(", \"gain_margin_frequency\": ", f);
-    lev_json_num(f, r->mg.phase_crossover);
-    fputs("},\n", f);
+    /* then python-control's stability_margins names: wgc (|L| = 1, where the
+     * phase margin is read) = gain_crossover, wpc (arg L = -180, where the
+     * gain margin is read) = phase_crossover; spelled out as well */
+    const JsonNum mg[] = {
+        {"gain", r->mg.gain},
+        {"gain_db", isfinite(r->mg.gain) ? 20.0 * log10(r->mg.gain) : NAN},   /* 20 log10 |gain| */
+        {"gain_crossover", r->mg.gain_crossover},
+        {"phase_deg", r->mg.phase_deg},
+        {"phase_crossover", r->mg.phase_crossover},
+        {"wgc", r->mg.gain_crossover},
+        {"wpc", r->mg.phase_crossover},
+        {"phase_margin_frequency", r->mg.gain_crossover},
+        {"gain_margin_frequency", r->mg.phase_crossover},
+    };
+    fputs("  \"margins\": ", f);
+    json_nums(f, mg, (int)(sizeof mg / sizeof mg[0]));
+    fputs(",\n", f);
     if (sample_period > 0.0) {
         /* x[k+1] = Ad x[k] + Bd u[k], u held over each period (zero-order hold):
          * Ad = e^{A T}, Bd = int_0^T e^{A s} ds B (leva_zoh) */
