@@ -278,8 +278,12 @@ def main():
         # a word of the first error message: the rows shown are the cases whose message has it
         probe = c.js("(function(){var D=JSON.parse(document.getElementById('levrep-data').textContent);"
                      "var e=D.cases.filter(function(c){return c.v===2&&c.e;}); if(!e.length) return null;"
-                     "var w=e[0].e.split(/[^A-Za-z]+/).filter(function(x){return x.length>=5;})[0]||e[0].e;"
-                     "var has=function(c){return ((c.e||'')+' '+(c.f||[]).map(function(f){return f[0];}).join(' ')).toLowerCase().indexOf(w.toLowerCase())>=0;};"
+                     # a word of the message's own text, not of a path in it (a scratch folder's
+                     # random name would also be in the scene path of other cases)
+                     "var words=e[0].e.split(/\\s+/).filter(function(t){return t.indexOf('/')<0;}).join(' ');"
+                     "var w=words.split(/[^A-Za-z]+/).filter(function(x){return x.length>=5;})[0]||e[0].e;"
+                     # the page searches the message, the failed expectations and the scene path
+                     "var has=function(c){return ((c.e||'')+' '+(c.sc||'')+' '+(c.f||[]).map(function(f){return f[0];}).join(' ')).toLowerCase().indexOf(w.toLowerCase())>=0;};"
                      "return [w, D.cases.filter(has).length];})()")
         if probe:
             c.click("#f-text")
