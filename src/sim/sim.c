@@ -3,7 +3,7 @@
  *
  * Time stepping (each step of h = dt; docs/design.md, "Time stepping"):
  *   1. the voltage for [t, t + h) was fixed at the end of the previous step
- *      (input at t, saturated to [0, v_max], current limit) -- s->v;
+ *      (input at t, saturated to [0, v_max], current limit) -- s->dyn.v;
  *   2. the motor is advanced exactly: omega at t, t + h/2 and t + h;
  *   3. forces on the body: the air law of fan.model at the mid-step
  *      velocity (implicit midpoint, closed form; src/core/core_air.h:
@@ -53,46 +53,55 @@ enum { WALL_GRILLE = 0, WALL_TUBE = 1, WALL_CAP = 2, N_WALLS = 3 };
 #define CONTACT_HARD_CFM  1e-10
 #define BOUNCE_MIN_SPEED  0.02  /* m/s, below this an impact does not bounce */
 
-struct LevState {
+/* What changes while a run goes on, beside ODE's body, the generator's state
+ * and the controller's: saved and restored as it is (lev_state_save/load, one
+ * memcpy each way).  Eight-byte fields first, then the counters and flags. */
+typedef struct SimDyn {
     /* time */
     long   n;              /* full steps taken; t = n * dt + t_short */
-    double dt;             /* s, copy of the model's */
     double t_short;        /* s, time of the shortened steps (lev_step_h); 0 without */
-    LevMotorZoh zoh_short; /* the motor over the last shortened step's h (0: none yet) */
     double f_ext;          /* N, external vertical force (lev_sim_set_force), held */
     double h_last;         /* s, the last step's h (dt, or a shortened one) */
     /* motor [i_a, omega] at t and the voltage held over [t, t + dt) */
     double x[2];
     double v, v_cmd;       /* V */
-    bool   sat_voltage, sat_current;
     double fan_angle;      /* rad */
-    LevMotorZoh zoh;
+    /* contacts: the last step's, and what carries into the next */
+    double depth[N_WALLS];            /* m, penetration at the step's start */
+    double approach[N_WALLS];         /* m/s, approach speed of the contact */
+    double arrival[N_WALLS];          /* m/s, approach speed if the contact acts */
+    double pending[N_WALLS];          /* m/s, arrival speed to bounce back from next step */
+    double bounce_min[N_WALLS];       /* m/s, slowest arrival that bounces (see add_contact) */
+    double normal[N_WALLS][3];
+    double force[N_WALLS];            /* N, normal force of the contact joint in the last step */
+    /* disturbance */
+    double f_dist[2];      /* N, (x, z) */
+    double next_redraw;    /* s */
+    double quat_prev[4];   /* the body's quaternion before the last step (lev_state_load) */
+    unsigned contact_bits;            /* LEV_CONTACT_* that acted in the last step */
+    unsigned joined;                  /* walls with a contact joint this step */
+    bool   sat_voltage, sat_current;
+    bool   speculative[N_WALLS];
+} SimDyn;
+
+struct LevState {
+    SimDyn dyn;            /* calloc'd and only ever set field by field or by memcpy
+                            * from a saved one: its padding stays zero, so equal
+                            * states save equal bytes */
+    double dt;             /* s, copy of the model's */
+    LevMotorZoh zoh;       /* the motor discretised at dt */
+    LevMotorZoh zoh_short; /* the motor over the last shortened step's h (0: none yet) */
     /* ODE */
     dWorldID world;
     dThreadingImplementationID threading;   /* the world's own (see ode_acquire) */
     dBodyID  body;
     dGeomID  sphere, walls[N_WALLS];
     dJointGroupID contacts;
-    /* contacts: the last step's, and what carries into the next */
-    unsigned contact_bits;            /* LEV_CONTACT_* that acted in the last step */
-    unsigned joined;                  /* walls with a contact joint this step */
-    double depth[N_WALLS];            /* m, penetration at the step's start */
-    double approach[N_WALLS];         /* m/s, approach speed of the contact */
-    double arrival[N_WALLS];          /* m/s, approach speed if the contact acts */
-    double pending[N_WALLS];          /* m/s, arrival speed to bounce back from next step */
-    double bounce_min[N_WALLS];       /* m/s, slowest arrival that bounces (see add_contact) */
-    bool   speculative[N_WALLS];
-    double normal[N_WALLS][3];
-    dJointFeedback feedback[N_WALLS];
-    double force[N_WALLS];            /* N, normal force of the contact joint in the last step */
-    /* disturbance */
-    gsl_rng *rng;
-    double f_dist[2];      /* N, (x, z) */
-    double next_redraw;    /* s */
+    dJointFeedback feedback[N_WALLS];       /* the contact joints' forces, this step */
+    gsl_rng *rng;          /* the disturbance's generator */
     /* closed loop: the controller (ctx owned by the state), else ctrl.command == NULL */
     LevSimController ctrl;
     LevSimControllerState ctrl_state;   /* how to save ctrl.ctx (lev_state_save) */
-    double quat_prev[4];   /* the body's quaternion before the last step (lev_state_load) */
 };
 
 /* The reported centre (m) and height y (m): ODE's position taken half a step
@@ -119,7 +128,7 @@ static double reported_centre(const LevModel *m, const LevState *s, double c[3])
  * reports 0 (the first state is w', or unused; docs/design.md, "The model"). */
 static double sample_i_a(const LevModel *m, const LevState *s)
 {
-    return m->p.motor_model == LEV_MOTOR_DC ? s->x[0] : 0.0;
+    return m->p.motor_model == LEV_MOTOR_DC ? s->dyn.x[0] : 0.0;
 }
 
 /* ODE is initialised while a state lives, reference-counted (no
@@ -175,7 +184,7 @@ static void ode_release(void)
 }
 
 /* s, the state's time: n full steps and the shortened ones */
-static double sim_time(const LevState *s) { return (double)s->n * s->dt + s->t_short; }
+static double sim_time(const LevState *s) { return (double)s->dyn.n * s->dt + s->dyn.t_short; }
 
 /* Fix the voltage for the step that starts now (docs/design.md, "Time
  * stepping", first item).  Returns 0, or LEV_STEP_CONTROLLER_FAILED. */
@@ -187,15 +196,15 @@ static int choose_voltage(const LevModel *m, LevState *s, char *err, size_t err_
          * and the voltage applied over the step that just ended */
         double c[3];
         double y = reported_centre(m, s, c);
-        double truth[4] = {sample_i_a(m, s), s->x[1], y, dBodyGetLinearVel(s->body)[1]};
-        if (s->ctrl.command(s->ctrl.ctx, m, t, truth, s->v, &s->v_cmd, err, err_size) != 0)
+        double truth[4] = {sample_i_a(m, s), s->dyn.x[1], y, dBodyGetLinearVel(s->body)[1]};
+        if (s->ctrl.command(s->ctrl.ctx, m, t, truth, s->dyn.v, &s->dyn.v_cmd, err, err_size) != 0)
             return LEV_STEP_CONTROLLER_FAILED;
     } else {
         /* Evaluate breakpoints a hair after t so that n*dt rounding never delays a
          * step that is due at this very time (signals are right-continuous). */
-        s->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
+        s->dyn.v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
     }
-    s->v = lev_motor_drive(&s->zoh, &m->p, s->x, s->v_cmd, &s->sat_voltage, &s->sat_current);
+    s->dyn.v = lev_motor_drive(&s->zoh, &m->p, s->dyn.x, s->dyn.v_cmd, &s->dyn.sat_voltage, &s->dyn.sat_current);
     return 0;
 }
 
@@ -261,18 +270,18 @@ LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *
     }
     dBodySetPosition(s->body, X0[0], X0[1], X0[2]);
     dBodySetLinearVel(s->body, vel[0], vel[1], vel[2]);
-    lev_initial_motor(m, s->x);   /* dc [i_a, w], pt2 [w', w], lag [0, a] */
+    lev_initial_motor(m, s->dyn.x);   /* dc [i_a, w], pt2 [w', w], lag [0, a] */
 
     /* contacts at t = 0: the walls the sphere starts touching (within 1 nm) */
     dGeomSphereSetRadius(s->sphere, p->radius + 1e-9);
     for (int k = 0; k < N_WALLS; k++) {
         dContactGeom cg;
         if (dCollide(s->sphere, s->walls[k], 1, &cg, (int)sizeof cg) == 1)
-            s->contact_bits |= 1u << k;
+            s->dyn.contact_bits |= 1u << k;
     }
     dGeomSphereSetRadius(s->sphere, p->radius);
     s->dt = m->dt;
-    s->h_last = m->dt;
+    s->dyn.h_last = m->dt;
     s->rng = gsl_rng_alloc(gsl_rng_mt19937);
     if (!s->rng) {   /* GSL's handler is off: NULL, not abort() */
         snprintf(err, err_size, "sim: out of memory");
@@ -280,7 +289,7 @@ LevState *lev_sim_create(const LevModel *m, const LevSimController *ctrl, char *
         return NULL;
     }
     gsl_rng_set(s->rng, lev_seed32(m->seed, 0));
-    s->next_redraw = 0.0;
+    s->dyn.next_redraw = 0.0;
     if (choose_voltage(m, s, err, err_size) != 0) {
         lev_state_destroy(s);
         return NULL;
@@ -316,10 +325,10 @@ static void update_disturbance(const LevModel *m, LevState *s, double t)
 {
     if (m->dist_force_std <= 0.0)
         return;
-    if (t + 1e-6 * m->dt >= s->next_redraw) {
-        s->f_dist[0] = gsl_ran_gaussian_ziggurat(s->rng, m->dist_force_std);
-        s->f_dist[1] = gsl_ran_gaussian_ziggurat(s->rng, m->dist_force_std);
-        s->next_redraw += m->dist_interval;
+    if (t + 1e-6 * m->dt >= s->dyn.next_redraw) {
+        s->dyn.f_dist[0] = gsl_ran_gaussian_ziggurat(s->rng, m->dist_force_std);
+        s->dyn.f_dist[1] = gsl_ran_gaussian_ziggurat(s->rng, m->dist_force_std);
+        s->dyn.next_redraw += m->dist_interval;
     }
 }
 
@@ -364,31 +373,31 @@ static void add_contact(const LevModel *m, LevState *s, int wall, const dContact
         /* the speed it would hit with, should it arrive during this step:
          * free flight over the gap, w^2 = w0^2 + 2 a gap */
         double w2 = w0 * w0 + 2.0 * a_in * gap;
-        s->arrival[wall] = w2 > 0.0 ? sqrt(w2) : 0.0;
-    } else if (s->pending[wall] > 0.0) {
+        s->dyn.arrival[wall] = w2 > 0.0 ? sqrt(w2) : 0.0;
+    } else if (s->dyn.pending[wall] > 0.0) {
         c.surface.mode |= dContactMotionN;
-        c.surface.motionN = m->p.restitution * s->pending[wall];
+        c.surface.motionN = m->p.restitution * s->dyn.pending[wall];
         c.surface.soft_cfm = CONTACT_HARD_CFM;
-        s->arrival[wall] = s->pending[wall];
+        s->dyn.arrival[wall] = s->dyn.pending[wall];
     } else {
         c.surface.mode |= dContactBounce;
         c.surface.bounce = m->p.restitution;
         c.surface.bounce_vel = bounce_min;
         if (w0 > bounce_min)
             c.surface.soft_cfm = CONTACT_HARD_CFM;
-        s->arrival[wall] = w0;
+        s->dyn.arrival[wall] = w0;
     }
-    s->bounce_min[wall] = bounce_min;
-    s->pending[wall] = 0.0;
-    s->speculative[wall] = gap > 0.0;
-    s->depth[wall] = c.geom.depth;
-    s->normal[wall][0] = n[0];
-    s->normal[wall][1] = n[1];
-    s->normal[wall][2] = n[2];
+    s->dyn.bounce_min[wall] = bounce_min;
+    s->dyn.pending[wall] = 0.0;
+    s->dyn.speculative[wall] = gap > 0.0;
+    s->dyn.depth[wall] = c.geom.depth;
+    s->dyn.normal[wall][0] = n[0];
+    s->dyn.normal[wall][1] = n[1];
+    s->dyn.normal[wall][2] = n[2];
     dJointID j = dJointCreateContact(s->world, s->contacts, &c);
     dJointAttach(j, s->body, 0);
     dJointSetFeedback(j, &s->feedback[wall]);
-    s->joined |= 1u << wall;
+    s->dyn.joined |= 1u << wall;
 }
 
 /* The wall is curved, its contact a tangent plane: a sphere rolling round the
@@ -415,7 +424,7 @@ static bool project_onto_tube(const LevModel *m, LevState *s, const double old_n
     /* the wall's normal force this implies (reported only, N): the outward
      * speed it removes over the step, m vr / h, and the centripetal push that
      * carries the sphere round the curve, m vt^2 / lim */
-    s->force[WALL_TUBE] += m->p.m * ((vr > 0.0 ? vr / m->dt : 0.0) + vt * vt / lim);
+    s->dyn.force[WALL_TUBE] += m->p.m * ((vr > 0.0 ? vr / m->dt : 0.0) + vt * vt / lim);
     if (vr > 0.0)
         vr = 0.0;
     dBodySetLinearVel(s->body, vr * nx - vt * nz, V[1], vr * nz + vt * nx);
@@ -428,22 +437,22 @@ static bool project_onto_tube(const LevModel *m, LevState *s, const double old_n
  * speculative one counts when it pushed, i.e. the sphere arrived at the wall. */
 static void settle_contacts(LevState *s)
 {
-    s->contact_bits = 0;
+    s->dyn.contact_bits = 0;
     for (int k = 0; k < N_WALLS; k++) {
-        s->force[k] = 0.0;
-        if (!(s->joined & (1u << k)))
+        s->dyn.force[k] = 0.0;
+        if (!(s->dyn.joined & (1u << k)))
             continue;
         const dReal *f = s->feedback[k].f1;
-        double fn = f[0] * s->normal[k][0] + f[1] * s->normal[k][1] + f[2] * s->normal[k][2];
-        s->force[k] = fn > 0.0 ? fn : 0.0;   /* a contact only pushes */
-        if (s->speculative[k]) {
+        double fn = f[0] * s->dyn.normal[k][0] + f[1] * s->dyn.normal[k][1] + f[2] * s->dyn.normal[k][2];
+        s->dyn.force[k] = fn > 0.0 ? fn : 0.0;   /* a contact only pushes */
+        if (s->dyn.speculative[k]) {
             if (fn <= 0.0)
                 continue;
             /* bounce next step, if fast enough to resolve */
-            s->pending[k] = s->arrival[k] > s->bounce_min[k] ? s->arrival[k] : 0.0;
+            s->dyn.pending[k] = s->dyn.arrival[k] > s->dyn.bounce_min[k] ? s->dyn.arrival[k] : 0.0;
         }
-        s->contact_bits |= 1u << k;
-        s->approach[k] = s->arrival[k];
+        s->dyn.contact_bits |= 1u << k;
+        s->dyn.approach[k] = s->dyn.arrival[k];
     }
 }
 
@@ -457,7 +466,7 @@ static bool finite_state(const LevModel *m, const LevState *s, const dReal *X, c
     for (int k = 0; k < 3; k++)
         if (!isfinite(X[k]) || !isfinite(V[k]) || fabs(X[k]) > 1e3 || fabs(V[k]) > 1e4)
             return false;
-    return isfinite(s->x[0]) && isfinite(s->x[1]) && fabs(s->x[0]) < 1e6 && fabs(s->x[1]) < 1e7;
+    return isfinite(s->dyn.x[0]) && isfinite(s->dyn.x[1]) && fabs(s->dyn.x[0]) < 1e6 && fabs(s->dyn.x[1]) < 1e7;
 }
 
 /* The blow-up message: time and state. Returns -1. */
@@ -467,7 +476,7 @@ static int blowup(const LevModel *m, const LevState *s, double t, const dReal *X
     snprintf(err, err_size,
              "sim: numerical blow-up at t = %.6f s: i_a = %g A, omega = %g rad/s, "
              "y = %g m, vy = %g m/s (check the scene's parameters and dt)",
-             t, s->x[0], s->x[1], X[1] - m->p.radius, V[1]);
+             t, s->dyn.x[0], s->dyn.x[1], X[1] - m->p.radius, V[1]);
     return -1;
 }
 
@@ -483,16 +492,16 @@ static int step_physics(const LevModel *m, LevState *s, char *err, size_t err_si
 
     /* 2. motor over [t, t + h) at the held voltage: omega at t, t + h/2, t + h */
     double xm[2], x1[2];
-    lev_motor_advance(&s->zoh, true, s->x, s->v, xm);
-    lev_motor_advance(&s->zoh, false, s->x, s->v, x1);
-    const double w0 = s->x[1], wm = xm[1], w1 = x1[1];
+    lev_motor_advance(&s->zoh, true, s->dyn.x, s->dyn.v, xm);
+    lev_motor_advance(&s->zoh, false, s->dyn.x, s->dyn.v, x1);
+    const double w0 = s->dyn.x[1], wm = xm[1], w1 = x1[1];
 
     /* 3. forces (fan.model; docs/design.md, "The model") */
     update_disturbance(m, s, t);
     const dReal *V = dBodyGetLinearVel(s->body);
     double c_now[3];
     LevAirStep air = {.act = {w0, wm, w1}, .y = reported_centre(m, s, c_now),
-                      .v = {V[0], V[1], V[2]}, .f_ext = {s->f_dist[0], s->f_ext, s->f_dist[1]}};
+                      .v = {V[0], V[1], V[2]}, .f_ext = {s->dyn.f_dist[0], s->dyn.f_ext, s->dyn.f_dist[1]}};
     LevAirForce out;
     lev_air_step(p, h, &air, &out);   /* src/core/core_air.h: the laws and their midpoint rule */
     const double *F = out.F;
@@ -510,36 +519,36 @@ static int step_physics(const LevModel *m, LevState *s, char *err, size_t err_si
         !isfinite(x1[0]) || !isfinite(x1[1]))
         return blowup(m, s, t, dBodyGetPosition(s->body), V, err, err_size);
     dGeomSphereSetRadius(s->sphere, p->radius + margin);
-    s->joined = 0;
+    s->dyn.joined = 0;
     for (int k = 0; k < N_WALLS; k++) {
-        s->depth[k] = 0.0;
-        s->approach[k] = 0.0;
+        s->dyn.depth[k] = 0.0;
+        s->dyn.approach[k] = 0.0;
         dContactGeom cg;
         if (dCollide(s->sphere, s->walls[k], 1, &cg, (int)sizeof cg) == 1)
             add_contact(m, s, k, &cg, margin, a_free);
         else
-            s->pending[k] = 0.0;
+            s->dyn.pending[k] = 0.0;
     }
     const dReal *X0 = dBodyGetPosition(s->body);
     double rho0 = hypot(X0[0], X0[2]);
     double old_n[2] = {rho0 > 0.0 ? X0[0] / rho0 : 1.0, rho0 > 0.0 ? X0[2] / rho0 : 0.0};
-    memcpy(s->quat_prev, dBodyGetQuaternion(s->body), sizeof s->quat_prev);
-    s->h_last = h;
+    memcpy(s->dyn.quat_prev, dBodyGetQuaternion(s->body), sizeof s->dyn.quat_prev);
+    s->dyn.h_last = h;
     dWorldStep(s->world, h);
     dJointGroupEmpty(s->contacts);
     settle_contacts(s);
     if (project_onto_tube(m, s, old_n))
-        s->contact_bits |= LEV_CONTACT_WALL;
+        s->dyn.contact_bits |= LEV_CONTACT_WALL;
 
-    s->x[0] = x1[0];
-    s->x[1] = x1[1];
-    s->fan_angle = fmod(s->fan_angle + h * (w0 + 4.0 * wm + w1) / 6.0, 2.0 * M_PI);
-    if (s->fan_angle < 0.0)
-        s->fan_angle += 2.0 * M_PI;
+    s->dyn.x[0] = x1[0];
+    s->dyn.x[1] = x1[1];
+    s->dyn.fan_angle = fmod(s->dyn.fan_angle + h * (w0 + 4.0 * wm + w1) / 6.0, 2.0 * M_PI);
+    if (s->dyn.fan_angle < 0.0)
+        s->dyn.fan_angle += 2.0 * M_PI;
     if (h == s->dt)
-        s->n++;
+        s->dyn.n++;
     else
-        s->t_short += h;
+        s->dyn.t_short += h;
 
     const dReal *X = dBodyGetPosition(s->body);
     V = dBodyGetLinearVel(s->body);
@@ -588,7 +597,7 @@ int lev_step_h(const LevModel *m, LevState *s, double h, char *err, size_t err_s
     return choose_voltage(m, s, err, err_size);
 }
 
-void lev_sim_set_force(LevState *s, double f_y) { s->f_ext = f_y; }
+void lev_sim_set_force(LevState *s, double f_y) { s->dyn.f_ext = f_y; }
 
 int lev_sim_recommand(const LevModel *m, LevState *s, char *err, size_t err_size)
 {
@@ -601,29 +610,29 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
     const dReal *q = dBodyGetQuaternion(s->body);
     memset(out, 0, sizeof *out);
     out->t = sim_time(s);
-    out->v = s->v;
-    out->v_cmd = s->v_cmd;
+    out->v = s->dyn.v;
+    out->v_cmd = s->dyn.v_cmd;
     out->i_a = sample_i_a(m, s);
-    out->omega = s->x[1];
+    out->omega = s->dyn.x[1];
     out->y = reported_centre(m, s, out->pos);
     for (int k = 0; k < 3; k++)
         out->vel[k] = V[k];
     for (int k = 0; k < 4; k++)
         out->quat[k] = q[k];
     out->vy = V[1];
-    out->fan_angle = s->fan_angle;
+    out->fan_angle = s->dyn.fan_angle;
     out->radial = hypot(out->pos[0], out->pos[2]);
-    out->contacts = s->contact_bits;
+    out->contacts = s->dyn.contact_bits;
     for (int k = 0; k < N_WALLS; k++) {
-        out->depth[k] = s->depth[k];
-        out->normal_speed[k] = s->approach[k];
-        out->normal_force[k] = s->force[k];
+        out->depth[k] = s->dyn.depth[k];
+        out->normal_speed[k] = s->dyn.approach[k];
+        out->normal_force[k] = s->dyn.force[k];
     }
     const dReal *W = dBodyGetAngularVel(s->body);
     for (int k = 0; k < 3; k++)
         out->angvel[k] = W[k];
-    out->sat_voltage = s->sat_voltage;
-    out->sat_current = s->sat_current;
+    out->sat_voltage = s->dyn.sat_voltage;
+    out->sat_current = s->dyn.sat_current;
     out->setpoint = out->y_meas = out->u = NAN;
     for (int k = 0; k < 4; k++)
         out->xhat[k] = NAN;
@@ -632,39 +641,32 @@ void lev_sample(const LevModel *m, const LevState *s, LevSample *out)
 }
 
 double lev_time(const LevState *s) { return sim_time(s); }
-double lev_held_voltage(const LevState *s) { return s->v; }
+double lev_held_voltage(const LevState *s) { return s->dyn.v; }
 
 int lev_sim_share_memory(LevState *s, const LevState *from)
 {
     return dWorldUseSharedWorkingMemory(s->world, from ? from->world : NULL) ? 0 : -1;
 }
-long lev_step_count(const LevState *s) { return s->n; }
+long lev_step_count(const LevState *s) { return s->dyn.n; }
 
 /* ---- saving and restoring the state (lev_state_save/load) ----------------
- * The blob: a header, the plain fields below, the disturbance generator's
- * state (gsl_rng_state, gsl_rng_size bytes), the controller's state.  Native
- * byte order and layout: for the same build of the library only (an FMU's
- * rollback, copy.deepcopy or pickle in one process tree), not an archive. */
+ * The blob: a header, the state's SimDyn as it is, ODE's body, the
+ * disturbance generator's state (gsl_rng_state, gsl_rng_size bytes), the
+ * controller's state.  Native byte order and layout: for the same build of
+ * the library only (an FMU's rollback, copy.deepcopy or pickle in one process
+ * tree), not an archive.  The version changes with the layout. */
 #define STATE_MAGIC   0x5345564cu   /* "LEVS" */
-#define STATE_VERSION 1u
+#define STATE_VERSION 2u
 
 typedef struct StateBlob {
     uint32_t magic, version;
     uint64_t size;                 /* bytes of the whole blob */
     uint64_t rng_size, ctrl_size;  /* bytes after this header */
     double dt;                     /* s: a blob of another dt is refused */
-    long n;
-    double x[2], v, v_cmd, fan_angle;
-    unsigned char sat_voltage, sat_current, speculative[N_WALLS];
-    unsigned contact_bits, joined;
-    double depth[N_WALLS], approach[N_WALLS], arrival[N_WALLS], pending[N_WALLS],
-           bounce_min[N_WALLS], normal[N_WALLS][3], force[N_WALLS];
-    double f_dist[2], next_redraw;
+    SimDyn dyn;
     /* ODE's body: position X (ODE's, half a step ahead), velocity, quaternion
      * (w, x, y, z), angular velocity */
     double pos[3], vel[3], quat[4], avel[3];
-    double quat_prev[4];           /* before the last step (set_quaternion_exactly) */
-    double t_short, f_ext, h_last; /* s, N, s (lev_step_h, lev_sim_set_force) */
 } StateBlob;
 
 /* dBodySetQuaternion normalises what it is given (q / |q|, and the rotation
@@ -732,33 +734,7 @@ int lev_state_save(const LevState *s, void *buf, size_t size, char *err, size_t 
     b.rng_size = gsl_rng_size(s->rng);
     b.ctrl_size = ctrl_state_size(s);
     b.dt = s->dt;
-    b.t_short = s->t_short;
-    b.f_ext = s->f_ext;
-    b.h_last = s->h_last;
-    b.n = s->n;
-    b.x[0] = s->x[0];
-    b.x[1] = s->x[1];
-    b.v = s->v;
-    b.v_cmd = s->v_cmd;
-    b.fan_angle = s->fan_angle;
-    b.sat_voltage = s->sat_voltage;
-    b.sat_current = s->sat_current;
-    b.contact_bits = s->contact_bits;
-    b.joined = s->joined;
-    for (int k = 0; k < N_WALLS; k++) {
-        b.speculative[k] = s->speculative[k];
-        b.depth[k] = s->depth[k];
-        b.approach[k] = s->approach[k];
-        b.arrival[k] = s->arrival[k];
-        b.pending[k] = s->pending[k];
-        b.bounce_min[k] = s->bounce_min[k];
-        b.force[k] = s->force[k];
-        for (int j = 0; j < 3; j++)
-            b.normal[k][j] = s->normal[k][j];
-    }
-    b.f_dist[0] = s->f_dist[0];
-    b.f_dist[1] = s->f_dist[1];
-    b.next_redraw = s->next_redraw;
+    memcpy(&b.dyn, &s->dyn, sizeof b.dyn);
     const dReal *X = dBodyGetPosition(s->body), *V = dBodyGetLinearVel(s->body);
     const dReal *q = dBodyGetQuaternion(s->body), *W = dBodyGetAngularVel(s->body);
     for (int k = 0; k < 3; k++) {
@@ -766,10 +742,8 @@ int lev_state_save(const LevState *s, void *buf, size_t size, char *err, size_t 
         b.vel[k] = V[k];
         b.avel[k] = W[k];
     }
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < 4; k++)
         b.quat[k] = q[k];
-        b.quat_prev[k] = s->quat_prev[k];
-    }
     unsigned char *p = buf;
     memcpy(p, &b, sizeof b);
     memcpy(p + sizeof b, gsl_rng_state(s->rng), b.rng_size);
@@ -808,37 +782,10 @@ int lev_state_load(LevState *s, const void *buf, size_t size, char *err, size_t 
         return -1;
     }
     memcpy(gsl_rng_state(s->rng), p + sizeof b, b.rng_size);
-    s->n = b.n;
-    s->x[0] = b.x[0];
-    s->x[1] = b.x[1];
-    s->v = b.v;
-    s->v_cmd = b.v_cmd;
-    s->fan_angle = b.fan_angle;
-    s->sat_voltage = b.sat_voltage;
-    s->sat_current = b.sat_current;
-    s->contact_bits = b.contact_bits;
-    s->joined = b.joined;
-    for (int k = 0; k < N_WALLS; k++) {
-        s->speculative[k] = b.speculative[k];
-        s->depth[k] = b.depth[k];
-        s->approach[k] = b.approach[k];
-        s->arrival[k] = b.arrival[k];
-        s->pending[k] = b.pending[k];
-        s->bounce_min[k] = b.bounce_min[k];
-        s->force[k] = b.force[k];
-        for (int j = 0; j < 3; j++)
-            s->normal[k][j] = b.normal[k][j];
-    }
-    s->f_dist[0] = b.f_dist[0];
-    s->f_dist[1] = b.f_dist[1];
-    s->next_redraw = b.next_redraw;
-    memcpy(s->quat_prev, b.quat_prev, sizeof s->quat_prev);
-    s->t_short = b.t_short;
-    s->f_ext = b.f_ext;
-    s->h_last = b.h_last;
+    memcpy(&s->dyn, &b.dyn, sizeof s->dyn);
     dBodySetPosition(s->body, b.pos[0], b.pos[1], b.pos[2]);
     dBodySetLinearVel(s->body, b.vel[0], b.vel[1], b.vel[2]);
     dBodySetAngularVel(s->body, b.avel[0], b.avel[1], b.avel[2]);
-    set_quaternion_exactly(s->body, s->h_last, b.quat, b.quat_prev, b.avel);
+    set_quaternion_exactly(s->body, s->dyn.h_last, b.quat, s->dyn.quat_prev, b.avel);
     return 0;
 }
