@@ -135,7 +135,7 @@ LEV_API void levc_sampler_report(const LevcSampler *s, LevSample *out);
  * lev_state_save: levitator/sim.h): counters, held outputs, the sensor's
  * readings in flight and its random generator; the controller adds its
  * integrator, filter and estimate.  load returns -1 when the bytes are not
- * of this sampler (another size). */
+ * of this sampler (another size, ring-buffer indices out of range). */
 LEV_API size_t levc_sampler_state_size(const LevcSampler *s);
 LEV_API void levc_sampler_state_save(const LevcSampler *s, void *buf);
 LEV_API int levc_sampler_state_load(LevcSampler *s, const void *buf, size_t size);

@@ -13,24 +13,32 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
-struct LevcSampler {
-    gsl_rng *rng;
-    double v_max;                /* V */
-    double T;                    /* s, controller period */
-    double Ts;                   /* s, sensor period */
+/* What a sampler changes as it runs, beside its ring buffer and generator:
+ * saved and restored as it is (levc_sampler_state_save/load). */
+typedef struct SamplerDyn {
     long k_ctrl, k_sens;         /* next sample indices */
-    bool started;                /* a controller sample has been taken */
-    /* sensor readings, a ring buffer of cap entries (newest at head - 1) */
-    int cap, head, count;
-    double *rb_t, *rb_y, *rb_w;  /* s, m, rad/s */
     /* applied voltage summed over the current sample interval */
-    double v_acc;
-    int n_acc;
+    double v_acc;                /* V, the sum of n_acc steps' voltages */
     double u_sat_last;           /* V, the clamped command of the last sample */
     /* held outputs */
     double u;                    /* V, command before saturation */
     double setpoint;             /* m, at the last call */
     double y_meas;               /* m, reading used at the last sample */
+    int n_acc;                   /* steps summed in v_acc */
+    int head, count;             /* the ring buffer: next entry, entries held */
+    bool started;                /* a controller sample has been taken */
+} SamplerDyn;
+
+struct LevcSampler {
+    SamplerDyn dyn;              /* calloc'd, set field by field or by memcpy from a
+                                  * saved one: its padding stays zero */
+    gsl_rng *rng;
+    double v_max;                /* V */
+    double T;                    /* s, controller period */
+    double Ts;                   /* s, sensor period */
+    /* sensor readings, a ring buffer of cap entries (newest at dyn.head - 1) */
+    int cap;
+    double *rb_t, *rb_y, *rb_w;  /* s, m, rad/s */
 };
 
 LevcSampler *levc_sampler_create(const LevModel *m, double T, double u0, char *err,
@@ -80,10 +88,10 @@ LevcSampler *levc_sampler_create(const LevModel *m, double T, double u0, char *e
     s->rb_y = s->rb_t + s->cap;
     s->rb_w = s->rb_y + s->cap;
     gsl_rng_set(s->rng, lev_seed32(m->seed, 1));   /* stream 1: the sensor */
-    s->setpoint = levc_setpoint(m, 0.0);
-    s->u = u0;
-    s->u_sat_last = levc_clamp(u0, 0.0, s->v_max);
-    s->y_meas = NAN;
+    s->dyn.setpoint = levc_setpoint(m, 0.0);
+    s->dyn.u = u0;
+    s->dyn.u_sat_last = levc_clamp(u0, 0.0, s->v_max);
+    s->dyn.y_meas = NAN;
     return s;
 }
 
@@ -118,12 +126,12 @@ static void sensor_read(LevcSampler *s, const LevModel *m, double t, const doubl
     double w = truth[1];
     if (sn->tachometer && sn->tach_noise_std > 0.0)
         w += gsl_ran_gaussian_ziggurat(s->rng, sn->tach_noise_std);
-    s->rb_t[s->head] = t;
-    s->rb_y[s->head] = y;
-    s->rb_w[s->head] = w;
-    s->head = (s->head + 1) % s->cap;
-    if (s->count < s->cap)
-        s->count++;
+    s->rb_t[s->dyn.head] = t;
+    s->rb_y[s->dyn.head] = y;
+    s->rb_w[s->dyn.head] = w;
+    s->dyn.head = (s->dyn.head + 1) % s->cap;
+    if (s->dyn.count < s->cap)
+        s->dyn.count++;
 }
 
 /* The newest reading taken at or before t - delay (the oldest one held
@@ -132,8 +140,8 @@ static void sensor_latest(const LevcSampler *s, const LevModel *m, double t, dou
 {
     double tlim = t - m->sensor.delay + 1e-9 * s->Ts;
     int best = -1;
-    for (int k = 1; k <= s->count; k++) {
-        int i = (s->head - k + s->cap) % s->cap;
+    for (int k = 1; k <= s->dyn.count; k++) {
+        int i = (s->dyn.head - k + s->cap) % s->cap;
         best = i;
         if (s->rb_t[i] <= tlim)
             break;
@@ -146,61 +154,62 @@ static void sensor_latest(const LevcSampler *s, const LevModel *m, double t, dou
 bool levc_sampler_tick(LevcSampler *s, const LevModel *m, double t, const double truth[4],
                        double v_applied_prev, LevcTick *out)
 {
-    if (s->started || s->n_acc > 0) {
-        s->v_acc += v_applied_prev;
-        s->n_acc++;
+    if (s->dyn.started || s->dyn.n_acc > 0) {
+        s->dyn.v_acc += v_applied_prev;
+        s->dyn.n_acc++;
     }
-    if (due(t, s->k_sens, s->Ts)) {
+    if (due(t, s->dyn.k_sens, s->Ts)) {
         sensor_read(s, m, t, truth);
-        s->k_sens = (long)floor(t / s->Ts + 1e-9) + 1;
+        s->dyn.k_sens = (long)floor(t / s->Ts + 1e-9) + 1;
     }
-    s->setpoint = levc_setpoint(m, t);
-    if (!due(t, s->k_ctrl, s->T))
+    s->dyn.setpoint = levc_setpoint(m, t);
+    if (!due(t, s->dyn.k_ctrl, s->T))
         return false;
-    if (s->count == 0)                /* sensor slower than the controller: read now */
+    if (s->dyn.count == 0)            /* sensor slower than the controller: read now */
         sensor_read(s, m, t, truth);
     sensor_latest(s, m, t, &out->y, &out->w);
-    s->y_meas = out->y;
+    s->dyn.y_meas = out->y;
     out->t = t;
-    out->setpoint = s->setpoint;
-    out->first = !s->started;
+    out->setpoint = s->dyn.setpoint;
+    out->first = !s->dyn.started;
     /* mean voltage actually applied since the last sample (ZOH input) */
-    out->v_avg = s->n_acc > 0 ? s->v_acc / s->n_acc : s->u_sat_last;
-    s->v_acc = 0.0;
-    s->n_acc = 0;
-    s->k_ctrl = (long)floor(t / s->T + 1e-9) + 1;
+    out->v_avg = s->dyn.n_acc > 0 ? s->dyn.v_acc / s->dyn.n_acc : s->dyn.u_sat_last;
+    s->dyn.v_acc = 0.0;
+    s->dyn.n_acc = 0;
+    s->dyn.k_ctrl = (long)floor(t / s->T + 1e-9) + 1;
     return true;
 }
 
 void levc_sampler_hold(LevcSampler *s, double u)
 {
-    s->u = u;
-    s->u_sat_last = levc_clamp(u, 0.0, s->v_max);
-    s->started = true;
+    s->dyn.u = u;
+    s->dyn.u_sat_last = levc_clamp(u, 0.0, s->v_max);
+    s->dyn.started = true;
 }
 
-double levc_sampler_u(const LevcSampler *s) { return s->u; }
-double levc_sampler_u_sat(const LevcSampler *s) { return s->u_sat_last; }
+double levc_sampler_u(const LevcSampler *s) { return s->dyn.u; }
+double levc_sampler_u_sat(const LevcSampler *s) { return s->dyn.u_sat_last; }
 
 void levc_sampler_report(const LevcSampler *s, LevSample *out)
 {
-    out->setpoint = s->setpoint;
-    out->y_meas = s->y_meas;
-    out->u = s->u;
+    out->setpoint = s->dyn.setpoint;
+    out->y_meas = s->dyn.y_meas;
+    out->u = s->dyn.u;
 }
 
-/* The saved sampler: the struct itself (its pointers and constants are
- * kept from the live one on load), the ring buffer, the generator. */
+/* The saved sampler: its SamplerDyn, the ring buffer, the generator (the
+ * pointers and constants stay the live one's).  A blob of another ring
+ * buffer (sensor.delay, sensor.period) has another size. */
 size_t levc_sampler_state_size(const LevcSampler *s)
 {
-    return sizeof *s + sizeof(double) * 3 * (size_t)s->cap + gsl_rng_size(s->rng);
+    return sizeof s->dyn + sizeof(double) * 3 * (size_t)s->cap + gsl_rng_size(s->rng);
 }
 
 void levc_sampler_state_save(const LevcSampler *s, void *buf)
 {
     unsigned char *p = buf;
-    memcpy(p, s, sizeof *s);
-    p += sizeof *s;
+    memcpy(p, &s->dyn, sizeof s->dyn);
+    p += sizeof s->dyn;
     memcpy(p, s->rb_t, sizeof(double) * 3 * (size_t)s->cap);
     p += sizeof(double) * 3 * (size_t)s->cap;
     memcpy(p, gsl_rng_state(s->rng), gsl_rng_size(s->rng));
@@ -211,25 +220,15 @@ int levc_sampler_state_load(LevcSampler *s, const void *buf, size_t size)
     if (size != levc_sampler_state_size(s))
         return -1;
     const unsigned char *p = buf;
-    LevcSampler saved;
+    SamplerDyn saved;
     memcpy(&saved, p, sizeof saved);
-    if (saved.cap != s->cap)
-        return -1;
+    if (saved.head < 0 || saved.head >= s->cap || saved.count < 0 || saved.count > s->cap)
+        return -1;   /* indices outside this ring buffer: not a saved sampler */
+    memcpy(&s->dyn, &saved, sizeof s->dyn);
     p += sizeof saved;
     memcpy(s->rb_t, p, sizeof(double) * 3 * (size_t)s->cap);
     p += sizeof(double) * 3 * (size_t)s->cap;
     memcpy(gsl_rng_state(s->rng), p, gsl_rng_size(s->rng));
-    s->k_ctrl = saved.k_ctrl;
-    s->k_sens = saved.k_sens;
-    s->started = saved.started;
-    s->head = saved.head;
-    s->count = saved.count;
-    s->v_acc = saved.v_acc;
-    s->n_acc = saved.n_acc;
-    s->u_sat_last = saved.u_sat_last;
-    s->u = saved.u;
-    s->setpoint = saved.setpoint;
-    s->y_meas = saved.y_meas;
     return 0;
 }
 
