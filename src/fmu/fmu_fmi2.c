@@ -166,7 +166,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
     int rc = levf_state_set(IN(c), FMUstate);
     if (rc == LEVF_OK)
-        ((Fmi2 *)c)->terminated = IN(c)->phase == LEVF_TERMINATED;
+        ((Fmi2 *)c)->terminated = IN(c)->run.phase == LEVF_TERMINATED;
     return (fmi2Status)rc;
 }
 

@@ -178,7 +178,7 @@ static void apply_setpoint(LevfInst *in)
 {
     if (in->closed && in->m.input.n_setpoints > 0) {
         in->m.input.setpoints[0].t = 0.0;
-        in->m.input.setpoints[0].value = in->u_sp;
+        in->m.input.setpoints[0].value = in->run.u_sp;
         in->m.input.n_setpoints = 1;
         in->m.input.setpoint_ramp = false;
     }
@@ -200,16 +200,16 @@ static int make_state(LevfInst *in)
     if (in->closed) {
         in->st = lev_state_create(&in->m, err, sizeof err);
     } else {
-        const LevSimController c = {&in->u_volt, hold_command, NULL, NULL};
+        const LevSimController c = {&in->run.u_volt, hold_command, NULL, NULL};
         in->st = lev_sim_create(&in->m, &c, err, sizeof err);
         if (in->st)   /* the held voltage is the instance's: nothing of its own to save */
             lev_sim_set_controller_state(in->st, &HOLD_STATE);
     }
     if (!in->st)
         return FAIL(in, "%s", err);
-    lev_sim_set_force(in->st, in->u_force);
-    in->v_applied = 0.0;
-    in->sat_v = in->sat_i = false;
+    lev_sim_set_force(in->st, in->run.u_force);
+    in->run.v_applied = 0.0;
+    in->run.sat_v = in->run.sat_i = false;
     return LEVF_OK;
 }
 
@@ -247,8 +247,8 @@ LevfInst *levf_new(const char *name, int fmi, const char *token, const char *res
     }
     for (int k = 0; k < in->n_vars; k++)
         in->par[k] = in->vars[k].start;
-    in->u_sp = in->vars[fmi == 3 ? 2 : 1].start;   /* the setpoint's start: the scene's first */
-    in->phase = LEVF_INSTANTIATED;
+    in->run.u_sp = in->vars[fmi == 3 ? 2 : 1].start;   /* the setpoint's start: the scene's first */
+    in->run.phase = LEVF_INSTANTIATED;
     levf_logf(in, LEVF_OK, LEVF_LOG_EVENTS, "instantiated from %s (FMI %d, %d variables)", in->scene,
               fmi, in->n_vars);
     return in;
@@ -286,12 +286,12 @@ int levf_set_debug_logging(LevfInst *in, bool on, size_t n, const char *const ca
 
 int levf_setup(LevfInst *in, double t0, bool stop_defined, double t_stop)
 {
-    if (in->phase != LEVF_INSTANTIATED)
+    if (in->run.phase != LEVF_INSTANTIATED)
         return FAIL(in, "setupExperiment: only after instantiation");
     if (!isfinite(t0) || (stop_defined && !(t_stop >= t0)))
         return FAIL(in, "setupExperiment: start time %g s, stop time %g s: the stop time must "
                         "not be before the start", t0, t_stop);
-    in->t0 = in->t = t0;
+    in->t0 = in->run.t = t0;
     in->stop_defined = stop_defined;
     in->t_stop = t_stop;
     return LEVF_OK;
@@ -299,21 +299,21 @@ int levf_setup(LevfInst *in, double t0, bool stop_defined, double t_stop)
 
 int levf_enter_init(LevfInst *in)
 {
-    if (in->phase != LEVF_INSTANTIATED)
+    if (in->run.phase != LEVF_INSTANTIATED)
         return FAIL(in, "enterInitializationMode: only after instantiation");
-    in->phase = LEVF_INIT;
+    in->run.phase = LEVF_INIT;
     return LEVF_OK;
 }
 
 int levf_exit_init(LevfInst *in)
 {
-    if (in->phase != LEVF_INIT)
+    if (in->run.phase != LEVF_INIT)
         return FAIL(in, "exitInitializationMode: not in initialization mode");
     if (make_state(in) != LEVF_OK) {
-        in->phase = LEVF_FAILED;
+        in->run.phase = LEVF_FAILED;
         return LEVF_ERROR;
     }
-    in->phase = LEVF_STEPPING;
+    in->run.phase = LEVF_STEPPING;
     levf_logf(in, LEVF_OK, LEVF_LOG_EVENTS, "initialized at t = %g s (%s, dt = %g s)", in->t0,
               in->closed ? "the scene's controller, setpoint input" : "voltage input", in->m.dt);
     return LEVF_OK;
@@ -321,8 +321,8 @@ int levf_exit_init(LevfInst *in)
 
 int levf_terminate(LevfInst *in)
 {
-    in->phase = LEVF_TERMINATED;
-    levf_logf(in, LEVF_OK, LEVF_LOG_EVENTS, "terminated at t = %g s", in->t);
+    in->run.phase = LEVF_TERMINATED;
+    levf_logf(in, LEVF_OK, LEVF_LOG_EVENTS, "terminated at t = %g s", in->run.t);
     return LEVF_OK;
 }
 
@@ -335,11 +335,11 @@ int levf_reset(LevfInst *in)
         in->par_set[k] = false;
     }
     in->dirty = true;
-    in->u_volt = in->u_force = 0.0;
-    in->u_sp = in->vars[in->fmi == 3 ? 2 : 1].start;
-    in->t0 = in->t = 0.0;
+    in->run.u_volt = in->run.u_force = 0.0;
+    in->run.u_sp = in->vars[in->fmi == 3 ? 2 : 1].start;
+    in->t0 = in->run.t = 0.0;
     in->stop_defined = false;
-    in->phase = LEVF_INSTANTIATED;
+    in->run.phase = LEVF_INSTANTIATED;
     levf_logf(in, LEVF_OK, LEVF_LOG_EVENTS, "reset");
     return LEVF_OK;
 }
@@ -359,7 +359,7 @@ static int need_state(LevfInst *in)
 {
     if (in->st && !in->dirty)
         return LEVF_OK;
-    if (in->phase == LEVF_INSTANTIATED || in->phase == LEVF_INIT)
+    if (in->run.phase == LEVF_INSTANTIATED || in->run.phase == LEVF_INIT)
         return make_state(in);
     return FAIL(in, "no simulation state (it failed: reset the FMU)");
 }
@@ -378,12 +378,12 @@ int levf_get_real(LevfInst *in, const unsigned vr[], size_t n, double out[])
             continue;
         }
         if (v->vr == LEVF_VR_TIME) {
-            out[i] = in->t;
+            out[i] = in->run.t;
             continue;
         }
         if (v->causality == LEVF_INPUT) {
-            out[i] = v->vr == LEVF_VR_VOLTAGE ? in->u_volt : v->vr == LEVF_VR_SETPOINT ? in->u_sp
-                                                                                       : in->u_force;
+            out[i] = v->vr == LEVF_VR_VOLTAGE ? in->run.u_volt : v->vr == LEVF_VR_SETPOINT ? in->run.u_sp
+                                                                                       : in->run.u_force;
             continue;
         }
         if (!sampled) {
@@ -399,7 +399,7 @@ int levf_get_real(LevfInst *in, const unsigned vr[], size_t n, double out[])
         case LEVF_OUT_Z: out[i] = smp.pos[2]; break;
         case LEVF_OUT_OMEGA: out[i] = smp.omega; break;
         case LEVF_OUT_CURRENT: out[i] = smp.i_a; break;
-        case LEVF_OUT_VOLTAGE: out[i] = in->v_applied; break;
+        case LEVF_OUT_VOLTAGE: out[i] = in->run.v_applied; break;
         case LEVF_OUT_PENETRATION:
             out[i] = fmax(smp.depth[0], fmax(smp.depth[1], smp.depth[2]));
             break;
@@ -427,8 +427,8 @@ int levf_get_bool(LevfInst *in, const unsigned vr[], size_t n, bool out[])
         case LEVF_OUT_GRILLE: out[i] = smp.contacts & LEV_CONTACT_GRILLE; break;
         case LEVF_OUT_WALL: out[i] = smp.contacts & LEV_CONTACT_WALL; break;
         case LEVF_OUT_CAP: out[i] = smp.contacts & LEV_CONTACT_CAP; break;
-        case LEVF_OUT_SAT_V: out[i] = in->sat_v; break;
-        case LEVF_OUT_SAT_I: out[i] = in->sat_i; break;
+        case LEVF_OUT_SAT_V: out[i] = in->run.sat_v; break;
+        case LEVF_OUT_SAT_I: out[i] = in->run.sat_i; break;
         default: return FAIL(in, "getBoolean: value reference %u is not Boolean", vr[i]);
         }
     }
@@ -446,7 +446,7 @@ int levf_set_real(LevfInst *in, const unsigned vr[], size_t n, const double v[])
         if (!isfinite(v[i]))
             return FAIL(in, "setReal: %s: %g is not a finite number", var->name, v[i]);
         if (var->causality == LEVF_PARAMETER) {
-            if (in->phase != LEVF_INSTANTIATED && in->phase != LEVF_INIT)
+            if (in->run.phase != LEVF_INSTANTIATED && in->run.phase != LEVF_INIT)
                 return FAIL(in, "setReal: %s: a fixed parameter, set only before "
                                 "exitInitializationMode", var->name);
             in->par[k] = v[i];
@@ -455,13 +455,13 @@ int levf_set_real(LevfInst *in, const unsigned vr[], size_t n, const double v[])
             continue;
         }
         if (var->vr == LEVF_VR_VOLTAGE)
-            in->u_volt = v[i];
+            in->run.u_volt = v[i];
         else if (var->vr == LEVF_VR_FORCE) {
-            in->u_force = v[i];
+            in->run.u_force = v[i];
             if (in->st)
                 lev_sim_set_force(in->st, v[i]);
         } else {
-            in->u_sp = v[i];
+            in->run.u_sp = v[i];
             if (in->st && !in->dirty)
                 apply_setpoint(in);
         }
@@ -476,9 +476,9 @@ static int internal_step(LevfInst *in, double h)
 {
     LevSample smp;
     lev_sample(&in->m, in->st, &smp);   /* smp.v: the voltage the step will apply */
-    in->v_applied = smp.v;
-    in->sat_v = smp.sat_voltage;
-    in->sat_i = smp.sat_current;
+    in->run.v_applied = smp.v;
+    in->run.sat_v = smp.sat_voltage;
+    in->run.sat_i = smp.sat_current;
     int rc = h >= in->m.dt ? lev_step(&in->m, in->st, in->err, sizeof in->err)
                            : lev_step_h(&in->m, in->st, h, in->err, sizeof in->err);
     return rc;
@@ -487,18 +487,18 @@ static int internal_step(LevfInst *in, double h)
 int levf_do_step(LevfInst *in, double tc, double h, bool *terminated, double *last)
 {
     *terminated = false;
-    *last = in->t;
-    if (in->phase != LEVF_STEPPING)
-        return FAIL(in, "doStep: %s", in->phase == LEVF_TERMINATED ? "the FMU has terminated"
-                                    : in->phase == LEVF_FAILED   ? "the simulation failed: reset it"
+    *last = in->run.t;
+    if (in->run.phase != LEVF_STEPPING)
+        return FAIL(in, "doStep: %s", in->run.phase == LEVF_TERMINATED ? "the FMU has terminated"
+                                    : in->run.phase == LEVF_FAILED   ? "the simulation failed: reset it"
                                                                  : "initialize first");
     const double dt = in->m.dt;
     /* s: the rounding of the importer's time arithmetic (t += h a million
      * times over drifts by ~1e-10 dt): a remainder below it is no step */
     const double tol = 1e-6 * dt;
-    if (!(h >= 0.0) || !isfinite(tc) || fabs(tc - in->t) > tol)
+    if (!(h >= 0.0) || !isfinite(tc) || fabs(tc - in->run.t) > tol)
         return FAIL(in, "doStep: communication point %.17g s, step %g s: the FMU is at %.17g s "
-                        "(steps must follow on, h >= 0)", tc, h, in->t);
+                        "(steps must follow on, h >= 0)", tc, h, in->run.t);
     double end = tc + h;
     bool stop = false;
     if (in->stop_defined && end > in->t_stop + tol) {
@@ -509,7 +509,7 @@ int levf_do_step(LevfInst *in, double tc, double h, bool *terminated, double *la
         if (lev_sim_recommand(&in->m, in->st, in->err, sizeof in->err) != 0)
             goto failed;
     }
-    lev_sim_set_force(in->st, in->u_force);
+    lev_sim_set_force(in->st, in->run.u_force);
     const double target = end - in->t0;   /* s, simulation time */
     while (lev_time(in->st) + dt <= target + tol)
         if (internal_step(in, dt) != 0)
@@ -517,7 +517,7 @@ int levf_do_step(LevfInst *in, double tc, double h, bool *terminated, double *la
     double rest = target - lev_time(in->st);
     if (rest > tol && internal_step(in, rest) != 0)
         goto failed;
-    in->t = end;
+    in->run.t = end;
     *last = end;
     if (in->log_on & LEVF_LOG_CALLS) {
         LevSample smp;
@@ -526,14 +526,14 @@ int levf_do_step(LevfInst *in, double tc, double h, bool *terminated, double *la
     }
     if (stop) {
         *terminated = true;
-        in->phase = LEVF_TERMINATED;
+        in->run.phase = LEVF_TERMINATED;
         levf_logf(in, LEVF_WARNING, LEVF_LOG_WARNING, "doStep: the stop time %g s is reached "
                   "(the step to %g s ends there)", in->t_stop, tc + h);
         return LEVF_DISCARD;
     }
     return LEVF_OK;
 failed:
-    in->phase = LEVF_FAILED;
+    in->run.phase = LEVF_FAILED;
     *last = in->t0 + lev_time(in->st);
     lev_state_destroy(in->st);
     in->st = NULL;
@@ -542,11 +542,12 @@ failed:
 
 /* ---- the FMU state ----------------------------------------------------------- */
 
-/* What the instance adds to the simulator's saved state (lev_state_save). */
+/* What the instance adds to the simulator's saved state (lev_state_save):
+ * its LevfRun as it is.  The magic changes with the layout. */
+#define SAVED_MAGIC "levfmu2"
 typedef struct SavedHead {
-    char magic[8];                /* "levfmu1" */
-    double t, u_volt, u_sp, u_force, v_applied;   /* s, V, m, N, V */
-    int sat_v, sat_i, phase;
+    char magic[8];                /* SAVED_MAGIC */
+    LevfRun run;
     size_t sim_size;              /* bytes of lev_state_save that follow */
 } SavedHead;
 
@@ -567,15 +568,8 @@ int levf_state_get(LevfInst *in, LevfSaved **io)
     }
     SavedHead h;
     memset(&h, 0, sizeof h);
-    memcpy(h.magic, "levfmu1", 8);
-    h.t = in->t;
-    h.u_volt = in->u_volt;
-    h.u_sp = in->u_sp;
-    h.u_force = in->u_force;
-    h.v_applied = in->v_applied;
-    h.sat_v = in->sat_v;
-    h.sat_i = in->sat_i;
-    h.phase = (int)in->phase;
+    memcpy(h.magic, SAVED_MAGIC, 8);
+    memcpy(&h.run, &in->run, sizeof h.run);
     h.sim_size = ns;
     memcpy(s->data, &h, sizeof h);
     char err[512];
@@ -595,23 +589,16 @@ int levf_state_set(LevfInst *in, const LevfSaved *s)
     if (!s || s->size < sizeof h)
         return FAIL(in, "setFMUState: not a state of this FMU");
     memcpy(&h, s->data, sizeof h);
-    if (memcmp(h.magic, "levfmu1", 8) || h.sim_size != s->size - sizeof h)
+    if (memcmp(h.magic, SAVED_MAGIC, 8) || h.sim_size != s->size - sizeof h)
         return FAIL(in, "setFMUState: not a state of this FMU");
     if ((!in->st || in->dirty) && make_state(in) != LEVF_OK)
         return LEVF_ERROR;
     char err[512];
     if (lev_state_load(in->st, s->data + sizeof h, h.sim_size, err, sizeof err) != 0)
         return FAIL(in, "setFMUState: %s", err);
-    in->t = h.t;
-    in->u_volt = h.u_volt;
-    in->u_force = h.u_force;
-    in->u_sp = h.u_sp;
+    memcpy(&in->run, &h.run, sizeof in->run);
     apply_setpoint(in);
-    lev_sim_set_force(in->st, in->u_force);
-    in->v_applied = h.v_applied;
-    in->sat_v = h.sat_v;
-    in->sat_i = h.sat_i;
-    in->phase = (LevfPhase)h.phase;
+    lev_sim_set_force(in->st, in->run.u_force);
     return LEVF_OK;
 }
 
@@ -621,7 +608,7 @@ int levf_state_deserialize(LevfInst *in, const void *bytes, size_t size, LevfSav
     if (size < sizeof h)
         return FAIL(in, "deserializeFMUState: %zu bytes: too short for a state of this FMU", size);
     memcpy(&h, bytes, sizeof h);
-    if (memcmp(h.magic, "levfmu1", 8) || h.sim_size != size - sizeof h)
+    if (memcmp(h.magic, SAVED_MAGIC, 8) || h.sim_size != size - sizeof h)
         return FAIL(in, "deserializeFMUState: not a state of this FMU (another build or FMU)");
     LevfSaved *s = malloc(sizeof *s + size);
     if (!s)

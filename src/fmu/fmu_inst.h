@@ -30,6 +30,16 @@ typedef void (*LevfLogger)(void *env, const char *instance, int status, const ch
 
 typedef enum { LEVF_INSTANTIATED, LEVF_INIT, LEVF_STEPPING, LEVF_TERMINATED, LEVF_FAILED } LevfPhase;
 
+/* What changes during a run beside the simulator's state: saved with it
+ * in the FMU state as it is (levf_state_get/set). */
+typedef struct LevfRun {
+    double u_volt, u_sp, u_force; /* inputs: V, m, N */
+    double t;                     /* s, FMU time at the last communication point */
+    double v_applied;             /* V, over the last internal step */
+    LevfPhase phase;
+    bool sat_v, sat_i;            /* over the last internal step */
+} LevfRun;
+
 typedef struct LevfInst {
     char name[128];
     int fmi;                      /* 2 or 3 */
@@ -49,14 +59,10 @@ typedef struct LevfInst {
     bool dirty;                   /* parameters changed: model and state to rebuild */
     LevState *st;
     bool closed;                  /* the scene's controller commands (setpoint input) */
-    double u_volt, u_sp, u_force; /* inputs: V, m, N */
+    LevfRun run;                  /* inputs, time, last step's outputs, phase */
     double t0;                    /* s, the start time: FMU time = t0 + simulation time */
-    double t;                     /* s, FMU time at the last communication point */
     bool stop_defined;
     double t_stop;                /* s */
-    double v_applied;             /* V, over the last internal step */
-    bool sat_v, sat_i;            /* over the last internal step */
-    LevfPhase phase;
     char err[1024];
 } LevfInst;
 

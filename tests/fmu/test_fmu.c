@@ -898,6 +898,61 @@ static void test_fmi2_rollback(void **state)
     a.free_instance(c2);
 }
 
+/* The FMU state holds the instance's inputs and last-step outputs too: after
+ * a rollback the inputs read back as they were set before the save (not as
+ * set since), the applied voltage and the saturation flag are the saved
+ * step's, and stepping on without setting any input gives the run that
+ * followed the save, bit for bit.  A voltage of twice motor.v_max saturates
+ * to v_max. */
+static void test_fmi2_state_keeps_inputs_and_outputs(void **state)
+{
+    (void)state;
+    Api2 a = api2();
+    fmi2Component c = started2(&a, 0.0, false, 0.0);
+    const unsigned in_vr[2] = {vr2("voltage"), vr2("force")}, vy = vr2("y"),
+                   vapp = vr2("applied_voltage"), vsat = vr2("saturated_voltage");
+    const double v_max = var(&F2, "motor.v_max")->start;
+    const double saved_in[2] = {2.0 * v_max, 1e-3}, other_in[2] = {0.25 * v_max, 0.0};
+    assert_int_equal(a.set_real(c, in_vr, 2, saved_in), fmi2OK);
+    double t = 0.0;
+    for (int k = 0; k < 300; k++, t += M.dt)
+        assert_int_equal(a.do_step(c, t, M.dt, fmi2True), fmi2OK);
+    fmi2FMUstate s = NULL;
+    assert_int_equal(a.get_state(c, &s), fmi2OK);
+    const double t_saved = t;
+    double ys[200], again[200];
+    for (int k = 0; k < 200; k++, t += M.dt) {
+        assert_int_equal(a.do_step(c, t, M.dt, fmi2True), fmi2OK);
+        assert_int_equal(a.get_real(c, &vy, 1, &ys[k]), fmi2OK);
+    }
+    /* other inputs, steps at them: unsaturated, another applied voltage */
+    assert_int_equal(a.set_real(c, in_vr, 2, other_in), fmi2OK);
+    for (int k = 0; k < 50; k++, t += M.dt)
+        assert_int_equal(a.do_step(c, t, M.dt, fmi2True), fmi2OK);
+    double got[2], v_applied;
+    fmi2Boolean sat;
+    assert_int_equal(a.get_real(c, &vapp, 1, &v_applied), fmi2OK);
+    assert_int_equal(a.get_bool(c, &vsat, 1, &sat), fmi2OK);
+    assert_true(v_applied == other_in[0]);
+    assert_false(sat);
+    /* back: the saved inputs and outputs, the saved run */
+    assert_int_equal(a.set_state(c, s), fmi2OK);
+    assert_int_equal(a.get_real(c, in_vr, 2, got), fmi2OK);
+    assert_true(got[0] == saved_in[0] && got[1] == saved_in[1]);
+    assert_int_equal(a.get_real(c, &vapp, 1, &v_applied), fmi2OK);
+    assert_int_equal(a.get_bool(c, &vsat, 1, &sat), fmi2OK);
+    assert_true(v_applied == v_max);
+    assert_true(sat);
+    t = t_saved;
+    for (int k = 0; k < 200; k++, t += M.dt) {
+        assert_int_equal(a.do_step(c, t, M.dt, fmi2True), fmi2OK);
+        assert_int_equal(a.get_real(c, &vy, 1, &again[k]), fmi2OK);
+    }
+    assert_memory_equal(ys, again, sizeof ys);
+    assert_int_equal(a.free_state(c, &s), fmi2OK);
+    a.free_instance(c);
+}
+
 static void test_fmi2_two_instances_and_parameters(void **state)
 {
     (void)state;
@@ -1361,6 +1416,7 @@ int main(void)
         cmocka_unit_test_setup(test_fmi2_split_steps_in_flight, on_default),
         cmocka_unit_test_setup(test_fmi2_start_time_and_stop, on_default),
         cmocka_unit_test_setup(test_fmi2_rollback, on_default),
+        cmocka_unit_test_setup(test_fmi2_state_keeps_inputs_and_outputs, on_default),
         cmocka_unit_test_setup(test_fmi2_two_instances_and_parameters, on_default),
         cmocka_unit_test_setup(test_fmi2_force, on_default),
         cmocka_unit_test_setup(test_fmi2_refusals, on_default),
