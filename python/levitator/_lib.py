@@ -1,6 +1,7 @@
 """The C library behind the package: finding and loading liblevitator.so,
 the foreign functions' prototypes (levitator/session.h), the exceptions,
-and the checks on what goes into C (NUL characters, overrides).
+the checks on what goes into C (NUL characters, overrides), and the
+lifecycle of the objects that own a C handle (Handle).
 
 Only functions marked LEV_API in include/levitator/*.h are called."""
 import ctypes
@@ -8,7 +9,7 @@ import os
 import threading
 
 __all__ = ["Error", "SceneError", "SimulationError", "EndOfRun", "ClosedError",
-           "library_path", "load", "encode", "overrides", "Facts", "STATE_FIELDS",
+           "library_path", "load", "encode", "overrides", "Facts", "Handle", "STATE_FIELDS",
            "STATE_DIM", "RUNNING", "ENDED", "FAILED", "RESET"]
 
 
@@ -31,6 +32,40 @@ class EndOfRun(Error):
 
 class ClosedError(Error, ValueError):
     """Any call on a simulation after close()."""
+
+
+class Handle:
+    """The lifecycle of an object that owns a C handle: self._handle (None
+    once closed), self._lock, self._lib, and _FREE, the name of the library
+    function that frees the handle.  close() (twice: nothing), `closed`,
+    `with`, and the handle freed when the object is collected."""
+    _FREE = None
+
+    def _free(self):
+        if getattr(self, "_handle", None):
+            getattr(self._lib, self._FREE)(self._handle)
+            self._handle = None
+
+    def close(self):
+        """Free the simulation(s); every later call raises ClosedError."""
+        with self._lock:
+            self._free()
+
+    @property
+    def closed(self):
+        return self._handle is None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        try:
+            self._free()
+        except Exception:
+            pass
 
 
 # lev_session_state's order (levitator/session.h, LEV_ST_*)

@@ -113,13 +113,15 @@ def _render_session(lib, h, format):
     return Frame(w.value, hh.value, bytes(rgb))
 
 
-class Simulation:
+class Simulation(_lib.Handle):
     """One scene, stepped by you.  `set` maps dotted keys to values, as
     `levitator run --set KEY=VALUE` (applied after the file).
 
     Thread safety: every call takes the simulation's own lock, so one
     Simulation used from several threads is serialised; independent
     Simulations run in parallel (the C library keeps no shared state)."""
+
+    _FREE = "lev_session_close"   # close(), `with`, collection: _lib.Handle
 
     def __init__(self, scene, set=None):
         lib = _lib.load()
@@ -372,27 +374,3 @@ class Simulation:
         self.__init__(d["scene"], set=d["set"])
         self.load_state(d["state"])
 
-    def close(self):
-        """Free the simulation; every later call raises ClosedError."""
-        with self._lock:
-            if self._handle:
-                self._lib.lev_session_close(self._handle)
-                self._handle = None
-
-    @property
-    def closed(self):
-        return self._handle is None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):
-        try:
-            if getattr(self, "_handle", None):
-                self._lib.lev_session_close(self._handle)
-                self._handle = None
-        except Exception:
-            pass

@@ -12,7 +12,7 @@ from .sim import _NAN
 __all__ = ["VecSimulation"]
 
 
-class VecSimulation:
+class VecSimulation(_lib.Handle):
     """n independent simulations of `scene` (with the overrides `set`, as
     Simulation), stepped in one foreign call per step of all of them.
 
@@ -32,6 +32,7 @@ class VecSimulation:
     DIM = STATE_DIM
     COL = {name: k for k, name in enumerate(STATE_FIELDS)}
     RUNNING, ENDED, FAILED, RESET = _lib.RUNNING, _lib.ENDED, _lib.FAILED, _lib.RESET
+    _FREE = "lev_vec_close"   # close(), `with`, collection: _lib.Handle
 
     def __init__(self, scene, n, set=None, seed=0, autoreset=False):
         lib = _lib.load()
@@ -207,29 +208,5 @@ class VecSimulation:
             return obs[:, k]
         return [obs[i * STATE_DIM + k] for i in range(self.n)]
 
-    def close(self):
-        with self._lock:
-            if self._handle:
-                self._lib.lev_vec_close(self._handle)
-                self._handle = None
-
-    @property
-    def closed(self):
-        return self._handle is None
-
     def __len__(self):
         return self.n
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):
-        try:
-            if getattr(self, "_handle", None):
-                self._lib.lev_vec_close(self._handle)
-                self._handle = None
-        except Exception:
-            pass

@@ -5,6 +5,7 @@ seed and an initial state, the scene's facts against the analytic hover and
 input (None) against `run --summary`, save/load/deepcopy/pickle, render,
 VecSimulation against separate Simulations.  Run by tests/cli/test_python.sh."""
 import copy
+import gc
 import json
 import math
 import os
@@ -53,6 +54,37 @@ class TestMisuse(unittest.TestCase):
                      lambda: vec.render(0)):
             with self.assertRaises(levitator.ClosedError):
                 call()
+
+    def test_with_and_collection_free_the_handle(self):
+        # `with` closes both kinds; a second close does nothing; an object
+        # whose scene was refused (no handle) is collected without a complaint
+        with levitator.Simulation(HOVER, set={"duration": 1}) as sim:
+            sim.reset()
+            sim.step(3.2)
+        self.assertTrue(sim.closed)
+        sim.close()
+        with self.assertRaises(levitator.ClosedError):
+            sim.step(3.2)
+        with levitator.VecSimulation(HOVER, 2) as vec:
+            vec.reset()
+            self.assertFalse(vec.closed)
+        self.assertTrue(vec.closed)
+        vec.close()
+        with self.assertRaises(levitator.ClosedError):
+            vec.step(3.0)
+        complaints = []
+        old, sys.unraisablehook = sys.unraisablehook, complaints.append
+        try:
+            for make in (lambda: levitator.Simulation(HOVER, set={"sphere.mass": -1}),
+                         lambda: levitator.VecSimulation(HOVER, 2, set={"sphere.mass": -1})):
+                with self.assertRaises(levitator.SceneError):
+                    make()
+            alive = levitator.Simulation(HOVER, set={"duration": 1})
+            del alive   # freed on collection, not closed first
+            gc.collect()
+        finally:
+            sys.unraisablehook = old
+        self.assertEqual(complaints, [])
 
     def test_nul_raises_value_error(self):
         with self.assertRaises(ValueError):
