@@ -109,7 +109,7 @@ double levc_command(LevcController *c, const LevModel *m, double t, const double
     if (levc_sampler_tick(c->smp, m, t, truth, v_applied_prev, &k)) {
         double u = c->sf ? levc_sf_sample(c, m, k.setpoint, k.y, k.w, k.v_avg)
                          : levc_pid_sample(c, m, k.setpoint, k.y);
-        c->started = true;
+        c->dyn.started = true;
         levc_sampler_hold(c->smp, u);
     }
     return levc_sampler_u(c->smp);
@@ -118,14 +118,14 @@ double levc_command(LevcController *c, const LevModel *m, double t, const double
 void levc_report(const LevcController *c, LevSample *out)
 {
     levc_sampler_report(c->smp, out);
-    if (c->sf && c->started) {
+    if (c->sf && c->dyn.started) {
         const LevcDesign *d = &c->d;
-        double w = c->xhat[0] + d->omega_hover;
+        double w = c->dyn.xhat[0] + d->omega_hover;
         /* quasi-static current of the design model: i = (v - k w) / R */
         out->xhat[0] = (levc_sampler_u_sat(c->smp) - c->k_v * w) / c->R_ohm;
         out->xhat[1] = w;
-        out->xhat[2] = c->xhat[1];
-        out->xhat[3] = c->xhat[2];
+        out->xhat[2] = c->dyn.xhat[1];
+        out->xhat[3] = c->dyn.xhat[2];
     } else {
         for (int i = 0; i < 4; i++)
             out->xhat[i] = NAN;
@@ -134,35 +134,38 @@ void levc_report(const LevcController *c, LevSample *out)
 
 /* ---- saved state (lev_state_save) ------------------------------------------ */
 
+/* The saved controller: its law's type (a blob of another law is refused),
+ * its LevcDyn, the sampler's state. */
+typedef struct SavedLaw {
+    LevInputType type;
+    LevcDyn dyn;
+} SavedLaw;
+
 size_t levc_state_size(const LevcController *c)
 {
-    return sizeof *c + levc_sampler_state_size(c->smp);
+    return sizeof(SavedLaw) + levc_sampler_state_size(c->smp);
 }
 
 void levc_state_save(const LevcController *c, void *buf)
 {
+    SavedLaw b;
+    memset(&b, 0, sizeof b);   /* padding too */
+    b.type = c->type;
+    memcpy(&b.dyn, &c->dyn, sizeof b.dyn);
     unsigned char *p = buf;
-    memcpy(p, c, sizeof *c);
-    levc_sampler_state_save(c->smp, p + sizeof *c);
+    memcpy(p, &b, sizeof b);
+    levc_sampler_state_save(c->smp, p + sizeof b);
 }
 
 int levc_state_load(LevcController *c, const void *buf, size_t size)
 {
-    if (size < sizeof *c)
+    SavedLaw b;
+    if (size < sizeof b)
         return -1;
     const unsigned char *p = buf;
-    LevcController saved;
-    memcpy(&saved, p, sizeof saved);
-    if (saved.type != c->type ||
-        levc_sampler_state_load(c->smp, p + sizeof saved, size - sizeof saved) != 0)
+    memcpy(&b, p, sizeof b);
+    if (b.type != c->type || levc_sampler_state_load(c->smp, p + sizeof b, size - sizeof b) != 0)
         return -1;
-    c->started = saved.started;
-    c->integ = saved.integ;
-    c->dfilt = saved.dfilt;
-    c->y_prev = saved.y_prev;
-    memcpy(c->xhat, saved.xhat, sizeof c->xhat);
-    memcpy(c->chain, saved.chain, sizeof c->chain);
-    c->z = saved.z;
-    c->sp_prev = saved.sp_prev;
+    memcpy(&c->dyn, &b.dyn, sizeof c->dyn);
     return 0;
 }

@@ -9,16 +9,9 @@
 
 #include <stdbool.h>
 
-struct LevcController {
-    LevInputType type;
-    bool sf;                     /* state feedback (else PID) */
-    LevcDesign d;
-    LevcSampler *smp;            /* sensor, setpoints, sample clock, held command */
-    double v_hover;              /* V */
-    double v_max;                /* V */
-    double R_ohm, k_v;           /* ohm, V s/rad: for the quasi-static current estimate */
-    double T;                    /* s, controller period */
-    bool started;                /* the law has run once */
+/* What a built-in law changes as it runs: saved and restored as it is
+ * (levc_state_save/load, with the sampler's state after it). */
+typedef struct LevcDyn {
     /* PID */
     double integ;                /* V, ki * integral of the error */
     double dfilt;                /* m/s, filtered -dy/dt */
@@ -28,6 +21,19 @@ struct LevcController {
     double chain[LEVC_MAX_DELAY];/* m, estimated heights 1 .. nd samples ago */
     double z;                    /* m s, integral of (y_meas - setpoint), shifted by the set-point weight */
     double sp_prev;              /* m, the setpoint at the last sample */
+    bool started;                /* the law has run once */
+} LevcDyn;
+
+struct LevcController {
+    LevInputType type;
+    bool sf;                     /* state feedback (else PID) */
+    LevcDesign d;
+    LevcSampler *smp;            /* sensor, setpoints, sample clock, held command */
+    double v_hover;              /* V */
+    double v_max;                /* V */
+    double R_ohm, k_v;           /* ohm, V s/rad: for the quasi-static current estimate */
+    double T;                    /* s, controller period */
+    LevcDyn dyn;                 /* what the laws change (saved with levc_state_save) */
 };
 
 /* One PID sample: the command u (V, before saturation) from the setpoint sp

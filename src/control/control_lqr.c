@@ -11,9 +11,9 @@ double levc_sf_sample(LevcController *c, const LevModel *m, double sp, double ym
 {
     const LevcDesign *d = &c->d;
     double meas[2] = {ym, wm - d->omega_hover};
-    double *x = c->xhat, *ch = c->chain;
+    double *x = c->dyn.xhat, *ch = c->dyn.chain;
     const int nd = d->nd;
-    if (!c->started) {
+    if (!c->dyn.started) {
         x[0] = m->init.omega - d->omega_hover;
         x[1] = m->init.y;
         x[2] = m->init.vy;
@@ -52,12 +52,12 @@ double levc_sf_sample(LevcController *c, const LevModel *m, double sp, double ym
 
     /* set-point weighting: the integrator jumps with the setpoint (control.h);
      * a first setpoint away from initial.y is a step from initial.y */
-    if (!c->started)
-        c->sp_prev = m->init.y;
+    if (!c->dyn.started)
+        c->dyn.sp_prev = m->init.y;
     if (d->integrator)
-        c->z += d->z_jump * (sp - c->sp_prev);
-    c->sp_prev = sp;
-    double dev[LEVC_NA] = {x[0], x[1] - sp, x[2], c->z};
+        c->dyn.z += d->z_jump * (sp - c->dyn.sp_prev);
+    c->dyn.sp_prev = sp;
+    double dev[LEVC_NA] = {x[0], x[1] - sp, x[2], c->dyn.z};
     double u = d->v_hover;
     for (int i = 0; i < d->n; i++)
         u -= d->K[i] * dev[i];
@@ -70,15 +70,15 @@ double levc_sf_sample(LevcController *c, const LevModel *m, double sp, double ym
         switch (m->input.anti_windup) {
         case LEV_AW_CLAMP:
             if (!((u > c->v_max && -kz * dz > 0.0) || (u < 0.0 && -kz * dz < 0.0)))
-                c->z += dz;
+                c->dyn.z += dz;
             break;
         case LEV_AW_BACK_CALC:
-            c->z += dz;
+            c->dyn.z += dz;
             if (kz != 0.0)
-                c->z += (d->T / m->input.tracking_time) * (u - us) / kz;
+                c->dyn.z += (d->T / m->input.tracking_time) * (u - us) / kz;
             break;
         case LEV_AW_OFF:
-            c->z += dz;
+            c->dyn.z += dz;
             break;
         }
     }
