@@ -13,6 +13,7 @@
 
 #include "levitator/model.h"
 #include "levitator/sim.h"
+#include "sim_run.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -32,31 +33,9 @@ static double as_area(void) { return 2.0 * M_PI * AS_R * AS_R; }
 /* kg/m: F = 1/2 c_d rho A z |z| */
 static double as_b(void) { return 0.5 * AS_CD * AS_RO * as_area(); }
 
-typedef void (*SampleFn)(const LevSample *s, void *ctx);
-static void run(const LevModel *m, SampleFn fn, void *ctx)
-{
-    char err[512];
-    LevState *st = lev_state_create(m, err, sizeof err);
-    if (!st)
-        fail_msg("%s", err);
-    LevSample smp;
-    lev_sample(m, st, &smp);
-    fn(&smp, ctx);
-    long n = lev_run_steps(m);
-    for (long k = 0; k < n; k++) {
-        if (lev_step(m, st, err, sizeof err) != 0)
-            fail_msg("%s", err);
-        lev_sample(m, st, &smp);
-        fn(&smp, ctx);
-    }
-    lev_state_destroy(st);
-}
-
 static void fs_model(LevModel *m)
 {
-    lev_model_default(m);
-    lev_params_floatshield(&m->p);
-    snprintf(m->preset, sizeof m->preset, "floatshield");
+    preset_model(m, lev_params_floatshield, "floatshield");
 }
 
 static void floatshield_values(void **st)
@@ -184,23 +163,15 @@ static int ref_rhs(double t, const double x[3], double dx[3], void *params)
     return GSL_SUCCESS;
 }
 typedef struct {
-    gsl_odeiv2_driver *d;
+    RefFollow ref;
     RefParams rp;
-    double x[3], t, worst, worst_a, y_min, y_max;
-    unsigned contacts;
+    double x[3], worst_a;
 } AccCtx;
 static void acc_fn(const LevSample *s, void *c)
 {
     AccCtx *a = c;
-    if (s->t > 0) {
-        int rc = gsl_odeiv2_driver_apply(a->d, &a->t, s->t, a->x);
-        assert_int_equal(rc, GSL_SUCCESS);
-    }
-    a->worst = fmax(a->worst, fabs(s->y - a->x[1]));
+    ref_follow(&a->ref, s);
     a->worst_a = fmax(a->worst_a, fabs(s->omega - a->x[0]));
-    a->contacts |= s->contacts;
-    a->y_min = fmin(a->y_min, s->y);
-    a->y_max = fmax(a->y_max, s->y);
     a->rp.u = s->v;   /* the input held over the next step */
 }
 /* From hover at 0.1 m with k_h = 5 1/s: +3 % for 0.5 s, -3 % for 0.5 s, hover. */
@@ -223,19 +194,19 @@ static double max_error(double dt, double *y_min, double *y_max, double *a_err)
     memset(&a, 0, sizeof a);
     a.rp = (RefParams){e.v, m.p.k_s, 4.0, m.p.T_m, 5.0};
     gsl_odeiv2_system sys = {ref_rhs, NULL, 3, &a.rp};
-    a.d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-7, 1e-12, 1e-10);
+    gsl_odeiv2_driver *d =
+        gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-7, 1e-12, 1e-10);
     a.x[0] = e.omega;
     a.x[1] = 0.1;
     a.x[2] = 0.0;
-    a.y_min = 1e9;
-    a.y_max = -1e9;
+    ref_follow_init(&a.ref, d, a.x, 1);
     run(&m, acc_fn, &a);
-    gsl_odeiv2_driver_free(a.d);
-    assert_int_equal(a.contacts, 0);
-    if (y_min) *y_min = a.y_min;
-    if (y_max) *y_max = a.y_max;
+    gsl_odeiv2_driver_free(d);
+    assert_int_equal(a.ref.contacts, 0);
+    if (y_min) *y_min = a.ref.y_min;
+    if (y_max) *y_max = a.ref.y_max;
     if (a_err) *a_err = a.worst_a;
-    return a.worst;
+    return a.ref.worst;
 }
 static void pulse_accuracy_against_odeiv2(void **st)
 {

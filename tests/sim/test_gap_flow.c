@@ -13,6 +13,7 @@
 
 #include "levitator/model.h"
 #include "levitator/sim.h"
+#include "sim_run.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -31,31 +32,9 @@
 #define PM_R_TUBE (64.4e-3 / 2)    /* m */
 #define PM_R_BALL (60e-3 / 2)      /* m */
 
-typedef void (*SampleFn)(const LevSample *s, void *ctx);
-static void run(const LevModel *m, SampleFn fn, void *ctx)
-{
-    char err[512];
-    LevState *st = lev_state_create(m, err, sizeof err);
-    if (!st)
-        fail_msg("%s", err);
-    LevSample smp;
-    lev_sample(m, st, &smp);
-    fn(&smp, ctx);
-    long n = lev_run_steps(m);
-    for (long k = 0; k < n; k++) {
-        if (lev_step(m, st, err, sizeof err) != 0)
-            fail_msg("%s", err);
-        lev_sample(m, st, &smp);
-        fn(&smp, ctx);
-    }
-    lev_state_destroy(st);
-}
-
 static void tud_model(LevModel *m)
 {
-    lev_model_default(m);
-    lev_params_balltube_tud(&m->p);
-    snprintf(m->preset, sizeof m->preset, "balltube_tud");
+    preset_model(m, lev_params_balltube_tud, "balltube_tud");
 }
 
 /* ---- hover points -------------------------------------------------------- */
@@ -114,13 +93,6 @@ static void hover_of_each_law_vs_closed_form(void **st)
     assert_true(fabs(lev_equilibrium(&q).v - w / q.k_s) < 1e-12);
 }
 
-typedef struct { double y0, worst; unsigned contacts; } HoverCtx;
-static void hover_fn(const LevSample *s, void *c)
-{
-    HoverCtx *h = c;
-    h->worst = fmax(h->worst, fabs(s->y - h->y0));
-    h->contacts |= s->contacts;
-}
 static void tud_hover_stays_put(void **st)
 {
     (void)st;
@@ -159,25 +131,16 @@ static int ref_rhs(double t, const double x[4], double dx[4], void *params)
 }
 
 typedef struct {
-    gsl_odeiv2_driver *d;
+    RefFollow ref;
     RefParams rp;
-    double x[4], t;
-    double worst, worst_w;
-    unsigned contacts;
-    double y_min, y_max;
+    double x[4];
+    double worst_w;
 } AccCtx;
 static void acc_fn(const LevSample *s, void *c)
 {
     AccCtx *a = c;
-    if (s->t > 0) {
-        int rc = gsl_odeiv2_driver_apply(a->d, &a->t, s->t, a->x);
-        assert_int_equal(rc, GSL_SUCCESS);
-    }
-    a->worst = fmax(a->worst, fabs(s->y - a->x[2]));
+    ref_follow(&a->ref, s);
     a->worst_w = fmax(a->worst_w, fabs(s->omega - a->x[1]));
-    a->contacts |= s->contacts;
-    a->y_min = fmin(a->y_min, s->y);
-    a->y_max = fmax(a->y_max, s->y);
     a->rp.v = s->v; /* the voltage held over the next step */
 }
 /* From hover at 0.4 m: +1 V for 1 s (the ball climbs at up to about
@@ -198,20 +161,20 @@ static double max_error(double dt, double *y_min, double *y_max, double *w_err)
     AccCtx a;
     memset(&a, 0, sizeof a);
     gsl_odeiv2_system sys = {ref_rhs, NULL, 4, &a.rp};
-    a.d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-7, 1e-12, 1e-10);
+    gsl_odeiv2_driver *d =
+        gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-7, 1e-12, 1e-10);
     a.x[0] = 0.0;
     a.x[1] = m.init.omega;
     a.x[2] = m.init.y;
     a.x[3] = 0.0;
-    a.y_min = 1e9;
-    a.y_max = -1e9;
+    ref_follow_init(&a.ref, d, a.x, 2);
     run(&m, acc_fn, &a);
-    gsl_odeiv2_driver_free(a.d);
-    assert_int_equal(a.contacts, 0); /* a pure 1-D run: no wall touched */
-    if (y_min) *y_min = a.y_min;
-    if (y_max) *y_max = a.y_max;
+    gsl_odeiv2_driver_free(d);
+    assert_int_equal(a.ref.contacts, 0); /* a pure 1-D run: no wall touched */
+    if (y_min) *y_min = a.ref.y_min;
+    if (y_max) *y_max = a.ref.y_max;
     if (w_err) *w_err = a.worst_w;
-    return a.worst;
+    return a.ref.worst;
 }
 static void tud_pulse_accuracy_against_odeiv2(void **st)
 {
@@ -261,15 +224,11 @@ static int ref_rhs_dc_gap(double t, const double x[4], double dx[4], void *param
     dx[3] = p->k_L * s * fabs(s) / p->m - p->g;
     return GSL_SUCCESS;
 }
-typedef struct { gsl_odeiv2_driver *d; RefDc rp; double x[4], t, worst, lo, hi; } DcCtx;
+typedef struct { RefFollow ref; RefDc rp; double x[4]; } DcCtx;
 static void dc_fn(const LevSample *s, void *c)
 {
     DcCtx *a = c;
-    if (s->t > 0)
-        assert_int_equal(gsl_odeiv2_driver_apply(a->d, &a->t, s->t, a->x), GSL_SUCCESS);
-    a->worst = fmax(a->worst, fabs(s->y - a->x[2]));
-    a->lo = fmin(a->lo, s->y);
-    a->hi = fmax(a->hi, s->y);
+    ref_follow(&a->ref, s);
     a->rp.v = s->v;
 }
 static double dc_gap_error(double dt, double *range)
@@ -292,17 +251,17 @@ static double dc_gap_error(double dt, double *range)
     memset(&a, 0, sizeof a);
     a.rp.p = &m.p;
     gsl_odeiv2_system sys = {ref_rhs_dc_gap, NULL, 4, &a.rp};
-    a.d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-7, 1e-12, 1e-10);
+    gsl_odeiv2_driver *d =
+        gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-7, 1e-12, 1e-10);
     a.x[0] = e.i_a;
     a.x[1] = e.omega;
     a.x[2] = 0.3;
-    a.lo = 1e9;
-    a.hi = -1e9;
+    ref_follow_init(&a.ref, d, a.x, 2);
     run(&m, dc_fn, &a);
-    gsl_odeiv2_driver_free(a.d);
+    gsl_odeiv2_driver_free(d);
     if (range)
-        *range = a.hi - a.lo;
-    return a.worst;
+        *range = a.ref.y_max - a.ref.y_min;
+    return a.ref.worst;
 }
 static void paper_rig_gap_law_against_odeiv2(void **st)
 {

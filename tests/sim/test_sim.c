@@ -10,6 +10,7 @@
 #include "levitator/model.h"
 #include "levitator/sim.h"
 #include "run/run_events.h"
+#include "sim_run.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -17,27 +18,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* Run m; call fn(sample, ctx) at t = 0 and after each step. */
-typedef void (*SampleFn)(const LevSample *s, void *ctx);
-static void run(const LevModel *m, SampleFn fn, void *ctx)
-{
-    char err[512];
-    LevState *st = lev_state_create(m, err, sizeof err);
-    assert_non_null(st);
-    LevSample smp;
-    lev_sample(m, st, &smp);
-    fn(&smp, ctx);
-    long n = lround(m->duration / m->dt);
-    for (long k = 0; k < n; k++) {
-        int rc = lev_step(m, st, err, sizeof err);
-        if (rc != 0)
-            fail_msg("%s", err);
-        lev_sample(m, st, &smp);
-        fn(&smp, ctx);
-    }
-    lev_state_destroy(st);
-}
 
 static void hover_model(LevModel *m, double y0)
 {
@@ -51,13 +31,6 @@ static void hover_model(LevModel *m, double y0)
 }
 
 /* ---- hover -------------------------------------------------------------- */
-typedef struct { double y0, worst; unsigned contacts; } HoverCtx;
-static void hover_fn(const LevSample *s, void *c)
-{
-    HoverCtx *h = c;
-    h->worst = fmax(h->worst, fabs(s->y - h->y0));
-    h->contacts |= s->contacts;
-}
 static void hover_stays_put(void **st)
 {
     (void)st;
@@ -119,24 +92,14 @@ static int ref_rhs(double t, const double x[4], double dx[4], void *params)
 }
 
 typedef struct {
-    gsl_odeiv2_driver *d;
+    RefFollow ref;
     RefParams rp;
-    double x[4], t;
-    double worst;
-    unsigned contacts;
-    double y_min, y_max;
+    double x[4];
 } AccCtx;
 static void acc_fn(const LevSample *s, void *c)
 {
     AccCtx *a = c;
-    if (s->t > 0) {
-        int rc = gsl_odeiv2_driver_apply(a->d, &a->t, s->t, a->x);
-        assert_int_equal(rc, GSL_SUCCESS);
-    }
-    a->worst = fmax(a->worst, fabs(s->y - a->x[2]));
-    a->contacts |= s->contacts;
-    a->y_min = fmin(a->y_min, s->y);
-    a->y_max = fmax(a->y_max, s->y);
+    ref_follow(&a->ref, s);
     a->rp.v = s->v; /* the voltage held over the next step */
 }
 static void pulse_model(LevModel *m, double dt)
@@ -159,19 +122,19 @@ static double max_error(double dt, double *y_min, double *y_max)
     memset(&a, 0, sizeof a);
     a.rp.p = &m.p;
     gsl_odeiv2_system sys = {ref_rhs, NULL, 4, &a.rp};
-    a.d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-7, 1e-12, 1e-10);
+    gsl_odeiv2_driver *d =
+        gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-7, 1e-12, 1e-10);
     a.x[0] = m.init.i_a;
     a.x[1] = m.init.omega;
     a.x[2] = m.init.y;
     a.x[3] = m.init.vy;
-    a.y_min = 1e9;
-    a.y_max = -1e9;
+    ref_follow_init(&a.ref, d, a.x, 2);
     run(&m, acc_fn, &a);
-    gsl_odeiv2_driver_free(a.d);
-    assert_int_equal(a.contacts, 0); /* a pure 1-D run: no wall touched */
-    if (y_min) *y_min = a.y_min;
-    if (y_max) *y_max = a.y_max;
-    return a.worst;
+    gsl_odeiv2_driver_free(d);
+    assert_int_equal(a.ref.contacts, 0); /* a pure 1-D run: no wall touched */
+    if (y_min) *y_min = a.ref.y_min;
+    if (y_max) *y_max = a.ref.y_max;
+    return a.ref.worst;
 }
 static void accuracy_against_odeiv2(void **st)
 {
