@@ -1,4 +1,5 @@
-/* Hand-built frames for the GL tests: no physics involved. */
+/* Hand-built frames for the GL tests, and the renderer they are drawn with:
+ * no physics involved.  Include after <cmocka.h>. */
 #ifndef LEV_TEST_RENDER_FIXTURE_H
 #define LEV_TEST_RENDER_FIXTURE_H
 
@@ -36,6 +37,19 @@ static inline void fixture_frame(LevrFrame *f, double y, double x, const char *c
         levr_history_push(&h, t, y * t / 2.5, 3.0 + 0.5 * sin(3 * t));
     }
     levr_history_fill(&h, f);
+}
+
+/* A renderer of w x h px (split camera, 4x MSAA, 30 fps); a failure fails
+ * the test with levr_create's message.  The caller destroys it. */
+static inline LevrRenderer *make_renderer(int w, int h)
+{
+    LevRenderSpec spec = {.width = w, .height = h, .fps = 30, .msaa = 4, .camera = "split"};
+    char err[256] = "";
+    LevrRenderer *r = levr_create(&spec, err, sizeof err);
+    if (!r)
+        print_error("levr_create: %s\n", err);
+    assert_non_null(r);
+    return r;
 }
 
 #endif

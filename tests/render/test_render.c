@@ -14,17 +14,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-static LevrRenderer *make_renderer(int w, int h)
-{
-    LevRenderSpec spec = {.width = w, .height = h, .fps = 30, .msaa = 4, .camera = "split"};
-    char err[256] = "";
-    LevrRenderer *r = levr_create(&spec, err, sizeof err);
-    if (!r)
-        print_error("levr_create: %s\n", err);
-    assert_non_null(r);
-    return r;
-}
-
 static void check_sphere(LevrRenderer *r, const char *camera, int view, double y, double x)
 {
     static LevrFrame f;

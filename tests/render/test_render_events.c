@@ -17,6 +17,8 @@
 #include "render/render_internal.h"
 #include "levitator/scene.h"
 #include "run/run.h"
+#include "overlay_pixels.h"
+#include "record_fixture.h"
 
 #include <dirent.h>
 #include <math.h>
@@ -82,6 +84,16 @@ static int observe(void *ctx, const LevSample *s, char *err, size_t n)
     return w->rec ? levr_recorder_observe(w->rec, s, err, n) : 0;
 }
 
+/* A watch of a run of m from its first sample, without a recorder. */
+static void watch_init(Watch *w, const LevModel *m)
+{
+    memset(w, 0, sizeof *w);
+    w->m = m;
+    w->prev_t = -INFINITY;
+    levr_span_init(&w->span);
+    levr_history_init(&w->hist, LEV_HISTORY_WINDOW);
+}
+
 static void load_default(LevModel *m, const char *duration)
 {
     char err[1024];
@@ -97,11 +109,7 @@ static void test_bounces_in_draw_data(void **state)
     static LevModel m;
     load_default(&m, "duration=6");
     static Watch w;
-    memset(&w, 0, sizeof w);
-    w.m = &m;
-    w.prev_t = -INFINITY;
-    levr_span_init(&w.span);
-    levr_history_init(&w.hist, LEV_HISTORY_WINDOW);
+    watch_init(&w, &m);
     LevObserver obs = {&w, observe};
     LevRunResult res;
     char err[1024];
@@ -133,24 +141,6 @@ static void test_bounces_in_draw_data(void **state)
     lev_model_free(&m);
 }
 
-static int near_rgb(const uint8_t *p, Rgba c, int tol)
-{
-    int want[3] = {(int)lround(c.r * 255), (int)lround(c.g * 255), (int)lround(c.b * 255)};
-    for (int k = 0; k < 3; k++)
-        if (abs(p[k] - want[k]) > tol)
-            return 0;
-    return 1;
-}
-
-static int count_warn(const uint8_t *px, int w, int x0, int y0, int x1, int y1)
-{
-    int n = 0;
-    for (int y = y0; y < y1; y++)
-        for (int x = x0; x < x1; x++)
-            n += near_rgb(px + 4 * ((size_t)y * w + x), C_WARN, 3);
-    return n;
-}
-
 static void rm_dir(const char *dir)
 {
     DIR *d = opendir(dir);
@@ -179,22 +169,10 @@ static void test_frame131_pixels(void **state)
     char dir[256], err[1024];
     snprintf(dir, sizeof dir, "/tmp/test_render_events_%ld", (long)getpid());
     LevrRecordOptions o = {.frames_dir = dir, .quiet = true};
-    bool usage = false;
     static Watch w;
-    memset(&w, 0, sizeof w);
-    w.m = &m;
-    w.prev_t = -INFINITY;
-    levr_span_init(&w.span);
-    levr_history_init(&w.hist, LEV_HISTORY_WINDOW);
-    w.rec = levr_recorder_create(&m, &o, &usage, err, sizeof err);
-    if (!w.rec)
+    watch_init(&w, &m);
+    if (record_run(&m, &o, &w.rec, (LevObserver){&w, observe}, err, sizeof err) != 0)
         fail_msg("%s", err);
-    LevObserver obs = {&w, observe};
-    LevRunResult res;
-    if (lev_run(&m, &obs, 1, NULL, &res, err, sizeof err) != 0 ||
-        levr_recorder_finish(w.rec, err, sizeof err) != 0)
-        fail_msg("%s", err);
-    levr_recorder_destroy(w.rec);
     char png[300];
     snprintf(png, sizeof png, "%s/frame_000131.png", dir);
     uint8_t *px = NULL;
@@ -214,8 +192,8 @@ static void test_frame131_pixels(void **state)
     Layout L;
     levr_make_layout(r, &f, &L);
     int y1 = (int)(L.hud[1] + L.hud[3]);
-    int n_frame = count_warn(px, wd, (int)L.column_x, 0, wd, y1);
-    int n_plain = count_warn(plain, wd, (int)L.column_x, 0, wd, y1);
+    int n_frame = count_rgb(px, wd, (int)L.column_x, 0, wd, y1, C_WARN, 3, NULL, NULL);
+    int n_plain = count_rgb(plain, wd, (int)L.column_x, 0, wd, y1, C_WARN, 3, NULL, NULL);
     print_message("frame 131 (t = %.4f s): red HUD px %d, its sample alone %d\n", w.s131.t,
                   n_frame, n_plain);
     assert_true(n_frame >= n_plain + 100);

@@ -14,52 +14,14 @@
 #include "render/render_internal.h"
 #include "levitator/scene.h"
 #include "run/run.h"
+#include "overlay_pixels.h"
+#include "record_fixture.h"
 #include "render_fixture.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-
-static LevrRenderer *make_renderer(int w, int h)
-{
-    LevRenderSpec spec = {.width = w, .height = h, .fps = 30, .msaa = 4, .camera = "split"};
-    char err[256] = "";
-    LevrRenderer *r = levr_create(&spec, err, sizeof err);
-    if (!r)
-        print_error("levr_create: %s\n", err);
-    assert_non_null(r);
-    return r;
-}
-
-static int near_rgb(const uint8_t *p, Rgba c, int tol)
-{
-    int want[3] = {(int)lround(c.r * 255), (int)lround(c.g * 255), (int)lround(c.b * 255)};
-    for (int k = 0; k < 3; k++)
-        if (abs(p[k] - want[k]) > tol)
-            return 0;
-    return 1;
-}
-
-/* Pixels of colour c (+-tol) in the rect x0 <= x < x1, y0 <= y < y1; their centroid. */
-static int count_rgb(const uint8_t *px, int w, int x0, int y0, int x1, int y1, Rgba c, int tol,
-                     double *mx, double *my)
-{
-    int n = 0;
-    double sx = 0, sy = 0;
-    for (int y = y0; y < y1; y++)
-        for (int x = x0; x < x1; x++)
-            if (near_rgb(px + 4 * ((size_t)y * w + x), c, tol)) {
-                n++;
-                sx += x + 0.5;
-                sy += y + 0.5;
-            }
-    if (mx)
-        *mx = n ? sx / n : NAN;
-    if (my)
-        *my = n ? sy / n : NAN;
-    return n;
-}
 
 /* ---- the chart's window ---------------------------------------------------- */
 
@@ -248,23 +210,6 @@ static void test_limit_badges(void **state)
     levr_destroy(r);
 }
 
-typedef struct Capture {
-    LevrRecorder *rec;
-    double t_snap, half_dt;
-    int have;
-    LevSample s;
-} Capture;
-
-static int observe(void *ctx, const LevSample *s, char *err, size_t n)
-{
-    Capture *c = ctx;
-    if (!c->have && s->t >= c->t_snap - c->half_dt) {
-        c->s = *s;
-        c->have = 1;
-    }
-    return levr_recorder_observe(c->rec, s, err, n);
-}
-
 /* scenes/saturation.yaml at 3 s (12 V commanded, 9 V and 0.4 A limits): the
  * snapshot the recorder writes has both badges lit: >= 300 red px more in the
  * HUD than the same sample drawn with the flags cleared. */
@@ -277,19 +222,9 @@ static void test_saturation_scene(void **state)
     assert_int_equal(levs_scene_load("scenes/saturation.yaml", sets, 1, &m, err, sizeof err), 0);
     double t = 3.0;
     snprintf(png, sizeof png, "/tmp/test_render_hud_%ld.png", (long)getpid());
-    const char *paths[] = {png};
-    LevrRecordOptions o = {.n_snapshots = 1, .snapshot_t = &t, .snapshot_path = paths, .quiet = true};
-    bool usage = false;
-    Capture c = {.t_snap = t, .half_dt = 0.5 * m.dt};
-    c.rec = levr_recorder_create(&m, &o, &usage, err, sizeof err);
-    if (!c.rec)
+    Capture c;
+    if (record_snapshot(&m, t, png, &c, err, sizeof err) != 0)
         fail_msg("%s", err);
-    LevObserver obs = {&c, observe};
-    LevRunResult res;
-    if (lev_run(&m, &obs, 1, NULL, &res, err, sizeof err) != 0 ||
-        levr_recorder_finish(c.rec, err, sizeof err) != 0)
-        fail_msg("%s", err);
-    levr_recorder_destroy(c.rec);
     assert_true(c.have);
     assert_true(c.s.sat_voltage && c.s.sat_current);   /* the scene saturates at 3 s */
     uint8_t *snap = NULL;

@@ -17,29 +17,13 @@
 #include "render/render_internal.h"
 #include "levitator/scene.h"
 #include "run/run.h"
-#include "render_fixture.h"
+#include "overlay_pixels.h"
+#include "record_fixture.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-
-typedef struct Capture {
-    LevrRecorder *rec;
-    double t_snap, half_dt;
-    int have;
-    LevSample s;
-} Capture;
-
-static int observe(void *ctx, const LevSample *s, char *err, size_t n)
-{
-    Capture *c = ctx;
-    if (!c->have && s->t >= c->t_snap - c->half_dt) {
-        c->s = *s;
-        c->have = 1;
-    }
-    return c->rec ? levr_recorder_observe(c->rec, s, err, n) : 0;
-}
 
 static LevModel m;
 static Capture cap;
@@ -58,24 +42,10 @@ static int setup(void **state)
     }
     double t = 1.2;
     snprintf(png, sizeof png, "/tmp/test_render_lag_%ld.png", (long)getpid());
-    const char *paths[] = {png};
-    LevrRecordOptions o = {.n_snapshots = 1, .snapshot_t = &t, .snapshot_path = paths, .quiet = true};
-    bool usage = false;
-    cap = (Capture){.t_snap = t, .half_dt = 0.5 * m.dt};
-    cap.rec = levr_recorder_create(&m, &o, &usage, err, sizeof err);
-    if (!cap.rec) {
+    if (record_snapshot(&m, t, png, &cap, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return -1;
     }
-    LevObserver obs = {&cap, observe};
-    LevRunResult res;
-    if (lev_run(&m, &obs, 1, NULL, &res, err, sizeof err) != 0 ||
-        levr_recorder_finish(cap.rec, err, sizeof err) != 0) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    levr_recorder_destroy(cap.rec);
-    cap.rec = NULL;
     return cap.have ? 0 : -1;
 }
 
@@ -130,24 +100,6 @@ static void test_lag_labels(void **state)
     assert_string_equal(f.u_symbol, "u");
 }
 
-static int near_rgb(const uint8_t *p, Rgba c, int tol)
-{
-    int want[3] = {(int)lround(c.r * 255), (int)lround(c.g * 255), (int)lround(c.b * 255)};
-    for (int k = 0; k < 3; k++)
-        if (abs(p[k] - want[k]) > tol)
-            return 0;
-    return 1;
-}
-
-static int count_rgb(const uint8_t *px, int w, int x0, int y0, int x1, int y1, Rgba c, int tol)
-{
-    int n = 0;
-    for (int y = y0; y < y1; y++)
-        for (int x = x0; x < x1; x++)
-            n += near_rgb(px + 4 * ((size_t)y * w + x), c, tol);
-    return n;
-}
-
 /* The picture: the lag HUD is one row (no current) shorter than the same
  * sample's with the DC motor's labels; the snapshot the recorder wrote is
  * that frame (the recorder fills it the same way); a current limit flag
@@ -193,7 +145,7 @@ static void test_lag_picture(void **state)
         f.sat_current = k == 2;
         assert_int_equal(levr_draw(r, &f), 0);
         px = levr_pixels(r, NULL, NULL);
-        n[k] = count_rgb(px, w, x0, 0, w, y1, C_WARN, 3);
+        n[k] = count_rgb(px, w, x0, 0, w, y1, C_WARN, 3, NULL, NULL);
     }
     print_message("red HUD px: none %d, u limit %d, I limit flag %d\n", n[0], n[1], n[2]);
     assert_true(n[1] >= n[0] + 150);

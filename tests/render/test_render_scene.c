@@ -12,30 +12,13 @@
 #include "levitator/render.h"
 #include "levitator/scene.h"
 #include "run/run.h"
+#include "record_fixture.h"
 #include "sphere_check.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-
-typedef struct Capture {
-    LevrRecorder *rec;
-    double t_snap, half_dt;   /* s */
-    int have;
-    LevSample s;              /* the sample the snapshot was taken of */
-} Capture;
-
-static int observe(void *ctx, const LevSample *s, char *err, size_t n)
-{
-    Capture *c = ctx;
-    /* the recorder's rule: the first sample with t >= T - dt / 2 */
-    if (!c->have && s->t >= c->t_snap - c->half_dt) {
-        c->s = *s;
-        c->have = 1;
-    }
-    return levr_recorder_observe(c->rec, s, err, n);
-}
 
 static void check_scene(const char *scene, double t, double y_lo, double y_hi)
 {
@@ -45,19 +28,9 @@ static void check_scene(const char *scene, double t, double y_lo, double y_hi)
     LevModel m;
     assert_int_equal(levs_scene_load(scene, sets, 1, &m, err, sizeof err), 0);
     snprintf(png, sizeof png, "/tmp/test_render_scene_%ld.png", (long)getpid());
-    const char *paths[] = {png};
-    LevrRecordOptions o = {.n_snapshots = 1, .snapshot_t = &t, .snapshot_path = paths, .quiet = true};
-    bool usage = false;
-    Capture c = {.t_snap = t, .half_dt = 0.5 * m.dt};
-    c.rec = levr_recorder_create(&m, &o, &usage, err, sizeof err);
-    if (!c.rec)
+    Capture c;
+    if (record_snapshot(&m, t, png, &c, err, sizeof err) != 0)
         fail_msg("%s", err);
-    LevObserver obs = {&c, observe};
-    LevRunResult res;
-    if (lev_run(&m, &obs, 1, NULL, &res, err, sizeof err) != 0 ||
-        levr_recorder_finish(c.rec, err, sizeof err) != 0)
-        fail_msg("%s", err);
-    levr_recorder_destroy(c.rec);
     assert_true(c.have);
     print_message("%s at t = %.3f s: y = %.4f m\n", scene, c.s.t, c.s.y);
     assert_true(c.s.y >= y_lo && c.s.y <= y_hi);   /* the height meant to be tested */
