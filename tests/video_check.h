@@ -1,5 +1,6 @@
 /* Checking videos and folders in the render tests: decode an MP4 with libav,
- * count a folder's entries.  Include after <cmocka.h>. */
+ * count a folder's entries; the scratch folder and the levitator binary of
+ * the tests that run the CLI.  Include after <cmocka.h>. */
 #ifndef LEV_TEST_VIDEO_CHECK_H
 #define LEV_TEST_VIDEO_CHECK_H
 
@@ -7,6 +8,7 @@
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -83,6 +85,45 @@ static inline void decode_video(const char *path, int *n, int *w, int *h, double
     av_packet_free(&pkt);
     avcodec_free_context(&cc);
     avformat_close_input(&fc);
+}
+
+/* A new empty folder from a mkdtemp template ("/tmp/NAME_XXXXXX") into dir
+ * (size bytes); 0, or -1 when it cannot be made. */
+static inline int make_scratch_dir(char *dir, size_t size, const char *template)
+{
+    snprintf(dir, size, "%s", template);
+    return mkdtemp(dir) ? 0 : -1;
+}
+
+/* Remove dir and all it holds; 0, or -1. */
+static inline int remove_scratch_dir(const char *dir)
+{
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+/* The levitator binary into cli (size bytes): $LEV when set (tests/run.sh
+ * sets it), else BUILD/levitator for a test program BUILD/tests/render/NAME
+ * (argv0); cli is left as it is without either. */
+static inline void find_cli(char *cli, size_t size, int argc, char **argv)
+{
+    const char *lev = getenv("LEV");
+    if (lev && *lev) {
+        snprintf(cli, size, "%s", lev);
+    } else if (argc > 0) {
+        snprintf(cli, size, "%s", argv[0]);
+        for (int up = 0; up < 3; up++) {
+            char *slash = strrchr(cli, '/');
+            if (!slash) {
+                cli[0] = 0;
+                break;
+            }
+            *slash = 0;
+        }
+        size_t n = strlen(cli);
+        snprintf(cli + n, size - n, "%slevitator", n ? "/" : "");
+    }
 }
 
 #endif

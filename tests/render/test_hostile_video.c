@@ -30,16 +30,13 @@ static char cli[600] = "build/levitator";
 static int setup(void **state)
 {
     (void)state;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/lev_hostile_XXXXXX");
-    return mkdtemp(tmpdir) ? 0 : -1;
+    return make_scratch_dir(tmpdir, sizeof tmpdir, "/tmp/lev_hostile_XXXXXX");
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
+    return remove_scratch_dir(tmpdir);
 }
 
 static void decode(const char *path, int *n, int *w, int *h, double *duration, int *n_differ)
@@ -177,23 +174,7 @@ static void test_failed_run_keeps_outputs(void **state)
 
 int main(int argc, char **argv)
 {
-    /* BUILD/tests/render/test_video -> BUILD/levitator (tests/run.sh also sets LEV) */
-    const char *lev = getenv("LEV");
-    if (lev && *lev) {
-        snprintf(cli, sizeof cli, "%s", lev);
-    } else if (argc > 0) {
-        snprintf(cli, sizeof cli, "%s", argv[0]);
-        for (int up = 0; up < 3; up++) {
-            char *slash = strrchr(cli, '/');
-            if (!slash) {
-                cli[0] = 0;
-                break;
-            }
-            *slash = 0;
-        }
-        size_t n = strlen(cli);
-        snprintf(cli + n, sizeof cli - n, "%slevitator", n ? "/" : "");
-    }
+    find_cli(cli, sizeof cli, argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_sigterm_pending_snapshot, setup, teardown),
         cmocka_unit_test_setup_teardown(test_failed_run_keeps_outputs, setup, teardown),

@@ -24,16 +24,13 @@ static char tmpdir[256];
 static int setup(void **state)
 {
     (void)state;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/levr_video_XXXXXX");
-    return mkdtemp(tmpdir) ? 0 : -1;
+    return make_scratch_dir(tmpdir, sizeof tmpdir, "/tmp/levr_video_XXXXXX");
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
+    return remove_scratch_dir(tmpdir);
 }
 
 static uint8_t *last_luma;   /* the last decoded frame's luma (decode), w * h */
@@ -384,23 +381,7 @@ static void test_cli_video_sigterm(void **state)
 
 int main(int argc, char **argv)
 {
-    /* BUILD/tests/render/test_video -> BUILD/levitator (tests/run.sh also sets LEV) */
-    const char *lev = getenv("LEV");
-    if (lev && *lev) {
-        snprintf(cli, sizeof cli, "%s", lev);
-    } else if (argc > 0) {
-        snprintf(cli, sizeof cli, "%s", argv[0]);
-        for (int up = 0; up < 3; up++) {
-            char *slash = strrchr(cli, '/');
-            if (!slash) {
-                cli[0] = 0;
-                break;
-            }
-            *slash = 0;
-        }
-        size_t n = strlen(cli);
-        snprintf(cli + n, sizeof cli - n, "%slevitator", n ? "/" : "");
-    }
+    find_cli(cli, sizeof cli, argc, argv);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_cli_video, setup, teardown),
         cmocka_unit_test_setup_teardown(test_cli_video_sigterm, setup, teardown),
