@@ -61,7 +61,7 @@ static void test_seeds_load(void **state)
 }
 
 /* The readers refuse what they must, with a message (independent of the
- * fuzzer: hostile inputs of issue 18 item 11). */
+ * fuzzer: hand-made hostile JSON and sweep files). */
 static void test_hostile_json(void **state)
 {
     (void)state;

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Checks of a figure's layout on its pixels (issue 21, item 2); standard library only.
+"""Checks of a figure's layout on its pixels (margins, panel titles, likeness
+to another image: the paper figures fit for print); standard library only.
 
     figcheck.py margin FILE.png [BAND]     nothing but background in the outermost BAND px
     figcheck.py titles FILE.png            every panel title sits closer to its own frame

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """`levitator --help`, README.md and docs/levitator.1 name the same commands and
-options (issue 21, item 7), driven by the help output so that a new command is
+options, driven by the help output so that a new command is
 covered once it is in --help.  Usage:
     helpdocs.py HELP.txt README.md levitator.1
 Compared per command: the options of its synopsis in --help, of its line in

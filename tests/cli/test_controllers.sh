@@ -106,7 +106,7 @@ external_case() {   # NAME MODE MESSAGE
 external_case dies 20 'exited with status 3 at t = 0.200000 s'
 external_case garbage garbage "answered 'oops' at t = 0.100000 s, not a finite voltage"
 external_case silent silent 'did not answer within input.timeout = 0.5 s at t = 0.100000 s'
-# one rule for a failing controller (issue 21): on its first sample (t = 0)
+# one rule for a failing controller: on its first sample (t = 0)
 # as later, exit 1 naming it, the CSV and events kept (their headers: no
 # sample was made); one that cannot start is a bad scene (exit 2, nothing)
 rm -f "$TMP/runs/first.csv" "$TMP/runs/first.ev"

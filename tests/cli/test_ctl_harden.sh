@@ -1,5 +1,6 @@
-# Your own controller under hostile or careless use (issue 18 items 4, 5, 10,
-# 15, 16) and the facts it receives (issue 20): plugin paths, files that are
+# Your own controller under hostile or careless use and the facts it
+# receives (step, sample period, limits, hover point: ABI 2 and protocol 2):
+# plugin paths, files that are
 # not plugins, descriptors and children of external controllers, signals
 # while waiting for an answer, malformed answers, ABI 1 and 2, protocol 1
 # and 2.  Everything that could hang runs under `timeout`.
@@ -17,7 +18,7 @@ import math
 L=1e-3; R=5800*L; k=3.8*L; J=k/4810.12; b=2.3*J; m=0.002; C=4.12e-5*m; g=9.81
 w=math.sqrt(g*m/C); i=b*w/k; print(repr(R*i+k*w))')
 
-# ---- item 4: a plugin path is a file path, never a name for the linker --------------
+# ---- a plugin path is a file path, never a name for the linker ----------------------
 mkdir -p "$TMP/s"
 cat >"$TMP/ok.c" <<'EOF'
 #include "levitator/controller.h"
@@ -53,7 +54,7 @@ expect_exit plugin_beside_scene_loads 0 sh -c "cd '$TMP/s' && '$LEVA' run ctrl.y
 expect_exit plugin_beside_scene_loads_from_elsewhere 0 sh -c "cd / && '$LEVA' run '$TMP/s/ctrl.yaml' --quiet"
 expect_exit plugin_dot_slash_set_loads 0 sh -c "cd '$TMP/s' && '$LEVA' run libm.yaml --quiet --set input.library=./ctrl.so"
 
-# ---- item 15: files that are not plugins: exit 2 with a reason, never a signal ----------
+# ---- files that are not plugins: exit 2 with a reason, never a signal ------------------
 size=$(wc -c <"$TMP/s/ctrl.so")
 head -c $((size / 3)) "$TMP/s/ctrl.so" >"$TMP/s/trunc.so"
 head -c 100 "$TMP/s/ctrl.so" >"$TMP/s/tiny.so"
@@ -78,7 +79,7 @@ $CC -o "$TMP/s/data.so" "$TMP/data.c" || fail build_data_plugin
 expect_exit plugin_data_symbol 2 timeout 10 "$LEV" run "$TMP/s/ctrl.yaml" --set "input.library=$TMP/s/data.so"
 expect_grep plugin_data_symbol_message 'data.so: lev_controller_plugin is a variable, not a function' "$TMP/err"
 
-# ---- issue 20: ABI 1 keeps working, ABI 2 receives the facts ----------------------------
+# ---- ABI 1 keeps working, ABI 2 receives the facts --------------------------------------
 # an ABI 1 plugin as it was built before ABI 2: its own copy of the old struct (4 fields)
 cat >"$TMP/abi1.c" <<'EOF'
 #include <stddef.h>
@@ -173,7 +174,7 @@ ext_scene() {   # FILE DURATION COMMAND...
     printf 'duration: %s\ninitial: {y: 0.2, omega: hover, i_a: hover}\n' "$d" >"$f"
     printf 'input: {type: external, timeout: 30, setpoints: [[0, 0.2]], command: [%s]}\n' "$*" >>"$f"
 }
-# item 16: a NUL inside the answer and two answers to one sample are refused
+# a NUL inside the answer and two answers to one sample are refused
 ext_scene "$TMP/s/nul.yaml" 0.5 "$PY, ctl.py, nul"
 expect_exit external_nul_answer 1 timeout 20 "$LEV" run "$TMP/s/nul.yaml" --csv "$TMP/s/nul.csv"
 expect_grep external_nul_answer_message "answered '3.3\\\\0...' at t = 0.030000 s, not a finite voltage (a NUL byte" "$TMP/err"
@@ -181,7 +182,7 @@ ext_scene "$TMP/s/two.yaml" 0.5 "$PY, ctl.py, two"
 expect_exit external_two_lines 1 timeout 20 "$LEV" run "$TMP/s/two.yaml" --csv "$TMP/s/two.csv"
 expect_grep external_two_lines_message "sent more than one line for the sample before t = 0.0[34]0000 s" "$TMP/err"
 
-# issue 20: protocol 2 sends the facts, protocol 1 (the default) the old header
+# protocol 2 sends the facts, protocol 1 (the default) the old header
 ext_scene "$TMP/s/hello.yaml" 0.1 "$PY, ctl.py, hello"
 expect_exit external_protocol1 0 timeout 20 "$LEV" run "$TMP/s/hello.yaml" --quiet
 if [ "$(cat "$TMP/s/hello.txt")" = "levitator-controller 1 sample_period=0.01 fields=t,y,setpoint,v_prev" ];
@@ -204,7 +205,7 @@ EOF
 then pass external_protocol2_facts; else fail external_protocol2_facts "$(cat "$TMP/s/hello.txt")"; fi
 expect_exit external_protocol_3_refused 2 "$LEV" run "$TMP/s/hello.yaml" --set input.protocol=3
 
-# item 5: no descriptor of ours reaches the controller (run and sweep's worker pool)
+# no descriptor of ours reaches the controller (run and sweep's worker pool)
 ext_scene "$TMP/s/fds.yaml" 0.1 "$PY, ctl.py, fds"
 expect_exit external_fds_run 0 timeout 20 "$LEV" run "$TMP/s/fds.yaml" --quiet --csv "$TMP/s/fds.csv"
 # 0 1 2 and the one os.listdir opened
@@ -216,7 +217,7 @@ expect_exit external_fds_sweep 0 timeout 60 "$LEV" sweep "$TMP/s/fds_sweep.yaml"
 if [ "$(cat "$TMP/s/fds.txt")" = "0 1 2 3" ]; then pass external_fds_sweep_only_stdio;
 else fail external_fds_sweep_only_stdio "$(cat "$TMP/s/fds.txt")"; fi
 
-# item 5 and 16: a controller's background child neither holds the run nor outlives it
+# a controller's background child neither holds the run nor outlives it
 cat >"$TMP/s/bg.sh" <<'EOF'
 sleep 25 &
 echo $! >>bg.pids
@@ -240,7 +241,7 @@ bg_gone external_bg_child_test_ended
 expect_exit external_bg_child_sweep 0 timeout 10 "$LEV" sweep "$TMP/s/bg_sweep.yaml" --out "$TMP/bg_out" --jobs 2
 bg_gone external_bg_child_sweep_ended
 
-# item 10: SIGINT / SIGTERM while waiting for a slow controller end the run at once
+# SIGINT / SIGTERM while waiting for a slow controller end the run at once
 ext_scene "$TMP/s/hang.yaml" 5 "$PY, ctl.py, hang"
 for sig in INT TERM; do
     want=$([ $sig = INT ] && echo 130 || echo 143)

@@ -1,4 +1,4 @@
-# Design model vs plant in sweeps (issue 21 item 10): a controller is
+# Design model vs plant in sweeps: a controller is
 # designed on the nominal scene; samples: perturb the plant only (default),
 # applies_to: both perturbs the controller's model too.
 #

@@ -1,5 +1,5 @@
 #!/bin/sh
-# The paper figures fit for print (issue 21, item 2): `make figures` written
+# The paper figures fit for print: `make figures` written
 # into a scratch folder; every figure has nothing but background in its
 # outermost 4 px (no legend or label cut at the edge); in the stacked time
 # plots each panel's title sits nearer its own frame than the tick labels of

@@ -1,5 +1,5 @@
 #!/bin/sh
-# No function in src/ longer than 120 lines (issue 22): counted from the
+# No function in src/ longer than 120 lines (small modules): counted from the
 # function's opening line (the first line of its signature, at column 0) to its
 # closing brace (a "}" at column 0), the layout every file in src/ uses.
 # Usage: tests/cli/test_function_length.sh [build] [--list]  (--list prints

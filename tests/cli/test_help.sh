@@ -54,7 +54,7 @@ n_keys=$(tail -n +2 "$TMP/out" | wc -l)
 [ "$n_keys" -ge 70 ] && pass "keys lists $n_keys keys" || fail keys_count "$n_keys"
 expect_exit keys_extra_arg 2 "$LEV" keys extra
 
-# every numeric key has a unit (issue 21): a number, an integer, a list of
+# every numeric key has a unit: a number, an integer, a list of
 # numbers or pairs never shows "-"; "1" (a pure number) only for the keys
 # that are truly dimensionless, listed here and in src/scene/scene_keys.c
 "$LEV" keys >"$TMP/keys" 2>/dev/null
@@ -82,7 +82,7 @@ else
 fi
 
 # every command and option of --help is in the README's usage block and the
-# man page (SYNOPSIS and OPTIONS), and nothing more (issue 21; driven by the
+# man page (SYNOPSIS and OPTIONS), and nothing more (driven by the
 # help output, so a new command is checked as soon as --help has it)
 "$LEV" --help >"$TMP/help" 2>/dev/null
 if python3 tests/cli/helpdocs.py "$TMP/help" README.md docs/levitator.1 >"$TMP/hd"; then

@@ -15,7 +15,7 @@ same_bytes() {
     if cmp -s "$2" "$3"; then pass "$1: $2 kept its bytes"; else fail "$1: $2 kept its bytes"; fi
 }
 
-# ---- 1. hangs --------------------------------------------------------------------
+# ---- hangs --------------------------------------------------------------------
 # A tiny csv_period once spun in the sampling loop (next += 1e-300 never passes t).
 expect_exit "csv_period 1e-300 ends" 0 timeout -k 5 20 "$LEV" run scenes/default.yaml --quiet \
     --set duration=0.2 --set output.csv_period=1e-300 --csv "$TMP/p.csv"
@@ -57,7 +57,7 @@ except BrokenPipeError: pass" >"$TMP/fifo" 2>/dev/null & )
 expect_exit "endless FIFO input.file: exit 2" 2 timeout -k 5 60 "$LEV" run "$TMP/fifo.yaml" --quiet
 expect_grep "endless FIFO: message" "more than 10000000 rows" "$TMP/err"
 
-# ---- 2. GSL aborts ------------------------------------------------------------------
+# ---- GSL aborts ------------------------------------------------------------------
 # Values the table accepts that GSL cannot compute with: GSL's default handler
 # called abort() (exit 134); now a scene error, exit 2, with a message.
 expect_exit "LQR weights 1e308: exit 2" 2 timeout -k 5 20 "$LEV" run scenes/lqr_setpoints.yaml --quiet \
@@ -86,7 +86,7 @@ for s in motor.viscous_friction=1e308 fan.thrust_coeff=1e308 motor.k=1e308 motor
     expect_grep "analyze $s: message" "cannot analyze with these values" "$TMP/err"
 done
 
-# ---- 7. strings with NUL --------------------------------------------------------------
+# ---- strings with NUL --------------------------------------------------------------
 printf 'duration: 0.1\n"duration\\0evil": 3\n' >"$TMP/nulkey.yaml"
 expect_exit "NUL in a key: exit 2" 2 "$LEV" run "$TMP/nulkey.yaml" --quiet
 expect_grep "NUL in a key: message" "nulkey.yaml:2: a string with a NUL character" "$TMP/err"
@@ -98,7 +98,7 @@ expect_grep "NUL in --set: message" "--set input.type: a string with a NUL chara
 expect_exit "NUL in a path: exit 2" 2 "$LEV" run scenes/default.yaml --quiet \
     --set input.type=csv --set 'input.file="/etc/passwd\0.csv"'
 
-# ---- 8. values accepted that could only fail later ----------------------------------
+# ---- values accepted that could only fail later ----------------------------------
 expect_exit "render.fps 1e-300 refused" 2 "$LEV" run scenes/default.yaml --quiet --set render.fps=1e-300
 expect_grep "render.fps 1e-300: message" "render.fps: must be in \[0.1, 1000\]" "$TMP/err"
 expect_exit "tube.length 1000 refused" 2 "$LEV" run scenes/default.yaml --quiet --set tube.length=1000
@@ -124,7 +124,7 @@ expect_grep "YAML tag: message" "tag.yaml:1: YAML tag 'tag:yaml.org,2002:python/
 printf 'duration: !!float 0.1\n' >"$TMP/tag2.yaml"
 expect_exit "standard YAML tag refused too" 2 "$LEV" run "$TMP/tag2.yaml" --quiet
 
-# ---- 3. outputs that are inputs or each other ----------------------------------------
+# ---- outputs that are inputs or each other ----------------------------------------
 D="$TMP/id"; mkdir -p "$D"
 cp scenes/default.yaml "$D/scene.yaml"; cp "$D/scene.yaml" "$D/scene.copy"
 printf 't,v\n0,3.8\n1,3.9\n' >"$D/in.csv"; cp "$D/in.csv" "$D/in.copy"
@@ -165,7 +165,7 @@ rm -f "$D/a.png"
 expect_exit "--csv /dev/null --events /dev/null" 0 timeout -k 5 20 "$LEV" run scenes/default.yaml --quiet \
     --set duration=0.1 --csv /dev/null --events /dev/null
 
-# ---- 4. a failed run leaves every existing output as it was ------------------------------
+# ---- a failed run leaves every existing output as it was ------------------------------
 W="$TMP/fail"; mkdir -p "$W"
 printf 'old csv\n' >"$W/c.csv"; printf 'old events\n' >"$W/e.csv"
 cp "$W/c.csv" "$TMP/c.copy"; cp "$W/e.csv" "$TMP/e.copy"
@@ -184,7 +184,7 @@ expect_exit "CSV on /dev/full: exit 1" 1 timeout -k 5 30 "$LEV" run scenes/defau
 same_bytes "CSV on /dev/full" "$W/e.csv" "$TMP/e.copy"
 no_tmp "CSV on /dev/full" "$W"
 
-# ---- 5. standard streams and pipes ------------------------------------------------------
+# ---- standard streams and pipes ------------------------------------------------------
 P="$TMP/pipe"; mkdir -p "$P"
 # stdout closed: fd 1 is /dev/null, not the next output (rows once landed in the events file)
 timeout -k 5 20 "$LEV" run scenes/default.yaml --quiet --set duration=0.2 --csv - --events "$P/e.csv" >&-
@@ -221,7 +221,7 @@ if [ "$(tail -c 1 "$P/slow.out" | od -An -c | tr -d ' ')" = '\n' ] && [ "$(wc -l
 else fail "SIGTERM on a slow reader: whole CSV rows" "$(wc -l <"$P/slow.out") lines"; fi
 no_tmp "SIGTERM on a slow reader" "$P"
 
-# ---- 8. smaller ones -----------------------------------------------------------------------
+# ---- smaller ones -----------------------------------------------------------------------
 # a missing or read-only folder, an empty name, a folder or a device as a snapshot:
 # a usage error (exit 2) before the run, for every output kind
 for opt in --csv --events --video --summary; do

@@ -1,9 +1,10 @@
-# levitator under hostile input, the batch layer (issue 18: sweep, test,
-# report; issue 21 items 8-9): empty names, links planted in the output
+# levitator under hostile input, the batch layer (sweep, test, report):
+# empty names, links planted in the output
 # folder, outputs naming inputs, the case-count check, resume against stale
 # or broken cases, bounded readers, golden images, well-formed XML/JSON/HTML
-# whatever bytes the names hold.  Every command under `timeout`: a hang is a
-# failure.  Each check fails on the binary before the fix (see the issue).
+# whatever bytes the names hold; failing expectations (exit 3) and shards
+# sharing one output folder.  Every command under `timeout`: a hang is a
+# failure.  Each check fails on a binary without the behaviour it checks.
 . tests/cli/lib.sh
 PY=/usr/bin/python3
 T="timeout -k 5"
@@ -26,13 +27,13 @@ grid:
 YAML
 echo precious >victim
 
-# ---- 1. an empty output name is a usage error ----------------------------------
+# ---- an empty output name is a usage error ----------------------------------
 expect_exit "sweep --out '' is exit 2" 2 $T 60 "$LEV" sweep g.yaml --out ''
 expect_exit "sweep --collect --out '' is exit 2" 2 $T 60 "$LEV" sweep g.yaml --collect --out ''
 mkdir -p E && expect_exit "report --out '' is exit 2" 2 $T 60 "$LEV" report E --out ''
 expect_exit "test --junit '' is exit 2" 2 $T 60 "$LEV" test s.yaml --junit ''
 
-# ---- 2. links planted inside the output folder are never written through ----------
+# ---- links planted inside the output folder are never written through ----------
 mkdir -p L/cases/0 victimdir
 ln -s ../../../victim L/cases/0/run.csv
 $T 120 "$LEV" sweep g.yaml --out L -q 2>err
@@ -51,7 +52,7 @@ $T 120 "$LEV" sweep g.yaml --out L -q 2>err
     fail "sweep never writes through a linked DIR/cases/K" "$(ls victimdir)" "$(cat err)"
 rm -f L/cases/1
 
-# ---- 3. outputs never replace inputs --------------------------------------------
+# ---- outputs never replace inputs --------------------------------------------
 cp s.yaml t.yaml
 expect_exit "test --junit naming the scene is exit 2" 2 $T 60 "$LEV" test t.yaml --junit t.yaml
 expect_exit "test --report ./SCENE is exit 2" 2 $T 60 "$LEV" test t.yaml --report ./t.yaml
@@ -67,7 +68,7 @@ cp L/cases/0/summary.json sum0
 expect_exit "report --out a case's summary.json is exit 2" 2 $T 60 "$LEV" report L --out L/cases/0/summary.json
 cmp -s sum0 L/cases/0/summary.json && pass "the case summary is untouched" || fail "the case summary is untouched"
 
-# ---- 6 and 13: JSON in <script> escaped, valid UTF-8 everywhere ------------------
+# ---- JSON in <script> escaped, valid UTF-8 everywhere ------------------
 cp "$REPO/tests/golden/mid_tube.png" 'a<!--<script>.png'
 cat >html.yaml <<'YAML'
 preset: paper
@@ -109,7 +110,7 @@ open("j.html", "rb").read().decode("utf-8")
 PYEOF
 then pass "JUnit XML, summary JSON and report HTML are valid UTF-8 and well-formed"; else fail "JUnit XML, summary JSON and report HTML are valid UTF-8 and well-formed" "$(cat err | head -5)"; fi
 
-# ---- 7. one case-count check, before anything is created ----------------------------
+# ---- one case-count check, before anything is created ----------------------------
 cat >big.yaml <<'YAML'
 scene: s.yaml
 seeds: {from: 1, count: 100000000}
@@ -121,7 +122,7 @@ grep -q "100 samples x 100000000 seeds = 10000000000 cases" "$TMP/err" && [ ! -e
 sed 's/count: 100, seed/count: 100000000, seed/' big.yaml >big2.yaml
 expect_exit "--list of 10^16 cases is exit 2 at once" 2 $T 30 "$LEV" sweep big2.yaml --out BIG --list
 
-# ---- 8. resume checks the recorded inputs --------------------------------------------
+# ---- resume checks the recorded inputs --------------------------------------------
 cat >r.yaml <<'YAML'
 scene: s.yaml
 grid:
@@ -140,7 +141,7 @@ assert b["9.0"] > b["3.0"], b     # 9 V lifts the sphere, 3 V does not
 PYEOF
 then pass "resume after reordering the grid labels every result right"; else fail "resume after reordering the grid labels every result right" "$(cat R/summary.csv | cut -c1-80)"; fi
 
-# ---- 9. a run-time error or a truncated summary is not finished; temporaries go ----------
+# ---- a run-time error or a truncated summary is not finished; temporaries go ----------
 head -c 100 R/cases/0/summary.json >t && mv t R/cases/0/summary.json
 $PY -c "
 import json; p='R/cases/1/summary.json'; s=json.load(open(p)); s['verdict']='error'; s['ok']=False
@@ -150,7 +151,7 @@ $T 120 "$LEV" sweep r.yaml --out R 2>err
 grep -q "2 cases run" err && pass "a truncated and an error summary are run again" || fail "a truncated and an error summary are run again" "$(cat err)"
 [ ! -e R/cases/0/run.csv.tmp-AbC123 ] && pass "a killed run's temporary is removed" || fail "a killed run's temporary is removed"
 
-# ---- 11. bounded readers ---------------------------------------------------------
+# ---- bounded readers ---------------------------------------------------------
 $PY -c "print('scene: s.yaml\nset: {duration: ' + '[' * 100000 + '}')" >deep.yaml
 expect_exit "a sweep nested 100 000 deep is exit 2 at once" 2 $T 5 "$LEV" sweep deep.yaml --out X
 $PY -c "print('scene: s.yaml\nset: {' + ', '.join('k%d: 1' % i for i in range(100000)) + '}')" >wide.yaml
@@ -170,7 +171,7 @@ import json; json.dump({'cases': 99999999, 'grid': [], 'seeds': False, 'samples'
 expect_exit "report of a forged \"cases\": 99999999 ends at once" 0 $T 10 "$LEV" report M
 [ "$(wc -c <M/report.html)" -lt 5000000 ] && pass "... with a small page" || fail "... with a small page" "$(wc -c <M/report.html)"
 
-# ---- 12. golden images checked at load -----------------------------------------
+# ---- golden images checked at load -----------------------------------------
 head -c 100 "$REPO/tests/golden/mid_tube.png" >trunc.png
 echo hello >notpng.png
 mkfifo fifo.png
@@ -182,7 +183,7 @@ for g in trunc.png notpng.png fifo.png /dev/zero folder.png; do
     [ ! -e gold.csv ] && pass "golden $g: nothing written" || fail "golden $g: nothing written"
 done
 
-# ---- 16. smaller ones ---------------------------------------------------------
+# ---- smaller ones ---------------------------------------------------------
 printf 'scene: s.yaml\noutputs: [snapshot]\nsnapshot: 5\n' >snap.yaml
 expect_exit "a snapshot past the run is exit 2 at load" 2 $T 30 "$LEV" sweep snap.yaml --out SNAP
 grep -q "snap.yaml:3: snapshot: 5 s is past the end of the run" "$TMP/err" && pass "... at its line" || fail "... at its line" "$(cat "$TMP/err")"
@@ -197,7 +198,7 @@ expect_exit "a YAML tag in a sweep is exit 2" 2 $T 30 "$LEV" sweep tag.yaml --ou
 nl=$(printf 'o\nut')
 expect_exit "--list with a newline in DIR is exit 2" 2 $T 30 "$LEV" sweep r.yaml --out "$nl" --list
 
-# ---- issue 21 item 8: failing expectations exit 3, named by case and origin ---------
+# ---- failing expectations exit 3, named by case and origin -------------------------
 cat >fx.yaml <<'YAML'
 scene: s.yaml
 set: {expect: ["y.max > 0.1"]}

@@ -1,6 +1,6 @@
 #!/bin/sh
-# The README's "Snapshot tests in your CI" recipe works typed as written
-# (issue 21, item 3): its code block is taken from README.md verbatim and run
+# The README's "Snapshot tests in your CI" recipe works typed as written:
+# its code block is taken from README.md verbatim and run
 # line by line in a scratch copy of the project (scenes/ and build/ linked);
 # every line exits 0 and the folders it names hold the images.
 . "$(dirname "$0")/lib.sh"

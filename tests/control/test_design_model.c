@@ -1,5 +1,6 @@
-/* The controllers' facts and design model (issue 20, issue 21 item 10) and
- * the external controller's answer parser (issue 18 item 16):
+/* The controllers' facts and design model (what a controller is designed
+ * on, apart from the plant it runs) and the external controller's answer
+ * parser (one finite number a line, no NUL):
  *   - the scene's design: section and --set plant.KEY separate what the
  *     controller believes from the plant; without them both are the scene;
  *   - the built-in PID's first command at the set-point is the hover voltage

@@ -1,5 +1,5 @@
-"""The Python binding on par with the CLI (issue 20) and safe to misuse
-(issue 18, item 14): use after close, threads, NUL characters; reset with a
+"""The Python binding on par with the CLI (the same facts and results) and
+safe to misuse: use after close, threads, NUL characters; reset with a
 seed and an initial state, the scene's facts against the analytic hover and
 `levitator analyze --json`, n steps per call, done/reason, the scene's own
 input (None) against `run --summary`, save/load/deepcopy/pickle, render,

@@ -1,4 +1,4 @@
-/* Short events reach the video (issue 21, item 1): in scenes/default.yaml
+/* Short events reach the video: in scenes/default.yaml
  * the sphere bounces off the cap for 2 ms (4.364-4.366 s) and off the
  * grille for 2 ms (5.597-5.599 s), both between two frames at 30 fps.  The
  * frame after each (frame 131 at 131/30 = 4.3667 s, frame 168 at 5.6 s)
@@ -117,8 +117,8 @@ static void test_bounces_in_draw_data(void **state)
         fail_msg("%s", err);
     print_message("cap bounce %.4f-%.4f s, grille bounce %.4f-%.4f s\n", w.cap_t0, w.cap_t1,
                   w.gr_t0, w.gr_t1);
-    /* the scene as the issue saw it: both bounces shorter than a frame and
-     * between frames 130 | 131 and 167 | 168 */
+    /* the case to test: both bounces shorter than a frame and between
+     * frames 130 | 131 and 167 | 168 */
     assert_true(w.cap_t0 > 130 / 30.0 && w.cap_t1 > w.cap_t0 && w.cap_t1 <= 131 / 30.0 + 1e-9);
     assert_true(w.gr_t0 > 167 / 30.0 && w.gr_t1 > w.gr_t0 && w.gr_t1 <= 168 / 30.0 + 1e-9);
     /* the frame's own sample misses them (what the video showed before) */

@@ -93,7 +93,7 @@ grid:
 seeds: [1, 2]
 outputs: [csv, events]
 EOS
-expect_exit "sweep with a failing expectation (exit 3, issue 21 item 8)" 3 "$LEV" sweep "$TMP/real/sweep.yaml" --out "$TMP/real/out" --jobs 2 --quiet
+expect_exit "sweep with a failing expectation (exit 3)" 3 "$LEV" sweep "$TMP/real/sweep.yaml" --out "$TMP/real/out" --jobs 2 --quiet
 [ -s "$TMP/real/out/report.html" ] && pass "sweep writes DIR/report.html" ||
     fail "sweep writes DIR/report.html" "$(ls "$TMP/real/out")"
 echo '{"cases": 4, "pass": 2, "fail": 2, "error": 0, "missing": 0}' >"$TMP/real.json"

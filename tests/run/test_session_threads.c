@@ -1,4 +1,4 @@
-/* Independent simulations in separate threads (issue 18, item 14): 8 threads
+/* Independent simulations in separate threads: 8 threads
  * x 8 sessions each, 20 repeats, every result equal bit for bit to the same
  * sessions stepped one after another in one thread.  The scene rubs the
  * sphere along the wall under a seeded disturbance (contacts, friction,
