@@ -275,10 +275,13 @@ def main():
               len(got) == min(100, want["fail"]) and all(r[1] == "v-fail" for r in got), "%d rows" % len(got))
         c.js("(function(){var s=document.getElementById('f-verdict'); s.value='all';"
              "s.dispatchEvent(new Event('change'));})()")
-        # a word of the first error message: the rows shown are the cases whose message has it
+        # a word of the first error message that no case's scene path holds (the
+        # paths hold the scratch folder's name, which the filter matches too):
+        # the rows shown are the cases whose message has it
         probe = c.js("(function(){var D=JSON.parse(document.getElementById('levrep-data').textContent);"
                      "var e=D.cases.filter(function(c){return c.v===2&&c.e;}); if(!e.length) return null;"
-                     "var w=e[0].e.split(/[^A-Za-z]+/).filter(function(x){return x.length>=5;})[0]||e[0].e;"
+                     "var sc=D.cases.map(function(c){return c.sc||'';}).join(' ').toLowerCase();"
+                     "var w=e[0].e.split(/[^A-Za-z]+/).filter(function(x){return x.length>=5&&sc.indexOf(x.toLowerCase())<0;})[0]||e[0].e;"
                      "var has=function(c){return ((c.e||'')+' '+(c.f||[]).map(function(f){return f[0];}).join(' ')).toLowerCase().indexOf(w.toLowerCase())>=0;};"
                      "return [w, D.cases.filter(has).length];})()")
         if probe:

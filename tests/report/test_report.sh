@@ -105,7 +105,7 @@ expect_exit "sweep --collect" 0 "$LEV" sweep "$TMP/real/sweep.yaml" --out "$TMP/
     fail "sweep --collect writes DIR/report.html"
 # levitator test --report: 3 scenarios that pass, a scene whose expectation fails, a bad scene
 printf 'preset: paper\nduration: 0.3\ninitial: {y: 0.3, omega: hover, i_a: hover}\ninput: {type: constant, volts: hover}\nexpect: ["y.max > 0.5"]\n' >"$TMP/real/fails.yaml"
-BAD=$(mktemp -d)   # its own folder: the error's first word is its own
+BAD=$(mktemp -d)   # its own folder, removed below
 printf 'preset: paper\nduration: -1\n' >"$BAD/bad.yaml"
 expect_exit "test --report with a failure and an error" 1 "$LEV" test tests/scenarios/hover_stays_put.yaml \
     tests/scenarios/cap_pins_at_9v.yaml tests/scenarios/command_12v_saturates.yaml \
