@@ -275,7 +275,7 @@ def main():
               len(got) == min(100, want["fail"]) and all(r[1] == "v-fail" for r in got), "%d rows" % len(got))
         c.js("(function(){var s=document.getElementById('f-verdict'); s.value='all';"
              "s.dispatchEvent(new Event('change'));})()")
-        # a word of the first error message: the rows shown are the cases whose message has it
+        # a word of the first error message: the rows shown are the cases whose text has it
         probe = c.js("(function(){var D=JSON.parse(document.getElementById('levrep-data').textContent);"
                      "var e=D.cases.filter(function(c){return c.v===2&&c.e;}); if(!e.length) return null;"
                      # a word of the message's own text, not of a path in it (a scratch folder's
