@@ -4,8 +4,7 @@
 #include "cli/cli_fit.h"
 
 #include "levitator/scene.h"
-
-#include <yaml.h>
+#include "util/util_yaml.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -187,17 +186,16 @@ static char *calibrated_text(const LevFitSpec *s, const LevFitResult *res, char 
         snprintf(err, err_size, "%s: cannot read: %s", s->scene, strerror(errno));
         return NULL;
     }
-    yaml_parser_t ps;
+    /* the scene loaded already; the text is read again for its layout */
     yaml_document_t doc;
-    yaml_parser_initialize(&ps);
-    yaml_parser_set_input_string(&ps, (const unsigned char *)text, len);
-    if (!yaml_parser_load(&ps, &doc)) {
-        yaml_parser_delete(&ps);
+    LevYamlError ye;
+    if (lev_yaml_load(text, len, LEV_YAML_SCENE_MAX_DEPTH, LEV_YAML_SCENE_MAX_NODES, &doc,
+                      &ye) != LEV_YAML_SCAN_OK) {
         free(text);
-        snprintf(err, err_size, "%s: YAML syntax error", s->scene);
+        snprintf(err, err_size, "%s:%d: the scene changed while it was fitted (it no longer "
+                 "loads)", s->scene, ye.line);
         return NULL;
     }
-    yaml_parser_delete(&ps);
     yaml_node_t *root = yaml_document_get_root_node(&doc);
     Edit *ed = calloc((size_t)s->n_par + 1, sizeof *ed);
     int ne = 0;

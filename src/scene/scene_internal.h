@@ -10,17 +10,18 @@
 
 #include <yaml.h>
 
+#include "util/util_yaml.h"
+
 #include <stdbool.h>
 #include <stddef.h>
 
 /* A scene is text of a few kB; anything larger is the wrong file (or a
  * device such as /dev/zero) and is refused rather than read into memory. */
 #define LEVS_MAX_SCENE_BYTES (16 * 1024 * 1024)
-/* The deepest nesting of YAML collections (a scene nests 4: input, setpoints,
- * a pair) and the most nodes of one document (scalars and collections; a
- * pair is 3): see levs_load_doc. */
-#define LEVS_MAX_DEPTH 64
-#define LEVS_MAX_NODES 1000000
+/* The deepest nesting of YAML collections and the most nodes of one
+ * document (util_yaml.h): see levs_load_doc. */
+#define LEVS_MAX_DEPTH LEV_YAML_SCENE_MAX_DEPTH
+#define LEVS_MAX_NODES LEV_YAML_SCENE_MAX_NODES
 /* The most rows of an input.type csv file (16 bytes each; a FIFO that never
  * ends is refused at this count rather than filling memory). */
 #define LEVS_MAX_CSV_ROWS 10000000

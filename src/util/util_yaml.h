@@ -23,6 +23,12 @@ typedef enum {
     LEV_YAML_SCAN_NOMEM
 } LevYamlScan;
 
+/* The limits of a scene's YAML (a scene file, a --set value, a log
+ * descriptor): a scene nests 4 levels (input, setpoints, a pair), and a node
+ * costs about 170 bytes (a pair is 3 nodes). */
+#define LEV_YAML_SCENE_MAX_DEPTH 64
+#define LEV_YAML_SCENE_MAX_NODES 1000000
+
 /* What the loader refused, and where. */
 typedef struct {
     int line;               /* 1-based line of the event (or of libyaml's problem) */
