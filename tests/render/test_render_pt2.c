@@ -22,6 +22,8 @@
 #include "levitator/scene.h"
 #include "run/run.h"
 #include "render_fixture.h"
+#include "overlay_pixels.h"
+#include "record_fixture.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -30,29 +32,23 @@
 
 #define T_SNAP 1.5   /* s: 0.5 s into the 8 V step, the fan still accelerating */
 
-typedef struct Capture {
-    LevrRecorder *rec;
-    LevrHistory hist;   /* the chart's history up to the snapshot, as the recorder keeps it */
-    double t_snap, half_dt;
-    int have;
-    LevSample s;
-} Capture;
+/* The recorder's capture (record_fixture.h) and the chart's history up to
+ * the snapshot, as the recorder keeps it. */
+typedef struct {
+    Capture c;
+    LevrHistory hist;
+} ChartCapture;
 
 static int observe(void *ctx, const LevSample *s, char *err, size_t n)
 {
-    Capture *c = ctx;
-    if (!c->have) {
-        levr_history_push_sample(&c->hist, s);
-        if (s->t >= c->t_snap - c->half_dt) {
-            c->s = *s;
-            c->have = 1;
-        }
-    }
-    return c->rec ? levr_recorder_observe(c->rec, s, err, n) : 0;
+    ChartCapture *cc = ctx;
+    if (!cc->c.have)
+        levr_history_push_sample(&cc->hist, s);
+    return capture_observe(&cc->c, s, err, n);
 }
 
 static LevModel m;
-static Capture cap;
+static ChartCapture chart;
 static char png[96];
 
 /* Simulate the pulse scene to T_SNAP; the recorder writes its snapshot (the
@@ -70,24 +66,13 @@ static int setup(void **state)
     snprintf(png, sizeof png, "/tmp/test_render_pt2_%ld.png", (long)getpid());
     const char *paths[] = {png};
     LevrRecordOptions o = {.n_snapshots = 1, .snapshot_t = &t, .snapshot_path = paths, .quiet = true};
-    bool usage = false;
-    cap = (Capture){.t_snap = t, .half_dt = 0.5 * m.dt};
-    levr_history_init(&cap.hist, m.render.chart.window);
-    cap.rec = levr_recorder_create(&m, &o, &usage, err, sizeof err);
-    if (!cap.rec) {
+    chart.c = (Capture){.t_snap = t, .half_dt = 0.5 * m.dt};
+    levr_history_init(&chart.hist, m.render.chart.window);
+    if (record_run(&m, &o, &chart.c.rec, (LevObserver){&chart, observe}, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return -1;
     }
-    LevObserver obs = {&cap, observe};
-    LevRunResult res;
-    if (lev_run(&m, &obs, 1, NULL, &res, err, sizeof err) != 0 ||
-        levr_recorder_finish(cap.rec, err, sizeof err) != 0) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    levr_recorder_destroy(cap.rec);
-    cap.rec = NULL;
-    return cap.have ? 0 : -1;
+    return chart.c.have ? 0 : -1;
 }
 
 static int teardown(void **state)
@@ -116,7 +101,7 @@ static void test_pt2_labels(void **state)
     (void)state;
     static LevrFrame f;
     assert_int_equal(m.p.motor_model, LEV_MOTOR_PT2);
-    levr_frame_fill(&m, &cap.s, &f);
+    levr_frame_fill(&m, &chart.c.s, &f);
     assert_string_equal(f.u_unit, "V");
     assert_string_equal(f.u_symbol, "V");
     assert_string_equal(f.act_label, "fan");
@@ -127,8 +112,8 @@ static void test_pt2_labels(void **state)
     assert_true(fabs(f.v - 8.0) < 1e-9);   /* V: the pulse's level */
     double T = m.p.T_m, d = m.p.d_m, ks = m.p.k_s;
     assert_true(d > 0 && d < 1);
-    double w = ks * 7.0 * pt2_step(cap.s.t, T, d) + ks * 1.0 * pt2_step(cap.s.t - 1.0, T, d);
-    print_message("t %.4f s: fan %.5f rad/s (step responses %.5f), %.1f rpm, v %.3f %s\n", cap.s.t,
+    double w = ks * 7.0 * pt2_step(chart.c.s.t, T, d) + ks * 1.0 * pt2_step(chart.c.s.t - 1.0, T, d);
+    print_message("t %.4f s: fan %.5f rad/s (step responses %.5f), %.1f rpm, v %.3f %s\n", chart.c.s.t,
                   f.omega, w, f.omega * 60 / (2 * M_PI), f.v, f.u_unit);
     /* rad/s; one step (1 ms) late would be about 0.05 rad/s off here */
     assert_true(fabs(f.omega - w) < 5e-3);
@@ -136,29 +121,11 @@ static void test_pt2_labels(void **state)
     /* the DC motor of the same sample keeps its current */
     LevModel dc;
     lev_model_default(&dc);
-    LevSample s = cap.s;
+    LevSample s = chart.c.s;
     s.i_a = 0.05;
     levr_frame_fill(&dc, &s, &f);
     assert_false(f.no_current);
     assert_true(f.i_a == 0.05);
-}
-
-static int near_rgb(const uint8_t *p, Rgba c, int tol)
-{
-    int want[3] = {(int)lround(c.r * 255), (int)lround(c.g * 255), (int)lround(c.b * 255)};
-    for (int k = 0; k < 3; k++)
-        if (abs(p[k] - want[k]) > tol)
-            return 0;
-    return 1;
-}
-
-static int count_rgb(const uint8_t *px, int w, int x0, int y0, int x1, int y1, Rgba c, int tol)
-{
-    int n = 0;
-    for (int y = y0; y < y1; y++)
-        for (int x = x0; x < x1; x++)
-            n += near_rgb(px + 4 * ((size_t)y * w + x), c, tol);
-    return n;
 }
 
 /* The picture: the pt2 HUD is one row (no current) shorter than the same
@@ -172,7 +139,7 @@ static void test_pt2_picture(void **state)
     LevrRenderer *r = levr_create(&m.render, err, sizeof err);
     assert_non_null(r);
     static LevrFrame f, dc;
-    levr_frame_fill(&m, &cap.s, &f);
+    levr_frame_fill(&m, &chart.c.s, &f);
     dc = f;   /* the same values with a current row (a DC motor's frame) */
     dc.no_current = false;
     dc.i_a = 0.0;
@@ -206,7 +173,7 @@ static void test_pt2_picture(void **state)
         f.sat_current = k == 2;
         assert_int_equal(levr_draw(r, &f), 0);
         px = levr_pixels(r, NULL, NULL);
-        n[k] = count_rgb(px, w, x0, 0, w, y1, C_WARN, 3);
+        n[k] = count_rgb(px, w, x0, 0, w, y1, C_WARN, 3, NULL, NULL);
     }
     print_message("red HUD px: none %d, V limit %d, I limit flag %d\n", n[0], n[1], n[2]);
     assert_true(n[1] >= n[0] + 150);
@@ -217,7 +184,7 @@ static void test_pt2_picture(void **state)
     dc.sat_current = true;
     assert_int_equal(levr_draw(r, &dc), 0);
     px = levr_pixels(r, NULL, NULL);
-    int n_dc = count_rgb(px, w, x0, 0, w, (int)(Ld.hud[1] + Ld.hud[3]), C_WARN, 3);
+    int n_dc = count_rgb(px, w, x0, 0, w, (int)(Ld.hud[1] + Ld.hud[3]), C_WARN, 3, NULL, NULL);
     print_message("red HUD px with a current row and its limit: %d\n", n_dc);
     assert_true(n_dc >= n[0] + 150);
 
@@ -232,7 +199,7 @@ static void test_pt2_picture(void **state)
     f.chart.right_range[0] = -1.0;
     f.chart.right_range[1] = 1.0;
     f.chart.n_right_range = 2;
-    levr_history_fill(&cap.hist, &f);
+    levr_history_fill(&chart.hist, &f);
     dc = f;
     dc.no_current = false;
     dc.i_a = 0.0;
@@ -252,7 +219,7 @@ static void test_pt2_picture(void **state)
                 fprintf(stderr, "test_render_pt2: chart kept in %s\n", path);
         }
         tr[k] = count_rgb(px, w, (int)a[0], (int)a[1], (int)(a[0] + a[2]), (int)(a[1] + a[3]) + 2,
-                          c_i, 40);
+                          c_i, 40, NULL, NULL);
     }
     print_message("current-coloured px in the plot area: pt2 %d, with a current %d (%d samples)\n",
                   tr[0], tr[1], f.n_history);
