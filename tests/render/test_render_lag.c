@@ -17,7 +17,7 @@
 #include "render/render_internal.h"
 #include "levitator/scene.h"
 #include "run/run.h"
-#include "overlay_pixels.h"
+#include "hud_no_current.h"
 #include "record_fixture.h"
 
 #include <stdio.h>
@@ -116,40 +116,8 @@ static void test_lag_picture(void **state)
     dc.u_unit[0] = dc.u_symbol[0] = dc.act_label[0] = dc.act_unit[0] = '\0';
     dc.no_current = false;
     dc.i_a = 0.0;
-    Layout L, Ld;
-    levr_make_layout(r, &f, &L);
-    levr_make_layout(r, &dc, &Ld);
-    const LevrFont *big = &r->font[L.hud_font];
-    double line = big->ascent + big->descent + 3;
-    print_message("HUD height: lag %.1f px, dc labels %.1f px (a row: %.1f px)\n", L.hud[3], Ld.hud[3], line);
-    assert_true(fabs(Ld.hud[3] - L.hud[3] - line) < 1e-9);
-
-    /* the snapshot of the run shows this frame's HUD (same HUD pixels) */
-    uint8_t *snap = NULL;
-    int w = 0, h = 0;
-    assert_int_equal(levr_png_read(png, &snap, &w, &h, err, sizeof err), 0);
-    assert_int_equal(levr_draw(r, &f), 0);
-    const uint8_t *px = levr_pixels(r, NULL, NULL);
-    int x0 = (int)L.column_x, y1 = (int)(L.hud[1] + L.hud[3]), diff = 0;
-    for (int y = 0; y < y1; y++)
-        for (int x = x0; x < w; x++)
-            diff += memcmp(snap + 4 * ((size_t)y * w + x), px + 4 * ((size_t)y * w + x), 3) != 0;
-    print_message("snapshot vs frame: %d HUD px differ\n", diff);
-    assert_int_equal(diff, 0);
-    free(snap);
-
-    /* badges: sat_current cannot light anything; sat_voltage lights "u limit" */
-    int n[3];
-    for (int k = 0; k < 3; k++) {
-        f.sat_voltage = k == 1;
-        f.sat_current = k == 2;
-        assert_int_equal(levr_draw(r, &f), 0);
-        px = levr_pixels(r, NULL, NULL);
-        n[k] = count_rgb(px, w, x0, 0, w, y1, C_WARN, 3, NULL, NULL);
-    }
-    print_message("red HUD px: none %d, u limit %d, I limit flag %d\n", n[0], n[1], n[2]);
-    assert_true(n[1] >= n[0] + 150);
-    assert_int_equal(n[2], n[0]);
+    HudNoCurrent hud;
+    hud_no_current_check(r, &f, &dc, png, "lag", "u limit", &hud);
     levr_destroy(r);
 }
 

@@ -22,7 +22,7 @@
 #include "levitator/scene.h"
 #include "run/run.h"
 #include "render_fixture.h"
-#include "overlay_pixels.h"
+#include "hud_no_current.h"
 #include "record_fixture.h"
 
 #include <stdio.h>
@@ -143,41 +143,11 @@ static void test_pt2_picture(void **state)
     dc = f;   /* the same values with a current row (a DC motor's frame) */
     dc.no_current = false;
     dc.i_a = 0.0;
-    Layout L, Ld;
-    levr_make_layout(r, &f, &L);
-    levr_make_layout(r, &dc, &Ld);
-    const LevrFont *big = &r->font[L.hud_font];
-    double line = big->ascent + big->descent + 3;
-    print_message("HUD height: pt2 %.1f px, with a current row %.1f px (a row: %.1f px)\n", L.hud[3],
-                  Ld.hud[3], line);
-    assert_true(fabs(Ld.hud[3] - L.hud[3] - line) < 1e-9);
-
-    /* the snapshot of the run shows this frame's HUD (same HUD pixels) */
-    uint8_t *snap = NULL;
-    int w = 0, h = 0;
-    assert_int_equal(levr_png_read(png, &snap, &w, &h, err, sizeof err), 0);
-    assert_int_equal(levr_draw(r, &f), 0);
-    const uint8_t *px = levr_pixels(r, NULL, NULL);
-    int x0 = (int)L.column_x, y1 = (int)(L.hud[1] + L.hud[3]), diff = 0;
-    for (int y = 0; y < y1; y++)
-        for (int x = x0; x < w; x++)
-            diff += memcmp(snap + 4 * ((size_t)y * w + x), px + 4 * ((size_t)y * w + x), 3) != 0;
-    print_message("snapshot vs frame: %d HUD px differ\n", diff);
-    assert_int_equal(diff, 0);
-    free(snap);
-
-    /* badges: sat_current cannot light anything; sat_voltage lights "V limit" */
-    int n[3];
-    for (int k = 0; k < 3; k++) {
-        f.sat_voltage = k == 1;
-        f.sat_current = k == 2;
-        assert_int_equal(levr_draw(r, &f), 0);
-        px = levr_pixels(r, NULL, NULL);
-        n[k] = count_rgb(px, w, x0, 0, w, y1, C_WARN, 3, NULL, NULL);
-    }
-    print_message("red HUD px: none %d, V limit %d, I limit flag %d\n", n[0], n[1], n[2]);
-    assert_true(n[1] >= n[0] + 150);
-    assert_int_equal(n[2], n[0]);
+    HudNoCurrent hud;
+    hud_no_current_check(r, &f, &dc, png, "pt2", "V limit", &hud);
+    const uint8_t *px;
+    int w = hud.w, h = hud.h, x0 = hud.x0;
+    Layout L = hud.L, Ld = hud.Ld;
     /* the same flag on the frame with a current row lights its I limit
      * badge: the count above can see one */
     dc.sat_voltage = false;
@@ -186,7 +156,7 @@ static void test_pt2_picture(void **state)
     px = levr_pixels(r, NULL, NULL);
     int n_dc = count_rgb(px, w, x0, 0, w, (int)(Ld.hud[1] + Ld.hud[3]), C_WARN, 3, NULL, NULL);
     print_message("red HUD px with a current row and its limit: %d\n", n_dc);
-    assert_true(n_dc >= n[0] + 150);
+    assert_true(n_dc >= hud.badge[0] + 150);
 
     /* render.chart.right current: no trace in the plot area (the chart's
      * current colour, render_chart.c); the frame with a current row draws
