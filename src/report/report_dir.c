@@ -7,47 +7,71 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #define MAX_JSON (64L << 20)   /* a summary or sweep.json larger than this is refused */
 
-/* The whole of a file, NUL-terminated (NULL with errno set). */
-static char *slurp(const char *path)
+/* One read buffer for every summary (10 000 cases: one allocation, not one
+ * 64 KB buffer grown to 128 KB per file). */
+typedef struct {
+    char *s;
+    size_t cap;
+} ReadBuf;
+
+/* The whole of a regular file into rb, NUL-terminated; *len its length.  0,
+ * or -1 with errno set: ENOENT no such file, EINVAL not a regular file (a
+ * FIFO is opened without blocking and refused, never read), EFBIG larger
+ * than MAX_JSON, EIO a read error, ENOMEM. */
+static int read_file(const char *path, ReadBuf *rb, size_t *len)
 {
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    char *s = NULL;
-    size_t n = 0, cap = 0;
-    for (;;) {
-        if (n + 65536 + 1 > cap) {
-            cap = cap ? 2 * cap : 65536 + 1;
-            char *t = (long)cap > MAX_JSON ? NULL : realloc(s, cap);
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0)
+        return -1;
+    struct stat st;
+    int e = 0;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))
+        e = EINVAL;
+    else if (st.st_size > MAX_JSON)
+        e = EFBIG;
+    size_t n = 0;
+    /* sized by fstat; a file that grows meanwhile is read on up to MAX_JSON */
+    for (size_t want = e ? 0 : (size_t)st.st_size + 1; !e;) {
+        if (want + 1 > rb->cap) {
+            size_t cap = rb->cap ? rb->cap : 65536;
+            while (cap < want + 1)
+                cap *= 2;
+            char *t = cap > (size_t)MAX_JSON + 2 ? NULL : realloc(rb->s, cap);
             if (!t) {
-                free(s);
-                fclose(fp);
-                errno = EFBIG;
-                return NULL;
+                e = cap > (size_t)MAX_JSON + 2 ? EFBIG : ENOMEM;
+                break;
             }
-            s = t;
+            rb->s = t;
+            rb->cap = cap;
         }
-        size_t got = fread(s + n, 1, cap - n - 1, fp);
-        n += got;
-        if (got == 0)
+        ssize_t got = read(fd, rb->s + n, rb->cap - 1 - n);
+        if (got < 0 && errno == EINTR)
+            continue;
+        if (got < 0)
+            e = EIO;
+        if (got <= 0)
             break;
+        n += (size_t)got;
+        if (n == rb->cap - 1)
+            want = rb->cap;   /* full: it grew since fstat */
     }
-    int bad = ferror(fp);
-    fclose(fp);
-    if (bad) {
-        free(s);
-        errno = EIO;
-        return NULL;
+    close(fd);
+    if (e) {
+        errno = e;
+        return -1;
     }
-    s[n] = '\0';
-    return s;
+    rb->s[n] = '\0';
+    *len = n;
+    return 0;
 }
 
 static int cmp_int(const void *a, const void *b)
@@ -159,20 +183,25 @@ int levrep_from_dir(const char *dir, const char *html_path, char *err, size_t er
     relative(rel, sizeof rel, html_dir_abs, dir_abs);
 
     snprintf(p, sizeof p, "%s/sweep.json", dir);
-    char *meta = slurp(p);
+    ReadBuf rb = {0};
+    size_t len;
+    const char *meta = read_file(p, &rb, &len) == 0 ? rb.s : NULL;
     if (!meta && errno != ENOENT) {
-        snprintf(err, err_size, "%s: %s", p, strerror(errno));
+        snprintf(err, err_size, "%s: %s", p, errno == EINVAL ? "not a regular file" : strerror(errno));
+        free(rb.s);
         return -1;
     }
     char title[512];
     const char *base = strrchr(dir_abs, '/');
     snprintf(title, sizeof title, "levitator sweep: %.480s", base && base[1] ? base + 1 : dir_abs);
     LevReport *r = levrep_create(title, meta, err, err_size);
-    free(meta);
-    if (!r)
+    if (!r) {
+        free(rb.s);
         return -1;
+    }
     int n = 0, *ks = case_numbers(dir, &n);
     if (!ks) {
+        free(rb.s);
         snprintf(err, err_size, "report: out of memory");
         levrep_destroy(r);
         return -1;
@@ -209,22 +238,22 @@ int levrep_from_dir(const char *dir, const char *html_path, char *err, size_t er
             break;
         }
         snprintf(p, sizeof p, "%s/cases/%d/summary.json", dir, ks[i]);
-        char *text = slurp(p);
-        if (!text) {
+        if (read_file(p, &rb, &len) != 0) {
             if (errno == ENOENT) rc = levrep_add_missing(r, ks[i], case_rel, NULL, err, err_size);
             else {
-                snprintf(why, sizeof why, "summary.json: %s", strerror(errno));
+                snprintf(why, sizeof why, "summary.json: %s",
+                         errno == EINVAL ? "not a regular file" : strerror(errno));
                 rc = levrep_add_missing(r, ks[i], case_rel, why, err, err_size);
             }
             continue;
         }
         size_t before = (size_t)r->n_cases;
-        if (levrep_add_case(r, text, case_rel, why, sizeof why) != 0 && (size_t)r->n_cases == before)
+        if (levrep_add_case(r, rb.s, case_rel, why, sizeof why) != 0 && (size_t)r->n_cases == before)
             rc = levrep_add_missing(r, ks[i], case_rel, why, err, err_size);
         else if (r->cases[r->n_cases - 1].id != ks[i])
             r->cases[r->n_cases - 1].id = ks[i];   /* the folder names the case */
-        free(text);
     }
+    free(rb.s);
     free(ks);
     if (rc == 0) {
         qsort(r->cases, (size_t)r->n_cases, sizeof *r->cases, cmp_case);   /* case order */
