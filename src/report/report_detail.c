@@ -36,7 +36,7 @@ static void float_list(LevRepBuf *b, const float *v, int n)
 {
     levrep_buf_puts(b, "[");
     for (int i = 0; i < n; i++) {
-        if (i) levrep_buf_puts(b, ",");
+        if (i) levrep_buf_add(b, ",", 1);
         levrep_buf_json_num(b, v[i], 6);
     }
     levrep_buf_puts(b, "]");
@@ -180,7 +180,7 @@ static int csv_traces(LevRepBuf *b, const char *path, const char *name, char *er
             continue;
         levrep_buf_printf(b, ",\"%s\":[", SERIES[s]);
         for (int i = 0; i < m; i++) {
-            if (i) levrep_buf_puts(b, ",");
+            if (i) levrep_buf_add(b, ",", 1);
             levrep_buf_json_num(b, t.data[(size_t)keep[i] * t.n_cols + col], 6);
         }
         levrep_buf_puts(b, "]");

@@ -80,29 +80,44 @@ void levrep_buf_json_str(LevRepBuf *b, const char *s)
     levrep_buf_add(b, "\"", 1);
 }
 
+/* 10^-4 .. 10^9: the decade of a number in the fast path below */
+static const double DECADE[] = {1e-4, 1e-3, 1e-2, 1e-1, 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6,
+                                1e7, 1e8, 1e9};
+
 void levrep_buf_json_num(LevRepBuf *b, double x, int digits)
 {
     if (!isfinite(x)) {
-        levrep_buf_puts(b, "null");
+        levrep_buf_add(b, "null", 4);
         return;
     }
     if (x == 0) x = 0;   /* no -0 */
-    char s[40];
     double a = fabs(x);
     if (a >= 1e-4 && a < 1e9 && digits <= 9) {
         /* the fast path of lev_fmt_fixed (several times faster than printf:
-         * 10 000 detail.js files hold millions of numbers) */
-        int dec = digits - 1 - (int)floor(log10(a));
+         * 10 000 detail.js files hold millions of numbers), written in place.
+         * e = floor(log10 a) by comparison with the decades (log10 costs as
+         * much as the rest); where log10 would round up to the next decade
+         * (a within an ulp below 10^k), one decimal more is asked, and that
+         * decimal is a trailing zero, removed below: the same text. */
+        int e = -4;
+        while (e < 8 && a >= DECADE[e + 5])
+            e++;
+        int dec = digits - 1 - e;
         if (dec < 0) dec = 0;
+        if (!grow(b, 40))
+            return;
+        char *s = b->s + b->n;
         int n = lev_fmt_fixed(s, x, dec);
         if (dec > 0) {   /* no trailing zeros, no lone point */
             while (s[n - 1] == '0') n--;
             if (s[n - 1] == '.') n--;
         }
         if (n == 0 || (n == 1 && s[0] == '-')) s[n++] = '0';
-        levrep_buf_add(b, s, (size_t)n);
+        b->n += (size_t)n;
+        b->s[b->n] = '\0';
         return;
     }
+    char s[40];
     int n = snprintf(s, sizeof s, "%.*g", digits, x);
     /* "1e-05" -> "1e-5": a few bytes per number over 10 000 cases */
     char *e = strchr(s, 'e');
