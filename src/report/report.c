@@ -239,7 +239,23 @@ LevReport *levrep_create(const char *title, const char *meta_json, char *err, si
     return r;
 }
 
-static LevRepCase *new_case(LevReport *r)
+/* c blank, with r's metric columns all NAN; 0, or -1 (out of memory).
+ * Touches nothing of r (levrep_case_parse runs on several threads). */
+static int init_case(const LevReport *r, LevRepCase *c)
+{
+    memset(c, 0, sizeof *c);
+    c->id = -1;   /* set by the summary's "case", else by the order of addition */
+    c->wall_time = c->sim_time = NAN;
+    c->metric = malloc((size_t)(r->n_cols ? r->n_cols : 1) * sizeof *c->metric);
+    if (!c->metric)
+        return -1;
+    for (int k = 0; k < r->n_cols; k++)
+        c->metric[k] = NAN;
+    return 0;
+}
+
+/* Room for one more case at r->cases[r->n_cases]; NULL when out of memory. */
+static LevRepCase *case_slot(LevReport *r)
 {
     if (r->n_cases == r->cap_cases) {
         int cap = r->cap_cases ? 2 * r->cap_cases : 64;
@@ -249,15 +265,15 @@ static LevRepCase *new_case(LevReport *r)
         r->cases = v;
         r->cap_cases = cap;
     }
-    LevRepCase *c = &r->cases[r->n_cases];
-    memset(c, 0, sizeof *c);
-    c->id = r->n_cases;
-    c->wall_time = c->sim_time = NAN;
-    c->metric = malloc((size_t)(r->n_cols ? r->n_cols : 1) * sizeof *c->metric);
-    if (!c->metric)
+    return &r->cases[r->n_cases];
+}
+
+static LevRepCase *new_case(LevReport *r)
+{
+    LevRepCase *c = case_slot(r);
+    if (!c || init_case(r, c) != 0)
         return NULL;
-    for (int k = 0; k < r->n_cols; k++)
-        c->metric[k] = NAN;
+    c->id = r->n_cases;
     return c;
 }
 
@@ -266,8 +282,10 @@ static void free_case(LevRepCase *c)
     free(c->dir);
     free(c->error);
     free(c->scene);
-    for (int k = 0; k < c->n_params; k++)
+    for (int k = 0; k < c->n_params; k++) {
         free(c->params[k].text);
+        free(c->params[k].name);
+    }
     free(c->params);
     for (int k = 0; k < c->n_fail; k++)
         free(c->fail_text[k]);
@@ -295,8 +313,9 @@ static float *float_array(json_object *a, int n)
     return v;
 }
 
-/* Fill c from the parsed summary; returns 0 or -1 (out of memory). */
-static int read_case(LevReport *r, LevRepCase *c, json_object *s)
+/* Fill c from the parsed summary; returns 0 or -1 (out of memory).  Reads
+ * r's columns only: the parameters keep their names until levrep_case_adopt. */
+static int read_case(const LevReport *r, LevRepCase *c, json_object *s)
 {
     const char *verdict = get_str(s, "verdict");
     json_object *okv = get(s, "ok");
@@ -332,12 +351,12 @@ static int read_case(LevReport *r, LevRepCase *c, json_object *s)
             return -1;
         json_object_object_foreach(params, key, val) {
             LevRepParam *p = &c->params[c->n_params];
-            if ((p->idx = levrep_param_index(r, key)) < 0)
-                return -1;
+            p->idx = -1;
             p->value = num(val);
             p->text = levrep_strdup(json_object_to_json_string_ext(val, JSON_C_TO_STRING_PLAIN));
+            p->name = levrep_strdup(key);
             c->n_params++;
-            if (!p->text)
+            if (!p->text || !p->name)
                 return -1;
         }
     }
@@ -415,23 +434,64 @@ static int set_dir(LevRepCase *c, const char *dir)
     return 0;
 }
 
+int levrep_case_parse(const LevReport *r, LevRepCase *c, const char *text, size_t len,
+                      const char *case_dir_rel, char *err, size_t err_size)
+{
+    memset(c, 0, sizeof *c);
+    json_object *s = lev_json_parse(text, len, "summary", err, err_size);
+    if (!s)
+        return -1;
+    int rc = init_case(r, c) == 0 && read_case(r, c, s) == 0 && set_dir(c, case_dir_rel) == 0 ? 0 : -1;
+    json_object_put(s);
+    if (rc != 0) {
+        levrep_case_free(c);
+        snprintf(err, err_size, "report: out of memory");
+        return -2;
+    }
+    return 0;
+}
+
+void levrep_case_free(LevRepCase *c)
+{
+    free_case(c);
+    memset(c, 0, sizeof *c);
+}
+
+int levrep_case_adopt(LevReport *r, LevRepCase *c)
+{
+    /* the parameter columns in the order the cases name them */
+    for (int k = 0; k < c->n_params; k++) {
+        LevRepParam *p = &c->params[k];
+        if (p->name) {
+            if ((p->idx = levrep_param_index(r, p->name)) < 0)
+                return -1;
+            free(p->name);
+            p->name = NULL;
+        }
+    }
+    LevRepCase *slot = case_slot(r);
+    if (!slot)
+        return -1;
+    if (c->id < 0)
+        c->id = r->n_cases;
+    *slot = *c;
+    memset(c, 0, sizeof *c);
+    r->n_cases++;
+    return 0;
+}
+
 int levrep_add_case(LevReport *r, const char *summary_json_text, const char *case_dir_rel,
                     char *err, size_t err_size)
 {
-    json_object *s = lev_json_parse(summary_json_text, strlen(summary_json_text), "summary",
-                                    err, err_size);
-    if (!s)
+    LevRepCase c;
+    if (levrep_case_parse(r, &c, summary_json_text, strlen(summary_json_text), case_dir_rel, err,
+                          err_size) != 0)
         return -1;
-    LevRepCase *c = new_case(r);
-    int rc = c && read_case(r, c, s) == 0 && set_dir(c, case_dir_rel) == 0 ? 0 : -1;
-    json_object_put(s);
-    if (rc != 0) {
-        if (c)
-            free_case(c);
+    if (levrep_case_adopt(r, &c) != 0) {
+        levrep_case_free(&c);
         snprintf(err, err_size, "report: out of memory");
         return -1;
     }
-    r->n_cases++;
     return 0;
 }
 

@@ -244,58 +244,69 @@ static bool exists(const char *p)
     return fp != NULL;
 }
 
-int levrep_write_detail(const LevRepCase *c, const char *dir_abs, char *err, size_t err_size)
+void levrep_detail_text(LevRepBuf *b, const LevRepCase *c, const char *dir_abs)
 {
-    LevRepBuf b = {0};
     char path[4096], why[640];
-    levrep_buf_printf(&b, "window.levReportDetail(%d, {", c->id);
+    levrep_buf_printf(b, "window.levReportDetail(%d, {", c->id);
     bool traced = false;
     const char *csv = c->outputs[LEVREP_OUT_CSV], *ev = c->outputs[LEVREP_OUT_EVENTS];
     if (csv && snprintf(path, sizeof path, "%s/%s", dir_abs, csv) < (int)sizeof path && exists(path)) {
-        size_t mark = b.n;
-        if (csv_traces(&b, path, csv, why, sizeof why) == 0) {
+        size_t mark = b->n;
+        if (csv_traces(b, path, csv, why, sizeof why) == 0) {
             traced = true;
-        } else {   /* an unreadable CSV: the summary's trace, and why */
-            b.n = mark;
-            b.s[b.n] = '\0';
-            levrep_buf_puts(&b, "\"csv_error\":");
-            levrep_buf_json_str(&b, why);
-            levrep_buf_puts(&b, ",");
+        } else if (!b->oom) {   /* an unreadable CSV: the summary's trace, and why */
+            b->n = mark;
+            b->s[b->n] = '\0';
+            levrep_buf_puts(b, "\"csv_error\":");
+            levrep_buf_json_str(b, why);
+            levrep_buf_puts(b, ",");
         }
     }
     if (!traced)
-        summary_traces(&b, c);
+        summary_traces(b, c);
     if (ev && snprintf(path, sizeof path, "%s/%s", dir_abs, ev) < (int)sizeof path && exists(path)) {
-        levrep_buf_puts(&b, ",");
-        if (csv_events(&b, path, ev, why, sizeof why) != 0) {
-            levrep_buf_puts(&b, "\"events_error\":");
-            levrep_buf_json_str(&b, why);
+        levrep_buf_puts(b, ",");
+        if (csv_events(b, path, ev, why, sizeof why) != 0) {
+            levrep_buf_puts(b, "\"events_error\":");
+            levrep_buf_json_str(b, why);
         }
     }
-    tail(&b, c);
-    levrep_buf_puts(&b, "});\n");
-    if (b.oom || snprintf(path, sizeof path, "%s/detail.js", dir_abs) >= (int)sizeof path) {
-        levrep_buf_free(&b);
+    tail(b, c);
+    levrep_buf_puts(b, "});\n");
+}
+
+int levrep_detail_commit(LevRepBuf *b, const char *dir_abs, char *err, size_t err_size)
+{
+    char path[4096];
+    if (b->oom || snprintf(path, sizeof path, "%s/detail.js", dir_abs) >= (int)sizeof path) {
+        levrep_buf_free(b);
         snprintf(err, err_size, "%s/detail.js: out of memory or path too long", dir_abs);
         return -1;
     }
     /* a finished case's folder stays untouched when its detail did not change
      * (a resumed sweep rebuilds the report without rewriting the cases) */
-    if (same_bytes(path, b.s, b.n)) {
-        levrep_buf_free(&b);
+    if (same_bytes(path, b->s, b->n)) {
+        levrep_buf_free(b);
         return 0;
     }
     LevOutFile f;
     if (lev_outfile_open(&f, path, err, err_size) != 0) {
-        levrep_buf_free(&b);
+        levrep_buf_free(b);
         return -1;
     }
-    size_t n = b.n, w = fwrite(b.s, 1, n, f.fp);
-    levrep_buf_free(&b);
+    size_t n = b->n, w = fwrite(b->s, 1, n, f.fp);
+    levrep_buf_free(b);
     if (w != n) {
         snprintf(err, err_size, "%s: write failed", path);
         lev_outfile_abort(&f);
         return -1;
     }
     return lev_outfile_commit(&f, err, err_size);
+}
+
+int levrep_write_detail(const LevRepCase *c, const char *dir_abs, char *err, size_t err_size)
+{
+    LevRepBuf b = {0};
+    levrep_detail_text(&b, c, dir_abs);
+    return levrep_detail_commit(&b, dir_abs, err, err_size);
 }

@@ -149,6 +149,100 @@ static void relative(char *out, size_t size, const char *from, const char *to)
     snprintf(out + (n < size ? n : size - 1), n < size ? size - n : 1, "%s", *rest ? rest : ".");
 }
 
+/* cases/K, seen from the HTML file's folder (rel: the sweep folder from
+ * there); 0, or -1 when it does not fit. */
+static int case_rel_of(char *out, size_t size, const char *rel, int k)
+{
+    if (!strcmp(rel, "."))
+        return snprintf(out, size, "cases/%d", k) < (int)size ? 0 : -1;
+    return snprintf(out, size, "%s/cases/%d", rel, k) < (int)size ? 0 : -1;
+}
+
+/* The folders' summaries, read and parsed on several threads (report_par.c),
+ * then added in case order as one thread would. */
+enum { PARSED, NO_SUMMARY, NOT_READ, TOO_LONG };
+typedef struct {
+    const LevReport *r;
+    const char *dir, *rel;
+    const int *ks;
+    ReadBuf *bufs;      /* one per thread */
+    LevRepCase *cases;  /* [i]: the parsed case when state[i] is PARSED */
+    int *state;
+    char **why;         /* [i]: why case i is listed as missing, or NULL */
+} FolderJob;
+
+static void parse_folder(void *ctx, int thread, int i)
+{
+    FolderJob *j = ctx;
+    char p[4200], case_rel[4096], why[600];
+    int k = j->ks[i];
+    if (case_rel_of(case_rel, sizeof case_rel, j->rel, k) != 0) {
+        j->state[i] = TOO_LONG;
+        return;
+    }
+    snprintf(p, sizeof p, "%s/cases/%d/summary.json", j->dir, k);
+    size_t len;
+    if (read_file(p, &j->bufs[thread], &len) != 0) {
+        j->state[i] = errno == ENOENT ? NO_SUMMARY : NOT_READ;
+        if (errno != ENOENT) {
+            snprintf(why, sizeof why, "summary.json: %s",
+                     errno == EINVAL ? "not a regular file" : strerror(errno));
+            j->why[i] = levrep_strdup(why);
+        }
+        return;
+    }
+    /* strlen: the text ends at a NUL byte, as a C string does */
+    if (levrep_case_parse(j->r, &j->cases[i], j->bufs[thread].s, strlen(j->bufs[thread].s),
+                          case_rel, why, sizeof why) != 0) {
+        j->state[i] = NOT_READ;
+        j->why[i] = levrep_strdup(why);
+        return;
+    }
+    j->cases[i].id = k;   /* the folder names the case */
+    j->state[i] = PARSED;
+}
+
+static int add_folders(LevReport *r, const char *dir, const char *rel, const int *ks, int n,
+                       ReadBuf *rb, char *err, size_t err_size)
+{
+    int nt = levrep_threads();
+    FolderJob j = {.r = r, .dir = dir, .rel = rel, .ks = ks};
+    j.bufs = calloc((size_t)nt, sizeof *j.bufs);
+    j.cases = calloc((size_t)(n ? n : 1), sizeof *j.cases);
+    j.state = calloc((size_t)(n ? n : 1), sizeof *j.state);
+    j.why = calloc((size_t)(n ? n : 1), sizeof *j.why);
+    int rc = j.bufs && j.cases && j.state && j.why ? 0 : -1;
+    if (rc != 0)
+        snprintf(err, err_size, "report: out of memory");
+    else {
+        j.bufs[0] = *rb;   /* the caller's buffer is thread 0's */
+        levrep_parallel(n, parse_folder, &j);
+        *rb = j.bufs[0];
+    }
+    for (int i = 0; i < n && rc == 0; i++) {
+        char case_rel[4096];
+        if (j.state[i] == TOO_LONG || case_rel_of(case_rel, sizeof case_rel, rel, ks[i]) != 0) {
+            snprintf(err, err_size, "report: %s: path too long", rel);
+            rc = -1;
+        } else if (j.state[i] != PARSED) {
+            rc = levrep_add_missing(r, ks[i], case_rel, j.why[i], err, err_size);
+        } else if (levrep_case_adopt(r, &j.cases[i]) != 0) {
+            rc = levrep_add_missing(r, ks[i], case_rel, "report: out of memory", err, err_size);
+        }
+    }
+    for (int i = 0; i < n && j.cases && j.why; i++) {
+        levrep_case_free(&j.cases[i]);   /* those not adopted */
+        free(j.why[i]);
+    }
+    for (int t = 1; t < nt && j.bufs; t++)
+        free(j.bufs[t].s);
+    free(j.bufs);
+    free(j.cases);
+    free(j.state);
+    free(j.why);
+    return rc;
+}
+
 int levrep_from_dir(const char *dir, const char *html_path, char *err, size_t err_size)
 {
     struct stat st;
@@ -229,30 +323,8 @@ int levrep_from_dir(const char *dir, const char *html_path, char *err, size_t er
         else snprintf(case_rel, sizeof case_rel, "%.3000s/cases/%ld", rel, k);
         rc = levrep_add_missing(r, (int)k, case_rel, NULL, err, err_size);
     }
-    for (int i = 0; i < n && rc == 0; i++) {
-        char case_rel[4096], why[600];
-        if (!strcmp(rel, ".")) snprintf(case_rel, sizeof case_rel, "cases/%d", ks[i]);
-        else if (snprintf(case_rel, sizeof case_rel, "%s/cases/%d", rel, ks[i]) >= (int)sizeof case_rel) {
-            snprintf(err, err_size, "report: %s: path too long", rel);   /* (-O1 -Wformat-truncation) */
-            rc = -1;
-            break;
-        }
-        snprintf(p, sizeof p, "%s/cases/%d/summary.json", dir, ks[i]);
-        if (read_file(p, &rb, &len) != 0) {
-            if (errno == ENOENT) rc = levrep_add_missing(r, ks[i], case_rel, NULL, err, err_size);
-            else {
-                snprintf(why, sizeof why, "summary.json: %s",
-                         errno == EINVAL ? "not a regular file" : strerror(errno));
-                rc = levrep_add_missing(r, ks[i], case_rel, why, err, err_size);
-            }
-            continue;
-        }
-        size_t before = (size_t)r->n_cases;
-        if (levrep_add_case(r, rb.s, case_rel, why, sizeof why) != 0 && (size_t)r->n_cases == before)
-            rc = levrep_add_missing(r, ks[i], case_rel, why, err, err_size);
-        else if (r->cases[r->n_cases - 1].id != ks[i])
-            r->cases[r->n_cases - 1].id = ks[i];   /* the folder names the case */
-    }
+    if (rc == 0)
+        rc = add_folders(r, dir, rel, ks, n, &rb, err, err_size);
     free(rb.s);
     free(ks);
     if (rc == 0) {

@@ -30,6 +30,7 @@ typedef struct LevRepParam {
     int idx;            /* into LevReport.param_names */
     double value;       /* NAN when not a number */
     char *text;         /* the value as JSON text */
+    char *name;         /* the parameter's name until levrep_case_adopt sets idx, then NULL */
 } LevRepParam;
 
 typedef struct LevRepCase {
@@ -84,6 +85,20 @@ struct LevReport {
 
 /* report.c */
 int levrep_param_index(LevReport *r, const char *name);
+/* levrep_add_case in two halves, so that summaries are parsed on several
+ * threads and added in case order: the parse reads nothing of r but its
+ * columns (0; -1 not a summary, err says why; -2 out of memory; c is blank
+ * on failure), the adoption gives the parameters their columns and moves c
+ * into r (0, or -1 out of memory: c is then still the caller's). */
+int levrep_case_parse(const LevReport *r, LevRepCase *c, const char *text, size_t len,
+                      const char *case_dir_rel, char *err, size_t err_size);
+int levrep_case_adopt(LevReport *r, LevRepCase *c);
+void levrep_case_free(LevRepCase *c);
+/* fn(ctx, thread, i) for each i in [0, n) once, on up to levrep_threads()
+ * threads (thread < levrep_threads(): an index into the caller's per-thread
+ * scratch); the cores of the machine, at most 8, or LEV_REPORT_THREADS. */
+void levrep_parallel(int n, void (*fn)(void *ctx, int thread, int i), void *ctx);
+int levrep_threads(void);
 
 /* report_text.c: growing strings and escapes */
 typedef struct LevRepBuf {
@@ -107,8 +122,12 @@ void levrep_buf_html(LevRepBuf *b, const char *s);
 void levrep_buf_free(LevRepBuf *b);
 char *levrep_strdup(const char *s);
 
-/* report_detail.c: write DIRABS/detail.js for case c. */
+/* report_detail.c: write DIRABS/detail.js for case c: its text (touches
+ * nothing but b: runs on several threads), then the file (unchanged bytes
+ * not rewritten; b freed). */
 int levrep_write_detail(const LevRepCase *c, const char *dir_abs, char *err, size_t err_size);
+void levrep_detail_text(LevRepBuf *b, const LevRepCase *c, const char *dir_abs);
+int levrep_detail_commit(LevRepBuf *b, const char *dir_abs, char *err, size_t err_size);
 /* The detail object of c from its summary only (trace, expectations). */
 void levrep_detail_from_summary(LevRepBuf *b, const LevRepCase *c);
 

@@ -380,6 +380,62 @@ static int by_id(const void *a, const void *b)
     return (x->id > y->id) - (x->id < y->id);
 }
 
+/* The detail.js of every case with a folder: the texts of DETAIL_BATCH cases
+ * at a time made on several threads (report_par.c), then written in case
+ * order by this one (the first failure stops, as one thread would). */
+#define DETAIL_BATCH 256
+typedef struct {
+    const LevReport *r;
+    const char *html_dir;
+    int first;
+    LevRepBuf *text;   /* [i - first] */
+} DetailJob;
+
+static bool has_detail(const LevRepCase *c)
+{
+    return c->dir && c->verdict != LEVREP_MISSING;
+}
+
+static void detail_dir(char *out, size_t size, const char *html_dir, const LevRepCase *c)
+{
+    if (c->dir[0] == '/') snprintf(out, size, "%.4096s", c->dir);
+    else snprintf(out, size, "%s/%.4096s", html_dir, c->dir);
+}
+
+static void detail_text(void *ctx, int thread, int i)
+{
+    (void)thread;
+    DetailJob *j = ctx;
+    const LevRepCase *c = &j->r->cases[j->first + i];
+    if (!has_detail(c))
+        return;
+    char dir_abs[8200];
+    detail_dir(dir_abs, sizeof dir_abs, j->html_dir, c);
+    levrep_detail_text(&j->text[i], c, dir_abs);
+}
+
+static int write_details(const LevReport *r, const char *html_dir, char *err, size_t err_size)
+{
+    LevRepBuf text[DETAIL_BATCH];
+    int rc = 0;
+    for (int first = 0; first < r->n_cases && rc == 0; first += DETAIL_BATCH) {
+        int m = r->n_cases - first < DETAIL_BATCH ? r->n_cases - first : DETAIL_BATCH;
+        memset(text, 0, sizeof text);
+        DetailJob j = {.r = r, .html_dir = html_dir, .first = first, .text = text};
+        levrep_parallel(m, detail_text, &j);
+        for (int i = 0; i < m; i++) {
+            const LevRepCase *c = &r->cases[first + i];
+            if (rc == 0 && has_detail(c)) {
+                char dir_abs[8200];
+                detail_dir(dir_abs, sizeof dir_abs, html_dir, c);
+                rc = levrep_detail_commit(&text[i], dir_abs, err, err_size);
+            }
+            levrep_buf_free(&text[i]);
+        }
+    }
+    return rc;
+}
+
 int levrep_write(LevReport *r, const char *html_path, char *err, size_t err_size)
 {
     char html_dir[4096];
@@ -389,16 +445,8 @@ int levrep_write(LevReport *r, const char *html_path, char *err, size_t err_size
     else snprintf(html_dir, sizeof html_dir, "%.*s", (int)(slash - html_path), html_path);
 
     qsort(r->cases, (size_t)r->n_cases, sizeof *r->cases, by_id);
-    for (int k = 0; k < r->n_cases; k++) {
-        const LevRepCase *c = &r->cases[k];
-        if (!c->dir || c->verdict == LEVREP_MISSING)
-            continue;
-        char dir_abs[8200];
-        if (c->dir[0] == '/') snprintf(dir_abs, sizeof dir_abs, "%.4096s", c->dir);
-        else snprintf(dir_abs, sizeof dir_abs, "%s/%.4096s", html_dir, c->dir);
-        if (levrep_write_detail(c, dir_abs, err, err_size) != 0)
-            return -1;
-    }
+    if (write_details(r, html_dir, err, err_size) != 0)
+        return -1;
     LevRepBuf b = {0};
     page(&b, r, html_dir);
     if (b.oom) {

@@ -56,6 +56,30 @@ echo '{"verdict": ' >"$TMP/bad/cases/1/summary.json"
 expect_exit "report of a folder without sweep.json" 0 "$LEV" report "$TMP/bad"
 expect_grep "a broken summary is listed as missing" 'summary: ' "$TMP/bad/report.html"
 
+# a summary.json that is a FIFO (nobody writes it) or a folder: listed as
+# missing at once, never waited for
+mkdir -p "$TMP/fifo/cases/0" "$TMP/fifo/cases/1" "$TMP/fifo/cases/2/summary.json"
+echo '{"verdict": "pass", "ok": true}' >"$TMP/fifo/cases/0/summary.json"
+mkfifo "$TMP/fifo/cases/1/summary.json"
+expect_exit "report with a FIFO and a folder as summary.json ends" 0 timeout 20 "$LEV" report "$TMP/fifo"
+[ "$(grep -o 'summary.json: not a regular file' "$TMP/fifo/report.html" | wc -l)" -ge 2 ] &&
+    pass "... both listed as missing: not a regular file" ||
+    fail "... both listed as missing: not a regular file" "$(grep -o '"e":"[^"]*"' "$TMP/fifo/report.html")"
+
+# the summaries are parsed and the details written on several threads: the
+# same bytes with one thread and with five (the page's "generated" minute aside)
+$PY tests/report/make_fixture.py "$TMP/th1/s" 300 --files 6 >/dev/null
+cp -R "$TMP/th1" "$TMP/th5"
+LEV_REPORT_THREADS=1 "$LEV" report "$TMP/th1/s" >/dev/null 2>&1 &&
+    LEV_REPORT_THREADS=5 "$LEV" report "$TMP/th5/s" >/dev/null 2>&1
+gen='s/<span><i>generated<\/i> [^<]*<\/span>//'
+if [ -s "$TMP/th1/s/report.html" ] && [ "$(sed "$gen" "$TMP/th1/s/report.html" | cksum)" = "$(sed "$gen" "$TMP/th5/s/report.html" | cksum)" ] &&
+    diff -r -q "$TMP/th1/s/cases" "$TMP/th5/s/cases" >"$TMP/thdiff" 2>&1; then
+    pass "one thread or five: the same report.html and detail.js files"
+else
+    fail "one thread or five: the same report.html and detail.js files" "$(head -5 "$TMP/thdiff")"
+fi
+
 # Monte Carlo samples: histograms
 $PY tests/report/make_fixture.py "$TMP/mc" 60 --samples --files 2 >/dev/null
 expect_exit "report of Monte Carlo samples" 0 "$LEV" report "$TMP/mc"
