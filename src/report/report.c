@@ -435,10 +435,11 @@ static int set_dir(LevRepCase *c, const char *dir)
 }
 
 int levrep_case_parse(const LevReport *r, LevRepCase *c, const char *text, size_t len,
-                      const char *case_dir_rel, char *err, size_t err_size)
+                      const char *case_dir_rel, struct json_tokener *tok, char *err,
+                      size_t err_size)
 {
     memset(c, 0, sizeof *c);
-    json_object *s = lev_json_parse(text, len, "summary", err, err_size);
+    json_object *s = lev_json_parse_with(tok, text, len, "summary", err, err_size);
     if (!s)
         return -1;
     int rc = init_case(r, c) == 0 && read_case(r, c, s) == 0 && set_dir(c, case_dir_rel) == 0 ? 0 : -1;
@@ -484,8 +485,8 @@ int levrep_add_case(LevReport *r, const char *summary_json_text, const char *cas
                     char *err, size_t err_size)
 {
     LevRepCase c;
-    if (levrep_case_parse(r, &c, summary_json_text, strlen(summary_json_text), case_dir_rel, err,
-                          err_size) != 0)
+    if (levrep_case_parse(r, &c, summary_json_text, strlen(summary_json_text), case_dir_rel, NULL,
+                          err, err_size) != 0)
         return -1;
     if (levrep_case_adopt(r, &c) != 0) {
         levrep_case_free(&c);

@@ -5,6 +5,8 @@
 #include "util/util_json.h"
 #include "util/util_outfile.h"
 
+#include <json-c/json.h>
+
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -166,6 +168,7 @@ typedef struct {
     const char *dir, *rel;
     const int *ks;
     ReadBuf *bufs;      /* one per thread */
+    struct json_tokener **toks;   /* one per thread, made on first use */
     LevRepCase *cases;  /* [i]: the parsed case when state[i] is PARSED */
     int *state;
     char **why;         /* [i]: why case i is listed as missing, or NULL */
@@ -191,9 +194,11 @@ static void parse_folder(void *ctx, int thread, int i)
         }
         return;
     }
+    if (!j->toks[thread])
+        j->toks[thread] = lev_json_tokener_new();   /* NULL: one per file (slower, same checks) */
     /* strlen: the text ends at a NUL byte, as a C string does */
     if (levrep_case_parse(j->r, &j->cases[i], j->bufs[thread].s, strlen(j->bufs[thread].s),
-                          case_rel, why, sizeof why) != 0) {
+                          case_rel, j->toks[thread], why, sizeof why) != 0) {
         j->state[i] = NOT_READ;
         j->why[i] = levrep_strdup(why);
         return;
@@ -208,10 +213,11 @@ static int add_folders(LevReport *r, const char *dir, const char *rel, const int
     int nt = levrep_threads();
     FolderJob j = {.r = r, .dir = dir, .rel = rel, .ks = ks};
     j.bufs = calloc((size_t)nt, sizeof *j.bufs);
+    j.toks = calloc((size_t)nt, sizeof *j.toks);
     j.cases = calloc((size_t)(n ? n : 1), sizeof *j.cases);
     j.state = calloc((size_t)(n ? n : 1), sizeof *j.state);
     j.why = calloc((size_t)(n ? n : 1), sizeof *j.why);
-    int rc = j.bufs && j.cases && j.state && j.why ? 0 : -1;
+    int rc = j.bufs && j.toks && j.cases && j.state && j.why ? 0 : -1;
     if (rc != 0)
         snprintf(err, err_size, "report: out of memory");
     else {
@@ -236,7 +242,11 @@ static int add_folders(LevReport *r, const char *dir, const char *rel, const int
     }
     for (int t = 1; t < nt && j.bufs; t++)
         free(j.bufs[t].s);
+    for (int t = 0; t < nt && j.toks; t++)
+        if (j.toks[t])
+            json_tokener_free(j.toks[t]);
     free(j.bufs);
+    free(j.toks);
     free(j.cases);
     free(j.state);
     free(j.why);

@@ -90,8 +90,10 @@ int levrep_param_index(LevReport *r, const char *name);
  * columns (0; -1 not a summary, err says why; -2 out of memory; c is blank
  * on failure), the adoption gives the parameters their columns and moves c
  * into r (0, or -1 out of memory: c is then still the caller's). */
+struct json_tokener;   /* tok: lev_json_tokener_new's, kept by one thread (or NULL) */
 int levrep_case_parse(const LevReport *r, LevRepCase *c, const char *text, size_t len,
-                      const char *case_dir_rel, char *err, size_t err_size);
+                      const char *case_dir_rel, struct json_tokener *tok, char *err,
+                      size_t err_size);
 int levrep_case_adopt(LevReport *r, LevRepCase *c);
 void levrep_case_free(LevRepCase *c);
 /* fn(ctx, thread, i) for each i in [0, n) once, on up to levrep_threads()

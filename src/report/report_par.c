@@ -1,11 +1,12 @@
 /* The report's work over many cases on several threads (see report_int.h):
  * parsing 10 000 summaries with json-c and formatting their detail.js is
- * most of a report's time, and each case is independent.  Item i goes to
- * thread i mod T, so the work is spread evenly and nothing is shared but
- * what fn writes into item i's own slot. */
+ * most of a report's time, and each case is independent: nothing is shared
+ * but what fn writes into item i's own slot and the thread's own scratch. */
 #include "report/report_int.h"
 
 #include <pthread.h>
+#include <stdatomic.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -18,40 +19,56 @@ int levrep_threads(void)
     return n < 1 ? 1 : n > MAX_THREADS ? MAX_THREADS : (int)n;
 }
 
+/* Items are taken CHUNK at a time from one shared counter: a thread that
+ * gets less of the machine (other programs running) takes fewer chunks, and
+ * the caller's thread never waits on a share it could have done itself. */
+#define CHUNK 8
+
 typedef struct {
-    int first, step, n;
+    atomic_int next;
+    int n;
     void (*fn)(void *ctx, int thread, int i);
     void *ctx;
-} Share;
+} Queue;
+
+typedef struct {
+    Queue *q;
+    int thread;
+} Worker;
 
 static void *worker(void *arg)
 {
-    Share *s = arg;
-    for (int i = s->first; i < s->n; i += s->step)
-        s->fn(s->ctx, s->first, i);
-    return NULL;
+    Worker *w = arg;
+    Queue *q = w->q;
+    for (;;) {
+        int first = atomic_fetch_add(&q->next, CHUNK);
+        if (first >= q->n)
+            return NULL;
+        int end = q->n - first < CHUNK ? q->n : first + CHUNK;
+        for (int i = first; i < end; i++)
+            q->fn(q->ctx, w->thread, i);
+    }
 }
 
 void levrep_parallel(int n, void (*fn)(void *ctx, int thread, int i), void *ctx)
 {
     int t = levrep_threads();
-    if (t > n)
-        t = n;
-    Share share[MAX_THREADS];
+    if (t > (n + CHUNK - 1) / CHUNK)
+        t = (n + CHUNK - 1) / CHUNK;
+    Queue q = {.n = n, .fn = fn, .ctx = ctx};
+    atomic_init(&q.next, 0);
+    Worker w[MAX_THREADS];
     pthread_t tid[MAX_THREADS];
     bool started[MAX_THREADS] = {false};
     for (int k = 0; k < t; k++)
-        share[k] = (Share){.first = k, .step = t, .n = n, .fn = fn, .ctx = ctx};
-    /* thread 0 is this one; a thread that cannot start leaves its items to
-     * this one (same results, later) */
+        w[k] = (Worker){.q = &q, .thread = k};
+    /* thread 0 is this one; when a thread cannot start, the others take its
+     * chunks (the same results) */
     for (int k = 1; k < t; k++)
-        started[k] = pthread_create(&tid[k], NULL, worker, &share[k]) == 0;
-    if (t > 0)
-        worker(&share[0]);
-    for (int k = 1; k < t; k++) {
+        started[k] = pthread_create(&tid[k], NULL, worker, &w[k]) == 0;
+    if (n > 0)
+        worker(&w[0]);
+    for (int k = 1; k < t; k++)
         if (started[k])
             pthread_join(tid[k], NULL);
-        else
-            worker(&share[k]);
-    }
 }

@@ -218,8 +218,19 @@ static long count_nodes(json_object *o, long n, long max)
     return n;
 }
 
+struct json_tokener *lev_json_tokener_new(void)
+{
+    return json_tokener_new_ex(LEV_JSON_MAX_DEPTH);
+}
+
 json_object *lev_json_parse(const char *text, size_t len, const char *name, char *err,
                             size_t err_size)
+{
+    return lev_json_parse_with(NULL, text, len, name, err, err_size);
+}
+
+json_object *lev_json_parse_with(json_tokener *reuse, const char *text, size_t len,
+                                 const char *name, char *err, size_t err_size)
 {
     if (len > LEV_JSON_MAX_BYTES) {
         snprintf(err, err_size, "%s: larger than %d MB; not a file levitator wrote", name,
@@ -230,11 +241,13 @@ json_object *lev_json_parse(const char *text, size_t len, const char *name, char
         snprintf(err, err_size, "%s: not JSON (a NUL byte)", name);
         return NULL;
     }
-    json_tokener *tok = json_tokener_new_ex(LEV_JSON_MAX_DEPTH);
+    json_tokener *tok = reuse ? reuse : lev_json_tokener_new();
     if (!tok) {
         snprintf(err, err_size, "%s: out of memory", name);
         return NULL;
     }
+    if (reuse)
+        json_tokener_reset(tok);   /* nothing of the last text carried over */
     json_object *o = json_tokener_parse_ex(tok, text, (int)len);
     enum json_tokener_error je = json_tokener_get_error(tok);
     size_t used = json_tokener_get_parse_end(tok);
@@ -244,7 +257,10 @@ json_object *lev_json_parse(const char *text, size_t len, const char *name, char
         je = json_tokener_get_error(tok);
         used = len;
     }
-    json_tokener_free(tok);
+    if (reuse)
+        json_tokener_reset(tok);
+    else
+        json_tokener_free(tok);
     if (!o || je != json_tokener_success) {
         json_object_put(o);
         snprintf(err, err_size, "%s: not JSON: %s%s", name,

@@ -59,6 +59,15 @@ void lev_utf8_truncate(char *s);
 struct json_object *lev_json_parse(const char *text, size_t len, const char *name, char *err,
                                    size_t err_size);
 struct json_object *lev_json_read_file(const char *path, char *err, size_t err_size);
+/* The same reader with a tokener made by lev_json_tokener_new and kept
+ * between files (json_tokener_free it; NULL: one made for this text): a
+ * report of 10 000 summaries allocates one tokener, not one per file (each
+ * a large allocation, which makes malloc consolidate the small chunks the
+ * last file's objects left).  The limits are the same. */
+struct json_tokener;
+struct json_tokener *lev_json_tokener_new(void);
+struct json_object *lev_json_parse_with(struct json_tokener *tok, const char *text, size_t len,
+                                        const char *name, char *err, size_t err_size);
 /* The whole of a regular file (a FIFO, a device or a folder is refused, never
  * opened for a blocking read), at most max bytes, NUL-terminated; *len its
  * length.  NULL with err filled and errno set (ENOENT: no such file). */
