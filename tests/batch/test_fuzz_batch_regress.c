@@ -92,12 +92,63 @@ static void test_hostile_json(void **state)
     json_object_put(o);
 }
 
+/* n nested arrays in an object: {"a":[[...]]} (depth n + 1) */
+static char *nested(int n)
+{
+    char *s = malloc((size_t)(2 * n + 8));
+    assert_non_null(s);
+    strcpy(s, "{\"a\":");
+    memset(s + 5, '[', (size_t)n);
+    memset(s + 5 + n, ']', (size_t)n);
+    strcpy(s + 5 + 2 * n, "}");
+    return s;
+}
+
+/* One tokener kept between texts (the report reads 10 000 summaries with
+ * one): every text gets the verdict and the message it gets alone, the
+ * depth limit holds on every text, and nothing of a text cut short or
+ * refused carries over into the next. */
+static void test_reused_tokener(void **state)
+{
+    (void)state;
+    struct json_tokener *tok = lev_json_tokener_new();
+    assert_non_null(tok);
+    char *ok_deep = nested(31), *too_deep = nested(32);   /* depth 32: the limit; 33: over */
+    const char *texts[] = {"{\"a\": 1", "{\"a\": [1, 2]}", "42", "{\"b\": 2}", "[1,2,3]",
+                           "{\"a\": 1} junk", "{\"c\": \"x\"}", too_deep, ok_deep, too_deep,
+                           "{\"a\": tru", "{\"d\": null}"};
+    for (int round = 0; round < 2; round++)
+        for (size_t k = 0; k < sizeof texts / sizeof *texts; k++) {
+            char e1[512] = "", e2[512] = "";
+            size_t len = strlen(texts[k]);
+            json_object *alone = lev_json_parse(texts[k], len, "x", e1, sizeof e1);
+            json_object *kept = lev_json_parse_with(tok, texts[k], len, "x", e2, sizeof e2);
+            if ((alone == NULL) != (kept == NULL) || strcmp(e1, e2))
+                fail_msg("text %zu: alone %s \"%s\", with the kept tokener %s \"%s\"", k,
+                         alone ? "parsed" : "refused", e1, kept ? "parsed" : "refused", e2);
+            if (alone)
+                assert_true(json_object_equal(alone, kept));
+            json_object_put(alone);
+            json_object_put(kept);
+        }
+    char err[512] = "";
+    assert_null(lev_json_parse_with(tok, too_deep, strlen(too_deep), "x", err, sizeof err));
+    assert_non_null(strstr(err, "deeper than 32"));
+    json_object *o = lev_json_parse_with(tok, ok_deep, strlen(ok_deep), "x", err, sizeof err);
+    assert_non_null(o);
+    json_object_put(o);
+    free(ok_deep);
+    free(too_deep);
+    json_tokener_free(tok);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_regressions),
         cmocka_unit_test(test_seeds_load),
         cmocka_unit_test(test_hostile_json),
+        cmocka_unit_test(test_reused_tokener),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
