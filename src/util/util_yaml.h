@@ -4,8 +4,8 @@
  * it has checked.  libyaml's scanner costs time quadratic in the depth of
  * flow collections and a document node about 170 bytes, so a text is refused
  * at its first event past the limits, before more of it is built; anchors are
- * looked up in a tree (libyaml's own loader searches a list: 60 000 anchors
- * and aliases took 37 s). */
+ * looked up in a tree (libyaml's own loader searches a list, quadratic in
+ * the anchors: a 1 MB text of 60 000 anchors and aliases took 20-37 s). */
 #ifndef LEV_UTIL_YAML_H
 #define LEV_UTIL_YAML_H
 
