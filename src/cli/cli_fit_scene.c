@@ -67,15 +67,39 @@ static char *read_all(const char *path, size_t *len)
     return t;
 }
 
+/* How many places of the document hold node n (a sequence item, a pair's
+ * key or value): 2 or more when an anchor's node is also used by an alias. */
+static long node_uses(const yaml_document_t *d, const yaml_node_t *n)
+{
+    int id = (int)(n - d->nodes.start) + 1;
+    long uses = 0;
+    for (const yaml_node_t *x = d->nodes.start; x < d->nodes.top; x++) {
+        if (x->type == YAML_SEQUENCE_NODE) {
+            for (const yaml_node_item_t *i = x->data.sequence.items.start;
+                 i < x->data.sequence.items.top; i++)
+                uses += *i == id;
+        } else if (x->type == YAML_MAPPING_NODE) {
+            for (const yaml_node_pair_t *p = x->data.mapping.pairs.start;
+                 p < x->data.mapping.pairs.top; p++)
+                uses += (p->key == id) + (p->value == id);
+        }
+    }
+    return uses;
+}
+
 /* The edit for one fitted scene key q in the scene's document doc: its value
  * replaced where the key is written (ed[*ne]), or the key inserted as the
  * first line of its section (block or flow), or else a new section appended
- * to tail (*tl bytes of tail_size). */
-static void plan_edit(yaml_document_t *doc, yaml_node_t *root, const LevFitParam *q, Edit *ed,
-                      int *ne, char *tail, size_t tail_size, size_t *tl)
+ * to tail (*tl bytes of tail_size).  0, or -1 with err when the key's value
+ * or a section on its way is a node an anchor and an alias share: its text
+ * is written once, so an edit there would change the other place too (and
+ * two fitted keys would edit the same bytes twice). */
+static int plan_edit(yaml_document_t *doc, yaml_node_t *root, const LevFitParam *q, Edit *ed,
+                     int *ne, char *tail, size_t tail_size, size_t *tl, const char *scene,
+                     char *err, size_t err_size)
 {
     if (q->kind != LEV_FIT_SCENE)
-        return;
+        return 0;
     char val[64];
     snprintf(val, sizeof val, "%.10g", q->value);
     /* walk the dotted key down the mapping */
@@ -94,6 +118,13 @@ static void plan_edit(yaml_document_t *doc, yaml_node_t *root, const LevFitParam
             if (dot)
                 *dot = '.';
             break;
+        }
+        if (node_uses(doc, next) > 1) {
+            snprintf(err, err_size, "%s:%d: %s: the value is shared by an anchor and its alias "
+                     "(one YAML node used in two places); the calibrated scene cannot change it "
+                     "for this key alone: write the value out where the key is", scene,
+                     (int)next->start_mark.line + 1, q->key);
+            return -1;
         }
         parent = node;
         node = next;
@@ -148,6 +179,7 @@ static void plan_edit(yaml_document_t *doc, yaml_node_t *root, const LevFitParam
                                    d2 ? "" : " ", d2 ? "" : val, d2 ? "\n" : "   # fitted\n");
         }
     }
+    return 0;
 }
 
 /* The text with the edits ed[0 .. ne) applied, from the end (they are
@@ -201,15 +233,28 @@ static char *calibrated_text(const LevFitSpec *s, const LevFitResult *res, char 
     int ne = 0;
     char tail[8192] = "";
     size_t tl = 0;
-    for (int i = 0; ed && i < s->n_par; i++)
-        plan_edit(&doc, root, &s->par[i], ed, &ne, tail, sizeof tail, &tl);
+    int planned = 0;
+    for (int i = 0; ed && planned == 0 && i < s->n_par; i++)
+        planned = plan_edit(&doc, root, &s->par[i], ed, &ne, tail, sizeof tail, &tl, s->scene,
+                            err, err_size);
     yaml_document_delete(&doc);
-    if (!ed) {
+    if (!ed || planned != 0) {
+        if (!ed)
+            snprintf(err, err_size, "fit: out of memory");
+        free(ed);
         free(text);
-        snprintf(err, err_size, "fit: out of memory");
         return NULL;
     }
     qsort(ed, (size_t)ne, sizeof *ed, cmp_edit);
+    /* apply_edits needs them apart: each ends where (or before) the next begins */
+    for (int i = 1; i < ne; i++)
+        if (ed[i].end > ed[i - 1].at) {
+            free(ed);
+            free(text);
+            snprintf(err, err_size, "%s: two fitted keys are written in the same place",
+                     s->scene);
+            return NULL;
+        }
     char head[4096];
     size_t hl = (size_t)snprintf(head, sizeof head,
                                  "# Calibrated by `levitator fit` (%s, %s; fit on the %s model):\n",
