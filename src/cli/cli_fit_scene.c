@@ -149,14 +149,23 @@ static int plan_edit(yaml_document_t *doc, yaml_node_t *root, const LevFitParam 
         char line[512] = "";
         size_t ll = 0;
         int depth = 0;
-        for (char *r = rest, *d2; r; r = d2 ? d2 + 1 : NULL, depth++) {
+        bool fits = true;   /* every piece within line[], so ll < sizeof line */
+        for (char *r = rest, *d2; r && fits; r = d2 ? d2 + 1 : NULL, depth++) {
             d2 = strchr(r, '.');
             if (d2)
                 *d2 = '\0';
-            ll += (size_t)snprintf(line + ll, sizeof line - ll, "%*s%s:%s%s", col + 2 * depth, "",
-                                   r, d2 ? "\n" : " ", d2 ? "" : val);
+            int w = snprintf(line + ll, sizeof line - ll, "%*s%s:%s%s", col + 2 * depth, "", r,
+                             d2 ? "\n" : " ", d2 ? "" : val);
+            fits = w >= 0 && (size_t)w < sizeof line - ll;
+            ll += fits ? (size_t)w : 0;
         }
-        snprintf(line + ll, sizeof line - ll, "   # fitted\n");
+        int w = fits ? snprintf(line + ll, sizeof line - ll, "   # fitted\n") : -1;
+        if (w < 0 || (size_t)w >= sizeof line - ll) {
+            snprintf(err, err_size, "%s:%d: %s: its section is indented %d columns, wider than "
+                     "the calibrated scene can insert a line into: write the key in the scene",
+                     scene, (int)k0->start_mark.line + 1, q->key, col);
+            return -1;
+        }
         ed[*ne].at = ed[*ne].end = at;
         snprintf(ed[*ne].text, sizeof ed[*ne].text, "%s", line);
         (*ne)++;

@@ -1,9 +1,12 @@
 #!/bin/sh
-# levitator fit --out where a fitted key's value is a YAML anchor that an
-# alias elsewhere refers to: the calibrated scene cannot change one of them
-# alone, so --out is refused (exit 1, the keys named, nothing written, no
-# temporary file left), for one key and for two keys sharing the node (the
-# second edit of one node wrote past the text's copy and crashed).
+# levitator fit --out on scenes whose layout the calibrated scene cannot
+# follow: a fitted key's value is a YAML anchor that an alias elsewhere
+# refers to (the calibrated scene cannot change one of them alone), for one
+# key and for two keys sharing the node (the second edit of one node wrote
+# past the text's copy and crashed); a key to insert into a section indented
+# wider than an inserted line can hold (the line was cut to its indentation,
+# the key lost, and the comment written past the line's buffer).  Each is
+# refused: exit 1, the key named, nothing written, no temporary file left.
 . "$(dirname "$0")/lib.sh"
 D=$(cd "$(dirname "$0")" && pwd)
 FIT="timeout 120 $LEV fit"
@@ -45,3 +48,17 @@ if [ -s "$TMP/o/cal.yaml" ] && $LEV run "$TMP/o/cal.yaml" --quiet --csv /dev/nul
 else
     fail "unused anchor: calibrated scene" "$(cat "$TMP/err")"
 fi
+
+# a section indented 3000 columns: a fitted key it does not write (sphere.radius)
+python3 - "$TMP/wide.yaml" <<'P'
+import sys
+open(sys.argv[1], "w").write("preset: paper\ndt: 0.001\nduration: 2.0\n"
+    "input: {type: pulse_train, base: 3.0, start: 0.5, train: [[0.5, 3.6], [0.5, 2.9]]}\n"
+    "sphere:\n" + " " * 3000 + "drag_coeff: 0.0157213\n")
+P
+rm -f "$TMP/o/"*
+expect_exit "wide section: --out refused (exit 1)" 1 $FIT "$TMP/wide.yaml" --log "$TMP/p1.yaml" \
+    --fit sphere.radius --out "$TMP/o/cal.yaml" --max-iter 1 --starts 1
+expect_grep "wide section: the message names the key" "sphere.radius: its section" "$TMP/err"
+if [ -z "$(ls -A "$TMP/o")" ]; then pass "wide section: nothing written"
+else fail "wide section: files left" "$(ls -A "$TMP/o")"; fi
