@@ -94,9 +94,9 @@ static long node_uses(const yaml_document_t *d, const yaml_node_t *n)
  * or a section on its way is a node an anchor and an alias share: its text
  * is written once, so an edit there would change the other place too (and
  * two fitted keys would edit the same bytes twice). */
-static int plan_edit(yaml_document_t *doc, yaml_node_t *root, const LevFitParam *q, Edit *ed,
-                     int *ne, char *tail, size_t tail_size, size_t *tl, const char *scene,
-                     char *err, size_t err_size)
+static int plan_edit(yaml_document_t *doc, yaml_node_t *root, const char *text,
+                     const LevFitParam *q, Edit *ed, int *ne, char *tail, size_t tail_size,
+                     size_t *tl, const char *scene, char *err, size_t err_size)
 {
     if (q->kind != LEV_FIT_SCENE)
         return 0;
@@ -172,8 +172,10 @@ static int plan_edit(yaml_document_t *doc, yaml_node_t *root, const LevFitParam 
     } else if (missing && !strchr(missing, '.') && node && node != root &&
                node->type == YAML_MAPPING_NODE &&
                node->data.mapping.style == YAML_FLOW_MAPPING_STYLE) {
-        /* a flow section {a: 1}: the key first inside the brace */
-        ed[*ne].at = ed[*ne].end = node->start_mark.index + 1;
+        /* a flow section {a: 1}: the key first inside the brace (the node
+         * starts at its anchor when it has one: &s {a: 1}) */
+        const char *brace = strchr(text + node->start_mark.index, '{');
+        ed[*ne].at = ed[*ne].end = (size_t)(brace - text) + 1;
         snprintf(ed[*ne].text, sizeof ed[*ne].text, "%s: %s%s", missing, val,
                  node->data.mapping.pairs.start < node->data.mapping.pairs.top ? ", " : "");
         (*ne)++;
@@ -244,8 +246,8 @@ static char *calibrated_text(const LevFitSpec *s, const LevFitResult *res, char 
     size_t tl = 0;
     int planned = 0;
     for (int i = 0; ed && planned == 0 && i < s->n_par; i++)
-        planned = plan_edit(&doc, root, &s->par[i], ed, &ne, tail, sizeof tail, &tl, s->scene,
-                            err, err_size);
+        planned = plan_edit(&doc, root, text, &s->par[i], ed, &ne, tail, sizeof tail, &tl,
+                            s->scene, err, err_size);
     yaml_document_delete(&doc);
     if (!ed || planned != 0) {
         if (!ed)

@@ -7,6 +7,8 @@
 # wider than an inserted line can hold (the line was cut to its indentation,
 # the key lost, and the comment written past the line's buffer).  Each is
 # refused: exit 1, the key named, nothing written, no temporary file left.
+# An anchor no alias uses is an ordinary value or section (a key added to an
+# anchored flow section goes inside its brace, not into the anchor's name).
 . "$(dirname "$0")/lib.sh"
 D=$(cd "$(dirname "$0")" && pwd)
 FIT="timeout 120 $LEV fit"
@@ -62,3 +64,17 @@ expect_exit "wide section: --out refused (exit 1)" 1 $FIT "$TMP/wide.yaml" --log
 expect_grep "wide section: the message names the key" "sphere.radius: its section" "$TMP/err"
 if [ -z "$(ls -A "$TMP/o")" ]; then pass "wide section: nothing written"
 else fail "wide section: files left" "$(ls -A "$TMP/o")"; fi
+
+# a flow section with an anchor no alias uses: the key goes inside its brace
+# (the section's node starts at the anchor, not at the brace)
+sed 's/^sphere:.*/sphere: \&s {drag_coeff: 0.0157213}/; /^ *drag_coeff/d' "$TMP/wide.yaml" > "$TMP/flow.yaml"
+rm -f "$TMP/o/"*
+# (exit 1 is a fit that did not converge, its outputs written all the same)
+$FIT "$TMP/flow.yaml" --log "$TMP/p1.yaml" --fit sphere.radius --out "$TMP/o/cal.yaml" \
+    --max-iter 1 --starts 1 >"$TMP/out" 2>"$TMP/err"
+if [ -s "$TMP/o/cal.yaml" ] && $LEV run "$TMP/o/cal.yaml" --quiet --csv /dev/null 2>>"$TMP/err"; then
+    pass "anchored flow section: --out written and loads"
+else
+    fail "anchored flow section: no calibrated scene" "$(cat "$TMP/err")"
+fi
+expect_grep "anchored flow section: the key inside the brace" "^sphere: &s {radius: " "$TMP/o/cal.yaml"
