@@ -223,7 +223,8 @@ $(BUILD)/tests/%: tests/%.c $(BUILD)/liblevitator.a
 
 # ---- examples: your own controller (examples/controllers/) --------------------
 EXAMPLES = $(BUILD)/examples/controllers/pid_plugin.so $(BUILD)/examples/controllers/echo_controller
-examples: $(EXAMPLES)
+# and the shared library that examples/python/*.py load through python/levitator
+examples: $(EXAMPLES) $(BUILD)/liblevitator.so
 # -ffp-contract=off as for the library: the plugin PID does the built-in's arithmetic
 $(BUILD)/examples/controllers/pid_plugin.so: examples/controllers/pid_plugin.c include/levitator/controller.h
 	@mkdir -p $(dir $@)
