@@ -400,12 +400,17 @@ static int read_case(const LevReport *r, LevRepCase *c, json_object *s)
     }
     /* the rest of the detail: every expectation, every control segment */
     json_object *ctl = get(s, "control");
-    /* control segments that never settled in the +-2 % band (settling_time
-     * null): counted and marked in the page, not silently left out of plots */
+    /* control segments that never settled in the +-2 % band: counted and
+     * marked in the page, not silently left out of plots.  A step that never
+     * settled has its metrics (overshoot a number, 0 when none) but a null
+     * settling_time; a segment without a step (zero size or no samples: the
+     * hover at initial.y before the first step, a set-point at the run's
+     * end) has every metric null and is no unsettled step. */
     if (ctl && json_object_is_type(ctl, json_type_array))
         for (size_t k = 0; k < json_object_array_length(ctl); k++) {
-            json_object *seg = json_object_array_get_idx(ctl, k), *st;
-            if (seg && json_object_object_get_ex(seg, "settling_time", &st) && st == NULL)
+            json_object *seg = json_object_array_get_idx(ctl, k), *st, *ov;
+            if (seg && json_object_object_get_ex(seg, "settling_time", &st) && st == NULL &&
+                json_object_object_get_ex(seg, "overshoot", &ov) && ov != NULL)
                 c->n_unsettled++;
         }
     LevRepBuf b = {0};
