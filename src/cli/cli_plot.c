@@ -367,9 +367,10 @@ int lev_cli_plot(int argc, char **argv)
         free(lab_buf);
         free(col_buf);
         if (nl != n)
-            return lev_cli_usage_error("plot", "--labels: %s for %d CSV files (one label each, no empty one)",
+            return lev_cli_usage_error("plot", "--labels: %s for %d CSV file%s (one label each, no empty one)",
                                nl < 0 ? "an empty or extra label" : nl < n ? "too few labels"
-                                                                           : "too many labels", n);
+                                                                           : "too many labels", n,
+                               n == 1 ? "" : "s");
         return lev_cli_usage_error("plot", "--columns: one to %d column names, comma-separated", MAX_COLS);
     }
 

@@ -326,10 +326,10 @@ static int run_cases(const LevSweep *sw, const char *dir, int jobs, long one, lo
         rc = prc;
     } else {
         if (!quiet)
-            fprintf(stderr, "levitator: sweep: %ld cases run (%ld passed, %ld failed, %ld errors), "
-                            "%ld finished before, in %.3f s on %d jobs\n",
-                    c.ran, c.passed, c.failed, c.errors, selected - n, wall,
-                    jobs < n ? jobs : (int)(n > 0 ? n : 1));
+            fprintf(stderr, "levitator: sweep: %ld case%s run (%ld passed, %ld failed, %ld errors), "
+                            "%ld finished before, in %.3f s on %d job%s\n",
+                    c.ran, c.ran == 1 ? "" : "s", c.passed, c.failed, c.errors, selected - n, wall,
+                    jobs < n ? jobs : (int)(n > 0 ? n : 1), (jobs < n ? jobs : n) > 1 ? "s" : "");
         if (c.errors > 0)
             rc = LEV_EXIT_RUNTIME;
         else if (c.failed > 0 || failed_before > 0)

@@ -304,9 +304,15 @@ static void print_summary(const LevModel *m, const LevJobSpec *sp, const LevRunR
             fprintf(stderr, ", peak %.3f um", ev->peak_all[k] * 1e6);
         fputc(')', stderr);
     }
-    fprintf(stderr, "\n  saturated    voltage %.3f s (%ld), current %.3f s (%ld)\n",
-            ev->time_in[LEV_EV_VOLTAGE], ev->count[LEV_EV_VOLTAGE], ev->time_in[LEV_EV_CURRENT],
-            ev->count[LEV_EV_CURRENT]);
+    /* a lag actuator's input is u, not a voltage; only the DC motor has a
+     * current (and so a current limit) */
+    fprintf(stderr, "\n  saturated    %s %.3f s (%ld)",
+            m->p.motor_model == LEV_MOTOR_LAG ? "input" : "voltage", ev->time_in[LEV_EV_VOLTAGE],
+            ev->count[LEV_EV_VOLTAGE]);
+    if (m->p.motor_model == LEV_MOTOR_DC)
+        fprintf(stderr, ", current %.3f s (%ld)", ev->time_in[LEV_EV_CURRENT],
+                ev->count[LEV_EV_CURRENT]);
+    fputc('\n', stderr);
     if (sp->csv_path && strcmp(sp->csv_path, "-") != 0)
         fprintf(stderr, "  csv          %s (%ld rows)\n", sp->csv_path, o->csv.rows);
     if (sp->events_path)
