@@ -16,21 +16,14 @@
 
 typedef struct LinRun {
     LevaLinSim ls;
-    LevMotorZoh zoh;        /* only for the driver's current limit, as in the simulator */
-    double v, v_cmd;        /* V, for the step that starts now */
-    bool sat_voltage, sat_current;
-    unsigned contacts;
-    double fan_angle;       /* rad */
-    long n;
+    LevPlantDrive d;        /* its hold only for the driver's current limit, as in the simulator */
 } LinRun;
 
 static void choose_voltage(const LevModel *m, LinRun *r)
 {
-    double t = (double)r->n * m->dt;
-    r->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
     double x[4];
     leva_linsim_state(&r->ls, x);
-    r->v = lev_motor_drive(&r->zoh, &m->p, x, r->v_cmd, &r->sat_voltage, &r->sat_current);
+    lev_plant_drive_choose(m, &r->d, x);
 }
 
 static void sample(const LevModel *m, const LinRun *r, LevSample *out)
@@ -38,9 +31,9 @@ static void sample(const LevModel *m, const LinRun *r, LevSample *out)
     double x[4];
     leva_linsim_state(&r->ls, x);
     memset(out, 0, sizeof *out);
-    out->t = (double)r->n * m->dt;
-    out->v = r->v;
-    out->v_cmd = r->v_cmd;
+    out->t = (double)r->d.n * m->dt;
+    out->v = r->d.v;
+    out->v_cmd = r->d.v_cmd;
     out->i_a = m->p.motor_model == LEV_MOTOR_DC ? x[0] : 0.0;   /* pt2: x[0] is omega', lag: unused */
     out->omega = x[1];
     out->y = x[2];
@@ -50,11 +43,11 @@ static void sample(const LevModel *m, const LinRun *r, LevSample *out)
     out->pos[2] = m->init.z;
     out->vel[1] = x[3];
     out->quat[0] = 1.0;
-    out->fan_angle = r->fan_angle;
+    out->fan_angle = r->d.fan_angle;
     out->radial = hypot(m->init.x, m->init.z);
-    out->contacts = r->contacts;
-    out->sat_voltage = r->sat_voltage;
-    out->sat_current = r->sat_current;
+    out->contacts = r->d.contacts;
+    out->sat_voltage = r->d.sat_voltage;
+    out->sat_current = r->d.sat_current;
     out->setpoint = out->y_meas = out->u = NAN;
     for (int k = 0; k < 4; k++)
         out->xhat[k] = NAN;
@@ -64,22 +57,22 @@ static int linear_step(const LevModel *m, void *ctx, char *err, size_t err_size)
 {
     LinRun *r = ctx;
     double w0 = r->ls.x_op[1] + r->ls.x[1];
-    leva_linsim_step(&r->ls, r->v, m->p.g);
-    r->n++;
+    leva_linsim_step(&r->ls, r->d.v, m->p.g);
+    r->d.n++;
     double x[4];
     leva_linsim_state(&r->ls, x);
     for (int i = 0; i < 4; i++)
         if (!isfinite(x[i]) || fabs(x[i]) > 1e9) {
             snprintf(err, err_size,
                      "sim: linear model blew up at t = %.6f s: i_a = %g A, omega = %g rad/s, "
-                     "y = %g m, vy = %g m/s", (double)r->n * m->dt, x[0], x[1], x[2], x[3]);
+                     "y = %g m, vy = %g m/s", (double)r->d.n * m->dt, x[0], x[1], x[2], x[3]);
             return -1;
         }
-    r->contacts = (x[2] <= r->ls.y_min ? LEV_CONTACT_GRILLE : 0u) |
+    r->d.contacts = (x[2] <= r->ls.y_min ? LEV_CONTACT_GRILLE : 0u) |
                   (x[2] >= r->ls.y_max ? LEV_CONTACT_CAP : 0u);
-    r->fan_angle = fmod(r->fan_angle + 0.5 * (w0 + x[1]) * m->dt, 2.0 * M_PI);
-    if (r->fan_angle < 0.0)
-        r->fan_angle += 2.0 * M_PI;
+    r->d.fan_angle = fmod(r->d.fan_angle + 0.5 * (w0 + x[1]) * m->dt, 2.0 * M_PI);
+    if (r->d.fan_angle < 0.0)
+        r->d.fan_angle += 2.0 * M_PI;
     choose_voltage(m, r);
     return 0;
 }
@@ -89,7 +82,7 @@ static void linear_sample(const LevModel *m, const void *ctx, LevSample *out)
     sample(m, ctx, out);
 }
 
-static long linear_steps(const void *ctx) { return ((const LinRun *)ctx)->n; }
+static long linear_steps(const void *ctx) { return ((const LinRun *)ctx)->d.n; }
 
 int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, size_t err_size)
 {
@@ -107,7 +100,7 @@ int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, siz
                  lev_motor_model_name(m->p.motor_model));
         return -1;
     }
-    LinRun *r = lev_plant_state_new(m, sizeof *r, offsetof(LinRun, zoh), err, err_size);
+    LinRun *r = lev_plant_state_new(m, sizeof *r, offsetof(LinRun, d.zoh), err, err_size);
     if (!r)
         return -1;
     /* the motor: [i_a, w] (dc), [w', w] (pt2), [0, a] (lag) */
@@ -132,7 +125,7 @@ int lev_plant_linear(const LevModel *m, int paper, LevPlant *out, char *err, siz
             r->ls.x[i] = x0[i] - r->ls.x_op[i];
     }
     /* the flags describe the state from t = 0 on, as the 3-D model's do */
-    r->contacts = (x0[2] <= r->ls.y_min ? LEV_CONTACT_GRILLE : 0u) |
+    r->d.contacts = (x0[2] <= r->ls.y_min ? LEV_CONTACT_GRILLE : 0u) |
                   (x0[2] >= r->ls.y_max ? LEV_CONTACT_CAP : 0u);
     choose_voltage(m, r);
     *out = (LevPlant){r, linear_step, linear_sample, linear_steps, free};

@@ -28,21 +28,14 @@
 #define BOUNCE_MIN_SPEED 0.02   /* m/s, as the 3-D world (src/sim/sim.c) */
 
 typedef struct Plant1d {
-    LevMotorZoh zoh;
+    LevPlantDrive d;
     double x[2];            /* motor state: [i_a, w] (dc), [w', w] (pt2), [0, a] (lag) */
     double y, vy;           /* m, m/s */
-    double v, v_cmd;        /* V, for the step that starts now */
-    bool sat_voltage, sat_current;
-    unsigned contacts;
-    double fan_angle;       /* rad */
-    long n;
 } Plant1d;
 
 static void choose_voltage(const LevModel *m, Plant1d *r)
 {
-    double t = (double)r->n * m->dt;
-    r->v_cmd = lev_input_open_loop(&m->input, t + 1e-6 * m->dt);
-    r->v = lev_motor_drive(&r->zoh, &m->p, r->x, r->v_cmd, &r->sat_voltage, &r->sat_current);
+    lev_plant_drive_choose(m, &r->d, r->x);
 }
 
 /* The wall at height `wall` reached within this step (dir -1 the grille, +1
@@ -66,8 +59,8 @@ static int step1d(const LevModel *m, void *ctx, char *err, size_t err_size)
     const LevParams *p = &m->p;
     const double h = m->dt;
     double xm[2], x1[2];
-    lev_motor_advance(&r->zoh, true, r->x, r->v, xm);
-    lev_motor_advance(&r->zoh, false, r->x, r->v, x1);
+    lev_motor_advance(&r->d.zoh, true, r->x, r->d.v, xm);
+    lev_motor_advance(&r->d.zoh, false, r->x, r->d.v, x1);
     LevAirStep in = {.act = {r->x[1], xm[1], x1[1]}, .y = r->y, .v = {0.0, r->vy, 0.0}};
     LevAirForce f;
     lev_air_step(p, h, &in, &f);
@@ -76,28 +69,28 @@ static int step1d(const LevModel *m, void *ctx, char *err, size_t err_size)
     double y1 = y0 + h * f.u[1];
     double vy1 = 2.0 * f.u[1] - vy0;
     const double top = lev_travel_top(p);
-    r->contacts = 0;
+    r->d.contacts = 0;
     r->y = y1;
     r->vy = vy1;
     if (y1 <= 0.0 && (vy1 < 0.0 || y1 < 0.0)) {
         hit(m, r, 0.0, -1, vy0, y0, a);
-        r->contacts = LEV_CONTACT_GRILLE;
+        r->d.contacts = LEV_CONTACT_GRILLE;
     } else if (y1 >= top && (vy1 > 0.0 || y1 > top)) {
         hit(m, r, top, +1, vy0, y0, a);
-        r->contacts = LEV_CONTACT_CAP;
+        r->d.contacts = LEV_CONTACT_CAP;
     }
     r->x[0] = x1[0];
     r->x[1] = x1[1];
-    r->fan_angle = fmod(r->fan_angle + h * (in.act[0] + 4.0 * in.act[1] + in.act[2]) / 6.0,
+    r->d.fan_angle = fmod(r->d.fan_angle + h * (in.act[0] + 4.0 * in.act[1] + in.act[2]) / 6.0,
                         2.0 * M_PI);
-    if (r->fan_angle < 0.0)
-        r->fan_angle += 2.0 * M_PI;
-    r->n++;
+    if (r->d.fan_angle < 0.0)
+        r->d.fan_angle += 2.0 * M_PI;
+    r->d.n++;
     if (!isfinite(r->y) || !isfinite(r->vy) || !isfinite(r->x[0]) || !isfinite(r->x[1]) ||
         fabs(r->vy) > 1e6 || fabs(r->x[1]) > 1e9) {
         snprintf(err, err_size,
                  "sim: 1-D model blew up at t = %.6f s: motor [%g, %g], y = %g m, vy = %g m/s",
-                 (double)r->n * h, r->x[0], r->x[1], r->y, r->vy);
+                 (double)r->d.n * h, r->x[0], r->x[1], r->y, r->vy);
         return -1;
     }
     choose_voltage(m, r);
@@ -108,9 +101,9 @@ static void sample1d(const LevModel *m, const void *ctx, LevSample *out)
 {
     const Plant1d *r = ctx;
     memset(out, 0, sizeof *out);
-    out->t = (double)r->n * m->dt;
-    out->v = r->v;
-    out->v_cmd = r->v_cmd;
+    out->t = (double)r->d.n * m->dt;
+    out->v = r->d.v;
+    out->v_cmd = r->d.v_cmd;
     out->i_a = m->p.motor_model == LEV_MOTOR_DC ? r->x[0] : 0.0;
     out->omega = r->x[1];
     out->y = r->y;
@@ -118,16 +111,16 @@ static void sample1d(const LevModel *m, const void *ctx, LevSample *out)
     out->pos[1] = r->y + m->p.radius;
     out->vel[1] = r->vy;
     out->quat[0] = 1.0;
-    out->fan_angle = r->fan_angle;
-    out->contacts = r->contacts;
-    out->sat_voltage = r->sat_voltage;
-    out->sat_current = r->sat_current;
+    out->fan_angle = r->d.fan_angle;
+    out->contacts = r->d.contacts;
+    out->sat_voltage = r->d.sat_voltage;
+    out->sat_current = r->d.sat_current;
     out->setpoint = out->y_meas = out->u = NAN;
     for (int k = 0; k < 4; k++)
         out->xhat[k] = NAN;
 }
 
-static long steps1d(const void *ctx) { return ((const Plant1d *)ctx)->n; }
+static long steps1d(const void *ctx) { return ((const Plant1d *)ctx)->d.n; }
 
 int lev_plant_1d(const LevModel *m, LevPlant *out, char *err, size_t err_size)
 {
@@ -137,14 +130,14 @@ int lev_plant_1d(const LevModel *m, LevPlant *out, char *err, size_t err_size)
                  m->source);
         return -1;
     }
-    Plant1d *r = lev_plant_state_new(m, sizeof *r, offsetof(Plant1d, zoh), err, err_size);
+    Plant1d *r = lev_plant_state_new(m, sizeof *r, offsetof(Plant1d, d.zoh), err, err_size);
     if (!r)
         return -1;
     lev_initial_motor(m, r->x);   /* dc [i_a, w], pt2 [w', w], lag [0, a], as the simulator */
     r->y = m->init.y;
     r->vy = m->init.vy;
     const double top = lev_travel_top(&m->p);
-    r->contacts = (r->y <= 1e-9 ? LEV_CONTACT_GRILLE : 0u) | (r->y >= top - 1e-9 ? LEV_CONTACT_CAP : 0u);
+    r->d.contacts = (r->y <= 1e-9 ? LEV_CONTACT_GRILLE : 0u) | (r->y >= top - 1e-9 ? LEV_CONTACT_CAP : 0u);
     choose_voltage(m, r);
     *out = (LevPlant){r, step1d, sample1d, steps1d, free};
     return 0;

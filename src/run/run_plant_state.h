@@ -4,11 +4,30 @@
 #define LEV_RUN_PLANT_STATE_H
 
 #include "levitator/model.h"
+#include "core/core_motor.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 
+/* What the linear and the 1-D plants keep alike: the motor's hold and
+ * driver, the voltage of the step that starts now, the flags, the fan's
+ * angle and the step count. */
+typedef struct LevPlantDrive {
+    LevMotorZoh zoh;
+    double v, v_cmd;        /* V, for the step that starts now */
+    bool sat_voltage, sat_current;
+    unsigned contacts;
+    double fan_angle;       /* rad */
+    long n;
+} LevPlantDrive;
+
+/* The voltage of step n: the open-loop input at t = n dt (a hair past it,
+ * so that a step of the input at t is taken) through the driver
+ * (lev_motor_drive: supply and current limit) at motor state x. */
+void lev_plant_drive_choose(const LevModel *m, LevPlantDrive *d, const double *x);
+
 /* A zeroed state of `size` bytes whose LevMotorZoh at byte offset zoh_at
- * (offsetof) holds the motor discretized at m->dt, the same zero-order hold
+ * (offsetof, e.g. of d.zoh) holds the motor discretized at m->dt, the same zero-order hold
  * as the simulator (lev_motor_zoh).  malloc'd (the plant's destroy frees
  * it), or NULL with err: "sim: out of memory", or "SCENE: motor: cannot
  * discretize the motor at dt = DT s" (a bad scene). */
