@@ -11,6 +11,7 @@
 #include <cmocka.h>
 
 #include "report/report.h"
+#include "text_file.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,30 +42,6 @@ static const char ERROR_SUMMARY[] =
     "{\"scene\":\"scenes/bad.yaml\",\"ok\":false,\"verdict\":\"error\","
     "\"error\":\"bad.yaml:3: <script>alert(1)</script>\",\"exit\":2}";
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    assert_non_null(s);
-    assert_int_equal(fread(s, 1, (size_t)n, f), (size_t)n);
-    s[n] = '\0';
-    fclose(f);
-    return s;
-}
-
-static int count(const char *s, const char *what)
-{
-    int n = 0;
-    for (const char *p = s; (p = strstr(p, what)); p += strlen(what))
-        n++;
-    return n;
-}
-
 static void test_test_run_report(void **state)
 {
     (void)state;
@@ -92,18 +69,18 @@ static void test_test_run_report(void **state)
         assert_int_equal(levrep_write(r, getenv("LEVREP_TEST_HTML"), err, sizeof err), 0);
     levrep_destroy(r);
 
-    char *s = slurp(html);
+    char *s = text_file_read(html, NULL);
     assert_non_null(s);
     assert_non_null(strstr(s, "<title>scenario tests</title>"));
     assert_non_null(strstr(s, "id=\"count-fail\">1<"));
     /* the noscript table: three rows, the hostile texts escaped */
-    assert_int_equal(count(s, "<tr><td>"), 3);
+    assert_int_equal(text_count(s, "<tr><td>"), 3);
     assert_non_null(strstr(s, "&lt;script&gt;alert(1)&lt;/script&gt;"));
     /* exactly two script elements (data + code), nothing closes them early */
-    assert_int_equal(count(s, "</script>"), 2);
+    assert_int_equal(text_count(s, "</script>"), 2);
     assert_null(strstr(s, "<script>alert"));
     /* no folder: the detail inline, with every expectation and control segment */
-    assert_int_equal(count(s, "\"x\":{\"src\":\"summary\""), 3);
+    assert_int_equal(text_count(s, "\"x\":{\"src\":\"summary\""), 3);
     assert_non_null(strstr(s, "\"settling_time\":2"));
     /* worst control segment in the table */
     assert_non_null(strstr(s, "<td>0.3</td>"));
@@ -145,7 +122,7 @@ static void test_from_dir(void **state)
     write_file(p, "{\"verdict\":");   /* cut short: listed as missing, with why */
     assert_int_equal(levrep_from_dir(dir, NULL, err, sizeof err), 0);
     snprintf(p, sizeof p, "%s/report.html", dir);
-    char *s = slurp(p);
+    char *s = text_file_read(p, NULL);
     assert_non_null(s);
     assert_non_null(strstr(s, "id=\"count-all\">4<"));
     assert_non_null(strstr(s, "id=\"count-missing\">2<"));
@@ -155,7 +132,7 @@ static void test_from_dir(void **state)
     assert_non_null(strstr(s, "\"path\":\"control.0.overshoot\",\"label\":\"control.0.overshoot\",\"unit\":\"%\",\"plot\":true"));
     free(s);
     snprintf(p, sizeof p, "%s/cases/0/detail.js", dir);
-    s = slurp(p);
+    s = text_file_read(p, NULL);
     assert_non_null(s);
     assert_int_equal(strncmp(s, "window.levReportDetail(0, {", 27), 0);
     free(s);

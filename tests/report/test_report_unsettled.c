@@ -11,6 +11,7 @@
 #include <cmocka.h>
 
 #include "report/report.h"
+#include "text_file.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -32,29 +33,6 @@
 #define UNSETTLED "{\"t0\":8,\"setpoint\":0.5,\"rise_time\":1.18,\"overshoot\":39.2,\"settling_time\":null," \
                   "\"steady_state_error\":0.004,\"error_max\":null}"
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    assert_non_null(s);
-    assert_int_equal(fread(s, 1, (size_t)n, f), (size_t)n);
-    s[n] = '\0';
-    fclose(f);
-    return s;
-}
-
-static int count(const char *s, const char *what)
-{
-    int n = 0;
-    for (const char *p = s; (p = strstr(p, what)); p += strlen(what))
-        n++;
-    return n;
-}
-
 /* the page of a test run's report of the summaries texts[0..n-1] (the caller frees) */
 static char *page_of(const char *const *texts, int n)
 {
@@ -67,7 +45,8 @@ static char *page_of(const char *const *texts, int n)
         assert_int_equal(levrep_add_case(r, texts[k], NULL, err, sizeof err), 0);
     assert_int_equal(levrep_write(r, html, err, sizeof err), 0);
     levrep_destroy(r);
-    char *s = slurp(html);
+    char *s = text_file_read(html, NULL);
+    assert_non_null(s);
     unlink(html);
     rmdir(dir);
     return s;
@@ -85,7 +64,7 @@ static void test_only_unsettled_steps_count(void **state)
     };
     char *s = page_of(texts, 3);
     assert_non_null(strstr(s, "id=\"count-unsettled\">1<"));
-    assert_int_equal(count(s, "\"us\":"), 1);
+    assert_int_equal(text_count(s, "\"us\":"), 1);
     assert_non_null(strstr(s, "\"us\":1"));
     free(s);
 }
@@ -100,7 +79,7 @@ static void test_segments_without_a_step_are_not_unsettled(void **state)
     };
     char *s = page_of(texts, 2);
     assert_null(strstr(s, "count-unsettled"));
-    assert_int_equal(count(s, "\"us\":"), 0);
+    assert_int_equal(text_count(s, "\"us\":"), 0);
     free(s);
 }
 

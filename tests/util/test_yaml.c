@@ -17,6 +17,7 @@
 
 #include "util/util_yaml.h"
 #include "fuzz/yaml_same.h"
+#include "text_file.h"
 
 /* Compare the two loaders on text; returns 1 when both built a tree. */
 static int compare(const char *text, size_t len, const char *what)
@@ -47,22 +48,6 @@ static int compare(const char *text, size_t len, const char *what)
     return 1;
 }
 
-static char *slurp(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    assert_int_equal(fseek(f, 0, SEEK_END), 0);
-    long n = ftell(f);
-    rewind(f);
-    char *s = malloc((size_t)n + 1);
-    assert_non_null(s);
-    assert_int_equal(fread(s, 1, (size_t)n, f), (size_t)n);
-    fclose(f);
-    s[n] = '\0';
-    *len = (size_t)n;
-    return s;
-}
-
 /* Every YAML text of the repository: scenes, sweeps, bad scenes, logs'
  * descriptors, fuzz seeds. */
 static void test_repository_texts(void **state)
@@ -77,8 +62,9 @@ static void test_repository_texts(void **state)
         if (glob(pats[p], 0, NULL, &g) != 0)
             continue;
         for (size_t i = 0; i < g.gl_pathc; i++) {
-            size_t len;
-            char *s = slurp(g.gl_pathv[i], &len);
+            size_t len = 0;
+            char *s = text_file_read(g.gl_pathv[i], &len);
+            assert_non_null(s);
             trees += compare(s, len, g.gl_pathv[i]);
             files++;
             free(s);
