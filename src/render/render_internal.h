@@ -40,6 +40,11 @@
 #define RIG_FLANGE_H   0.014    /* flange under the grille */
 #define RIG_FAN_Y     -0.034    /* blade centre height */
 #define RIG_SCALE_GAP  0.008    /* scale spine distance from the tube's outer wall */
+#define RIG_GHOST_GAP  0.004    /* render.measured's ghost: from the tube's outer wall on +x */
+
+/* x (m) of the centre of render.measured's ghost ball, beside the tube on +x
+ * (the scale is on -x) */
+#define RIG_GHOST_X(f) ((f)->tube_radius + RIG_WALL + RIG_GHOST_GAP + (f)->sphere_radius)
 
 #define LEVR_CAMERA_AZIMUTH 0.30 /* rad, every view's camera from +z toward +x (top view too) */
 

@@ -46,6 +46,11 @@ static void cam_closeup(Camera *c, const LevrFrame *f, double x, double y, doubl
 {
     c->vp[0] = x; c->vp[1] = y; c->vp[2] = w; c->vp[3] = h;
     c->closeup = 1;
+    /* render.measured's ghost stands beside the tube: in view, with 4 mm to
+     * spare, tx + width / 2 >= its right edge */
+    double ghost_right = RIG_GHOST_X(f) + f->sphere_radius + 0.004;
+    if (f->has_measured && 2 * (ghost_right - tx) > width)
+        width = 2 * (ghost_right - tx);
     double aspect = w / h, shown = view_h;
     if (width / aspect > shown)
         shown = width / aspect;

@@ -30,7 +30,6 @@ static const Material MAT_HILITE = {MODE_UNLIT, {1.00f, 0.30f, 0.20f, 0.55f}, 1,
 static const Material MAT_GLOW   = {MODE_BLOB, {1.00f, 0.22f, 0.12f, 0.85f}, 2, 1.0f};
 /* render.measured: the measured ball, translucent, beside the tube */
 static const Material MAT_GHOST  = {MODE_LIT, {0.95f, 0.45f, 0.90f, 0.50f}, 20, 0.10f};
-#define GHOST_GAP 0.004         /* m, between the tube's outer wall and the ghost */
 
 /* The ghost's centre: outside the tube on +x (the scale is on -x), at the
  * measured height; false when there is none at this time. */
@@ -38,7 +37,7 @@ static bool ghost_centre(const LevrFrame *f, double c[3])
 {
     if (!f->has_measured || !isfinite(f->measured_y))
         return false;
-    c[0] = f->tube_radius + RIG_WALL + GHOST_GAP + f->sphere_radius;
+    c[0] = RIG_GHOST_X(f);
     c[1] = f->measured_y + f->sphere_radius;
     c[2] = 0.0;
     return true;
