@@ -99,10 +99,10 @@ static const char *causality_name(LevfCausality c)
                                                                     : "parameter";
 }
 
-static int write_var2(xmlTextWriterPtr w, const LevfVar *v)
+/* The attributes every variable has in both standards, in the same order:
+ * name, valueReference, description, causality, variability. */
+static int write_var_head(xmlTextWriterPtr w, const LevfVar *v)
 {
-    char num[64];
-    X(xmlTextWriterStartElement(w, BAD_CAST "ScalarVariable"));
     X(xmlTextWriterWriteAttribute(w, BAD_CAST "name", BAD_CAST v->name));
     X(xmlTextWriterWriteFormatAttribute(w, BAD_CAST "valueReference", "%u", v->vr));
     X(xmlTextWriterWriteAttribute(w, BAD_CAST "description", BAD_CAST v->description));
@@ -111,6 +111,17 @@ static int write_var2(xmlTextWriterPtr w, const LevfVar *v)
                                   BAD_CAST(v->causality == LEVF_PARAMETER ? "fixed"
                                            : v->boolean                   ? "discrete"
                                                                           : "continuous")));
+    return 0;
+xml_fail:
+    return -1;
+}
+
+static int write_var2(xmlTextWriterPtr w, const LevfVar *v)
+{
+    char num[64];
+    X(xmlTextWriterStartElement(w, BAD_CAST "ScalarVariable"));
+    if (write_var_head(w, v) != 0)
+        return -1;
     if (v->causality == LEVF_PARAMETER)
         X(xmlTextWriterWriteAttribute(w, BAD_CAST "initial", BAD_CAST "exact"));
     X(xmlTextWriterStartElement(w, BAD_CAST(v->boolean ? "Boolean" : "Real")));
@@ -131,14 +142,8 @@ static int write_var3(xmlTextWriterPtr w, const LevfVar *v)
 {
     char num[64];
     X(xmlTextWriterStartElement(w, BAD_CAST(v->boolean ? "Boolean" : "Float64")));
-    X(xmlTextWriterWriteAttribute(w, BAD_CAST "name", BAD_CAST v->name));
-    X(xmlTextWriterWriteFormatAttribute(w, BAD_CAST "valueReference", "%u", v->vr));
-    X(xmlTextWriterWriteAttribute(w, BAD_CAST "description", BAD_CAST v->description));
-    X(xmlTextWriterWriteAttribute(w, BAD_CAST "causality", BAD_CAST causality_name(v->causality)));
-    X(xmlTextWriterWriteAttribute(w, BAD_CAST "variability",
-                                  BAD_CAST(v->causality == LEVF_PARAMETER ? "fixed"
-                                           : v->boolean                   ? "discrete"
-                                                                          : "continuous")));
+    if (write_var_head(w, v) != 0)
+        return -1;
     if (v->causality == LEVF_INPUT || v->causality == LEVF_PARAMETER) {
         fmt_num(num, sizeof num, v->start);
         X(xmlTextWriterWriteAttribute(w, BAD_CAST "start", BAD_CAST num));
