@@ -351,17 +351,26 @@ static int emit_summary(const LevSummary *sum, const char *path, char **text, Le
     return 0;
 }
 
+/* A summary of scene (m: the model when there is one, else NULL) for the
+ * sweep case c (NULL: not a sweep case), nothing else filled. */
+static void summary_start(LevSummary *sum, const char *scene, const LevModel *m,
+                          const LevSumCase *c)
+{
+    memset(sum, 0, sizeof *sum);
+    sum->scene = scene;
+    sum->m = m;
+    if (c)
+        sum->c = *c;
+}
+
 int lev_job_error_summary(const char *scene, const char *message, int exit,
                           const LevSumCase *sweep_case, const char *path, char **text)
 {
     LevSummary sum;
-    memset(&sum, 0, sizeof sum);
-    sum.scene = scene;
+    summary_start(&sum, scene, NULL, sweep_case);
     sum.verdict = lev_verdict_name(LEV_VERDICT_ERROR);
     sum.error = message;
     sum.exit = exit;
-    if (sweep_case)
-        sum.c = *sweep_case;
     return emit_summary(&sum, path, text, NULL);
 }
 
@@ -492,12 +501,8 @@ static void first_sample_failed(const LevModel *m, const LevJobSpec *sp, const L
                         "failed on the first sample)\n");
     outputs_discard(out);
     LevSummary fs;
-    memset(&fs, 0, sizeof fs);
-    fs.scene = m->source;
-    fs.m = m;
-    if (sp->sweep_case)
-        fs.c = *sp->sweep_case;
-    fs.verdict = "error";
+    summary_start(&fs, m->source, m, sp->sweep_case);
+    fs.verdict = lev_verdict_name(LEV_VERDICT_ERROR);
     fs.error = res->error;
     fs.exit = LEV_EXIT_RUNTIME;
     emit_summary(&fs, spx->summary_path, spx->summary_text, NULL);
@@ -632,11 +637,7 @@ int lev_job_run(const LevModel *m, const LevJobSpec *sp, LevJobResult *res)
     int n_obs = add_observers(&out, stats, &ex, obs);
 
     LevSummary sum;
-    memset(&sum, 0, sizeof sum);
-    sum.scene = m->source;
-    sum.m = m;
-    if (sp->sweep_case)
-        sum.c = *sp->sweep_case;
+    summary_start(&sum, m->source, m, sp->sweep_case);
 
     if (lev_run_plant(m, &out.plant, obs, n_obs, stop, &res->run, err, sizeof err) != 0) {
         say(res, err);
